@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.16)
+project(Strata VERSION 0.1.0 LANGUAGES CXX)
+
+# Release unless the user asks otherwise: `make run` measures real speed.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_program(STRATA_CCACHE ccache)
+if(STRATA_CCACHE)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${STRATA_CCACHE})
+endif()
+
+option(STRATA_BUILD_TESTS "Build the tests" ON)
+option(STRATA_BUILD_APPS "Build the strata command-line tool" ON)
+option(STRATA_BUILD_BENCH "Build the benchmarks" ON)
+option(STRATA_BUILD_EXAMPLES "Build the examples" ON)
+set(STRATA_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Default location of the shared datasets (overridden at run time by the STRATA_DATA_DIR variable)")
+
+include(GNUInstallDirs)
+include(cmake/StrataTarget.cmake)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres 2.0 REQUIRED)
+
+add_subdirectory(core)
+add_subdirectory(graph)
+add_subdirectory(io)
+
+if(STRATA_BUILD_APPS)
+  find_package(CLI11 REQUIRED)
+  find_package(nlohmann_json 3 REQUIRED)
+  add_subdirectory(apps)
+endif()
+if(STRATA_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(STRATA_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(STRATA_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+# Installation: headers, libraries and an exported package configuration for find_package(Strata).
+include(CMakePackageConfigHelpers)
+install(EXPORT StrataTargets NAMESPACE strata:: FILE StrataTargets.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Strata)
+configure_package_config_file(cmake/StrataConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/StrataConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Strata)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/StrataConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/StrataConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/StrataConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Strata)

@@ -1,0 +1,155 @@
+#include "optimize_command.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "strata/core/errors.h"
+#include "strata/graph/pose_graph_optimizer.h"
+#include "strata/graph/synthetic_pose_graph.h"
+#include "strata/io/g2o.h"
+
+namespace strata::cli {
+namespace {
+
+struct Input {
+  PoseGraphFile file;
+  std::string name;
+  PoseEstimates<SE3> ground_truth;  // only for generated graphs
+};
+
+Input loadInput(const OptimizeArguments& args) {
+  Input in;
+  if (args.synthetic) {
+    SphereOptions sphere;
+    sphere.rings = args.rings;
+    sphere.poses_per_ring = args.poses_per_ring;
+    sphere.seed = args.seed;
+    SyntheticPoseGraph s = makeSpherePoseGraph(sphere);
+    in.file.graph = std::move(s.graph);
+    in.ground_truth = std::move(s.ground_truth);
+    in.name = "synthetic sphere " + std::to_string(args.rings) + "x" + std::to_string(args.poses_per_ring) +
+              " (seed " + std::to_string(args.seed) + ")";
+    return in;
+  }
+  if (args.input.empty()) throw InvalidArgument("optimize needs an input file, or --synthetic");
+  G2oReadOptions options;
+  options.skip_unknown_tags = args.skip_unknown_tags;
+  in.file = readPoseGraph(args.input, options);
+  in.name = args.input;
+  return in;
+}
+
+double positionRmse(const PoseEstimates<SE3>& estimate, const PoseEstimates<SE3>& truth) {
+  double sum = 0;
+  for (const auto& [id, pose] : truth) sum += (estimate.at(id).translation() - pose.translation()).squaredNorm();
+  return std::sqrt(sum / static_cast<double>(truth.size()));
+}
+
+template <class PoseT>
+nlohmann::json optimizeAndReport(const PoseGraph<PoseT>& graph, const Input& in, const OptimizeArguments& args,
+                                 double load_seconds) {
+  PoseGraphOptions options;
+  options.objective = parseObjective(args.objective);
+  options.initialization = parseInitialization(args.init);
+  options.optimizer.max_iterations = args.max_iterations;
+  options.optimizer.num_threads = args.threads;
+  options.optimizer.verbose = args.verbose;
+  const PoseGraphResult<PoseT> r = optimizePoseGraph(graph, options);
+
+  nlohmann::json j;
+  j["input"] = in.name;
+  j["poses"] = r.poses.size();
+  j["edges"] = graph.edges.size();
+  j["dimension"] = PoseTraits<PoseT>::kDimension;
+  j["objective"] = args.objective;
+  j["init"] = args.init;
+  j["initial_cost"] = r.summary.initial_cost;
+  j["final_cost"] = r.summary.final_cost;
+  j["chi2"] = r.chi2;
+  j["sesync_cost"] = std::isfinite(r.sesync_cost) ? nlohmann::json(r.sesync_cost) : nlohmann::json(nullptr);
+  j["iterations"] = r.summary.iterations;
+  j["load_seconds"] = load_seconds;
+  j["init_seconds"] = r.init_seconds;
+  j["solve_seconds"] = r.solve_seconds;
+  j["total_seconds"] = r.init_seconds + r.solve_seconds;
+  j["converged"] = r.summary.converged;
+  j["termination"] = r.summary.termination;
+  if constexpr (std::is_same_v<PoseT, SE3>) {
+    if (!in.ground_truth.empty()) {
+      j["position_rmse_initial"] = positionRmse(graph.poses, in.ground_truth);
+      j["position_rmse"] = positionRmse(r.poses, in.ground_truth);
+    }
+  }
+  if (!args.output.empty()) {
+    PoseGraph<PoseT> out = graph;
+    out.poses = r.poses;
+    writeG2o(args.output, out);
+    j["output"] = args.output;
+  }
+  j["message"] = r.summary.message;
+  return j;
+}
+
+void printHuman(const nlohmann::json& j) {
+  std::printf("strata optimize: %s\n", j["input"].get<std::string>().c_str());
+  std::printf("  poses %zu, edges %zu, dimension %d\n", j["poses"].get<std::size_t>(), j["edges"].get<std::size_t>(),
+              j["dimension"].get<int>());
+  std::printf("  objective %s, initialization %s\n", j["objective"].get<std::string>().c_str(),
+              j["init"].get<std::string>().c_str());
+  std::printf("  cost %.10g -> %.10g   (chi2 %.10g, sesync %s)\n", j["initial_cost"].get<double>(),
+              j["final_cost"].get<double>(), j["chi2"].get<double>(),
+              j["sesync_cost"].is_null() ? "n/a (non-positive weights)"
+                                         : std::to_string(j["sesync_cost"].get<double>()).c_str());
+  std::printf("  iterations %d, init %.3f s, solve %.3f s, total %.3f s (reading %.3f s)\n",
+              j["iterations"].get<int>(), j["init_seconds"].get<double>(), j["solve_seconds"].get<double>(),
+              j["total_seconds"].get<double>(), j["load_seconds"].get<double>());
+  std::printf("  termination %s: %s\n", j["termination"].get<std::string>().c_str(),
+              j["message"].get<std::string>().c_str());
+  if (j.contains("position_rmse")) {
+    std::printf("  position RMSE vs ground truth: %.4f m before, %.4f m after\n",
+                j["position_rmse_initial"].get<double>(), j["position_rmse"].get<double>());
+  }
+  if (j.contains("output")) std::printf("  wrote %s\n", j["output"].get<std::string>().c_str());
+}
+
+}  // namespace
+
+void addOptimizeCommand(CLI::App& app, OptimizeArguments& args) {
+  CLI::App* cmd = app.add_subcommand("optimize", "Optimize a pose graph (g2o or TORO file, or --synthetic)");
+  cmd->add_option("input", args.input, "Pose graph file (g2o: VERTEX_SE2/SE3:QUAT, EDGE_SE2/SE3:QUAT, FIX; TORO 2-D)");
+  cmd->add_option("-o,--output", args.output, "Write the optimized graph here (g2o, written atomically)");
+  cmd->add_option("--objective", args.objective, "chi2 (g2o's) or sesync (SE-Sync's certified objective)")
+      ->check(CLI::IsMember({"chi2", "sesync"}));
+  cmd->add_option("--init", args.init, "Initialization: chordal, odometry or file")
+      ->check(CLI::IsMember({"chordal", "odometry", "file"}));
+  cmd->add_option("--max-iterations", args.max_iterations, "Levenberg-Marquardt iteration limit")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--threads", args.threads, "Threads for Ceres (0: all cores)")->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--json", args.json, "Print one JSON object as the last line of standard output");
+  cmd->add_flag("--skip-unknown-tags", args.skip_unknown_tags, "Ignore lines with tags Strata does not read");
+  cmd->add_flag("--synthetic", args.synthetic, "Optimize a generated noisy sphere instead of a file");
+  cmd->add_option("--rings", args.rings, "Synthetic sphere: rings")->check(CLI::Range(2, 100000));
+  cmd->add_option("--poses-per-ring", args.poses_per_ring, "Synthetic sphere: poses per ring")
+      ->check(CLI::Range(3, 100000));
+  cmd->add_option("--seed", args.seed, "Synthetic sphere: random seed");
+  cmd->add_flag("--verbose", args.verbose, "Print Ceres' per-iteration log");
+}
+
+int runOptimize(const OptimizeArguments& args) {
+  const auto start = std::chrono::steady_clock::now();
+  const Input in = loadInput(args);
+  const double load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (const std::string& w : in.file.warnings) std::cerr << "strata: warning: " << w << '\n';
+  if (in.file.skipped_lines > 0) std::cerr << "strata: skipped " << in.file.skipped_lines << " lines with unknown tags\n";
+  const nlohmann::json j = std::visit(
+      [&](const auto& graph) { return optimizeAndReport(graph, in, args, load_seconds); }, in.file.graph);
+  printHuman(j);
+  if (args.json) std::cout << j.dump() << std::endl;
+  return 0;
+}
+
+}  // namespace strata::cli

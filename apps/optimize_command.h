@@ -1,0 +1,31 @@
+// `strata optimize`: optimize a pose graph from a g2o/TORO file, or a generated one, and report the result.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace strata::cli {
+
+struct OptimizeArguments {
+  std::string input;
+  std::string output;
+  std::string objective = "chi2";
+  std::string init = "chordal";
+  int max_iterations = 100;
+  int threads = 0;
+  bool json = false;
+  bool skip_unknown_tags = false;
+  bool synthetic = false;
+  int rings = 50;
+  int poses_per_ring = 50;
+  std::uint64_t seed = 1;
+  bool verbose = false;
+};
+
+void addOptimizeCommand(CLI::App& app, OptimizeArguments& args);
+// Returns the process exit status.
+int runOptimize(const OptimizeArguments& args);
+
+}  // namespace strata::cli

@@ -1,0 +1,29 @@
+// The `strata` command-line tool.
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "optimize_command.h"
+#include "strata/core/errors.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Strata: hierarchical scene-graph SLAM"};
+  app.require_subcommand(1);
+  strata::cli::OptimizeArguments optimize;
+  strata::cli::addOptimizeCommand(app, optimize);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (app.got_subcommand("optimize")) return strata::cli::runOptimize(optimize);
+  } catch (const strata::Error& e) {
+    std::cerr << "strata: " << e.what() << '\n';
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "strata: internal error: " << e.what() << '\n';
+    return 3;
+  }
+  return 0;
+}

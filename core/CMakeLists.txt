@@ -1,0 +1,9 @@
+strata_add_library(core SOURCES
+  src/errors.cpp
+  src/key.cpp
+  src/so3.cpp
+  src/se3.cpp
+  src/pose2.cpp
+  src/plane3.cpp
+  src/random.cpp)
+target_link_libraries(strata_core PUBLIC Eigen3::Eigen)

@@ -1,0 +1,35 @@
+// Rng: the seeded random engine every random choice in Strata takes explicitly.
+//
+// The engine (mt19937_64) and the transforms to uniform and normal numbers are all defined here, not by the
+// standard library's distributions, so the same seed gives the same numbers with any compiler.
+#pragma once
+
+#include <cstdint>
+#include <random>
+
+#include "strata/core/types.h"
+
+namespace strata {
+
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed) : engine_(seed) {}
+
+  std::uint64_t next() { return engine_(); }
+  // Uniform in [0, 1), 53 random bits.
+  double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
+  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+  // Uniform integer in [0, n); n > 0.
+  std::uint64_t index(std::uint64_t n) { return static_cast<std::uint64_t>(uniform() * static_cast<double>(n)); }
+  // Standard normal (Box-Muller).
+  double normal();
+  double normal(double mean, double sigma) { return mean + sigma * normal(); }
+  Vector3 normal3(double sigma) { return Vector3(normal(0, sigma), normal(0, sigma), normal(0, sigma)); }
+
+ private:
+  std::mt19937_64 engine_;
+  bool has_spare_ = false;
+  double spare_ = 0;
+};
+
+}  // namespace strata

@@ -1,0 +1,73 @@
+// FactorGraph: the variables (owned here, in one place) and the factors that constrain them.
+//
+// Variables keep their ambient parameters in stable storage, so an Optimizer can hand Ceres pointers into it
+// and the graph always holds the current estimate.
+#pragma once
+
+#include <array>
+#include <map>
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "strata/core/key.h"
+#include "strata/graph/factor.h"
+
+namespace strata {
+
+class FactorGraph {
+ public:
+  // Each throws InvalidArgument when the key is already present.
+  void addPose2(Key key, const Pose2& value);
+  void addPose3(Key key, const SE3& value);
+
+  bool contains(Key key) const { return variables_.count(key) > 0; }
+  std::size_t variableCount() const { return variables_.size(); }
+  std::vector<Key> keys() const;
+  // Each throws InvalidArgument for an unknown key or a variable of another type.
+  VariableType type(Key key) const;
+  Pose2 pose2(Key key) const;
+  SE3 pose3(Key key) const;
+  void setPose2(Key key, const Pose2& value);
+  void setPose3(Key key, const SE3& value);
+
+  // A constant variable is held at its value by the optimizer.
+  void setConstant(Key key, bool constant = true);
+  bool isConstant(Key key) const;
+
+  // Throws InvalidArgument when a key of the factor is missing or of the wrong type.
+  void add(std::shared_ptr<const Factor> factor);
+  template <class FactorType, class... Args>
+  const FactorType& emplace(Args&&... args) {
+    auto factor = std::make_shared<const FactorType>(std::forward<Args>(args)...);
+    add(factor);
+    return *factor;
+  }
+  const std::vector<std::shared_ptr<const Factor>>& factors() const { return factors_; }
+
+  // Sum over factors of rho(|r|^2) (|r|^2 without a robust loss): twice Ceres' cost.
+  double objective() const;
+
+  // Raw ambient parameters (see variable.h); pointers stay valid for the graph's lifetime.
+  const double* parameters(Key key) const;
+  double* mutableParameters(Key key);
+
+ private:
+  struct Variable {
+    VariableType type;
+    std::array<double, kMaxAmbientSize> x{};
+    bool constant = false;
+  };
+  const Variable& variable(Key key) const;
+  Variable& variable(Key key);
+  const Variable& variableOfType(Key key, VariableType type) const;
+  void insert(Key key, VariableType type, const double* x);
+
+  std::map<Key, Variable> variables_;
+  std::vector<std::shared_ptr<const Factor>> factors_;
+};
+
+// Evaluates rho(|r|^2) of one factor at the graph's current values.
+double factorObjective(const FactorGraph& graph, const Factor& factor);
+
+}  // namespace strata

@@ -1,0 +1,53 @@
+// Optimizer: Levenberg-Marquardt over a FactorGraph through Ceres (sparse normal Cholesky on SuiteSparse).
+//
+// One ceres::Problem stays alive as the graph grows: each optimize() adds the factors appended since the last
+// call, so a mapper can optimize after every keyframe without rebuilding. Costs are reported as the graph's
+// objective, sum rho(|r|^2), which is twice Ceres' own cost.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "strata/graph/factor_graph.h"
+
+namespace strata {
+
+struct OptimizerOptions {
+  int max_iterations = 100;
+  // Relative decrease of the cost, maximum-norm of the projected gradient, and relative step size below
+  // which the solver stops (Ceres' three convergence tests).
+  double function_tolerance = 1e-12;
+  double gradient_tolerance = 1e-12;
+  double parameter_tolerance = 1e-12;
+  int num_threads = 0;  // 0: one per hardware thread
+  bool verbose = false;  // Ceres' per-iteration log on stdout
+};
+
+struct OptimizationSummary {
+  int iterations = 0;
+  double initial_cost = 0;
+  double final_cost = 0;
+  double seconds = 0;
+  std::string termination;  // Ceres' termination type, e.g. CONVERGENCE, NO_CONVERGENCE
+  std::string message;      // Ceres' explanation of why it stopped
+  bool converged = false;
+
+  std::string toString() const;
+};
+
+class Optimizer {
+ public:
+  explicit Optimizer(FactorGraph& graph, OptimizerOptions options = {});
+  ~Optimizer();
+  Optimizer(const Optimizer&) = delete;
+  Optimizer& operator=(const Optimizer&) = delete;
+
+  OptimizationSummary optimize();
+  const OptimizerOptions& options() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace strata

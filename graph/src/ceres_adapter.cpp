@@ -1,0 +1,95 @@
+#include "ceres_adapter.h"
+
+#include <algorithm>
+#include <vector>
+
+#include "strata/core/errors.h"
+
+namespace strata::detail {
+
+FactorCostFunction::FactorCostFunction(std::shared_ptr<const Factor> factor) : factor_(std::move(factor)) {
+  if (factor_->keys().size() > static_cast<std::size_t>(kMaxVariables)) {
+    throw InvalidArgument("a factor may connect at most 8 variables");
+  }
+  set_num_residuals(factor_->residualDimension());
+  for (VariableType type : factor_->variableTypes()) {
+    mutable_parameter_block_sizes()->push_back(ambientSize(type));
+    lifted_ = lifted_ || ambientSize(type) != tangentSize(type);
+  }
+}
+
+bool FactorCostFunction::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+  if (!jacobians || !lifted_) return factor_->evaluate(parameters, residuals, jacobians);
+  const auto& types = factor_->variableTypes();
+  const int rows = num_residuals();
+  const std::size_t n = types.size();
+  // One scratch buffer per call; Ceres may evaluate from several threads at once.
+  thread_local std::vector<double> scratch;
+  scratch.resize(static_cast<std::size_t>(rows) * kMaxTangentSize * n);
+  double* tangent[kMaxVariables] = {};
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!jacobians[i]) continue;
+    tangent[i] = ambientSize(types[i]) == tangentSize(types[i]) ? jacobians[i]
+                                                                 : scratch.data() + i * rows * kMaxTangentSize;
+  }
+  if (!factor_->evaluate(parameters, residuals, tangent)) return false;
+  for (std::size_t i = 0; i < n; ++i) {
+    const int a = ambientSize(types[i]), t = tangentSize(types[i]);
+    if (!jacobians[i] || a == t) continue;
+    for (int r = 0; r < rows; ++r) {
+      std::copy(tangent[i] + r * t, tangent[i] + (r + 1) * t, jacobians[i] + r * a);
+      std::fill(jacobians[i] + r * a + t, jacobians[i] + (r + 1) * a, 0.0);
+    }
+  }
+  return true;
+}
+
+bool Pose3LiftedManifold::Plus(const double* x, const double* delta, double* x_plus_delta) const {
+  retract(VariableType::Pose3, x, delta, x_plus_delta);
+  return true;
+}
+
+bool Pose3LiftedManifold::PlusJacobian(const double*, double* jacobian) const {
+  Eigen::Map<Eigen::Matrix<double, 7, 6, Eigen::RowMajor>> J(jacobian);
+  J.setZero();
+  J.topRows<6>().setIdentity();
+  return true;
+}
+
+bool Pose3LiftedManifold::RightMultiplyByPlusJacobian(const double*, int num_rows, const double* ambient_matrix,
+                                                      double* tangent_matrix) const {
+  for (int r = 0; r < num_rows; ++r) std::copy(ambient_matrix + 7 * r, ambient_matrix + 7 * r + 6, tangent_matrix + 6 * r);
+  return true;
+}
+
+bool Pose3LiftedManifold::Minus(const double* y, const double* x, double* y_minus_x) const {
+  const Vector6 xi = pose3FromParameters(x).between(pose3FromParameters(y)).log();
+  std::copy(xi.data(), xi.data() + 6, y_minus_x);
+  return true;
+}
+
+bool Pose3LiftedManifold::MinusJacobian(const double*, double* jacobian) const {
+  Eigen::Map<Eigen::Matrix<double, 6, 7, Eigen::RowMajor>> J(jacobian);
+  J.setZero();
+  J.leftCols<6>().setIdentity();
+  return true;
+}
+
+ceres::Manifold* manifoldFor(VariableType type) {
+  static Pose3LiftedManifold pose3;
+  return type == VariableType::Pose3 ? &pose3 : nullptr;
+}
+
+ceres::LossFunction* makeLoss(const RobustLoss& loss) {
+  switch (loss.kind) {
+    case RobustLoss::Kind::Huber:
+      return new ceres::HuberLoss(loss.scale);
+    case RobustLoss::Kind::Cauchy:
+      return new ceres::CauchyLoss(loss.scale);
+    case RobustLoss::Kind::None:
+      break;
+  }
+  return nullptr;
+}
+
+}  // namespace strata::detail

@@ -1,0 +1,42 @@
+// Internal: a Strata Factor seen by Ceres as a cost function, and the Pose3 manifold it needs.
+#pragma once
+
+#include <ceres/ceres.h>
+
+#include "strata/graph/factor.h"
+
+namespace strata::detail {
+
+// Parameter blocks are the ambient parameters; the factor's tangent Jacobian is written into the first
+// tangentSize() columns of Ceres' ambient Jacobian, with zeros elsewhere. Together with a manifold whose
+// PlusJacobian is [I; 0] this gives Ceres exactly the tangent Jacobian, without the extra chain-rule product.
+class FactorCostFunction final : public ceres::CostFunction {
+ public:
+  static constexpr int kMaxVariables = 8;
+  explicit FactorCostFunction(std::shared_ptr<const Factor> factor);
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+
+ private:
+  std::shared_ptr<const Factor> factor_;
+  bool lifted_ = false;  // some variable has ambient size != tangent size
+};
+
+// The Pose3 retraction of variable.h, with the lifted PlusJacobian [I6; 0].
+class Pose3LiftedManifold final : public ceres::Manifold {
+ public:
+  int AmbientSize() const override { return 7; }
+  int TangentSize() const override { return 6; }
+  bool Plus(const double* x, const double* delta, double* x_plus_delta) const override;
+  bool PlusJacobian(const double* x, double* jacobian) const override;
+  bool RightMultiplyByPlusJacobian(const double* x, int num_rows, const double* ambient_matrix,
+                                   double* tangent_matrix) const override;
+  bool Minus(const double* y, const double* x, double* y_minus_x) const override;
+  bool MinusJacobian(const double* x, double* jacobian) const override;
+};
+
+// Shared, stateless manifold instance for a variable type (null for Euclidean types).
+ceres::Manifold* manifoldFor(VariableType type);
+// A new Ceres loss for a RobustLoss (null for None); the caller takes ownership.
+ceres::LossFunction* makeLoss(const RobustLoss& loss);
+
+}  // namespace strata::detail

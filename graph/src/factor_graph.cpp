@@ -1,0 +1,120 @@
+#include "strata/graph/factor_graph.h"
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "strata/core/errors.h"
+
+namespace strata {
+
+void FactorGraph::insert(Key key, VariableType type, const double* x) {
+  if (contains(key)) throw InvalidArgument("variable " + key.toString() + " already exists");
+  Variable v{type, {}, false};
+  std::copy(x, x + ambientSize(type), v.x.begin());
+  variables_.emplace(key, v);
+}
+
+void FactorGraph::addPose2(Key key, const Pose2& value) {
+  double x[3];
+  toParameters(value, x);
+  insert(key, VariableType::Pose2, x);
+}
+
+void FactorGraph::addPose3(Key key, const SE3& value) {
+  double x[7];
+  toParameters(value, x);
+  insert(key, VariableType::Pose3, x);
+}
+
+std::vector<Key> FactorGraph::keys() const {
+  std::vector<Key> out;
+  out.reserve(variables_.size());
+  for (const auto& [key, v] : variables_) out.push_back(key);
+  return out;
+}
+
+const FactorGraph::Variable& FactorGraph::variable(Key key) const {
+  const auto it = variables_.find(key);
+  if (it == variables_.end()) throw InvalidArgument("no variable " + key.toString() + " in the graph");
+  return it->second;
+}
+
+FactorGraph::Variable& FactorGraph::variable(Key key) {
+  return const_cast<Variable&>(static_cast<const FactorGraph*>(this)->variable(key));
+}
+
+const FactorGraph::Variable& FactorGraph::variableOfType(Key key, VariableType type) const {
+  const Variable& v = variable(key);
+  if (v.type != type) {
+    throw InvalidArgument("variable " + key.toString() + " is a " + toString(v.type) + ", not a " + toString(type));
+  }
+  return v;
+}
+
+VariableType FactorGraph::type(Key key) const { return variable(key).type; }
+
+Pose2 FactorGraph::pose2(Key key) const { return pose2FromParameters(variableOfType(key, VariableType::Pose2).x.data()); }
+
+SE3 FactorGraph::pose3(Key key) const { return pose3FromParameters(variableOfType(key, VariableType::Pose3).x.data()); }
+
+void FactorGraph::setPose2(Key key, const Pose2& value) {
+  variableOfType(key, VariableType::Pose2);
+  toParameters(value, variable(key).x.data());
+}
+
+void FactorGraph::setPose3(Key key, const SE3& value) {
+  variableOfType(key, VariableType::Pose3);
+  toParameters(value, variable(key).x.data());
+}
+
+void FactorGraph::setConstant(Key key, bool constant) { variable(key).constant = constant; }
+
+bool FactorGraph::isConstant(Key key) const { return variable(key).constant; }
+
+const double* FactorGraph::parameters(Key key) const { return variable(key).x.data(); }
+
+double* FactorGraph::mutableParameters(Key key) { return variable(key).x.data(); }
+
+void FactorGraph::add(std::shared_ptr<const Factor> factor) {
+  if (!factor) throw InvalidArgument("null factor");
+  const auto& keys = factor->keys();
+  const auto& types = factor->variableTypes();
+  for (std::size_t i = 0; i < keys.size(); ++i) variableOfType(keys[i], types[i]);
+  factors_.push_back(std::move(factor));
+}
+
+namespace {
+
+double applyLoss(const RobustLoss& loss, double squared_norm) {
+  const double s2 = loss.scale * loss.scale;
+  switch (loss.kind) {
+    case RobustLoss::Kind::Huber:
+      return squared_norm <= s2 ? squared_norm : 2.0 * loss.scale * std::sqrt(squared_norm) - s2;
+    case RobustLoss::Kind::Cauchy:
+      return s2 * std::log1p(squared_norm / s2);
+    case RobustLoss::Kind::None:
+      break;
+  }
+  return squared_norm;
+}
+
+}  // namespace
+
+double factorObjective(const FactorGraph& graph, const Factor& factor) {
+  std::vector<const double*> values;
+  for (Key key : factor.keys()) values.push_back(graph.parameters(key));
+  std::vector<double> r(factor.residualDimension());
+  if (!factor.evaluate(values.data(), r.data(), nullptr)) return std::numeric_limits<double>::infinity();
+  double squared = 0;
+  for (double v : r) squared += v * v;
+  return applyLoss(factor.loss(), squared);
+}
+
+double FactorGraph::objective() const {
+  double total = 0;
+  for (const auto& f : factors_) total += factorObjective(*this, *f);
+  return total;
+}
+
+}  // namespace strata

@@ -1,0 +1,115 @@
+#include "strata/graph/optimizer.h"
+
+#include <iostream>
+#include <sstream>
+#include <thread>
+#include <unordered_set>
+
+#include "ceres_adapter.h"
+
+namespace strata {
+
+struct Optimizer::Impl {
+  Impl(FactorGraph& g, OptimizerOptions o) : graph(g), options(o), problem(problemOptions()) {}
+
+  static ceres::Problem::Options problemOptions() {
+    ceres::Problem::Options p;
+    p.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+    p.loss_function_ownership = ceres::TAKE_OWNERSHIP;
+    p.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;  // shared static instances
+    return p;
+  }
+
+  void addNewFactors() {
+    const auto& factors = graph.factors();
+    std::vector<double*> blocks;
+    for (; factors_added < factors.size(); ++factors_added) {
+      const auto& factor = factors[factors_added];
+      blocks.clear();
+      for (std::size_t i = 0; i < factor->keys().size(); ++i) {
+        const Key key = factor->keys()[i];
+        double* x = graph.mutableParameters(key);
+        if (in_problem.insert(key).second) {
+          const VariableType type = factor->variableTypes()[i];
+          problem.AddParameterBlock(x, ambientSize(type), detail::manifoldFor(type));
+        }
+        blocks.push_back(x);
+      }
+      problem.AddResidualBlock(new detail::FactorCostFunction(factor), detail::makeLoss(factor->loss()), blocks);
+    }
+  }
+
+  void syncConstantFlags() {
+    for (Key key : in_problem) {
+      double* x = graph.mutableParameters(key);
+      const bool constant = graph.isConstant(key);
+      if (constant != problem.IsParameterBlockConstant(x)) {
+        if (constant) problem.SetParameterBlockConstant(x);
+        else problem.SetParameterBlockVariable(x);
+      }
+    }
+  }
+
+  ceres::Solver::Options solverOptions() const {
+    ceres::Solver::Options s;
+    s.minimizer_type = ceres::TRUST_REGION;
+    s.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+    s.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+    s.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+    s.max_num_iterations = options.max_iterations;
+    s.function_tolerance = options.function_tolerance;
+    s.gradient_tolerance = options.gradient_tolerance;
+    s.parameter_tolerance = options.parameter_tolerance;
+    const unsigned hw = std::thread::hardware_concurrency();
+    s.num_threads = options.num_threads > 0 ? options.num_threads : static_cast<int>(hw > 0 ? hw : 1);
+    s.minimizer_progress_to_stdout = options.verbose;
+    s.logging_type = options.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
+    return s;
+  }
+
+  FactorGraph& graph;
+  OptimizerOptions options;
+  ceres::Problem problem;
+  std::size_t factors_added = 0;
+  std::unordered_set<Key> in_problem;
+};
+
+Optimizer::Optimizer(FactorGraph& graph, OptimizerOptions options)
+    : impl_(std::make_unique<Impl>(graph, options)) {}
+
+Optimizer::~Optimizer() = default;
+
+const OptimizerOptions& Optimizer::options() const { return impl_->options; }
+
+OptimizationSummary Optimizer::optimize() {
+  impl_->addNewFactors();
+  impl_->syncConstantFlags();
+  OptimizationSummary out;
+  if (impl_->problem.NumResidualBlocks() == 0) {
+    out.termination = "CONVERGENCE";
+    out.message = "no factors";
+    out.converged = true;
+    return out;
+  }
+  ceres::Solver::Summary summary;
+  ceres::Solve(impl_->solverOptions(), &impl_->problem, &summary);
+  if (impl_->options.verbose) std::cout << summary.FullReport() << '\n';
+  out.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
+  out.initial_cost = 2.0 * summary.initial_cost;
+  out.final_cost = 2.0 * summary.final_cost;
+  out.seconds = summary.total_time_in_seconds;
+  out.termination = ceres::TerminationTypeToString(summary.termination_type);
+  out.message = summary.message;
+  out.converged = summary.termination_type == ceres::CONVERGENCE;
+  return out;
+}
+
+std::string OptimizationSummary::toString() const {
+  std::ostringstream os;
+  os.precision(10);
+  os << "iterations " << iterations << ", cost " << initial_cost << " -> " << final_cost << ", " << seconds
+     << " s, " << termination << " (" << message << ")";
+  return os.str();
+}
+
+}  // namespace strata

@@ -1,0 +1,186 @@
+#include "strata/graph/pose_graph_optimizer.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "strata/core/errors.h"
+#include "strata/graph/between_factor.h"
+#include "strata/graph/chordal_between_factor.h"
+#include "strata/graph/information.h"
+
+namespace strata {
+namespace {
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void addPose(FactorGraph& g, Key key, const Pose2& p) { g.addPose2(key, p); }
+void addPose(FactorGraph& g, Key key, const SE3& p) { g.addPose3(key, p); }
+Pose2 readPose(const FactorGraph& g, Key key, const Pose2*) { return g.pose2(key); }
+SE3 readPose(const FactorGraph& g, Key key, const SE3*) { return g.pose3(key); }
+
+template <class PoseT>
+typename PoseGraph<PoseT>::Information repairedInformation(const typename PoseGraph<PoseT>::Edge& e) {
+  if (isPositiveDefinite(e.information)) return e.information;
+  return nearestPositiveDefinite(e.information);
+}
+
+void addBetween(FactorGraph& g, const PoseGraph2D::Edge& e, Objective objective, const SeSyncWeights& w) {
+  if (objective == Objective::SeSync) {
+    g.emplace<ChordalBetweenFactorSE2>(X(e.from), X(e.to), e.measurement, w.kappa, w.tau);
+  } else {
+    g.emplace<BetweenFactorSE2>(X(e.from), X(e.to), e.measurement, repairedInformation<Pose2>(e));
+  }
+}
+
+void addBetween(FactorGraph& g, const PoseGraph3D::Edge& e, Objective objective, const SeSyncWeights& w) {
+  if (objective == Objective::SeSync) {
+    g.emplace<ChordalBetweenFactorSE3>(X(e.from), X(e.to), e.measurement, w.kappa, w.tau);
+  } else {
+    g.emplace<BetweenFactorSE3>(X(e.from), X(e.to), e.measurement, repairedInformation<SE3>(e));
+  }
+}
+
+bool positive(const SeSyncWeights& w) { return w.kappa > 0 && w.tau > 0 && std::isfinite(w.kappa + w.tau); }
+
+}  // namespace
+
+const char* toString(Objective objective) { return objective == Objective::SeSync ? "sesync" : "chi2"; }
+
+const char* toString(Initialization initialization) {
+  switch (initialization) {
+    case Initialization::Odometry: return "odometry";
+    case Initialization::File: return "file";
+    case Initialization::Chordal: break;
+  }
+  return "chordal";
+}
+
+Objective parseObjective(const std::string& name) {
+  if (name == "chi2") return Objective::Chi2;
+  if (name == "sesync") return Objective::SeSync;
+  throw InvalidArgument("unknown objective '" + name + "' (expected chi2 or sesync)");
+}
+
+Initialization parseInitialization(const std::string& name) {
+  if (name == "chordal") return Initialization::Chordal;
+  if (name == "odometry") return Initialization::Odometry;
+  if (name == "file") return Initialization::File;
+  throw InvalidArgument("unknown initialization '" + name + "' (expected chordal, odometry or file)");
+}
+
+template <class PoseT>
+std::uint64_t anchorPose(const PoseGraph<PoseT>& graph) {
+  if (!graph.fixed.empty()) return *graph.fixed.begin();
+  const auto ids = graph.poseIds();
+  if (ids.empty()) throw InvalidArgument("pose graph has no poses");
+  return ids.front();
+}
+
+template <class PoseT>
+std::vector<SeSyncWeights> edgeWeights(const PoseGraph<PoseT>& graph, Objective objective) {
+  std::vector<SeSyncWeights> weights;
+  weights.reserve(graph.edges.size());
+  for (const auto& e : graph.edges) {
+    SeSyncWeights w = seSyncWeights(e.information);
+    if (!positive(w) && objective == Objective::SeSync) {
+      throw InvalidArgument("edge " + std::to_string(e.from) + "-" + std::to_string(e.to) +
+                            (e.line ? " (line " + std::to_string(e.line) + ")" : std::string()) +
+                            ": SE-Sync weights must be positive, got kappa=" + std::to_string(w.kappa) +
+                            " tau=" + std::to_string(w.tau));
+    }
+    if (!positive(w)) w = seSyncWeights(typename PoseGraph<PoseT>::Information(repairedInformation<PoseT>(e)));
+    weights.push_back(w);
+  }
+  return weights;
+}
+
+template <class PoseT>
+PoseEstimates<PoseT> initialPoses(const PoseGraph<PoseT>& graph, Initialization initialization, Objective objective) {
+  const std::uint64_t anchor = anchorPose(graph);
+  const auto found = graph.poses.find(anchor);
+  const PoseT anchor_pose = found != graph.poses.end() ? found->second : PoseT();
+  PoseEstimates<PoseT> poses;
+  switch (initialization) {
+    case Initialization::Chordal:
+      poses = chordalInitialization(graph, edgeWeights(graph, objective), anchor, anchor_pose);
+      break;
+    case Initialization::Odometry:
+      poses = odometryInitialization(graph, anchor, anchor_pose);
+      break;
+    case Initialization::File:
+      for (std::uint64_t id : graph.poseIds()) {
+        if (!graph.poses.count(id)) {
+          throw InvalidArgument("--init file needs an estimate of every pose; pose " + std::to_string(id) +
+                                " has none");
+        }
+      }
+      return graph.poses;
+  }
+  // Fixed poses other than the anchor keep the values the file gives them.
+  for (std::uint64_t id : graph.fixed) {
+    const auto it = graph.poses.find(id);
+    if (it != graph.poses.end()) poses[id] = it->second;
+  }
+  return poses;
+}
+
+template <class PoseT>
+FactorGraph buildFactorGraph(const PoseGraph<PoseT>& graph, Objective objective, const PoseEstimates<PoseT>& poses) {
+  FactorGraph g;
+  for (const auto& [id, pose] : poses) addPose(g, X(id), pose);
+  const auto weights = edgeWeights(graph, objective);
+  for (std::size_t k = 0; k < graph.edges.size(); ++k) addBetween(g, graph.edges[k], objective, weights[k]);
+  if (graph.fixed.empty()) {
+    g.setConstant(X(anchorPose(graph)));
+  } else {
+    for (std::uint64_t id : graph.fixed) g.setConstant(X(id));
+  }
+  return g;
+}
+
+template <class PoseT>
+double evaluateObjective(const PoseGraph<PoseT>& graph, Objective objective, const PoseEstimates<PoseT>& poses) {
+  try {
+    return buildFactorGraph(graph, objective, poses).objective();
+  } catch (const InvalidArgument&) {
+    if (objective == Objective::SeSync) return std::numeric_limits<double>::quiet_NaN();
+    throw;
+  }
+}
+
+template <class PoseT>
+PoseGraphResult<PoseT> optimizePoseGraph(const PoseGraph<PoseT>& graph, const PoseGraphOptions& options) {
+  PoseGraphResult<PoseT> result;
+  auto start = std::chrono::steady_clock::now();
+  const PoseEstimates<PoseT> initial = initialPoses(graph, options.initialization, options.objective);
+  result.init_seconds = secondsSince(start);
+
+  start = std::chrono::steady_clock::now();
+  FactorGraph g = buildFactorGraph(graph, options.objective, initial);
+  Optimizer optimizer(g, options.optimizer);
+  result.summary = optimizer.optimize();
+  result.solve_seconds = secondsSince(start);
+
+  for (const auto& [id, pose] : initial) result.poses[id] = readPose(g, X(id), static_cast<const PoseT*>(nullptr));
+  const Objective other = options.objective == Objective::Chi2 ? Objective::SeSync : Objective::Chi2;
+  const double other_cost = evaluateObjective(graph, other, result.poses);
+  result.chi2 = options.objective == Objective::Chi2 ? result.summary.final_cost : other_cost;
+  result.sesync_cost = options.objective == Objective::SeSync ? result.summary.final_cost : other_cost;
+  return result;
+}
+
+#define STRATA_INSTANTIATE(PoseT)                                                                           \
+  template std::uint64_t anchorPose(const PoseGraph<PoseT>&);                                               \
+  template std::vector<SeSyncWeights> edgeWeights(const PoseGraph<PoseT>&, Objective);                      \
+  template PoseEstimates<PoseT> initialPoses(const PoseGraph<PoseT>&, Initialization, Objective);           \
+  template FactorGraph buildFactorGraph(const PoseGraph<PoseT>&, Objective, const PoseEstimates<PoseT>&);   \
+  template double evaluateObjective(const PoseGraph<PoseT>&, Objective, const PoseEstimates<PoseT>&);       \
+  template PoseGraphResult<PoseT> optimizePoseGraph(const PoseGraph<PoseT>&, const PoseGraphOptions&);
+STRATA_INSTANTIATE(Pose2)
+STRATA_INSTANTIATE(SE3)
+#undef STRATA_INSTANTIATE
+
+}  // namespace strata

@@ -1,0 +1,45 @@
+include(GoogleTest)
+
+add_library(strata_test_support INTERFACE)
+target_include_directories(strata_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(strata_test_support INTERFACE STRATA_DEFAULT_DATA_DIR="${STRATA_DATA_DIR}")
+target_link_libraries(strata_test_support INTERFACE GTest::gtest GTest::gtest_main)
+
+# strata_add_test(NAME LABEL SOURCES ... LIBS ...): one GoogleTest executable, its tests registered with ctest.
+function(strata_add_test name label)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE strata_test_support ${ARG_LIBS})
+  strata_warnings(${name})
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+strata_add_test(core_tests unit
+  SOURCES core/key_test.cpp core/so3_test.cpp core/se3_test.cpp core/pose2_test.cpp core/plane3_test.cpp
+          core/random_test.cpp
+  LIBS strata::core)
+strata_add_test(graph_tests unit
+  SOURCES graph/factor_jacobian_test.cpp graph/factor_residual_test.cpp graph/information_test.cpp
+          graph/factor_graph_test.cpp graph/initialization_test.cpp graph/pose_graph_optimizer_test.cpp
+  LIBS strata::graph)
+strata_add_test(io_tests unit
+  SOURCES io/g2o_test.cpp io/atomic_file_test.cpp
+  LIBS strata::io)
+strata_add_test(data_tests data
+  SOURCES data/certified_optimum_test.cpp
+  LIBS strata::io)
+
+# The command-line tool: exit status and messages on good and bad input.
+if(TARGET strata)
+  add_test(NAME cli.optimize_synthetic_json
+           COMMAND ${CMAKE_COMMAND} -DSTRATA=$<TARGET_FILE:strata> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/optimize_cli_test.cmake)
+  set_tests_properties(cli.optimize_synthetic_json PROPERTIES LABELS unit)
+endif()
+
+# Installing Strata and building a small consumer project against the install tree.
+add_test(NAME install.consumer_project
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_check -DCONSUMER=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
+set_tests_properties(install.consumer_project PROPERTIES LABELS unit TIMEOUT 600)

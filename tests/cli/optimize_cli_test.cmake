@@ -1,0 +1,42 @@
+# Runs the strata tool on good and bad input and checks exit status and messages.
+file(MAKE_DIRECTORY ${WORK})
+
+function(expect_run)
+  cmake_parse_arguments(ARG "" "STATUS;STDOUT;STDERR" "ARGS" ${ARGN})
+  execute_process(COMMAND ${STRATA} ${ARG_ARGS} RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT status STREQUAL ARG_STATUS)
+    message(FATAL_ERROR "strata ${ARG_ARGS}: exit ${status}, expected ${ARG_STATUS}\n${out}\n${err}")
+  endif()
+  if(ARG_STDOUT AND NOT out MATCHES "${ARG_STDOUT}")
+    message(FATAL_ERROR "strata ${ARG_ARGS}: stdout does not match '${ARG_STDOUT}':\n${out}")
+  endif()
+  if(ARG_STDERR AND NOT err MATCHES "${ARG_STDERR}")
+    message(FATAL_ERROR "strata ${ARG_ARGS}: stderr does not match '${ARG_STDERR}':\n${err}")
+  endif()
+  set(last_stdout "${out}" PARENT_SCOPE)
+endfunction()
+
+# The generated sphere: human summary, then one JSON object as the last line, and the output file.
+expect_run(STATUS 0 ARGS optimize --synthetic --rings 5 --poses-per-ring 10 --json -o ${WORK}/sphere.g2o
+           STDOUT "poses 50, edges 89")
+string(REGEX MATCH "[^\n]+\n?$" json_line "${last_stdout}")
+foreach(field poses edges dimension objective initial_cost final_cost chi2 sesync_cost iterations
+              init_seconds solve_seconds total_seconds converged)
+  string(JSON value ERROR_VARIABLE json_error GET "${json_line}" ${field})
+  if(json_error)
+    message(FATAL_ERROR "JSON line lacks '${field}': ${json_line}")
+  endif()
+endforeach()
+if(NOT EXISTS ${WORK}/sphere.g2o)
+  message(FATAL_ERROR "no output file written")
+endif()
+
+# The written file reads back, and optimizing it again with the SE-Sync objective works from the file's poses.
+expect_run(STATUS 0 ARGS optimize ${WORK}/sphere.g2o --objective sesync --init file STDOUT "objective sesync")
+
+# Bad input: the reader's message with file and line, and a non-zero exit.
+file(WRITE ${WORK}/bad.g2o "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0\n")
+expect_run(STATUS 1 ARGS optimize ${WORK}/bad.g2o STDERR "bad.g2o:3: EDGE_SE2 needs 11 numbers, found 10")
+expect_run(STATUS 1 ARGS optimize ${WORK}/missing.g2o STDERR "cannot open")
+file(WRITE ${WORK}/disconnected.g2o "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2 2 3 1 0 0 1 0 0 1 0 1\n")
+expect_run(STATUS 1 ARGS optimize ${WORK}/disconnected.g2o STDERR "not connected")

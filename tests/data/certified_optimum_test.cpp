@@ -1,0 +1,77 @@
+// On the real datasets of ../shared/data/posegraph: the SE-Sync objective from the chordal initialization
+// reaches the certified optimum f* listed in MANIFEST.tsv ("f* (clean parse)"), within 1e-6 relative.
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "strata/graph/pose_graph_optimizer.h"
+#include "strata/io/g2o.h"
+#include "test_data.h"
+
+namespace strata {
+namespace {
+
+struct ManifestRow {
+  std::string file;
+  double fstar = 0;
+};
+
+std::vector<ManifestRow> readManifest(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  {
+    std::istringstream h(line);
+    for (std::string col; std::getline(h, col, '\t');) header.push_back(col);
+  }
+  const auto column = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  const std::size_t file_col = column("file"), fstar_col = column("fstar_clean_parse");
+  std::vector<ManifestRow> rows;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::istringstream s(line);
+    for (std::string cell; std::getline(s, cell, '\t');) cells.push_back(cell);
+    if (cells.size() > std::max(file_col, fstar_col)) rows.push_back({cells[file_col], std::stod(cells[fstar_col])});
+  }
+  return rows;
+}
+
+double relativeGap(const std::string& path, double fstar, Objective objective = Objective::SeSync) {
+  const PoseGraphFile file = readPoseGraph(path);
+  PoseGraphOptions options;
+  options.objective = objective;
+  return std::visit(
+      [&](const auto& g) {
+        const auto r = optimizePoseGraph(g, options);
+        return (r.sesync_cost - fstar) / fstar;
+      },
+      file.graph);
+}
+
+}  // namespace
+
+TEST(CertifiedOptimum, TinyGrid3DReachesFStar) {
+  STRATA_REQUIRE_DATA_FILE(path, "posegraph/SE-Sync/tinyGrid3D.g2o");
+  EXPECT_LE(std::abs(relativeGap(path, 18.5193664618)), 1e-6);
+}
+
+TEST(CertifiedOptimum, SmallGrid3DReachesFStar) {
+  STRATA_REQUIRE_DATA_FILE(path, "posegraph/SE-Sync/smallGrid3D.g2o");
+  EXPECT_LE(std::abs(relativeGap(path, 1025.39805563)), 1e-6);
+}
+
+TEST(CertifiedOptimum, EveryManifestDatasetReachesFStar) {
+  STRATA_REQUIRE_DATA_FILE(manifest, "posegraph/MANIFEST.tsv");
+  const auto rows = readManifest(manifest);
+  ASSERT_GE(rows.size(), 11u);
+  for (const ManifestRow& row : rows) {
+    const double gap = relativeGap(testing::dataDirectory() + "/posegraph/" + row.file, row.fstar);
+    EXPECT_LE(std::abs(gap), 1e-6) << row.file << ": relative gap " << gap;
+  }
+}
+
+}  // namespace strata

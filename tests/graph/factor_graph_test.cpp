@@ -1,0 +1,81 @@
+#include "strata/graph/factor_graph.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "strata/core/errors.h"
+#include "strata/graph/between_factor.h"
+#include "strata/graph/optimizer.h"
+#include "strata/graph/prior_factor.h"
+
+namespace strata {
+
+TEST(FactorGraph, StoresTypedVariables) {
+  FactorGraph g;
+  g.addPose2(X(0), Pose2(1, 2, 0.3));
+  g.addPose3(X(1), SE3(SO3::exp(Vector3(0, 0, 1)), Vector3(1, 2, 3)));
+  EXPECT_EQ(g.type(X(0)), VariableType::Pose2);
+  EXPECT_TRUE(g.pose2(X(0)).isApprox(Pose2(1, 2, 0.3)));
+  EXPECT_TRUE(g.pose3(X(1)).translation().isApprox(Vector3(1, 2, 3)));
+  EXPECT_THROW(g.addPose2(X(0), Pose2()), InvalidArgument);
+  EXPECT_THROW(g.pose3(X(0)), InvalidArgument);
+  EXPECT_THROW(g.pose2(X(7)), InvalidArgument);
+}
+
+TEST(FactorGraph, RejectsFactorsOnMissingOrMistypedVariables) {
+  FactorGraph g;
+  g.addPose2(X(0), Pose2());
+  g.addPose3(X(1), SE3());
+  EXPECT_THROW(g.emplace<BetweenFactorSE2>(X(0), X(1), Pose2(), Matrix3::Identity()), InvalidArgument);
+  EXPECT_THROW(g.emplace<BetweenFactorSE2>(X(0), X(5), Pose2(), Matrix3::Identity()), InvalidArgument);
+  EXPECT_TRUE(g.factors().empty());
+}
+
+TEST(FactorGraph, ObjectiveSumsSquaredResidualsAndAppliesRobustLoss) {
+  FactorGraph g;
+  g.addPose2(X(0), Pose2(3, 0, 0));
+  auto prior = std::make_shared<PriorFactorSE2>(X(0), Pose2(), Matrix3::Identity());
+  g.add(prior);
+  EXPECT_NEAR(g.objective(), 9.0, 1e-12);
+  auto robust = std::make_shared<PriorFactorSE2>(X(0), Pose2(), Matrix3::Identity());
+  robust->setLoss(RobustLoss::huber(1.0));
+  g.add(robust);
+  EXPECT_NEAR(g.objective(), 9.0 + (2.0 * 3.0 - 1.0), 1e-12);
+}
+
+// A square of four poses with one wrong odometry edge and a loop closure: the optimum spreads the error,
+// and the result does not depend on how the graph was grown.
+TEST(Optimizer, SolvesSmallLoopAndGrowsIncrementally) {
+  FactorGraph g;
+  for (int i = 0; i < 4; ++i) g.addPose2(X(i), Pose2(i * 0.9, 0.1 * i, 0));
+  g.setConstant(X(0));
+  const Matrix3 info = Matrix3::Identity();
+  Optimizer optimizer(g);
+  for (int i = 0; i < 3; ++i) {
+    g.emplace<BetweenFactorSE2>(X(i), X(i + 1), Pose2(1, 0, M_PI / 2), info);
+    const OptimizationSummary s = optimizer.optimize();
+    EXPECT_LT(s.final_cost, 1e-16) << s.toString();  // a chain is always consistent
+  }
+  g.emplace<BetweenFactorSE2>(X(3), X(0), Pose2(1, 0, M_PI / 2), info);
+  const OptimizationSummary s = optimizer.optimize();
+  EXPECT_TRUE(s.converged) << s.toString();
+  EXPECT_LT(s.final_cost, 1e-16);
+  EXPECT_TRUE(g.pose2(X(2)).isApprox(Pose2(1, 1, M_PI), 1e-7)) << g.pose2(X(2));
+  EXPECT_TRUE(g.pose2(X(0)).isApprox(Pose2(0, 0, 0), 0));
+}
+
+TEST(Optimizer, ReportsCostsAsTheGraphObjective) {
+  FactorGraph g;
+  g.addPose3(X(0), SE3(SO3::exp(Vector3(0.1, 0, 0)), Vector3(1, 0, 0)));
+  g.emplace<PriorFactorSE3>(X(0), SE3(), Matrix6::Identity());
+  const double before = g.objective();
+  Optimizer optimizer(g);
+  const OptimizationSummary s = optimizer.optimize();
+  EXPECT_NEAR(s.initial_cost, before, 1e-12);
+  EXPECT_NEAR(s.final_cost, g.objective(), 1e-12);
+  EXPECT_LT(s.final_cost, 1e-20);
+  EXPECT_TRUE(g.pose3(X(0)).isApprox(SE3(), 1e-9));
+}
+
+}  // namespace strata

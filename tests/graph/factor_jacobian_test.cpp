@@ -1,0 +1,88 @@
+// Every factor's Jacobians against numerical differentiation, at random configurations.
+#include <gtest/gtest.h>
+
+#include "factor_testing.h"
+#include "strata/core/random.h"
+#include "strata/graph/between_factor.h"
+#include "strata/graph/chordal_between_factor.h"
+#include "strata/graph/prior_factor.h"
+
+namespace strata {
+namespace {
+
+using testing::jacobianError;
+using testing::parametersOf;
+
+SE3 randomPose(Rng& rng, double spread = 2.0) { return SE3(SO3::exp(rng.normal3(0.8)), rng.normal3(spread)); }
+Pose2 randomPose2(Rng& rng) { return Pose2(rng.normal(0, 2), rng.normal(0, 2), rng.uniform(-2.5, 2.5)); }
+
+Matrix6 randomInformation6(Rng& rng) {
+  Matrix6 A;
+  for (int i = 0; i < 36; ++i) A.data()[i] = rng.normal();
+  return A * A.transpose() + Matrix6::Identity();
+}
+
+Matrix3 randomInformation3(Rng& rng) {
+  Matrix3 A;
+  for (int i = 0; i < 9; ++i) A.data()[i] = rng.normal();
+  return A * A.transpose() + Matrix3::Identity();
+}
+
+}  // namespace
+
+TEST(BetweenFactorSE3, JacobiansMatchNumericalDifferentiation) {
+  Rng rng(11);
+  for (int k = 0; k < 20; ++k) {
+    const SE3 a = randomPose(rng), b = randomPose(rng);
+    // Measurements near the truth and far from it, so that E is both small and large.
+    const SE3 z = k % 2 ? a.between(b) * SE3(SO3::exp(rng.normal3(0.05)), rng.normal3(0.1)) : randomPose(rng);
+    const BetweenFactorSE3 f(X(0), X(1), z, randomInformation6(rng));
+    EXPECT_LT(jacobianError(f, {parametersOf(a), parametersOf(b)}), 1e-6);
+  }
+}
+
+TEST(BetweenFactorSE2, JacobiansMatchNumericalDifferentiation) {
+  Rng rng(12);
+  for (int k = 0; k < 20; ++k) {
+    const Pose2 a = randomPose2(rng), b = randomPose2(rng);
+    const Pose2 z = a.between(b) * Pose2(rng.normal(0, 0.1), rng.normal(0, 0.1), rng.normal(0, 0.1));
+    const BetweenFactorSE2 f(X(0), X(1), z, randomInformation3(rng));
+    EXPECT_LT(jacobianError(f, {parametersOf(a), parametersOf(b)}), 1e-6);
+  }
+}
+
+TEST(ChordalBetweenFactorSE3, JacobiansMatchNumericalDifferentiation) {
+  Rng rng(13);
+  for (int k = 0; k < 20; ++k) {
+    const ChordalBetweenFactorSE3 f(X(0), X(1), randomPose(rng), rng.uniform(0.5, 50), rng.uniform(0.5, 50));
+    EXPECT_LT(jacobianError(f, {parametersOf(randomPose(rng)), parametersOf(randomPose(rng))}), 1e-6);
+  }
+}
+
+TEST(ChordalBetweenFactorSE2, JacobiansMatchNumericalDifferentiation) {
+  Rng rng(14);
+  for (int k = 0; k < 20; ++k) {
+    const ChordalBetweenFactorSE2 f(X(0), X(1), randomPose2(rng), rng.uniform(0.5, 50), rng.uniform(0.5, 50));
+    EXPECT_LT(jacobianError(f, {parametersOf(randomPose2(rng)), parametersOf(randomPose2(rng))}), 1e-6);
+  }
+}
+
+TEST(PriorFactorSE3, JacobiansMatchNumericalDifferentiation) {
+  Rng rng(15);
+  for (int k = 0; k < 20; ++k) {
+    const PriorFactorSE3 f(X(0), randomPose(rng), randomInformation6(rng));
+    EXPECT_LT(jacobianError(f, {parametersOf(randomPose(rng))}), 1e-6);
+  }
+}
+
+TEST(PriorFactorSE2, JacobiansMatchNumericalDifferentiation) {
+  Rng rng(16);
+  for (int k = 0; k < 20; ++k) {
+    const Pose2 prior = randomPose2(rng);
+    const Pose2 x = prior * Pose2(rng.normal(0, 1), rng.normal(0, 1), rng.normal(0, 0.5));
+    const PriorFactorSE2 f(X(0), prior, randomInformation3(rng));
+    EXPECT_LT(jacobianError(f, {parametersOf(x)}), 1e-6);
+  }
+}
+
+}  // namespace strata

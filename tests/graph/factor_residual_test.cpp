@@ -1,0 +1,104 @@
+// Every factor's residual at configurations whose value is known in closed form.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "factor_testing.h"
+#include "strata/core/errors.h"
+#include "strata/graph/between_factor.h"
+#include "strata/graph/chordal_between_factor.h"
+#include "strata/graph/prior_factor.h"
+
+namespace strata {
+namespace {
+
+using testing::parametersOf;
+using testing::residualAt;
+
+const SE3 kTurnZ(SO3::exp(Vector3(0, 0, 0.6)), Vector3::Zero());
+
+}  // namespace
+
+TEST(BetweenFactorSE3, ZeroAtTheMeasurement) {
+  const SE3 a(SO3::exp(Vector3(0.2, 0.1, -0.3)), Vector3(1, 2, 3));
+  const SE3 z(SO3::exp(Vector3(-0.1, 0.4, 0.2)), Vector3(0.5, -1, 0.2));
+  const BetweenFactorSE3 f(X(0), X(1), z, Matrix6::Identity());
+  EXPECT_LT(residualAt(f, {parametersOf(a), parametersOf(a * z)}).norm(), 1e-12);
+}
+
+TEST(BetweenFactorSE3, MatchesG2oErrorAtKnownOffsets) {
+  Matrix6 info = Matrix6::Identity();
+  info.topLeftCorner<3, 3>() *= 4.0;
+  const BetweenFactorSE3 f(X(0), X(1), SE3::identity(), info);
+  // Translation error (1, 0, 0) with weight 4; rotation error vec(q) = (0, 0, sin(0.3)).
+  const SE3 shifted(SO3::identity(), Vector3(1, 0, 0));
+  EXPECT_NEAR(residualAt(f, {parametersOf(SE3()), parametersOf(shifted)}).squaredNorm(), 4.0, 1e-12);
+  const Eigen::VectorXd r = residualAt(f, {parametersOf(SE3()), parametersOf(kTurnZ)});
+  EXPECT_NEAR(r.squaredNorm(), std::pow(std::sin(0.3), 2), 1e-12);
+  EXPECT_NEAR(r(5), std::sin(0.3), 1e-12);
+}
+
+TEST(BetweenFactorSE2, MatchesG2oErrorAtKnownOffsets) {
+  const BetweenFactorSE2 f(X(0), X(1), Pose2(1, 0, 0), Matrix3::Identity());
+  // X_j = (1, 0.5, 0.2) from the origin: e = (0, 0.5, 0.2).
+  const Eigen::VectorXd r = residualAt(f, {parametersOf(Pose2()), parametersOf(Pose2(1, 0.5, 0.2))});
+  EXPECT_TRUE(r.isApprox(Eigen::Vector3d(0, 0.5, 0.2), 1e-12));
+  // The angle error wraps: 3.0 - (-3.0) is -2 pi + 6.
+  const BetweenFactorSE2 g(X(0), X(1), Pose2(0, 0, -3.0), Matrix3::Identity());
+  EXPECT_NEAR(residualAt(g, {parametersOf(Pose2()), parametersOf(Pose2(0, 0, 3.0))})(2), 6.0 - 2 * M_PI, 1e-12);
+}
+
+TEST(ChordalBetweenFactorSE3, EqualsSeSyncTermAtKnownOffsets) {
+  const double kappa = 3.0, tau = 5.0;
+  const ChordalBetweenFactorSE3 f(X(0), X(1), SE3::identity(), kappa, tau);
+  // |R - I|_F^2 = 8 sin^2(phi/2) for a rotation by phi.
+  EXPECT_NEAR(residualAt(f, {parametersOf(SE3()), parametersOf(kTurnZ)}).squaredNorm(),
+              kappa * 8 * std::pow(std::sin(0.3), 2), 1e-12);
+  const SE3 shifted(SO3::identity(), Vector3(0, 2, 0));
+  EXPECT_NEAR(residualAt(f, {parametersOf(SE3()), parametersOf(shifted)}).squaredNorm(), tau * 4, 1e-12);
+}
+
+TEST(ChordalBetweenFactorSE3, EqualsFrobeniusFormulaAnywhere) {
+  const SE3 a(SO3::exp(Vector3(0.2, 0.1, -0.3)), Vector3(1, 2, 3));
+  const SE3 b(SO3::exp(Vector3(-1.2, 0.5, 0.7)), Vector3(-1, 0, 4));
+  const SE3 z(SO3::exp(Vector3(0.3, -0.4, 0.2)), Vector3(0.5, -1, 0.2));
+  const double kappa = 2.5, tau = 0.7;
+  const ChordalBetweenFactorSE3 f(X(0), X(1), z, kappa, tau);
+  const Matrix3 Ri = a.rotation().matrix(), Rj = b.rotation().matrix(), Rz = z.rotation().matrix();
+  const double expected = kappa * (Rj - Ri * Rz).squaredNorm() +
+                          tau * (b.translation() - a.translation() - Ri * z.translation()).squaredNorm();
+  EXPECT_NEAR(residualAt(f, {parametersOf(a), parametersOf(b)}).squaredNorm(), expected, 1e-12);
+}
+
+TEST(ChordalBetweenFactorSE2, EqualsFrobeniusFormulaAnywhere) {
+  const Pose2 a(1, 2, 0.4), b(-1, 0.5, -2.0), z(0.3, -0.2, 0.9);
+  const double kappa = 4.0, tau = 1.5;
+  const ChordalBetweenFactorSE2 f(X(0), X(1), z, kappa, tau);
+  const Matrix2 Ri = a.rotationMatrix();
+  const double expected = kappa * (b.rotationMatrix() - Ri * z.rotationMatrix()).squaredNorm() +
+                          tau * (b.translation() - a.translation() - Ri * z.translation()).squaredNorm();
+  EXPECT_NEAR(residualAt(f, {parametersOf(a), parametersOf(b)}).squaredNorm(), expected, 1e-12);
+  EXPECT_THROW(ChordalBetweenFactorSE2(X(0), X(1), z, 0.0, 1.0), InvalidArgument);
+}
+
+TEST(PriorFactorSE3, MatchesErrorAtKnownOffset) {
+  const PriorFactorSE3 f(X(0), SE3::identity(), 9.0 * Matrix6::Identity());
+  const SE3 x(SO3::identity(), Vector3(0, 0, 1));
+  EXPECT_NEAR(residualAt(f, {parametersOf(x)}).squaredNorm(), 9.0, 1e-12);
+  EXPECT_NEAR(residualAt(f, {parametersOf(kTurnZ)}).squaredNorm(), 9.0 * std::pow(std::sin(0.3), 2), 1e-12);
+}
+
+TEST(PriorFactorSE2, MatchesErrorAtKnownOffset) {
+  const PriorFactorSE2 f(X(0), Pose2(1, 1, M_PI / 2), Matrix3::Identity());
+  // In the prior's frame, world offset (1, 0) is (0, -1).
+  const Eigen::VectorXd r = residualAt(f, {parametersOf(Pose2(2, 1, M_PI / 2 + 0.1))});
+  EXPECT_TRUE(r.isApprox(Eigen::Vector3d(0, -1, 0.1), 1e-12));
+}
+
+TEST(BetweenFactor, RejectsIndefiniteInformation) {
+  Matrix6 info = Matrix6::Identity();
+  info(0, 0) = -1;
+  EXPECT_THROW(BetweenFactorSE3(X(0), X(1), SE3(), info), InvalidArgument);
+}
+
+}  // namespace strata
