@@ -57,6 +57,7 @@ struct Optimizer::Impl {
     s.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
     s.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
     s.max_num_iterations = options.max_iterations;
+    s.initial_trust_region_radius = options.initial_trust_region_radius;
     s.function_tolerance = options.function_tolerance;
     s.gradient_tolerance = options.gradient_tolerance;
     s.parameter_tolerance = options.parameter_tolerance;

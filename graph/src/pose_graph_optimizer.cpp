@@ -71,6 +71,15 @@ Initialization parseInitialization(const std::string& name) {
   throw InvalidArgument("unknown initialization '" + name + "' (expected chordal, odometry or file)");
 }
 
+OptimizerOptions poseGraphOptimizerOptions() {
+  OptimizerOptions o;
+  o.initial_trust_region_radius = 1e8;
+  o.function_tolerance = 1e-12;
+  o.gradient_tolerance = 1e-12;
+  o.parameter_tolerance = 1e-12;
+  return o;
+}
+
 template <class PoseT>
 std::uint64_t anchorPose(const PoseGraph<PoseT>& graph) {
   if (!graph.fixed.empty()) return *graph.fixed.begin();

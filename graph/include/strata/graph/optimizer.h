@@ -19,6 +19,10 @@ struct OptimizerOptions {
   double function_tolerance = 1e-12;
   double gradient_tolerance = 1e-12;
   double parameter_tolerance = 1e-12;
+  // Levenberg-Marquardt's damping starts at 1 / radius (on Jacobi-scaled columns). Ceres' default, 1e4, is
+  // cautious; from a good initialization (chordal, for pose graphs) a large radius starts near Gauss-Newton
+  // and saves the iterations LM would spend opening up the damping on the graph's flat modes.
+  double initial_trust_region_radius = 1e4;
   int num_threads = 0;  // 0: one per hardware thread
   bool verbose = false;  // Ceres' per-iteration log on stdout
 };

@@ -27,10 +27,14 @@ const char* toString(Initialization initialization);
 Objective parseObjective(const std::string& name);
 Initialization parseInitialization(const std::string& name);
 
+// Pose-graph defaults: near-Gauss-Newton start (initial radius 1e8), and convergence tests tight enough that the
+// cost is within about 1e-10 of the local minimum's, far below the 1e-6 used to compare with certified optima.
+OptimizerOptions poseGraphOptimizerOptions();
+
 struct PoseGraphOptions {
   Objective objective = Objective::Chi2;
   Initialization initialization = Initialization::Chordal;
-  OptimizerOptions optimizer;
+  OptimizerOptions optimizer = poseGraphOptimizerOptions();
 };
 
 template <class PoseT>
