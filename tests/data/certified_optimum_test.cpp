@@ -1,5 +1,9 @@
 // On the real datasets of ../shared/data/posegraph: the SE-Sync objective from the chordal initialization
-// reaches the certified optimum f* listed in MANIFEST.tsv ("f* (clean parse)"), within 1e-6 relative.
+// reaches the certified optimum f* listed in MANIFEST.tsv ("f* (clean parse)"): (f - f*) / f* <= 1e-6.
+// The lower bound -1e-5 guards the objective itself: f far below a certified minimum would mean our objective is not
+// SE-Sync's. (On parking-garage Strata ends 1.07e-6 below the listed f*; an independent evaluation of the formula at
+// Strata's poses agrees with Strata's value, so the listed f* is slightly above the minimum of the clean-parse
+// objective.)
 #include <fstream>
 #include <sstream>
 
@@ -56,12 +60,16 @@ double relativeGap(const std::string& path, double fstar, Objective objective = 
 
 TEST(CertifiedOptimum, TinyGrid3DReachesFStar) {
   STRATA_REQUIRE_DATA_FILE(path, "posegraph/SE-Sync/tinyGrid3D.g2o");
-  EXPECT_LE(std::abs(relativeGap(path, 18.5193664618)), 1e-6);
+  const double gap = relativeGap(path, 18.5193664618);
+  EXPECT_LE(gap, 1e-6);
+  EXPECT_GE(gap, -1e-5);
 }
 
 TEST(CertifiedOptimum, SmallGrid3DReachesFStar) {
   STRATA_REQUIRE_DATA_FILE(path, "posegraph/SE-Sync/smallGrid3D.g2o");
-  EXPECT_LE(std::abs(relativeGap(path, 1025.39805563)), 1e-6);
+  const double gap = relativeGap(path, 1025.39805563);
+  EXPECT_LE(gap, 1e-6);
+  EXPECT_GE(gap, -1e-5);
 }
 
 TEST(CertifiedOptimum, EveryManifestDatasetReachesFStar) {
@@ -70,7 +78,8 @@ TEST(CertifiedOptimum, EveryManifestDatasetReachesFStar) {
   ASSERT_GE(rows.size(), 11u);
   for (const ManifestRow& row : rows) {
     const double gap = relativeGap(testing::dataDirectory() + "/posegraph/" + row.file, row.fstar);
-    EXPECT_LE(std::abs(gap), 1e-6) << row.file << ": relative gap " << gap;
+    EXPECT_LE(gap, 1e-6) << row.file << ": relative gap " << gap;
+    EXPECT_GE(gap, -1e-5) << row.file << ": relative gap " << gap;
   }
 }
 

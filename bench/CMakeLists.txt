@@ -1,0 +1,11 @@
+# Benchmarks: programs that print measured figures (not timed tests).
+add_executable(pgo pgo.cpp ceres_autodiff_baseline.cpp)
+target_link_libraries(pgo PRIVATE strata::io Ceres::ceres)
+target_compile_definitions(pgo PRIVATE STRATA_DEFAULT_DATA_DIR="${STRATA_DATA_DIR}")
+strata_warnings(pgo)
+
+if(STRATA_BUILD_TESTS)
+  # Smoke test only: the smallest dataset, one repetition.
+  add_test(NAME bench.pgo_smoke COMMAND pgo --only tinyGrid3D --repeat 1)
+  set_tests_properties(bench.pgo_smoke PROPERTIES LABELS data SKIP_RETURN_CODE 77)
+endif()
