@@ -1,17 +1,15 @@
+// The README's example, built by the install test against an installed Strata.
 #include <iostream>
-
 #include <strata/graph/between_factor.h>
 #include <strata/graph/optimizer.h>
 
 int main() {
   using namespace strata;
-  FactorGraph graph;
-  graph.addPose2(X(0), Pose2());
-  graph.addPose2(X(1), Pose2(0.5, 0.3, 0.2));
+  FactorGraph graph;                                  // variables live here; Ceres points into them
+  graph.addPose3(X(0), SE3());
+  graph.addPose3(X(1), SE3(SO3::exp({0, 0, 0.1}), {0.9, 0.1, 0}));
   graph.setConstant(X(0));
-  graph.emplace<BetweenFactorSE2>(X(0), X(1), Pose2(1, 0, 0), Matrix3::Identity());
-  Optimizer optimizer(graph);
-  const OptimizationSummary summary = optimizer.optimize();
-  std::cout << (summary.converged ? "converged " : "failed ") << graph.pose2(X(1)) << '\n';
-  return summary.converged ? 0 : 1;
+  graph.emplace<BetweenFactorSE3>(X(0), X(1), SE3(SO3(), {1, 0, 0}), Matrix6::Identity());
+  Optimizer optimizer(graph);                         // keeps one ceres::Problem as the graph grows
+  std::cout << optimizer.optimize().toString() << "\n" << graph.pose3(X(1)) << "\n";
 }
