@@ -10,4 +10,11 @@ strata_add_library(graph SOURCES
   src/pose_graph_initialization.cpp
   src/pose_graph_optimizer.cpp
   src/synthetic_pose_graph.cpp)
+# Debian's Ceres links ATLAS's BLAS directly, which then serves CHOLMOD's supernodal factorization. Linking
+# OpenBLAS first puts its BLAS ahead of ATLAS's in symbol resolution: sparse Cholesky on the 3-D benchmark graphs
+# runs about 2x faster (docs/architecture.md). Optional: without OpenBLAS the build uses what Ceres brings.
+find_library(STRATA_OPENBLAS NAMES openblas)
+if(STRATA_OPENBLAS)
+  target_link_libraries(strata_graph PRIVATE ${STRATA_OPENBLAS})
+endif()
 target_link_libraries(strata_graph PUBLIC strata::core PRIVATE Ceres::ceres)
