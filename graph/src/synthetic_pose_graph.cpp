@@ -34,7 +34,8 @@ SyntheticPoseGraph makeSpherePoseGraph(const SphereOptions& o) {
 
   Matrix6 information = Matrix6::Zero();
   information.topLeftCorner<3, 3>().diagonal().setConstant(1.0 / (o.translation_sigma * o.translation_sigma));
-  information.bottomRightCorner<3, 3>().diagonal().setConstant(1.0 / (o.rotation_sigma * o.rotation_sigma));
+  // g2o's rotation error vec(q) is about half the rotation angle, so its information is 4 / sigma^2.
+  information.bottomRightCorner<3, 3>().diagonal().setConstant(4.0 / (o.rotation_sigma * o.rotation_sigma));
   auto measure = [&](int i, int j) {
     const SE3 truth = out.ground_truth[i].between(out.ground_truth[j]);
     Vector6 noise;

@@ -83,6 +83,27 @@ TEST(PoseGraphOptimizer, SeSyncRejectsNonPositiveWeights) {
   EXPECT_NO_THROW(optimizePoseGraph(g, options));
 }
 
+// The generator's information matrices match its noise: chi2 at the truth is about the number of residuals, and
+// the optimum explains the data at least as well as the truth while lying much closer to it than odometry.
+TEST(PoseGraphOptimizer, SyntheticNoiseMatchesInformationAndOptimumBeatsOdometry) {
+  SphereOptions o;
+  o.rings = 10;
+  o.poses_per_ring = 30;
+  o.seed = 4;
+  const SyntheticPoseGraph s = makeSpherePoseGraph(o);
+  const double residuals = 6.0 * s.graph.edges.size();
+  const double chi2_truth = evaluateObjective(s.graph, Objective::Chi2, s.ground_truth);
+  EXPECT_NEAR(chi2_truth / residuals, 1.0, 0.1);
+  const auto r = optimizePoseGraph(s.graph, PoseGraphOptions{});
+  EXPECT_LT(r.chi2, chi2_truth);
+  auto rmse = [&](const PoseEstimates<SE3>& poses) {
+    double sum = 0;
+    for (const auto& [id, p] : s.ground_truth) sum += (poses.at(id).translation() - p.translation()).squaredNorm();
+    return std::sqrt(sum / s.ground_truth.size());
+  };
+  EXPECT_LT(rmse(r.poses), 0.2 * rmse(s.graph.poses));
+}
+
 TEST(PoseGraphOptimizer, ParsesObjectiveAndInitializationNames) {
   EXPECT_EQ(parseObjective("sesync"), Objective::SeSync);
   EXPECT_EQ(parseInitialization("odometry"), Initialization::Odometry);
