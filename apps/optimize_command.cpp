@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <iostream>
 
+#include <unistd.h>
+
 #include <nlohmann/json.hpp>
 
 #include "strata/core/errors.h"
@@ -58,7 +60,14 @@ nlohmann::json optimizeAndReport(const PoseGraph<PoseT>& graph, const Input& in,
   options.optimizer.max_iterations = args.max_iterations;
   options.optimizer.num_threads = args.threads;
   options.optimizer.verbose = args.verbose;
+  if (::isatty(STDERR_FILENO) && !args.verbose) {
+    options.optimizer.progress = [](const IterationProgress& p) {
+      std::fprintf(stderr, "\r  iteration %d, cost %.10g, %.2f s   ", p.iteration, p.cost, p.seconds);
+    };
+  }
   const PoseGraphResult<PoseT> r = optimizePoseGraph(graph, options);
+  if (options.optimizer.progress) std::fprintf(stderr, "\r%60s\r", "");
+  if (r.summary.termination == "FAILURE") throw Error("the solver failed: " + r.summary.message);
 
   nlohmann::json j;
   j["input"] = in.name;

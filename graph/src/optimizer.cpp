@@ -9,6 +9,22 @@
 
 namespace strata {
 
+namespace {
+
+class ProgressCallback final : public ceres::IterationCallback {
+ public:
+  explicit ProgressCallback(const std::function<void(const IterationProgress&)>& f) : f_(f) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    f_({s.iteration, 2.0 * s.cost, s.cumulative_time_in_seconds});
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const std::function<void(const IterationProgress&)>& f_;
+};
+
+}  // namespace
+
 struct Optimizer::Impl {
   Impl(FactorGraph& g, OptimizerOptions o) : graph(g), options(o), problem(problemOptions()) {}
 
@@ -92,8 +108,11 @@ OptimizationSummary Optimizer::optimize() {
     out.converged = true;
     return out;
   }
+  ceres::Solver::Options solver_options = impl_->solverOptions();
+  ProgressCallback progress(impl_->options.progress);
+  if (impl_->options.progress) solver_options.callbacks.push_back(&progress);
   ceres::Solver::Summary summary;
-  ceres::Solve(impl_->solverOptions(), &impl_->problem, &summary);
+  ceres::Solve(solver_options, &impl_->problem, &summary);
   if (impl_->options.verbose) std::cout << summary.FullReport() << '\n';
   out.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
   out.initial_cost = 2.0 * summary.initial_cost;

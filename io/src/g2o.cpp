@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "strata/core/errors.h"
+#include "strata/core/key.h"
 #include "strata/graph/information.h"
 #include "strata/io/atomic_file.h"
 
@@ -104,6 +105,7 @@ std::uint64_t Parser::poseId(const std::string& field) const {
   if (field.empty() || field[0] == '-' || field[0] == '+' || *end != '\0' || errno == ERANGE) {
     fail(tag_ + ": '" + field + "' is not a pose id (a non-negative integer)");
   }
+  if (v > Key::kMaxIndex) fail(tag_ + ": pose id " + field + " exceeds the largest supported id 2^56-1");
   return v;
 }
 

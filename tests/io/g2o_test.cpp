@@ -72,6 +72,10 @@ TEST(G2oReader, NamesFileLineAndProblemOfMalformedLines) {
   EXPECT_EQ(errorOf("VERTEX_SE3:QUAT 0 0 0 0 0 0 0 0\n"), "test.g2o:1: VERTEX_SE3:QUAT: zero quaternion");
   EXPECT_EQ(errorOf(v + "EDGE_SE2 -1 1 1 1 0.5 1 0 0 1 0 1\n"),
             "test.g2o:3: EDGE_SE2: '-1' is not a pose id (a non-negative integer)");
+  EXPECT_EQ(errorOf("VERTEX_SE2 99999999999999999999 0 0 0\n"),
+            "test.g2o:1: VERTEX_SE2: '99999999999999999999' is not a pose id (a non-negative integer)");
+  EXPECT_EQ(errorOf("VERTEX_SE2 720575940379279360 0 0 0\n"),
+            "test.g2o:1: VERTEX_SE2: pose id 720575940379279360 exceeds the largest supported id 2^56-1");
   EXPECT_EQ(errorOf(v + "VERTEX_SE2 1 0 0 0\n"), "test.g2o:3: pose 1 already defined at line 2");
   EXPECT_EQ(errorOf("EDGE_SE3:QUAT 0 1 " + std::string(60, ' ') + "\n"),
             "test.g2o:1: EDGE_SE3:QUAT needs 30 numbers, found 2");
@@ -132,6 +136,11 @@ TEST(G2oWriter, RoundTripsExactly) {
       EXPECT_EQ(ga.edges[0].information, gb.edges[0].information);
     }
   }
+}
+
+TEST(G2oReader, AcceptsWindowsLineEndingsAndTabs) {
+  const PoseGraphFile f = parse("VERTEX_SE2\t0 0 0 0\r\nVERTEX_SE2 1 1 0 0\r\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\r\n");
+  EXPECT_EQ(std::get<PoseGraph2D>(f.graph).edges.size(), 1u);
 }
 
 TEST(G2oReader, MissingFileIsAnIoError) {

@@ -5,6 +5,7 @@
 // objective, sum rho(|r|^2), which is twice Ceres' own cost.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -12,19 +13,27 @@
 
 namespace strata {
 
+struct IterationProgress {
+  int iteration = 0;
+  double cost = 0;  // the graph objective after this iteration
+  double seconds = 0;
+};
+
 struct OptimizerOptions {
   int max_iterations = 100;
   // Relative decrease of the cost, maximum-norm of the projected gradient, and relative step size below
-  // which the solver stops (Ceres' three convergence tests).
-  double function_tolerance = 1e-12;
-  double gradient_tolerance = 1e-12;
-  double parameter_tolerance = 1e-12;
+  // which the solver stops (Ceres' three convergence tests; these are Ceres' defaults).
+  double function_tolerance = 1e-6;
+  double gradient_tolerance = 1e-10;
+  double parameter_tolerance = 1e-8;
   // Levenberg-Marquardt's damping starts at 1 / radius (on Jacobi-scaled columns). Ceres' default, 1e4, is
   // cautious; from a good initialization (chordal, for pose graphs) a large radius starts near Gauss-Newton
   // and saves the iterations LM would spend opening up the damping on the graph's flat modes.
   double initial_trust_region_radius = 1e4;
   int num_threads = 0;  // 0: one per hardware thread
-  bool verbose = false;  // Ceres' per-iteration log on stdout
+  bool verbose = false;  // Ceres' per-iteration log and full report on stdout
+  // Called after every iteration (for progress displays); must not change the graph.
+  std::function<void(const IterationProgress&)> progress;
 };
 
 struct OptimizationSummary {
