@@ -30,6 +30,8 @@ Input loadInput(const OptimizeArguments& args) {
     sphere.rings = args.rings;
     sphere.poses_per_ring = args.poses_per_ring;
     sphere.seed = args.seed;
+    sphere.translation_sigma = args.translation_noise;
+    sphere.rotation_sigma = args.rotation_noise;
     SyntheticPoseGraph s = makeSpherePoseGraph(sphere);
     in.file.graph = std::move(s.graph);
     in.ground_truth = std::move(s.ground_truth);
@@ -145,6 +147,10 @@ void addOptimizeCommand(CLI::App& app, OptimizeArguments& args) {
   cmd->add_option("--poses-per-ring", args.poses_per_ring, "Synthetic sphere: poses per ring")
       ->check(CLI::Range(3, 100000));
   cmd->add_option("--seed", args.seed, "Synthetic sphere: random seed");
+  cmd->add_option("--translation-noise", args.translation_noise, "Synthetic sphere: translation sigma per axis [m]")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--rotation-noise", args.rotation_noise, "Synthetic sphere: rotation sigma per axis [rad]")
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--verbose", args.verbose, "Print Ceres' per-iteration log");
 }
 

@@ -21,6 +21,8 @@ struct OptimizeArguments {
   int rings = 50;
   int poses_per_ring = 50;
   std::uint64_t seed = 1;
+  double translation_noise = 0.05;
+  double rotation_noise = 0.01;
   bool verbose = false;
 };
 
