@@ -1,6 +1,7 @@
 # Benchmarks: programs that print measured figures (not timed tests).
 add_executable(pgo pgo.cpp ceres_autodiff_baseline.cpp)
 target_link_libraries(pgo PRIVATE strata::io Ceres::ceres)
+target_include_directories(pgo PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_definitions(pgo PRIVATE STRATA_DEFAULT_DATA_DIR="${STRATA_DATA_DIR}")
 strata_warnings(pgo)
 

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "ceres_autodiff_baseline.h"
+#include "pose_graph_manifest.h"
 #include "strata/core/errors.h"
 #include "strata/graph/pose_graph_optimizer.h"
 #include "strata/io/g2o.h"
@@ -28,11 +29,6 @@ using namespace strata;
 
 // Exit status for "data not found" outside CI, which ctest reports as skipped.
 constexpr int kSkipped = 77;
-
-struct Dataset {
-  std::string file;
-  double fstar = NAN;
-};
 
 struct Arguments {
   std::string data = STRATA_DEFAULT_DATA_DIR;
@@ -57,31 +53,6 @@ Arguments parseArguments(int argc, char** argv) {
     else throw InvalidArgument("unknown argument " + arg + " (see the comment at the top of bench/pgo.cpp)");
   }
   return a;
-}
-
-std::vector<Dataset> readManifest(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw IoError(path + ": cannot open (set --data or STRATA_DATA_DIR to the shared data folder)");
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  std::istringstream h(line);
-  for (std::string c; std::getline(h, c, '\t');) header.push_back(c);
-  const auto col = [&](const char* name) {
-    const auto it = std::find(header.begin(), header.end(), name);
-    if (it == header.end()) throw ParseError(path, 1, std::string("no column ") + name);
-    return static_cast<std::size_t>(it - header.begin());
-  };
-  const std::size_t file_col = col("file"), fstar_col = col("fstar_clean_parse");
-  std::vector<Dataset> out;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::istringstream s(line);
-    for (std::string c; std::getline(s, c, '\t');) cells.push_back(c);
-    if (cells.size() <= std::max(file_col, fstar_col)) continue;
-    out.push_back({cells[file_col], cells[fstar_col].empty() ? NAN : std::stod(cells[fstar_col])});
-  }
-  return out;
 }
 
 struct Row {
@@ -163,13 +134,13 @@ int main(int argc, char** argv) {
                    manifest.c_str());
       return ci && std::string(ci) == "true" ? 1 : kSkipped;
     }
-    const auto datasets = readManifest(manifest);
+    const auto datasets = testing::readPoseGraphManifest(manifest);
     const bool tty = ::isatty(STDERR_FILENO);
     std::printf("bench/pgo: Strata (chordal initialization) vs certified optima, and chi2 vs the Ceres-example "
                 "autodiff peer from the same initialization. Times: best of %d.\n", args.repeat);
     printHeader();
     int done = 0, failures = 0;
-    for (const Dataset& d : datasets) {
+    for (const testing::ManifestEntry& d : datasets) {
       ++done;
       if (!args.only.empty() && d.file.find(args.only) == std::string::npos) continue;
       if (tty) std::fprintf(stderr, "\r[%d/%zu] %-40s", done, datasets.size(), d.file.c_str());

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "strata/core/errors.h"
 #include "strata/graph/between_factor.h"
@@ -18,8 +19,15 @@ double secondsSince(std::chrono::steady_clock::time_point start) {
 
 void addPose(FactorGraph& g, Key key, const Pose2& p) { g.addPose2(key, p); }
 void addPose(FactorGraph& g, Key key, const SE3& p) { g.addPose3(key, p); }
-Pose2 readPose(const FactorGraph& g, Key key, const Pose2*) { return g.pose2(key); }
-SE3 readPose(const FactorGraph& g, Key key, const SE3*) { return g.pose3(key); }
+
+template <class PoseT>
+PoseT readPose(const FactorGraph& g, Key key) {
+  if constexpr (std::is_same_v<PoseT, SE3>) {
+    return g.pose3(key);
+  } else {
+    return g.pose2(key);
+  }
+}
 
 template <class PoseT>
 typename PoseGraph<PoseT>::Information repairedInformation(const typename PoseGraph<PoseT>::Edge& e) {
@@ -173,7 +181,7 @@ PoseGraphResult<PoseT> optimizePoseGraph(const PoseGraph<PoseT>& graph, const Po
   result.summary = optimizer.optimize();
   result.solve_seconds = secondsSince(start);
 
-  for (const auto& [id, pose] : initial) result.poses[id] = readPose(g, X(id), static_cast<const PoseT*>(nullptr));
+  for (const auto& [id, pose] : initial) result.poses[id] = readPose<PoseT>(g, X(id));
   const Objective other = options.objective == Objective::Chi2 ? Objective::SeSync : Objective::Chi2;
   const double other_cost = evaluateObjective(graph, other, result.poses);
   result.chi2 = options.objective == Objective::Chi2 ? result.summary.final_cost : other_cost;

@@ -12,6 +12,8 @@
 #include <optional>
 #include <ostream>
 #include <sstream>
+#include <tuple>
+#include <utility>
 
 #include "strata/core/errors.h"
 #include "strata/core/key.h"
@@ -53,6 +55,10 @@ class Parser {
   // The numbers after the tag: exactly `count`, each finite.
   const std::vector<double>& numbers(const std::vector<std::string>& fields, std::size_t count);
   std::uint64_t poseId(const std::string& field) const;
+  // The id of a vertex line; throws when the id already has one.
+  std::uint64_t newVertexId(const std::string& field);
+  // The two pose ids of an edge line; throws for an edge from a pose to itself.
+  std::pair<std::uint64_t, std::uint64_t> edgeEnds(const std::vector<std::string>& f) const;
   void setDimension(int dimension);
 
   void vertexSE2(const std::vector<std::string>& f);
@@ -125,6 +131,20 @@ SO3 Parser::rotationFromQuaternion(double qx, double qy, double qz, double qw) c
   return SO3::fromQuaternion(q);
 }
 
+std::uint64_t Parser::newVertexId(const std::string& field) {
+  const std::uint64_t id = poseId(field);
+  if (!vertex_lines_.emplace(id, line_).second) {
+    fail("pose " + std::to_string(id) + " already defined at line " + std::to_string(vertex_lines_[id]));
+  }
+  return id;
+}
+
+std::pair<std::uint64_t, std::uint64_t> Parser::edgeEnds(const std::vector<std::string>& f) const {
+  const std::uint64_t from = poseId(f[1]), to = poseId(f[2]);
+  if (from == to) fail(tag_ + " connects pose " + std::to_string(from) + " to itself");
+  return {from, to};
+}
+
 template <class Edge>
 void Parser::checkInformation(const Edge& e) {
   if (!isPositiveDefinite(e.information)) not_positive_definite_.push_back(line_);
@@ -133,10 +153,7 @@ void Parser::checkInformation(const Edge& e) {
 void Parser::vertexSE2(const std::vector<std::string>& f) {
   setDimension(2);
   const auto& v = numbers(f, 4);
-  const std::uint64_t id = poseId(f[1]);
-  if (!vertex_lines_.emplace(id, line_).second) {
-    fail("pose " + std::to_string(id) + " already defined at line " + std::to_string(vertex_lines_[id]));
-  }
+  const std::uint64_t id = newVertexId(f[1]);
   graph2_.poses[id] = Pose2(v[1], v[2], v[3]);
 }
 
@@ -144,9 +161,7 @@ void Parser::edgeSE2(const std::vector<std::string>& f, bool toro_order) {
   setDimension(2);
   const auto& v = numbers(f, 11);
   PoseGraph2D::Edge e;
-  e.from = poseId(f[1]);
-  e.to = poseId(f[2]);
-  if (e.from == e.to) fail(tag_ + " connects pose " + std::to_string(e.from) + " to itself");
+  std::tie(e.from, e.to) = edgeEnds(f);
   e.measurement = Pose2(v[2], v[3], v[4]);
   Matrix3& I = e.information;
   if (toro_order) {  // xx xy yy tt xt yt
@@ -162,10 +177,7 @@ void Parser::edgeSE2(const std::vector<std::string>& f, bool toro_order) {
 void Parser::vertexSE3(const std::vector<std::string>& f) {
   setDimension(3);
   const auto& v = numbers(f, 8);
-  const std::uint64_t id = poseId(f[1]);
-  if (!vertex_lines_.emplace(id, line_).second) {
-    fail("pose " + std::to_string(id) + " already defined at line " + std::to_string(vertex_lines_[id]));
-  }
+  const std::uint64_t id = newVertexId(f[1]);
   graph3_.poses[id] = SE3(rotationFromQuaternion(v[4], v[5], v[6], v[7]), Vector3(v[1], v[2], v[3]));
 }
 
@@ -173,9 +185,7 @@ void Parser::edgeSE3(const std::vector<std::string>& f) {
   setDimension(3);
   const auto& v = numbers(f, 30);
   PoseGraph3D::Edge e;
-  e.from = poseId(f[1]);
-  e.to = poseId(f[2]);
-  if (e.from == e.to) fail(tag_ + " connects pose " + std::to_string(e.from) + " to itself");
+  std::tie(e.from, e.to) = edgeEnds(f);
   e.measurement = SE3(rotationFromQuaternion(v[5], v[6], v[7], v[8]), Vector3(v[2], v[3], v[4]));
   std::size_t k = 9;
   for (int r = 0; r < 6; ++r) {

@@ -4,45 +4,15 @@
 // SE-Sync's. (On parking-garage Strata ends 1.07e-6 below the listed f*; an independent evaluation of the formula at
 // Strata's poses agrees with Strata's value, so the listed f* is slightly above the minimum of the clean-parse
 // objective.)
-#include <fstream>
-#include <sstream>
-
 #include <gtest/gtest.h>
 
 #include "strata/graph/pose_graph_optimizer.h"
 #include "strata/io/g2o.h"
+#include "pose_graph_manifest.h"
 #include "test_data.h"
 
 namespace strata {
 namespace {
-
-struct ManifestRow {
-  std::string file;
-  double fstar = 0;
-};
-
-std::vector<ManifestRow> readManifest(const std::string& path) {
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  {
-    std::istringstream h(line);
-    for (std::string col; std::getline(h, col, '\t');) header.push_back(col);
-  }
-  const auto column = [&](const std::string& name) {
-    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
-  };
-  const std::size_t file_col = column("file"), fstar_col = column("fstar_clean_parse");
-  std::vector<ManifestRow> rows;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::istringstream s(line);
-    for (std::string cell; std::getline(s, cell, '\t');) cells.push_back(cell);
-    if (cells.size() > std::max(file_col, fstar_col)) rows.push_back({cells[file_col], std::stod(cells[fstar_col])});
-  }
-  return rows;
-}
 
 double relativeGap(const std::string& path, double fstar, Objective objective = Objective::SeSync) {
   const PoseGraphFile file = readPoseGraph(path);
@@ -74,9 +44,9 @@ TEST(CertifiedOptimum, SmallGrid3DReachesFStar) {
 
 TEST(CertifiedOptimum, EveryManifestDatasetReachesFStar) {
   STRATA_REQUIRE_DATA_FILE(manifest, "posegraph/MANIFEST.tsv");
-  const auto rows = readManifest(manifest);
+  const auto rows = testing::readPoseGraphManifest(manifest);
   ASSERT_GE(rows.size(), 11u);
-  for (const ManifestRow& row : rows) {
+  for (const testing::ManifestEntry& row : rows) {
     const double gap = relativeGap(testing::dataDirectory() + "/posegraph/" + row.file, row.fstar);
     EXPECT_LE(gap, 1e-6) << row.file << ": relative gap " << gap;
     EXPECT_GE(gap, -1e-5) << row.file << ": relative gap " << gap;
