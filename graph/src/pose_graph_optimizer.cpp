@@ -130,7 +130,7 @@ PoseEstimates<PoseT> initialPoses(const PoseGraph<PoseT>& graph, Initialization 
     case Initialization::File:
       for (std::uint64_t id : graph.poseIds()) {
         if (!graph.poses.count(id)) {
-          throw InvalidArgument("--init file needs an estimate of every pose; pose " + std::to_string(id) +
+          throw InvalidArgument("initialization from the file needs an estimate of every pose; pose " + std::to_string(id) +
                                 " has none");
         }
       }
