@@ -26,7 +26,7 @@ strata_add_test(io_tests unit
   SOURCES io/g2o_test.cpp io/atomic_file_test.cpp
   LIBS strata::io)
 strata_add_test(data_tests data
-  SOURCES data/certified_optimum_test.cpp
+  SOURCES data/certified_optimum_test.cpp data/g2o_round_trip_test.cpp
   LIBS strata::io)
 
 # The command-line tool: exit status and messages on good and bad input.
