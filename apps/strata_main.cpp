@@ -14,7 +14,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version exit 0; every usage error exits 2, the shell convention.
+    const int status = app.exit(e);
+    return status == 0 ? 0 : 2;
   }
   try {
     if (app.got_subcommand("optimize")) return strata::cli::runOptimize(optimize);
