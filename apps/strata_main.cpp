@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include "optimize_command.h"
+#include "simulate_command.h"
 #include "strata/core/errors.h"
 
 int main(int argc, char** argv) {
@@ -11,6 +12,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   strata::cli::OptimizeArguments optimize;
   strata::cli::addOptimizeCommand(app, optimize);
+  strata::cli::SimulateArguments simulate;
+  strata::cli::addSimulateCommand(app, simulate);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -20,6 +23,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (app.got_subcommand("optimize")) return strata::cli::runOptimize(optimize);
+    if (app.got_subcommand("simulate")) return strata::cli::runSimulate(simulate);
   } catch (const strata::Error& e) {
     std::cerr << "strata: " << e.what() << '\n';
     return 1;

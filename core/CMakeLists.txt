@@ -1,4 +1,5 @@
 strata_add_library(core SOURCES
+  src/atomic_file.cpp
   src/errors.cpp
   src/key.cpp
   src/so3.cpp

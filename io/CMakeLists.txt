@@ -1,4 +1,3 @@
 strata_add_library(io SOURCES
-  src/atomic_file.cpp
   src/g2o.cpp)
 target_link_libraries(strata_io PUBLIC strata::graph)

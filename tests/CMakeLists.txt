@@ -16,14 +16,14 @@ endfunction()
 
 strata_add_test(core_tests unit
   SOURCES core/key_test.cpp core/so3_test.cpp core/se3_test.cpp core/pose2_test.cpp core/plane3_test.cpp
-          core/random_test.cpp
+          core/random_test.cpp core/atomic_file_test.cpp
   LIBS strata::core)
 strata_add_test(graph_tests unit
   SOURCES graph/factor_jacobian_test.cpp graph/factor_residual_test.cpp graph/information_test.cpp
           graph/factor_graph_test.cpp graph/initialization_test.cpp graph/pose_graph_optimizer_test.cpp
   LIBS strata::graph)
 strata_add_test(io_tests unit
-  SOURCES io/g2o_test.cpp io/atomic_file_test.cpp
+  SOURCES io/g2o_test.cpp
   LIBS strata::io)
 strata_add_test(data_tests data
   SOURCES data/certified_optimum_test.cpp data/g2o_round_trip_test.cpp

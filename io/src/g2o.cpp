@@ -18,7 +18,7 @@
 #include "strata/core/errors.h"
 #include "strata/core/key.h"
 #include "strata/graph/information.h"
-#include "strata/io/atomic_file.h"
+#include "strata/core/atomic_file.h"
 
 namespace strata {
 namespace {

@@ -1,4 +1,4 @@
-#include "strata/io/atomic_file.h"
+#include "strata/core/atomic_file.h"
 
 #include <cstdio>
 #include <fstream>

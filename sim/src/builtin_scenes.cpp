@@ -1,0 +1,76 @@
+// The built-in scenes, as scene YAML (the same text users can start from: `strata simulate NAME --print-scene`).
+#include <map>
+
+#include "strata/core/errors.h"
+#include "strata/sim/scene.h"
+
+namespace strata::sim {
+namespace {
+
+const char* kSmall = R"(# small: one floor, a corridor and four rooms; for unit tests.
+name: small
+seed: 1
+floors:
+  - height: 3.0
+    generate: {length: 12, corridor_width: 2.0, depth: [4.5, 4.5], rooms: [2, 2], room_width: [4, 8], inner_doors: 0.5}
+trajectory: {revisits: 2}
+)";
+
+const char* kOffice = R"(# office: two floors of eight rooms each along a corridor, stairs between them, yawed 20 degrees.
+name: office
+seed: 7
+building: {yaw_deg: 20}
+floors:
+  - height: 3.0
+    generate: {length: 34, corridor_width: 2.2, depth: [5.5, 5.0], rooms: [4, 4], room_width: [3.5, 9], inner_doors: 0.3}
+  - height: 3.0
+    generate: {length: 34, corridor_width: 2.2, depth: [5.5, 5.0], rooms: [4, 4], room_width: [3.5, 9], inner_doors: 0.3}
+trajectory: {revisits: 2}
+)";
+
+const char* kTower = R"(# tower: five floors of twelve rooms each, stairs between them.
+name: tower
+seed: 11
+building: {yaw_deg: -35}
+floors:
+  - &floor
+    height: 3.2
+    generate: {length: 40, corridor_width: 2.4, depth: [5.0, 5.0], rooms: [6, 6], room_width: [3.0, 7], inner_doors: 0.25}
+  - *floor
+  - *floor
+  - *floor
+  - *floor
+trajectory: {revisits: 1, keyframe_distance: 1.2, keyframe_angle_deg: 40}
+)";
+
+const char* kDynamic = R"(# dynamic: the office with people walking its corridors.
+name: dynamic
+seed: 7
+building: {yaw_deg: 20}
+floors:
+  - height: 3.0
+    generate: {length: 34, corridor_width: 2.2, depth: [5.5, 5.0], rooms: [4, 4], room_width: [3.5, 9], inner_doors: 0.3}
+  - height: 3.0
+    generate: {length: 34, corridor_width: 2.2, depth: [5.5, 5.0], rooms: [4, 4], room_width: [3.5, 9], inner_doors: 0.3}
+people: {count: 6, speed: 1.0}
+trajectory: {revisits: 2}
+)";
+
+const std::map<std::string, const char*>& scenes() {
+  static const std::map<std::string, const char*> s{{"small", kSmall}, {"office", kOffice}, {"tower", kTower}, {"dynamic", kDynamic}};
+  return s;
+}
+
+}  // namespace
+
+std::vector<std::string> builtinSceneNames() { return {"small", "office", "tower", "dynamic"}; }
+
+bool isBuiltinScene(const std::string& name) { return scenes().count(name) > 0; }
+
+std::string builtinSceneYaml(const std::string& name) {
+  const auto it = scenes().find(name);
+  if (it == scenes().end()) throw InvalidArgument("no built-in scene '" + name + "' (small, office, tower, dynamic)");
+  return it->second;
+}
+
+}  // namespace strata::sim

@@ -1,0 +1,240 @@
+// Furniture by room use, placed clear of the route and the doors, and people walking the corridors.
+#include <algorithm>
+#include <cmath>
+
+#include "strata/sim/trajectory.h"
+
+namespace strata::sim {
+namespace {
+
+// Class-typical sizes [m]: footprint along the object's own x and y, and height.
+Vector3 nominalSize(int label) {
+  static const Vector3 sizes[] = {{0.5, 0.5, 0.9},  {1.4, 0.8, 0.75}, {1.9, 0.9, 0.85}, {2.0, 1.5, 0.55},
+                                  {0.55, 0.2, 0.4}, {0.4, 0.4, 1.1},  {0.9, 0.45, 1.8}};
+  return sizes[label];
+}
+
+enum Class { kChair, kTable, kSofa, kBed, kMonitor, kPlant, kCabinet };
+
+double segmentToRect(const Vector2& a, const Vector2& b, const Rect& r) {
+  // Sampling the segment is exact enough at the clearances used here (0.1 m steps).
+  const int n = std::max(1, static_cast<int>((b - a).norm() / 0.1));
+  double best = 1e300;
+  for (int i = 0; i <= n; ++i) {
+    const Vector2 p = a + (b - a) * (static_cast<double>(i) / n);
+    const double dx = std::max({r.min_x - p.x(), 0.0, p.x() - r.max_x});
+    const double dy = std::max({r.min_y - p.y(), 0.0, p.y() - r.max_y});
+    best = std::min(best, std::hypot(dx, dy));
+  }
+  return best;
+}
+
+class Furnisher {
+ public:
+  Furnisher(World& w, const std::vector<Waypoint>& route, Rng& rng) : w_(w), rng_(rng) {
+    for (std::size_t i = 1; i < route.size(); ++i) {
+      if (route[i].floor == route[i - 1].floor) {
+        segments_.push_back({route[i].floor, route[i - 1].position.head<2>(), route[i].position.head<2>()});
+      }
+    }
+  }
+
+  void furnish(const Room& room, double density) {
+    const int extra = static_cast<int>(std::lround(density * 2));
+    if (room.type == RoomType::Corridor) {
+      for (int i = 0; i < extra; ++i) place(room, i % 2 ? kCabinet : kPlant, true);
+      return;
+    }
+    if (room.type != RoomType::Room || density <= 0) return;
+    switch (rng_.index(4)) {
+      case 0: {  // office
+        const int desk = place(room, kTable, true);
+        if (desk >= 0) {
+          onTop(desk, kMonitor);
+          around(desk, 1 + static_cast<int>(rng_.index(2)));
+        }
+        place(room, kCabinet, true);
+        for (int i = 0; i < extra - 1; ++i) place(room, kPlant, true);
+        break;
+      }
+      case 1: {  // meeting room
+        const int table = place(room, kTable, false);
+        if (table >= 0) around(table, 4 + static_cast<int>(rng_.index(3)));
+        for (int i = 0; i < extra - 1; ++i) place(room, kPlant, true);
+        break;
+      }
+      case 2: {  // lounge
+        place(room, kSofa, true);
+        place(room, kTable, false);
+        for (int i = 0; i < extra; ++i) place(room, i % 2 ? kCabinet : kPlant, true);
+        break;
+      }
+      default: {  // bedroom
+        place(room, kBed, true);
+        place(room, kCabinet, true);
+        place(room, kChair, true);
+        break;
+      }
+    }
+  }
+
+ private:
+  struct Segment {
+    int floor;
+    Vector2 a, b;
+  };
+
+  // Places an object of this class in a free spot of the room (against a wall when `wall`); its id, or -1.
+  int place(const Room& room, int label, bool wall) {
+    for (int attempt = 0; attempt < 80; ++attempt) {
+      Vector3 size = nominalSize(label) * rng_.uniform(0.9, 1.1);
+      const int quarter = static_cast<int>(rng_.index(4));
+      if (quarter % 2) std::swap(size.x(), size.y());
+      const double t = w_.wall_thickness / 2 + 0.05;
+      const Rect free{room.rect.min_x + t, room.rect.min_y + t, room.rect.max_x - t, room.rect.max_y - t};
+      if (free.width() < size.x() || free.depth() < size.y()) return -1;
+      double x = rng_.uniform(free.min_x, free.max_x - size.x()), y = rng_.uniform(free.min_y, free.max_y - size.y());
+      if (wall) {
+        switch (rng_.index(4)) {
+          case 0: x = free.min_x; break;
+          case 1: x = free.max_x - size.x(); break;
+          case 2: y = free.min_y; break;
+          default: y = free.max_y - size.y(); break;
+        }
+      }
+      const int id = tryAdd(room, label, Rect{x, y, x + size.x(), y + size.y()}, size.z(), quarter);
+      if (id >= 0) return id;
+    }
+    return -1;
+  }
+
+  void around(int table_id, int chairs) {
+    const Object table = w_.objects[table_id];  // a copy: adding chairs grows the vector
+    const Room& room = w_.rooms[table.room];
+    const Box& b = table.box;
+    const Vector3 s = nominalSize(kChair);
+    const double gap = 0.1;
+    // Candidate seats: two along each long side, one at each end.
+    const bool long_x = b.size().x() >= b.size().y();
+    std::vector<Vector2> seats;
+    for (double f : {0.3, 0.7}) {
+      if (long_x) {
+        const double x = b.min.x() + f * b.size().x();
+        seats.push_back({x, b.min.y() - gap - s.y() / 2});
+        seats.push_back({x, b.max.y() + gap + s.y() / 2});
+      } else {
+        const double y = b.min.y() + f * b.size().y();
+        seats.push_back({b.min.x() - gap - s.x() / 2, y});
+        seats.push_back({b.max.x() + gap + s.x() / 2, y});
+      }
+    }
+    const Vector2 c = b.center().head<2>();
+    const Vector2 half = (long_x ? Vector2(b.size().x() / 2, 0) : Vector2(0, b.size().y() / 2));
+    seats.push_back(c - half - (long_x ? Vector2(gap + s.x() / 2, 0) : Vector2(0, gap + s.y() / 2)));
+    seats.push_back(c + half + (long_x ? Vector2(gap + s.x() / 2, 0) : Vector2(0, gap + s.y() / 2)));
+    for (std::size_t i = 0; i < seats.size() && chairs > 0; ++i) {
+      const Vector2& p = seats[i];
+      const Rect r{p.x() - s.x() / 2, p.y() - s.y() / 2, p.x() + s.x() / 2, p.y() + s.y() / 2};
+      if (tryAdd(room, kChair, r, s.z(), static_cast<int>(i % 4)) >= 0) --chairs;
+    }
+  }
+
+  void onTop(int table_id, int label) {
+    const Object table = w_.objects[table_id];
+    const Vector3 size = nominalSize(label);
+    const Vector3 c = table.box.center();
+    Object o;
+    o.id = static_cast<int>(w_.objects.size());
+    o.label = label;
+    o.room = table.room;
+    o.floor = table.floor;
+    o.box = Box{{c.x() - size.x() / 2, c.y() - size.y() / 2, table.box.max.z()},
+                {c.x() + size.x() / 2, c.y() + size.y() / 2, table.box.max.z() + size.z()}};
+    o.yaw = table.yaw;
+    commit(o);
+  }
+
+  int tryAdd(const Room& room, int label, const Rect& r, double height, int quarter) {
+    const double t = w_.wall_thickness / 2;
+    if (r.min_x < room.rect.min_x + t || r.max_x > room.rect.max_x - t || r.min_y < room.rect.min_y + t ||
+        r.max_y > room.rect.max_y - t) {
+      return -1;
+    }
+    for (const Object& o : w_.objects) {
+      if (o.floor != room.floor) continue;
+      const Rect q{o.box.min.x(), o.box.min.y(), o.box.max.x(), o.box.max.y()};
+      if (std::min(r.max_x, q.max_x) - std::max(r.min_x, q.min_x) > -0.1 &&
+          std::min(r.max_y, q.max_y) - std::max(r.min_y, q.min_y) > -0.1) {
+        return -1;
+      }
+    }
+    for (const Segment& s : segments_) {
+      if (s.floor == room.floor && segmentToRect(s.a, s.b, r) < 0.5) return -1;
+    }
+    for (const Door& d : w_.doors) {
+      if (d.floor == room.floor && segmentToRect(d.center, d.center, r) < 1.0) return -1;
+    }
+    Object o;
+    o.id = static_cast<int>(w_.objects.size());
+    o.label = label;
+    o.room = room.id;
+    o.floor = room.floor;
+    const double z = w_.floors[room.floor].elevation;
+    o.box = Box{{r.min_x, r.min_y, z}, {r.max_x, r.max_y, z + height}};
+    o.yaw = quarter * M_PI / 2;
+    return commit(o);
+  }
+
+  int commit(const Object& o) {
+    w_.objects.push_back(o);
+    Solid s;
+    s.kind = SurfaceKind::Object;
+    s.floor = o.floor;
+    s.owner = o.id;
+    s.box = o.box;
+    w_.solids.push_back(s);
+    return o.id;
+  }
+
+  World& w_;
+  Rng& rng_;
+  std::vector<Segment> segments_;
+};
+
+}  // namespace
+
+void placeObjects(World& world, const std::vector<Waypoint>& route, const ObjectSpec& spec, Rng& rng) {
+  Furnisher furnisher(world, route, rng);
+  for (const Room& room : world.rooms) furnisher.furnish(room, spec.density);
+}
+
+void placePeople(World& world, const PeopleSpec& spec, Rng& rng) {
+  std::vector<const Room*> corridors;
+  for (const Room& r : world.rooms) {
+    if (r.type == RoomType::Corridor) corridors.push_back(&r);
+  }
+  if (corridors.empty()) {
+    for (const Room& r : world.rooms) {
+      if (r.type == RoomType::Room) corridors.push_back(&r);
+    }
+  }
+  if (corridors.empty()) return;
+  for (int i = 0; i < spec.count; ++i) {
+    const Room& r = *corridors[static_cast<std::size_t>(i) % corridors.size()];
+    Person p;
+    p.id = i;
+    p.floor = r.floor;
+    // Walk the room's long axis, off its centre line so that the robot passes them.
+    const bool along_x = r.rect.width() >= r.rect.depth();
+    const double offset = (rng.uniform() < 0.5 ? -1 : 1) * std::min(0.6, 0.25 * std::min(r.rect.width(), r.rect.depth()));
+    const Vector2 c(0.5 * (r.rect.min_x + r.rect.max_x), 0.5 * (r.rect.min_y + r.rect.max_y));
+    const double half = 0.5 * (along_x ? r.rect.width() : r.rect.depth()) - 1.0;
+    const Vector2 axis = along_x ? Vector2(1, 0) : Vector2(0, 1), side = along_x ? Vector2(0, 1) : Vector2(1, 0);
+    p.path = {c - half * axis + offset * side, c + half * axis + offset * side};
+    p.speed = spec.speed * rng.uniform(0.8, 1.2);
+    p.phase = rng.uniform(0, 4 * half);
+    world.people.push_back(p);
+  }
+}
+
+}  // namespace strata::sim

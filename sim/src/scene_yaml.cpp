@@ -1,0 +1,301 @@
+// Strict reading of scene YAML: every key must be known, every number of the right sign, and each error names
+// the file, line and key path.
+#include <cmath>
+#include <fstream>
+#include <type_traits>
+#include <set>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "strata/core/errors.h"
+#include "strata/sim/scene.h"
+
+namespace strata::sim {
+namespace {
+
+class Reader {
+ public:
+  Reader(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& path, const std::string& message) const {
+    const std::size_t line = node.Mark().line >= 0 ? static_cast<std::size_t>(node.Mark().line) + 1 : 0;
+    throw ParseError(source_, line, (path.empty() ? "" : path + ": ") + message);
+  }
+
+  // Rejects keys of a map that are not in `known`.
+  void requireKeys(const YAML::Node& node, const std::string& path, const std::set<std::string>& known) const {
+    if (!node.IsMap()) fail(node, path, "expected a mapping");
+    for (const auto& entry : node) {
+      const std::string key = entry.first.as<std::string>();
+      if (!known.count(key)) {
+        std::string list;
+        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+        fail(entry.first, join(path, key), "unknown key (known keys: " + list + ")");
+      }
+    }
+  }
+
+  static std::string join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+
+  template <class T>
+  T scalar(const YAML::Node& node, const std::string& path) const {
+    if (!node.IsScalar()) fail(node, path, "expected a single value");
+    try {
+      return node.as<T>();
+    } catch (const YAML::Exception&) {
+      fail(node, path, "'" + node.Scalar() + "' is not a valid " + typeName<T>());
+    }
+  }
+
+  template <class T>
+  static const char* typeName() {
+    if constexpr (std::is_same_v<T, int>) return "integer";
+    if constexpr (std::is_same_v<T, std::uint64_t>) return "non-negative integer";
+    if constexpr (std::is_same_v<T, bool>) return "boolean";
+    if constexpr (std::is_same_v<T, std::string>) return "string";
+    return "number";
+  }
+
+  // Reads map[key] into *out when present. `rule` checks the value: "positive", "nonnegative", "probability".
+  template <class T>
+  void read(const YAML::Node& map, const std::string& path, const char* key, T* out, const char* rule = "") const {
+    const YAML::Node node = map[key];
+    if (!node) return;
+    const std::string p = join(path, key);
+    *out = scalar<T>(node, p);
+    if constexpr (std::is_arithmetic_v<T>) check(node, p, static_cast<double>(*out), rule);
+  }
+
+  template <class T, std::size_t N>
+  void readArray(const YAML::Node& map, const std::string& path, const char* key, std::array<T, N>* out,
+                 const char* rule = "") const {
+    const YAML::Node node = map[key];
+    if (!node) return;
+    const std::string p = join(path, key);
+    if (!node.IsSequence() || node.size() != N) fail(node, p, "expected a list of " + std::to_string(N) + " values");
+    for (std::size_t i = 0; i < N; ++i) {
+      (*out)[i] = scalar<T>(node[i], p + "[" + std::to_string(i) + "]");
+      if constexpr (std::is_arithmetic_v<T>) check(node[i], p, static_cast<double>((*out)[i]), rule);
+    }
+  }
+
+  void check(const YAML::Node& node, const std::string& path, double v, const std::string& rule) const {
+    if (!std::isfinite(v)) fail(node, path, "must be finite");
+    if (rule == "positive" && !(v > 0)) fail(node, path, "must be positive");
+    if (rule == "nonnegative" && v < 0) fail(node, path, "must not be negative");
+    if (rule == "probability" && (v < 0 || v > 1)) fail(node, path, "must be between 0 and 1");
+  }
+
+  Rect rect(const YAML::Node& node, const std::string& path, std::set<std::string> keys = {}) const {
+    keys.insert({"min", "size"});
+    requireKeys(node, path, keys);
+    std::array<double, 2> min{0, 0}, size{0, 0};
+    if (!node["min"]) fail(node, path, "needs 'min'");
+    if (!node["size"]) fail(node, path, "needs 'size'");
+    readArray(node, path, "min", &min);
+    readArray(node, path, "size", &size, "positive");
+    return {min[0], min[1], min[0] + size[0], min[1] + size[1]};
+  }
+
+  RoomSpec room(const YAML::Node& node, const std::string& path) const {
+    RoomSpec r;
+    r.rect = rect(node, path, {"name", "type"});
+    if (!node["name"]) fail(node, path, "needs 'name'");
+    read(node, path, "name", &r.name);
+    std::string type = "room";
+    read(node, path, "type", &type);
+    if (type == "room") r.type = RoomType::Room;
+    else if (type == "corridor") r.type = RoomType::Corridor;
+    else fail(node["type"], join(path, "type"), "'" + type + "' is not a room type (room or corridor)");
+    return r;
+  }
+
+  DoorSpec door(const YAML::Node& node, const std::string& path, double default_width) const {
+    requireKeys(node, path, {"rooms", "at", "width"});
+    DoorSpec d;
+    d.width = default_width;
+    std::array<std::string, 2> rooms;
+    if (!node["rooms"]) fail(node, path, "needs 'rooms' (the two rooms it joins)");
+    readArray(node, path, "rooms", &rooms);
+    d.room_a = rooms[0];
+    d.room_b = rooms[1];
+    read(node, path, "at", &d.at, "nonnegative");
+    read(node, path, "width", &d.width, "positive");
+    return d;
+  }
+
+  LayoutSpec layout(const YAML::Node& node, const std::string& path) const {
+    requireKeys(node, path, {"length", "corridor_width", "depth", "rooms", "room_width", "inner_doors"});
+    LayoutSpec l;
+    read(node, path, "length", &l.length, "positive");
+    read(node, path, "corridor_width", &l.corridor_width, "positive");
+    readArray(node, path, "depth", &l.depth, "positive");
+    readArray(node, path, "rooms", &l.rooms, "nonnegative");
+    readArray(node, path, "room_width", &l.room_width, "positive");
+    read(node, path, "inner_doors", &l.inner_door_probability, "probability");
+    if (l.room_width[0] > l.room_width[1]) fail(node["room_width"], join(path, "room_width"), "min exceeds max");
+    return l;
+  }
+
+  FloorSpec floor(const YAML::Node& node, const std::string& path, double default_door_width) const {
+    requireKeys(node, path, {"height", "generate", "rooms", "doors"});
+    FloorSpec f;
+    read(node, path, "height", &f.height, "positive");
+    if (node["generate"]) f.generate = layout(node["generate"], join(path, "generate"));
+    if (node["rooms"]) {
+      if (f.generate) fail(node["rooms"], join(path, "rooms"), "a floor is either generated or has rooms, not both");
+      const YAML::Node rooms = node["rooms"];
+      if (!rooms.IsSequence()) fail(rooms, join(path, "rooms"), "expected a list");
+      for (std::size_t i = 0; i < rooms.size(); ++i) {
+        f.rooms.push_back(room(rooms[i], join(path, "rooms") + "[" + std::to_string(i) + "]"));
+      }
+    }
+    if (node["doors"]) {
+      const YAML::Node doors = node["doors"];
+      if (!doors.IsSequence()) fail(doors, join(path, "doors"), "expected a list");
+      for (std::size_t i = 0; i < doors.size(); ++i) {
+        f.doors.push_back(door(doors[i], join(path, "doors") + "[" + std::to_string(i) + "]", default_door_width));
+      }
+    }
+    if (!f.generate && f.rooms.empty()) fail(node, path, "needs 'generate' or 'rooms'");
+    return f;
+  }
+
+  void building(const YAML::Node& node, BuildingSpec* b) const {
+    const std::string path = "building";
+    requireKeys(node, path, {"yaw_deg", "origin", "wall_thickness", "slab_thickness", "door_height", "door_width",
+                             "stairs"});
+    read(node, path, "yaw_deg", &b->yaw_deg);
+    readArray(node, path, "origin", &b->origin);
+    read(node, path, "wall_thickness", &b->wall_thickness, "positive");
+    read(node, path, "slab_thickness", &b->slab_thickness, "positive");
+    read(node, path, "door_height", &b->door_height, "positive");
+    read(node, path, "door_width", &b->default_door_width, "positive");
+    if (node["stairs"]) b->stairs = rect(node["stairs"], "building.stairs");
+  }
+
+  void sensors(const YAML::Node& node, SensorSpec* s) const {
+    requireKeys(node, "sensors", {"odometry", "lidar", "camera", "detector"});
+    if (const YAML::Node n = node["odometry"]) {
+      const std::string p = "sensors.odometry";
+      requireKeys(n, p, {"translation_noise", "rotation_noise_deg", "min_translation_noise", "min_rotation_noise_deg"});
+      read(n, p, "translation_noise", &s->odometry.translation_noise, "nonnegative");
+      read(n, p, "rotation_noise_deg", &s->odometry.rotation_noise_deg, "nonnegative");
+      read(n, p, "min_translation_noise", &s->odometry.min_translation_noise, "nonnegative");
+      read(n, p, "min_rotation_noise_deg", &s->odometry.min_rotation_noise_deg, "nonnegative");
+    }
+    if (const YAML::Node n = node["lidar"]) {
+      const std::string p = "sensors.lidar";
+      requireKeys(n, p, {"beams", "vertical_fov_deg", "horizontal_step_deg", "max_range", "noise"});
+      read(n, p, "beams", &s->lidar.beams, "positive");
+      read(n, p, "vertical_fov_deg", &s->lidar.vertical_fov_deg, "nonnegative");
+      read(n, p, "horizontal_step_deg", &s->lidar.horizontal_step_deg, "positive");
+      read(n, p, "max_range", &s->lidar.max_range, "positive");
+      read(n, p, "noise", &s->lidar.noise, "nonnegative");
+    }
+    if (const YAML::Node n = node["camera"]) {
+      const std::string p = "sensors.camera";
+      requireKeys(n, p, {"width", "height", "fx", "fy", "cx", "cy", "max_range", "pixel_noise", "point_density",
+                         "max_features", "words", "descriptor_spread", "descriptor_noise"});
+      CameraSpec& c = s->camera;
+      read(n, p, "width", &c.width, "positive");
+      read(n, p, "height", &c.height, "positive");
+      read(n, p, "fx", &c.fx, "positive");
+      read(n, p, "fy", &c.fy, "positive");
+      read(n, p, "cx", &c.cx);
+      read(n, p, "cy", &c.cy);
+      read(n, p, "max_range", &c.max_range, "positive");
+      read(n, p, "pixel_noise", &c.pixel_noise, "nonnegative");
+      read(n, p, "point_density", &c.point_density, "positive");
+      read(n, p, "max_features", &c.max_features, "positive");
+      read(n, p, "words", &c.words, "positive");
+      read(n, p, "descriptor_spread", &c.descriptor_spread, "nonnegative");
+      read(n, p, "descriptor_noise", &c.descriptor_noise, "nonnegative");
+    }
+    if (const YAML::Node n = node["detector"]) {
+      const std::string p = "sensors.detector";
+      requireKeys(n, p, {"detection_probability", "confusion_probability", "false_positives_per_frame",
+                         "position_noise", "size_noise", "max_range"});
+      DetectorSpec& d = s->detector;
+      read(n, p, "detection_probability", &d.detection_probability, "probability");
+      read(n, p, "confusion_probability", &d.confusion_probability, "probability");
+      read(n, p, "false_positives_per_frame", &d.false_positives_per_frame, "nonnegative");
+      read(n, p, "position_noise", &d.position_noise, "nonnegative");
+      read(n, p, "size_noise", &d.size_noise, "nonnegative");
+      read(n, p, "max_range", &d.max_range, "positive");
+    }
+  }
+
+  SceneDescription scene(const YAML::Node& root) const {
+    requireKeys(root, "", {"name", "seed", "building", "floors", "objects", "people", "trajectory", "sensors"});
+    SceneDescription s;
+    read(root, "", "name", &s.name);
+    read(root, "", "seed", &s.seed);
+    if (root["building"]) building(root["building"], &s.building);
+    const YAML::Node floors = root["floors"];
+    if (!floors || !floors.IsSequence() || floors.size() == 0) fail(root, "floors", "needs a list of at least one floor");
+    for (std::size_t i = 0; i < floors.size(); ++i) {
+      s.floors.push_back(floor(floors[i], "floors[" + std::to_string(i) + "]", s.building.default_door_width));
+    }
+    if (const YAML::Node n = root["objects"]) {
+      requireKeys(n, "objects", {"density"});
+      read(n, "objects", "density", &s.objects.density, "nonnegative");
+    }
+    if (const YAML::Node n = root["people"]) {
+      requireKeys(n, "people", {"count", "speed"});
+      read(n, "people", "count", &s.people.count, "nonnegative");
+      read(n, "people", "speed", &s.people.speed, "positive");
+    }
+    if (const YAML::Node n = root["trajectory"]) {
+      const std::string p = "trajectory";
+      requireKeys(n, p, {"keyframe_distance", "keyframe_angle_deg", "speed", "angular_speed_deg", "sensor_height",
+                         "revisits"});
+      TrajectorySpec& t = s.trajectory;
+      read(n, p, "keyframe_distance", &t.keyframe_distance, "positive");
+      read(n, p, "keyframe_angle_deg", &t.keyframe_angle_deg, "positive");
+      read(n, p, "speed", &t.speed, "positive");
+      read(n, p, "angular_speed_deg", &t.angular_speed_deg, "positive");
+      read(n, p, "sensor_height", &t.sensor_height, "positive");
+      read(n, p, "revisits", &t.revisits, "nonnegative");
+    }
+    if (root["sensors"]) sensors(root["sensors"], &s.sensors);
+    return s;
+  }
+
+ private:
+  std::string source_;
+};
+
+}  // namespace
+
+const char* toString(RoomType type) {
+  switch (type) {
+    case RoomType::Corridor: return "corridor";
+    case RoomType::Stairs: return "stairs";
+    case RoomType::Room: break;
+  }
+  return "room";
+}
+
+SceneDescription parseScene(const std::string& yaml_text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw ParseError(source, static_cast<std::size_t>(e.mark.line + 1), "not valid YAML: " + e.msg);
+  }
+  return Reader(source).scene(root);
+}
+
+SceneDescription loadScene(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw IoError(path + ": cannot open scene file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return parseScene(text.str(), path);
+}
+
+}  // namespace strata::sim

@@ -1,0 +1,231 @@
+#include "strata/sim/trajectory.h"
+
+#include "strata/core/pose2.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+
+namespace strata::sim {
+namespace {
+
+constexpr double kDoorApproach = 0.8;  // waypoints this far inside a room from its doors
+
+Vector2 centre(const Rect& r) { return Vector2(0.5 * (r.min_x + r.max_x), 0.5 * (r.min_y + r.max_y)); }
+
+bool inside(const Rect& r, const Vector2& p, double margin = 0) {
+  return p.x() >= r.min_x + margin && p.x() <= r.max_x - margin && p.y() >= r.min_y + margin && p.y() <= r.max_y - margin;
+}
+
+class RoutePlanner {
+ public:
+  RoutePlanner(const World& w, const TrajectorySpec& spec, Rng& rng)
+      : w_(w), spec_(spec), rng_(rng), doors_of_(w.doorsOfRoom()), visited_(w.rooms.size(), false) {}
+
+  std::vector<Waypoint> plan() {
+    const int floors = static_cast<int>(w_.floors.size());
+    int room = startRoom(0);
+    go(point(0, centre(w_.rooms[room].rect)), 0);
+    for (int k = 0; k < floors; ++k) {
+      visit(room);
+      for (int r = 0; r < spec_.revisits; ++r) {
+        const int target = randomRoom(k);
+        if (target < 0) break;
+        room = travel(room, target);
+        tour(target);
+      }
+      if (k + 1 < floors) room = climb(room, k);
+    }
+    return route_;
+  }
+
+ private:
+  int startRoom(int floor) const {
+    for (const Room& r : w_.rooms) {
+      if (r.floor == floor && r.type == RoomType::Corridor) return r.id;
+    }
+    for (const Room& r : w_.rooms) {
+      if (r.floor == floor && r.type == RoomType::Room) return r.id;
+    }
+    return 0;
+  }
+
+  Vector3 point(int floor, const Vector2& xy) const {
+    return Vector3(xy.x(), xy.y(), w_.floors[floor].elevation + spec_.sensor_height);
+  }
+
+  void go(const Vector3& p, int floor) {
+    if (!route_.empty() && (route_.back().position - p).norm() < 1e-9) return;
+    route_.push_back({p, floor});
+  }
+
+  // A point kDoorApproach inside `room` in front of the door.
+  Vector2 approach(const Door& d, int room) const {
+    const Vector2 normal = d.wall_along_x ? Vector2(0, 1) : Vector2(1, 0);
+    const Vector2 a = d.center + kDoorApproach * normal, b = d.center - kDoorApproach * normal;
+    return inside(w_.rooms[room].rect, a) ? a : b;
+  }
+
+  int other(const Door& d, int room) const { return d.room_a == room ? d.room_b : d.room_a; }
+
+  void pass(int door, int from) {
+    const Door& d = w_.doors[door];
+    go(point(d.floor, approach(d, from)), d.floor);
+    go(point(d.floor, d.center), d.floor);
+    go(point(d.floor, approach(d, other(d, from))), d.floor);
+  }
+
+  // Into the room's middle and once around it.
+  void tour(int room) {
+    const Room& r = w_.rooms[room];
+    if (r.type != RoomType::Room) return;
+    const Vector2 c = centre(r.rect);
+    const double radius = std::max(0.4, 0.5 * std::min(r.rect.width(), r.rect.depth()) - 1.3);
+    go(point(r.floor, c), r.floor);
+    const double start = rng_.uniform(0, 2 * M_PI);
+    const double direction = rng_.uniform() < 0.5 ? 1.0 : -1.0;
+    for (int i = 0; i <= 8; ++i) {
+      const double a = start + direction * 2 * M_PI * i / 8;
+      go(point(r.floor, c + radius * Vector2(std::cos(a), std::sin(a))), r.floor);
+    }
+    go(point(r.floor, c), r.floor);
+  }
+
+  std::vector<int> sortedDoors(int room) const {
+    std::vector<int> doors = doors_of_[room];
+    std::sort(doors.begin(), doors.end(), [&](int a, int b) {
+      const Vector2 &pa = w_.doors[a].center, &pb = w_.doors[b].center;
+      return pa.x() != pb.x() ? pa.x() < pb.x() : pa.y() < pb.y();
+    });
+    return doors;
+  }
+
+  void visit(int room) {
+    visited_[room] = true;
+    tour(room);
+    for (int door : sortedDoors(room)) {
+      const int next = other(w_.doors[door], room);
+      if (visited_[next] || w_.rooms[next].type == RoomType::Stairs) continue;
+      pass(door, room);
+      visit(next);
+      pass(door, next);
+    }
+  }
+
+  int randomRoom(int floor) {
+    std::vector<int> candidates;
+    for (const Room& r : w_.rooms) {
+      if (r.floor == floor && r.type == RoomType::Room) candidates.push_back(r.id);
+    }
+    if (candidates.empty()) return -1;
+    return candidates[rng_.index(candidates.size())];
+  }
+
+  // Shortest door path (breadth first) from one room to another, driven; returns the room reached.
+  int travel(int from, int to) {
+    std::vector<int> via(w_.rooms.size(), -2);
+    std::deque<int> queue{from};
+    via[from] = -1;
+    while (!queue.empty() && via[to] == -2) {
+      const int room = queue.front();
+      queue.pop_front();
+      for (int door : sortedDoors(room)) {
+        const int next = other(w_.doors[door], room);
+        if (via[next] != -2) continue;
+        via[next] = door;
+        queue.push_back(next);
+      }
+    }
+    if (via[to] == -2) return from;  // unreachable: stay (the world validator keeps floors connected)
+    std::vector<int> doors;
+    for (int room = to; room != from; room = other(w_.doors[via[room]], room)) doors.push_back(via[room]);
+    int room = from;
+    for (auto it = doors.rbegin(); it != doors.rend(); ++it) {
+      pass(*it, room);
+      room = other(w_.doors[*it], room);
+    }
+    return room;
+  }
+
+  // To the stairwell, up its flight, into the upper floor's stairwell; returns that room.
+  int climb(int room, int floor) {
+    const int stairs = w_.stairwell(floor);
+    travel(room, stairs);
+    for (const StairFlight& f : w_.flights) {
+      if (f.floor != floor) continue;
+      go(point(floor, f.start), floor);
+      go(point(floor + 1, f.end), floor + 1);
+    }
+    return w_.stairwell(floor + 1);
+  }
+
+  const World& w_;
+  const TrajectorySpec& spec_;
+  Rng& rng_;
+  std::vector<std::vector<int>> doors_of_;
+  std::vector<bool> visited_;
+  std::vector<Waypoint> route_;
+};
+
+int floorAt(const World& w, double foot_z) {
+  int floor = 0;
+  for (const FloorInfo& f : w.floors) {
+    if (foot_z >= f.elevation - 0.05) floor = f.index;
+  }
+  return floor;
+}
+
+}  // namespace
+
+int roomAt(const World& world, int floor, const Vector2& p) {
+  for (const Room& r : world.rooms) {
+    if (r.floor == floor && inside(r.rect, p)) return r.id;
+  }
+  return -1;
+}
+
+std::vector<Waypoint> planRoute(const World& world, const TrajectorySpec& spec, Rng& rng) {
+  return RoutePlanner(world, spec, rng).plan();
+}
+
+std::vector<Keyframe> sampleKeyframes(const World& world, const std::vector<Waypoint>& route, const TrajectorySpec& spec) {
+  std::vector<Keyframe> out;
+  if (route.empty()) return out;
+  const double max_turn = spec.keyframe_angle_deg * M_PI / 180, omega = spec.angular_speed_deg * M_PI / 180;
+  double time = 0, heading = 0;
+  if (route.size() > 1) {
+    const Vector3 d = route[1].position - route[0].position;
+    heading = std::atan2(d.y(), d.x());
+  }
+  auto emit = [&](const Vector3& p) {
+    Keyframe k;
+    k.time = time;
+    k.pose = SE3(SO3::exp(Vector3(0, 0, heading)), p);
+    k.floor = floorAt(world, p.z() - spec.sensor_height);
+    k.room = roomAt(world, k.floor, p.head<2>());
+    out.push_back(k);
+  };
+  emit(route[0].position);
+  for (std::size_t i = 1; i < route.size(); ++i) {
+    const Vector3 a = route[i - 1].position, b = route[i].position;
+    const Vector3 d = b - a;
+    if (d.head<2>().norm() > 1e-9) {
+      const double turn = wrapAngle(std::atan2(d.y(), d.x()) - heading);
+      const int steps = static_cast<int>(std::ceil(std::abs(turn) / max_turn - 1e-9));
+      for (int s = 1; s <= steps; ++s) {
+        heading = wrapAngle(heading + turn / steps);
+        time += std::abs(turn) / steps / omega;
+        emit(a);
+      }
+    }
+    const double length = d.norm();
+    const int steps = static_cast<int>(std::ceil(length / spec.keyframe_distance - 1e-9));
+    for (int s = 1; s <= steps; ++s) {
+      time += length / steps / spec.speed;
+      emit(a + d * (static_cast<double>(s) / steps));
+    }
+  }
+  return out;
+}
+
+}  // namespace strata::sim

@@ -1,0 +1,496 @@
+#include "strata/sim/world.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include "strata/core/errors.h"
+
+namespace strata::sim {
+namespace {
+
+constexpr double kEps = 1e-6;
+constexpr double kStairLaneWidth = 1.2;
+constexpr double kStairLanding = 1.3;
+constexpr double kStepRise = 0.18;
+
+std::string describe(const Rect& r) {
+  std::ostringstream os;
+  os << "[" << r.min_x << ", " << r.min_y << "] - [" << r.max_x << ", " << r.max_y << "]";
+  return os.str();
+}
+
+bool interiorsOverlap(const Rect& a, const Rect& b) {
+  return std::min(a.max_x, b.max_x) - std::max(a.min_x, b.min_x) > kEps &&
+         std::min(a.max_y, b.max_y) - std::max(a.min_y, b.min_y) > kEps;
+}
+
+// The wall two rooms share: a segment on a common boundary line, or none.
+struct SharedWall {
+  bool exists = false;
+  bool along_x = true;     // the wall runs along x (at y = coordinate)
+  double coordinate = 0;   // y (along_x) or x of the wall line
+  double begin = 0, end = 0;
+  double length() const { return end - begin; }
+};
+
+SharedWall sharedWall(const Rect& a, const Rect& b) {
+  SharedWall w;
+  auto overlap = [&](double a0, double a1, double b0, double b1) {
+    w.begin = std::max(a0, b0);
+    w.end = std::min(a1, b1);
+    return w.end - w.begin > kEps;
+  };
+  for (const auto& [ya, yb] : {std::pair{a.max_y, b.min_y}, std::pair{a.min_y, b.max_y}}) {
+    if (std::abs(ya - yb) < kEps && overlap(a.min_x, a.max_x, b.min_x, b.max_x)) {
+      w.exists = true;
+      w.along_x = true;
+      w.coordinate = ya;
+      return w;
+    }
+  }
+  for (const auto& [xa, xb] : {std::pair{a.max_x, b.min_x}, std::pair{a.min_x, b.max_x}}) {
+    if (std::abs(xa - xb) < kEps && overlap(a.min_y, a.max_y, b.min_y, b.max_y)) {
+      w.exists = true;
+      w.along_x = false;
+      w.coordinate = xa;
+      return w;
+    }
+  }
+  return w;
+}
+
+// Widths of n rooms filling `length`, each within [lo, hi].
+std::vector<double> partition(double length, int n, double lo, double hi, Rng& rng, const std::string& where) {
+  if (n == 0) return {};
+  if (n * lo > length + kEps || n * hi < length - kEps) {
+    throw InvalidArgument(where + ": " + std::to_string(n) + " rooms " + std::to_string(lo) + "-" +
+                          std::to_string(hi) + " m wide cannot fill " + std::to_string(length) + " m");
+  }
+  for (int attempt = 0; attempt < 1000; ++attempt) {
+    std::vector<double> w(n);
+    double sum = 0;
+    for (double& x : w) sum += (x = rng.uniform(lo, hi));
+    bool ok = true;
+    for (double& x : w) {
+      x *= length / sum;
+      ok = ok && x >= lo - kEps && x <= hi + kEps;
+    }
+    if (ok) return w;
+  }
+  std::vector<double> even(n, length / n);  // the bounds admit it (checked above)
+  return even;
+}
+
+struct FloorLayout {
+  std::vector<RoomSpec> rooms;
+  std::vector<DoorSpec> doors;
+};
+
+double stairwellLength(double floor_height) {
+  const int steps = static_cast<int>(std::ceil(floor_height / kStepRise));
+  return 2 * kStairLanding + steps * 0.28;
+}
+
+FloorLayout generateFloor(const LayoutSpec& l, int floor, bool with_stairs, double stair_length, double wall,
+                          double door_width, Rng& rng) {
+  FloorLayout out;
+  const std::string prefix = "f" + std::to_string(floor) + ".";
+  const std::string where = "floors[" + std::to_string(floor) + "].generate";
+  const double y0 = l.depth[0], y1 = l.depth[0] + l.corridor_width, y2 = y1 + l.depth[1];
+  out.rooms.push_back({prefix + "corridor", RoomType::Corridor, {0, y0, l.length, y1}});
+  int number = 1;
+  for (int side = 0; side < 2; ++side) {
+    const double usable = l.length - (side == 1 && with_stairs ? stair_length : 0.0);
+    if (usable <= 0) throw InvalidArgument(where + ": the building is too short for its stairwell");
+    const auto widths = partition(usable, l.rooms[side], l.room_width[0], l.room_width[1], rng, where);
+    double x = 0;
+    std::string previous;
+    for (double w : widths) {
+      const Rect r = side == 0 ? Rect{x, 0, x + w, y0} : Rect{x, y1, x + w, y2};
+      const std::string name = prefix + "r" + std::to_string(number++);
+      out.rooms.push_back({name, RoomType::Room, r});
+      const double margin = door_width / 2 + wall + 0.2;
+      if (w < 2 * margin) throw InvalidArgument(where + ": room " + name + " is too narrow for a door");
+      out.doors.push_back({name, prefix + "corridor", rng.uniform(margin, w - margin), door_width});
+      const double depth = side == 0 ? y0 : l.depth[1];
+      if (!previous.empty() && rng.uniform() < l.inner_door_probability && depth > 2 * margin) {
+        out.doors.push_back({previous, name, rng.uniform(margin, depth - margin), door_width});
+      }
+      previous = name;
+      x += w;
+    }
+  }
+  if (with_stairs) {
+    out.rooms.push_back({prefix + "stairs", RoomType::Stairs, {l.length - stair_length, y1, l.length, y2}});
+  }
+  return out;
+}
+
+// Adds the stairwell's door on a floor: at the near (west) end on even floors, the far end on odd ones, into the
+// room beside the stairwell's long side at that end.
+void addStairDoor(const Rect& stairs, int floor, double door_width, std::vector<RoomSpec>& rooms,
+                  std::vector<DoorSpec>& doors) {
+  const std::string& stair_name = rooms.back().name;
+  const double end_x = floor % 2 == 0 ? stairs.min_x + kStairLanding / 2 : stairs.max_x - kStairLanding / 2;
+  for (const RoomSpec& r : rooms) {
+    if (r.type == RoomType::Stairs) continue;
+    const SharedWall w = sharedWall(stairs, r.rect);
+    if (w.exists && w.along_x && end_x - door_width / 2 >= w.begin && end_x + door_width / 2 <= w.end) {
+      doors.push_back({r.name, stair_name, end_x - w.begin, door_width});
+      return;
+    }
+  }
+  throw InvalidArgument("building.stairs: on floor " + std::to_string(floor) +
+                        " no room shares the stairwell's long wall at its " + (floor % 2 == 0 ? "west" : "east") +
+                        " end, where the stairs arrive");
+}
+
+// Builds, per wall line, the pieces left after cutting the doors, as solids; and the lintels above doors.
+void addWalls(World& w, int floor, const std::vector<int>& room_ids) {
+  const FloorInfo& f = w.floors[floor];
+  const double t = w.wall_thickness;
+  // Lines keyed by (along_x, coordinate in mm); values are covered intervals.
+  std::map<std::pair<bool, long>, std::vector<std::pair<double, double>>> lines;
+  auto key = [](bool along_x, double c) { return std::make_pair(along_x, std::lround(c * 1000)); };
+  for (int id : room_ids) {
+    const Rect& r = w.rooms[id].rect;
+    lines[key(true, r.min_y)].push_back({r.min_x, r.max_x});
+    lines[key(true, r.max_y)].push_back({r.min_x, r.max_x});
+    lines[key(false, r.min_x)].push_back({r.min_y, r.max_y});
+    lines[key(false, r.max_x)].push_back({r.min_y, r.max_y});
+  }
+  for (auto& [k, intervals] : lines) {
+    const bool along_x = k.first;
+    const double c = k.second / 1000.0;
+    std::sort(intervals.begin(), intervals.end());
+    std::vector<std::pair<double, double>> merged;
+    for (const auto& iv : intervals) {
+      if (!merged.empty() && iv.first <= merged.back().second + kEps) merged.back().second = std::max(merged.back().second, iv.second);
+      else merged.push_back(iv);
+    }
+    std::vector<std::pair<double, double>> gaps;
+    for (const Door& d : w.doors) {
+      if (d.floor != floor || d.wall_along_x != along_x) continue;
+      const double dc = along_x ? d.center.y() : d.center.x();
+      if (std::abs(dc - c) > kEps) continue;
+      const double s = along_x ? d.center.x() : d.center.y();
+      gaps.push_back({s - d.width / 2, s + d.width / 2});
+    }
+    std::sort(gaps.begin(), gaps.end());
+    for (const auto& [a, b] : merged) {
+      // Pieces of [a, b] outside the gaps; ends that are not door jambs extend by t/2 to close the corners.
+      double start = a - t / 2;
+      for (const auto& [g0, g1] : gaps) {
+        if (g1 <= a || g0 >= b) continue;
+        if (g0 - start > kEps) {
+          Solid s;
+          s.kind = SurfaceKind::Wall;
+          s.floor = floor;
+          s.box = along_x ? Box{{start, c - t / 2, f.elevation}, {g0, c + t / 2, f.ceiling_z}}
+                          : Box{{c - t / 2, start, f.elevation}, {c + t / 2, g0, f.ceiling_z}};
+          w.solids.push_back(s);
+        }
+        Solid lintel;
+        lintel.kind = SurfaceKind::Wall;
+        lintel.floor = floor;
+        const double top = f.elevation + w.door_height;
+        lintel.box = along_x ? Box{{g0, c - t / 2, top}, {g1, c + t / 2, f.ceiling_z}}
+                             : Box{{c - t / 2, g0, top}, {c + t / 2, g1, f.ceiling_z}};
+        if (f.ceiling_z - top > kEps) w.solids.push_back(lintel);
+        start = g1;
+      }
+      const double stop = b + t / 2;
+      if (stop - start > kEps) {
+        Solid s;
+        s.kind = SurfaceKind::Wall;
+        s.floor = floor;
+        s.box = along_x ? Box{{start, c - t / 2, f.elevation}, {stop, c + t / 2, f.ceiling_z}}
+                        : Box{{c - t / 2, start, f.elevation}, {c + t / 2, stop, f.ceiling_z}};
+        w.solids.push_back(s);
+      }
+    }
+  }
+}
+
+// The floor's rectangle minus a hole, as up to four rectangles.
+std::vector<Rect> subtract(const Rect& outer, const Rect& hole) {
+  if (!interiorsOverlap(outer, hole)) return {outer};
+  std::vector<Rect> out;
+  const Rect h{std::max(outer.min_x, hole.min_x), std::max(outer.min_y, hole.min_y), std::min(outer.max_x, hole.max_x),
+               std::min(outer.max_y, hole.max_y)};
+  if (h.min_y > outer.min_y + kEps) out.push_back({outer.min_x, outer.min_y, outer.max_x, h.min_y});
+  if (outer.max_y > h.max_y + kEps) out.push_back({outer.min_x, h.max_y, outer.max_x, outer.max_y});
+  if (h.min_x > outer.min_x + kEps) out.push_back({outer.min_x, h.min_y, h.min_x, h.max_y});
+  if (outer.max_x > h.max_x + kEps) out.push_back({h.max_x, h.min_y, outer.max_x, h.max_y});
+  return out;
+}
+
+void addSlab(World& w, int floor, const Rect& footprint, double z_top, const std::vector<Rect>& holes) {
+  std::vector<Rect> pieces{footprint};
+  for (const Rect& hole : holes) {
+    std::vector<Rect> next;
+    for (const Rect& p : pieces) {
+      for (const Rect& q : subtract(p, hole)) next.push_back(q);
+    }
+    pieces = next;
+  }
+  for (const Rect& p : pieces) {
+    Solid s;
+    s.kind = SurfaceKind::Floor;
+    s.floor = floor;
+    s.box = Box{{p.min_x, p.min_y, z_top - w.slab_thickness}, {p.max_x, p.max_y, z_top}};
+    w.solids.push_back(s);
+  }
+}
+
+// Flight k climbs from floor k to k + 1 in lane k % 2 of the stairwell: even flights go east, odd ones west.
+void addStairs(World& w, int floor, int stairwell) {
+  const Rect& r = w.rooms[stairwell].rect;
+  const FloorInfo& f = w.floors[floor];
+  const double t = w.wall_thickness;
+  const int lane = floor % 2;
+  const double y_lo = r.min_y + t / 2 + lane * kStairLaneWidth, y_hi = y_lo + kStairLaneWidth;
+  const double x0 = r.min_x + kStairLanding, x1 = r.max_x - kStairLanding;
+  const int steps = static_cast<int>(std::ceil(f.height / kStepRise));
+  const double rise = f.height / steps, run = (x1 - x0) / steps;
+  for (int s = 0; s < steps; ++s) {
+    Solid step;
+    step.kind = SurfaceKind::Stairs;
+    step.floor = floor;
+    const double a = lane == 0 ? x0 + s * run : x1 - (s + 1) * run;
+    step.box = Box{{a, y_lo, f.elevation}, {a + run, y_hi, f.elevation + (s + 1) * rise}};
+    if (s + 1 < steps) w.solids.push_back(step);  // the last step is the upper floor's landing
+  }
+  StairFlight flight;
+  flight.floor = floor;
+  flight.stairwell = stairwell;
+  const double yc = 0.5 * (y_lo + y_hi);
+  flight.start = lane == 0 ? Vector2(x0, yc) : Vector2(x1, yc);
+  flight.end = lane == 0 ? Vector2(x1, yc) : Vector2(x0, yc);
+  flight.width = kStairLaneWidth;
+  w.flights.push_back(flight);
+}
+
+void validateRooms(const std::vector<RoomSpec>& rooms, int floor) {
+  const std::string where = "floors[" + std::to_string(floor) + "].rooms";
+  for (std::size_t i = 0; i < rooms.size(); ++i) {
+    for (std::size_t j = i + 1; j < rooms.size(); ++j) {
+      if (rooms[i].name == rooms[j].name) throw InvalidArgument(where + ": two rooms are named '" + rooms[i].name + "'");
+      if (interiorsOverlap(rooms[i].rect, rooms[j].rect)) {
+        throw InvalidArgument(where + ": room '" + rooms[i].name + "' " + describe(rooms[i].rect) + " overlaps room '" +
+                              rooms[j].name + "' " + describe(rooms[j].rect));
+      }
+    }
+  }
+}
+
+Door makeDoor(const DoorSpec& d, const std::map<std::string, int>& ids, const World& w, int floor, std::size_t index) {
+  const std::string where = "floors[" + std::to_string(floor) + "].doors[" + std::to_string(index) + "]";
+  for (const std::string& name : {d.room_a, d.room_b}) {
+    if (!ids.count(name)) throw InvalidArgument(where + ".rooms: no room named '" + name + "' on this floor");
+  }
+  const int a = ids.at(d.room_a), b = ids.at(d.room_b);
+  const SharedWall s = sharedWall(w.rooms[a].rect, w.rooms[b].rect);
+  if (!s.exists) throw InvalidArgument(where + ": rooms '" + d.room_a + "' and '" + d.room_b + "' share no wall");
+  const double usable = s.length() - 2 * w.wall_thickness;
+  if (d.width > usable) {
+    std::ostringstream os;
+    os << where << ".width: " << d.width << " m is wider than the wall between '" << d.room_a << "' and '" << d.room_b
+       << "' allows (" << usable << " m)";
+    throw InvalidArgument(os.str());
+  }
+  const double at = d.at < 0 ? s.length() / 2 : d.at;
+  if (at - d.width / 2 < w.wall_thickness - kEps || at + d.width / 2 > s.length() - w.wall_thickness + kEps) {
+    throw InvalidArgument(where + ".at: the door does not fit in the wall at " + std::to_string(at) + " m");
+  }
+  Door door;
+  door.floor = floor;
+  door.room_a = a;
+  door.room_b = b;
+  door.wall_along_x = s.along_x;
+  door.width = d.width;
+  door.center = s.along_x ? Vector2(s.begin + at, s.coordinate) : Vector2(s.coordinate, s.begin + at);
+  return door;
+}
+
+// One gt plane per distinct (floor, orientation, offset); rooms record the planes of their four faces.
+void addPlanes(World& w) {
+  std::map<std::tuple<int, int, long>, int> index;  // (floor, axis*2+sign, offset in mm)
+  auto plane = [&](int floor, SurfaceKind kind, int axis, int sign, double offset) {
+    const auto k = std::make_tuple(floor, axis * 2 + (sign > 0), std::lround(offset * 1000));
+    auto it = index.find(k);
+    if (it != index.end()) return it->second;
+    Vector3 n = Vector3::Zero();
+    n[axis] = sign;
+    PlaneInfo p;
+    p.id = static_cast<int>(w.planes.size());
+    p.floor = floor;
+    p.kind = kind;
+    p.plane = Plane3(n, -sign * offset);
+    w.planes.push_back(p);
+    index.emplace(k, p.id);
+    return p.id;
+  };
+  const double h = w.wall_thickness / 2;
+  for (Room& r : w.rooms) {
+    r.walls = {plane(r.floor, SurfaceKind::Wall, 0, +1, r.rect.min_x + h), plane(r.floor, SurfaceKind::Wall, 0, -1, r.rect.max_x - h),
+               plane(r.floor, SurfaceKind::Wall, 1, +1, r.rect.min_y + h), plane(r.floor, SurfaceKind::Wall, 1, -1, r.rect.max_y - h)};
+    for (int id : r.walls) w.planes[id].rooms.push_back(r.id);
+  }
+  for (const FloorInfo& f : w.floors) {
+    plane(f.index, SurfaceKind::Floor, 2, +1, f.elevation);
+    plane(f.index, SurfaceKind::Ceiling, 2, -1, f.ceiling_z);
+  }
+}
+
+}  // namespace
+
+const std::vector<std::string>& classNames() {
+  static const std::vector<std::string> names{"chair", "table", "sofa", "bed", "monitor", "plant", "cabinet", "person"};
+  return names;
+}
+
+int classIndex(const std::string& name) {
+  const auto& names = classNames();
+  const auto it = std::find(names.begin(), names.end(), name);
+  return it == names.end() ? -1 : static_cast<int>(it - names.begin());
+}
+
+const char* toString(SurfaceKind kind) {
+  switch (kind) {
+    case SurfaceKind::Floor: return "floor";
+    case SurfaceKind::Ceiling: return "ceiling";
+    case SurfaceKind::Object: return "object";
+    case SurfaceKind::Person: return "person";
+    case SurfaceKind::Stairs: return "stairs";
+    case SurfaceKind::Wall: break;
+  }
+  return "wall";
+}
+
+Box Person::boxAt(double t, double floor_z) const {
+  // Ping-pong along the polyline: position s in [0, 2L).
+  double length = 0;
+  for (std::size_t i = 1; i < path.size(); ++i) length += (path[i] - path[i - 1]).norm();
+  Vector2 p = path.front();
+  if (length > 0) {
+    double s = std::fmod(phase + speed * t, 2 * length);
+    if (s > length) s = 2 * length - s;
+    for (std::size_t i = 1; i < path.size(); ++i) {
+      const double seg = (path[i] - path[i - 1]).norm();
+      if (s <= seg || i + 1 == path.size()) {
+        p = path[i - 1] + (path[i] - path[i - 1]) * (seg > 0 ? std::min(s / seg, 1.0) : 0.0);
+        break;
+      }
+      s -= seg;
+    }
+  }
+  const Vector3 half(size.x() / 2, size.y() / 2, 0);
+  return Box{Vector3(p.x(), p.y(), floor_z) - half, Vector3(p.x(), p.y(), floor_z + size.z()) + half};
+}
+
+int World::stairwell(int floor) const {
+  for (const Room& r : rooms) {
+    if (r.floor == floor && r.type == RoomType::Stairs) return r.id;
+  }
+  return -1;
+}
+
+std::vector<std::vector<int>> World::doorsOfRoom() const {
+  std::vector<std::vector<int>> out(rooms.size());
+  for (std::size_t d = 0; d < doors.size(); ++d) {
+    out[doors[d].room_a].push_back(static_cast<int>(d));
+    out[doors[d].room_b].push_back(static_cast<int>(d));
+  }
+  return out;
+}
+
+World buildWorld(const SceneDescription& scene, Rng& rng) {
+  World w;
+  w.name = scene.name;
+  const BuildingSpec& b = scene.building;
+  w.T_world_building = SE3(SO3::exp(Vector3(0, 0, b.yaw_deg * M_PI / 180)), Vector3(b.origin[0], b.origin[1], b.origin[2]));
+  w.wall_thickness = b.wall_thickness;
+  w.slab_thickness = b.slab_thickness;
+  w.door_height = b.door_height;
+  const int floors = static_cast<int>(scene.floors.size());
+  double z = 0;
+  for (int k = 0; k < floors; ++k) {
+    const FloorSpec& f = scene.floors[k];
+    if (f.height < b.door_height + b.slab_thickness) {
+      throw InvalidArgument("floors[" + std::to_string(k) + "].height: " + std::to_string(f.height) +
+                            " m leaves no room for doors of " + std::to_string(b.door_height) + " m under a slab");
+    }
+    w.floors.push_back({k, z, f.height, z + f.height - b.slab_thickness});
+    z += f.height;
+  }
+  const bool multi = floors > 1;
+  const double stair_length = stairwellLength(scene.floors.front().height);
+  Rect footprint{1e300, 1e300, -1e300, -1e300};
+  std::optional<Rect> stairs_rect;
+  for (int k = 0; k < floors; ++k) {
+    const FloorSpec& f = scene.floors[k];
+    FloorLayout layout;
+    if (f.generate) {
+      layout = generateFloor(*f.generate, k, multi, stair_length, b.wall_thickness, b.default_door_width, rng);
+    } else {
+      layout.rooms = f.rooms;
+      layout.doors = f.doors;
+      if (multi) {
+        if (!b.stairs) throw InvalidArgument("building.stairs: a building of several floors with explicit rooms needs a stairwell");
+        layout.rooms.push_back({"f" + std::to_string(k) + ".stairs", RoomType::Stairs, *b.stairs});
+      }
+    }
+    validateRooms(layout.rooms, k);
+    if (multi) {
+      const Rect& s = layout.rooms.back().rect;
+      if (stairs_rect && (std::abs(s.min_x - stairs_rect->min_x) > kEps || std::abs(s.max_x - stairs_rect->max_x) > kEps ||
+                          std::abs(s.min_y - stairs_rect->min_y) > kEps)) {
+        throw InvalidArgument("floors[" + std::to_string(k) + "]: the stairwell must stand on the one below it");
+      }
+      if (s.width() < stair_length - kEps || s.depth() < 2 * kStairLaneWidth + b.wall_thickness) {
+        throw InvalidArgument("building.stairs: the stairwell " + describe(s) + " must be at least " +
+                              std::to_string(stair_length) + " m long and " +
+                              std::to_string(2 * kStairLaneWidth + b.wall_thickness) + " m deep");
+      }
+      stairs_rect = s;
+      addStairDoor(s, k, b.default_door_width, layout.rooms, layout.doors);
+    }
+    std::map<std::string, int> ids;
+    std::vector<int> floor_rooms;
+    for (const RoomSpec& spec : layout.rooms) {
+      Room r;
+      r.id = static_cast<int>(w.rooms.size());
+      r.name = spec.name;
+      r.type = spec.type;
+      r.floor = k;
+      r.rect = spec.rect;
+      ids[r.name] = r.id;
+      floor_rooms.push_back(r.id);
+      w.rooms.push_back(r);
+      footprint = {std::min(footprint.min_x, r.rect.min_x), std::min(footprint.min_y, r.rect.min_y),
+                   std::max(footprint.max_x, r.rect.max_x), std::max(footprint.max_y, r.rect.max_y)};
+    }
+    for (std::size_t i = 0; i < layout.doors.size(); ++i) w.doors.push_back(makeDoor(layout.doors[i], ids, w, k, i));
+    addWalls(w, k, floor_rooms);
+  }
+  const double t = b.wall_thickness;
+  const Rect slab{footprint.min_x - t / 2, footprint.min_y - t / 2, footprint.max_x + t / 2, footprint.max_y + t / 2};
+  for (int k = 0; k < floors; ++k) {
+    std::vector<Rect> holes;
+    if (k > 0 && stairs_rect) {
+      holes.push_back({stairs_rect->min_x + kStairLanding, stairs_rect->min_y, stairs_rect->max_x - kStairLanding,
+                       stairs_rect->max_y});
+    }
+    addSlab(w, k, slab, w.floors[k].elevation, holes);
+  }
+  addSlab(w, floors - 1, slab, w.floors.back().ceiling_z + b.slab_thickness, {});
+  w.solids.back().kind = SurfaceKind::Ceiling;  // the roof
+  for (int k = 0; k + 1 < floors; ++k) addStairs(w, k, w.stairwell(k));
+  addPlanes(w);
+  return w;
+}
+
+}  // namespace strata::sim
