@@ -25,6 +25,9 @@ strata_add_test(graph_tests unit
 strata_add_test(io_tests unit
   SOURCES io/g2o_test.cpp
   LIBS strata::io)
+strata_add_test(sim_tests unit
+  SOURCES sim/scene_test.cpp sim/simulation_test.cpp sim/dataset_io_test.cpp sim/metrics_test.cpp
+  LIBS strata::sim)
 strata_add_test(data_tests data
   SOURCES data/certified_optimum_test.cpp data/g2o_round_trip_test.cpp
   LIBS strata::io)
@@ -35,6 +38,13 @@ if(TARGET strata)
            COMMAND ${CMAKE_COMMAND} -DSTRATA=$<TARGET_FILE:strata> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/optimize_cli_test.cmake)
   set_tests_properties(cli.optimize_synthetic_json PROPERTIES LABELS unit)
+endif()
+
+if(TARGET strata)
+  add_test(NAME cli.simulate_small_render
+           COMMAND ${CMAKE_COMMAND} -DSTRATA=$<TARGET_FILE:strata> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_sim
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulate_cli_test.cmake)
+  set_tests_properties(cli.simulate_small_render PROPERTIES LABELS unit)
 endif()
 
 # Installing Strata and building a small consumer project against the install tree.

@@ -1,6 +1,7 @@
 #include "strata/core/so3.h"
 
 #include <cmath>
+#include <limits>
 #include <ostream>
 
 #include <Eigen/SVD>
@@ -16,9 +17,11 @@ constexpr double kSmallAngle = 1e-5;
 }  // namespace
 
 SO3 SO3::fromQuaternion(const Quaternion& q) {
-  const double norm = q.norm();
-  if (!std::isfinite(norm) || norm < 1e-12) throw InvalidArgument("quaternion is zero, NaN or infinite");
-  return SO3(Quaternion(q.coeffs() / norm), Unchecked{});
+  const double squared = q.squaredNorm();
+  if (!std::isfinite(squared) || squared < 1e-24) throw InvalidArgument("quaternion is zero, NaN or infinite");
+  // Already unit to machine precision: keep the bits, so that normalizing twice changes nothing (exact round trips).
+  if (std::abs(squared - 1.0) <= 4 * std::numeric_limits<double>::epsilon()) return SO3(q, Unchecked{});
+  return SO3(Quaternion(q.coeffs() / std::sqrt(squared)), Unchecked{});
 }
 
 SO3 SO3::fromMatrix(const Matrix3& M) {

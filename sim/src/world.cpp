@@ -152,18 +152,24 @@ void addWalls(World& w, int floor, const std::vector<int>& room_ids) {
   const FloorInfo& f = w.floors[floor];
   const double t = w.wall_thickness;
   // Lines keyed by (along_x, coordinate in mm); values are covered intervals.
-  std::map<std::pair<bool, long>, std::vector<std::pair<double, double>>> lines;
-  auto key = [](bool along_x, double c) { return std::make_pair(along_x, std::lround(c * 1000)); };
+  // The key rounds to mm to group edges; the exact coordinate of the line is kept beside it.
+  std::map<std::pair<bool, long>, std::pair<double, std::vector<std::pair<double, double>>>> lines;
+  auto add = [&](bool along_x, double c, double a, double b) {
+    auto& line = lines[std::make_pair(along_x, std::lround(c * 1000))];
+    if (line.second.empty()) line.first = c;
+    line.second.push_back({a, b});
+  };
   for (int id : room_ids) {
     const Rect& r = w.rooms[id].rect;
-    lines[key(true, r.min_y)].push_back({r.min_x, r.max_x});
-    lines[key(true, r.max_y)].push_back({r.min_x, r.max_x});
-    lines[key(false, r.min_x)].push_back({r.min_y, r.max_y});
-    lines[key(false, r.max_x)].push_back({r.min_y, r.max_y});
+    add(true, r.min_y, r.min_x, r.max_x);
+    add(true, r.max_y, r.min_x, r.max_x);
+    add(false, r.min_x, r.min_y, r.max_y);
+    add(false, r.max_x, r.min_y, r.max_y);
   }
-  for (auto& [k, intervals] : lines) {
+  for (auto& [k, line] : lines) {
     const bool along_x = k.first;
-    const double c = k.second / 1000.0;
+    const double c = line.first;
+    auto& intervals = line.second;
     std::sort(intervals.begin(), intervals.end());
     std::vector<std::pair<double, double>> merged;
     for (const auto& iv : intervals) {

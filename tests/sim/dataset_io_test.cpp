@@ -1,0 +1,139 @@
+// Datasets on disk: the same scene and seed give the same bytes; the reader gives back exactly what was written.
+#include <dirent.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "strata/core/errors.h"
+#include "strata/sim/dataset.h"
+#include "strata/sim/simulator.h"
+
+namespace strata::sim {
+namespace {
+
+std::string temporaryDirectory(const std::string& name) {
+  return ::testing::TempDir() + "/strata_sim_" + std::to_string(::getpid()) + "_" + name;
+}
+
+std::vector<std::string> listFiles(const std::string& dir, const std::string& prefix = "") {
+  std::vector<std::string> out;
+  DIR* d = ::opendir(dir.c_str());
+  if (!d) return out;
+  while (dirent* e = ::readdir(d)) {
+    const std::string name = e->d_name;
+    if (name == "." || name == "..") continue;
+    const std::string path = dir + "/" + name;
+    if (e->d_type == DT_DIR) {
+      for (const auto& f : listFiles(path, prefix + name + "/")) out.push_back(f);
+    } else {
+      out.push_back(prefix + name);
+    }
+  }
+  ::closedir(d);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// True when both directories hold the same files with the same bytes.
+bool sameTree(const std::string& a, const std::string& b) {
+  const auto fa = listFiles(a), fb = listFiles(b);
+  if (fa != fb || fa.empty()) return false;
+  for (const auto& f : fa) {
+    if (slurp(a + "/" + f) != slurp(b + "/" + f)) return false;
+  }
+  return true;
+}
+
+SceneDescription small(std::uint64_t seed) {
+  SceneDescription s = parseScene(builtinSceneYaml("small"), "small");
+  s.seed = seed;
+  s.people.count = 2;
+  return s;
+}
+
+}  // namespace
+
+TEST(DatasetIo, SameSceneAndSeedGiveIdenticalBytesAndOtherSeedsDiffer) {
+  const std::string a = temporaryDirectory("a"), b = temporaryDirectory("b"), c = temporaryDirectory("c");
+  writeDataset(a, simulate(small(5)).dataset);
+  writeDataset(b, simulate(small(5)).dataset);
+  writeDataset(c, simulate(small(6)).dataset);
+  EXPECT_TRUE(sameTree(a, b));
+  EXPECT_NE(slurp(a + "/groundtruth/world.json"), slurp(c + "/groundtruth/world.json"));
+  EXPECT_NE(slurp(a + "/features.bin"), slurp(c + "/features.bin"));
+}
+
+TEST(DatasetIo, ReaderGivesBackExactlyWhatWasWritten) {
+  const Dataset original = simulate(small(3)).dataset;
+  const std::string a = temporaryDirectory("rt_a"), b = temporaryDirectory("rt_b");
+  writeDataset(a, original);
+  const Dataset read = readDataset(a);
+  writeDataset(b, read);
+  EXPECT_TRUE(sameTree(a, b));
+  // And field by field, where it matters most.
+  ASSERT_EQ(read.timestamps, original.timestamps);
+  ASSERT_EQ(read.features.size(), original.features.size());
+  for (std::size_t i = 0; i < read.features.size(); i += 97) {
+    EXPECT_EQ(read.features[i].descriptor, original.features[i].descriptor);
+    EXPECT_EQ(read.features[i].u, original.features[i].u);
+    EXPECT_EQ(read.features[i].landmark, original.features[i].landmark);
+  }
+  ASSERT_EQ(read.scans.size(), original.scans.size());
+  EXPECT_EQ(read.scans[10].points, original.scans[10].points);
+  EXPECT_EQ(read.scans[10].instances, original.scans[10].instances);
+  for (std::size_t k = 0; k < read.odometry.size(); ++k) {
+    EXPECT_EQ(read.odometry[k].translation(), original.odometry[k].translation());
+    EXPECT_EQ(read.odometry[k].rotation().quaternion().coeffs(), original.odometry[k].rotation().quaternion().coeffs());
+  }
+  ASSERT_TRUE(read.truth);
+  EXPECT_EQ(read.truth->revisits, original.truth->revisits);
+  EXPECT_EQ(read.truth->planes.size(), original.truth->planes.size());
+  EXPECT_EQ(read.truth->planes[3].d, original.truth->planes[3].d);
+  EXPECT_EQ(read.detections.size(), original.detections.size());
+  EXPECT_EQ(read.detections[0].probabilities, original.detections[0].probabilities);
+}
+
+TEST(DatasetIo, RecordingsWithoutGroundTruthRead) {
+  Dataset d = simulate(small(2)).dataset;
+  d.truth.reset();
+  const std::string dir = temporaryDirectory("no_truth");
+  writeDataset(dir, d);
+  const Dataset read = readDataset(dir);
+  EXPECT_FALSE(read.truth);
+  EXPECT_EQ(read.features.size(), d.features.size());
+}
+
+TEST(DatasetIo, DamagedFilesNameTheFileAndProblem) {
+  const std::string dir = temporaryDirectory("damaged");
+  writeDataset(dir, simulate(small(2)).dataset);
+  {
+    std::ofstream out(dir + "/odometry.tum", std::ios::app);
+    out << "12.5 1 2 3 0 0 0\n";
+  }
+  try {
+    readDataset(dir);
+    FAIL() << "expected a ParseError";
+  } catch (const ParseError& e) {
+    EXPECT_NE(std::string(e.what()).find("odometry.tum:"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("8 numbers"), std::string::npos) << e.what();
+  }
+  const std::string features = slurp(dir + "/features.bin");
+  {
+    std::ofstream out(dir + "/features.bin", std::ios::binary | std::ios::trunc);
+    out << features.substr(0, features.size() - 7);
+  }
+  EXPECT_THROW(readDataset(dir), ParseError);
+  EXPECT_THROW(readDataset(dir + "/missing"), IoError);
+}
+
+}  // namespace strata::sim
