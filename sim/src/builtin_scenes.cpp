@@ -43,21 +43,18 @@ floors:
 trajectory: {revisits: 1, keyframe_distance: 1.2, keyframe_angle_deg: 40}
 )";
 
-const char* kDynamic = R"(# dynamic: the office with people walking its corridors.
-name: dynamic
-seed: 7
-building: {yaw_deg: 20}
-floors:
-  - height: 3.0
-    generate: {length: 34, corridor_width: 2.2, depth: [5.5, 5.0], rooms: [4, 4], room_width: [3.5, 9], inner_doors: 0.3}
-  - height: 3.0
-    generate: {length: 34, corridor_width: 2.2, depth: [5.5, 5.0], rooms: [4, 4], room_width: [3.5, 9], inner_doors: 0.3}
-people: {count: 6, speed: 1.0}
-trajectory: {revisits: 2}
-)";
+// dynamic: the office, with people walking its corridors.
+std::string dynamicScene() {
+  std::string yaml = kOffice;
+  const std::string from = "name: office";
+  yaml.replace(yaml.find(from), from.size(), "name: dynamic");
+  yaml.replace(0, yaml.find('\n'), "# dynamic: the office with six people walking its corridors.");
+  return yaml + "people: {count: 6, speed: 1.0}\n";
+}
 
-const std::map<std::string, const char*>& scenes() {
-  static const std::map<std::string, const char*> s{{"small", kSmall}, {"office", kOffice}, {"tower", kTower}, {"dynamic", kDynamic}};
+const std::map<std::string, std::string>& scenes() {
+  static const std::map<std::string, std::string> s{
+      {"small", kSmall}, {"office", kOffice}, {"tower", kTower}, {"dynamic", dynamicScene()}};
   return s;
 }
 

@@ -103,6 +103,26 @@ class JsonReader {
   std::size_t line_;
 };
 
+// Calls f(reader, object) for each non-empty line of a JSON-lines file.
+template <class F>
+void forEachJsonLine(const std::string& path, F f) {
+  std::istringstream in(slurp(path));
+  std::string line;
+  std::size_t number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.empty()) continue;
+    JsonReader r(path, number);
+    json j;
+    try {
+      j = json::parse(line);
+    } catch (const json::parse_error& e) {
+      r.fail(std::string("not valid JSON: ") + e.what());
+    }
+    f(r, j);
+  }
+}
+
 // ---------------------------------------------------------------- TUM trajectories
 std::string tum(const std::vector<double>& stamps, const std::vector<SE3>& poses) {
   std::string out = "# timestamp tx ty tz qx qy qz qw\n";
@@ -265,20 +285,8 @@ std::string detectionsText(const std::vector<Detection>& detections) {
 }
 
 std::vector<Detection> readDetections(const std::string& path, std::size_t keyframes, std::size_t classes) {
-  std::istringstream in(slurp(path));
   std::vector<Detection> out;
-  std::string line;
-  std::size_t number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    if (line.empty()) continue;
-    JsonReader r(path, number);
-    json j;
-    try {
-      j = json::parse(line);
-    } catch (const json::parse_error& e) {
-      r.fail(std::string("not valid JSON: ") + e.what());
-    }
+  forEachJsonLine(path, [&](const JsonReader& r, const json& j) {
     Detection d;
     d.keyframe = r.get<std::uint32_t>(j, "keyframe");
     if (d.keyframe >= keyframes) r.fail("keyframe " + std::to_string(d.keyframe) + " does not exist");
@@ -289,7 +297,7 @@ std::vector<Detection> readDetections(const std::string& path, std::size_t keyfr
     d.object = r.get<std::int32_t>(j, "object");
     d.person = r.get<std::int32_t>(j, "person");
     out.push_back(d);
-  }
+  });
   return out;
 }
 
@@ -420,26 +428,14 @@ GroundTruth readTruth(const std::string& dir) {
     g.people.push_back(p);
   }
   // Landmarks: one JSON object per line.
-  const std::string landmarks_path = dir + "/landmarks.jsonl";
-  std::istringstream in(slurp(landmarks_path));
+  forEachJsonLine(dir + "/landmarks.jsonl", [&](const JsonReader& lr, const json& x) {
+    g.landmarks.push_back({lr.get<std::int64_t>(x, "id"), lr.vector3(x, "position"), lr.get<std::int32_t>(x, "person")});
+  });
+  std::vector<double> stamps;
   std::string line;
   std::size_t number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    if (line.empty()) continue;
-    JsonReader lr(landmarks_path, number);
-    json x;
-    try {
-      x = json::parse(line);
-    } catch (const json::parse_error& e) {
-      lr.fail(std::string("not valid JSON: ") + e.what());
-    }
-    g.landmarks.push_back({lr.get<std::int64_t>(x, "id"), lr.vector3(x, "position"), lr.get<std::int32_t>(x, "person")});
-  }
-  std::vector<double> stamps;
   readTum(dir + "/poses.tum", &stamps, &g.poses);
   std::istringstream rv(slurp(dir + "/revisits.txt"));
-  number = 0;
   while (std::getline(rv, line)) {
     ++number;
     if (line.empty() || line[0] == '#') continue;

@@ -185,37 +185,25 @@ void addWalls(World& w, int floor, const std::vector<int>& room_ids) {
       gaps.push_back({s - d.width / 2, s + d.width / 2});
     }
     std::sort(gaps.begin(), gaps.end());
+    // A wall box on this line from s0 to s1 along it, between heights z0 and z1.
+    auto piece = [&](double s0, double s1, double z0, double z1) {
+      if (s1 - s0 <= kEps || z1 - z0 <= kEps) return;
+      Solid s;
+      s.kind = SurfaceKind::Wall;
+      s.floor = floor;
+      s.box = along_x ? Box{{s0, c - t / 2, z0}, {s1, c + t / 2, z1}} : Box{{c - t / 2, s0, z0}, {c + t / 2, s1, z1}};
+      w.solids.push_back(s);
+    };
     for (const auto& [a, b] : merged) {
       // Pieces of [a, b] outside the gaps; ends that are not door jambs extend by t/2 to close the corners.
       double start = a - t / 2;
       for (const auto& [g0, g1] : gaps) {
         if (g1 <= a || g0 >= b) continue;
-        if (g0 - start > kEps) {
-          Solid s;
-          s.kind = SurfaceKind::Wall;
-          s.floor = floor;
-          s.box = along_x ? Box{{start, c - t / 2, f.elevation}, {g0, c + t / 2, f.ceiling_z}}
-                          : Box{{c - t / 2, start, f.elevation}, {c + t / 2, g0, f.ceiling_z}};
-          w.solids.push_back(s);
-        }
-        Solid lintel;
-        lintel.kind = SurfaceKind::Wall;
-        lintel.floor = floor;
-        const double top = f.elevation + w.door_height;
-        lintel.box = along_x ? Box{{g0, c - t / 2, top}, {g1, c + t / 2, f.ceiling_z}}
-                             : Box{{c - t / 2, g0, top}, {c + t / 2, g1, f.ceiling_z}};
-        if (f.ceiling_z - top > kEps) w.solids.push_back(lintel);
+        piece(start, g0, f.elevation, f.ceiling_z);
+        piece(g0, g1, f.elevation + w.door_height, f.ceiling_z);  // the lintel
         start = g1;
       }
-      const double stop = b + t / 2;
-      if (stop - start > kEps) {
-        Solid s;
-        s.kind = SurfaceKind::Wall;
-        s.floor = floor;
-        s.box = along_x ? Box{{start, c - t / 2, f.elevation}, {stop, c + t / 2, f.ceiling_z}}
-                        : Box{{c - t / 2, start, f.elevation}, {c + t / 2, stop, f.ceiling_z}};
-        w.solids.push_back(s);
-      }
+      piece(start, b + t / 2, f.elevation, f.ceiling_z);
     }
   }
 }
