@@ -44,40 +44,47 @@ bool FactorCostFunction::Evaluate(double const* const* parameters, double* resid
   return true;
 }
 
-bool Pose3LiftedManifold::Plus(const double* x, const double* delta, double* x_plus_delta) const {
-  retract(VariableType::Pose3, x, delta, x_plus_delta);
+bool LiftedManifold::Plus(const double* x, const double* delta, double* x_plus_delta) const {
+  retract(type_, x, delta, x_plus_delta);
   return true;
 }
 
-bool Pose3LiftedManifold::PlusJacobian(const double*, double* jacobian) const {
-  Eigen::Map<Eigen::Matrix<double, 7, 6, Eigen::RowMajor>> J(jacobian);
+bool LiftedManifold::PlusJacobian(const double*, double* jacobian) const {
+  const int a = AmbientSize(), t = TangentSize();
+  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(jacobian, a, t);
   J.setZero();
-  J.topRows<6>().setIdentity();
+  J.topRows(t).setIdentity();
   return true;
 }
 
-bool Pose3LiftedManifold::RightMultiplyByPlusJacobian(const double*, int num_rows, const double* ambient_matrix,
-                                                      double* tangent_matrix) const {
-  for (int r = 0; r < num_rows; ++r) std::copy(ambient_matrix + 7 * r, ambient_matrix + 7 * r + 6, tangent_matrix + 6 * r);
+bool LiftedManifold::RightMultiplyByPlusJacobian(const double*, int num_rows, const double* ambient_matrix,
+                                                 double* tangent_matrix) const {
+  const int a = AmbientSize(), t = TangentSize();
+  for (int r = 0; r < num_rows; ++r) std::copy(ambient_matrix + a * r, ambient_matrix + a * r + t, tangent_matrix + t * r);
   return true;
 }
 
-bool Pose3LiftedManifold::Minus(const double* y, const double* x, double* y_minus_x) const {
-  const Vector6 xi = pose3FromParameters(x).between(pose3FromParameters(y)).log();
-  std::copy(xi.data(), xi.data() + 6, y_minus_x);
+bool LiftedManifold::Minus(const double* y, const double* x, double* y_minus_x) const {
+  localCoordinates(type_, x, y, y_minus_x);
   return true;
 }
 
-bool Pose3LiftedManifold::MinusJacobian(const double*, double* jacobian) const {
-  Eigen::Map<Eigen::Matrix<double, 6, 7, Eigen::RowMajor>> J(jacobian);
+bool LiftedManifold::MinusJacobian(const double*, double* jacobian) const {
+  const int a = AmbientSize(), t = TangentSize();
+  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(jacobian, t, a);
   J.setZero();
-  J.leftCols<6>().setIdentity();
+  J.leftCols(t).setIdentity();
   return true;
 }
 
 ceres::Manifold* manifoldFor(VariableType type) {
-  static Pose3LiftedManifold pose3;
-  return type == VariableType::Pose3 ? &pose3 : nullptr;
+  static LiftedManifold pose3(VariableType::Pose3), plane3(VariableType::Plane3);
+  switch (type) {
+    case VariableType::Pose3: return &pose3;
+    case VariableType::Plane3: return &plane3;
+    case VariableType::Pose2: break;
+  }
+  return nullptr;
 }
 
 ceres::LossFunction* makeLoss(const RobustLoss& loss) {

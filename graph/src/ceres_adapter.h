@@ -21,17 +21,21 @@ class FactorCostFunction final : public ceres::CostFunction {
   bool lifted_ = false;  // some variable has ambient size != tangent size
 };
 
-// The Pose3 retraction of variable.h, with the lifted PlusJacobian [I6; 0].
-class Pose3LiftedManifold final : public ceres::Manifold {
+// A variable type's retraction (variable.h) with the lifted PlusJacobian [I; 0].
+class LiftedManifold final : public ceres::Manifold {
  public:
-  int AmbientSize() const override { return 7; }
-  int TangentSize() const override { return 6; }
+  explicit LiftedManifold(VariableType type) : type_(type) {}
+  int AmbientSize() const override { return ambientSize(type_); }
+  int TangentSize() const override { return tangentSize(type_); }
   bool Plus(const double* x, const double* delta, double* x_plus_delta) const override;
   bool PlusJacobian(const double* x, double* jacobian) const override;
   bool RightMultiplyByPlusJacobian(const double* x, int num_rows, const double* ambient_matrix,
                                    double* tangent_matrix) const override;
   bool Minus(const double* y, const double* x, double* y_minus_x) const override;
   bool MinusJacobian(const double* x, double* jacobian) const override;
+
+ private:
+  VariableType type_;
 };
 
 // Shared, stateless manifold instance for a variable type (null for Euclidean types).

@@ -27,6 +27,12 @@ void FactorGraph::addPose3(Key key, const SE3& value) {
   insert(key, VariableType::Pose3, x);
 }
 
+void FactorGraph::addPlane3(Key key, const Plane3& value) {
+  double x[4];
+  toParameters(value, x);
+  insert(key, VariableType::Plane3, x);
+}
+
 std::vector<Key> FactorGraph::keys() const {
   std::vector<Key> out;
   out.reserve(variables_.size());
@@ -57,6 +63,15 @@ VariableType FactorGraph::type(Key key) const { return variable(key).type; }
 Pose2 FactorGraph::pose2(Key key) const { return pose2FromParameters(variableOfType(key, VariableType::Pose2).x.data()); }
 
 SE3 FactorGraph::pose3(Key key) const { return pose3FromParameters(variableOfType(key, VariableType::Pose3).x.data()); }
+
+Plane3 FactorGraph::plane3(Key key) const {
+  return plane3FromParameters(variableOfType(key, VariableType::Plane3).x.data());
+}
+
+void FactorGraph::setPlane3(Key key, const Plane3& value) {
+  variableOfType(key, VariableType::Plane3);
+  toParameters(value, variable(key).x.data());
+}
 
 void FactorGraph::setPose2(Key key, const Pose2& value) {
   variableOfType(key, VariableType::Pose2);

@@ -7,6 +7,7 @@
 #include "strata/core/errors.h"
 #include "strata/graph/between_factor.h"
 #include "strata/graph/optimizer.h"
+#include "strata/graph/pose_plane_factor.h"
 #include "strata/graph/prior_factor.h"
 
 namespace strata {
@@ -90,6 +91,45 @@ TEST(Optimizer, ReportsCostsAsTheGraphObjective) {
   EXPECT_NEAR(s.final_cost, g.objective(), 1e-12);
   EXPECT_LT(s.final_cost, 1e-14);
   EXPECT_TRUE(g.pose3(X(0)).isApprox(SE3(), 1e-6));
+}
+
+}  // namespace strata
+
+namespace strata {
+
+// A wall seen from several known keyframes: the plane variable moves on its manifold to the wall.
+TEST(Optimizer, RecoversAPlaneFromItsObservations) {
+  FactorGraph g;
+  const Plane3 wall(Vector3(1, 0.2, 0).normalized(), -4.0);
+  // Start 17 degrees and 0.5 m away.
+  g.addPlane3(P(0), wall.retract(Vector3(0.3, -0.05, 0.5)));
+  for (int i = 0; i < 5; ++i) {
+    const SE3 pose(SO3::exp(Vector3(0, 0, 0.3 * i)), Vector3(0.5 * i, -0.4 * i, 1.2));
+    g.addPose3(X(i), pose);
+    g.setConstant(X(i));
+    g.emplace<PosePlaneFactor>(X(i), P(0), wall.transformedBy(pose.inverse()), Matrix3::Identity() * 100);
+  }
+  Optimizer optimizer(g);
+  const OptimizationSummary s = optimizer.optimize();
+  EXPECT_TRUE(s.converged) << s.toString();
+  EXPECT_TRUE(g.plane3(P(0)).isApprox(wall, 1e-6)) << g.plane3(P(0));
+}
+
+TEST(Variables, LocalCoordinatesInvertRetract) {
+  const double pose[7] = {0.1, -0.2, 0.3, 0.927, 1, 2, 3};
+  double unit[7];
+  toParameters(pose3FromParameters(pose), unit);
+  const double delta6[6] = {0.1, -0.2, 0.05, 0.02, 0.3, -0.1};
+  double moved[7], back[6];
+  retract(VariableType::Pose3, unit, delta6, moved);
+  localCoordinates(VariableType::Pose3, unit, moved, back);
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(back[i], delta6[i], 1e-12);
+  double plane[4], plane_moved[4], plane_back[3];
+  toParameters(Plane3(Vector3(0.2, 0.3, 0.9), 2.0), plane);
+  const double delta3[3] = {0.1, -0.05, 0.4};
+  retract(VariableType::Plane3, plane, delta3, plane_moved);
+  localCoordinates(VariableType::Plane3, plane, plane_moved, plane_back);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(plane_back[i], delta3[i], 1e-12);
 }
 
 }  // namespace strata

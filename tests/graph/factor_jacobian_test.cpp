@@ -5,6 +5,7 @@
 #include "strata/core/random.h"
 #include "strata/graph/between_factor.h"
 #include "strata/graph/chordal_between_factor.h"
+#include "strata/graph/pose_plane_factor.h"
 #include "strata/graph/prior_factor.h"
 
 namespace strata {
@@ -82,6 +83,26 @@ TEST(PriorFactorSE2, JacobiansMatchNumericalDifferentiation) {
     const Pose2 x = prior * Pose2(rng.normal(0, 1), rng.normal(0, 1), rng.normal(0, 0.5));
     const PriorFactorSE2 f(X(0), prior, randomInformation3(rng));
     EXPECT_LT(jacobianError(f, {parametersOf(x)}), 1e-6);
+  }
+}
+
+}  // namespace strata
+
+namespace strata {
+
+TEST(PosePlaneFactor, JacobiansMatchNumericalDifferentiation) {
+  Rng rng(17);
+  for (int k = 0; k < 20; ++k) {
+    const SE3 pose(SO3::exp(rng.normal3(0.8)), rng.normal3(3.0));
+    const Plane3 world(rng.normal3(1.0), rng.normal(0, 4));
+    // Measured near the prediction, so that the normal residual is small but not zero.
+    const Plane3 measured = world.transformedBy(pose.inverse()).retract(rng.normal3(0.05));
+    Matrix3 A;
+    for (int i = 0; i < 9; ++i) A.data()[i] = rng.normal();
+    const PosePlaneFactor f(X(0), P(0), measured, A * A.transpose() + Matrix3::Identity());
+    std::vector<double> plane(4);
+    toParameters(world, plane.data());
+    EXPECT_LT(testing::jacobianError(f, {testing::parametersOf(pose), plane}), 1e-6);
   }
 }
 

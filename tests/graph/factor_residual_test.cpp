@@ -7,6 +7,7 @@
 #include "strata/core/errors.h"
 #include "strata/graph/between_factor.h"
 #include "strata/graph/chordal_between_factor.h"
+#include "strata/graph/pose_plane_factor.h"
 #include "strata/graph/prior_factor.h"
 
 namespace strata {
@@ -99,6 +100,29 @@ TEST(BetweenFactor, RejectsIndefiniteInformation) {
   Matrix6 info = Matrix6::Identity();
   info(0, 0) = -1;
   EXPECT_THROW(BetweenFactorSE3(X(0), X(1), SE3(), info), InvalidArgument);
+}
+
+}  // namespace strata
+
+namespace strata {
+
+TEST(PosePlaneFactor, ZeroAtThePredictionAndKnownOffsets) {
+  // The floor z = 0 seen from a keyframe 1.2 m above it: in the keyframe frame n = (0, 0, 1), d = 1.2.
+  const SE3 pose(SO3::exp(Vector3(0, 0, 0.7)), Vector3(3, -2, 1.2));
+  const Plane3 floor(Vector3::UnitZ(), 0.0);
+  const Plane3 seen = floor.transformedBy(pose.inverse());
+  EXPECT_TRUE(seen.normal().isApprox(Vector3::UnitZ(), 1e-12));
+  EXPECT_NEAR(seen.distance(), 1.2, 1e-12);
+  std::vector<double> plane(4);
+  toParameters(floor, plane.data());
+  const PosePlaneFactor exact(X(0), P(0), seen, Matrix3::Identity());
+  EXPECT_LT(residualAt(exact, {parametersOf(pose), plane}).norm(), 1e-12);
+  // Measured 0.1 m closer: the distance residual is 0.1; tilted by 0.2 rad: a normal residual of sin(0.2).
+  const PosePlaneFactor closer(X(0), P(0), Plane3(Vector3::UnitZ(), 1.1), 4.0 * Matrix3::Identity());
+  EXPECT_NEAR(residualAt(closer, {parametersOf(pose), plane})(2), 2 * 0.1, 1e-12);
+  const Plane3 tilted = seen.retract(Vector3(0.2, 0, 0));
+  const PosePlaneFactor tilt(X(0), P(0), tilted, Matrix3::Identity());
+  EXPECT_NEAR(residualAt(tilt, {parametersOf(pose), plane}).head<2>().norm(), std::sin(0.2), 1e-9);
 }
 
 }  // namespace strata

@@ -20,6 +20,7 @@ class FactorGraph {
   // Each throws InvalidArgument when the key is already present.
   void addPose2(Key key, const Pose2& value);
   void addPose3(Key key, const SE3& value);
+  void addPlane3(Key key, const Plane3& value);
 
   bool contains(Key key) const { return variables_.count(key) > 0; }
   std::size_t variableCount() const { return variables_.size(); }
@@ -28,8 +29,10 @@ class FactorGraph {
   VariableType type(Key key) const;
   Pose2 pose2(Key key) const;
   SE3 pose3(Key key) const;
+  Plane3 plane3(Key key) const;
   void setPose2(Key key, const Pose2& value);
   void setPose3(Key key, const SE3& value);
+  void setPlane3(Key key, const Plane3& value);
 
   // A constant variable is held at its value by the optimizer.
   void setConstant(Key key, bool constant = true);
