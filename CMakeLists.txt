@@ -40,6 +40,8 @@ add_subdirectory(core)
 add_subdirectory(graph)
 add_subdirectory(io)
 add_subdirectory(sim)
+add_subdirectory(semantics)
+add_subdirectory(mapping)
 
 if(STRATA_BUILD_APPS)
   find_package(CLI11 REQUIRED)

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include "optimize_command.h"
+#include "run_command.h"
 #include "simulate_command.h"
 #include "strata/core/errors.h"
 
@@ -14,6 +15,8 @@ int main(int argc, char** argv) {
   strata::cli::addOptimizeCommand(app, optimize);
   strata::cli::SimulateArguments simulate;
   strata::cli::addSimulateCommand(app, simulate);
+  strata::cli::RunArguments run;
+  strata::cli::addRunCommand(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -24,6 +27,7 @@ int main(int argc, char** argv) {
   try {
     if (app.got_subcommand("optimize")) return strata::cli::runOptimize(optimize);
     if (app.got_subcommand("simulate")) return strata::cli::runSimulate(simulate);
+    if (app.got_subcommand("run")) return strata::cli::runMapper(run);
   } catch (const strata::Error& e) {
     std::cerr << "strata: " << e.what() << '\n';
     return 1;

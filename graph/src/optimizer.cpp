@@ -98,6 +98,8 @@ Optimizer::~Optimizer() = default;
 
 const OptimizerOptions& Optimizer::options() const { return impl_->options; }
 
+void Optimizer::setOptions(const OptimizerOptions& options) { impl_->options = options; }
+
 OptimizationSummary Optimizer::optimize() {
   impl_->addNewFactors();
   impl_->syncConstantFlags();

@@ -57,6 +57,7 @@ class Optimizer {
 
   OptimizationSummary optimize();
   const OptimizerOptions& options() const;
+  void setOptions(const OptimizerOptions& options);
 
  private:
   struct Impl;

@@ -1,0 +1,3 @@
+strata_add_library(mapping SOURCES
+  src/mapper.cpp)
+target_link_libraries(strata_mapping PUBLIC strata::semantics strata::graph)

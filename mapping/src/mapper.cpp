@@ -1,0 +1,169 @@
+#include "strata/mapping/mapper.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <set>
+
+#include "strata/core/errors.h"
+#include "strata/graph/between_factor.h"
+#include "strata/graph/pose_plane_factor.h"
+
+namespace strata {
+namespace {
+
+// The bounding box, in frame w, of a box given in frame s.
+void transformBox(const SE3& T_ws, const Vector3& lo, const Vector3& hi, Vector3* out_lo, Vector3* out_hi) {
+  *out_lo = Vector3::Constant(1e300);
+  *out_hi = -*out_lo;
+  for (int c = 0; c < 8; ++c) {
+    const Vector3 p(c & 1 ? hi.x() : lo.x(), c & 2 ? hi.y() : lo.y(), c & 4 ? hi.z() : lo.z());
+    const Vector3 q = T_ws * p;
+    *out_lo = out_lo->cwiseMin(q);
+    *out_hi = out_hi->cwiseMax(q);
+  }
+}
+
+bool overlaps(const Vector3& a_lo, const Vector3& a_hi, const Vector3& b_lo, const Vector3& b_hi, double margin) {
+  return ((a_lo.array() - margin) <= b_hi.array()).all() && ((b_lo.array() - margin) <= a_hi.array()).all();
+}
+
+// The two largest sides of a box: a patch smaller than the threshold in either is too small to be a wall.
+double secondLargestSide(const Vector3& lo, const Vector3& hi) {
+  Vector3 s = (hi - lo).cwiseAbs();
+  std::sort(s.data(), s.data() + 3);
+  return s[1];
+}
+
+}  // namespace
+
+const char* toString(MapperLayers layers) { return layers == MapperLayers::Odometry ? "odometry" : "planes"; }
+
+MapperLayers parseMapperLayers(const std::string& name) {
+  if (name == "odometry") return MapperLayers::Odometry;
+  if (name == "planes") return MapperLayers::Planes;
+  throw InvalidArgument("unknown layers '" + name + "' (expected odometry or planes)");
+}
+
+Mapper::Mapper(MapperOptions options, SE3 first_pose) : options_(std::move(options)), first_pose_(first_pose) {
+  OptimizerOptions o;
+  o.max_iterations = options_.local_iterations;
+  o.num_threads = 1;  // local problems are small; threads cost more than they give
+  optimizer_ = std::make_unique<Optimizer>(graph_, o);
+}
+
+Mapper::~Mapper() = default;
+
+std::vector<SE3> Mapper::poses() const {
+  std::vector<SE3> out;
+  for (std::size_t k = 0; k < keyframes_; ++k) out.push_back(pose(k));
+  return out;
+}
+
+std::vector<MapPlane> Mapper::planes() const {
+  std::vector<MapPlane> out = planes_;
+  for (MapPlane& p : out) p.plane = graph_.plane3(p.key);
+  return out;
+}
+
+KeyframeReport Mapper::addKeyframe(const KeyframeInput& input) {
+  const auto start = std::chrono::steady_clock::now();
+  KeyframeReport report;
+  const std::size_t k = keyframes_;
+  if (k == 0) {
+    graph_.addPose3(X(0), first_pose_);
+    graph_.setConstant(X(0));
+  } else {
+    graph_.addPose3(X(k), pose(k - 1) * input.odometry);
+    graph_.emplace<BetweenFactorSE3>(X(k - 1), X(k), input.odometry, input.odometry_information);
+  }
+  ++keyframes_;
+  planes_seen_.emplace_back();
+  if (options_.layers == MapperLayers::Planes) {
+    addPlanes(input, &report);
+    optimizeLocal();
+  }
+  report.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return report;
+}
+
+void Mapper::addPlanes(const KeyframeInput& input, KeyframeReport* report) {
+  const std::size_t k = keyframes_ - 1;
+  const SE3 T_wl = pose(k) * input.T_body_lidar;
+  const SE3 T_lw = T_wl.inverse();
+  const double cos_gate = std::cos(options_.plane_angle_gate_deg * M_PI / 180);
+  std::set<int> used;
+  for (const PlaneObservation& obs : extractPlanes(input.scan, options_.extraction)) {
+    if (secondLargestSide(obs.extent_min, obs.extent_max) < options_.min_plane_extent) continue;
+    ++report->planes_observed;
+    Vector3 lo, hi;
+    transformBox(T_wl, obs.extent_min, obs.extent_max, &lo, &hi);
+    int best = -1;
+    double best_cost = 1e300;
+    for (std::size_t m = 0; m < planes_.size(); ++m) {
+      if (used.count(static_cast<int>(m))) continue;
+      const Plane3 predicted = graph_.plane3(planes_[m].key).transformedBy(T_lw);
+      const double c = predicted.normal().dot(obs.plane.normal());  // same side only: the face seen
+      const double dd = std::abs(predicted.distance() - obs.plane.distance());
+      if (c < cos_gate || dd > options_.plane_distance_gate) continue;
+      if (!overlaps(lo, hi, planes_[m].extent_min, planes_[m].extent_max, options_.plane_extent_margin)) continue;
+      const double cost = std::acos(std::min(c, 1.0)) / (options_.plane_angle_gate_deg * M_PI / 180) +
+                          dd / options_.plane_distance_gate;
+      if (cost < best_cost) {
+        best_cost = cost;
+        best = static_cast<int>(m);
+      }
+    }
+    // The measurement in the body frame (the factor's pose is the body's).
+    const Plane3 measured = obs.plane.transformedBy(input.T_body_lidar);
+    if (best < 0) {
+      MapPlane p;
+      p.key = P(planes_.size());
+      graph_.addPlane3(p.key, obs.plane.transformedBy(T_wl));
+      p.extent_min = lo;
+      p.extent_max = hi;
+      best = static_cast<int>(planes_.size());
+      planes_.push_back(p);
+      ++report->planes_new;
+    } else {
+      planes_[best].extent_min = planes_[best].extent_min.cwiseMin(lo);
+      planes_[best].extent_max = planes_[best].extent_max.cwiseMax(hi);
+      ++report->planes_associated;
+    }
+    ++planes_[best].observations;
+    used.insert(best);
+    graph_.emplace<PosePlaneFactor>(X(k), planes_[best].key, measured, obs.information);
+    planes_seen_[k].push_back(best);
+  }
+}
+
+// Only the last local_window keyframes and the planes they see move; everything older is held.
+void Mapper::optimizeLocal() {
+  const std::size_t k = keyframes_ - 1;
+  const std::size_t first = k + 1 > static_cast<std::size_t>(options_.local_window) ? k + 1 - options_.local_window : 0;
+  if (first > 0) graph_.setConstant(X(first - 1));
+  std::set<int> active;
+  for (std::size_t i = first; i <= k; ++i) active.insert(planes_seen_[i].begin(), planes_seen_[i].end());
+  for (std::size_t m = 0; m < planes_.size(); ++m) graph_.setConstant(planes_[m].key, !active.count(static_cast<int>(m)));
+  if (k > 0) {
+    OptimizerOptions o = optimizer_->options();
+    o.max_iterations = options_.local_iterations;
+    optimizer_->setOptions(o);
+    optimizer_->optimize();
+  }
+}
+
+OptimizationSummary Mapper::optimizeGlobal() {
+  for (std::size_t k = 1; k < keyframes_; ++k) graph_.setConstant(X(k), false);
+  for (const MapPlane& p : planes_) graph_.setConstant(p.key, false);
+  OptimizerOptions o = optimizer_->options();
+  o.max_iterations = options_.global_iterations;
+  o.num_threads = 0;
+  optimizer_->setOptions(o);
+  const OptimizationSummary s = optimizer_->optimize();
+  o.num_threads = 1;
+  optimizer_->setOptions(o);
+  return s;
+}
+
+}  // namespace strata

@@ -1,0 +1,41 @@
+// Planes in one lidar scan: repeated RANSAC plane fits (PCL), each refined by least squares over its inliers.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "strata/core/plane3.h"
+
+namespace strata {
+
+struct PlaneExtractorOptions {
+  double voxel_size = 0.08;          // [m] downsampling before fitting (0: none)
+  double distance_threshold = 0.05;  // [m] RANSAC inlier band
+  int min_inliers = 80;              // after downsampling
+  int max_planes = 15;
+  int ransac_iterations = 300;
+  // Planes are measured no better than this, whatever the fit says: scan points on a wall are not independent
+  // (surface roughness, calibration), so the information saturates.
+  double min_sigma = 0.02;        // [m]
+  int max_effective_points = 100;
+};
+
+struct PlaneObservation {
+  Plane3 plane{Vector3::UnitZ(), 0};  // sensor frame; normal towards the sensor (d > 0)
+  int inliers = 0;
+  Vector3 centroid = Vector3::Zero();
+  Vector3 extent_min = Vector3::Zero(), extent_max = Vector3::Zero();  // inliers' bounding box, sensor frame
+  Matrix3 information = Matrix3::Identity();  // of the PosePlaneFactor residual [normal tilt (2), d]
+};
+
+struct PlaneExtractionReport {
+  std::size_t input_points = 0;
+  std::size_t invalid_points = 0;  // NaN or infinite, dropped
+  std::size_t used_points = 0;     // after downsampling
+};
+
+// Never throws on bad points: NaN and infinite ones are dropped and counted in the report.
+std::vector<PlaneObservation> extractPlanes(const std::vector<Eigen::Vector3f>& points, const PlaneExtractorOptions& options = {},
+                                            PlaneExtractionReport* report = nullptr);
+
+}  // namespace strata
