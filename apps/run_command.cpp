@@ -65,16 +65,30 @@ void writeTrajectory(const std::string& path, const std::vector<double>& stamps,
   });
 }
 
+// Wall planes against the gt walls, and horizontal planes against the gt floors and ceilings.
 nlohmann::json planeScores(const std::vector<MapPlane>& planes, const sim::GroundTruth& g) {
-  std::vector<sim::PlaneCandidate> estimates, truth;
-  for (const MapPlane& p : planes) estimates.push_back({p.plane, p.extent_min.z() - 0.2, p.extent_max.z() + 0.2});
-  for (const auto& p : g.planes) {
-    const auto& f = g.floors[p.floor];
-    truth.push_back({Plane3(p.normal, p.d), f.elevation - 0.1, f.ceiling + 0.1});
+  nlohmann::json j;
+  for (const bool walls : {true, false}) {
+    std::vector<sim::PlaneCandidate> estimates, truth;
+    for (const MapPlane& p : planes) {
+      if (p.kind() == (walls ? PlaneKind::Wall : PlaneKind::Horizontal)) {
+        estimates.push_back({p.plane, p.extent_min.z() - 0.2, p.extent_max.z() + 0.2});
+      }
+    }
+    for (const auto& p : g.planes) {
+      if ((p.kind == "wall") != walls) continue;
+      const auto& f = g.floors[p.floor];
+      truth.push_back({Plane3(p.normal, p.d), f.elevation - 0.3, f.ceiling + 0.3});
+    }
+    const sim::MatchScore s = sim::matchPlanes(estimates, truth);
+    const std::string prefix = walls ? "planes" : "horizontal";
+    j[prefix + "_found"] = estimates.size();
+    j[prefix + "_true"] = truth.size();
+    j[prefix + "_precision"] = s.precision;
+    j[prefix + "_recall"] = s.recall;
+    j[prefix + "_f1"] = s.f1;
   }
-  const sim::MatchScore s = sim::matchPlanes(estimates, truth);
-  return {{"planes_found", planes.size()}, {"planes_true", g.planes.size()}, {"planes_precision", s.precision},
-          {"planes_recall", s.recall}, {"planes_f1", s.f1}};
+  return j;
 }
 
 }  // namespace
@@ -83,8 +97,8 @@ void addRunCommand(CLI::App& app, RunArguments& args) {
   CLI::App* cmd = app.add_subcommand("run", "Run the mapper on a scene (small, office, tower, dynamic, SCENE.yaml) or a dataset directory");
   cmd->add_option("input", args.input, "Built-in scene, scene YAML file or dataset directory")->required();
   cmd->add_option("-o,--output", args.output, "Directory for the estimated trajectory and map");
-  cmd->add_option("--layers", args.layers, "What the mapper uses: odometry or planes")
-      ->check(CLI::IsMember({"odometry", "planes"}));
+  cmd->add_option("--layers", args.layers, "What the mapper uses: odometry, planes, or full (planes and floors)")
+      ->check(CLI::IsMember({"odometry", "planes", "full"}));
   cmd->add_flag("--json", args.json, "Print one JSON summary object as the last line of standard output");
 }
 
@@ -125,7 +139,8 @@ int runMapper(const RunArguments& args) {
   j["input"] = args.input;
   j["layers"] = args.layers;
   j["keyframes"] = poses.size();
-  j["planes_found"] = planes.size();
+  j["map_planes"] = planes.size();
+  j["floors_found"] = mapper.floors().size();
   j["keyframe_ms_median"] = percentile(ms, 0.5);
   j["keyframe_ms_p99"] = percentile(ms, 0.99);
   j["global_seconds"] = global_seconds;
@@ -136,10 +151,19 @@ int runMapper(const RunArguments& args) {
     j["ate_rmse_odometry"] = sim::absoluteTrajectoryError(d.odometry, d.truth->poses).rmse;
     j["rpe_trans"] = sim::relativePoseError(poses, d.truth->poses).rmse;
     j.update(planeScores(planes, *d.truth));
+    j["floors_true"] = d.truth->floors.size();
   }
   if (!args.output.empty()) {
     ::mkdir(args.output.c_str(), 0755);
     writeTrajectory(args.output + "/trajectory.tum", d.timestamps, poses);
+    nlohmann::json map = nlohmann::json::array();
+    for (const MapPlane& p : planes) {
+      map.push_back({{"key", p.key.toString()}, {"kind", toString(p.kind())}, {"observations", p.observations},
+                     {"normal", {p.plane.normal().x(), p.plane.normal().y(), p.plane.normal().z()}}, {"d", p.plane.distance()},
+                     {"extent_min", {p.extent_min.x(), p.extent_min.y(), p.extent_min.z()}},
+                     {"extent_max", {p.extent_max.x(), p.extent_max.y(), p.extent_max.z()}}});
+    }
+    writeFileAtomically(args.output + "/planes.json", [&](std::ostream& out) { out << map.dump(1) << "\n"; });
     j["output"] = args.output;
   }
   std::printf("strata run: %s, layers %s\n", args.input.c_str(), args.layers.c_str());
@@ -147,9 +171,11 @@ int runMapper(const RunArguments& args) {
   if (d.truth) {
     std::printf("  ATE %.3f m (odometry alone %.3f m), RPE %.3f m\n", j["ate_rmse"].get<double>(),
                 j["ate_rmse_odometry"].get<double>(), j["rpe_trans"].get<double>());
-    std::printf("  planes: %zu found, %zu true, precision %.3f, recall %.3f, F1 %.3f\n", planes.size(),
-                d.truth->planes.size(), j["planes_precision"].get<double>(), j["planes_recall"].get<double>(),
-                j["planes_f1"].get<double>());
+    std::printf("  wall planes: %zu found, %zu true, precision %.3f, recall %.3f, F1 %.3f\n",
+                j["planes_found"].get<std::size_t>(), j["planes_true"].get<std::size_t>(),
+                j["planes_precision"].get<double>(), j["planes_recall"].get<double>(), j["planes_f1"].get<double>());
+    std::printf("  floors and ceilings: %zu found, %zu true, F1 %.3f\n", j["horizontal_found"].get<std::size_t>(),
+                j["horizontal_true"].get<std::size_t>(), j["horizontal_f1"].get<double>());
   }
   std::printf("  per keyframe: median %.1f ms, p99 %.1f ms; global optimization %.2f s (%d iterations); total %.2f s\n",
               j["keyframe_ms_median"].get<double>(), j["keyframe_ms_p99"].get<double>(), global_seconds, global.iterations,

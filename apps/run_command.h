@@ -11,7 +11,7 @@ namespace strata::cli {
 struct RunArguments {
   std::string input;
   std::string output;
-  std::string layers = "planes";
+  std::string layers = "full";
   bool json = false;
 };
 

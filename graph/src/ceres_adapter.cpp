@@ -82,7 +82,8 @@ ceres::Manifold* manifoldFor(VariableType type) {
   switch (type) {
     case VariableType::Pose3: return &pose3;
     case VariableType::Plane3: return &plane3;
-    case VariableType::Pose2: break;
+    case VariableType::Pose2:
+    case VariableType::Scalar: break;
   }
   return nullptr;
 }

@@ -33,6 +33,10 @@ void FactorGraph::addPlane3(Key key, const Plane3& value) {
   insert(key, VariableType::Plane3, x);
 }
 
+void FactorGraph::addScalar(Key key, double value) { insert(key, VariableType::Scalar, &value); }
+
+double FactorGraph::scalar(Key key) const { return variableOfType(key, VariableType::Scalar).x[0]; }
+
 std::vector<Key> FactorGraph::keys() const {
   std::vector<Key> out;
   out.reserve(variables_.size());

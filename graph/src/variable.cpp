@@ -10,6 +10,7 @@ int ambientSize(VariableType type) {
   switch (type) {
     case VariableType::Pose2: return 3;
     case VariableType::Plane3: return 4;
+    case VariableType::Scalar: return 1;
     case VariableType::Pose3: break;
   }
   return 7;
@@ -19,6 +20,7 @@ int tangentSize(VariableType type) {
   switch (type) {
     case VariableType::Pose2: return 3;
     case VariableType::Plane3: return 3;
+    case VariableType::Scalar: return 1;
     case VariableType::Pose3: break;
   }
   return 6;
@@ -28,14 +30,15 @@ const char* toString(VariableType type) {
   switch (type) {
     case VariableType::Pose2: return "Pose2";
     case VariableType::Plane3: return "Plane3";
+    case VariableType::Scalar: return "Scalar";
     case VariableType::Pose3: break;
   }
   return "Pose3";
 }
 
 void retract(VariableType type, const double* x, const double* delta, double* x_plus) {
-  if (type == VariableType::Pose2) {
-    for (int i = 0; i < 3; ++i) x_plus[i] = x[i] + delta[i];
+  if (type == VariableType::Pose2 || type == VariableType::Scalar) {
+    for (int i = 0; i < ambientSize(type); ++i) x_plus[i] = x[i] + delta[i];
     return;
   }
   if (type == VariableType::Plane3) {
@@ -53,6 +56,9 @@ void localCoordinates(VariableType type, const double* x, const double* y, doubl
       delta[0] = y[0] - x[0];
       delta[1] = y[1] - x[1];
       delta[2] = wrapAngle(y[2] - x[2]);
+      return;
+    case VariableType::Scalar:
+      delta[0] = y[0] - x[0];
       return;
     case VariableType::Plane3: {
       const Vector3 d = plane3FromParameters(x).localCoordinates(plane3FromParameters(y));

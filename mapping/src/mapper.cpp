@@ -7,25 +7,21 @@
 
 #include "strata/core/errors.h"
 #include "strata/graph/between_factor.h"
+#include "strata/graph/keyframe_floor_factor.h"
 #include "strata/graph/pose_plane_factor.h"
 
 namespace strata {
 namespace {
 
-// The bounding box, in frame w, of a box given in frame s.
-void transformBox(const SE3& T_ws, const Vector3& lo, const Vector3& hi, Vector3* out_lo, Vector3* out_hi) {
-  *out_lo = Vector3::Constant(1e300);
-  *out_hi = -*out_lo;
-  for (int c = 0; c < 8; ++c) {
-    const Vector3 p(c & 1 ? hi.x() : lo.x(), c & 2 ? hi.y() : lo.y(), c & 4 ? hi.z() : lo.z());
+// The bounding box, in frame w, of points given in frame s.
+void boundingBox(const SE3& T_ws, const std::vector<Vector3>& points, Vector3* lo, Vector3* hi) {
+  *lo = Vector3::Constant(1e300);
+  *hi = -*lo;
+  for (const Vector3& p : points) {
     const Vector3 q = T_ws * p;
-    *out_lo = out_lo->cwiseMin(q);
-    *out_hi = out_hi->cwiseMax(q);
+    *lo = lo->cwiseMin(q);
+    *hi = hi->cwiseMax(q);
   }
-}
-
-bool overlaps(const Vector3& a_lo, const Vector3& a_hi, const Vector3& b_lo, const Vector3& b_hi, double margin) {
-  return ((a_lo.array() - margin) <= b_hi.array()).all() && ((b_lo.array() - margin) <= a_hi.array()).all();
 }
 
 // The two largest sides of a box: a patch smaller than the threshold in either is too small to be a wall.
@@ -37,12 +33,37 @@ double secondLargestSide(const Vector3& lo, const Vector3& hi) {
 
 }  // namespace
 
-const char* toString(MapperLayers layers) { return layers == MapperLayers::Odometry ? "odometry" : "planes"; }
+const char* toString(PlaneKind kind) {
+  switch (kind) {
+    case PlaneKind::Wall: return "wall";
+    case PlaneKind::Horizontal: return "horizontal";
+    case PlaneKind::Other: break;
+  }
+  return "other";
+}
+
+PlaneKind MapPlane::kind() const {
+  const Vector3 size = extent_max - extent_min;
+  const double vertical = std::abs(plane.normal().z());
+  if (vertical < std::sin(10 * M_PI / 180) && std::hypot(size.x(), size.y()) >= 1.2 && size.z() >= 1.5) return PlaneKind::Wall;
+  if (vertical > std::cos(10 * M_PI / 180) && std::min(size.x(), size.y()) >= 2.0) return PlaneKind::Horizontal;
+  return PlaneKind::Other;
+}
+
+const char* toString(MapperLayers layers) {
+  switch (layers) {
+    case MapperLayers::Odometry: return "odometry";
+    case MapperLayers::Planes: return "planes";
+    case MapperLayers::Full: break;
+  }
+  return "full";
+}
 
 MapperLayers parseMapperLayers(const std::string& name) {
   if (name == "odometry") return MapperLayers::Odometry;
   if (name == "planes") return MapperLayers::Planes;
-  throw InvalidArgument("unknown layers '" + name + "' (expected odometry or planes)");
+  if (name == "full") return MapperLayers::Full;
+  throw InvalidArgument("unknown layers '" + name + "' (expected odometry, planes or full)");
 }
 
 Mapper::Mapper(MapperOptions options, SE3 first_pose) : options_(std::move(options)), first_pose_(first_pose) {
@@ -79,12 +100,40 @@ KeyframeReport Mapper::addKeyframe(const KeyframeInput& input) {
   }
   ++keyframes_;
   planes_seen_.emplace_back();
-  if (options_.layers == MapperLayers::Planes) {
+  if (options_.layers != MapperLayers::Odometry) {
     addPlanes(input, &report);
+    if (options_.layers == MapperLayers::Full) addFloor();
     optimizeLocal();
   }
   report.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return report;
+}
+
+std::vector<MapFloor> Mapper::floors() const {
+  std::vector<MapFloor> out = floors_;
+  for (MapFloor& f : out) f.travel_height = graph_.scalar(f.key);
+  return out;
+}
+
+void Mapper::addFloor() {
+  const std::size_t k = keyframes_ - 1;
+  const double z = pose(k).translation().z();
+  floor_of_.push_back(-1);
+  if (k > 0 && std::abs(z - pose(k - 1).translation().z()) > options_.level_step) return;  // on the stairs
+  int floor = -1;
+  for (std::size_t f = 0; f < floors_.size(); ++f) {
+    if (std::abs(graph_.scalar(floors_[f].key) - z) < options_.floor_separation / 2) floor = static_cast<int>(f);
+  }
+  if (floor < 0) {
+    MapFloor f;
+    f.key = F(floors_.size());
+    graph_.addScalar(f.key, z);
+    floor = static_cast<int>(floors_.size());
+    floors_.push_back(f);
+  }
+  ++floors_[floor].keyframes;
+  floor_of_.back() = floor;
+  graph_.emplace<KeyframeFloorFactor>(X(k), floors_[floor].key, options_.floor_sigma);
 }
 
 void Mapper::addPlanes(const KeyframeInput& input, KeyframeReport* report) {
@@ -94,19 +143,20 @@ void Mapper::addPlanes(const KeyframeInput& input, KeyframeReport* report) {
   const double cos_gate = std::cos(options_.plane_angle_gate_deg * M_PI / 180);
   std::set<int> used;
   for (const PlaneObservation& obs : extractPlanes(input.scan, options_.extraction)) {
-    if (secondLargestSide(obs.extent_min, obs.extent_max) < options_.min_plane_extent) continue;
+    if (secondLargestSide(obs.extent_min, obs.extent_max) < options_.min_plane_extent || obs.sample.empty()) continue;
     ++report->planes_observed;
     Vector3 lo, hi;
-    transformBox(T_wl, obs.extent_min, obs.extent_max, &lo, &hi);
+    boundingBox(T_wl, obs.sample, &lo, &hi);
     int best = -1;
     double best_cost = 1e300;
     for (std::size_t m = 0; m < planes_.size(); ++m) {
-      if (used.count(static_cast<int>(m))) continue;
       const Plane3 predicted = graph_.plane3(planes_[m].key).transformedBy(T_lw);
       const double c = predicted.normal().dot(obs.plane.normal());  // same side only: the face seen
       const double dd = std::abs(predicted.distance() - obs.plane.distance());
       if (c < cos_gate || dd > options_.plane_distance_gate) continue;
-      if (!overlaps(lo, hi, planes_[m].extent_min, planes_[m].extent_max, options_.plane_extent_margin)) continue;
+      // Coplanar faces of one floor are one plane (as in the ground truth); other floors are told apart by height.
+      const double margin = options_.plane_extent_margin;
+      if (lo.z() > planes_[m].extent_max.z() + margin || hi.z() < planes_[m].extent_min.z() - margin) continue;
       const double cost = std::acos(std::min(c, 1.0)) / (options_.plane_angle_gate_deg * M_PI / 180) +
                           dd / options_.plane_distance_gate;
       if (cost < best_cost) {
@@ -130,9 +180,13 @@ void Mapper::addPlanes(const KeyframeInput& input, KeyframeReport* report) {
       planes_[best].extent_max = planes_[best].extent_max.cwiseMax(hi);
       ++report->planes_associated;
     }
+    // RANSAC may return one wall as several patches (split by a door): one factor per plane and keyframe.
+    if (!used.insert(best).second) continue;
     ++planes_[best].observations;
-    used.insert(best);
-    graph_.emplace<PosePlaneFactor>(X(k), planes_[best].key, measured, obs.information);
+    auto factor = std::make_shared<PosePlaneFactor>(X(k), planes_[best].key, measured, obs.information);
+    // A wrong association must not drag the trajectory: beyond plane_loss_scale sigmas the factor counts linearly.
+    if (options_.plane_loss_scale > 0) factor->setLoss(RobustLoss::huber(options_.plane_loss_scale));
+    graph_.add(factor);
     planes_seen_[k].push_back(best);
   }
 }
@@ -156,6 +210,7 @@ void Mapper::optimizeLocal() {
 OptimizationSummary Mapper::optimizeGlobal() {
   for (std::size_t k = 1; k < keyframes_; ++k) graph_.setConstant(X(k), false);
   for (const MapPlane& p : planes_) graph_.setConstant(p.key, false);
+  for (const MapFloor& f : floors_) graph_.setConstant(f.key, false);
   OptimizerOptions o = optimizer_->options();
   o.max_iterations = options_.global_iterations;
   o.num_threads = 0;

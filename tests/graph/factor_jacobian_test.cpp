@@ -5,6 +5,7 @@
 #include "strata/core/random.h"
 #include "strata/graph/between_factor.h"
 #include "strata/graph/chordal_between_factor.h"
+#include "strata/graph/keyframe_floor_factor.h"
 #include "strata/graph/pose_plane_factor.h"
 #include "strata/graph/prior_factor.h"
 
@@ -103,6 +104,19 @@ TEST(PosePlaneFactor, JacobiansMatchNumericalDifferentiation) {
     std::vector<double> plane(4);
     toParameters(world, plane.data());
     EXPECT_LT(testing::jacobianError(f, {testing::parametersOf(pose), plane}), 1e-6);
+  }
+}
+
+}  // namespace strata
+
+namespace strata {
+
+TEST(KeyframeFloorFactor, JacobiansMatchNumericalDifferentiation) {
+  Rng rng(18);
+  for (int k = 0; k < 10; ++k) {
+    const SE3 pose(SO3::exp(rng.normal3(0.5)), rng.normal3(3.0));
+    const KeyframeFloorFactor f(X(0), F(0), rng.uniform(0.01, 0.5));
+    EXPECT_LT(testing::jacobianError(f, {testing::parametersOf(pose), {rng.normal(0, 2)}}), 1e-6);
   }
 }
 

@@ -7,6 +7,7 @@
 #include "strata/core/errors.h"
 #include "strata/graph/between_factor.h"
 #include "strata/graph/chordal_between_factor.h"
+#include "strata/graph/keyframe_floor_factor.h"
 #include "strata/graph/pose_plane_factor.h"
 #include "strata/graph/prior_factor.h"
 
@@ -123,6 +124,17 @@ TEST(PosePlaneFactor, ZeroAtThePredictionAndKnownOffsets) {
   const Plane3 tilted = seen.retract(Vector3(0.2, 0, 0));
   const PosePlaneFactor tilt(X(0), P(0), tilted, Matrix3::Identity());
   EXPECT_NEAR(residualAt(tilt, {parametersOf(pose), plane}).head<2>().norm(), std::sin(0.2), 1e-9);
+}
+
+}  // namespace strata
+
+namespace strata {
+
+TEST(KeyframeFloorFactor, ResidualIsTheHeightAboveTheFloorsTravelHeight) {
+  const KeyframeFloorFactor f(X(0), F(0), 0.02);
+  const SE3 pose(SO3::exp(Vector3(0.1, 0, 1)), Vector3(4, 5, 4.25));
+  EXPECT_NEAR(residualAt(f, {parametersOf(pose), {4.2}})(0), 0.05 / 0.02, 1e-9);
+  EXPECT_THROW(KeyframeFloorFactor(X(0), F(0), 0.0), InvalidArgument);
 }
 
 }  // namespace strata

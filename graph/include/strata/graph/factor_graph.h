@@ -21,6 +21,7 @@ class FactorGraph {
   void addPose2(Key key, const Pose2& value);
   void addPose3(Key key, const SE3& value);
   void addPlane3(Key key, const Plane3& value);
+  void addScalar(Key key, double value);
 
   bool contains(Key key) const { return variables_.count(key) > 0; }
   std::size_t variableCount() const { return variables_.size(); }
@@ -30,6 +31,7 @@ class FactorGraph {
   Pose2 pose2(Key key) const;
   SE3 pose3(Key key) const;
   Plane3 plane3(Key key) const;
+  double scalar(Key key) const;
   void setPose2(Key key, const Pose2& value);
   void setPose3(Key key, const SE3& value);
   void setPlane3(Key key, const Plane3& value);

@@ -7,6 +7,7 @@
 //          roughly halves Levenberg-Marquardt's iterations on the standard 3-D pose graphs (docs/factors.md).
 //   Plane3: ambient [nx, ny, nz, d] (unit n), tangent [dn1, dn2, dd], Plane3::retract (the normal moves on S2 in
 //          Plane3::tangentBasis(), d adds).
+//   Scalar: ambient and tangent [v], v + delta (for example a floor's height).
 // Factors give Jacobians with respect to the tangent increment.
 #pragma once
 
@@ -19,7 +20,7 @@
 
 namespace strata {
 
-enum class VariableType { Pose2, Pose3, Plane3 };
+enum class VariableType { Pose2, Pose3, Plane3, Scalar };
 
 constexpr int kMaxAmbientSize = 8;
 constexpr int kMaxTangentSize = 6;

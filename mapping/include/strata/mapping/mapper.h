@@ -12,21 +12,37 @@
 
 namespace strata {
 
-enum class MapperLayers { Odometry, Planes };
+// Odometry: the odometry chain only. Planes: plus wall, floor and ceiling planes from the scans. Full: plus the
+// floors the robot drives on (rooms join here with the scene-graph layers).
+enum class MapperLayers { Odometry, Planes, Full };
 const char* toString(MapperLayers layers);
-MapperLayers parseMapperLayers(const std::string& name);  // "odometry", "planes"; throws InvalidArgument
+MapperLayers parseMapperLayers(const std::string& name);  // "odometry", "planes", "full"; throws InvalidArgument
 
 struct MapperOptions {
-  MapperLayers layers = MapperLayers::Planes;
+  MapperLayers layers = MapperLayers::Full;
   int local_window = 15;          // keyframes optimized after each new one
   int local_iterations = 4;
   int global_iterations = 50;
   // Association gates between an observed plane and the map plane predicted in the sensor frame.
   double plane_angle_gate_deg = 8;
   double plane_distance_gate = 0.25;    // [m]
-  double plane_extent_margin = 1.0;     // [m] the observed patch must lie this close to the map plane's extent
+  double plane_extent_margin = 0.5;     // [m] the observed patch's heights must come this close to the plane's
   double min_plane_extent = 0.8;        // [m] smaller patches are not used
+  double plane_loss_scale = 2.0;        // Huber scale of plane factors, in sigmas (0: plain least squares)
   PlaneExtractorOptions extraction;
+  // Floors: a keyframe whose height changed by less than level_step since the previous one is on a floor, the
+  // one whose travel height is within floor_separation / 2 (a new floor otherwise); it keeps that height within
+  // floor_sigma.
+  double level_step = 0.08;       // [m]
+  double floor_separation = 1.5;  // [m]
+  double floor_sigma = 0.03;      // [m]
+};
+
+// A floor the robot drove on: the height its sensor travels at there.
+struct MapFloor {
+  Key key = F(0);
+  double travel_height = 0;
+  int keyframes = 0;
 };
 
 struct KeyframeInput {
@@ -37,12 +53,18 @@ struct KeyframeInput {
   SE3 T_body_lidar;
 };
 
+enum class PlaneKind { Wall, Horizontal, Other };
+const char* toString(PlaneKind kind);
+
 // A plane of the map, in the world frame.
 struct MapPlane {
   Key key = P(0);
   Plane3 plane{Vector3::UnitZ(), 0};
   Vector3 extent_min = Vector3::Zero(), extent_max = Vector3::Zero();  // of its observed patches, world frame
   int observations = 0;
+  // Wall: vertical, at least 1.2 m wide and 1.5 m high as seen so far; Horizontal: within 10 degrees of level and
+  // at least 2 m across (floors, ceilings); Other: the rest (furniture faces, stair steps).
+  PlaneKind kind() const;
 };
 
 struct KeyframeReport {
@@ -62,11 +84,13 @@ class Mapper {
   SE3 pose(std::size_t keyframe) const { return graph_.pose3(X(keyframe)); }
   std::vector<SE3> poses() const;
   std::vector<MapPlane> planes() const;
+  std::vector<MapFloor> floors() const;
   const FactorGraph& graph() const { return graph_; }
   const MapperOptions& options() const { return options_; }
 
  private:
   void addPlanes(const KeyframeInput& input, KeyframeReport* report);
+  void addFloor();
   void optimizeLocal();
 
   MapperOptions options_;
@@ -76,6 +100,8 @@ class Mapper {
   std::size_t keyframes_ = 0;
   std::vector<MapPlane> planes_;  // extents and counts; the planes' values live in graph_
   std::vector<std::vector<int>> planes_seen_;  // per keyframe, map planes observed
+  std::vector<MapFloor> floors_;
+  std::vector<int> floor_of_;  // per keyframe, its floor (-1 on the stairs)
 };
 
 }  // namespace strata

@@ -18,6 +18,9 @@ struct PlaneExtractorOptions {
   // (surface roughness, calibration), so the information saturates.
   double min_sigma = 0.02;        // [m]
   int max_effective_points = 100;
+  int max_sample = 120;
+  double min_patch_width = 0.5;     // [m] narrower (along its second axis) connected patches are not planes
+  double cluster_tolerance = 0.8;   // [m] gaps that still connect a patch (lidar rings on a floor are ~0.7 m apart)
 };
 
 struct PlaneObservation {
@@ -25,6 +28,7 @@ struct PlaneObservation {
   int inliers = 0;
   Vector3 centroid = Vector3::Zero();
   Vector3 extent_min = Vector3::Zero(), extent_max = Vector3::Zero();  // inliers' bounding box, sensor frame
+  std::vector<Vector3> sample;  // up to max_sample inliers spread over the patch (for its extent in other frames)
   Matrix3 information = Matrix3::Identity();  // of the PosePlaneFactor residual [normal tilt (2), d]
 };
 
