@@ -28,6 +28,12 @@ strata_add_test(io_tests unit
 strata_add_test(sim_tests unit
   SOURCES sim/scene_test.cpp sim/simulation_test.cpp sim/dataset_io_test.cpp sim/metrics_test.cpp
   LIBS strata::sim)
+strata_add_test(semantics_tests unit
+  SOURCES semantics/plane_extractor_test.cpp
+  LIBS strata::semantics)
+strata_add_test(mapping_tests unit
+  SOURCES mapping/mapper_test.cpp
+  LIBS strata::mapping strata::sim)
 strata_add_test(data_tests data
   SOURCES data/certified_optimum_test.cpp data/g2o_round_trip_test.cpp
   LIBS strata::io)

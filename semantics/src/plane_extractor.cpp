@@ -1,6 +1,7 @@
 #include "strata/semantics/plane_extractor.h"
 
 #include <pcl/ModelCoefficients.h>
+#include <pcl/console/print.h>
 #include <pcl/filters/extract_indices.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/point_types.h>
@@ -91,6 +92,12 @@ std::vector<int> largestPatch(const Cloud::Ptr& cloud, const std::vector<int>& i
 
 std::vector<PlaneObservation> extractPlanes(const std::vector<Eigen::Vector3f>& points, const PlaneExtractorOptions& o,
                                             PlaneExtractionReport* report) {
+  // PCL reports degenerate RANSAC samples on the console; they are expected and handled here.
+  static const bool quiet = [] {
+    pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+    return true;
+  }();
+  (void)quiet;
   PlaneExtractionReport r;
   r.input_points = points.size();
   Cloud::Ptr cloud(new Cloud);

@@ -9,11 +9,11 @@
 namespace strata {
 
 struct PlaneExtractorOptions {
-  double voxel_size = 0.08;          // [m] downsampling before fitting (0: none)
+  double voxel_size = 0.1;           // [m] downsampling before fitting (0: none)
   double distance_threshold = 0.05;  // [m] RANSAC inlier band
-  int min_inliers = 80;              // after downsampling
-  int max_planes = 15;
-  int ransac_iterations = 300;
+  int min_inliers = 60;              // after downsampling
+  int max_planes = 10;
+  int ransac_iterations = 100;
   // Planes are measured no better than this, whatever the fit says: scan points on a wall are not independent
   // (surface roughness, calibration), so the information saturates.
   double min_sigma = 0.02;        // [m]
