@@ -101,8 +101,8 @@ KeyframeReport Mapper::addKeyframe(const KeyframeInput& input) {
   ++keyframes_;
   planes_seen_.emplace_back();
   if (options_.layers != MapperLayers::Odometry) {
-    addPlanes(input, &report);
     if (options_.layers == MapperLayers::Full) addFloor();
+    addPlanes(input, &report);
     optimizeLocal();
   }
   report.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -141,15 +141,26 @@ void Mapper::addPlanes(const KeyframeInput& input, KeyframeReport* report) {
   const SE3 T_wl = pose(k) * input.T_body_lidar;
   const SE3 T_lw = T_wl.inverse();
   const double cos_gate = std::cos(options_.plane_angle_gate_deg * M_PI / 180);
+  // On the stairs the keyframe belongs to no floor: it keeps observing the walls of the floor it left (a
+  // stairwell's walls run on), and adds no new planes until it arrives.
+  int floor = floor_of_.empty() ? -1 : floor_of_.back();
+  const bool on_stairs = !floor_of_.empty() && floor < 0;
+  if (on_stairs) {
+    for (auto it = floor_of_.rbegin(); it != floor_of_.rend() && floor < 0; ++it) floor = *it;
+  }
   std::set<int> used;
   for (const PlaneObservation& obs : extractPlanes(input.scan, options_.extraction)) {
     if (secondLargestSide(obs.extent_min, obs.extent_max) < options_.min_plane_extent || obs.sample.empty()) continue;
+    if (on_stairs && std::abs(obs.plane.normal().dot(input.T_body_lidar.rotation().inverse() * (pose(k).rotation().inverse() * Vector3::UnitZ()))) > 0.2) {
+      continue;  // only walls on the stairs
+    }
     ++report->planes_observed;
     Vector3 lo, hi;
     boundingBox(T_wl, obs.sample, &lo, &hi);
     int best = -1;
     double best_cost = 1e300;
     for (std::size_t m = 0; m < planes_.size(); ++m) {
+      if (planes_[m].floor != floor) continue;  // each floor has its own walls, even where they line up
       const Plane3 predicted = graph_.plane3(planes_[m].key).transformedBy(T_lw);
       const double c = predicted.normal().dot(obs.plane.normal());  // same side only: the face seen
       const double dd = std::abs(predicted.distance() - obs.plane.distance());
@@ -166,12 +177,14 @@ void Mapper::addPlanes(const KeyframeInput& input, KeyframeReport* report) {
     }
     // The measurement in the body frame (the factor's pose is the body's).
     const Plane3 measured = obs.plane.transformedBy(input.T_body_lidar);
+    if (best < 0 && on_stairs) continue;
     if (best < 0) {
       MapPlane p;
       p.key = P(planes_.size());
       graph_.addPlane3(p.key, obs.plane.transformedBy(T_wl));
       p.extent_min = lo;
       p.extent_max = hi;
+      p.floor = floor;
       best = static_cast<int>(planes_.size());
       planes_.push_back(p);
       ++report->planes_new;

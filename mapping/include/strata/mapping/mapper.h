@@ -26,7 +26,7 @@ struct MapperOptions {
   // Association gates between an observed plane and the map plane predicted in the sensor frame.
   double plane_angle_gate_deg = 8;
   double plane_distance_gate = 0.25;    // [m]
-  double plane_extent_margin = 0.5;     // [m] the observed patch's heights must come this close to the plane's
+  double plane_extent_margin = 0.1;     // [m] the observed patch's heights must come this close to the plane's
   double min_plane_extent = 0.8;        // [m] smaller patches are not used
   double plane_loss_scale = 2.0;        // Huber scale of plane factors, in sigmas (0: plain least squares)
   PlaneExtractorOptions extraction;
@@ -62,6 +62,7 @@ struct MapPlane {
   Plane3 plane{Vector3::UnitZ(), 0};
   Vector3 extent_min = Vector3::Zero(), extent_max = Vector3::Zero();  // of its observed patches, world frame
   int observations = 0;
+  int floor = -1;  // the floor it was seen from (Full layers), -1 when floors are not tracked
   // Wall: vertical, at least 1.2 m wide and 1.5 m high as seen so far; Horizontal: within 10 degrees of level and
   // at least 2 m across (floors, ceilings); Other: the rest (furniture faces, stair steps).
   PlaneKind kind() const;
