@@ -71,7 +71,7 @@ nlohmann::json planeScores(const std::vector<MapPlane>& planes, const sim::Groun
   for (const bool walls : {true, false}) {
     std::vector<sim::PlaneCandidate> estimates, truth;
     for (const MapPlane& p : planes) {
-      if (p.kind() == (walls ? PlaneKind::Wall : PlaneKind::Horizontal)) {
+      if (p.kind == (walls ? PlaneKind::Wall : PlaneKind::Horizontal)) {
         estimates.push_back({p.plane, p.extent_min.z() - 0.2, p.extent_max.z() + 0.2});
       }
     }
@@ -158,7 +158,7 @@ int runMapper(const RunArguments& args) {
     writeTrajectory(args.output + "/trajectory.tum", d.timestamps, poses);
     nlohmann::json map = nlohmann::json::array();
     for (const MapPlane& p : planes) {
-      map.push_back({{"key", p.key.toString()}, {"kind", toString(p.kind())}, {"observations", p.observations},
+      map.push_back({{"key", p.key.toString()}, {"kind", toString(p.kind)}, {"observations", p.observations},
                      {"normal", {p.plane.normal().x(), p.plane.normal().y(), p.plane.normal().z()}}, {"d", p.plane.distance()},
                      {"extent_min", {p.extent_min.x(), p.extent_min.y(), p.extent_min.z()}},
                      {"extent_max", {p.extent_max.x(), p.extent_max.y(), p.extent_max.z()}}});

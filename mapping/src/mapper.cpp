@@ -42,13 +42,30 @@ const char* toString(PlaneKind kind) {
   return "other";
 }
 
-PlaneKind MapPlane::kind() const {
-  const Vector3 size = extent_max - extent_min;
-  const double vertical = std::abs(plane.normal().z());
-  if (vertical < std::sin(10 * M_PI / 180) && std::hypot(size.x(), size.y()) >= 1.2 && size.z() >= 1.5) return PlaneKind::Wall;
-  if (vertical > std::cos(10 * M_PI / 180) && std::min(size.x(), size.y()) >= 2.0) return PlaneKind::Horizontal;
-  return PlaneKind::Other;
+namespace {
+
+bool isVertical(const MapPlane& p) { return std::abs(p.plane.normal().z()) < std::sin(10 * M_PI / 180); }
+
+// The interval a vertical plane's patch covers along a horizontal direction u (from its extent box).
+std::pair<double, double> span(const MapPlane& p, const Vector2& u) {
+  double lo = 1e300, hi = -1e300;
+  for (int c = 0; c < 4; ++c) {
+    const Vector2 q(c & 1 ? p.extent_max.x() : p.extent_min.x(), c & 2 ? p.extent_max.y() : p.extent_min.y());
+    lo = std::min(lo, u.dot(q));
+    hi = std::max(hi, u.dot(q));
+  }
+  return {lo, hi};
 }
+
+Vector2 alongWall(const MapPlane& p) { return Vector2(-p.plane.normal().y(), p.plane.normal().x()).normalized(); }
+
+// Width of a vertical plane's patch along the wall (an overestimate for patches slanted to the world axes).
+double horizontalWidth(const MapPlane& p) {
+  const auto [lo, hi] = span(p, alongWall(p));
+  return hi - lo;
+}
+
+}  // namespace
 
 const char* toString(MapperLayers layers) {
   switch (layers) {
@@ -83,7 +100,35 @@ std::vector<SE3> Mapper::poses() const {
 
 std::vector<MapPlane> Mapper::planes() const {
   std::vector<MapPlane> out = planes_;
-  for (MapPlane& p : out) p.plane = graph_.plane3(p.key);
+  for (MapPlane& p : out) {
+    p.plane = graph_.plane3(p.key);
+    const Vector3 size = p.extent_max - p.extent_min;
+    if (isVertical(p) && horizontalWidth(p) >= 1.2 && p.extent_min.z() < p.sensor_height &&
+        p.extent_max.z() >= p.sensor_height + options_.wall_min_top) {
+      p.kind = PlaneKind::Wall;
+    } else if (std::abs(p.plane.normal().z()) > std::cos(10 * M_PI / 180) && std::min(size.x(), size.y()) >= 2.0) {
+      p.kind = PlaneKind::Horizontal;
+    } else {
+      p.kind = PlaneKind::Other;
+    }
+  }
+  // Furniture against a wall: a parallel, same-facing plane in front of a wider wall (d smaller by up to the depth).
+  for (MapPlane& p : out) {
+    if (p.kind != PlaneKind::Wall) continue;
+    for (const MapPlane& q : out) {
+      if (&q == &p || q.kind != PlaneKind::Wall || q.floor != p.floor) continue;
+      const double offset = q.plane.distance() - p.plane.distance();
+      const auto [p_lo, p_hi] = span(p, alongWall(p));
+      const auto [q_lo, q_hi] = span(q, alongWall(p));
+      const bool side_by_side = std::min(p_hi, q_hi) - std::max(p_lo, q_lo) > 0.5 * (p_hi - p_lo);
+      if (q.plane.normal().dot(p.plane.normal()) > std::cos(5 * M_PI / 180) && offset > 0.05 &&
+          offset < options_.furniture_depth && side_by_side && horizontalWidth(q) > horizontalWidth(p) &&
+          q.extent_max.z() > p.extent_max.z()) {
+        p.kind = PlaneKind::Other;
+        break;
+      }
+    }
+  }
   return out;
 }
 
@@ -185,6 +230,7 @@ void Mapper::addPlanes(const KeyframeInput& input, KeyframeReport* report) {
       p.extent_min = lo;
       p.extent_max = hi;
       p.floor = floor;
+      p.sensor_height = T_wl.translation().z();
       best = static_cast<int>(planes_.size());
       planes_.push_back(p);
       ++report->planes_new;

@@ -52,7 +52,7 @@ TEST(Mapper, PlanesAndFloorsCutTheErrorAndFindTheWalls) {
   EXPECT_LT(r.ate, 0.5 * r.odometry_ate);
   EXPECT_EQ(r.floors, 1u);
   int walls = 0;
-  for (const MapPlane& p : r.planes) walls += p.kind() == PlaneKind::Wall;
+  for (const MapPlane& p : r.planes) walls += p.kind == PlaneKind::Wall;
   EXPECT_GE(walls, 10);  // the small scene has 12 wall planes
   EXPECT_LE(walls, 16);
 }

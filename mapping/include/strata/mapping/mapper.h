@@ -29,6 +29,8 @@ struct MapperOptions {
   double plane_extent_margin = 0.1;     // [m] the observed patch's heights must come this close to the plane's
   double min_plane_extent = 0.8;        // [m] smaller patches are not used
   double plane_loss_scale = 2.0;        // Huber scale of plane factors, in sigmas (0: plain least squares)
+  double wall_min_top = 1.0;            // [m] above the sensor: furniture is lower than walls
+  double furniture_depth = 1.5;         // [m]
   PlaneExtractorOptions extraction;
   // Floors: a keyframe whose height changed by less than level_step since the previous one is on a floor, the
   // one whose travel height is within floor_separation / 2 (a new floor otherwise); it keeps that height within
@@ -63,9 +65,8 @@ struct MapPlane {
   Vector3 extent_min = Vector3::Zero(), extent_max = Vector3::Zero();  // of its observed patches, world frame
   int observations = 0;
   int floor = -1;  // the floor it was seen from (Full layers), -1 when floors are not tracked
-  // Wall: vertical, at least 1.2 m wide and 1.5 m high as seen so far; Horizontal: within 10 degrees of level and
-  // at least 2 m across (floors, ceilings); Other: the rest (furniture faces, stair steps).
-  PlaneKind kind() const;
+  double sensor_height = 0;  // the sensor's height when the plane was first seen (world z)
+  PlaneKind kind = PlaneKind::Other;  // see Mapper::planes()
 };
 
 struct KeyframeReport {
@@ -84,6 +85,10 @@ class Mapper {
   std::size_t keyframes() const { return keyframes_; }
   SE3 pose(std::size_t keyframe) const { return graph_.pose3(X(keyframe)); }
   std::vector<SE3> poses() const;
+  // The map planes with their kinds. Wall: vertical, at least 1.2 m wide, reaching from below the sensor to at least
+  // wall_min_top above it, and not standing within furniture_depth in front of a larger parallel wall (a cabinet or
+  // a sofa against the wall). Horizontal: within 10 degrees of level and at least 2 m across (floors, ceilings).
+  // Other: the rest (furniture, stair steps).
   std::vector<MapPlane> planes() const;
   std::vector<MapFloor> floors() const;
   const FactorGraph& graph() const { return graph_; }
