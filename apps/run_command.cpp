@@ -72,13 +72,14 @@ nlohmann::json planeScores(const std::vector<MapPlane>& planes, const sim::Groun
     std::vector<sim::PlaneCandidate> estimates, truth;
     for (const MapPlane& p : planes) {
       if (p.kind == (walls ? PlaneKind::Wall : PlaneKind::Horizontal)) {
-        estimates.push_back({p.plane, p.extent_min.z() - 0.2, p.extent_max.z() + 0.2});
+        estimates.push_back({p.plane, p.extent_min.z(), p.extent_max.z()});
       }
     }
     for (const auto& p : g.planes) {
       if ((p.kind == "wall") != walls) continue;
       const auto& f = g.floors[p.floor];
-      truth.push_back({Plane3(p.normal, p.d), f.elevation - 0.3, f.ceiling + 0.3});
+      // Inside the floor's height (walls and slabs of the floors above and below must not match it).
+      truth.push_back({Plane3(p.normal, p.d), f.elevation + (walls ? 0.2 : -0.2), f.ceiling - (walls ? 0.2 : -0.2)});
     }
     const sim::MatchScore s = sim::matchPlanes(estimates, truth);
     const std::string prefix = walls ? "planes" : "horizontal";

@@ -235,8 +235,10 @@ void Mapper::addPlanes(const KeyframeInput& input, KeyframeReport* report) {
       planes_.push_back(p);
       ++report->planes_new;
     } else {
-      planes_[best].extent_min = planes_[best].extent_min.cwiseMin(lo);
-      planes_[best].extent_max = planes_[best].extent_max.cwiseMax(hi);
+      if (!on_stairs) {  // from the stairs the patch may reach into the next floor: it does not grow the extent
+        planes_[best].extent_min = planes_[best].extent_min.cwiseMin(lo);
+        planes_[best].extent_max = planes_[best].extent_max.cwiseMax(hi);
+      }
       ++report->planes_associated;
     }
     // RANSAC may return one wall as several patches (split by a door): one factor per plane and keyframe.
