@@ -1,0 +1,108 @@
+#include "mapper_evaluation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "strata/sim/metrics.h"
+
+namespace strata::cli {
+namespace {
+
+double since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Wall planes against the gt walls, and horizontal planes against the gt floors and ceilings.
+nlohmann::json planeScores(const std::vector<MapPlane>& planes, const sim::GroundTruth& g) {
+  nlohmann::json j;
+  for (const bool walls : {true, false}) {
+    std::vector<sim::PlaneCandidate> estimates, truth;
+    for (const MapPlane& p : planes) {
+      if (p.kind == (walls ? PlaneKind::Wall : PlaneKind::Horizontal)) {
+        estimates.push_back({p.plane, p.extent_min.z(), p.extent_max.z()});
+      }
+    }
+    for (const auto& p : g.planes) {
+      if ((p.kind == "wall") != walls) continue;
+      const auto& f = g.floors[p.floor];
+      // Inside the floor's height (walls and slabs of the floors above and below must not match it).
+      truth.push_back({Plane3(p.normal, p.d), f.elevation + (walls ? 0.2 : -0.2), f.ceiling - (walls ? 0.2 : -0.2)});
+    }
+    const sim::MatchScore s = sim::matchPlanes(estimates, truth);
+    const std::string prefix = walls ? "planes" : "horizontal";
+    j[prefix + "_found"] = estimates.size();
+    j[prefix + "_true"] = truth.size();
+    j[prefix + "_precision"] = s.precision;
+    j[prefix + "_recall"] = s.recall;
+    j[prefix + "_f1"] = s.f1;
+  }
+  return j;
+}
+
+}  // namespace
+
+Matrix6 odometryInformation(const sim::DatasetInfo& info, const SE3& delta) {
+  const double d = delta.translation().norm();
+  const double st = std::max(info.odometry_min_translation_noise, info.odometry_translation_noise * d);
+  const double sr = std::max(info.odometry_min_rotation_noise, info.odometry_rotation_noise * d);
+  Matrix6 information = Matrix6::Zero();
+  information.diagonal() << Vector3::Constant(1 / (st * st)), Vector3::Constant(4 / (sr * sr));
+  return information;
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const std::size_t rank = static_cast<std::size_t>(std::ceil(q * v.size()));
+  return v[std::min(v.size() - 1, rank > 0 ? rank - 1 : 0)];
+}
+
+MapperRun runMapperOnDataset(const sim::Dataset& d, const MapperOptions& options,
+                             const std::function<void(std::size_t, std::size_t)>& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  Mapper mapper(options, d.odometry.front());
+  MapperRun run;
+  for (std::size_t k = 0; k < d.odometry.size(); ++k) {
+    KeyframeInput in;
+    in.time = d.timestamps[k];
+    if (k > 0) {
+      in.odometry = d.odometry[k - 1].between(d.odometry[k]);
+      in.odometry_information = odometryInformation(d.info, in.odometry);
+    }
+    in.scan = d.scans[k].points;
+    in.T_body_lidar = d.info.T_body_lidar;
+    run.keyframe_ms.push_back(mapper.addKeyframe(in).milliseconds);
+    if (progress) progress(k + 1, d.odometry.size());
+  }
+  const auto global_start = std::chrono::steady_clock::now();
+  if (options.layers != MapperLayers::Odometry) run.global = mapper.optimizeGlobal();
+  run.global_seconds = since(global_start);
+  run.total_seconds = since(start);
+  run.poses = mapper.poses();
+  run.planes = mapper.planes();
+  run.floors = mapper.floors();
+  return run;
+}
+
+nlohmann::json summarize(const MapperRun& run, const sim::Dataset& d) {
+  nlohmann::json j;
+  j["keyframes"] = run.poses.size();
+  j["map_planes"] = run.planes.size();
+  j["floors_found"] = run.floors.size();
+  j["keyframe_ms_median"] = percentile(run.keyframe_ms, 0.5);
+  j["keyframe_ms_p99"] = percentile(run.keyframe_ms, 0.99);
+  j["global_seconds"] = run.global_seconds;
+  j["global_iterations"] = run.global.iterations;
+  j["total_seconds"] = run.total_seconds;
+  if (d.truth) {
+    j["ate_rmse"] = sim::absoluteTrajectoryError(run.poses, d.truth->poses).rmse;
+    j["ate_rmse_odometry"] = sim::absoluteTrajectoryError(d.odometry, d.truth->poses).rmse;
+    j["rpe_trans"] = sim::relativePoseError(run.poses, d.truth->poses).rmse;
+    j.update(planeScores(run.planes, *d.truth));
+    j["floors_true"] = d.truth->floors.size();
+  }
+  return j;
+}
+
+}  // namespace strata::cli
