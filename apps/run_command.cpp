@@ -35,20 +35,6 @@ sim::Dataset loadDataset(const std::string& input) {
   return sim::simulate(scene).dataset;
 }
 
-void writeTrajectory(const std::string& path, const std::vector<double>& stamps, const std::vector<SE3>& poses) {
-  writeFileAtomically(path, [&](std::ostream& out) {
-    char line[512];
-    out << "# timestamp tx ty tz qx qy qz qw\n";
-    for (std::size_t i = 0; i < poses.size(); ++i) {
-      const Vector3& t = poses[i].translation();
-      const Quaternion& q = poses[i].rotation().quaternion();
-      std::snprintf(line, sizeof line, "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", stamps[i], t.x(), t.y(),
-                    t.z(), q.x(), q.y(), q.z(), q.w());
-      out << line;
-    }
-  });
-}
-
 }  // namespace
 
 void addRunCommand(CLI::App& app, RunArguments& args) {
@@ -78,7 +64,7 @@ int runMapper(const RunArguments& args) {
   j["load_seconds"] = load_seconds;
   if (!args.output.empty()) {
     ::mkdir(args.output.c_str(), 0755);
-    writeTrajectory(args.output + "/trajectory.tum", d.timestamps, run.poses);
+    sim::writeTum(args.output + "/trajectory.tum", d.timestamps, run.poses);
     nlohmann::json map = nlohmann::json::array();
     for (const MapPlane& p : run.planes) {
       map.push_back({{"key", p.key.toString()}, {"kind", toString(p.kind)}, {"floor", p.floor}, {"observations", p.observations},

@@ -453,11 +453,16 @@ void writeText(const std::string& path, const std::string& text) {
 
 }  // namespace
 
+void writeTum(const std::string& path, const std::vector<double>& timestamps, const std::vector<SE3>& poses) {
+  if (timestamps.size() != poses.size()) throw InvalidArgument(path + ": one timestamp per pose");
+  writeText(path, tum(timestamps, poses));
+}
+
 void writeDataset(const std::string& directory, const Dataset& d) {
   makeDirectory(directory);
   makeDirectory(directory + "/scans");
   writeText(directory + "/dataset.json", infoJson(d).dump(2) + "\n");
-  writeText(directory + "/odometry.tum", tum(d.timestamps, d.odometry));
+  writeTum(directory + "/odometry.tum", d.timestamps, d.odometry);
   char name[64];
   for (std::size_t k = 0; k < d.scans.size(); ++k) {
     std::snprintf(name, sizeof name, "/scans/%06zu.ply", k);
@@ -469,7 +474,7 @@ void writeDataset(const std::string& directory, const Dataset& d) {
   const GroundTruth& g = *d.truth;
   const std::string gt = directory + "/groundtruth";
   makeDirectory(gt);
-  writeText(gt + "/poses.tum", tum(d.timestamps, g.poses));
+  writeTum(gt + "/poses.tum", d.timestamps, g.poses);
   writeText(gt + "/world.json", truthJson(g).dump(1) + "\n");
   std::string landmarks;
   for (const auto& l : g.landmarks) {

@@ -128,6 +128,9 @@ struct Dataset {
   std::optional<GroundTruth> truth;
 };
 
+// A TUM trajectory file ("timestamp tx ty tz qx qy qz qw", 17 significant digits), written atomically.
+void writeTum(const std::string& path, const std::vector<double>& timestamps, const std::vector<SE3>& poses);
+
 // Writes DIR (created if missing) atomically file by file; throws IoError.
 void writeDataset(const std::string& directory, const Dataset& dataset);
 // Throws IoError or ParseError (naming the file and line or record) on anything it cannot accept.
