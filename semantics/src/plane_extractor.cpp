@@ -7,13 +7,12 @@
 #include <pcl/point_types.h>
 #include <pcl/sample_consensus/method_types.h>
 #include <pcl/sample_consensus/model_types.h>
-#include <pcl/search/kdtree.h>
-#include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
 
 namespace strata {
 namespace {
@@ -57,35 +56,61 @@ PlaneObservation fit(const Cloud& cloud, const std::vector<int>& inliers, const 
 }
 
 // The largest connected part of a candidate's inliers, if it is a surface: a RANSAC plane can also collect strips
-// of other surfaces it cuts (the floor's lidar rings along a wall line, a ceiling strip above it).
-std::vector<int> largestPatch(const Cloud::Ptr& cloud, const std::vector<int>& inliers, const PlaneExtractorOptions& o) {
-  pcl::IndicesPtr indices(new std::vector<int>(inliers));
-  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
-  tree->setInputCloud(cloud, indices);
-  pcl::EuclideanClusterExtraction<pcl::PointXYZ> clusters;
-  clusters.setClusterTolerance(o.cluster_tolerance);
-  clusters.setMinClusterSize(1);
-  clusters.setSearchMethod(tree);
-  clusters.setInputCloud(cloud);
-  clusters.setIndices(indices);
-  std::vector<pcl::PointIndices> found;
-  clusters.extract(found);
-  if (found.empty()) return {};
-  const auto largest = std::max_element(found.begin(), found.end(), [](const auto& a, const auto& b) {
-    return a.indices.size() < b.indices.size();
-  });
+// of other surfaces it cuts (the floor's lidar rings along a wall line, a ceiling strip above it). Connectivity is
+// taken on a grid in the plane's coordinates with cells of cluster_tolerance (8-neighbourhoods), which is linear
+// in the points, where a radius search with a large radius is not.
+std::vector<int> largestPatch(const Cloud& cloud, const std::vector<int>& inliers, const Vector3& normal,
+                              const PlaneExtractorOptions& o) {
+  const Eigen::Matrix<double, 3, 2> B = Plane3(normal, 0.0).tangentBasis();
+  const double cell = o.cluster_tolerance;
+  std::unordered_map<std::int64_t, std::vector<int>> cells;
+  auto key = [](std::int64_t i, std::int64_t j) { return (i << 32) ^ (j & 0xffffffff); };
+  for (int index : inliers) {
+    const Eigen::Vector2d uv = B.transpose() * cloud[index].getVector3fMap().cast<double>();
+    cells[key(static_cast<std::int64_t>(std::floor(uv.x() / cell)), static_cast<std::int64_t>(std::floor(uv.y() / cell)))]
+        .push_back(index);
+  }
+  // Breadth-first over occupied cells; the component with the most points wins.
+  std::unordered_map<std::int64_t, int> component;
+  std::vector<int> best;
+  for (const auto& [start, unused] : cells) {
+    if (component.count(start)) continue;
+    const int id = static_cast<int>(component.size());
+    std::vector<int> points;
+    std::vector<std::int64_t> queue{start};
+    component[start] = id;
+    while (!queue.empty()) {
+      const std::int64_t c = queue.back();
+      queue.pop_back();
+      const auto& members = cells[c];
+      points.insert(points.end(), members.begin(), members.end());
+      const std::int64_t ci = c >> 32, cj = static_cast<std::int32_t>(c & 0xffffffff);
+      for (int di = -1; di <= 1; ++di) {
+        for (int dj = -1; dj <= 1; ++dj) {
+          const std::int64_t n = key(ci + di, cj + dj);
+          if (cells.count(n) && !component.count(n)) {
+            component[n] = id;
+            queue.push_back(n);
+          }
+        }
+      }
+    }
+    if (points.size() > best.size()) best = std::move(points);
+  }
+  if (best.empty()) return {};
   // A surface spreads in two directions; a strip (a line of points within the band) does not.
   Vector3 mean = Vector3::Zero();
-  for (int i : largest->indices) mean += (*cloud)[i].getVector3fMap().cast<double>();
-  mean /= largest->indices.size();
+  for (int i : best) mean += cloud[i].getVector3fMap().cast<double>();
+  mean /= best.size();
   Matrix3 scatter = Matrix3::Zero();
-  for (int i : largest->indices) {
-    const Vector3 d = (*cloud)[i].getVector3fMap().cast<double>() - mean;
+  for (int i : best) {
+    const Vector3 d = cloud[i].getVector3fMap().cast<double>() - mean;
     scatter += d * d.transpose();
   }
-  const Eigen::SelfAdjointEigenSolver<Matrix3> eig(scatter / largest->indices.size());
+  const Eigen::SelfAdjointEigenSolver<Matrix3> eig(scatter / best.size());
   if (std::sqrt(std::max(eig.eigenvalues()(1), 0.0)) < o.min_patch_width / std::sqrt(12.0)) return {};
-  return largest->indices;
+  std::sort(best.begin(), best.end());  // a deterministic order, whatever the hash map's
+  return best;
 }
 
 }  // namespace
@@ -136,7 +161,9 @@ std::vector<PlaneObservation> extractPlanes(const std::vector<Eigen::Vector3f>& 
     seg.setInputCloud(cloud);
     seg.segment(*inliers, coefficients);
     if (static_cast<int>(inliers->indices.size()) < o.min_inliers) break;
-    const std::vector<int> patch = largestPatch(cloud, inliers->indices, o);
+    if (coefficients.values.size() < 4) break;
+    const Vector3 normal(coefficients.values[0], coefficients.values[1], coefficients.values[2]);
+    const std::vector<int> patch = normal.norm() > 0 ? largestPatch(*cloud, inliers->indices, normal, o) : std::vector<int>{};
     if (static_cast<int>(patch.size()) >= o.min_inliers) {
       PlaneObservation obs = fit(*cloud, patch, o);
       if (obs.inliers > 0) out.push_back(obs);
