@@ -185,7 +185,6 @@ void Mapper::addPlanes(const KeyframeInput& input, KeyframeReport* report) {
   const std::size_t k = keyframes_ - 1;
   const SE3 T_wl = pose(k) * input.T_body_lidar;
   const SE3 T_lw = T_wl.inverse();
-  const double cos_gate = std::cos(options_.plane_angle_gate_deg * M_PI / 180);
   // On the stairs the keyframe belongs to no floor: it keeps observing the walls of the floor it left (a
   // stairwell's walls run on), and adds no new planes until it arrives.
   int floor = floor_of_.empty() ? -1 : floor_of_.back();
@@ -193,33 +192,15 @@ void Mapper::addPlanes(const KeyframeInput& input, KeyframeReport* report) {
   if (on_stairs) {
     for (auto it = floor_of_.rbegin(); it != floor_of_.rend() && floor < 0; ++it) floor = *it;
   }
+  const Vector3 up = T_lw.rotation() * Vector3::UnitZ();  // the world's up in the sensor frame
   std::set<int> used;
   for (const PlaneObservation& obs : extractPlanes(input.scan, options_.extraction)) {
     if (secondLargestSide(obs.extent_min, obs.extent_max) < options_.min_plane_extent || obs.sample.empty()) continue;
-    if (on_stairs && std::abs(obs.plane.normal().dot(input.T_body_lidar.rotation().inverse() * (pose(k).rotation().inverse() * Vector3::UnitZ()))) > 0.2) {
-      continue;  // only walls on the stairs
-    }
+    if (on_stairs && std::abs(obs.plane.normal().dot(up)) > 0.2) continue;  // only walls on the stairs
     ++report->planes_observed;
     Vector3 lo, hi;
     boundingBox(T_wl, obs.sample, &lo, &hi);
-    int best = -1;
-    double best_cost = 1e300;
-    for (std::size_t m = 0; m < planes_.size(); ++m) {
-      if (planes_[m].floor != floor) continue;  // each floor has its own walls, even where they line up
-      const Plane3 predicted = graph_.plane3(planes_[m].key).transformedBy(T_lw);
-      const double c = predicted.normal().dot(obs.plane.normal());  // same side only: the face seen
-      const double dd = std::abs(predicted.distance() - obs.plane.distance());
-      if (c < cos_gate || dd > options_.plane_distance_gate) continue;
-      // Coplanar faces of one floor are one plane (as in the ground truth); other floors are told apart by height.
-      const double margin = options_.plane_extent_margin;
-      if (lo.z() > planes_[m].extent_max.z() + margin || hi.z() < planes_[m].extent_min.z() - margin) continue;
-      const double cost = std::acos(std::min(c, 1.0)) / (options_.plane_angle_gate_deg * M_PI / 180) +
-                          dd / options_.plane_distance_gate;
-      if (cost < best_cost) {
-        best_cost = cost;
-        best = static_cast<int>(m);
-      }
-    }
+    int best = associate(obs, T_lw, floor, lo, hi);
     // The measurement in the body frame (the factor's pose is the body's).
     const Plane3 measured = obs.plane.transformedBy(input.T_body_lidar);
     if (best < 0 && on_stairs) continue;
@@ -250,6 +231,29 @@ void Mapper::addPlanes(const KeyframeInput& input, KeyframeReport* report) {
     graph_.add(factor);
     planes_seen_[k].push_back(best);
   }
+}
+
+int Mapper::associate(const PlaneObservation& obs, const SE3& T_lw, int floor, const Vector3& lo, const Vector3& hi) const {
+  const double cos_gate = std::cos(options_.plane_angle_gate_deg * M_PI / 180);
+  int best = -1;
+  double best_cost = 1e300;
+  for (std::size_t m = 0; m < planes_.size(); ++m) {
+    if (planes_[m].floor != floor) continue;  // each floor has its own walls, even where they line up
+    const Plane3 predicted = graph_.plane3(planes_[m].key).transformedBy(T_lw);
+    const double c = predicted.normal().dot(obs.plane.normal());  // same side only: the face seen
+    const double dd = std::abs(predicted.distance() - obs.plane.distance());
+    if (c < cos_gate || dd > options_.plane_distance_gate) continue;
+    // Coplanar faces of one floor are one plane (as in the ground truth); other floors are told apart by height.
+    const double margin = options_.plane_extent_margin;
+    if (lo.z() > planes_[m].extent_max.z() + margin || hi.z() < planes_[m].extent_min.z() - margin) continue;
+    const double cost =
+        std::acos(std::min(c, 1.0)) / (options_.plane_angle_gate_deg * M_PI / 180) + dd / options_.plane_distance_gate;
+    if (cost < best_cost) {
+      best_cost = cost;
+      best = static_cast<int>(m);
+    }
+  }
+  return best;
 }
 
 // Only the last local_window keyframes and the planes they see move; everything older is held.

@@ -96,6 +96,8 @@ class Mapper {
 
  private:
   void addPlanes(const KeyframeInput& input, KeyframeReport* report);
+  // The map plane of `floor` an observation (world extent lo..hi) belongs to, or -1.
+  int associate(const PlaneObservation& obs, const SE3& T_lw, int floor, const Vector3& lo, const Vector3& hi) const;
   void addFloor();
   void optimizeLocal();
 
