@@ -11,9 +11,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "mapper_evaluation.h"
 #include "strata/core/atomic_file.h"
 #include "strata/core/errors.h"
-#include "mapper_evaluation.h"
 #include "strata/mapping/mapper.h"
 #include "strata/sim/dataset.h"
 #include "strata/sim/metrics.h"
@@ -29,10 +29,7 @@ bool isDirectory(const std::string& path) {
 
 sim::Dataset loadDataset(const std::string& input) {
   if (isDirectory(input)) return sim::readDataset(input);
-  const sim::SceneDescription scene = sim::isBuiltinScene(input)
-                                          ? sim::parseScene(sim::builtinSceneYaml(input), input + " (built-in)")
-                                          : sim::loadScene(input);
-  return sim::simulate(scene).dataset;
+  return sim::simulate(sim::sceneByNameOrPath(input)).dataset;
 }
 
 }  // namespace

@@ -32,8 +32,7 @@ int runSimulate(const SimulateArguments& args) {
     return 0;
   }
   if (args.output.empty()) throw InvalidArgument("simulate needs -o DIR");
-  SceneDescription scene = isBuiltinScene(args.scene) ? parseScene(builtinSceneYaml(args.scene), args.scene + " (built-in)")
-                                                      : loadScene(args.scene);
+  SceneDescription scene = sceneByNameOrPath(args.scene);
   if (args.seed) scene.seed = *args.seed;
   const bool tty = ::isatty(STDERR_FILENO);
   const auto start = std::chrono::steady_clock::now();

@@ -23,8 +23,7 @@ int main(int argc, char** argv) {
     std::printf("%-10s %-9s %9s %9s %9s %8s %8s %7s %10s %9s %8s\n", "scene", "layers", "keyframes", "ATE [m]", "RPE [m]",
                 "ATE/odo", "wall F1", "floors", "median ms", "p99 ms", "total s");
     for (const std::string& name : scenes) {
-      const sim::SceneDescription scene = sim::isBuiltinScene(name) ? sim::parseScene(sim::builtinSceneYaml(name), name)
-                                                                    : sim::loadScene(name);
+      const sim::SceneDescription scene = sim::sceneByNameOrPath(name);
       const sim::Dataset d = sim::simulate(scene).dataset;
       for (MapperLayers layers : {MapperLayers::Odometry, MapperLayers::Planes, MapperLayers::Full}) {
         MapperOptions options;

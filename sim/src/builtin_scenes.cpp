@@ -70,4 +70,9 @@ std::string builtinSceneYaml(const std::string& name) {
   return it->second;
 }
 
+SceneDescription sceneByNameOrPath(const std::string& name_or_path) {
+  if (isBuiltinScene(name_or_path)) return parseScene(builtinSceneYaml(name_or_path), name_or_path + " (built-in)");
+  return loadScene(name_or_path);
+}
+
 }  // namespace strata::sim

@@ -142,5 +142,7 @@ SceneDescription loadScene(const std::string& path);
 std::vector<std::string> builtinSceneNames();
 bool isBuiltinScene(const std::string& name);
 std::string builtinSceneYaml(const std::string& name);  // throws InvalidArgument for an unknown name
+// A built-in scene when `name_or_path` names one, otherwise the scene file at that path.
+SceneDescription sceneByNameOrPath(const std::string& name_or_path);
 
 }  // namespace strata::sim
