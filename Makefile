@@ -1,5 +1,5 @@
 # Strata's two commands. Both install missing Debian packages first (scripts/install-deps.sh), then build.
-#   make run   - build Release and run the main job (`strata optimize` on a generated sphere)
+#   make run   - build Release and run the main job (`strata run office`: simulate the office, map it, score it)
 #   make test  - build and run the whole test suite with ctest
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
@@ -22,7 +22,7 @@ build: configure
 
 run: build
 	@mkdir -p $(OUT_DIR)
-	$(BUILD_DIR)/apps/strata optimize --synthetic -o $(OUT_DIR)/sphere_optimized.g2o
+	$(BUILD_DIR)/apps/strata run office -o $(OUT_DIR)/office
 
 test: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
