@@ -40,6 +40,24 @@ nlohmann::json planeScores(const std::vector<MapPlane>& planes, const sim::Groun
   return j;
 }
 
+// Detected rooms against the gt rooms and corridors (footprint IoU >= 0.5 on the same level).
+nlohmann::json roomScores(const MapperRun& run, const sim::GroundTruth& g) {
+  std::vector<sim::RoomCandidate> estimates, truth;
+  for (const DetectedRoom& r : run.rooms) {
+    const double z = r.floor >= 0 && r.floor < static_cast<int>(run.floors.size()) ? run.floors[r.floor].travel_height : 0.0;
+    estimates.push_back({r.footprint, z});
+  }
+  std::size_t rooms_true = 0;
+  for (const auto& r : g.rooms) {
+    if (r.type == "stairs") continue;
+    truth.push_back({r.footprint, g.floors[r.floor].elevation + 1.2});
+    rooms_true += r.type == "room";
+  }
+  const sim::MatchScore s = sim::matchRooms(estimates, truth);
+  return {{"rooms_found", estimates.size()}, {"rooms_true", truth.size()}, {"rooms_precision", s.precision},
+          {"rooms_recall", s.recall}, {"rooms_f1", s.f1}};
+}
+
 }  // namespace
 
 Matrix6 odometryInformation(const sim::DatasetInfo& info, const SE3& delta) {
@@ -82,6 +100,7 @@ MapperRun runMapperOnDataset(const sim::Dataset& d, const MapperOptions& options
   run.poses = mapper.poses();
   run.planes = mapper.planes();
   run.floors = mapper.floors();
+  run.rooms = detectRooms(run.planes);
   return run;
 }
 
@@ -100,6 +119,7 @@ nlohmann::json summarize(const MapperRun& run, const sim::Dataset& d) {
     j["ate_rmse_odometry"] = sim::absoluteTrajectoryError(d.odometry, d.truth->poses).rmse;
     j["rpe_trans"] = sim::relativePoseError(run.poses, d.truth->poses).rmse;
     j.update(planeScores(run.planes, *d.truth));
+    j.update(roomScores(run, *d.truth));
     j["floors_true"] = d.truth->floors.size();
   }
   return j;

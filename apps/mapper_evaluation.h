@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "strata/mapping/mapper.h"
+#include "strata/mapping/room_detector.h"
 #include "strata/sim/dataset.h"
 
 namespace strata::cli {
@@ -16,6 +17,7 @@ struct MapperRun {
   std::vector<SE3> poses;
   std::vector<MapPlane> planes;
   std::vector<MapFloor> floors;
+  std::vector<DetectedRoom> rooms;
   std::vector<double> keyframe_ms;
   OptimizationSummary global;
   double global_seconds = 0;

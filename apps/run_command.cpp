@@ -70,6 +70,15 @@ int runMapper(const RunArguments& args) {
                      {"extent_max", {p.extent_max.x(), p.extent_max.y(), p.extent_max.z()}}});
     }
     writeFileAtomically(args.output + "/planes.json", [&](std::ostream& out) { out << map.dump(1) << "\n"; });
+    nlohmann::json rooms = nlohmann::json::array();
+    for (const DetectedRoom& r : run.rooms) {
+      nlohmann::json footprint = nlohmann::json::array();
+      for (const Vector2& v : r.footprint) footprint.push_back({v.x(), v.y()});
+      nlohmann::json walls = nlohmann::json::array();
+      for (int w : r.walls) walls.push_back(run.planes[w].key.toString());
+      rooms.push_back({{"floor", r.floor}, {"footprint", footprint}, {"walls", walls}, {"width", r.width}, {"depth", r.depth}});
+    }
+    writeFileAtomically(args.output + "/rooms.json", [&](std::ostream& out) { out << rooms.dump(1) << "\n"; });
     j["output"] = args.output;
   }
   std::printf("strata run: %s, layers %s\n", args.input.c_str(), args.layers.c_str());
@@ -83,6 +92,11 @@ int runMapper(const RunArguments& args) {
     std::printf("  floors and ceilings: %zu found, %zu true, F1 %.3f; floors driven on: %zu of %zu\n",
                 j["horizontal_found"].get<std::size_t>(), j["horizontal_true"].get<std::size_t>(),
                 j["horizontal_f1"].get<double>(), run.floors.size(), d.truth->floors.size());
+  }
+  if (d.truth) {
+    std::printf("  rooms (and corridors): %zu found, %zu true, precision %.3f, recall %.3f, F1 %.3f\n",
+                j["rooms_found"].get<std::size_t>(), j["rooms_true"].get<std::size_t>(), j["rooms_precision"].get<double>(),
+                j["rooms_recall"].get<double>(), j["rooms_f1"].get<double>());
   }
   std::printf("  per keyframe: median %.1f ms, p99 %.1f ms; global optimization %.2f s (%d iterations); total %.2f s\n",
               j["keyframe_ms_median"].get<double>(), j["keyframe_ms_p99"].get<double>(), run.global_seconds,

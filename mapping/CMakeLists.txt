@@ -1,3 +1,4 @@
 strata_add_library(mapping SOURCES
-  src/mapper.cpp)
+  src/mapper.cpp
+  src/room_detector.cpp)
 target_link_libraries(strata_mapping PUBLIC strata::semantics strata::graph)

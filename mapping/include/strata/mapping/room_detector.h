@@ -1,0 +1,31 @@
+// Rooms from the wall planes of one floor (after S-Graphs): two pairs of opposite walls that face each other,
+// bound free space between them, and have no other wall of the same orientation in between, make a room; its
+// footprint is the rectangle the four planes cut out.
+#pragma once
+
+#include <vector>
+
+#include "strata/mapping/mapper.h"
+
+namespace strata {
+
+struct RoomDetectorOptions {
+  double min_width = 1.5;          // [m] between opposite walls
+  double max_width = 40;           // [m]
+  double parallel_deg = 5;         // opposite walls within this of antiparallel; pairs within it of perpendicular
+  double overlap_margin = 0.3;     // [m] a wall must span the room's side to within this
+};
+
+struct DetectedRoom {
+  int floor = -1;
+  std::vector<int> walls;            // indices into the planes given: the pair along one axis, then the other
+  std::vector<Vector2> footprint;    // counter-clockwise, world x-y
+  Vector2 center = Vector2::Zero();
+  double width = 0, depth = 0;
+};
+
+// `planes` as from Mapper::planes(); only walls are used. Rooms are returned floor by floor, in a deterministic
+// order; a candidate is dropped when a smaller room lies inside it.
+std::vector<DetectedRoom> detectRooms(const std::vector<MapPlane>& planes, const RoomDetectorOptions& options = {});
+
+}  // namespace strata

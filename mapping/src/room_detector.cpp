@@ -1,0 +1,138 @@
+#include "strata/mapping/room_detector.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace strata {
+namespace {
+
+struct Wall {
+  int index;
+  Vector2 normal;  // horizontal, unit, into the free space
+  double offset;   // n . x + offset = 0
+  Vector3 lo, hi;  // extent
+};
+
+// The interval of a wall's patch along direction u.
+std::pair<double, double> spanAlong(const Wall& w, const Vector2& u) {
+  double lo = 1e300, hi = -1e300;
+  for (int c = 0; c < 4; ++c) {
+    const Vector2 q(c & 1 ? w.hi.x() : w.lo.x(), c & 2 ? w.hi.y() : w.lo.y());
+    lo = std::min(lo, u.dot(q));
+    hi = std::max(hi, u.dot(q));
+  }
+  return {lo, hi};
+}
+
+// Two walls facing each other: antiparallel normals, each in front of the other; the gap between them.
+bool facing(const Wall& a, const Wall& b, double cos_parallel, double* gap) {
+  if (a.normal.dot(b.normal) > -cos_parallel) return false;
+  // Along a's normal, a sits at s_a = -offset_a and b at s_b = offset_b (b's normal is -a's).
+  const double s_a = -a.offset, s_b = b.offset;
+  *gap = s_b - s_a;
+  return *gap > 0;
+}
+
+}  // namespace
+
+std::vector<DetectedRoom> detectRooms(const std::vector<MapPlane>& planes, const RoomDetectorOptions& o) {
+  std::vector<DetectedRoom> rooms;
+  const double cos_parallel = std::cos(o.parallel_deg * M_PI / 180);
+  const double sin_perpendicular = std::sin(o.parallel_deg * M_PI / 180);
+  int max_floor = -1;
+  for (const MapPlane& p : planes) max_floor = std::max(max_floor, p.floor);
+  for (int floor = -1; floor <= max_floor; ++floor) {
+    std::vector<Wall> walls;
+    for (std::size_t i = 0; i < planes.size(); ++i) {
+      const MapPlane& p = planes[i];
+      if (p.kind != PlaneKind::Wall || p.floor != floor) continue;
+      const Vector2 n = p.plane.normal().head<2>().normalized();
+      walls.push_back({static_cast<int>(i), n, p.plane.distance() / p.plane.normal().head<2>().norm(), p.extent_min, p.extent_max});
+    }
+    // Opposite pairs with free space between and no same-facing wall in between that spans their overlap.
+    struct Pair {
+      int a, b;
+      double gap;
+    };
+    std::vector<Pair> pairs;
+    for (std::size_t i = 0; i < walls.size(); ++i) {
+      for (std::size_t j = i + 1; j < walls.size(); ++j) {
+        double gap;
+        if (!facing(walls[i], walls[j], cos_parallel, &gap) || gap < o.min_width || gap > o.max_width) continue;
+        const Vector2 u(-walls[i].normal.y(), walls[i].normal.x());
+        const auto [ai, bi] = spanAlong(walls[i], u);
+        const auto [aj, bj] = spanAlong(walls[j], u);
+        if (std::min(bi, bj) - std::max(ai, aj) < 1.0) continue;  // they must face each other over a metre at least
+        pairs.push_back({static_cast<int>(i), static_cast<int>(j), gap});
+      }
+    }
+    // Rooms: two perpendicular pairs, each pair spanning the other's gap.
+    for (std::size_t p = 0; p < pairs.size(); ++p) {
+      for (std::size_t q = p + 1; q < pairs.size(); ++q) {
+        const Wall &a = walls[pairs[p].a], &b = walls[pairs[p].b], &c = walls[pairs[q].a], &d = walls[pairs[q].b];
+        if (std::abs(a.normal.dot(c.normal)) > sin_perpendicular) continue;  // the two pairs must be perpendicular
+        // Corners: intersections of the boundary lines n . x + offset = 0.
+        auto corner = [](const Wall& w1, const Wall& w2) {
+          Matrix2 A;
+          A << w1.normal.transpose(), w2.normal.transpose();
+          return Vector2(A.inverse() * Vector2(-w1.offset, -w2.offset));
+        };
+        const std::vector<Vector2> footprint{corner(a, c), corner(b, c), corner(b, d), corner(a, d)};
+        // Each wall must span its side of the rectangle (to within the margin).
+        auto spans = [&](const Wall& w, const Vector2& p0, const Vector2& p1) {
+          const Vector2 u(-w.normal.y(), w.normal.x());
+          const auto [lo, hi] = spanAlong(w, u);
+          const double s0 = std::min(u.dot(p0), u.dot(p1)), s1 = std::max(u.dot(p0), u.dot(p1));
+          return std::min(hi, s1) - std::max(lo, s0) > 0.5 * (s1 - s0) - o.overlap_margin;
+        };
+        if (!spans(a, footprint[0], footprint[3]) || !spans(b, footprint[1], footprint[2]) ||
+            !spans(c, footprint[0], footprint[1]) || !spans(d, footprint[2], footprint[3])) {
+          continue;
+        }
+        // No other wall may cut through the room: a parallel wall strictly between a pair, reaching into the room.
+        auto cuts = [&](const Wall& k, const Wall& w1, const Wall& w2, double gap, const Vector2& p0, const Vector2& p1) {
+          double g;
+          if (k.normal.dot(w1.normal) > cos_parallel) {
+            if (!facing(k, w2, cos_parallel, &g)) return false;
+          } else if (k.normal.dot(w2.normal) > cos_parallel) {
+            if (!facing(k, w1, cos_parallel, &g)) return false;
+          } else {
+            return false;
+          }
+          if (g < 0.3 || g > gap - 0.3) return false;
+          const Vector2 u(-k.normal.y(), k.normal.x());
+          const auto [lo, hi] = spanAlong(k, u);
+          const double s0 = std::min(u.dot(p0), u.dot(p1)), s1 = std::max(u.dot(p0), u.dot(p1));
+          return std::min(hi, s1) - std::max(lo, s0) > 0.5;
+        };
+        bool cut = false;
+        for (const Wall& k : walls) {
+          if (k.index == a.index || k.index == b.index || k.index == c.index || k.index == d.index) continue;
+          if (cuts(k, a, b, pairs[p].gap, footprint[0], footprint[3]) || cuts(k, c, d, pairs[q].gap, footprint[0], footprint[1])) {
+            cut = true;
+            break;
+          }
+        }
+        if (cut) continue;
+        DetectedRoom r;
+        r.floor = floor;
+        r.walls = {a.index, b.index, c.index, d.index};
+        // Counter-clockwise order.
+        double area2 = 0;
+        for (std::size_t i = 0; i < footprint.size(); ++i) {
+          const Vector2 &u = footprint[i], &v = footprint[(i + 1) % footprint.size()];
+          area2 += u.x() * v.y() - v.x() * u.y();
+        }
+        r.footprint = footprint;
+        if (area2 < 0) std::reverse(r.footprint.begin(), r.footprint.end());
+        for (const Vector2& v : footprint) r.center += v / 4;
+        r.width = pairs[p].gap;
+        r.depth = pairs[q].gap;
+        rooms.push_back(r);
+      }
+    }
+  }
+  return rooms;
+}
+
+}  // namespace strata
