@@ -43,15 +43,15 @@ nlohmann::json planeScores(const std::vector<MapPlane>& planes, const sim::Groun
 // Detected rooms against the gt rooms and corridors (footprint IoU >= 0.5 on the same level).
 nlohmann::json roomScores(const MapperRun& run, const sim::GroundTruth& g) {
   std::vector<sim::RoomCandidate> estimates, truth;
+  // A room's level: the mean bottom of its walls' patches (the floor it stands on), against the gt elevation.
   for (const DetectedRoom& r : run.rooms) {
-    const double z = r.floor >= 0 && r.floor < static_cast<int>(run.floors.size()) ? run.floors[r.floor].travel_height : 0.0;
+    double z = 0;
+    for (int w : r.walls) z += run.planes[w].extent_min.z() / r.walls.size();
     estimates.push_back({r.footprint, z});
   }
-  std::size_t rooms_true = 0;
   for (const auto& r : g.rooms) {
     if (r.type == "stairs") continue;
-    truth.push_back({r.footprint, g.floors[r.floor].elevation + 1.2});
-    rooms_true += r.type == "room";
+    truth.push_back({r.footprint, g.floors[r.floor].elevation});
   }
   const sim::MatchScore s = sim::matchRooms(estimates, truth);
   return {{"rooms_found", estimates.size()}, {"rooms_true", truth.size()}, {"rooms_precision", s.precision},
