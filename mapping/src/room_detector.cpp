@@ -49,7 +49,7 @@ std::vector<DetectedRoom> detectRooms(const std::vector<MapPlane>& planes, const
       const Vector2 n = p.plane.normal().head<2>().normalized();
       walls.push_back({static_cast<int>(i), n, p.plane.distance() / p.plane.normal().head<2>().norm(), p.extent_min, p.extent_max});
     }
-    // Opposite pairs with free space between and no same-facing wall in between that spans their overlap.
+    // Opposite pairs: walls facing each other across free space, over at least a metre.
     struct Pair {
       int a, b;
       double gap;

@@ -25,7 +25,7 @@ struct DetectedRoom {
 };
 
 // `planes` as from Mapper::planes(); only walls are used. Rooms are returned floor by floor, in a deterministic
-// order; a candidate is dropped when a smaller room lies inside it.
+// order; a candidate is dropped when another parallel wall cuts into it (so only the smallest rectangles remain).
 std::vector<DetectedRoom> detectRooms(const std::vector<MapPlane>& planes, const RoomDetectorOptions& options = {});
 
 }  // namespace strata
