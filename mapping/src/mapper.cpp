@@ -200,6 +200,20 @@ void Mapper::addPlanes(const KeyframeInput& input, KeyframeReport* report) {
     ++report->planes_observed;
     Vector3 lo, hi;
     boundingBox(T_wl, obs.sample, &lo, &hi);
+    if (std::abs(obs.plane.normal().dot(up)) < 0.2) {
+      // A wall's patch can run on along the floor (its lidar rings inside the band, joined at the wall's foot):
+      // its horizontal extent is taken at the sensor's height, where the wall is.
+      std::vector<Vector3> middle;
+      for (const Vector3& q : obs.sample) {
+        if (std::abs(q.dot(up)) < 0.9) middle.push_back(q);
+      }
+      if (!middle.empty()) {
+        Vector3 mid_lo, mid_hi;
+        boundingBox(T_wl, middle, &mid_lo, &mid_hi);
+        lo.head<2>() = mid_lo.head<2>();
+        hi.head<2>() = mid_hi.head<2>();
+      }
+    }
     int best = associate(obs, T_lw, floor, lo, hi);
     // The measurement in the body frame (the factor's pose is the body's).
     const Plane3 measured = obs.plane.transformedBy(input.T_body_lidar);

@@ -66,9 +66,54 @@ std::vector<DetectedRoom> detectRooms(const std::vector<MapPlane>& planes, const
         pairs.push_back({static_cast<int>(i), static_cast<int>(j), gap});
       }
     }
+    // Corridors (S-Graphs' two-wall rooms): a pair facing each other over at least corridor_ratio times its gap is
+    // a corridor spanning their common stretch; rooms built on that pair are parts of it and not kept.
+    std::vector<bool> corridor(pairs.size(), false);
+    for (std::size_t p = 0; p < pairs.size(); ++p) {
+      const Wall &a = walls[pairs[p].a], &b = walls[pairs[p].b];
+      const Vector2 u(-a.normal.y(), a.normal.x());
+      const auto [a0, a1] = spanAlong(a, u);
+      const auto [b0, b1] = spanAlong(b, u);
+      const double s0 = std::max(a0, b0), s1 = std::min(a1, b1);
+      if (s1 - s0 < o.corridor_ratio * pairs[p].gap) continue;
+      // A row of rooms between an outer wall and a corridor wall looks the same, but partitions cross it.
+      bool crossed = false;
+      const double across0 = -a.offset, across1 = -a.offset + pairs[p].gap;  // positions along a's normal
+      for (const Wall& k : walls) {
+        const double along = k.normal.dot(u);
+        if (std::abs(along) < cos_parallel) continue;  // not perpendicular to the pair
+        const double position = -k.offset / along;
+        if (position < s0 + 0.3 || position > s1 - 0.3) continue;
+        const auto [k0, k1] = spanAlong(k, a.normal);
+        crossed = std::min(k1, across1) - std::max(k0, across0) > 0.7 * pairs[p].gap;
+        if (crossed) break;
+      }
+      if (crossed) continue;
+      corridor[p] = true;
+      DetectedRoom r;
+      r.floor = floor;
+      r.corridor = true;
+      r.walls = {a.index, b.index};
+      const Vector2 base = -a.offset * a.normal;  // a point on a's line
+      const Vector2 across = pairs[p].gap * a.normal;
+      const Vector2 p0 = base + (s0 - u.dot(base)) * u, p1 = base + (s1 - u.dot(base)) * u;
+      r.footprint = {p0, p1, p1 + across, p0 + across};
+      double area2 = 0;
+      for (std::size_t i = 0; i < 4; ++i) {
+        const Vector2 &v0 = r.footprint[i], &v1 = r.footprint[(i + 1) % 4];
+        area2 += v0.x() * v1.y() - v1.x() * v0.y();
+      }
+      if (area2 < 0) std::reverse(r.footprint.begin(), r.footprint.end());
+      for (const Vector2& v : r.footprint) r.center += v / 4;
+      r.width = pairs[p].gap;
+      r.depth = s1 - s0;
+      rooms.push_back(r);
+    }
     // Rooms: two perpendicular pairs, each pair spanning the other's gap.
     for (std::size_t p = 0; p < pairs.size(); ++p) {
+      if (corridor[p]) continue;
       for (std::size_t q = p + 1; q < pairs.size(); ++q) {
+        if (corridor[q]) continue;
         const Wall &a = walls[pairs[p].a], &b = walls[pairs[p].b], &c = walls[pairs[q].a], &d = walls[pairs[q].b];
         if (std::abs(a.normal.dot(c.normal)) > sin_perpendicular) continue;  // the two pairs must be perpendicular
         // Corners: intersections of the boundary lines n . x + offset = 0.

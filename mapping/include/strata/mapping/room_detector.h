@@ -1,6 +1,6 @@
 // Rooms from the wall planes of one floor (after S-Graphs): two pairs of opposite walls that face each other,
 // bound free space between them, and have no other wall of the same orientation in between, make a room; its
-// footprint is the rectangle the four planes cut out.
+// footprint is the rectangle the four planes cut out. A pair facing each other over a long stretch is a corridor.
 #pragma once
 
 #include <vector>
@@ -14,10 +14,12 @@ struct RoomDetectorOptions {
   double max_width = 40;           // [m]
   double parallel_deg = 5;         // opposite walls within this of antiparallel; pairs within it of perpendicular
   double overlap_margin = 0.3;     // [m] a wall must span the room's side to within this
+  double corridor_ratio = 3.0;     // a pair facing each other over this many times its gap is a corridor
 };
 
 struct DetectedRoom {
   int floor = -1;
+  bool corridor = false;             // two walls (a corridor), else four (a room)
   std::vector<int> walls;            // indices into the planes given: the pair along one axis, then the other
   std::vector<Vector2> footprint;    // counter-clockwise, world x-y
   Vector2 center = Vector2::Zero();
