@@ -1,5 +1,7 @@
 #include "strata/mapping/mapper.h"
 
+#include "extent.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -48,13 +50,7 @@ bool isVertical(const MapPlane& p) { return std::abs(p.plane.normal().z()) < std
 
 // The interval a vertical plane's patch covers along a horizontal direction u (from its extent box).
 std::pair<double, double> span(const MapPlane& p, const Vector2& u) {
-  double lo = 1e300, hi = -1e300;
-  for (int c = 0; c < 4; ++c) {
-    const Vector2 q(c & 1 ? p.extent_max.x() : p.extent_min.x(), c & 2 ? p.extent_max.y() : p.extent_min.y());
-    lo = std::min(lo, u.dot(q));
-    hi = std::max(hi, u.dot(q));
-  }
-  return {lo, hi};
+  return detail::spanAlong(p.extent_min, p.extent_max, u);
 }
 
 Vector2 alongWall(const MapPlane& p) { return Vector2(-p.plane.normal().y(), p.plane.normal().x()).normalized(); }

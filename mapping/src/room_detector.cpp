@@ -1,5 +1,7 @@
 #include "strata/mapping/room_detector.h"
 
+#include "extent.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -14,15 +16,7 @@ struct Wall {
 };
 
 // The interval of a wall's patch along direction u.
-std::pair<double, double> spanAlong(const Wall& w, const Vector2& u) {
-  double lo = 1e300, hi = -1e300;
-  for (int c = 0; c < 4; ++c) {
-    const Vector2 q(c & 1 ? w.hi.x() : w.lo.x(), c & 2 ? w.hi.y() : w.lo.y());
-    lo = std::min(lo, u.dot(q));
-    hi = std::max(hi, u.dot(q));
-  }
-  return {lo, hi};
-}
+std::pair<double, double> spanAlong(const Wall& w, const Vector2& u) { return detail::spanAlong(w.lo, w.hi, u); }
 
 // Two walls facing each other: antiparallel normals, each in front of the other; the gap between them.
 bool facing(const Wall& a, const Wall& b, double cos_parallel, double* gap) {
@@ -97,13 +91,7 @@ std::vector<DetectedRoom> detectRooms(const std::vector<MapPlane>& planes, const
       const Vector2 base = -a.offset * a.normal;  // a point on a's line
       const Vector2 across = pairs[p].gap * a.normal;
       const Vector2 p0 = base + (s0 - u.dot(base)) * u, p1 = base + (s1 - u.dot(base)) * u;
-      r.footprint = {p0, p1, p1 + across, p0 + across};
-      double area2 = 0;
-      for (std::size_t i = 0; i < 4; ++i) {
-        const Vector2 &v0 = r.footprint[i], &v1 = r.footprint[(i + 1) % 4];
-        area2 += v0.x() * v1.y() - v1.x() * v0.y();
-      }
-      if (area2 < 0) std::reverse(r.footprint.begin(), r.footprint.end());
+      r.footprint = detail::counterClockwise({p0, p1, p1 + across, p0 + across});
       for (const Vector2& v : r.footprint) r.center += v / 4;
       r.width = pairs[p].gap;
       r.depth = s1 - s0;
@@ -162,14 +150,7 @@ std::vector<DetectedRoom> detectRooms(const std::vector<MapPlane>& planes, const
         DetectedRoom r;
         r.floor = floor;
         r.walls = {a.index, b.index, c.index, d.index};
-        // Counter-clockwise order.
-        double area2 = 0;
-        for (std::size_t i = 0; i < footprint.size(); ++i) {
-          const Vector2 &u = footprint[i], &v = footprint[(i + 1) % footprint.size()];
-          area2 += u.x() * v.y() - v.x() * u.y();
-        }
-        r.footprint = footprint;
-        if (area2 < 0) std::reverse(r.footprint.begin(), r.footprint.end());
+        r.footprint = detail::counterClockwise(footprint);
         for (const Vector2& v : footprint) r.center += v / 4;
         r.width = pairs[p].gap;
         r.depth = pairs[q].gap;
