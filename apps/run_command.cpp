@@ -3,9 +3,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <iostream>
 
@@ -16,7 +14,6 @@
 #include "strata/core/errors.h"
 #include "strata/mapping/mapper.h"
 #include "strata/sim/dataset.h"
-#include "strata/sim/metrics.h"
 #include "strata/sim/simulator.h"
 
 namespace strata::cli {
