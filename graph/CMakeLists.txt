@@ -6,6 +6,8 @@ strata_add_library(graph SOURCES
   src/prior_factor.cpp
   src/pose_plane_factor.cpp
   src/keyframe_floor_factor.cpp
+  src/room_planes_factor.cpp
+  src/floor_room_factor.cpp
   src/factor_graph.cpp
   src/ceres_adapter.cpp
   src/optimizer.cpp

@@ -83,7 +83,8 @@ ceres::Manifold* manifoldFor(VariableType type) {
     case VariableType::Pose3: return &pose3;
     case VariableType::Plane3: return &plane3;
     case VariableType::Pose2:
-    case VariableType::Scalar: break;
+    case VariableType::Scalar:
+    case VariableType::Point3: break;
   }
   return nullptr;
 }

@@ -37,6 +37,22 @@ void FactorGraph::addScalar(Key key, double value) { insert(key, VariableType::S
 
 double FactorGraph::scalar(Key key) const { return variableOfType(key, VariableType::Scalar).x[0]; }
 
+void FactorGraph::addPoint3(Key key, const Vector3& value) { insert(key, VariableType::Point3, value.data()); }
+
+Vector3 FactorGraph::point3(Key key) const {
+  return Eigen::Map<const Vector3>(variableOfType(key, VariableType::Point3).x.data());
+}
+
+void FactorGraph::setScalar(Key key, double value) {
+  variableOfType(key, VariableType::Scalar);
+  variable(key).x[0] = value;
+}
+
+void FactorGraph::setPoint3(Key key, const Vector3& value) {
+  variableOfType(key, VariableType::Point3);
+  std::copy(value.data(), value.data() + 3, variable(key).x.begin());
+}
+
 std::vector<Key> FactorGraph::keys() const {
   std::vector<Key> out;
   out.reserve(variables_.size());
@@ -101,6 +117,33 @@ void FactorGraph::add(std::shared_ptr<const Factor> factor) {
   const auto& types = factor->variableTypes();
   for (std::size_t i = 0; i < keys.size(); ++i) variableOfType(keys[i], types[i]);
   factors_.push_back(std::move(factor));
+}
+
+void FactorGraph::remove(const Factor* factor) {
+  for (std::size_t i = 0; i < factors_.size(); ++i) {
+    if (factors_[i].get() != factor) continue;
+    Removal r;
+    r.factor = factor;
+    r.index = i;
+    removals_.push_back(r);
+    factors_.erase(factors_.begin() + static_cast<std::ptrdiff_t>(i));
+    return;
+  }
+  throw InvalidArgument("remove: the factor is not in the graph");
+}
+
+void FactorGraph::removeVariable(Key key) {
+  Variable& v = variable(key);
+  for (const auto& f : factors_) {
+    for (Key k : f->keys()) {
+      if (k == key) throw InvalidArgument("cannot remove " + key.toString() + ": a factor still uses it");
+    }
+  }
+  Removal r;
+  r.key = key;
+  r.parameters = v.x.data();
+  removals_.push_back(r);
+  variables_.erase(key);
 }
 
 namespace {

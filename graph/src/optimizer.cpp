@@ -3,6 +3,7 @@
 #include <iostream>
 #include <sstream>
 #include <thread>
+#include <unordered_map>
 #include <unordered_set>
 
 #include "ceres_adapter.h"
@@ -33,7 +34,26 @@ struct Optimizer::Impl {
     p.cost_function_ownership = ceres::TAKE_OWNERSHIP;
     p.loss_function_ownership = ceres::TAKE_OWNERSHIP;
     p.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;  // shared static instances
+    p.enable_fast_removal = true;
     return p;
+  }
+
+  // Replays the graph's removals since the last call, in order, so factors_added stays the length of the prefix of
+  // graph.factors() that is in the problem.
+  void applyRemovals() {
+    const auto& removals = graph.removals();
+    for (; removals_applied < removals.size(); ++removals_applied) {
+      const FactorGraph::Removal& r = removals[removals_applied];
+      if (r.factor == nullptr) {
+        if (in_problem.erase(r.key) > 0) problem.RemoveParameterBlock(r.parameters);
+        continue;
+      }
+      if (r.index >= factors_added) continue;  // never added
+      const auto it = residual_of.find(r.factor);
+      problem.RemoveResidualBlock(it->second);
+      residual_of.erase(it);
+      --factors_added;
+    }
   }
 
   void addNewFactors() {
@@ -51,7 +71,8 @@ struct Optimizer::Impl {
         }
         blocks.push_back(x);
       }
-      problem.AddResidualBlock(new detail::FactorCostFunction(factor), detail::makeLoss(factor->loss()), blocks);
+      residual_of[factor.get()] =
+          problem.AddResidualBlock(new detail::FactorCostFunction(factor), detail::makeLoss(factor->loss()), blocks);
     }
   }
 
@@ -88,7 +109,9 @@ struct Optimizer::Impl {
   OptimizerOptions options;
   ceres::Problem problem;
   std::size_t factors_added = 0;
+  std::size_t removals_applied = 0;
   std::unordered_set<Key> in_problem;
+  std::unordered_map<const Factor*, ceres::ResidualBlockId> residual_of;
 };
 
 Optimizer::Optimizer(FactorGraph& graph, OptimizerOptions options)
@@ -101,6 +124,7 @@ const OptimizerOptions& Optimizer::options() const { return impl_->options; }
 void Optimizer::setOptions(const OptimizerOptions& options) { impl_->options = options; }
 
 OptimizationSummary Optimizer::optimize() {
+  impl_->applyRemovals();
   impl_->addNewFactors();
   impl_->syncConstantFlags();
   OptimizationSummary out;

@@ -11,6 +11,7 @@ int ambientSize(VariableType type) {
     case VariableType::Pose2: return 3;
     case VariableType::Plane3: return 4;
     case VariableType::Scalar: return 1;
+    case VariableType::Point3: return 3;
     case VariableType::Pose3: break;
   }
   return 7;
@@ -21,6 +22,7 @@ int tangentSize(VariableType type) {
     case VariableType::Pose2: return 3;
     case VariableType::Plane3: return 3;
     case VariableType::Scalar: return 1;
+    case VariableType::Point3: return 3;
     case VariableType::Pose3: break;
   }
   return 6;
@@ -31,13 +33,14 @@ const char* toString(VariableType type) {
     case VariableType::Pose2: return "Pose2";
     case VariableType::Plane3: return "Plane3";
     case VariableType::Scalar: return "Scalar";
+    case VariableType::Point3: return "Point3";
     case VariableType::Pose3: break;
   }
   return "Pose3";
 }
 
 void retract(VariableType type, const double* x, const double* delta, double* x_plus) {
-  if (type == VariableType::Pose2 || type == VariableType::Scalar) {
+  if (type == VariableType::Pose2 || type == VariableType::Scalar || type == VariableType::Point3) {
     for (int i = 0; i < ambientSize(type); ++i) x_plus[i] = x[i] + delta[i];
     return;
   }
@@ -58,7 +61,8 @@ void localCoordinates(VariableType type, const double* x, const double* y, doubl
       delta[2] = wrapAngle(y[2] - x[2]);
       return;
     case VariableType::Scalar:
-      delta[0] = y[0] - x[0];
+    case VariableType::Point3:
+      for (int i = 0; i < ambientSize(type); ++i) delta[i] = y[i] - x[i];
       return;
     case VariableType::Plane3: {
       const Vector3 d = plane3FromParameters(x).localCoordinates(plane3FromParameters(y));

@@ -132,4 +132,44 @@ TEST(Variables, LocalCoordinatesInvertRetract) {
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(plane_back[i], delta3[i], 1e-12);
 }
 
+// Removing a factor (a revised hypothesis) while the Optimizer mirrors the graph: the wrong edge no longer pulls,
+// factors added before and after the removal are all in the problem, and a freed variable can be removed.
+TEST(Optimizer, MirrorsFactorAndVariableRemovals) {
+  FactorGraph g;
+  for (int i = 0; i < 3; ++i) g.addPose2(X(i), Pose2(i, 0, 0));
+  g.setConstant(X(0));
+  const Matrix3 info = Matrix3::Identity();
+  Optimizer optimizer(g);
+  g.emplace<BetweenFactorSE2>(X(0), X(1), Pose2(1, 0, 0), info);
+  const auto& wrong = g.emplace<BetweenFactorSE2>(X(1), X(2), Pose2(5, 0, 0), info);
+  optimizer.optimize();
+  EXPECT_NEAR(g.pose2(X(2)).x(), 6, 1e-6);
+  g.addPose2(X(3), Pose2(9, 9, 0));
+  const auto& spur = g.emplace<BetweenFactorSE2>(X(2), X(3), Pose2(1, 0, 0), info);
+  g.remove(&wrong);
+  g.emplace<BetweenFactorSE2>(X(1), X(2), Pose2(1, 0, 0), info);
+  g.remove(&spur);  // never reached the problem
+  g.removeVariable(X(3));
+  EXPECT_EQ(g.factors().size(), 2u);
+  const OptimizationSummary s = optimizer.optimize();
+  EXPECT_LT(s.final_cost, 1e-14) << s.toString();
+  EXPECT_NEAR(g.pose2(X(2)).x(), 2, 1e-6);
+  EXPECT_FALSE(g.contains(X(3)));
+  EXPECT_THROW(g.remove(&wrong), InvalidArgument);
+  EXPECT_THROW(g.removeVariable(X(1)), InvalidArgument);  // still constrained
+  EXPECT_THROW(g.removeVariable(X(7)), InvalidArgument);
+}
+
+TEST(FactorGraph, StoresPointsAndScalars) {
+  FactorGraph g;
+  g.addPoint3(R(0), Vector3(1, 2, 3));
+  g.addScalar(F(0), 1.5);
+  g.setPoint3(R(0), Vector3(4, 5, 6));
+  g.setScalar(F(0), 2.5);
+  EXPECT_EQ(g.point3(R(0)), Vector3(4, 5, 6));
+  EXPECT_EQ(g.scalar(F(0)), 2.5);
+  EXPECT_EQ(g.type(R(0)), VariableType::Point3);
+  EXPECT_THROW(g.point3(F(0)), InvalidArgument);
+}
+
 }  // namespace strata

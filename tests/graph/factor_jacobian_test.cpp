@@ -5,7 +5,9 @@
 #include "strata/core/random.h"
 #include "strata/graph/between_factor.h"
 #include "strata/graph/chordal_between_factor.h"
+#include "strata/graph/floor_room_factor.h"
 #include "strata/graph/keyframe_floor_factor.h"
+#include "strata/graph/room_planes_factor.h"
 #include "strata/graph/pose_plane_factor.h"
 #include "strata/graph/prior_factor.h"
 
@@ -118,6 +120,35 @@ TEST(KeyframeFloorFactor, JacobiansMatchNumericalDifferentiation) {
     const KeyframeFloorFactor f(X(0), F(0), rng.uniform(0.01, 0.5));
     EXPECT_LT(testing::jacobianError(f, {testing::parametersOf(pose), {rng.normal(0, 2)}}), 1e-6);
   }
+}
+
+}  // namespace strata
+
+namespace strata {
+
+TEST(RoomPlanesFactor, JacobiansMatchNumericalDifferentiation) {
+  Rng rng(19);
+  for (int k = 0; k < 10; ++k) {
+    const int pairs = 1 + k % 2;
+    std::vector<std::pair<Key, Key>> walls;
+    testing::Parameters values = {{rng.normal(0, 5), rng.normal(0, 5), rng.normal(0, 2)}};
+    for (int p = 0; p < pairs; ++p) {
+      walls.emplace_back(P(2 * p), P(2 * p + 1));
+      for (int s = 0; s < 2; ++s) {
+        std::vector<double> x(4);
+        toParameters(Plane3(rng.normal3(1.0), rng.normal(0, 4)), x.data());
+        values.push_back(x);
+      }
+    }
+    const RoomPlanesFactor f(R(0), walls, rng.uniform(0.02, 0.3), rng.uniform(0.005, 0.1));
+    EXPECT_LT(testing::jacobianError(f, values), 1e-5);
+  }
+}
+
+TEST(FloorRoomFactor, JacobiansMatchNumericalDifferentiation) {
+  Rng rng(20);
+  const FloorRoomFactor f(F(0), R(0), 0.07);
+  EXPECT_LT(testing::jacobianError(f, {{rng.normal(0, 2)}, {rng.normal(0, 3), rng.normal(0, 3), rng.normal(0, 3)}}), 1e-6);
 }
 
 }  // namespace strata

@@ -7,9 +7,11 @@
 #include "strata/core/errors.h"
 #include "strata/graph/between_factor.h"
 #include "strata/graph/chordal_between_factor.h"
+#include "strata/graph/floor_room_factor.h"
 #include "strata/graph/keyframe_floor_factor.h"
 #include "strata/graph/pose_plane_factor.h"
 #include "strata/graph/prior_factor.h"
+#include "strata/graph/room_planes_factor.h"
 
 namespace strata {
 namespace {
@@ -135,6 +137,54 @@ TEST(KeyframeFloorFactor, ResidualIsTheHeightAboveTheFloorsTravelHeight) {
   const SE3 pose(SO3::exp(Vector3(0.1, 0, 1)), Vector3(4, 5, 4.25));
   EXPECT_NEAR(residualAt(f, {parametersOf(pose), {4.2}})(0), 0.05 / 0.02, 1e-9);
   EXPECT_THROW(KeyframeFloorFactor(X(0), F(0), 0.0), InvalidArgument);
+}
+
+}  // namespace strata
+
+namespace strata {
+namespace {
+
+std::vector<double> planeParameters(const Vector3& n, double d) {
+  std::vector<double> x(4);
+  toParameters(Plane3(n, d), x.data());
+  return x;
+}
+
+}  // namespace
+
+// A 4 x 6 room from x = 1..5, y = -1..5 with inward normals: centre (3, 2).
+TEST(RoomPlanesFactor, ZeroAtTheCentreOfAParallelRoomAndKnownOffsets) {
+  const RoomPlanesFactor f(R(0), {{P(0), P(1)}, {P(2), P(3)}}, 0.1, 0.01);
+  ASSERT_EQ(f.residualDimension(), 8);
+  const testing::Parameters walls = {planeParameters(Vector3::UnitX(), -1), planeParameters(-Vector3::UnitX(), 5),
+                                     planeParameters(Vector3::UnitY(), 1), planeParameters(-Vector3::UnitY(), 5)};
+  testing::Parameters values = {{3, 2, 1.2}};
+  values.insert(values.end(), walls.begin(), walls.end());
+  EXPECT_LT(residualAt(f, values).norm(), 1e-12);
+  values[0] = {3.5, 1, 7};  // 0.5 m off along x: s_a - s_b = 1, residual 1 / (2 * 0.1); 1 m off along y: 10
+  const Eigen::VectorXd r = residualAt(f, values);
+  EXPECT_NEAR(r[0], 5, 1e-12);
+  EXPECT_NEAR(r[4], -10, 1e-12);
+  EXPECT_LT(r.segment<3>(1).norm() + r.segment<3>(5).norm(), 1e-12);
+  // The far wall tilted by 0.01 rad about z: the parallel part is |n_a + n_b| / sigma = 2 sin(0.005) / 0.01.
+  values = {{3, 2, 0}, planeParameters(Vector3::UnitX(), -1), planeParameters(Vector3(-std::cos(0.01), std::sin(0.01), 0), 5)};
+  const RoomPlanesFactor corridor(R(1), {{P(0), P(1)}}, 0.1, 0.01);
+  EXPECT_NEAR(residualAt(corridor, values).segment<3>(1).norm(), 2 * std::sin(0.005) / 0.01, 1e-9);
+}
+
+TEST(RoomPlanesFactor, RejectsBadWallSetsAndSigmas) {
+  EXPECT_THROW(RoomPlanesFactor(R(0), {}, 0.1, 0.1), InvalidArgument);
+  EXPECT_THROW(RoomPlanesFactor(R(0), {{P(0), P(0)}}, 0.1, 0.1), InvalidArgument);
+  EXPECT_THROW(RoomPlanesFactor(R(0), {{P(0), P(1)}, {P(1), P(2)}}, 0.1, 0.1), InvalidArgument);
+  EXPECT_THROW(RoomPlanesFactor(R(0), {{P(0), P(1)}, {P(2), P(3)}, {P(4), P(5)}}, 0.1, 0.1), InvalidArgument);
+  EXPECT_THROW(RoomPlanesFactor(R(0), {{P(0), P(1)}}, 0, 0.1), InvalidArgument);
+  EXPECT_THROW(RoomPlanesFactor(R(0), {{P(0), P(1)}}, 0.1, std::nan("")), InvalidArgument);
+}
+
+TEST(FloorRoomFactor, ResidualIsTheRoomsHeightAboveItsFloor) {
+  const FloorRoomFactor f(F(0), R(0), 0.05);
+  EXPECT_NEAR(residualAt(f, {{1.3}, {4, 5, 1.4}})[0], 2, 1e-12);
+  EXPECT_THROW(FloorRoomFactor(F(0), R(0), -1), InvalidArgument);
 }
 
 }  // namespace strata

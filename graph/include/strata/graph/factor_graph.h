@@ -22,6 +22,7 @@ class FactorGraph {
   void addPose3(Key key, const SE3& value);
   void addPlane3(Key key, const Plane3& value);
   void addScalar(Key key, double value);
+  void addPoint3(Key key, const Vector3& value);
 
   bool contains(Key key) const { return variables_.count(key) > 0; }
   std::size_t variableCount() const { return variables_.size(); }
@@ -32,9 +33,12 @@ class FactorGraph {
   SE3 pose3(Key key) const;
   Plane3 plane3(Key key) const;
   double scalar(Key key) const;
+  Vector3 point3(Key key) const;
   void setPose2(Key key, const Pose2& value);
   void setPose3(Key key, const SE3& value);
   void setPlane3(Key key, const Plane3& value);
+  void setScalar(Key key, double value);
+  void setPoint3(Key key, const Vector3& value);
 
   // A constant variable is held at its value by the optimizer.
   void setConstant(Key key, bool constant = true);
@@ -49,6 +53,23 @@ class FactorGraph {
     return *factor;
   }
   const std::vector<std::shared_ptr<const Factor>>& factors() const { return factors_; }
+
+  // Removes one factor (found by address); throws InvalidArgument when it is not in the graph. The order of the
+  // other factors is kept. Linear in the number of factors: meant for revised hypotheses (a room re-detected), not
+  // for every keyframe.
+  void remove(const Factor* factor);
+  // Removes a variable no factor uses; throws InvalidArgument when it is unknown or still constrained.
+  void removeVariable(Key key);
+
+  // What was removed, in order, for an Optimizer that mirrors the graph. A factor's `index` is its position in
+  // factors() just before it was removed.
+  struct Removal {
+    const Factor* factor = nullptr;  // null for a variable
+    std::size_t index = 0;
+    Key key = Key(Layer::Pose, 0);
+    double* parameters = nullptr;  // of a removed variable; no longer valid storage
+  };
+  const std::vector<Removal>& removals() const { return removals_; }
 
   // Sum over factors of rho(|r|^2) (|r|^2 without a robust loss): twice Ceres' cost.
   double objective() const;
@@ -70,6 +91,7 @@ class FactorGraph {
 
   std::map<Key, Variable> variables_;
   std::vector<std::shared_ptr<const Factor>> factors_;
+  std::vector<Removal> removals_;
 };
 
 // Evaluates rho(|r|^2) of one factor at the graph's current values.

@@ -8,6 +8,7 @@
 //   Plane3: ambient [nx, ny, nz, d] (unit n), tangent [dn1, dn2, dd], Plane3::retract (the normal moves on S2 in
 //          Plane3::tangentBasis(), d adds).
 //   Scalar: ambient and tangent [v], v + delta (for example a floor's height).
+//   Point3: ambient and tangent [x, y, z], p + delta (a room's centre, an object's position, a landmark).
 // Factors give Jacobians with respect to the tangent increment.
 #pragma once
 
@@ -20,7 +21,7 @@
 
 namespace strata {
 
-enum class VariableType { Pose2, Pose3, Plane3, Scalar };
+enum class VariableType { Pose2, Pose3, Plane3, Scalar, Point3 };
 
 constexpr int kMaxAmbientSize = 8;
 constexpr int kMaxTangentSize = 6;
