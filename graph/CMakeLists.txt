@@ -8,6 +8,8 @@ strata_add_library(graph SOURCES
   src/keyframe_floor_factor.cpp
   src/room_planes_factor.cpp
   src/floor_room_factor.cpp
+  src/scene_graph.cpp
+  src/room_footprint.cpp
   src/factor_graph.cpp
   src/ceres_adapter.cpp
   src/optimizer.cpp
@@ -21,4 +23,6 @@ find_library(STRATA_OPENBLAS NAMES openblas)
 if(STRATA_OPENBLAS)
   target_link_libraries(strata_graph PRIVATE ${STRATA_OPENBLAS})
 endif()
-target_link_libraries(strata_graph PUBLIC strata::core PRIVATE Ceres::ceres)
+# CGAL (footprints: simple polygons, point in polygon, areas) is header-only and used in room_footprint.cpp alone.
+find_package(CGAL REQUIRED)
+target_link_libraries(strata_graph PUBLIC strata::core PRIVATE Ceres::ceres CGAL::CGAL)

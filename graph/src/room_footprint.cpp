@@ -1,0 +1,61 @@
+#include "room_footprint.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_2.h>
+
+#include "strata/core/errors.h"
+
+namespace strata::detail {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Polygon = CGAL::Polygon_2<Kernel>;
+
+Polygon toCgal(const std::vector<Vector2>& corners) {
+  Polygon p;
+  for (const Vector2& c : corners) p.push_back(Kernel::Point_2(c.x(), c.y()));
+  return p;
+}
+
+}  // namespace
+
+std::vector<Vector2> counterClockwiseSimplePolygon(std::vector<Vector2> corners, const std::string& what) {
+  for (const Vector2& c : corners) {
+    if (!c.allFinite()) throw InvalidArgument(what + ": footprint corner is not finite");
+  }
+  const Polygon p = toCgal(corners);
+  if (corners.size() < 3 || !p.is_simple()) throw InvalidArgument(what + ": footprint is not a simple polygon");
+  if (p.orientation() == CGAL::ZERO) throw InvalidArgument(what + ": footprint has no area");
+  if (p.orientation() == CGAL::CLOCKWISE) std::reverse(corners.begin(), corners.end());
+  return corners;
+}
+
+double polygonArea(const std::vector<Vector2>& polygon) { return std::abs(CGAL::to_double(toCgal(polygon).area())); }
+
+bool polygonContains(const std::vector<Vector2>& polygon, const Vector2& p) {
+  return toCgal(polygon).bounded_side(Kernel::Point_2(p.x(), p.y())) != CGAL::ON_UNBOUNDED_SIDE;
+}
+
+bool polygonsShareEdge(const std::vector<Vector2>& a, const std::vector<Vector2>& b, double gap, double min_shared) {
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const Vector2 p0 = a[i], p1 = a[(i + 1) % a.size()];
+    const double length = (p1 - p0).norm();
+    if (length < 1e-9) continue;
+    const Vector2 u = (p1 - p0) / length, normal(-u.y(), u.x());
+    for (std::size_t j = 0; j < b.size(); ++j) {
+      const Vector2 q0 = b[j], q1 = b[(j + 1) % b.size()];
+      const double q_length = (q1 - q0).norm();
+      if (q_length < 1e-9 || (q1 - q0).dot(u) / q_length > -std::cos(10 * M_PI / 180)) continue;
+      if (std::abs(normal.dot(q0 - p0)) > gap || std::abs(normal.dot(q1 - p0)) > gap) continue;
+      const double lo = std::max(0.0, std::min(u.dot(q0 - p0), u.dot(q1 - p0)));
+      const double hi = std::min(length, std::max(u.dot(q0 - p0), u.dot(q1 - p0)));
+      if (hi - lo >= min_shared) return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace strata::detail

@@ -1,0 +1,21 @@
+// Footprint polygons of rooms (CGAL behind a small interface, so CGAL stays in one .cpp file).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "strata/core/types.h"
+
+namespace strata::detail {
+
+// The corners in counter-clockwise order; throws InvalidArgument (naming `what`) when they do not form a simple
+// polygon with a positive area.
+std::vector<Vector2> counterClockwiseSimplePolygon(std::vector<Vector2> corners, const std::string& what);
+double polygonArea(const std::vector<Vector2>& polygon);
+// Inside or on the boundary.
+bool polygonContains(const std::vector<Vector2>& polygon, const Vector2& p);
+// Some edge of a and some edge of b are antiparallel (within 10 degrees), at most `gap` apart, and overlap along
+// their direction by at least `min_shared`.
+bool polygonsShareEdge(const std::vector<Vector2>& a, const std::vector<Vector2>& b, double gap, double min_shared);
+
+}  // namespace strata::detail

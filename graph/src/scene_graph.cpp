@@ -1,0 +1,293 @@
+#include "strata/graph/scene_graph.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <set>
+
+#include "room_footprint.h"
+#include "strata/core/errors.h"
+
+namespace strata {
+namespace {
+
+std::string name(Key key) { return key.toString(); }
+
+// The line a vertical wall plane draws on the x-y plane, as n . p + d = 0 with a unit 2-D normal.
+struct Line2 {
+  Vector2 n;
+  double d;
+};
+
+Line2 wallLine(const Plane3& plane, Key key) {
+  const Vector2 n = plane.normal().head<2>();
+  const double norm = n.norm();
+  if (norm < 0.5) throw InvalidArgument("plane " + name(key) + " is not a wall (its normal is not horizontal)");
+  return {n / norm, plane.distance() / norm};
+}
+
+std::optional<Vector2> intersect(const Line2& a, const Line2& b) {
+  Matrix2 A;
+  A << a.n.transpose(), b.n.transpose();
+  const double det = A.determinant();
+  if (std::abs(det) < std::sin(10 * M_PI / 180)) return std::nullopt;  // (nearly) parallel
+  return A.inverse() * Vector2(-a.d, -b.d);
+}
+
+}  // namespace
+
+void SceneGraph::addNode(Key key, const std::string& label, std::optional<Key> parent) {
+  if (hasNode(key)) throw InvalidArgument("scene node " + name(key) + " already exists");
+  if (parent && !hasNode(*parent)) throw InvalidArgument("parent " + name(*parent) + " of " + name(key) + " does not exist");
+  SceneNode n;
+  n.key = key;
+  n.label = label;
+  nodes_.emplace(key, n);
+  if (parent) setParent(key, parent);
+}
+
+SceneNode& SceneGraph::mutableNode(Key key) {
+  const auto it = nodes_.find(key);
+  if (it == nodes_.end()) throw InvalidArgument("no scene node " + name(key));
+  return it->second;
+}
+
+const SceneNode& SceneGraph::node(Key key) const { return const_cast<SceneGraph*>(this)->mutableNode(key); }
+
+bool SceneGraph::hasNode(Key key) const { return nodes_.count(key) > 0; }
+
+void SceneGraph::setParent(Key key, std::optional<Key> parent) {
+  SceneNode& n = mutableNode(key);
+  if (parent) {
+    for (std::optional<Key> a = parent; a; a = node(*a).parent) {
+      if (*a == key) throw InvalidArgument("scene node " + name(key) + " cannot be its own ancestor");
+    }
+  }
+  if (n.parent == parent) return;
+  if (n.parent) {
+    auto& siblings = mutableNode(*n.parent).children;
+    siblings.erase(std::find(siblings.begin(), siblings.end(), key));
+  }
+  n.parent = parent;
+  if (parent) mutableNode(*parent).children.push_back(key);
+}
+
+void SceneGraph::removeNode(Key key) {
+  if (!node(key).children.empty()) throw InvalidArgument("scene node " + name(key) + " still has children");
+  setParent(key, std::nullopt);
+  doors_.erase(std::remove_if(doors_.begin(), doors_.end(), [&](const Door& d) { return d.a == key || d.b == key; }),
+               doors_.end());
+  nodes_.erase(key);
+}
+
+void SceneGraph::setLabel(Key key, const std::string& label) { mutableNode(key).label = label; }
+
+void SceneGraph::setBox(Key key, const AlignedBox3& box) { mutableNode(key).box = box; }
+
+void SceneGraph::setRoomWalls(Key room, const RoomWalls& walls) {
+  if (room.layer() != Layer::Room) throw InvalidArgument(name(room) + " is not a room");
+  if (walls.pairs.empty() || walls.pairs.size() > 2) throw InvalidArgument("room " + name(room) + " needs one or two wall pairs");
+  for (const auto& [a, b] : walls.pairs) {
+    for (Key k : {a, b}) {
+      if (!graph_.contains(k) || graph_.type(k) != VariableType::Plane3) {
+        throw InvalidArgument("wall " + name(k) + " of room " + name(room) + " is not a plane of the graph");
+      }
+    }
+  }
+  if (walls.pairs.size() == 1 && !(walls.along_max > walls.along_min)) {
+    throw InvalidArgument("corridor " + name(room) + " needs along_max > along_min");
+  }
+  mutableNode(room).walls = walls;
+}
+
+void SceneGraph::addDoor(const Door& door) {
+  if (!hasNode(door.a) || !hasNode(door.b)) throw InvalidArgument("a door needs two existing rooms");
+  if (door.a == door.b) throw InvalidArgument("a door joins two different rooms, got " + name(door.a) + " twice");
+  doors_.push_back(door);
+}
+
+std::vector<Key> SceneGraph::nodes(Layer layer) const {
+  std::vector<Key> out;
+  for (const auto& [key, n] : nodes_) {
+    if (key.layer() == layer) out.push_back(key);
+  }
+  return out;
+}
+
+std::optional<Key> SceneGraph::parent(Key key) const { return node(key).parent; }
+
+std::vector<Key> SceneGraph::children(Key key) const { return node(key).children; }
+
+std::optional<Key> SceneGraph::floorOf(Key key) const {
+  for (std::optional<Key> a = key; a; a = node(*a).parent) {
+    if (a->layer() == Layer::Floor) return a;
+  }
+  return std::nullopt;
+}
+
+std::vector<Key> SceneGraph::objectsIn(Key room, const std::string& label) const {
+  std::vector<Key> out;
+  for (Key c : node(room).children) {
+    if (c.layer() == Layer::Object && (label.empty() || node(c).label == label)) out.push_back(c);
+  }
+  return out;
+}
+
+std::vector<Vector2> SceneGraph::footprint(Key room) const {
+  const SceneNode& n = node(room);
+  if (room.layer() != Layer::Room || n.walls.pairs.empty()) throw InvalidArgument(name(room) + " is not a room with walls");
+  const auto line = [&](Key k) { return wallLine(graph_.plane3(k), k); };
+  std::vector<Vector2> corners;
+  if (n.walls.pairs.size() == 1) {
+    const auto [ka, kb] = n.walls.pairs[0];
+    const Line2 a = line(ka), b = line(kb);
+    const Vector2 u(-a.n.y(), a.n.x());
+    for (const Line2& l : {a, b}) {
+      if (std::abs(l.n.dot(u)) > std::sin(10 * M_PI / 180)) {
+        throw InvalidArgument("corridor " + name(room) + ": its walls are not parallel");
+      }
+      for (double s : {n.walls.along_min, n.walls.along_max}) {
+        // The point of the line at u . p = s.
+        Matrix2 A;
+        A << l.n.transpose(), u.transpose();
+        corners.push_back(A.inverse() * Vector2(-l.d, s));
+      }
+    }
+    std::swap(corners[2], corners[3]);  // a(min), a(max), b(max), b(min): around the strip
+  } else {
+    const Line2 a0 = line(n.walls.pairs[0].first), b0 = line(n.walls.pairs[0].second);
+    const Line2 a1 = line(n.walls.pairs[1].first), b1 = line(n.walls.pairs[1].second);
+    for (const auto& [p, q] : {std::pair{a0, a1}, {a1, b0}, {b0, b1}, {b1, a0}}) {
+      const auto c = intersect(p, q);
+      if (!c) throw InvalidArgument("room " + name(room) + ": its wall pairs are parallel to each other");
+      corners.push_back(*c);
+    }
+  }
+  return detail::counterClockwiseSimplePolygon(corners, name(room));
+}
+
+double SceneGraph::area(Key room) const { return detail::polygonArea(footprint(room)); }
+
+bool SceneGraph::contains2d(Key room, const Vector2& p) const {
+  return detail::polygonContains(footprint(room), p);
+}
+
+AlignedBox3 SceneGraph::boundingBox(Key key) const {
+  const SceneNode& n = node(key);
+  AlignedBox3 box;
+  switch (key.layer()) {
+    case Layer::Pose:
+      if (graph_.contains(key)) box.extend(graph_.pose3(key).translation());
+      return box;
+    case Layer::Room: {
+      if (n.walls.pairs.empty()) return n.box;
+      double z_lo = std::numeric_limits<double>::infinity(), z_hi = -z_lo;
+      for (const auto& [a, b] : n.walls.pairs) {
+        for (Key w : {a, b}) {
+          if (!hasNode(w) || node(w).box.isEmpty()) continue;
+          z_lo = std::min(z_lo, node(w).box.min().z());
+          z_hi = std::max(z_hi, node(w).box.max().z());
+        }
+      }
+      if (z_lo > z_hi && graph_.contains(key)) z_lo = z_hi = graph_.point3(key).z();
+      for (const Vector2& c : footprint(key)) {
+        box.extend(Vector3(c.x(), c.y(), z_lo));
+        box.extend(Vector3(c.x(), c.y(), z_hi));
+      }
+      return box;
+    }
+    case Layer::Floor:
+    case Layer::Building:
+      for (Key c : n.children) {
+        if (c.layer() == Layer::Pose) continue;  // the rooms, planes and floors make the extent
+        box.extend(boundingBox(c));
+      }
+      return box;
+    default:
+      return n.box;
+  }
+}
+
+Vector3 SceneGraph::position(Key key) const {
+  if (graph_.contains(key)) {
+    switch (graph_.type(key)) {
+      case VariableType::Pose3: return graph_.pose3(key).translation();
+      case VariableType::Point3: return graph_.point3(key);
+      default: break;
+    }
+  }
+  const AlignedBox3 box = boundingBox(key);
+  if (box.isEmpty()) throw InvalidArgument("scene node " + name(key) + " has no position");
+  return box.center();
+}
+
+std::optional<Key> SceneGraph::roomAt(const Vector3& p) const {
+  std::optional<Key> best;
+  double best_area = std::numeric_limits<double>::infinity();
+  for (Key room : nodes(Layer::Room)) {
+    if (node(room).walls.pairs.empty()) continue;
+    const AlignedBox3 box = boundingBox(room);
+    if (p.z() < box.min().z() || p.z() > box.max().z() || !contains2d(room, p.head<2>())) continue;
+    const double a = area(room);
+    if (a < best_area) {
+      best_area = a;
+      best = room;
+    }
+  }
+  return best;
+}
+
+std::vector<Key> SceneGraph::nearest(Layer layer, const Vector3& p, std::size_t k) const {
+  std::vector<std::pair<double, Key>> scored;
+  for (Key key : nodes(layer)) scored.emplace_back((position(key) - p).squaredNorm(), key);
+  const std::size_t n = std::min(k, scored.size());
+  std::partial_sort(scored.begin(), scored.begin() + static_cast<std::ptrdiff_t>(n), scored.end());
+  std::vector<Key> out;
+  for (std::size_t i = 0; i < n; ++i) out.push_back(scored[i].second);
+  return out;
+}
+
+std::vector<Key> SceneGraph::adjacentRooms(Key room, double wall_gap, double min_shared) const {
+  std::set<Key> out;
+  for (const Door& d : doors_) {
+    if (d.a == room) out.insert(d.b);
+    if (d.b == room) out.insert(d.a);
+  }
+  const auto fp = footprint(room);
+  const AlignedBox3 box = boundingBox(room);
+  for (Key other : nodes(Layer::Room)) {
+    if (other == room || out.count(other) || node(other).walls.pairs.empty()) continue;
+    const AlignedBox3 other_box = boundingBox(other);
+    if (other_box.min().z() > box.max().z() || other_box.max().z() < box.min().z()) continue;  // another floor
+    if (detail::polygonsShareEdge(fp, footprint(other), wall_gap, min_shared)) out.insert(other);
+  }
+  return {out.begin(), out.end()};
+}
+
+std::vector<Key> SceneGraph::path(Key a, Key b) const {
+  node(a);
+  node(b);
+  std::map<Key, Key> came_from{{a, a}};
+  std::deque<Key> queue{a};
+  while (!queue.empty()) {
+    const Key r = queue.front();
+    queue.pop_front();
+    if (r == b) break;
+    std::set<Key> next;  // in key order, so equal-length paths are chosen deterministically
+    for (const Door& d : doors_) {
+      if (d.a == r) next.insert(d.b);
+      if (d.b == r) next.insert(d.a);
+    }
+    for (Key n : next) {
+      if (came_from.emplace(n, r).second) queue.push_back(n);
+    }
+  }
+  if (!came_from.count(b)) return {};
+  std::vector<Key> out{b};
+  while (out.back() != a) out.push_back(came_from.at(out.back()));
+  std::reverse(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace strata
