@@ -24,7 +24,7 @@ strata_add_test(graph_tests unit
           graph/scene_graph_test.cpp
   LIBS strata::graph)
 strata_add_test(io_tests unit
-  SOURCES io/g2o_test.cpp
+  SOURCES io/g2o_test.cpp io/scene_graph_json_test.cpp
   LIBS strata::io)
 strata_add_test(sim_tests unit
   SOURCES sim/scene_test.cpp sim/simulation_test.cpp sim/dataset_io_test.cpp sim/metrics_test.cpp

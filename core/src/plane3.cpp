@@ -1,6 +1,7 @@
 #include "strata/core/plane3.h"
 
 #include <cmath>
+#include <limits>
 #include <ostream>
 
 #include "strata/core/errors.h"
@@ -12,8 +13,10 @@ Plane3::Plane3(const Vector3& normal, double distance) {
   if (!std::isfinite(norm) || norm < 1e-12 || !std::isfinite(distance)) {
     throw InvalidArgument("plane needs a finite, non-zero normal and a finite distance");
   }
-  normal_ = normal / norm;
-  distance_ = distance / norm;
+  // An already unit normal is kept as it is, so that a plane read back from its parameters is bit-identical.
+  const bool unit = std::abs(normal.squaredNorm() - 1.0) <= 4 * std::numeric_limits<double>::epsilon();
+  normal_ = unit ? normal : Vector3(normal / norm);
+  distance_ = unit ? distance : distance / norm;
 }
 
 Plane3 Plane3::fromPointNormal(const Vector3& point, const Vector3& normal) {

@@ -14,6 +14,7 @@ const Matrix2 kGenerator2 = (Matrix2() << 0, -1, 1, 0).finished();
 BetweenFactorSE2::BetweenFactorSE2(Key from, Key to, const Pose2& measured, const Matrix3& information)
     : Factor({from, to}, {VariableType::Pose2, VariableType::Pose2}),
       measured_(measured),
+      information_(information),
       measured_rotation_transpose_(measured.rotationMatrix().transpose()),
       sqrt_information_(sqrtInformation(information)) {}
 
@@ -53,6 +54,7 @@ bool BetweenFactorSE2::evaluate(const double* const* values, double* residuals, 
 BetweenFactorSE3::BetweenFactorSE3(Key from, Key to, const SE3& measured, const Matrix6& information)
     : Factor({from, to}, {VariableType::Pose3, VariableType::Pose3}),
       measured_(measured),
+      information_(information),
       measured_rotation_transpose_(measured.rotation().matrix().transpose()),
       measured_inverse_(measured.rotation().quaternion().conjugate()),
       sqrt_information_(sqrtInformation(information)) {}

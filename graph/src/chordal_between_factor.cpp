@@ -20,6 +20,8 @@ void checkWeights(double kappa, double tau) {
 ChordalBetweenFactorSE2::ChordalBetweenFactorSE2(Key from, Key to, const Pose2& measured, double kappa, double tau)
     : Factor({from, to}, {VariableType::Pose2, VariableType::Pose2}),
       measured_(measured),
+      kappa_(kappa),
+      tau_(tau),
       local_offset_(measured.rotationMatrix().transpose() * measured.translation()) {
   checkWeights(kappa, tau);
   sqrt_8kappa_ = std::sqrt(8.0 * kappa);
@@ -57,7 +59,9 @@ bool ChordalBetweenFactorSE2::evaluate(const double* const* values, double* resi
 
 ChordalBetweenFactorSE3::ChordalBetweenFactorSE3(Key from, Key to, const SE3& measured, double kappa, double tau)
     : Factor({from, to}, {VariableType::Pose3, VariableType::Pose3}),
-      between_(from, to, measured, seSyncInformation(kappa, tau)) {}
+      between_(from, to, measured, seSyncInformation(kappa, tau)),
+      kappa_(kappa),
+      tau_(tau) {}
 
 Matrix6 ChordalBetweenFactorSE3::seSyncInformation(double kappa, double tau) {
   checkWeights(kappa, tau);

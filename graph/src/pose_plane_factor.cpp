@@ -7,6 +7,7 @@ namespace strata {
 PosePlaneFactor::PosePlaneFactor(Key pose, Key plane, const Plane3& measured, const Matrix3& information)
     : Factor({pose, plane}, {VariableType::Pose3, VariableType::Plane3}),
       measured_(measured),
+      information_(information),
       basis_transpose_(measured.tangentBasis().transpose()),
       sqrt_information_(sqrtInformation(information)) {}
 

@@ -6,7 +6,7 @@
 namespace strata {
 
 PriorFactorSE2::PriorFactorSE2(Key key, const Pose2& prior, const Matrix3& information)
-    : Factor({key}, {VariableType::Pose2}), prior_(prior), sqrt_information_(sqrtInformation(information)) {}
+    : Factor({key}, {VariableType::Pose2}), prior_(prior), information_(information), sqrt_information_(sqrtInformation(information)) {}
 
 bool PriorFactorSE2::evaluate(const double* const* values, double* residuals, double** jacobians) const {
   const double* x = values[0];
@@ -27,6 +27,7 @@ bool PriorFactorSE2::evaluate(const double* const* values, double* residuals, do
 PriorFactorSE3::PriorFactorSE3(Key key, const SE3& prior, const Matrix6& information)
     : Factor({key}, {VariableType::Pose3}),
       prior_(prior),
+      information_(information),
       prior_inverse_(prior.rotation().quaternion().conjugate()),
       sqrt_information_(sqrtInformation(information)) {}
 

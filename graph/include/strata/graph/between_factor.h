@@ -19,9 +19,11 @@ class BetweenFactorSE2 final : public Factor {
   int residualDimension() const override { return 3; }
   bool evaluate(const double* const* values, double* residuals, double** jacobians) const override;
   const Pose2& measured() const { return measured_; }
+  const Matrix3& information() const { return information_; }
 
  private:
   Pose2 measured_;
+  Matrix3 information_;
   Matrix2 measured_rotation_transpose_;
   Matrix3 sqrt_information_;
 };
@@ -33,9 +35,11 @@ class BetweenFactorSE3 final : public Factor {
   int residualDimension() const override { return 6; }
   bool evaluate(const double* const* values, double* residuals, double** jacobians) const override;
   const SE3& measured() const { return measured_; }
+  const Matrix6& information() const { return information_; }
 
  private:
   SE3 measured_;
+  Matrix6 information_;
   Matrix3 measured_rotation_transpose_;
   Quaternion measured_inverse_;
   Matrix6 sqrt_information_;

@@ -27,9 +27,13 @@ class ChordalBetweenFactorSE2 final : public Factor {
   ChordalBetweenFactorSE2(Key from, Key to, const Pose2& measured, double kappa, double tau);
   int residualDimension() const override { return 3; }
   bool evaluate(const double* const* values, double* residuals, double** jacobians) const override;
+  const Pose2& measured() const { return measured_; }
+  double kappa() const { return kappa_; }
+  double tau() const { return tau_; }
 
  private:
   Pose2 measured_;
+  double kappa_, tau_;
   Vector2 local_offset_;  // R~^T t~
   double sqrt_8kappa_;
   double sqrt_tau_;
@@ -41,10 +45,14 @@ class ChordalBetweenFactorSE3 final : public Factor {
   ChordalBetweenFactorSE3(Key from, Key to, const SE3& measured, double kappa, double tau);
   int residualDimension() const override { return 6; }
   bool evaluate(const double* const* values, double* residuals, double** jacobians) const override;
+  const SE3& measured() const { return between_.measured(); }
+  double kappa() const { return kappa_; }
+  double tau() const { return tau_; }
 
  private:
   static Matrix6 seSyncInformation(double kappa, double tau);
   BetweenFactorSE3 between_;
+  double kappa_, tau_;
 };
 
 }  // namespace strata

@@ -15,8 +15,10 @@ class KeyframeFloorFactor final : public Factor {
   KeyframeFloorFactor(Key pose, Key floor, double sigma);
   int residualDimension() const override { return 1; }
   bool evaluate(const double* const* values, double* residuals, double** jacobians) const override;
+  double sigma() const { return sigma_; }
 
  private:
+  double sigma_;
   double inverse_sigma_;
 };
 

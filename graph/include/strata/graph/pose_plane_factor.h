@@ -19,9 +19,11 @@ class PosePlaneFactor final : public Factor {
   int residualDimension() const override { return 3; }
   bool evaluate(const double* const* values, double* residuals, double** jacobians) const override;
   const Plane3& measured() const { return measured_; }
+  const Matrix3& information() const { return information_; }
 
  private:
   Plane3 measured_;
+  Matrix3 information_;
   Eigen::Matrix<double, 2, 3> basis_transpose_;
   Matrix3 sqrt_information_;
 };

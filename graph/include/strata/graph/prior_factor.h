@@ -15,9 +15,12 @@ class PriorFactorSE2 final : public Factor {
   PriorFactorSE2(Key key, const Pose2& prior, const Matrix3& information);
   int residualDimension() const override { return 3; }
   bool evaluate(const double* const* values, double* residuals, double** jacobians) const override;
+  const Pose2& prior() const { return prior_; }
+  const Matrix3& information() const { return information_; }
 
  private:
   Pose2 prior_;
+  Matrix3 information_;
   Matrix3 sqrt_information_;
 };
 
@@ -26,9 +29,12 @@ class PriorFactorSE3 final : public Factor {
   PriorFactorSE3(Key key, const SE3& prior, const Matrix6& information);
   int residualDimension() const override { return 6; }
   bool evaluate(const double* const* values, double* residuals, double** jacobians) const override;
+  const SE3& prior() const { return prior_; }
+  const Matrix6& information() const { return information_; }
 
  private:
   SE3 prior_;
+  Matrix6 information_;
   Quaternion prior_inverse_;
   Matrix6 sqrt_information_;
 };

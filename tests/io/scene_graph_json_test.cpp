@@ -1,0 +1,136 @@
+// Lossless JSON round trips of scene graphs, and clear errors (file and line) on malformed files.
+#include "strata/io/scene_graph_json.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "hand_made_scene.h"
+#include "scene_graph_equality.h"
+#include "strata/core/errors.h"
+#include "strata/core/random.h"
+#include "strata/graph/between_factor.h"
+#include "strata/graph/chordal_between_factor.h"
+#include "strata/graph/keyframe_floor_factor.h"
+#include "strata/graph/pose_plane_factor.h"
+#include "strata/graph/prior_factor.h"
+#include "strata/io/scene_graph_dot.h"
+
+namespace strata {
+namespace {
+
+// The hand-made scene plus one factor of every other type, values with full-precision noise, losses and a constant.
+SceneGraph everyKindOfFactor() {
+  testing::HandMadeScene scene;
+  SceneGraph g = std::move(scene.g);
+  FactorGraph& f = g.graph();
+  Rng rng(3);
+  f.setPose3(X(1), SE3(SO3::exp(rng.normal3(0.3)), rng.normal3(2.0)));
+  f.setConstant(X(0));
+  Matrix6 info6 = Matrix6::Identity() * rng.uniform(1, 100);
+  info6(0, 1) = info6(1, 0) = 0.1 / 3;
+  const SE3 z(SO3::exp(rng.normal3(0.2)), rng.normal3(1.0));
+  f.emplace<BetweenFactorSE3>(X(0), X(1), z, info6);
+  f.emplace<ChordalBetweenFactorSE3>(X(0), X(1), z, 1.0 / 3, 7.0 / 11);
+  f.emplace<PriorFactorSE3>(X(1), z, info6);
+  auto plane = std::make_shared<PosePlaneFactor>(X(1), P(0), Plane3(rng.normal3(1.0), 2.0 / 3), Matrix3::Identity() * 400);
+  plane->setLoss(RobustLoss::huber(2.0 / 3));
+  f.add(plane);
+  auto floor = std::make_shared<KeyframeFloorFactor>(X(1), F(0), 0.03);
+  floor->setLoss(RobustLoss::cauchy(1.5));
+  f.add(floor);
+  f.addPose2(X(10), Pose2(0.1, 0.2, 1.0 / 3));
+  f.addPose2(X(11), Pose2(1.0 / 7, -0.2, -2.5));
+  f.emplace<BetweenFactorSE2>(X(10), X(11), Pose2(1, 2, 0.3), Matrix3::Identity() * 3.3);
+  f.emplace<ChordalBetweenFactorSE2>(X(10), X(11), Pose2(1, 2, 0.3), 2.2, 0.7);
+  f.emplace<PriorFactorSE2>(X(10), Pose2(0.1, 0.2, 1.0 / 3), Matrix3::Identity());
+  f.setPoint3(R(0), Vector3(1.0 / 3, 2.0 / 7, -0.0));
+  return g;
+}
+
+std::string replaceFirst(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+std::string errorOf(const std::string& text) {
+  try {
+    sceneGraphFromJson(text, "scene.json");
+  } catch (const ParseError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+}  // namespace
+
+TEST(SceneGraphJson, RoundTripIsLosslessAndStable) {
+  const SceneGraph g = everyKindOfFactor();
+  const std::string text = sceneGraphToJson(g);
+  const SceneGraph back = sceneGraphFromJson(text, "memory");
+  testing::expectSameSceneGraph(g, back);
+  EXPECT_EQ(sceneGraphToJson(back), text);
+  EXPECT_EQ(back.roomAt(Vector3(2, 2, 1)), R(0));  // the queries work on what was loaded
+}
+
+TEST(SceneGraphJson, SavesAtomicallyAndLoadsFromAFile) {
+  const auto dir = std::filesystem::temp_directory_path() / "strata_scene_graph_json_test";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "scene.json").string();
+  const SceneGraph g = everyKindOfFactor();
+  saveSceneGraph(g, path);
+  testing::expectSameSceneGraph(g, loadSceneGraph(path));
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) EXPECT_EQ(entry.path().filename(), "scene.json");
+  EXPECT_THROW(loadSceneGraph((dir / "missing.json").string()), IoError);
+  EXPECT_THROW(saveSceneGraph(g, (dir / "no_such_dir" / "scene.json").string()), IoError);
+}
+
+TEST(SceneGraphJson, MalformedFilesNameTheLineAndTheProblem) {
+  const std::string good = sceneGraphToJson(everyKindOfFactor());
+  std::istringstream lines(good);
+  std::string line;
+  std::size_t first_factor_line = 0, n = 0;
+  while (std::getline(lines, line)) {
+    ++n;
+    if (first_factor_line == 0 && line.find("\"type\":\"RoomPlanesFactor\"") != std::string::npos) first_factor_line = n;
+  }
+  ASSERT_GT(first_factor_line, 0u);
+  const std::string at_factor = "scene.json:" + std::to_string(first_factor_line) + ": ";
+
+  EXPECT_NE(errorOf(good.substr(0, good.size() / 2)).find("scene.json:"), std::string::npos);  // truncated
+  EXPECT_NE(errorOf("[1, 2]").find("not a strata-scene-graph file"), std::string::npos);
+  EXPECT_NE(errorOf(replaceFirst(good, "\"version\": 1", "\"version\": 2")).find("version 2 is not supported"), std::string::npos);
+  std::string e = errorOf(replaceFirst(good, "\"type\":\"RoomPlanesFactor\"", "\"type\":\"WormholeFactor\""));
+  EXPECT_NE(e.find(at_factor + "unknown factor type 'WormholeFactor'"), std::string::npos) << e;
+  e = errorOf(replaceFirst(good, "\"centre_sigma\":", "\"centre_sigmx\":"));
+  EXPECT_NE(e.find(at_factor + "missing number 'centre_sigma'"), std::string::npos) << e;
+  e = errorOf(replaceFirst(good, "\"keys\":[\"r0\",\"p0\"", "\"keys\":[\"r0\",\"p77\""));
+  EXPECT_NE(e.find(at_factor), std::string::npos) << e;  // a dangling key
+  EXPECT_NE(e.find("p77"), std::string::npos) << e;
+  e = errorOf(replaceFirst(good, "\"type\":\"Scalar\",\"value\":[1.2]", "\"type\":\"Scalar\",\"value\":[1.2,3]"));
+  EXPECT_NE(e.find("'value' needs 1 numbers"), std::string::npos) << e;
+  e = errorOf(replaceFirst(good, "\"type\":\"Point3\"", "\"type\":\"Quaternion\""));
+  EXPECT_NE(e.find("unknown variable type 'Quaternion'"), std::string::npos) << e;
+  e = errorOf(replaceFirst(good, "\"children\":[\"f0\",\"f1\"]", "\"children\":[\"f0\",\"f1\",\"r0\"]"));
+  EXPECT_NE(e.find("two parents"), std::string::npos) << e;
+  e = errorOf(replaceFirst(good, "\"type\":\"Scalar\",\"value\":[1.2]", "\"type\":\"Scalar\",\"value\":[null]"));
+  EXPECT_NE(e.find("non-number"), std::string::npos) << e;
+}
+
+TEST(SceneGraphDot, DrawsTheHierarchyAndDoors) {
+  std::ostringstream out;
+  writeSceneGraphDot(out, everyKindOfFactor());
+  const std::string dot = out.str();
+  EXPECT_EQ(dot.rfind("digraph scene_graph {", 0), 0u);
+  EXPECT_NE(dot.find("\"f0\" -> \"r0\";"), std::string::npos);
+  EXPECT_NE(dot.find("\"r0\" -> \"o0\";"), std::string::npos);
+  EXPECT_NE(dot.find("\"r0\" -> \"r2\" [style=dashed"), std::string::npos);
+  EXPECT_NE(dot.find("1 keyframes"), std::string::npos);
+  EXPECT_NE(dot.find("16 m2"), std::string::npos);
+  EXPECT_EQ(dot.substr(dot.size() - 2), "}\n");
+}
+
+}  // namespace strata

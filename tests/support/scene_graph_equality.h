@@ -1,0 +1,69 @@
+// Node-for-node and factor-for-factor equality of two scene graphs, with doubles compared bit for bit.
+#pragma once
+
+#include <cstring>
+#include <typeinfo>
+
+#include <gtest/gtest.h>
+
+#include "strata/graph/scene_graph.h"
+
+namespace strata::testing {
+
+inline bool sameBits(const double* a, const double* b, int n) { return std::memcmp(a, b, sizeof(double) * n) == 0; }
+
+inline std::vector<double> residualAtGraph(const FactorGraph& g, const Factor& f) {
+  std::vector<const double*> values;
+  for (Key k : f.keys()) values.push_back(g.parameters(k));
+  std::vector<double> r(f.residualDimension());
+  EXPECT_TRUE(f.evaluate(values.data(), r.data(), nullptr));
+  return r;
+}
+
+inline void expectSameBox(const AlignedBox3& a, const AlignedBox3& b, Key k) {
+  EXPECT_EQ(a.isEmpty(), b.isEmpty()) << k;
+  if (!a.isEmpty() && !b.isEmpty()) {
+    EXPECT_TRUE(sameBits(a.min().data(), b.min().data(), 3) && sameBits(a.max().data(), b.max().data(), 3)) << k;
+  }
+}
+
+inline void expectSameSceneGraph(const SceneGraph& a, const SceneGraph& b) {
+  const FactorGraph &ga = a.graph(), &gb = b.graph();
+  ASSERT_EQ(ga.keys(), gb.keys());
+  for (Key k : ga.keys()) {
+    ASSERT_EQ(ga.type(k), gb.type(k)) << k;
+    EXPECT_TRUE(sameBits(ga.parameters(k), gb.parameters(k), ambientSize(ga.type(k)))) << k;
+    EXPECT_EQ(ga.isConstant(k), gb.isConstant(k)) << k;
+  }
+  ASSERT_EQ(ga.factors().size(), gb.factors().size());
+  for (std::size_t i = 0; i < ga.factors().size(); ++i) {
+    const Factor &fa = *ga.factors()[i], &fb = *gb.factors()[i];
+    ASSERT_EQ(typeid(fa), typeid(fb)) << "factor " << i;
+    EXPECT_EQ(fa.keys(), fb.keys()) << "factor " << i;
+    EXPECT_EQ(fa.loss().kind, fb.loss().kind) << "factor " << i;
+    EXPECT_EQ(fa.loss().scale, fb.loss().scale) << "factor " << i;
+    const std::vector<double> ra = residualAtGraph(ga, fa), rb = residualAtGraph(gb, fb);
+    EXPECT_TRUE(sameBits(ra.data(), rb.data(), static_cast<int>(ra.size()))) << "factor " << i;
+  }
+  ASSERT_EQ(a.nodeCount(), b.nodeCount());
+  for (Layer layer : {Layer::Building, Layer::Floor, Layer::Room, Layer::Plane, Layer::Object, Layer::Landmark, Layer::Pose}) {
+    ASSERT_EQ(a.nodes(layer), b.nodes(layer));
+    for (Key k : a.nodes(layer)) {
+      const SceneNode &na = a.node(k), &nb = b.node(k);
+      EXPECT_EQ(na.label, nb.label) << k;
+      EXPECT_EQ(na.parent, nb.parent) << k;
+      EXPECT_EQ(na.children, nb.children) << k;
+      expectSameBox(na.box, nb.box, k);
+      EXPECT_EQ(na.walls.pairs, nb.walls.pairs) << k;
+      EXPECT_TRUE(sameBits(&na.walls.along_min, &nb.walls.along_min, 1) && sameBits(&na.walls.along_max, &nb.walls.along_max, 1)) << k;
+    }
+  }
+  ASSERT_EQ(a.doors().size(), b.doors().size());
+  for (std::size_t i = 0; i < a.doors().size(); ++i) {
+    EXPECT_EQ(a.doors()[i].a, b.doors()[i].a);
+    EXPECT_EQ(a.doors()[i].b, b.doors()[i].b);
+    EXPECT_TRUE(sameBits(a.doors()[i].position.data(), b.doors()[i].position.data(), 3));
+  }
+}
+
+}  // namespace strata::testing
