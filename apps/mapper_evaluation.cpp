@@ -40,22 +40,38 @@ nlohmann::json planeScores(const std::vector<MapPlane>& planes, const sim::Groun
   return j;
 }
 
-// Detected rooms against the gt rooms and corridors (footprint IoU >= 0.5 on the same level).
-nlohmann::json roomScores(const MapperRun& run, const sim::GroundTruth& g) {
-  std::vector<sim::RoomCandidate> estimates, truth;
-  // A room's level: the mean bottom of its walls' patches (the floor it stands on), against the gt elevation.
-  for (const DetectedRoom& r : run.rooms) {
+// The map's rooms: footprint and level, the mean bottom of its walls' patches (the floor it stands on).
+std::vector<sim::RoomCandidate> mapRooms(const SceneGraph& scene) {
+  std::vector<sim::RoomCandidate> out;
+  for (Key room : scene.nodes(Layer::Room)) {
+    const RoomWalls& walls = scene.node(room).walls;
     double z = 0;
-    for (int w : r.walls) z += run.planes[w].extent_min.z() / r.walls.size();
-    estimates.push_back({r.footprint, z});
+    for (const auto& [a, b] : walls.pairs) z += (scene.node(a).box.min().z() + scene.node(b).box.min().z()) / (2 * walls.pairs.size());
+    out.push_back({scene.footprint(room), z});
   }
+  return out;
+}
+
+// Rooms against the gt rooms and corridors (footprint IoU >= 0.5 on the same level).
+nlohmann::json roomScores(const MapperRun& run, const sim::GroundTruth& g) {
+  std::vector<sim::RoomCandidate> truth;
   for (const auto& r : g.rooms) {
     if (r.type == "stairs") continue;
     truth.push_back({r.footprint, g.floors[r.floor].elevation});
   }
-  const sim::MatchScore s = sim::matchRooms(estimates, truth);
-  return {{"rooms_found", estimates.size()}, {"rooms_true", truth.size()}, {"rooms_precision", s.precision},
-          {"rooms_recall", s.recall}, {"rooms_f1", s.f1}};
+  const sim::MatchScore s = sim::matchRooms(mapRooms(run.scene), truth);
+  return {{"rooms_true", truth.size()}, {"rooms_precision", s.precision}, {"rooms_recall", s.recall}, {"rooms_f1", s.f1}};
+}
+
+// Floors by elevation (within 0.5 m) against the gt floors.
+nlohmann::json floorScores(const MapperRun& run, const sim::GroundTruth& g) {
+  std::vector<double> estimates, truth;
+  for (const MapFloor& f : run.floors) {
+    if (std::isfinite(f.elevation)) estimates.push_back(f.elevation);
+  }
+  for (const auto& f : g.floors) truth.push_back(f.elevation);
+  const sim::MatchScore s = sim::matchFloors(estimates, truth);
+  return {{"floors_true", truth.size()}, {"floors_precision", s.precision}, {"floors_recall", s.recall}, {"floors_f1", s.f1}};
 }
 
 }  // namespace
@@ -100,7 +116,7 @@ MapperRun runMapperOnDataset(const sim::Dataset& d, const MapperOptions& options
   run.poses = mapper.poses();
   run.planes = mapper.planes();
   run.floors = mapper.floors();
-  run.rooms = detectRooms(run.planes);
+  run.scene = mapper.scene();
   return run;
 }
 
@@ -109,6 +125,7 @@ nlohmann::json summarize(const MapperRun& run, const sim::Dataset& d) {
   j["keyframes"] = run.poses.size();
   j["map_planes"] = run.planes.size();
   j["floors_found"] = run.floors.size();
+  j["rooms_found"] = run.scene.nodes(Layer::Room).size();
   j["keyframe_ms_median"] = percentile(run.keyframe_ms, 0.5);
   j["keyframe_ms_p99"] = percentile(run.keyframe_ms, 0.99);
   j["global_seconds"] = run.global_seconds;
@@ -120,7 +137,7 @@ nlohmann::json summarize(const MapperRun& run, const sim::Dataset& d) {
     j["rpe_trans"] = sim::relativePoseError(run.poses, d.truth->poses).rmse;
     j.update(planeScores(run.planes, *d.truth));
     j.update(roomScores(run, *d.truth));
-    j["floors_true"] = d.truth->floors.size();
+    j.update(floorScores(run, *d.truth));
   }
   return j;
 }

@@ -8,7 +8,6 @@
 #include <nlohmann/json.hpp>
 
 #include "strata/mapping/mapper.h"
-#include "strata/mapping/room_detector.h"
 #include "strata/sim/dataset.h"
 
 namespace strata::cli {
@@ -17,7 +16,7 @@ struct MapperRun {
   std::vector<SE3> poses;
   std::vector<MapPlane> planes;
   std::vector<MapFloor> floors;
-  std::vector<DetectedRoom> rooms;
+  SceneGraph scene;  // the map as the mapper left it
   std::vector<double> keyframe_ms;
   OptimizationSummary global;
   double global_seconds = 0;
@@ -32,8 +31,9 @@ MapperRun runMapperOnDataset(const sim::Dataset& dataset, const MapperOptions& o
 // about half the angle, hence 4 / sigma^2).
 Matrix6 odometryInformation(const sim::DatasetInfo& info, const SE3& delta);
 
-// keyframes, map_planes, floors_found, keyframe_ms_median / _p99, global_seconds, total_seconds, and with ground
-// truth: ate_rmse, ate_rmse_odometry, rpe_trans, planes_* (walls), horizontal_* (floors and ceilings), floors_true.
+// keyframes, map_planes, rooms_found, floors_found, keyframe_ms_median / _p99, global_seconds, total_seconds, and
+// with ground truth: ate_rmse, ate_rmse_odometry, rpe_trans, planes_* (walls), horizontal_* (floors and ceilings),
+// rooms_* (rooms and corridors), floors_true, floors_precision / _recall / _f1 (by elevation).
 nlohmann::json summarize(const MapperRun& run, const sim::Dataset& dataset);
 
 double percentile(std::vector<double> values, double q);

@@ -9,6 +9,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "strata/io/scene_graph_dot.h"
+#include "strata/io/scene_graph_json.h"
+
 #include "mapper_evaluation.h"
 #include "strata/core/atomic_file.h"
 #include "strata/core/errors.h"
@@ -67,28 +70,22 @@ int runMapper(const RunArguments& args) {
                      {"extent_max", {p.extent_max.x(), p.extent_max.y(), p.extent_max.z()}}});
     }
     writeFileAtomically(args.output + "/planes.json", [&](std::ostream& out) { out << map.dump(1) << "\n"; });
-    nlohmann::json rooms = nlohmann::json::array();
-    for (const DetectedRoom& r : run.rooms) {
-      nlohmann::json footprint = nlohmann::json::array();
-      for (const Vector2& v : r.footprint) footprint.push_back({v.x(), v.y()});
-      nlohmann::json walls = nlohmann::json::array();
-      for (int w : r.walls) walls.push_back(run.planes[w].key.toString());
-      rooms.push_back({{"floor", r.floor}, {"footprint", footprint}, {"walls", walls}, {"width", r.width}, {"depth", r.depth}});
-    }
-    writeFileAtomically(args.output + "/rooms.json", [&](std::ostream& out) { out << rooms.dump(1) << "\n"; });
+    saveSceneGraph(run.scene, args.output + "/scene_graph.json");
+    writeSceneGraphDot(args.output + "/scene_graph.dot", run.scene);
     j["output"] = args.output;
   }
   std::printf("strata run: %s, layers %s\n", args.input.c_str(), args.layers.c_str());
-  std::printf("  %zu keyframes, %zu planes in the map, %zu floors\n", run.poses.size(), run.planes.size(), run.floors.size());
+  std::printf("  %zu keyframes, %zu planes in the map, %zu rooms and corridors, %zu doors, %zu floors\n", run.poses.size(),
+              run.planes.size(), run.scene.nodes(Layer::Room).size(), run.scene.doors().size(), run.floors.size());
   if (d.truth) {
     std::printf("  ATE %.3f m (odometry alone %.3f m), RPE %.3f m\n", j["ate_rmse"].get<double>(),
                 j["ate_rmse_odometry"].get<double>(), j["rpe_trans"].get<double>());
     std::printf("  wall planes: %zu found, %zu true, precision %.3f, recall %.3f, F1 %.3f\n",
                 j["planes_found"].get<std::size_t>(), j["planes_true"].get<std::size_t>(),
                 j["planes_precision"].get<double>(), j["planes_recall"].get<double>(), j["planes_f1"].get<double>());
-    std::printf("  floors and ceilings: %zu found, %zu true, F1 %.3f; floors driven on: %zu of %zu\n",
+    std::printf("  floors and ceilings: %zu found, %zu true, F1 %.3f; floors (by elevation): %zu of %zu, F1 %.3f\n",
                 j["horizontal_found"].get<std::size_t>(), j["horizontal_true"].get<std::size_t>(),
-                j["horizontal_f1"].get<double>(), run.floors.size(), d.truth->floors.size());
+                j["horizontal_f1"].get<double>(), run.floors.size(), d.truth->floors.size(), j["floors_f1"].get<double>());
   }
   if (d.truth) {
     std::printf("  rooms (and corridors): %zu found, %zu true, precision %.3f, recall %.3f, F1 %.3f\n",
@@ -98,6 +95,9 @@ int runMapper(const RunArguments& args) {
   std::printf("  per keyframe: median %.1f ms, p99 %.1f ms; global optimization %.2f s (%d iterations); total %.2f s\n",
               j["keyframe_ms_median"].get<double>(), j["keyframe_ms_p99"].get<double>(), run.global_seconds,
               run.global.iterations, run.total_seconds);
+  if (!args.output.empty()) {
+    std::printf("  wrote %s/{scene_graph.json, scene_graph.dot, trajectory.tum, planes.json}\n", args.output.c_str());
+  }
   if (args.json) std::cout << j.dump() << std::endl;
   return 0;
 }

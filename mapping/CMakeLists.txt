@@ -1,4 +1,5 @@
 strata_add_library(mapping SOURCES
   src/mapper.cpp
+  src/mapper_rooms.cpp
   src/room_detector.cpp)
 target_link_libraries(strata_mapping PUBLIC strata::semantics strata::graph)

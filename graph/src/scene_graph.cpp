@@ -169,10 +169,6 @@ std::vector<Vector2> SceneGraph::footprint(Key room) const {
 
 double SceneGraph::area(Key room) const { return detail::polygonArea(footprint(room)); }
 
-bool SceneGraph::contains2d(Key room, const Vector2& p) const {
-  return detail::polygonContains(footprint(room), p);
-}
-
 AlignedBox3 SceneGraph::boundingBox(Key key) const {
   const SceneNode& n = node(key);
   AlignedBox3 box;
@@ -222,20 +218,39 @@ Vector3 SceneGraph::position(Key key) const {
   return box.center();
 }
 
-std::optional<Key> SceneGraph::roomAt(const Vector3& p) const {
-  std::optional<Key> best;
-  double best_area = std::numeric_limits<double>::infinity();
+std::optional<Key> SceneGraph::roomAt(const Vector3& p) const { return roomsAt({p}).front(); }
+
+std::vector<std::optional<Key>> SceneGraph::roomsAt(const std::vector<Vector3>& points) const {
+  struct Candidate {
+    Key key;
+    std::vector<Vector2> polygon;
+    AlignedBox3 box;
+    double area;
+  };
+  std::vector<Candidate> rooms;
   for (Key room : nodes(Layer::Room)) {
     if (node(room).walls.pairs.empty()) continue;
-    const AlignedBox3 box = boundingBox(room);
-    if (p.z() < box.min().z() || p.z() > box.max().z() || !contains2d(room, p.head<2>())) continue;
-    const double a = area(room);
-    if (a < best_area) {
-      best_area = a;
-      best = room;
-    }
+    std::vector<Vector2> fp = footprint(room);
+    const double a = detail::polygonArea(fp);
+    rooms.push_back({room, std::move(fp), boundingBox(room), a});
   }
-  return best;
+  // Smallest first, so the first room that contains a point is the answer.
+  std::stable_sort(rooms.begin(), rooms.end(), [](const Candidate& x, const Candidate& y) { return x.area < y.area; });
+  std::vector<std::optional<Key>> out;
+  out.reserve(points.size());
+  for (const Vector3& p : points) {
+    std::optional<Key> found;
+    for (const Candidate& c : rooms) {
+      if (p.z() < c.box.min().z() || p.z() > c.box.max().z()) continue;
+      if (p.x() < c.box.min().x() || p.x() > c.box.max().x() || p.y() < c.box.min().y() || p.y() > c.box.max().y()) continue;
+      if (detail::polygonContains(c.polygon, p.head<2>())) {
+        found = c.key;
+        break;
+      }
+    }
+    out.push_back(found);
+  }
+  return out;
 }
 
 std::vector<Key> SceneGraph::nearest(Layer layer, const Vector3& p, std::size_t k) const {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <set>
 
 #include "strata/core/errors.h"
@@ -84,6 +85,7 @@ Mapper::Mapper(MapperOptions options, SE3 first_pose) : options_(std::move(optio
   o.max_iterations = options_.local_iterations;
   o.num_threads = 1;  // local problems are small; threads cost more than they give
   optimizer_ = std::make_unique<Optimizer>(graph_, o);
+  scene_.addNode(B(0), "building");
 }
 
 Mapper::~Mapper() = default;
@@ -141,9 +143,13 @@ KeyframeReport Mapper::addKeyframe(const KeyframeInput& input) {
   }
   ++keyframes_;
   planes_seen_.emplace_back();
+  if (options_.layers == MapperLayers::Full) addFloor();
+  scene_.addNode(X(k), "keyframe", homeOf(floor_of_.empty() ? -1 : floor_of_.back()));
   if (options_.layers != MapperLayers::Odometry) {
-    if (options_.layers == MapperLayers::Full) addFloor();
     addPlanes(input, &report);
+    if (options_.layers == MapperLayers::Full && options_.room_interval > 0 && (k + 1) % options_.room_interval == 0) {
+      updateRooms();
+    }
     optimizeLocal();
   }
   report.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -152,7 +158,23 @@ KeyframeReport Mapper::addKeyframe(const KeyframeInput& input) {
 
 std::vector<MapFloor> Mapper::floors() const {
   std::vector<MapFloor> out = floors_;
-  for (MapFloor& f : out) f.travel_height = graph_.scalar(f.key);
+  const std::vector<MapPlane> map_planes = planes();
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    MapFloor& f = out[i];
+    f.travel_height = graph_.scalar(f.key);
+    f.elevation = std::numeric_limits<double>::quiet_NaN();
+    double widest = 0;
+    for (const MapPlane& p : map_planes) {
+      const Vector3 size = p.extent_max - p.extent_min;
+      const double height = -p.plane.distance() / p.plane.normal().z();  // n . x + d = 0 on a level plane
+      if (p.kind != PlaneKind::Horizontal || p.floor != static_cast<int>(i) || p.plane.normal().z() < 0.9 ||
+          height > f.travel_height || size.x() * size.y() <= widest) {
+        continue;
+      }
+      widest = size.x() * size.y();
+      f.elevation = height;
+    }
+  }
   return out;
 }
 
@@ -171,6 +193,7 @@ void Mapper::addFloor() {
     graph_.addScalar(f.key, z);
     floor = static_cast<int>(floors_.size());
     floors_.push_back(f);
+    scene_.addNode(f.key, "floor", B(0));
   }
   ++floors_[floor].keyframes;
   floor_of_.back() = floor;
@@ -224,11 +247,14 @@ void Mapper::addPlanes(const KeyframeInput& input, KeyframeReport* report) {
       p.sensor_height = T_wl.translation().z();
       best = static_cast<int>(planes_.size());
       planes_.push_back(p);
+      scene_.addNode(p.key, "plane", homeOf(floor));
+      scene_.setBox(p.key, AlignedBox3(lo, hi));
       ++report->planes_new;
     } else {
       if (!on_stairs) {  // from the stairs the patch may reach into the next floor: it does not grow the extent
         planes_[best].extent_min = planes_[best].extent_min.cwiseMin(lo);
         planes_[best].extent_max = planes_[best].extent_max.cwiseMax(hi);
+        scene_.setBox(planes_[best].key, AlignedBox3(planes_[best].extent_min, planes_[best].extent_max));
       }
       ++report->planes_associated;
     }
@@ -274,6 +300,10 @@ void Mapper::optimizeLocal() {
   std::set<int> active;
   for (std::size_t i = first; i <= k; ++i) active.insert(planes_seen_[i].begin(), planes_seen_[i].end());
   for (std::size_t m = 0; m < planes_.size(); ++m) graph_.setConstant(planes_[m].key, !active.count(static_cast<int>(m)));
+  for (const MapRoom& r : rooms_) {
+    const bool moving = std::any_of(r.walls.begin(), r.walls.end(), [&](Key w) { return !graph_.isConstant(w); });
+    graph_.setConstant(r.key, !moving);
+  }
   if (k > 0) {
     OptimizerOptions o = optimizer_->options();
     o.max_iterations = options_.local_iterations;
@@ -283,6 +313,8 @@ void Mapper::optimizeLocal() {
 }
 
 OptimizationSummary Mapper::optimizeGlobal() {
+  if (options_.layers == MapperLayers::Full) updateRooms();
+  for (const MapRoom& r : rooms_) graph_.setConstant(r.key, false);
   for (std::size_t k = 1; k < keyframes_; ++k) graph_.setConstant(X(k), false);
   for (const MapPlane& p : planes_) graph_.setConstant(p.key, false);
   for (const MapFloor& f : floors_) graph_.setConstant(f.key, false);
@@ -293,6 +325,7 @@ OptimizationSummary Mapper::optimizeGlobal() {
   const OptimizationSummary s = optimizer_->optimize();
   o.num_threads = 1;
   optimizer_->setOptions(o);
+  placeInRooms();
   return s;
 }
 

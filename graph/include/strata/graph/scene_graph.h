@@ -64,6 +64,7 @@ class SceneGraph {
   // Rooms: the walls (plane nodes with Plane3 variables) whose current values give the footprint.
   void setRoomWalls(Key room, const RoomWalls& walls);
   void addDoor(const Door& door);  // both rooms must exist and differ
+  void clearDoors() { doors_.clear(); }
 
   bool hasNode(Key key) const;
   const SceneNode& node(Key key) const;
@@ -78,6 +79,8 @@ class SceneGraph {
   // The room whose footprint contains p's x-y and whose height range (floor to ceiling) contains p's z; with
   // several (overlapping detections), the smallest.
   std::optional<Key> roomAt(const Vector3& p) const;
+  // roomAt for many points at once (each footprint computed once).
+  std::vector<std::optional<Key>> roomsAt(const std::vector<Vector3>& points) const;
   // The floor above key in the hierarchy (key itself for a floor).
   std::optional<Key> floorOf(Key key) const;
   // Objects under a room, all of them or those whose label is `label`.
@@ -103,7 +106,6 @@ class SceneGraph {
 
  private:
   SceneNode& mutableNode(Key key);
-  bool contains2d(Key room, const Vector2& p) const;
 
   FactorGraph graph_;
   std::map<Key, SceneNode> nodes_;

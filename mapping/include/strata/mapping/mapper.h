@@ -1,6 +1,7 @@
-// Mapper: builds the factor graph keyframe by keyframe — odometry, then planes extracted from the lidar scan and
-// associated to the map — with a local optimization after each keyframe and a global one on demand.
-// (Rooms and floors join the mapper with the scene-graph layers.)
+// Mapper: builds the scene graph keyframe by keyframe — odometry; planes extracted from the lidar scan and
+// associated to the map; the floors the robot drives on; rooms and corridors from facing walls (re-detected every
+// room_interval keyframes, kept, revised or dropped as the walls settle) — with a local optimization after each
+// keyframe and a global one on demand, which also places every keyframe in its room and finds the doors.
 #pragma once
 
 #include <memory>
@@ -8,12 +9,13 @@
 
 #include "strata/graph/factor_graph.h"
 #include "strata/graph/optimizer.h"
+#include "strata/graph/scene_graph.h"
 #include "strata/semantics/plane_extractor.h"
 
 namespace strata {
 
 // Odometry: the odometry chain only. Planes: plus wall, floor and ceiling planes from the scans. Full: plus the
-// floors the robot drives on (rooms join here with the scene-graph layers).
+// floors the robot drives on and the rooms and corridors their walls bound.
 enum class MapperLayers { Odometry, Planes, Full };
 const char* toString(MapperLayers layers);
 MapperLayers parseMapperLayers(const std::string& name);  // "odometry", "planes", "full"; throws InvalidArgument
@@ -38,12 +40,24 @@ struct MapperOptions {
   double level_step = 0.08;       // [m]
   double floor_separation = 1.5;  // [m]
   double floor_sigma = 0.03;      // [m]
+  // Rooms (Full layers): detected every room_interval keyframes; each room's centre is tied to its walls by a
+  // RoomPlanesFactor (centre within room_centre_sigma of midway, opposite walls parallel within
+  // room_parallel_sigma, Huber beyond room_loss_scale sigmas) and to its floor's height by a FloorRoomFactor.
+  int room_interval = 20;
+  double room_centre_sigma = 0.1;     // [m]
+  double room_parallel_sigma = 0.02;  // [rad, about 1.1 degrees]
+  double room_loss_scale = 3.0;
+  // Doors: the robot went from one room to another with at most this many keyframes outside both (the doorway).
+  int door_max_gap = 6;
 };
 
 // A floor the robot drove on: the height its sensor travels at there.
 struct MapFloor {
   Key key = F(0);
   double travel_height = 0;
+  // The floor's surface: the height of the widest upward-facing horizontal plane seen below the sensor from this
+  // floor (NaN when none was seen, e.g. with Odometry layers).
+  double elevation = 0;
   int keyframes = 0;
 };
 
@@ -82,6 +96,9 @@ class Mapper {
   KeyframeReport addKeyframe(const KeyframeInput& input);
   OptimizationSummary optimizeGlobal();
 
+  Mapper(const Mapper&) = delete;
+  Mapper& operator=(const Mapper&) = delete;
+
   std::size_t keyframes() const { return keyframes_; }
   SE3 pose(std::size_t keyframe) const { return graph_.pose3(X(keyframe)); }
   std::vector<SE3> poses() const;
@@ -91,7 +108,10 @@ class Mapper {
   // Other: the rest (furniture, stair steps).
   std::vector<MapPlane> planes() const;
   std::vector<MapFloor> floors() const;
-  const FactorGraph& graph() const { return graph_; }
+  const FactorGraph& graph() const { return scene_.graph(); }
+  // The map: building, floors, rooms, planes and keyframes with their hierarchy (keyframes are placed in rooms,
+  // and doors found, by optimizeGlobal()).
+  const SceneGraph& scene() const { return scene_; }
   const MapperOptions& options() const { return options_; }
 
  private:
@@ -100,16 +120,34 @@ class Mapper {
   int associate(const PlaneObservation& obs, const SE3& T_lw, int floor, const Vector3& lo, const Vector3& hi) const;
   void addFloor();
   void optimizeLocal();
+  // Rooms: detects them on the current planes and brings the room layer in line (mapper_rooms.cpp).
+  void updateRooms();
+  Key roomFor(const std::vector<std::pair<Key, Key>>& pairs, int floor, bool corridor);
+  void dropRoom(std::size_t index);
+  // Keyframes into the rooms that contain them, walls under their rooms, doors where the robot changed rooms.
+  void placeInRooms();
+  std::optional<Key> homeOf(int floor) const;  // the floor's node, or the building when floors are not tracked
+
+  struct MapRoom {
+    Key key = R(0);
+    int floor = -1;
+    std::vector<Key> walls;  // sorted, for matching re-detections
+    const Factor* planes_factor = nullptr;
+    const Factor* floor_factor = nullptr;
+  };
 
   MapperOptions options_;
   SE3 first_pose_;
-  FactorGraph graph_;
+  SceneGraph scene_;
+  FactorGraph& graph_ = scene_.graph();
   std::unique_ptr<Optimizer> optimizer_;
   std::size_t keyframes_ = 0;
   std::vector<MapPlane> planes_;  // extents and counts; the planes' values live in graph_
   std::vector<std::vector<int>> planes_seen_;  // per keyframe, map planes observed
   std::vector<MapFloor> floors_;
   std::vector<int> floor_of_;  // per keyframe, its floor (-1 on the stairs)
+  std::vector<MapRoom> rooms_;
+  std::size_t next_room_ = 0;
 };
 
 }  // namespace strata

@@ -1,0 +1,143 @@
+// The Mapper's room layer: rooms and corridors from the room detector, kept in line with the walls as they settle,
+// and the placement of keyframes and walls in the hierarchy.
+#include <algorithm>
+
+#include "strata/core/errors.h"
+#include "strata/graph/floor_room_factor.h"
+#include "strata/graph/room_planes_factor.h"
+#include "strata/mapping/mapper.h"
+#include "strata/mapping/room_detector.h"
+
+namespace strata {
+namespace {
+
+std::vector<std::pair<Key, Key>> wallPairs(const DetectedRoom& d, const std::vector<MapPlane>& planes) {
+  std::vector<std::pair<Key, Key>> pairs;
+  for (std::size_t i = 0; i + 1 < d.walls.size(); i += 2) pairs.emplace_back(planes[d.walls[i]].key, planes[d.walls[i + 1]].key);
+  return pairs;
+}
+
+std::vector<Key> sortedWalls(const std::vector<std::pair<Key, Key>>& pairs) {
+  std::vector<Key> walls;
+  for (const auto& [a, b] : pairs) walls.insert(walls.end(), {a, b});
+  std::sort(walls.begin(), walls.end());
+  return walls;
+}
+
+// The room's walls for the scene graph; a corridor's ends are where its footprint reaches along the first wall.
+RoomWalls roomWalls(const DetectedRoom& d, const std::vector<std::pair<Key, Key>>& pairs, const Plane3& first_wall) {
+  RoomWalls w;
+  w.pairs = pairs;
+  if (pairs.size() == 1) {
+    const Vector2 n = first_wall.normal().head<2>().normalized();
+    const Vector2 u(-n.y(), n.x());
+    w.along_min = 1e300;
+    w.along_max = -1e300;
+    for (const Vector2& c : d.footprint) {
+      w.along_min = std::min(w.along_min, u.dot(c));
+      w.along_max = std::max(w.along_max, u.dot(c));
+    }
+  }
+  return w;
+}
+
+}  // namespace
+
+std::optional<Key> Mapper::homeOf(int floor) const {
+  if (floor >= 0 && floor < static_cast<int>(floors_.size())) return floors_[floor].key;
+  return B(0);
+}
+
+void Mapper::updateRooms() {
+  const std::vector<MapPlane> planes = this->planes();
+  for (const MapPlane& p : planes) scene_.setLabel(p.key, toString(p.kind));
+  std::vector<bool> kept(rooms_.size(), false);
+  for (const DetectedRoom& d : detectRooms(planes)) {
+    const auto pairs = wallPairs(d, planes);
+    const std::vector<Key> walls = sortedWalls(pairs);
+    auto same = std::find_if(rooms_.begin(), rooms_.end(), [&](const MapRoom& r) { return r.walls == walls; });
+    Key key = R(0);
+    if (same != rooms_.end()) {
+      kept[same - rooms_.begin()] = true;
+      key = same->key;
+    } else {
+      key = roomFor(pairs, d.floor, d.corridor);
+      graph_.setPoint3(key, Vector3(d.center.x(), d.center.y(), graph_.point3(key).z()));
+      kept.push_back(true);
+    }
+    try {
+      scene_.setRoomWalls(key, roomWalls(d, pairs, graph_.plane3(pairs[0].first)));
+      scene_.footprint(key);  // a rectangle the walls really cut out, or the room is dropped below
+    } catch (const InvalidArgument&) {
+      kept[std::find_if(rooms_.begin(), rooms_.end(), [&](const MapRoom& r) { return r.key == key; }) - rooms_.begin()] = false;
+    }
+  }
+  for (std::size_t i = rooms_.size(); i-- > 0;) {
+    if (!kept[i]) dropRoom(i);
+  }
+  // Each wall under the (first) room it bounds, the other planes under their floor.
+  for (const MapPlane& p : planes) {
+    std::optional<Key> parent = homeOf(p.floor);
+    for (const MapRoom& r : rooms_) {
+      if (std::binary_search(r.walls.begin(), r.walls.end(), p.key)) {
+        parent = r.key;
+        break;
+      }
+    }
+    scene_.setParent(p.key, parent);
+  }
+}
+
+Key Mapper::roomFor(const std::vector<std::pair<Key, Key>>& pairs, int floor, bool corridor) {
+  MapRoom r;
+  r.key = R(next_room_++);
+  r.floor = floor;
+  r.walls = sortedWalls(pairs);
+  const double height = floor >= 0 ? graph_.scalar(floors_[floor].key) : planes_.at(pairs[0].first.index()).sensor_height;
+  graph_.addPoint3(r.key, Vector3(0, 0, height));
+  scene_.addNode(r.key, corridor ? "corridor" : "room", homeOf(floor));
+  auto planes_factor = std::make_shared<RoomPlanesFactor>(r.key, pairs, options_.room_centre_sigma, options_.room_parallel_sigma);
+  if (options_.room_loss_scale > 0) planes_factor->setLoss(RobustLoss::huber(options_.room_loss_scale));
+  graph_.add(planes_factor);
+  r.planes_factor = planes_factor.get();
+  if (floor >= 0) r.floor_factor = &graph_.emplace<FloorRoomFactor>(floors_[floor].key, r.key, options_.floor_sigma);
+  rooms_.push_back(r);
+  return r.key;
+}
+
+void Mapper::dropRoom(std::size_t index) {
+  const MapRoom r = rooms_[index];
+  for (Key child : scene_.children(r.key)) scene_.setParent(child, homeOf(r.floor));
+  scene_.removeNode(r.key);
+  graph_.remove(r.planes_factor);
+  if (r.floor_factor) graph_.remove(r.floor_factor);
+  graph_.removeVariable(r.key);
+  rooms_.erase(rooms_.begin() + static_cast<std::ptrdiff_t>(index));
+}
+
+void Mapper::placeInRooms() {
+  for (const MapPlane& p : planes()) scene_.setLabel(p.key, toString(p.kind));
+  std::vector<Vector3> positions;
+  for (std::size_t k = 0; k < keyframes_; ++k) positions.push_back(pose(k).translation());
+  const std::vector<std::optional<Key>> rooms = scene_.roomsAt(positions);
+  scene_.clearDoors();
+  std::optional<Key> previous;
+  std::size_t previous_k = 0;
+  for (std::size_t k = 0; k < keyframes_; ++k) {
+    const int floor = floor_of_.empty() ? -1 : floor_of_[k];
+    scene_.setParent(X(k), rooms[k] ? rooms[k] : homeOf(floor));
+    if (!rooms[k]) continue;
+    if (previous && *previous != *rooms[k] && k - previous_k <= static_cast<std::size_t>(options_.door_max_gap)) {
+      const Vector3 at = 0.5 * (positions[previous_k] + positions[k]);
+      const bool known = std::any_of(scene_.doors().begin(), scene_.doors().end(), [&](const Door& d) {
+        const bool same_pair = (d.a == *previous && d.b == *rooms[k]) || (d.b == *previous && d.a == *rooms[k]);
+        return same_pair && (d.position - at).norm() < 1.5;
+      });
+      if (!known) scene_.addDoor({*previous, *rooms[k], at});
+    }
+    previous = rooms[k];
+    previous_k = k;
+  }
+}
+
+}  // namespace strata
