@@ -44,6 +44,7 @@ nlohmann::json planeScores(const std::vector<MapPlane>& planes, const sim::Groun
 std::vector<sim::RoomCandidate> mapRooms(const SceneGraph& scene) {
   std::vector<sim::RoomCandidate> out;
   for (Key room : scene.nodes(Layer::Room)) {
+    if (scene.node(room).label == "stairwell") continue;  // scored with the gt stairs, not the rooms
     const RoomWalls& walls = scene.node(room).walls;
     double z = 0;
     for (const auto& [a, b] : walls.pairs) z += (scene.node(a).box.min().z() + scene.node(b).box.min().z()) / (2 * walls.pairs.size());
@@ -60,7 +61,9 @@ nlohmann::json roomScores(const MapperRun& run, const sim::GroundTruth& g) {
     truth.push_back({r.footprint, g.floors[r.floor].elevation});
   }
   const sim::MatchScore s = sim::matchRooms(mapRooms(run.scene), truth);
-  return {{"rooms_true", truth.size()}, {"rooms_precision", s.precision}, {"rooms_recall", s.recall}, {"rooms_f1", s.f1}};
+  std::size_t stairs = 0;
+  for (const auto& r : g.rooms) stairs += r.type == "stairs";
+  return {{"rooms_true", truth.size()}, {"stairwells_true", stairs}, {"rooms_precision", s.precision}, {"rooms_recall", s.recall}, {"rooms_f1", s.f1}};
 }
 
 // Floors by elevation (within 0.5 m) against the gt floors.
@@ -125,7 +128,10 @@ nlohmann::json summarize(const MapperRun& run, const sim::Dataset& d) {
   j["keyframes"] = run.poses.size();
   j["map_planes"] = run.planes.size();
   j["floors_found"] = run.floors.size();
-  j["rooms_found"] = run.scene.nodes(Layer::Room).size();
+  std::size_t stairwells = 0;
+  for (Key r : run.scene.nodes(Layer::Room)) stairwells += run.scene.node(r).label == "stairwell";
+  j["rooms_found"] = run.scene.nodes(Layer::Room).size() - stairwells;
+  j["stairwells_found"] = stairwells;
   j["keyframe_ms_median"] = percentile(run.keyframe_ms, 0.5);
   j["keyframe_ms_p99"] = percentile(run.keyframe_ms, 0.99);
   j["global_seconds"] = run.global_seconds;

@@ -75,8 +75,9 @@ int runMapper(const RunArguments& args) {
     j["output"] = args.output;
   }
   std::printf("strata run: %s, layers %s\n", args.input.c_str(), args.layers.c_str());
-  std::printf("  %zu keyframes, %zu planes in the map, %zu rooms and corridors, %zu doors, %zu floors\n", run.poses.size(),
-              run.planes.size(), run.scene.nodes(Layer::Room).size(), run.scene.doors().size(), run.floors.size());
+  std::printf("  %zu keyframes, %zu planes in the map, %zu rooms and corridors, %zu stairwells, %zu doors, %zu floors\n",
+              run.poses.size(), run.planes.size(), j["rooms_found"].get<std::size_t>(),
+              j["stairwells_found"].get<std::size_t>(), run.scene.doors().size(), run.floors.size());
   if (d.truth) {
     std::printf("  ATE %.3f m (odometry alone %.3f m), RPE %.3f m\n", j["ate_rmse"].get<double>(),
                 j["ate_rmse_odometry"].get<double>(), j["rpe_trans"].get<double>());

@@ -31,4 +31,13 @@ inline std::vector<Vector2> counterClockwise(std::vector<Vector2> polygon) {
   return polygon;
 }
 
+// Whether p lies in the convex counter-clockwise polygon (or on its boundary).
+inline bool insideConvex(const std::vector<Vector2>& polygon, const Vector2& p) {
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    const Vector2 e = polygon[(i + 1) % polygon.size()] - polygon[i], q = p - polygon[i];
+    if (e.x() * q.y() - e.y() * q.x() < 0) return false;
+  }
+  return true;
+}
+
 }  // namespace strata::detail

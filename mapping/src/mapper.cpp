@@ -34,6 +34,21 @@ double secondLargestSide(const Vector3& lo, const Vector3& hi) {
   return s[1];
 }
 
+// The points of the longest run along horizontal direction u with no gap wider than max_gap (by point count).
+std::vector<Vector3> largestRunAlong(std::vector<Vector3> points, const Vector2& u, double max_gap) {
+  std::sort(points.begin(), points.end(), [&](const Vector3& a, const Vector3& b) { return u.dot(a.head<2>()) < u.dot(b.head<2>()); });
+  std::size_t best_begin = 0, best_end = 0, begin = 0;
+  for (std::size_t i = 1; i <= points.size(); ++i) {
+    if (i < points.size() && u.dot(points[i].head<2>()) - u.dot(points[i - 1].head<2>()) <= max_gap) continue;
+    if (i - begin > best_end - best_begin) {
+      best_begin = begin;
+      best_end = i;
+    }
+    begin = i;
+  }
+  return {points.begin() + static_cast<std::ptrdiff_t>(best_begin), points.begin() + static_cast<std::ptrdiff_t>(best_end)};
+}
+
 }  // namespace
 
 const char* toString(PlaneKind kind) {
@@ -217,18 +232,21 @@ void Mapper::addPlanes(const KeyframeInput& input, KeyframeReport* report) {
     if (secondLargestSide(obs.extent_min, obs.extent_max) < options_.min_plane_extent || obs.sample.empty()) continue;
     if (on_stairs && std::abs(obs.plane.normal().dot(up)) > 0.2) continue;  // only walls on the stairs
     ++report->planes_observed;
-    Vector3 lo, hi;
+    Vector3 lo, hi, mid_lo, mid_hi;
     boundingBox(T_wl, obs.sample, &lo, &hi);
     if (std::abs(obs.plane.normal().dot(up)) < 0.2) {
       // A wall's patch can run on along the floor (its lidar rings inside the band, joined at the wall's foot):
       // its horizontal extent is taken at the sensor's height, where the wall is.
+      // The floor strip can also join the wall to a coplanar piece of another wall across the room (a door jamb
+      // in line with it): at sensor height the two are apart, and only the larger run along the wall is kept.
       std::vector<Vector3> middle;
       for (const Vector3& q : obs.sample) {
-        if (std::abs(q.dot(up)) < 0.9) middle.push_back(q);
+        if (std::abs(q.dot(up)) < 0.9) middle.push_back(T_wl * q);
       }
       if (!middle.empty()) {
-        Vector3 mid_lo, mid_hi;
-        boundingBox(T_wl, middle, &mid_lo, &mid_hi);
+        const Vector3 n = T_wl.rotation() * obs.plane.normal();
+        middle = largestRunAlong(middle, Vector2(-n.y(), n.x()).normalized(), options_.extraction.cluster_tolerance + 0.2);
+        boundingBox(SE3(), middle, &mid_lo, &mid_hi);
         lo.head<2>() = mid_lo.head<2>();
         hi.head<2>() = mid_hi.head<2>();
       }

@@ -2,6 +2,7 @@
 // and the placement of keyframes and walls in the hierarchy.
 #include <algorithm>
 
+#include "extent.h"
 #include "strata/core/errors.h"
 #include "strata/graph/floor_room_factor.h"
 #include "strata/graph/room_planes_factor.h"
@@ -119,6 +120,17 @@ void Mapper::placeInRooms() {
   for (const MapPlane& p : planes()) scene_.setLabel(p.key, toString(p.kind));
   std::vector<Vector3> positions;
   for (std::size_t k = 0; k < keyframes_; ++k) positions.push_back(pose(k).translation());
+  // A room in which the robot climbed is a stairwell.
+  for (const MapRoom& r : rooms_) {
+    const std::vector<Vector2> footprint = scene_.footprint(r.key);
+    int climbing = 0;
+    for (std::size_t k = 0; k < floor_of_.size(); ++k) {
+      climbing += floor_of_[k] < 0 && detail::insideConvex(footprint, positions[k].head<2>());
+    }
+    const std::string& label = scene_.node(r.key).label;
+    if (climbing >= 2) scene_.setLabel(r.key, "stairwell");
+    else if (label == "stairwell") scene_.setLabel(r.key, r.walls.size() == 2 ? "corridor" : "room");
+  }
   const std::vector<std::optional<Key>> rooms = scene_.roomsAt(positions);
   scene_.clearDoors();
   std::optional<Key> previous;

@@ -82,6 +82,16 @@ std::vector<DetectedRoom> detectRooms(const std::vector<MapPlane>& planes, const
         crossed = std::min(k1, across1) - std::max(k0, across0) > 0.7 * pairs[p].gap;
         if (crossed) break;
       }
+      // Nor may a wall parallel to the pair stand between them along their common stretch (the pair would then
+      // be the far sides of a corridor and the rooms beside it).
+      for (const Wall& k : walls) {
+        if (crossed) break;
+        if (&k == &a || &k == &b || std::abs(k.normal.dot(a.normal)) < cos_parallel) continue;
+        const double position = -k.offset * k.normal.dot(a.normal);  // along a's normal
+        if (position < across0 + 0.3 || position > across1 - 0.3) continue;
+        const auto [k0, k1] = spanAlong(k, u);
+        crossed = std::min(k1, s1) - std::max(k0, s0) > 1.0;
+      }
       if (crossed) continue;
       corridor[p] = true;
       DetectedRoom r;
