@@ -29,7 +29,9 @@ nlohmann::json planeScores(const std::vector<MapPlane>& planes, const sim::Groun
       // Inside the floor's height (walls and slabs of the floors above and below must not match it).
       truth.push_back({Plane3(p.normal, p.d), f.elevation + (walls ? 0.2 : -0.2), f.ceiling - (walls ? 0.2 : -0.2)});
     }
-    const sim::MatchScore s = sim::matchPlanes(estimates, truth);
+    // Wall faces: the map's face the sensor and the ground truth's face into their rooms, so each face is matched
+    // on its own side. (The ground truth's floors and ceilings carry no facing.)
+    const sim::MatchScore s = sim::matchPlanes(estimates, truth, 10, 0.2, walls);
     const std::string prefix = walls ? "planes" : "horizontal";
     j[prefix + "_found"] = estimates.size();
     j[prefix + "_true"] = truth.size();

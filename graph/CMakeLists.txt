@@ -8,6 +8,7 @@ strata_add_library(graph SOURCES
   src/keyframe_floor_factor.cpp
   src/room_planes_factor.cpp
   src/floor_room_factor.cpp
+  src/coplanar_factor.cpp
   src/scene_graph.cpp
   src/room_footprint.cpp
   src/factor_graph.cpp

@@ -49,6 +49,15 @@ RoomPlanesFactor::RoomPlanesFactor(Key room, const std::vector<std::pair<Key, Ke
   checkSigma(parallel_sigma, "parallel");
 }
 
+RoomPlanesFactor::RoomPlanesFactor(Key room, const std::pair<Key, Key>& walls, double centre_sigma, double parallel_sigma,
+                                   double along, double along_sigma)
+    : RoomPlanesFactor(room, {walls}, centre_sigma, parallel_sigma) {
+  checkSigma(along_sigma, "along");
+  if (!std::isfinite(along)) throw InvalidArgument("corridor " + room.toString() + ": along position is not finite");
+  along_ = along;
+  along_sigma_ = along_sigma;
+}
+
 std::vector<std::pair<Key, Key>> RoomPlanesFactor::wallPairs() const {
   std::vector<std::pair<Key, Key>> out;
   for (int p = 0; p < pairs(); ++p) out.emplace_back(keys()[1 + 2 * p], keys()[2 + 2 * p]);
@@ -83,6 +92,17 @@ bool RoomPlanesFactor::evaluate(const double* const* values, double* residuals, 
       Jm(row, 2) = sign[s] * wc;
       Jm.block<3, 2>(row + 1, 0) = wp * B;
     }
+  }
+  if (along_sigma_ > 0) {
+    const int row = m - 1;
+    Matrix3 M = Matrix3::Zero();  // u = M n
+    M(0, 1) = -1;
+    M(1, 0) = 1;
+    const Plane3 pa(Eigen::Map<const Vector3>(values[1]), values[1][3]);
+    const Vector3 u = M * pa.normal();
+    residuals[row] = (u.dot(c) - along_) / along_sigma_;
+    if (jacobians && jacobians[0]) RowJacobian(jacobians[0], m, 3).row(row) = u.transpose() / along_sigma_;
+    if (jacobians && jacobians[1]) RowJacobian(jacobians[1], m, 3).block<1, 2>(row, 0) = c.transpose() * M * pa.tangentBasis() / along_sigma_;
   }
   return true;
 }

@@ -11,6 +11,7 @@
 #include "strata/core/errors.h"
 #include "strata/graph/between_factor.h"
 #include "strata/graph/chordal_between_factor.h"
+#include "strata/graph/coplanar_factor.h"
 #include "strata/graph/floor_room_factor.h"
 #include "strata/graph/keyframe_floor_factor.h"
 #include "strata/graph/pose_plane_factor.h"
@@ -197,13 +198,32 @@ const std::vector<FactorCodec>& codecs() {
           [](const RoomPlanesFactor& f, Json& j) {
             j["centre_sigma"] = f.centreSigma();
             j["parallel_sigma"] = f.parallelSigma();
+            if (f.alongSigma() > 0) {
+              j["along"] = f.along();
+              j["along_sigma"] = f.alongSigma();
+            }
           },
           [](const std::vector<Key>& k, const Json& j, const Where& w) -> std::shared_ptr<Factor> {
             if (k.size() != 3 && k.size() != 5) w.fail("a room factor needs 3 or 5 keys");
             std::vector<std::pair<Key, Key>> pairs;
             for (std::size_t i = 1; i + 1 < k.size(); i += 2) pairs.emplace_back(k[i], k[i + 1]);
-            return std::make_shared<RoomPlanesFactor>(k[0], pairs, number(j, "centre_sigma", w),
-                                                      number(j, "parallel_sigma", w));
+            const double centre = number(j, "centre_sigma", w), parallel = number(j, "parallel_sigma", w);
+            if (j.contains("along_sigma")) {
+              if (pairs.size() != 1) w.fail("only a corridor (one wall pair) is held along its walls");
+              return std::make_shared<RoomPlanesFactor>(k[0], pairs[0], centre, parallel, number(j, "along", w),
+                                                        number(j, "along_sigma", w));
+            }
+            return std::make_shared<RoomPlanesFactor>(k[0], pairs, centre, parallel);
+          }),
+      codec<CoplanarFactor>(
+          "CoplanarFactor",
+          [](const CoplanarFactor& f, Json& j) {
+            j["normal_sigma"] = f.normalSigma();
+            j["distance_sigma"] = f.distanceSigma();
+          },
+          [](const std::vector<Key>& k, const Json& j, const Where& w) -> std::shared_ptr<Factor> {
+            needKeys(k, 2, w);
+            return std::make_shared<CoplanarFactor>(k[0], k[1], number(j, "normal_sigma", w), number(j, "distance_sigma", w));
           }),
       codec<FloorRoomFactor>(
           "FloorRoomFactor", [](const FloorRoomFactor& f, Json& j) { j["sigma"] = f.sigma(); },

@@ -1,9 +1,11 @@
 // The Mapper's room layer: rooms and corridors from the room detector, kept in line with the walls as they settle,
 // and the placement of keyframes and walls in the hierarchy.
 #include <algorithm>
+#include <cmath>
 
 #include "extent.h"
 #include "strata/core/errors.h"
+#include "strata/graph/coplanar_factor.h"
 #include "strata/graph/floor_room_factor.h"
 #include "strata/graph/room_planes_factor.h"
 #include "strata/mapping/mapper.h"
@@ -53,7 +55,13 @@ void Mapper::updateRooms() {
   const std::vector<MapPlane> planes = this->planes();
   for (const MapPlane& p : planes) scene_.setLabel(p.key, toString(p.kind));
   std::vector<bool> kept(rooms_.size(), false);
-  for (const DetectedRoom& d : detectRooms(planes)) {
+  std::vector<RobotPath> paths;
+  for (std::size_t k = 0; k < floor_of_.size(); ++k) {
+    if (floor_of_[k] < 0) continue;
+    if (paths.empty() || paths.back().floor != floor_of_[k] || floor_of_[k - 1] != floor_of_[k]) paths.push_back({floor_of_[k], {}});
+    paths.back().points.push_back(pose(k).translation().head<2>());
+  }
+  for (const DetectedRoom& d : detectRooms(planes, {}, paths)) {
     const auto pairs = wallPairs(d, planes);
     const std::vector<Key> walls = sortedWalls(pairs);
     auto same = std::find_if(rooms_.begin(), rooms_.end(), [&](const MapRoom& r) { return r.walls == walls; });
@@ -62,7 +70,8 @@ void Mapper::updateRooms() {
       kept[same - rooms_.begin()] = true;
       key = same->key;
     } else {
-      key = roomFor(pairs, d.floor, d.corridor);
+      const RoomWalls walls = roomWalls(d, pairs, graph_.plane3(pairs[0].first));
+      key = roomFor(pairs, d.floor, d.corridor, 0.5 * (walls.along_min + walls.along_max));
       graph_.setPoint3(key, Vector3(d.center.x(), d.center.y(), graph_.point3(key).z()));
       kept.push_back(true);
     }
@@ -76,6 +85,7 @@ void Mapper::updateRooms() {
   for (std::size_t i = rooms_.size(); i-- > 0;) {
     if (!kept[i]) dropRoom(i);
   }
+  tieWallsAcrossFloors(planes);
   // Each wall under the (first) room it bounds, the other planes under their floor.
   for (const MapPlane& p : planes) {
     std::optional<Key> parent = homeOf(p.floor);
@@ -89,7 +99,39 @@ void Mapper::updateRooms() {
   }
 }
 
-Key Mapper::roomFor(const std::vector<std::pair<Key, Key>>& pairs, int floor, bool corridor) {
+void Mapper::tieWallsAcrossFloors(const std::vector<MapPlane>& planes) {
+  tied_.resize(planes.size(), false);
+  const double cos_gate = std::cos(options_.tie_angle_deg * M_PI / 180);
+  for (std::size_t i = 0; i < planes.size(); ++i) {
+    const MapPlane& p = planes[i];
+    if (tied_[i] || p.kind != PlaneKind::Wall || p.floor <= 0 || p.observations < options_.tie_min_observations) continue;
+    const Vector2 u = Vector2(-p.plane.normal().y(), p.plane.normal().x()).normalized();
+    const auto [p0, p1] = detail::spanAlong(p.extent_min, p.extent_max, u);
+    // The nearest floor below with a matching wall, the best-aligned one there.
+    int best = -1;
+    double best_offset = options_.tie_distance_gate;
+    for (std::size_t j = 0; j < planes.size(); ++j) {
+      const MapPlane& q = planes[j];
+      if (q.kind != PlaneKind::Wall || q.floor >= p.floor || (best >= 0 && q.floor < planes[best].floor)) continue;
+      if (q.plane.normal().dot(p.plane.normal()) < cos_gate) continue;
+      const double offset = std::abs(q.plane.distance() - p.plane.distance());
+      const auto [q0, q1] = detail::spanAlong(q.extent_min, q.extent_max, u);
+      if (std::min(p1, q1) - std::max(p0, q0) < options_.tie_min_overlap) continue;
+      if ((best >= 0 && q.floor > planes[best].floor) || offset < best_offset) {
+        if (offset >= options_.tie_distance_gate) continue;
+        best = static_cast<int>(j);
+        best_offset = offset;
+      }
+    }
+    if (best < 0) continue;
+    auto tie = std::make_shared<CoplanarFactor>(planes[best].key, p.key, options_.tie_normal_sigma, options_.tie_distance_sigma);
+    tie->setLoss(RobustLoss::huber(2.0));
+    graph_.add(tie);
+    tied_[i] = true;
+  }
+}
+
+Key Mapper::roomFor(const std::vector<std::pair<Key, Key>>& pairs, int floor, bool corridor, double along) {
   MapRoom r;
   r.key = R(next_room_++);
   r.floor = floor;
@@ -97,7 +139,11 @@ Key Mapper::roomFor(const std::vector<std::pair<Key, Key>>& pairs, int floor, bo
   const double height = floor >= 0 ? graph_.scalar(floors_[floor].key) : planes_.at(pairs[0].first.index()).sensor_height;
   graph_.addPoint3(r.key, Vector3(0, 0, height));
   scene_.addNode(r.key, corridor ? "corridor" : "room", homeOf(floor));
-  auto planes_factor = std::make_shared<RoomPlanesFactor>(r.key, pairs, options_.room_centre_sigma, options_.room_parallel_sigma);
+  // A corridor's centre is held loosely along it, where it was detected (its walls say nothing about that).
+  auto planes_factor =
+      corridor ? std::make_shared<RoomPlanesFactor>(r.key, pairs[0], options_.room_centre_sigma, options_.room_parallel_sigma,
+                                                    along, 1.0)
+               : std::make_shared<RoomPlanesFactor>(r.key, pairs, options_.room_centre_sigma, options_.room_parallel_sigma);
   if (options_.room_loss_scale > 0) planes_factor->setLoss(RobustLoss::huber(options_.room_loss_scale));
   graph_.add(planes_factor);
   r.planes_factor = planes_factor.get();

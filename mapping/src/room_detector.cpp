@@ -27,9 +27,26 @@ bool facing(const Wall& a, const Wall& b, double cos_parallel, double* gap) {
   return *gap > 0;
 }
 
+// Whether a path of the floor crosses wall k's line between positions lo and hi along direction `across` (both
+// measured as across . p): the robot walked through there, so the wall does not close that stretch.
+bool walkedThrough(const Wall& k, const Vector2& across, double lo, double hi, const std::vector<RobotPath>& paths, int floor) {
+  for (const RobotPath& path : paths) {
+    if (path.floor != floor) continue;
+    for (std::size_t i = 1; i < path.points.size(); ++i) {
+      const Vector2 &p = path.points[i - 1], &q = path.points[i];
+      const double sp = k.normal.dot(p) + k.offset, sq = k.normal.dot(q) + k.offset;
+      if ((sp > 0) == (sq > 0) || (q - p).norm() > 2.0) continue;
+      const Vector2 x = p + (sp / (sp - sq)) * (q - p);
+      if (across.dot(x) > lo && across.dot(x) < hi) return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
-std::vector<DetectedRoom> detectRooms(const std::vector<MapPlane>& planes, const RoomDetectorOptions& o) {
+std::vector<DetectedRoom> detectRooms(const std::vector<MapPlane>& planes, const RoomDetectorOptions& o,
+                                      const std::vector<RobotPath>& paths) {
   std::vector<DetectedRoom> rooms;
   const double cos_parallel = std::cos(o.parallel_deg * M_PI / 180);
   const double sin_perpendicular = std::sin(o.parallel_deg * M_PI / 180);
@@ -79,7 +96,8 @@ std::vector<DetectedRoom> detectRooms(const std::vector<MapPlane>& planes, const
         const double position = -k.offset / along;
         if (position < s0 + 0.3 || position > s1 - 0.3) continue;
         const auto [k0, k1] = spanAlong(k, a.normal);
-        crossed = std::min(k1, across1) - std::max(k0, across0) > 0.7 * pairs[p].gap;
+        crossed = std::min(k1, across1) - std::max(k0, across0) > 0.7 * pairs[p].gap &&
+                  !walkedThrough(k, a.normal, across0 + 0.2, across1 - 0.2, paths, floor);
         if (crossed) break;
       }
       // Nor may a wall parallel to the pair stand between them along their common stretch (the pair would then

@@ -102,14 +102,17 @@ ErrorStatistics relativePoseError(const std::vector<SE3>& estimate, const std::v
 }
 
 MatchScore matchPlanes(const std::vector<PlaneCandidate>& estimates, const std::vector<PlaneCandidate>& truth,
-                       double max_angle_deg, double max_offset) {
+                       double max_angle_deg, double max_offset, bool same_facing) {
   std::vector<std::tuple<double, int, int>> candidates;
   const double max_angle = max_angle_deg * M_PI / 180;
   for (std::size_t e = 0; e < estimates.size(); ++e) {
     for (std::size_t t = 0; t < truth.size(); ++t) {
       const PlaneCandidate &a = estimates[e], &b = truth[t];
-      if (std::min(a.z_max, b.z_max) < std::max(a.z_min, b.z_min)) continue;
-      const double sign = a.plane.normal().dot(b.plane.normal()) >= 0 ? 1.0 : -1.0;
+      // The same height: the ranges overlap by at least half the shorter one (a wall reaching a little into the
+      // next floor is not that floor's wall).
+      const double overlap = std::min(a.z_max, b.z_max) - std::max(a.z_min, b.z_min);
+      if (overlap < 0 || overlap < 0.5 * std::min(a.z_max - a.z_min, b.z_max - b.z_min)) continue;
+      const double sign = same_facing || a.plane.normal().dot(b.plane.normal()) >= 0 ? 1.0 : -1.0;
       const double angle = std::acos(std::clamp(sign * a.plane.normal().dot(b.plane.normal()), -1.0, 1.0));
       const double offset = std::abs(sign * a.plane.distance() - b.plane.distance());
       if (angle <= max_angle && offset <= max_offset) {

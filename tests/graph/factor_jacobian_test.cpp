@@ -5,6 +5,7 @@
 #include "strata/core/random.h"
 #include "strata/graph/between_factor.h"
 #include "strata/graph/chordal_between_factor.h"
+#include "strata/graph/coplanar_factor.h"
 #include "strata/graph/floor_room_factor.h"
 #include "strata/graph/keyframe_floor_factor.h"
 #include "strata/graph/room_planes_factor.h"
@@ -142,6 +143,10 @@ TEST(RoomPlanesFactor, JacobiansMatchNumericalDifferentiation) {
     }
     const RoomPlanesFactor f(R(0), walls, rng.uniform(0.02, 0.3), rng.uniform(0.005, 0.1));
     EXPECT_LT(testing::jacobianError(f, values), 1e-5);
+    if (pairs == 1) {
+      const RoomPlanesFactor corridor(R(0), walls[0], 0.1, 0.02, rng.normal(0, 3), rng.uniform(0.2, 2));
+      EXPECT_LT(testing::jacobianError(corridor, values), 1e-5);
+    }
   }
 }
 
@@ -149,6 +154,21 @@ TEST(FloorRoomFactor, JacobiansMatchNumericalDifferentiation) {
   Rng rng(20);
   const FloorRoomFactor f(F(0), R(0), 0.07);
   EXPECT_LT(testing::jacobianError(f, {{rng.normal(0, 2)}, {rng.normal(0, 3), rng.normal(0, 3), rng.normal(0, 3)}}), 1e-6);
+}
+
+}  // namespace strata
+
+namespace strata {
+
+TEST(CoplanarFactor, JacobiansMatchNumericalDifferentiation) {
+  Rng rng(21);
+  for (int k = 0; k < 10; ++k) {
+    testing::Parameters values(2, std::vector<double>(4));
+    toParameters(Plane3(rng.normal3(1.0), rng.normal(0, 5)), values[0].data());
+    toParameters(Plane3(rng.normal3(1.0), rng.normal(0, 5)), values[1].data());
+    const CoplanarFactor f(P(0), P(1), rng.uniform(0.005, 0.1), rng.uniform(0.01, 0.3));
+    EXPECT_LT(testing::jacobianError(f, values), 1e-6);
+  }
 }
 
 }  // namespace strata

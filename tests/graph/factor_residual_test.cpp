@@ -7,6 +7,7 @@
 #include "strata/core/errors.h"
 #include "strata/graph/between_factor.h"
 #include "strata/graph/chordal_between_factor.h"
+#include "strata/graph/coplanar_factor.h"
 #include "strata/graph/floor_room_factor.h"
 #include "strata/graph/keyframe_floor_factor.h"
 #include "strata/graph/pose_plane_factor.h"
@@ -170,6 +171,12 @@ TEST(RoomPlanesFactor, ZeroAtTheCentreOfAParallelRoomAndKnownOffsets) {
   values = {{3, 2, 0}, planeParameters(Vector3::UnitX(), -1), planeParameters(Vector3(-std::cos(0.01), std::sin(0.01), 0), 5)};
   const RoomPlanesFactor corridor(R(1), {{P(0), P(1)}}, 0.1, 0.01);
   EXPECT_NEAR(residualAt(corridor, values).segment<3>(1).norm(), 2 * std::sin(0.005) / 0.01, 1e-9);
+  // Held along the corridor: u = (-n_y, n_x) of (1, 0, 0) is (0, 1); the centre at y = 2 against along = 1.5.
+  const RoomPlanesFactor held(R(1), {P(0), P(1)}, 0.1, 0.01, 1.5, 0.25);
+  values[2] = planeParameters(-Vector3::UnitX(), 5);
+  ASSERT_EQ(held.residualDimension(), 5);
+  EXPECT_NEAR(residualAt(held, values)[4], 2, 1e-12);
+  EXPECT_THROW(RoomPlanesFactor(R(1), {P(0), P(1)}, 0.1, 0.01, 1.5, 0), InvalidArgument);
 }
 
 TEST(RoomPlanesFactor, RejectsBadWallSetsAndSigmas) {
@@ -185,6 +192,23 @@ TEST(FloorRoomFactor, ResidualIsTheRoomsHeightAboveItsFloor) {
   const FloorRoomFactor f(F(0), R(0), 0.05);
   EXPECT_NEAR(residualAt(f, {{1.3}, {4, 5, 1.4}})[0], 2, 1e-12);
   EXPECT_THROW(FloorRoomFactor(F(0), R(0), -1), InvalidArgument);
+}
+
+}  // namespace strata
+
+namespace strata {
+
+TEST(CoplanarFactor, ZeroForTheSamePlaneAndKnownOffsets) {
+  const CoplanarFactor f(P(0), P(1), 0.01, 0.05);
+  std::vector<double> a(4), b(4);
+  toParameters(Plane3(Vector3(0.6, 0.8, 0), -3), a.data());
+  EXPECT_LT(residualAt(f, {a, a}).norm(), 1e-12);
+  toParameters(Plane3(Vector3(0.6, 0.8, 0), -3.1), b.data());  // 0.1 m apart: 2 sigmas
+  const Eigen::VectorXd r = residualAt(f, {a, b});
+  EXPECT_NEAR(r[3], 2, 1e-12);
+  EXPECT_LT(r.head<3>().norm(), 1e-12);
+  EXPECT_THROW(CoplanarFactor(P(0), P(0), 0.01, 0.05), InvalidArgument);
+  EXPECT_THROW(CoplanarFactor(P(0), P(1), 0, 0.05), InvalidArgument);
 }
 
 }  // namespace strata

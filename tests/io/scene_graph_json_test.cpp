@@ -13,6 +13,7 @@
 #include "strata/core/random.h"
 #include "strata/graph/between_factor.h"
 #include "strata/graph/chordal_between_factor.h"
+#include "strata/graph/coplanar_factor.h"
 #include "strata/graph/keyframe_floor_factor.h"
 #include "strata/graph/pose_plane_factor.h"
 #include "strata/graph/prior_factor.h"
@@ -47,6 +48,7 @@ SceneGraph everyKindOfFactor() {
   f.emplace<ChordalBetweenFactorSE2>(X(10), X(11), Pose2(1, 2, 0.3), 2.2, 0.7);
   f.emplace<PriorFactorSE2>(X(10), Pose2(0.1, 0.2, 1.0 / 3), Matrix3::Identity());
   f.setPoint3(R(0), Vector3(1.0 / 3, 2.0 / 7, -0.0));
+  f.emplace<CoplanarFactor>(P(0), P(12), 0.01, 0.05);
   return g;
 }
 

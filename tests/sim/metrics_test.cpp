@@ -90,6 +90,22 @@ TEST(Metrics, PlanesMatchWithinAngleAndOffsetWhateverTheSign) {
   PlaneCandidate upstairs{Plane3(Vector3::UnitX(), -2), 3.0, 6.0};
   PlaneCandidate downstairs{Plane3(Vector3::UnitX(), -2), 0.0, 2.7};
   EXPECT_EQ(matchPlanes({upstairs}, {downstairs}).true_positives, 0u);
+  PlaneCandidate reaching_down{Plane3(Vector3::UnitX(), -2), 2.2, 6.0};  // overlaps downstairs by 0.5 m of 2.7
+  EXPECT_EQ(matchPlanes({reaching_down}, {downstairs}).true_positives, 0u);
+  EXPECT_EQ(matchPlanes({reaching_down}, {upstairs}).true_positives, 1u);
+}
+
+TEST(Metrics, FacesOfAWallMatchOnlyTheirOwnSideWhenAsked) {
+  // A 0.1 m wall: face A at x = 2 facing -x, face B at x = 2.1 facing +x; the estimate of A is 0.08 m too far.
+  const std::vector<PlaneCandidate> truth{{Plane3(-Vector3::UnitX(), 2)}, {Plane3(Vector3::UnitX(), -2.1)}};
+  const std::vector<PlaneCandidate> estimate_a{{Plane3(-Vector3::UnitX(), 2.08)}};
+  const MatchScore either = matchPlanes(estimate_a, truth);
+  ASSERT_EQ(either.matches.size(), 1u);
+  EXPECT_EQ(either.matches[0].second, 1);  // B's plane is nearer, whatever the facing
+  const MatchScore facing = matchPlanes(estimate_a, truth, 10, 0.2, true);
+  ASSERT_EQ(facing.matches.size(), 1u);
+  EXPECT_EQ(facing.matches[0].second, 0);
+  EXPECT_EQ(matchPlanes({{Plane3(Vector3::UnitX(), -2)}}, {truth[0]}, 10, 0.2, true).true_positives, 0u);
 }
 
 TEST(Metrics, RoomsMatchByFootprintOverlap) {

@@ -67,7 +67,7 @@ class HandMadeScene {
     const Key w1 = addWall(-Vector3::UnitY(), y1, Vector3(x0, y1, z0), Vector3(x1, y1, z1), room);
     // u = (-n_y, n_x) of the first wall's normal (0, 1) is (-1, 0): u . p runs from -x1 to -x0.
     g.setRoomWalls(room, {{{w0, w1}}, -x1, -x0});
-    g.graph().emplace<RoomPlanesFactor>(room, std::vector<std::pair<Key, Key>>{{w0, w1}}, 0.1, 0.02);
+    g.graph().emplace<RoomPlanesFactor>(room, std::pair<Key, Key>{w0, w1}, 0.1, 0.02, -(x0 + x1) / 2, 1.0);
     g.graph().emplace<FloorRoomFactor>(floor, room, 0.05);
   }
 

@@ -47,6 +47,15 @@ struct MapperOptions {
   double room_centre_sigma = 0.1;     // [m]
   double room_parallel_sigma = 0.02;  // [rad, about 1.1 degrees]
   double room_loss_scale = 3.0;
+  // Walls through floors: a settled wall (tie_min_observations) is tied by a CoplanarFactor to the wall of a lower
+  // floor it continues (same facing within tie_angle_deg, offsets within tie_distance_gate, side by side along
+  // at least tie_min_overlap), so that each floor's map stays in line with the floor below after the stairs.
+  int tie_min_observations = 10;
+  double tie_angle_deg = 3;
+  double tie_distance_gate = 0.35;     // [m]
+  double tie_min_overlap = 2.0;        // [m]
+  double tie_normal_sigma = 0.01;      // [rad]
+  double tie_distance_sigma = 0.05;    // [m]
   // Doors: the robot went from one room to another with at most this many keyframes outside both (the doorway).
   int door_max_gap = 6;
 };
@@ -122,8 +131,10 @@ class Mapper {
   void optimizeLocal();
   // Rooms: detects them on the current planes and brings the room layer in line (mapper_rooms.cpp).
   void updateRooms();
-  Key roomFor(const std::vector<std::pair<Key, Key>>& pairs, int floor, bool corridor);
+  // A new room on its walls (a corridor's centre held at `along`, see RoomPlanesFactor).
+  Key roomFor(const std::vector<std::pair<Key, Key>>& pairs, int floor, bool corridor, double along);
   void dropRoom(std::size_t index);
+  void tieWallsAcrossFloors(const std::vector<MapPlane>& planes);
   // Keyframes into the rooms that contain them, walls under their rooms, doors where the robot changed rooms.
   void placeInRooms();
   std::optional<Key> homeOf(int floor) const;  // the floor's node, or the building when floors are not tracked
@@ -147,6 +158,7 @@ class Mapper {
   std::vector<MapFloor> floors_;
   std::vector<int> floor_of_;  // per keyframe, its floor (-1 on the stairs)
   std::vector<MapRoom> rooms_;
+  std::vector<bool> tied_;  // per map plane: already tied to a wall of a lower floor
   std::size_t next_room_ = 0;
 };
 

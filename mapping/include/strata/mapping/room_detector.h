@@ -26,8 +26,17 @@ struct DetectedRoom {
   double width = 0, depth = 0;
 };
 
+// Where the robot went on one floor, in order (x-y of consecutive keyframes): free space, evidence that no wall
+// stands across a line the path crossed.
+struct RobotPath {
+  int floor = -1;
+  std::vector<Vector2> points;
+};
+
 // `planes` as from Mapper::planes(); only walls are used. Rooms are returned floor by floor, in a deterministic
 // order; a candidate is dropped when another parallel wall cuts into it (so only the smallest rectangles remain).
-std::vector<DetectedRoom> detectRooms(const std::vector<MapPlane>& planes, const RoomDetectorOptions& options = {});
+// A wall that seems to cross a corridor does not split it where the robot walked through that line.
+std::vector<DetectedRoom> detectRooms(const std::vector<MapPlane>& planes, const RoomDetectorOptions& options = {},
+                                      const std::vector<RobotPath>& paths = {});
 
 }  // namespace strata

@@ -33,14 +33,17 @@ struct MatchScore {
 };
 
 // Planes: an estimate matches a truth plane when, with the sign that fits better, the normals are within
-// max_angle_deg and the offsets d within max_offset, and their height ranges overlap (when given). Matching is
+// max_angle_deg and the offsets d within max_offset, and their height ranges (when given) overlap by at least half
+// the shorter one. Matching is
 // one-to-one, greedy by increasing angle/max_angle + |dd|/max_offset.
 struct PlaneCandidate {
   Plane3 plane{Vector3::UnitZ(), 0};
   double z_min = -std::numeric_limits<double>::infinity(), z_max = std::numeric_limits<double>::infinity();
 };
+// With same_facing, normals must point the same way (each face of a wall is its own plane, as in the ground
+// truth, so one face's estimate cannot take the other face's place).
 MatchScore matchPlanes(const std::vector<PlaneCandidate>& estimates, const std::vector<PlaneCandidate>& truth,
-                       double max_angle_deg = 10, double max_offset = 0.2);
+                       double max_angle_deg = 10, double max_offset = 0.2, bool same_facing = false);
 
 // Rooms: an estimate matches a truth room on the same level (|elevation difference| <= 1 m) when the
 // intersection over union of their footprints is at least min_iou; one-to-one, greedy by decreasing IoU.
