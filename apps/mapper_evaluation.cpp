@@ -42,14 +42,20 @@ nlohmann::json planeScores(const std::vector<MapPlane>& planes, const sim::Groun
   return j;
 }
 
-// The map's rooms: footprint and level, the mean bottom of its walls' patches (the floor it stands on).
-std::vector<sim::RoomCandidate> mapRooms(const SceneGraph& scene) {
+// The map's rooms: footprint and level, the elevation of the floor they are on (else the mean bottom of their
+// walls' patches).
+std::vector<sim::RoomCandidate> mapRooms(const MapperRun& run) {
+  const SceneGraph& scene = run.scene;
   std::vector<sim::RoomCandidate> out;
   for (Key room : scene.nodes(Layer::Room)) {
     if (scene.node(room).label == "stairwell") continue;  // scored with the gt stairs, not the rooms
     const RoomWalls& walls = scene.node(room).walls;
     double z = 0;
     for (const auto& [a, b] : walls.pairs) z += (scene.node(a).box.min().z() + scene.node(b).box.min().z()) / (2 * walls.pairs.size());
+    const std::optional<Key> floor = scene.floorOf(room);
+    if (floor && floor->index() < run.floors.size() && std::isfinite(run.floors[floor->index()].elevation)) {
+      z = run.floors[floor->index()].elevation;
+    }
     out.push_back({scene.footprint(room), z});
   }
   return out;
@@ -62,7 +68,7 @@ nlohmann::json roomScores(const MapperRun& run, const sim::GroundTruth& g) {
     if (r.type == "stairs") continue;
     truth.push_back({r.footprint, g.floors[r.floor].elevation});
   }
-  const sim::MatchScore s = sim::matchRooms(mapRooms(run.scene), truth);
+  const sim::MatchScore s = sim::matchRooms(mapRooms(run), truth);
   std::size_t stairs = 0;
   for (const auto& r : g.rooms) stairs += r.type == "stairs";
   return {{"rooms_true", truth.size()}, {"stairwells_true", stairs}, {"rooms_precision", s.precision}, {"rooms_recall", s.recall}, {"rooms_f1", s.f1}};

@@ -166,15 +166,23 @@ void Mapper::placeInRooms() {
   for (const MapPlane& p : planes()) scene_.setLabel(p.key, toString(p.kind));
   std::vector<Vector3> positions;
   for (std::size_t k = 0; k < keyframes_; ++k) positions.push_back(pose(k).translation());
-  // A room in which the robot climbed is a stairwell.
+  // A room in which the robot climbed (over half the floor separation, on the stairs next to its floor) is a
+  // stairwell; a corridor where the stairs only begin is not.
   for (const MapRoom& r : rooms_) {
     const std::vector<Vector2> footprint = scene_.footprint(r.key);
-    int climbing = 0;
+    const double h = graph_.point3(r.key).z();
+    double lowest = 1e300, highest = -1e300;
     for (std::size_t k = 0; k < floor_of_.size(); ++k) {
-      climbing += floor_of_[k] < 0 && detail::insideConvex(footprint, positions[k].head<2>());
+      const Vector3& p = positions[k];
+      if (floor_of_[k] >= 0 || std::abs(p.z() - h) > options_.floor_separation || !detail::insideConvex(footprint, p.head<2>())) {
+        continue;
+      }
+      lowest = std::min(lowest, p.z());
+      highest = std::max(highest, p.z());
     }
+    const double climbed = highest - lowest;
     const std::string& label = scene_.node(r.key).label;
-    if (climbing >= 2) scene_.setLabel(r.key, "stairwell");
+    if (climbed >= 0.5 * options_.floor_separation) scene_.setLabel(r.key, "stairwell");
     else if (label == "stairwell") scene_.setLabel(r.key, r.walls.size() == 2 ? "corridor" : "room");
   }
   const std::vector<std::optional<Key>> rooms = scene_.roomsAt(positions);
