@@ -178,16 +178,15 @@ std::vector<MapFloor> Mapper::floors() const {
     MapFloor& f = out[i];
     f.travel_height = graph_.scalar(f.key);
     f.elevation = std::numeric_limits<double>::quiet_NaN();
-    double widest = 0;
+    // The lowest level surface within reach below the sensor (tables and desks are higher; the floor below, seen
+    // through a stairwell, is out of reach), seen more than once.
     for (const MapPlane& p : map_planes) {
-      const Vector3 size = p.extent_max - p.extent_min;
       const double height = -p.plane.distance() / p.plane.normal().z();  // n . x + d = 0 on a level plane
       if (p.kind != PlaneKind::Horizontal || p.floor != static_cast<int>(i) || p.plane.normal().z() < 0.9 ||
-          height > f.travel_height || size.x() * size.y() <= widest) {
+          p.observations < 2 || height > p.sensor_height - 0.2 || height < p.sensor_height - options_.max_sensor_height) {
         continue;
       }
-      widest = size.x() * size.y();
-      f.elevation = height;
+      if (!(height >= f.elevation)) f.elevation = height;  // NaN at first
     }
   }
   return out;

@@ -40,6 +40,7 @@ struct MapperOptions {
   double level_step = 0.08;       // [m]
   double floor_separation = 1.5;  // [m]
   double floor_sigma = 0.03;      // [m]
+  double max_sensor_height = 2.0;  // [m] above the floor the robot stands on
   // Rooms (Full layers): detected every room_interval keyframes; each room's centre is tied to its walls by a
   // RoomPlanesFactor (centre within room_centre_sigma of midway, opposite walls parallel within
   // room_parallel_sigma, Huber beyond room_loss_scale sigmas) and to its floor's height by a FloorRoomFactor.
@@ -64,8 +65,8 @@ struct MapperOptions {
 struct MapFloor {
   Key key = F(0);
   double travel_height = 0;
-  // The floor's surface: the height of the widest upward-facing horizontal plane seen below the sensor from this
-  // floor (NaN when none was seen, e.g. with Odometry layers).
+  // The floor's surface: the lowest upward-facing horizontal plane seen (twice at least) from this floor between
+  // 0.2 m and max_sensor_height below the sensor; NaN when none was seen.
   double elevation = 0;
   int keyframes = 0;
 };
