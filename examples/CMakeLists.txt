@@ -1,7 +1,7 @@
 # Short programs a new user copies from; each is built by `make test` and run as a smoke test.
 function(strata_add_example name)
   add_executable(example_${name} ${name}.cpp)
-  target_link_libraries(example_${name} PRIVATE strata::io)
+  target_link_libraries(example_${name} PRIVATE strata::io strata::mapping strata::sim)
   strata_warnings(example_${name})
   if(STRATA_BUILD_TESTS)
     add_test(NAME example.${name} COMMAND example_${name} ${ARGN})
@@ -11,3 +11,7 @@ endfunction()
 
 strata_add_example(optimize_pose_graph)
 strata_add_example(incremental_pose_graph)
+strata_add_example(office_hierarchy)
+strata_add_example(map_queries)
+strata_add_example(save_and_reload)
+strata_add_example(tower_walk)

@@ -273,8 +273,12 @@ std::vector<Key> SceneGraph::adjacentRooms(Key room, double wall_gap, double min
   const AlignedBox3 box = boundingBox(room);
   for (Key other : nodes(Layer::Room)) {
     if (other == room || out.count(other) || node(other).walls.pairs.empty()) continue;
+    // Walls are shared on one floor: rooms under different floors never are, and without floors the height
+    // ranges must overlap.
+    const std::optional<Key> floor = floorOf(room), other_floor = floorOf(other);
+    if (floor && other_floor && floor != other_floor) continue;
     const AlignedBox3 other_box = boundingBox(other);
-    if (other_box.min().z() > box.max().z() || other_box.max().z() < box.min().z()) continue;  // another floor
+    if (other_box.min().z() > box.max().z() || other_box.max().z() < box.min().z()) continue;
     if (detail::polygonsShareEdge(fp, footprint(other), wall_gap, min_shared)) out.insert(other);
   }
   return {out.begin(), out.end()};

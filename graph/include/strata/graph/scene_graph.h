@@ -87,8 +87,9 @@ class SceneGraph {
   std::vector<Key> objectsIn(Key room, const std::string& label = "") const;
   // The k nodes of the layer nearest to p (by position(), ties by key), nearest first.
   std::vector<Key> nearest(Layer layer, const Vector3& p, std::size_t k) const;
-  // Rooms connected to this one by a door, or sharing a wall (their footprints face each other across a gap of at
-  // most wall_gap along at least min_shared metres), in key order.
+  // Rooms connected to this one by a door (a stairwell's door may lead to another floor), or sharing a wall: on
+  // the same floor, their footprints face each other across a gap of at most wall_gap along at least min_shared
+  // metres. In key order.
   std::vector<Key> adjacentRooms(Key room, double wall_gap = 0.5, double min_shared = 0.5) const;
   // The shortest sequence of rooms from a to b (both included) stepping through doors; empty when b cannot be
   // reached.
