@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "map_plan.h"
 #include "strata/io/scene_graph_dot.h"
 #include "strata/io/scene_graph_json.h"
 
@@ -72,6 +73,7 @@ int runMapper(const RunArguments& args) {
     writeFileAtomically(args.output + "/planes.json", [&](std::ostream& out) { out << map.dump(1) << "\n"; });
     saveSceneGraph(run.scene, args.output + "/scene_graph.json");
     writeSceneGraphDot(args.output + "/scene_graph.dot", run.scene);
+    writeMapPlans(run.scene, args.output);
     j["output"] = args.output;
   }
   std::printf("strata run: %s, layers %s\n", args.input.c_str(), args.layers.c_str());
@@ -97,7 +99,8 @@ int runMapper(const RunArguments& args) {
               j["keyframe_ms_median"].get<double>(), j["keyframe_ms_p99"].get<double>(), run.global_seconds,
               run.global.iterations, run.total_seconds);
   if (!args.output.empty()) {
-    std::printf("  wrote %s/{scene_graph.json, scene_graph.dot, trajectory.tum, planes.json}\n", args.output.c_str());
+    std::printf("  wrote %s/{scene_graph.json, scene_graph.dot, map_floor_*.png, trajectory.tum, planes.json}\n",
+                args.output.c_str());
   }
   if (args.json) std::cout << j.dump() << std::endl;
   return 0;
