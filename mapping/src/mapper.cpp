@@ -179,14 +179,23 @@ std::vector<MapFloor> Mapper::floors() const {
     f.travel_height = graph_.scalar(f.key);
     f.elevation = std::numeric_limits<double>::quiet_NaN();
     // The lowest level surface within reach below the sensor (tables and desks are higher; the floor below, seen
-    // through a stairwell, is out of reach), seen more than once.
+    // through a stairwell, is out of reach), seen at least a fifth as often as the most seen one. Heights are taken
+    // at the patch (a plane tilted by a degree is far off at the origin).
+    std::vector<std::pair<double, int>> candidates;  // height, observations
+    int most = 0;
     for (const MapPlane& p : map_planes) {
-      const double height = -p.plane.distance() / p.plane.normal().z();  // n . x + d = 0 on a level plane
-      if (p.kind != PlaneKind::Horizontal || p.floor != static_cast<int>(i) || p.plane.normal().z() < 0.9 ||
-          p.observations < 2 || height > p.sensor_height - 0.2 || height < p.sensor_height - options_.max_sensor_height) {
+      const Vector3 centre = 0.5 * (p.extent_min + p.extent_max);
+      const Vector3& n = p.plane.normal();
+      const double height = -(n.x() * centre.x() + n.y() * centre.y() + p.plane.distance()) / n.z();
+      if (p.kind != PlaneKind::Horizontal || p.floor != static_cast<int>(i) || n.z() < 0.9 || p.observations < 2 ||
+          height > p.sensor_height - 0.2 || height < p.sensor_height - options_.max_sensor_height) {
         continue;
       }
-      if (!(height >= f.elevation)) f.elevation = height;  // NaN at first
+      candidates.emplace_back(height, p.observations);
+      most = std::max(most, p.observations);
+    }
+    for (const auto& [height, observations] : candidates) {
+      if (5 * observations >= most && !(height >= f.elevation)) f.elevation = height;  // NaN at first
     }
   }
   return out;
