@@ -171,32 +171,40 @@ KeyframeReport Mapper::addKeyframe(const KeyframeInput& input) {
   return report;
 }
 
+namespace {
+
+// The lowest level surface within reach below the sensor (tables and desks are higher; the floor below, seen
+// through a stairwell, is out of reach), seen at least a fifth as often as the most seen one; NaN when none.
+// Heights are taken at the patch (a plane tilted by a degree is far off at the origin).
+double floorElevation(const std::vector<MapPlane>& planes, int floor, double max_sensor_height) {
+  std::vector<std::pair<double, int>> candidates;  // height, observations
+  int most = 0;
+  for (const MapPlane& p : planes) {
+    const Vector3 centre = 0.5 * (p.extent_min + p.extent_max);
+    const Vector3& n = p.plane.normal();
+    const double height = -(n.x() * centre.x() + n.y() * centre.y() + p.plane.distance()) / n.z();
+    if (p.kind != PlaneKind::Horizontal || p.floor != floor || n.z() < 0.9 || p.observations < 2 ||
+        height > p.sensor_height - 0.2 || height < p.sensor_height - max_sensor_height) {
+      continue;
+    }
+    candidates.emplace_back(height, p.observations);
+    most = std::max(most, p.observations);
+  }
+  double elevation = std::numeric_limits<double>::quiet_NaN();
+  for (const auto& [height, observations] : candidates) {
+    if (5 * observations >= most && !(height >= elevation)) elevation = height;
+  }
+  return elevation;
+}
+
+}  // namespace
+
 std::vector<MapFloor> Mapper::floors() const {
   std::vector<MapFloor> out = floors_;
   const std::vector<MapPlane> map_planes = planes();
   for (std::size_t i = 0; i < out.size(); ++i) {
-    MapFloor& f = out[i];
-    f.travel_height = graph_.scalar(f.key);
-    f.elevation = std::numeric_limits<double>::quiet_NaN();
-    // The lowest level surface within reach below the sensor (tables and desks are higher; the floor below, seen
-    // through a stairwell, is out of reach), seen at least a fifth as often as the most seen one. Heights are taken
-    // at the patch (a plane tilted by a degree is far off at the origin).
-    std::vector<std::pair<double, int>> candidates;  // height, observations
-    int most = 0;
-    for (const MapPlane& p : map_planes) {
-      const Vector3 centre = 0.5 * (p.extent_min + p.extent_max);
-      const Vector3& n = p.plane.normal();
-      const double height = -(n.x() * centre.x() + n.y() * centre.y() + p.plane.distance()) / n.z();
-      if (p.kind != PlaneKind::Horizontal || p.floor != static_cast<int>(i) || n.z() < 0.9 || p.observations < 2 ||
-          height > p.sensor_height - 0.2 || height < p.sensor_height - options_.max_sensor_height) {
-        continue;
-      }
-      candidates.emplace_back(height, p.observations);
-      most = std::max(most, p.observations);
-    }
-    for (const auto& [height, observations] : candidates) {
-      if (5 * observations >= most && !(height >= f.elevation)) f.elevation = height;  // NaN at first
-    }
+    out[i].travel_height = graph_.scalar(out[i].key);
+    out[i].elevation = floorElevation(map_planes, static_cast<int>(i), options_.max_sensor_height);
   }
   return out;
 }
