@@ -1,5 +1,6 @@
 strata_add_library(mapping SOURCES
   src/mapper.cpp
   src/mapper_rooms.cpp
+  src/mapper_merge.cpp
   src/room_detector.cpp)
 target_link_libraries(strata_mapping PUBLIC strata::semantics strata::graph)

@@ -112,11 +112,15 @@ std::vector<SE3> Mapper::poses() const {
 }
 
 std::vector<MapPlane> Mapper::planes() const {
-  std::vector<MapPlane> out = planes_;
+  std::vector<MapPlane> out;
+  for (std::size_t m = 0; m < planes_.size(); ++m) {
+    if (!merged_[m]) out.push_back(planes_[m]);
+  }
   for (MapPlane& p : out) {
     p.plane = graph_.plane3(p.key);
     const Vector3 size = p.extent_max - p.extent_min;
-    if (isVertical(p) && horizontalWidth(p) >= 1.2 && p.extent_min.z() < p.sensor_height &&
+    if (isVertical(p) && p.observations >= options_.min_wall_observations && horizontalWidth(p) >= 1.2 &&
+        p.extent_min.z() < p.sensor_height &&
         p.extent_max.z() >= p.sensor_height + options_.wall_min_top) {
       p.kind = PlaneKind::Wall;
     } else if (std::abs(p.plane.normal().z()) > std::cos(10 * M_PI / 180) && std::min(size.x(), size.y()) >= 2.0) {
@@ -281,6 +285,7 @@ void Mapper::addPlanes(const KeyframeInput& input, KeyframeReport* report) {
       p.sensor_height = T_wl.translation().z();
       best = static_cast<int>(planes_.size());
       planes_.push_back(p);
+      merged_.push_back(false);
       scene_.addNode(p.key, "plane", homeOf(floor));
       scene_.setBox(p.key, AlignedBox3(lo, hi));
       ++report->planes_new;
@@ -305,21 +310,27 @@ void Mapper::addPlanes(const KeyframeInput& input, KeyframeReport* report) {
 
 int Mapper::associate(const PlaneObservation& obs, const SE3& T_lw, int floor, const Vector3& lo, const Vector3& hi) const {
   const double cos_gate = std::cos(options_.plane_angle_gate_deg * M_PI / 180);
+  // Innovation covariance: the measurement's, plus what the prediction may be off by (the pose since the plane was
+  // last seen, the plane's own estimate), in the residual's coordinates [tilt (2), offset].
+  const double sa = options_.association_angle_sigma_deg * M_PI / 180, sd = options_.association_distance_sigma;
+  const Matrix3 S = obs.information.inverse() + Vector3(sa * sa, sa * sa, sd * sd).asDiagonal().toDenseMatrix();
+  const Matrix3 S_inverse = S.inverse();
+  const Eigen::Matrix<double, 3, 2> B = obs.plane.tangentBasis();
   int best = -1;
-  double best_cost = 1e300;
+  double best_cost = options_.association_chi2;
   for (std::size_t m = 0; m < planes_.size(); ++m) {
-    if (planes_[m].floor != floor) continue;  // each floor has its own walls, even where they line up
+    if (merged_[m] || planes_[m].floor != floor) continue;  // each floor has its own walls, even where they line up
     const Plane3 predicted = graph_.plane3(planes_[m].key).transformedBy(T_lw);
-    const double c = predicted.normal().dot(obs.plane.normal());  // same side only: the face seen
-    const double dd = std::abs(predicted.distance() - obs.plane.distance());
-    if (c < cos_gate || dd > options_.plane_distance_gate) continue;
+    if (predicted.normal().dot(obs.plane.normal()) < cos_gate) continue;  // same side only: the face seen
     // Coplanar faces of one floor are one plane (as in the ground truth); other floors are told apart by height.
     const double margin = options_.plane_extent_margin;
     if (lo.z() > planes_[m].extent_max.z() + margin || hi.z() < planes_[m].extent_min.z() - margin) continue;
-    const double cost =
-        std::acos(std::min(c, 1.0)) / (options_.plane_angle_gate_deg * M_PI / 180) + dd / options_.plane_distance_gate;
-    if (cost < best_cost) {
-      best_cost = cost;
+    Vector3 r;
+    r.head<2>() = B.transpose() * predicted.normal();
+    r.z() = predicted.distance() - obs.plane.distance();
+    const double mahalanobis2 = r.dot(S_inverse * r);  // PosePlaneFactor's residual before whitening
+    if (mahalanobis2 < best_cost) {
+      best_cost = mahalanobis2;
       best = static_cast<int>(m);
     }
   }
@@ -333,7 +344,9 @@ void Mapper::optimizeLocal() {
   if (first > 0) graph_.setConstant(X(first - 1));
   std::set<int> active;
   for (std::size_t i = first; i <= k; ++i) active.insert(planes_seen_[i].begin(), planes_seen_[i].end());
-  for (std::size_t m = 0; m < planes_.size(); ++m) graph_.setConstant(planes_[m].key, !active.count(static_cast<int>(m)));
+  for (std::size_t m = 0; m < planes_.size(); ++m) {
+    if (!merged_[m]) graph_.setConstant(planes_[m].key, !active.count(static_cast<int>(m)));
+  }
   for (const MapRoom& r : rooms_) {
     const bool moving = std::any_of(r.walls.begin(), r.walls.end(), [&](Key w) { return !graph_.isConstant(w); });
     graph_.setConstant(r.key, !moving);
@@ -350,7 +363,9 @@ OptimizationSummary Mapper::optimizeGlobal() {
   if (options_.layers == MapperLayers::Full) updateRooms();
   for (const MapRoom& r : rooms_) graph_.setConstant(r.key, false);
   for (std::size_t k = 1; k < keyframes_; ++k) graph_.setConstant(X(k), false);
-  for (const MapPlane& p : planes_) graph_.setConstant(p.key, false);
+  for (std::size_t m = 0; m < planes_.size(); ++m) {
+    if (!merged_[m]) graph_.setConstant(planes_[m].key, false);
+  }
   for (const MapFloor& f : floors_) graph_.setConstant(f.key, false);
   OptimizerOptions o = optimizer_->options();
   o.max_iterations = options_.global_iterations;

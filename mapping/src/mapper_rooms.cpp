@@ -52,6 +52,7 @@ std::optional<Key> Mapper::homeOf(int floor) const {
 }
 
 void Mapper::updateRooms() {
+  mergeDuplicatePlanes();
   const std::vector<MapPlane> planes = this->planes();
   for (const MapPlane& p : planes) scene_.setLabel(p.key, toString(p.kind));
   std::vector<bool> kept(rooms_.size(), false);
@@ -100,11 +101,11 @@ void Mapper::updateRooms() {
 }
 
 void Mapper::tieWallsAcrossFloors(const std::vector<MapPlane>& planes) {
-  tied_.resize(planes.size(), false);
+  tied_.resize(planes_.size(), false);
   const double cos_gate = std::cos(options_.tie_angle_deg * M_PI / 180);
   for (std::size_t i = 0; i < planes.size(); ++i) {
     const MapPlane& p = planes[i];
-    if (tied_[i] || p.kind != PlaneKind::Wall || p.floor <= 0 || p.observations < options_.tie_min_observations) continue;
+    if (tied_[p.key.index()] || p.kind != PlaneKind::Wall || p.floor <= 0 || p.observations < options_.tie_min_observations) continue;
     const Vector2 u = Vector2(-p.plane.normal().y(), p.plane.normal().x()).normalized();
     const auto [p0, p1] = detail::spanAlong(p.extent_min, p.extent_max, u);
     // The nearest floor below with a matching wall, the best-aligned one there.
@@ -127,7 +128,7 @@ void Mapper::tieWallsAcrossFloors(const std::vector<MapPlane>& planes) {
     auto tie = std::make_shared<CoplanarFactor>(planes[best].key, p.key, options_.tie_normal_sigma, options_.tie_distance_sigma);
     tie->setLoss(RobustLoss::huber(2.0));
     graph_.add(tie);
-    tied_[i] = true;
+    tied_[p.key.index()] = true;
   }
 }
 

@@ -25,13 +25,19 @@ struct MapperOptions {
   int local_window = 15;          // keyframes optimized after each new one
   int local_iterations = 4;
   int global_iterations = 50;
-  // Association gates between an observed plane and the map plane predicted in the sensor frame.
+  // Association of an observed plane with a map plane predicted in the sensor frame: the same face (normals within
+  // plane_angle_gate_deg), height ranges that meet, and the squared Mahalanobis distance of PosePlaneFactor's
+  // residual below association_chi2 (3 dof, 99%), with the measurement's covariance plus what the prediction may be
+  // off by (association_angle_sigma_deg on the normal, association_distance_sigma on the offset). The nearest wins.
   double plane_angle_gate_deg = 8;
-  double plane_distance_gate = 0.25;    // [m]
+  double association_angle_sigma_deg = 1.0;
+  double association_distance_sigma = 0.05;  // [m]
+  double association_chi2 = 11.34;
   double plane_extent_margin = 0.1;     // [m] the observed patch's heights must come this close to the plane's
   double min_plane_extent = 0.8;        // [m] smaller patches are not used
   double plane_loss_scale = 2.0;        // Huber scale of plane factors, in sigmas (0: plain least squares)
   double wall_min_top = 1.0;            // [m] above the sensor: furniture is lower than walls
+  int min_wall_observations = 3;        // a plane seen from fewer keyframes is no wall (a stray fit)
   double furniture_depth = 1.5;         // [m]
   PlaneExtractorOptions extraction;
   // Floors: a keyframe whose height changed by less than level_step since the previous one is on a floor, the
@@ -57,6 +63,10 @@ struct MapperOptions {
   double tie_min_overlap = 2.0;        // [m]
   double tie_normal_sigma = 0.01;      // [rad]
   double tie_distance_sigma = 0.05;    // [m]
+  // Duplicates: two planes of one floor facing the same way within merge_angle_deg, merge_distance apart, whose
+  // height ranges meet, are one plane (checked with the rooms and before the global optimization).
+  double merge_angle_deg = 3;
+  double merge_distance = 0.08;  // [m]
   // Doors: the robot went from one room to another with at most this many keyframes outside both (the doorway).
   int door_max_gap = 6;
 };
@@ -113,9 +123,9 @@ class Mapper {
   std::size_t keyframes() const { return keyframes_; }
   SE3 pose(std::size_t keyframe) const { return graph_.pose3(X(keyframe)); }
   std::vector<SE3> poses() const;
-  // The map planes with their kinds. Wall: vertical, at least 1.2 m wide, reaching from below the sensor to at least
-  // wall_min_top above it, and not standing within furniture_depth in front of a larger parallel wall (a cabinet or
-  // a sofa against the wall). Horizontal: within 10 degrees of level and at least 2 m across (floors, ceilings).
+  // The map planes with their kinds. Wall: vertical, seen from min_wall_observations keyframes, at least 1.2 m
+  // wide, reaching from below the sensor to at least wall_min_top above it, and not standing within furniture_depth
+  // in front of a larger parallel wall (a cabinet or a sofa against the wall). Horizontal: within 10 degrees of level and at least 2 m across (floors, ceilings).
   // Other: the rest (furniture, stair steps).
   std::vector<MapPlane> planes() const;
   std::vector<MapFloor> floors() const;
@@ -137,6 +147,9 @@ class Mapper {
   Key roomFor(const std::vector<std::pair<Key, Key>>& pairs, int floor, bool corridor, double along);
   void dropRoom(std::size_t index);
   void tieWallsAcrossFloors(const std::vector<MapPlane>& planes);
+  // Duplicated map planes (one surface that association split while the map was off) become one (mapper_merge.cpp).
+  void mergeDuplicatePlanes();
+  void mergePlane(int from, int into);
   // Keyframes into the rooms that contain them, walls under their rooms, doors where the robot changed rooms.
   void placeInRooms();
   std::optional<Key> homeOf(int floor) const;  // the floor's node, or the building when floors are not tracked
@@ -160,7 +173,8 @@ class Mapper {
   std::vector<MapFloor> floors_;
   std::vector<int> floor_of_;  // per keyframe, its floor (-1 on the stairs)
   std::vector<MapRoom> rooms_;
-  std::vector<bool> tied_;  // per map plane: already tied to a wall of a lower floor
+  std::vector<bool> tied_;    // per map plane: already tied to a wall of a lower floor
+  std::vector<bool> merged_;  // per map plane: merged into another (its variable and node are gone)
   std::size_t next_room_ = 0;
 };
 
