@@ -101,3 +101,68 @@ TEST(Mapper, SameInputSameMap) {
 }
 
 }  // namespace strata
+
+namespace strata {
+namespace {
+
+// A wall facing -x at x = position in the sensor frame, from y0 to y1 and 1 m below to 1.6 m above the sensor,
+// plus the floor 1 m below (so the scan looks like a room's).
+std::vector<Eigen::Vector3f> wallScan(double position, double y0, double y1) {
+  std::vector<Eigen::Vector3f> scan;
+  for (double y = y0; y <= y1; y += 0.05) {
+    for (double z = -1.0; z <= 1.6; z += 0.05) scan.emplace_back(position, y, z);
+  }
+  for (double x = 0.5; x < position; x += 0.1) {
+    for (double y = y0; y <= y1; y += 0.1) scan.emplace_back(x, y, -1.0);
+  }
+  return scan;
+}
+
+std::size_t planesFacing(const Mapper& mapper, const Vector3& normal) {
+  std::size_t n = 0;
+  for (const MapPlane& p : mapper.planes()) n += p.plane.normal().dot(normal) > 0.99;
+  return n;
+}
+
+}  // namespace
+
+// Two parallel walls 0.2 m apart (a partition offset at a corridor) are two planes, by the Mahalanobis gate; the
+// same wall seen again 2 cm off is one.
+TEST(Mapper, AssociationGateTellsOffsetWallsApart) {
+  MapperOptions options;
+  options.layers = MapperLayers::Planes;
+  for (const double second : {5.2, 5.02}) {
+    Mapper mapper(options);
+    KeyframeInput in;
+    in.scan = wallScan(5.0, -3.0, 0.0);
+    mapper.addKeyframe(in);
+    in.scan = wallScan(second, 0.2, 3.2);
+    mapper.addKeyframe(in);
+    EXPECT_EQ(planesFacing(mapper, -Vector3::UnitX()), second > 5.1 ? 2u : 1u) << "second wall at x = " << second;
+  }
+  // With a prediction trusted to 0.15 m only, the offset walls fall inside the gate: the gate is what decides.
+  options.association_distance_sigma = 0.15;
+  Mapper loose(options);
+  KeyframeInput in;
+  in.scan = wallScan(5.0, -3.0, 0.0);
+  loose.addKeyframe(in);
+  in.scan = wallScan(5.2, 0.2, 3.2);
+  loose.addKeyframe(in);
+  EXPECT_EQ(planesFacing(loose, -Vector3::UnitX()), 1u);
+}
+
+// After mapping, no two planes of one floor are the same surface (duplicates are merged).
+TEST(Mapper, LeavesNoDuplicatedPlanes) {
+  const MapperRun r = runSmall(MapperLayers::Full);
+  for (std::size_t i = 0; i < r.planes.size(); ++i) {
+    for (std::size_t j = i + 1; j < r.planes.size(); ++j) {
+      const MapPlane &a = r.planes[i], &b = r.planes[j];
+      const bool same = a.floor == b.floor && a.plane.normal().dot(b.plane.normal()) > std::cos(3 * M_PI / 180) &&
+                        std::abs(a.plane.distance() - b.plane.distance()) < 0.08 &&
+                        a.extent_min.z() < b.extent_max.z() && b.extent_min.z() < a.extent_max.z();
+      EXPECT_FALSE(same) << a.key << " and " << b.key;
+    }
+  }
+}
+
+}  // namespace strata

@@ -101,6 +101,10 @@ TEST(MappedSceneGraph, OfficeMapRoundTripsThroughJsonLosslessly) {
   const SceneGraph& g = office.mapper->scene();
   EXPECT_EQ(g.nodes(Layer::Floor).size(), 2u);
   EXPECT_GE(g.nodes(Layer::Room).size(), 18u);
+  // Merged duplicates are gone from the map's planes, the scene graph and the factor graph alike.
+  const std::vector<MapPlane> planes = office.mapper->planes();
+  EXPECT_EQ(g.nodes(Layer::Plane).size(), planes.size());
+  for (const MapPlane& p : planes) EXPECT_TRUE(g.hasNode(p.key) && g.graph().contains(p.key)) << p.key;
   const std::string text = sceneGraphToJson(g);
   const SceneGraph back = sceneGraphFromJson(text, "office.json");
   testing::expectSameSceneGraph(g, back);
