@@ -178,11 +178,11 @@ KeyframeReport Mapper::addKeyframe(const KeyframeInput& input) {
 namespace {
 
 // The lowest level surface within reach below the sensor (tables and desks are higher; the floor below, seen
-// through a stairwell, is out of reach), seen at least a fifth as often as the most seen one; NaN when none.
-// Heights are taken at the patch (a plane tilted by a degree is far off at the origin).
+// through a stairwell, is out of reach) seen at least twice; NaN when none. The floor need not be the most seen:
+// RANSAC can join desks of one height into a plane seen from everywhere. Heights are taken at the patch (a plane
+// tilted by a degree is far off at the origin).
 double floorElevation(const std::vector<MapPlane>& planes, int floor, double max_sensor_height) {
-  std::vector<std::pair<double, int>> candidates;  // height, observations
-  int most = 0;
+  double elevation = std::numeric_limits<double>::quiet_NaN();
   for (const MapPlane& p : planes) {
     const Vector3 centre = 0.5 * (p.extent_min + p.extent_max);
     const Vector3& n = p.plane.normal();
@@ -191,12 +191,7 @@ double floorElevation(const std::vector<MapPlane>& planes, int floor, double max
         height > p.sensor_height - 0.2 || height < p.sensor_height - max_sensor_height) {
       continue;
     }
-    candidates.emplace_back(height, p.observations);
-    most = std::max(most, p.observations);
-  }
-  double elevation = std::numeric_limits<double>::quiet_NaN();
-  for (const auto& [height, observations] : candidates) {
-    if (5 * observations >= most && !(height >= elevation)) elevation = height;
+    if (!(height >= elevation)) elevation = height;  // NaN at first
   }
   return elevation;
 }

@@ -75,9 +75,8 @@ struct MapperOptions {
 struct MapFloor {
   Key key = F(0);
   double travel_height = 0;
-  // The floor's surface: the lowest upward-facing horizontal plane seen from this floor between 0.2 m and
-  // max_sensor_height below the sensor, seen twice and at least a fifth as often as the most seen such plane;
-  // NaN when none was seen.
+  // The floor's surface: the lowest upward-facing horizontal plane seen (twice at least) from this floor between
+  // 0.2 m and max_sensor_height below the sensor, its height taken at the patch; NaN when none was seen.
   double elevation = 0;
   int keyframes = 0;
 };
