@@ -106,6 +106,16 @@ TEST(BetweenFactor, RejectsIndefiniteInformation) {
   EXPECT_THROW(BetweenFactorSE3(X(0), X(1), SE3(), info), InvalidArgument);
 }
 
+// A plane fitted to no inliers carries no information: the factor refuses it and says why.
+TEST(PosePlaneFactor, RejectsAPlaneWithoutInformation) {
+  try {
+    PosePlaneFactor(X(0), P(0), Plane3(Vector3::UnitX(), 1), Matrix3::Zero());
+    FAIL() << "expected InvalidArgument";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("positive definite"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace strata
 
 namespace strata {
