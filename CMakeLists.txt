@@ -41,6 +41,7 @@ add_subdirectory(graph)
 add_subdirectory(io)
 add_subdirectory(sim)
 add_subdirectory(semantics)
+add_subdirectory(place)
 add_subdirectory(mapping)
 
 if(STRATA_BUILD_APPS)

@@ -1,0 +1,66 @@
+// Quantizers: the word of a vocabulary nearest to a descriptor, each counting its distance computations.
+//
+//   LinearScanQuantizer: every word (the exact reference).
+//   GnnsQuantizer: greedy search on the words' k-NN graph (GNNS, Hajebi et al., IJCAI 2011): from a start word,
+//     move to the nearest of its first E graph neighbours while that is nearer to the query, for at most T steps;
+//     R restarts from random words; the nearest word seen wins. With a hint (SGNNS, Hajebi & Zhang 2013: the word
+//     of the feature matched in the previous frame), the first descent starts there and `seeded_restarts` replace R.
+// Random starts are drawn from the hint's seed, so the same query and seed give the same answer.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include "strata/place/descriptors.h"
+#include "strata/place/knn_graph.h"
+
+namespace strata {
+
+struct QuantizeHint {
+  int start_word = -1;     // SGNNS: where to start (-1: none)
+  std::uint64_t seed = 0;  // for the random restarts
+};
+
+struct Quantized {
+  int word = -1;
+  float squared_distance = 0;
+  int distance_computations = 0;
+};
+
+class Quantizer {
+ public:
+  virtual ~Quantizer() = default;
+  // `descriptor` has the words' dimension.
+  virtual Quantized quantize(const float* descriptor, const QuantizeHint& hint = {}) const = 0;
+};
+
+class LinearScanQuantizer final : public Quantizer {
+ public:
+  explicit LinearScanQuantizer(const Descriptors& words) : words_(words) {}
+  Quantized quantize(const float* descriptor, const QuantizeHint& hint = {}) const override;
+
+ private:
+  const Descriptors& words_;
+};
+
+struct GnnsOptions {
+  int restarts = 4;          // R
+  int steps = 30;            // T: greedy steps per restart (a descent also stops at a local minimum)
+  int expansions = 10;       // E: graph neighbours examined per step (at most the graph's k)
+  int seeded_restarts = 1;   // R when a start word is given (SGNNS)
+};
+
+class GnnsQuantizer final : public Quantizer {
+ public:
+  // Throws InvalidArgument when the graph is not over these words or an option is not positive.
+  GnnsQuantizer(const Descriptors& words, const KnnGraph& graph, GnnsOptions options = {});
+  Quantized quantize(const float* descriptor, const QuantizeHint& hint = {}) const override;
+  const GnnsOptions& options() const { return options_; }
+
+ private:
+  const Descriptors& words_;
+  const KnnGraph& graph_;
+  GnnsOptions options_;
+};
+
+}  // namespace strata

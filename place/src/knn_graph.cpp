@@ -1,0 +1,37 @@
+#include "strata/place/knn_graph.h"
+
+#include <algorithm>
+#include <string>
+#include <thread>
+
+#include "strata/core/errors.h"
+
+namespace strata {
+
+KnnGraph buildKnnGraphExact(const Descriptors& points, int k, int threads) {
+  const int n = static_cast<int>(points.rows()), dim = static_cast<int>(points.cols());
+  if (k <= 0 || k >= n) throw InvalidArgument("k-NN graph: k must be in 1.." + std::to_string(n - 1) + ", got " + std::to_string(k));
+  KnnGraph g;
+  g.k = k;
+  g.neighbours.assign(static_cast<std::size_t>(n) * k, -1);
+  const unsigned hw = std::thread::hardware_concurrency();
+  const int workers = threads > 0 ? threads : static_cast<int>(std::max(1u, hw));
+  auto work = [&](int worker) {
+    std::vector<std::pair<float, int>> scored(n - 1);
+    for (int i = worker; i < n; i += workers) {
+      int m = 0;
+      for (int j = 0; j < n; ++j) {
+        if (j != i) scored[m++] = {squaredDistance(points.row(i).data(), points.row(j).data(), dim), j};
+      }
+      std::partial_sort(scored.begin(), scored.begin() + k, scored.end());
+      for (int e = 0; e < k; ++e) g.neighbours[static_cast<std::size_t>(i) * k + e] = scored[e].second;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 1; w < workers; ++w) pool.emplace_back(work, w);
+  work(0);
+  for (auto& t : pool) t.join();
+  return g;
+}
+
+}  // namespace strata

@@ -1,0 +1,110 @@
+#include "strata/place/quantizer.h"
+
+#include <algorithm>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "strata/core/errors.h"
+
+namespace strata {
+namespace {
+
+// SplitMix64: a stateless, well-mixed random word per (seed, restart).
+std::uint64_t mix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+// Distances already computed for the current query (so revisits cost nothing), per thread.
+struct Visited {
+  std::vector<std::uint32_t> stamp;
+  std::vector<float> distance;
+  std::uint32_t generation = 0;
+
+  void start(std::size_t n) {
+    if (stamp.size() != n) {
+      stamp.assign(n, 0);
+      distance.assign(n, 0);
+      generation = 0;
+    }
+    if (++generation == 0) {  // wrapped: forget everything
+      std::fill(stamp.begin(), stamp.end(), 0);
+      generation = 1;
+    }
+  }
+};
+
+}  // namespace
+
+Quantized LinearScanQuantizer::quantize(const float* descriptor, const QuantizeHint&) const {
+  Quantized out;
+  out.squared_distance = std::numeric_limits<float>::infinity();
+  const int dim = static_cast<int>(words_.cols());
+  for (Eigen::Index w = 0; w < words_.rows(); ++w) {
+    const float d = squaredDistance(descriptor, words_.row(w).data(), dim);
+    if (d < out.squared_distance) {
+      out.squared_distance = d;
+      out.word = static_cast<int>(w);
+    }
+  }
+  out.distance_computations = static_cast<int>(words_.rows());
+  return out;
+}
+
+GnnsQuantizer::GnnsQuantizer(const Descriptors& words, const KnnGraph& graph, GnnsOptions options)
+    : words_(words), graph_(graph), options_(options) {
+  if (graph.nodes() != words.rows()) {
+    throw InvalidArgument("GNNS: the graph has " + std::to_string(graph.nodes()) + " nodes for " +
+                          std::to_string(words.rows()) + " words");
+  }
+  if (options.restarts < 1 || options.steps < 1 || options.expansions < 1 || options.seeded_restarts < 1) {
+    throw InvalidArgument("GNNS: restarts, steps, expansions and seeded restarts must be positive");
+  }
+  options_.expansions = std::min(options_.expansions, graph.k);
+}
+
+Quantized GnnsQuantizer::quantize(const float* descriptor, const QuantizeHint& hint) const {
+  thread_local Visited visited;
+  const std::size_t n = static_cast<std::size_t>(words_.rows());
+  visited.start(n);
+  const int dim = static_cast<int>(words_.cols());
+  Quantized out;
+  out.squared_distance = std::numeric_limits<float>::infinity();
+  auto distanceTo = [&](int w) {
+    if (visited.stamp[w] != visited.generation) {
+      visited.stamp[w] = visited.generation;
+      visited.distance[w] = squaredDistance(descriptor, words_.row(w).data(), dim);
+      ++out.distance_computations;
+    }
+    return visited.distance[w];
+  };
+  const bool seeded = hint.start_word >= 0 && static_cast<std::size_t>(hint.start_word) < n;
+  const int restarts = seeded ? options_.seeded_restarts : options_.restarts;
+  for (int r = 0; r < restarts; ++r) {
+    int y = seeded && r == 0 ? hint.start_word : static_cast<int>(mix(hint.seed * 1000003ULL + r) % n);
+    float dy = distanceTo(y);
+    for (int t = 0; t < options_.steps; ++t) {
+      const int* nb = graph_.of(y);
+      int next = -1;
+      for (int e = 0; e < options_.expansions; ++e) {
+        const float d = distanceTo(nb[e]);
+        if (d < dy) {
+          dy = d;
+          next = nb[e];
+        }
+      }
+      if (next < 0) break;  // a local minimum of the graph
+      y = next;
+    }
+    if (dy < out.squared_distance) {
+      out.squared_distance = dy;
+      out.word = y;
+    }
+  }
+  return out;
+}
+
+}  // namespace strata

@@ -1,0 +1,157 @@
+// Quantizers on cases with known answers, the k-NN graph, and the Texmex readers on good and malformed files.
+#include "strata/place/quantizer.h"
+
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "strata/core/errors.h"
+#include "strata/core/random.h"
+
+namespace strata {
+namespace {
+
+Descriptors randomPoints(int n, int dim, std::uint64_t seed) {
+  Rng rng(seed);
+  Descriptors d(n, dim);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < dim; ++j) d(i, j) = static_cast<float>(rng.normal(0, 1));
+  }
+  return d;
+}
+
+}  // namespace
+
+TEST(KnnGraph, ExactNeighboursOnALine) {
+  Descriptors line(6, 1);
+  line << 0, 1, 3, 6, 10, 15;  // gaps 1, 2, 3, 4, 5
+  const KnnGraph g = buildKnnGraphExact(line, 2, 2);
+  ASSERT_EQ(g.nodes(), 6);
+  EXPECT_EQ(std::vector<int>(g.of(0), g.of(0) + 2), (std::vector<int>{1, 2}));
+  EXPECT_EQ(std::vector<int>(g.of(3), g.of(3) + 2), (std::vector<int>{2, 4}));
+  EXPECT_EQ(std::vector<int>(g.of(5), g.of(5) + 2), (std::vector<int>{4, 3}));
+  EXPECT_THROW(buildKnnGraphExact(line, 6), InvalidArgument);
+  EXPECT_THROW(buildKnnGraphExact(line, 0), InvalidArgument);
+}
+
+TEST(LinearScan, ReturnsTheNearestWordAndCountsEveryWord) {
+  const Descriptors words = randomPoints(50, 8, 1);
+  const Descriptors queries = randomPoints(20, 8, 2);
+  const LinearScanQuantizer linear(words);
+  for (int q = 0; q < queries.rows(); ++q) {
+    const Quantized r = linear.quantize(queries.row(q).data());
+    EXPECT_EQ(r.distance_computations, 50);
+    for (int w = 0; w < words.rows(); ++w) {
+      EXPECT_LE(r.squared_distance, squaredDistance(queries.row(q).data(), words.row(w).data(), 8));
+    }
+  }
+}
+
+// On a complete graph one greedy step sees every word: GNNS must be exact.
+TEST(Gnns, IsExactOnACompleteGraph) {
+  const Descriptors words = randomPoints(12, 4, 3);
+  const Descriptors queries = randomPoints(30, 4, 4);
+  const KnnGraph complete = buildKnnGraphExact(words, 11);
+  GnnsOptions o;
+  o.restarts = 1;
+  o.expansions = 11;
+  const GnnsQuantizer gnns(words, complete, o);
+  const LinearScanQuantizer linear(words);
+  for (int q = 0; q < queries.rows(); ++q) {
+    EXPECT_EQ(gnns.quantize(queries.row(q).data(), {-1, static_cast<std::uint64_t>(q)}).word,
+              linear.quantize(queries.row(q).data()).word);
+  }
+}
+
+// Points on a line with their 2-NN graph: distance to a query is unimodal along the chain, so one greedy descent
+// from anywhere reaches the exact word.
+TEST(Gnns, DescendsToTheExactWordOnAChain) {
+  Descriptors line(40, 1);
+  for (int i = 0; i < 40; ++i) line(i, 0) = static_cast<float>(i * i % 7 + 7 * i);  // increasing, uneven gaps
+  const KnnGraph g = buildKnnGraphExact(line, 2);
+  GnnsOptions o;
+  o.restarts = 1;
+  o.steps = 100;
+  const GnnsQuantizer gnns(line, g, o);
+  const LinearScanQuantizer linear(line);
+  for (float x = -5; x < 300; x += 3.7f) {
+    for (std::uint64_t seed = 0; seed < 5; ++seed) EXPECT_EQ(gnns.quantize(&x, {-1, seed}).word, linear.quantize(&x).word) << x;
+  }
+}
+
+TEST(Sgnns, StartingAtTheAnswerCostsOneStep) {
+  const Descriptors words = randomPoints(200, 16, 5);
+  const KnnGraph g = buildKnnGraphExact(words, 10);
+  const GnnsQuantizer sgnns(words, g);
+  const LinearScanQuantizer linear(words);
+  const Descriptors queries = randomPoints(10, 16, 6);
+  for (int q = 0; q < queries.rows(); ++q) {
+    const int exact = linear.quantize(queries.row(q).data()).word;
+    const Quantized r = sgnns.quantize(queries.row(q).data(), {exact, 1});
+    EXPECT_EQ(r.word, exact);
+    EXPECT_LE(r.distance_computations, 1 + sgnns.options().expansions);
+  }
+}
+
+TEST(Gnns, SameSeedSameAnswerAndRejectsAMismatchedGraph) {
+  const Descriptors words = randomPoints(300, 8, 7);
+  const KnnGraph g = buildKnnGraphExact(words, 8);
+  const GnnsQuantizer gnns(words, g);
+  const Descriptors q = randomPoints(1, 8, 8);
+  const Quantized a = gnns.quantize(q.data(), {-1, 42}), b = gnns.quantize(q.data(), {-1, 42});
+  EXPECT_EQ(a.word, b.word);
+  EXPECT_EQ(a.distance_computations, b.distance_computations);
+  const Descriptors fewer = randomPoints(10, 8, 9);
+  EXPECT_THROW(GnnsQuantizer(fewer, g), InvalidArgument);
+  GnnsOptions bad;
+  bad.restarts = 0;
+  EXPECT_THROW(GnnsQuantizer(words, g, bad), InvalidArgument);
+}
+
+namespace {
+
+std::string writeBytes(const std::string& name, const std::vector<std::int32_t>& words) {
+  const auto path = (std::filesystem::temp_directory_path() / name).string();
+  std::ofstream out(path, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(words.data()), static_cast<std::streamsize>(words.size() * 4));
+  return path;
+}
+
+std::int32_t asInt(float f) {
+  std::int32_t i;
+  std::memcpy(&i, &f, 4);
+  return i;
+}
+
+std::string parseErrorOf(const std::string& path) {
+  try {
+    readFvecs(path);
+  } catch (const ParseError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+}  // namespace
+
+TEST(Fvecs, ReadsRecordsAndRejectsMalformedFiles) {
+  const std::string good = writeBytes("strata_good.fvecs", {2, asInt(1.5f), asInt(-2), 2, asInt(3), asInt(4)});
+  const Descriptors d = readFvecs(good);
+  ASSERT_EQ(d.rows(), 2);
+  ASSERT_EQ(d.cols(), 2);
+  EXPECT_EQ(d(0, 0), 1.5f);
+  EXPECT_EQ(d(1, 1), 4.0f);
+  EXPECT_NE(parseErrorOf(writeBytes("strata_trunc.fvecs", {2, asInt(1), asInt(2), 2, asInt(3)})).find("record 2: truncated"),
+            std::string::npos);
+  EXPECT_NE(parseErrorOf(writeBytes("strata_dim.fvecs", {2, asInt(1), asInt(2), 3, 0, 0, 0})).find("differs"), std::string::npos);
+  EXPECT_NE(parseErrorOf(writeBytes("strata_neg.fvecs", {-4})).find("not valid"), std::string::npos);
+  EXPECT_NE(parseErrorOf(writeBytes("strata_empty.fvecs", {})).find("no records"), std::string::npos);
+  EXPECT_THROW(readFvecs("/nonexistent/strata.fvecs"), IoError);
+  const auto ivecs = readIvecs(writeBytes("strata_good.ivecs", {3, 7, 8, 9}));
+  EXPECT_EQ(ivecs, (std::vector<std::vector<int>>{{7, 8, 9}}));
+}
+
+}  // namespace strata
