@@ -1,0 +1,116 @@
+// bench/quantize: nearest-word search on real SIFT descriptors. ANN_SIFT10K (../shared/data/vision/descriptors/
+// ann_sift10k: 10,000 base vectors as the words, 100 queries, exact ground truth): exact linear scan against GNNS
+// over a grid of restarts R and expansions E on the exact k-NN graph of the words. Prints 1-NN accuracy, distance
+// computations per query, the reduction against linear scan, and queries per second, all measured in this run.
+//   quantize [--data DIR] [--k K] [--repeat N]
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include "strata/core/errors.h"
+#include "strata/place/quantizer.h"
+
+namespace {
+
+using namespace strata;
+
+constexpr int kSkipped = 77;  // data not found outside CI: ctest reports a skip
+
+struct Arguments {
+  std::string data = STRATA_DEFAULT_DATA_DIR;
+  int k = 20;
+  int repeat = 3;
+};
+
+Arguments parseArguments(int argc, char** argv) {
+  Arguments a;
+  if (const char* env = std::getenv("STRATA_DATA_DIR")) a.data = env;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw InvalidArgument(arg + " needs a value");
+      return argv[++i];
+    };
+    if (arg == "--data") a.data = value();
+    else if (arg == "--k") a.k = std::stoi(value());
+    else if (arg == "--repeat") a.repeat = std::stoi(value());
+    else throw InvalidArgument("unknown argument " + arg + " (expected --data, --k, --repeat)");
+  }
+  return a;
+}
+
+struct Measured {
+  double accuracy = 0, computations = 0, queries_per_second = 0;
+};
+
+// Best-of-repeat time over all queries; accuracy against the ground truth's first neighbour.
+Measured measure(const Quantizer& q, const Descriptors& queries, const std::vector<std::vector<int>>& truth, int repeat) {
+  Measured m;
+  double best = 1e300;
+  for (int r = 0; r < repeat; ++r) {
+    int correct = 0;
+    long computations = 0;
+    const auto start = std::chrono::steady_clock::now();
+    for (Eigen::Index i = 0; i < queries.rows(); ++i) {
+      const Quantized out = q.quantize(queries.row(i).data(), {-1, static_cast<std::uint64_t>(i)});
+      correct += out.word == truth[i][0];
+      computations += out.distance_computations;
+    }
+    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    m.accuracy = static_cast<double>(correct) / queries.rows();
+    m.computations = static_cast<double>(computations) / queries.rows();
+  }
+  m.queries_per_second = queries.rows() / best;
+  return m;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const Arguments args = parseArguments(argc, argv);
+    const std::string dir = args.data + "/vision/descriptors/ann_sift10k/";
+    if (!std::ifstream(dir + "siftsmall_base.fvecs")) {
+      const char* ci = std::getenv("CI");
+      std::fprintf(stderr, "quantize: %s not found; set --data or STRATA_DATA_DIR to the shared data folder\n", dir.c_str());
+      return ci && std::string(ci) == "true" ? 1 : kSkipped;
+    }
+    const Descriptors words = readFvecs(dir + "siftsmall_base.fvecs");
+    const Descriptors queries = readFvecs(dir + "siftsmall_query.fvecs");
+    const auto truth = readIvecs(dir + "siftsmall_groundtruth.ivecs");
+    const auto start = std::chrono::steady_clock::now();
+    const KnnGraph graph = buildKnnGraphExact(words, args.k);
+    const double build = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::printf("bench/quantize: ANN_SIFT10K, %ld words x %ld dims, %ld queries; exact %d-NN graph built in %.2f s\n",
+                static_cast<long>(words.rows()), static_cast<long>(words.cols()), static_cast<long>(queries.rows()),
+                args.k, build);
+    const LinearScanQuantizer linear(words);
+    const Measured base = measure(linear, queries, truth, args.repeat);
+    std::printf("%-26s %9s %12s %10s %12s\n", "method", "accuracy", "dist/query", "fewer x", "queries/s");
+    std::printf("%-26s %9.3f %12.1f %10.1f %12.0f\n", "linear scan", base.accuracy, base.computations, 1.0,
+                base.queries_per_second);
+    for (int expansions : {5, 10, 20}) {
+      if (expansions > args.k) continue;
+      for (int restarts : {1, 2, 4, 8, 16, 32}) {
+        GnnsOptions o;
+        o.restarts = restarts;
+        o.expansions = expansions;
+        o.steps = 100;
+        const GnnsQuantizer gnns(words, graph, o);
+        const Measured m = measure(gnns, queries, truth, args.repeat);
+        char name[64];
+        std::snprintf(name, sizeof name, "GNNS R=%d E=%d", restarts, expansions);
+        std::printf("%-26s %9.3f %12.1f %10.1f %12.0f\n", name, m.accuracy, m.computations,
+                    base.computations / m.computations, m.queries_per_second);
+      }
+    }
+    return 0;
+  } catch (const strata::Error& e) {
+    std::fprintf(stderr, "quantize: %s\n", e.what());
+    return 1;
+  }
+}
