@@ -83,29 +83,45 @@ int main(int argc, char** argv) {
     const Descriptors queries = readFvecs(dir + "siftsmall_query.fvecs");
     const auto truth = readIvecs(dir + "siftsmall_groundtruth.ivecs");
     const auto start = std::chrono::steady_clock::now();
-    const KnnGraph graph = buildKnnGraphExact(words, args.k);
+    const KnnGraph directed = buildKnnGraphExact(words, args.k);
+    const KnnGraph graph = withReverseEdges(words, directed, 2 * args.k);
     const double build = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::printf("bench/quantize: ANN_SIFT10K, %ld words x %ld dims, %ld queries; exact %d-NN graph built in %.2f s\n",
+    std::printf("bench/quantize: ANN_SIFT10K, %ld words x %ld dims, %ld queries; exact %d-NN graph with reverse edges (degree <= %d) built in %.2f s\n",
                 static_cast<long>(words.rows()), static_cast<long>(words.cols()), static_cast<long>(queries.rows()),
-                args.k, build);
+                args.k, 2 * args.k, build);
     const LinearScanQuantizer linear(words);
     const Measured base = measure(linear, queries, truth, args.repeat);
     std::printf("%-26s %9s %12s %10s %12s\n", "method", "accuracy", "dist/query", "fewer x", "queries/s");
     std::printf("%-26s %9.3f %12.1f %10.1f %12.0f\n", "linear scan", base.accuracy, base.computations, 1.0,
                 base.queries_per_second);
-    for (int expansions : {5, 10, 20}) {
-      if (expansions > args.k) continue;
-      for (int restarts : {1, 2, 4, 8, 16, 32}) {
+    auto row = [&](const GnnsOptions& o, const char* label) {
+      const GnnsQuantizer gnns(words, graph, o);
+      const Measured m = measure(gnns, queries, truth, args.repeat);
+      char name[64];
+      std::snprintf(name, sizeof name, "%s R=%d E=%d K=%d", label, o.restarts, o.expansions, o.pool);
+      std::printf("%-26s %9.3f %12.1f %10.1f %12.0f\n", name, m.accuracy, m.computations,
+                  base.computations / m.computations, m.queries_per_second);
+    };
+    // Plain GNNS (K = 1): restarts buy accuracy.
+    for (int expansions : {10, 20}) {
+      for (int restarts : {1, 4, 16, 64}) {
+        if (expansions > args.k) continue;
         GnnsOptions o;
         o.restarts = restarts;
         o.expansions = expansions;
         o.steps = 100;
-        const GnnsQuantizer gnns(words, graph, o);
-        const Measured m = measure(gnns, queries, truth, args.repeat);
-        char name[64];
-        std::snprintf(name, sizeof name, "GNNS R=%d E=%d", restarts, expansions);
-        std::printf("%-26s %9.3f %12.1f %10.1f %12.0f\n", name, m.accuracy, m.computations,
-                    base.computations / m.computations, m.queries_per_second);
+        row(o, "GNNS");
+      }
+    }
+    // GNNS keeping the K nearest words seen and stepping from the nearest unexpanded one.
+    for (int pool : {8, 16, 32, 64}) {
+      for (int restarts : {1, 2}) {
+        GnnsOptions o;
+        o.restarts = restarts;
+        o.expansions = 2 * args.k;
+        o.steps = 1000;
+        o.pool = pool;
+        row(o, "GNNS");
       }
     }
     return 0;

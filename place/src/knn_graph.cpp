@@ -14,6 +14,8 @@ KnnGraph buildKnnGraphExact(const Descriptors& points, int k, int threads) {
   KnnGraph g;
   g.k = k;
   g.neighbours.assign(static_cast<std::size_t>(n) * k, -1);
+  g.offsets.resize(n + 1);
+  for (int i = 0; i <= n; ++i) g.offsets[i] = i * k;
   const unsigned hw = std::thread::hardware_concurrency();
   const int workers = threads > 0 ? threads : static_cast<int>(std::max(1u, hw));
   auto work = [&](int worker) {
@@ -32,6 +34,35 @@ KnnGraph buildKnnGraphExact(const Descriptors& points, int k, int threads) {
   work(0);
   for (auto& t : pool) t.join();
   return g;
+}
+
+KnnGraph withReverseEdges(const Descriptors& points, const KnnGraph& graph, int max_degree) {
+  const int n = graph.nodes(), dim = static_cast<int>(points.cols());
+  if (n != points.rows()) throw InvalidArgument("withReverseEdges: the graph is not over these points");
+  if (max_degree < 1) throw InvalidArgument("withReverseEdges: max_degree must be positive");
+  std::vector<std::vector<int>> lists(n);
+  for (int i = 0; i < n; ++i) {
+    for (int e = 0; e < graph.degree(i); ++e) {
+      const int j = graph.of(i)[e];
+      lists[i].push_back(j);
+      lists[j].push_back(i);
+    }
+  }
+  KnnGraph out;
+  out.k = graph.k;
+  out.offsets.assign(1, 0);
+  for (int i = 0; i < n; ++i) {
+    std::vector<int>& l = lists[i];
+    std::sort(l.begin(), l.end());
+    l.erase(std::unique(l.begin(), l.end()), l.end());
+    std::vector<std::pair<float, int>> scored;
+    for (int j : l) scored.emplace_back(squaredDistance(points.row(i).data(), points.row(j).data(), dim), j);
+    std::sort(scored.begin(), scored.end());
+    if (static_cast<int>(scored.size()) > max_degree) scored.resize(max_degree);
+    for (const auto& [d, j] : scored) out.neighbours.push_back(j);
+    out.offsets.push_back(static_cast<int>(out.neighbours.size()));
+  }
+  return out;
 }
 
 }  // namespace strata

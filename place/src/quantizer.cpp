@@ -60,10 +60,10 @@ GnnsQuantizer::GnnsQuantizer(const Descriptors& words, const KnnGraph& graph, Gn
     throw InvalidArgument("GNNS: the graph has " + std::to_string(graph.nodes()) + " nodes for " +
                           std::to_string(words.rows()) + " words");
   }
-  if (options.restarts < 1 || options.steps < 1 || options.expansions < 1 || options.seeded_restarts < 1) {
-    throw InvalidArgument("GNNS: restarts, steps, expansions and seeded restarts must be positive");
+  if (options.restarts < 1 || options.steps < 1 || options.expansions < 1 || options.seeded_restarts < 1 ||
+      options.pool < 1) {
+    throw InvalidArgument("GNNS: restarts, steps, expansions, seeded restarts and pool must be positive");
   }
-  options_.expansions = std::min(options_.expansions, graph.k);
 }
 
 Quantized GnnsQuantizer::quantize(const float* descriptor, const QuantizeHint& hint) const {
@@ -83,25 +83,39 @@ Quantized GnnsQuantizer::quantize(const float* descriptor, const QuantizeHint& h
   };
   const bool seeded = hint.start_word >= 0 && static_cast<std::size_t>(hint.start_word) < n;
   const int restarts = seeded ? options_.seeded_restarts : options_.restarts;
+  // The pool: the nearest words seen in this descent, sorted by distance, with whether each was expanded.
+  struct Entry {
+    float d;
+    int word;
+    bool expanded;
+  };
+  std::vector<Entry> pool;
+  const std::size_t pool_size = static_cast<std::size_t>(options_.pool);
+  auto offer = [&](int w, float d) {
+    if (pool.size() == pool_size && d >= pool.back().d) return;
+    const auto at = std::upper_bound(pool.begin(), pool.end(), d, [](float x, const Entry& e) { return x < e.d; });
+    pool.insert(at, {d, w, false});
+    if (pool.size() > pool_size) pool.pop_back();
+  };
   for (int r = 0; r < restarts; ++r) {
-    int y = seeded && r == 0 ? hint.start_word : static_cast<int>(mix(hint.seed * 1000003ULL + r) % n);
-    float dy = distanceTo(y);
+    const int start = seeded && r == 0 ? hint.start_word : static_cast<int>(mix(hint.seed * 1000003ULL + r) % n);
+    pool.clear();
+    offer(start, distanceTo(start));
     for (int t = 0; t < options_.steps; ++t) {
-      const int* nb = graph_.of(y);
-      int next = -1;
-      for (int e = 0; e < options_.expansions; ++e) {
+      const auto next = std::find_if(pool.begin(), pool.end(), [](const Entry& e) { return !e.expanded; });
+      if (next == pool.end()) break;  // every word of the pool expanded: a local minimum
+      next->expanded = true;
+      const int* nb = graph_.of(next->word);
+      const int expansions = std::min(options_.expansions, graph_.degree(next->word));
+      for (int e = 0; e < expansions; ++e) {
+        const bool fresh = visited.stamp[nb[e]] != visited.generation;
         const float d = distanceTo(nb[e]);
-        if (d < dy) {
-          dy = d;
-          next = nb[e];
-        }
+        if (fresh) offer(nb[e], d);
       }
-      if (next < 0) break;  // a local minimum of the graph
-      y = next;
     }
-    if (dy < out.squared_distance) {
-      out.squared_distance = dy;
-      out.word = y;
+    if (pool.front().d < out.squared_distance) {
+      out.squared_distance = pool.front().d;
+      out.word = pool.front().word;
     }
   }
   return out;

@@ -33,6 +33,10 @@ TEST(KnnGraph, ExactNeighboursOnALine) {
   EXPECT_EQ(std::vector<int>(g.of(0), g.of(0) + 2), (std::vector<int>{1, 2}));
   EXPECT_EQ(std::vector<int>(g.of(3), g.of(3) + 2), (std::vector<int>{2, 4}));
   EXPECT_EQ(std::vector<int>(g.of(5), g.of(5) + 2), (std::vector<int>{4, 3}));
+  // With reverse edges: node 5 is nobody's neighbour but 4's and 3's... and gains no one; node 0 gains 1's reverse.
+  const KnnGraph both = withReverseEdges(line, g, 3);
+  EXPECT_EQ(std::vector<int>(both.of(0), both.of(0) + both.degree(0)), (std::vector<int>{1, 2}));
+  EXPECT_EQ(std::vector<int>(both.of(2), both.of(2) + both.degree(2)), (std::vector<int>{1, 0, 3}));  // cut at 3
   EXPECT_THROW(buildKnnGraphExact(line, 6), InvalidArgument);
   EXPECT_THROW(buildKnnGraphExact(line, 0), InvalidArgument);
 }

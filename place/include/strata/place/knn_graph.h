@@ -9,15 +9,22 @@
 namespace strata {
 
 struct KnnGraph {
-  int k = 0;
-  std::vector<int> neighbours;  // node i's k neighbours at [i * k, (i + 1) * k), nearest first
+  int k = 0;                     // neighbours per node as built (a symmetrized graph has up to max_degree)
+  std::vector<int> offsets{0};   // node i's neighbours are neighbours[offsets[i] .. offsets[i + 1]), nearest first
+  std::vector<int> neighbours;
 
-  int nodes() const { return k > 0 ? static_cast<int>(neighbours.size()) / k : 0; }
-  const int* of(int node) const { return neighbours.data() + static_cast<std::size_t>(node) * k; }
+  int nodes() const { return static_cast<int>(offsets.size()) - 1; }
+  const int* of(int node) const { return neighbours.data() + offsets[node]; }
+  int degree(int node) const { return offsets[node + 1] - offsets[node]; }
 };
 
 // Exact: every pair's distance, O(n^2 d), on `threads` threads (0: all). Throws InvalidArgument unless
 // 0 < k < points.rows().
 KnnGraph buildKnnGraphExact(const Descriptors& points, int k, int threads = 0);
+
+// The graph with its reverse edges added (j -> i wherever i -> j), each node's list sorted by distance and cut at
+// max_degree. A directed k-NN graph can leave clusters a greedy search cannot leave; the reverse edges connect
+// them (what NSG and HNSW do for the same reason).
+KnnGraph withReverseEdges(const Descriptors& points, const KnnGraph& graph, int max_degree);
 
 }  // namespace strata
