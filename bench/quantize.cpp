@@ -94,11 +94,11 @@ int main(int argc, char** argv) {
     std::printf("%-26s %9s %12s %10s %12s\n", "method", "accuracy", "dist/query", "fewer x", "queries/s");
     std::printf("%-26s %9.3f %12.1f %10.1f %12.0f\n", "linear scan", base.accuracy, base.computations, 1.0,
                 base.queries_per_second);
-    auto row = [&](const GnnsOptions& o, const char* label) {
-      const GnnsQuantizer gnns(words, graph, o);
+    auto row = [&](const KnnGraph& g, const GnnsOptions& o, const char* label) {
+      const GnnsQuantizer gnns(words, g, o);
       const Measured m = measure(gnns, queries, truth, args.repeat);
       char name[64];
-      std::snprintf(name, sizeof name, "%s R=%d E=%d K=%d", label, o.restarts, o.expansions, o.pool);
+      std::snprintf(name, sizeof name, "%s R=%d K=%d", label, o.restarts, o.pool);
       std::printf("%-26s %9.3f %12.1f %10.1f %12.0f\n", name, m.accuracy, m.computations,
                   base.computations / m.computations, m.queries_per_second);
     };
@@ -110,18 +110,22 @@ int main(int argc, char** argv) {
         o.restarts = restarts;
         o.expansions = expansions;
         o.steps = 100;
-        row(o, "GNNS");
+        row(directed, o, "GNNS");
       }
     }
-    // GNNS keeping the K nearest words seen and stepping from the nearest unexpanded one.
-    for (int pool : {8, 16, 32, 64}) {
-      for (int restarts : {1, 2}) {
-        GnnsOptions o;
-        o.restarts = restarts;
-        o.expansions = 2 * args.k;
-        o.steps = 1000;
-        o.pool = pool;
-        row(o, "GNNS");
+    // GNNS keeping the K nearest words seen and stepping from the nearest unexpanded one, on the graph with
+    // reverse edges, then on its diversified version.
+    const KnnGraph diverse = diversified(words, graph, 2 * args.k);
+    for (const KnnGraph* g : {&graph, &diverse}) {
+      for (int pool : {8, 16, 32, 64}) {
+        for (int restarts : {1, 2}) {
+          GnnsOptions o;
+          o.restarts = restarts;
+          o.expansions = 2 * args.k;
+          o.steps = 1000;
+          o.pool = pool;
+          row(*g, o, g == &graph ? "GNNS+rev" : "GNNS+rev+div");
+        }
       }
     }
     return 0;

@@ -65,4 +65,34 @@ KnnGraph withReverseEdges(const Descriptors& points, const KnnGraph& graph, int 
   return out;
 }
 
+KnnGraph diversified(const Descriptors& points, const KnnGraph& graph, int max_degree) {
+  const int n = graph.nodes(), dim = static_cast<int>(points.cols());
+  if (n != points.rows()) throw InvalidArgument("diversified: the graph is not over these points");
+  if (max_degree < 1) throw InvalidArgument("diversified: max_degree must be positive");
+  KnnGraph out;
+  out.k = graph.k;
+  out.offsets.assign(1, 0);
+  std::vector<int> kept;
+  for (int i = 0; i < n; ++i) {
+    kept.clear();
+    const float* pi = points.row(i).data();
+    for (int e = 0; e < graph.degree(i) && static_cast<int>(kept.size()) < max_degree; ++e) {
+      const int c = graph.of(i)[e];  // nearest first
+      const float* pc = points.row(c).data();
+      const float to_node = squaredDistance(pc, pi, dim);
+      bool diverse = true;
+      for (int k : kept) {
+        if (squaredDistance(pc, points.row(k).data(), dim) < to_node) {
+          diverse = false;
+          break;
+        }
+      }
+      if (diverse) kept.push_back(c);
+    }
+    out.neighbours.insert(out.neighbours.end(), kept.begin(), kept.end());
+    out.offsets.push_back(static_cast<int>(out.neighbours.size()));
+  }
+  return out;
+}
+
 }  // namespace strata

@@ -27,4 +27,9 @@ KnnGraph buildKnnGraphExact(const Descriptors& points, int k, int threads = 0);
 // them (what NSG and HNSW do for the same reason).
 KnnGraph withReverseEdges(const Descriptors& points, const KnnGraph& graph, int max_degree);
 
+// Each node's list thinned to diverse directions (the relative-neighbourhood rule of NSG and HNSW): a neighbour is
+// kept only when it is nearer to the node than to every neighbour kept before it, up to max_degree. Long edges
+// into other clusters survive, redundant short ones go, so a greedy search computes fewer distances per step.
+KnnGraph diversified(const Descriptors& points, const KnnGraph& graph, int max_degree);
+
 }  // namespace strata
