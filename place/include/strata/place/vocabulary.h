@@ -1,0 +1,34 @@
+// A visual vocabulary: words (k-means centres of training descriptors), their idf weights, and the k-NN graph over
+// the words that GNNS searches. Saved and loaded in a versioned binary format (vocabulary_io.h).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+
+#include "strata/place/descriptors.h"
+#include "strata/place/knn_graph.h"
+
+namespace strata {
+
+struct Vocabulary {
+  Descriptors words;
+  std::vector<float> idf;  // per word: log(N / n_w) over the training images (0 until computed)
+  KnnGraph graph;
+};
+
+struct KMeansOptions {
+  int words = 1000;
+  int iterations = 10;  // Lloyd iterations after k-means++ seeding (stops early when no assignment changes)
+  std::uint64_t seed = 1;
+  int threads = 0;      // 0: all hardware threads
+  int graph_k = 20;     // the words' k-NN graph (with reverse edges, diversified, degree <= 2 k)
+  // progress(iteration, iterations, changed assignments) after each Lloyd iteration
+  std::function<void(int, int, std::size_t)> progress;
+};
+
+// k-means++ seeding (D^2 sampling from a seeded generator), then Lloyd iterations with exact assignment on
+// `threads` threads; an emptied cluster is re-seeded with the point farthest from its centre. Deterministic for a
+// seed and thread count. Throws InvalidArgument when there are fewer descriptors than words.
+Vocabulary trainVocabulary(const Descriptors& training, const KMeansOptions& options);
+
+}  // namespace strata

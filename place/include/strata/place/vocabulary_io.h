@@ -1,0 +1,22 @@
+// The binary vocabulary format: words, idf weights and the words' graph, read back in milliseconds.
+//
+// Layout (little-endian): magic "STRATAVB", uint32 version (1), uint32 words, uint32 dimension, uint32 graph k,
+// uint64 graph edges; float32 words[words * dimension]; float32 idf[words]; int32 offsets[words + 1]; int32
+// neighbours[edges]; uint64 FNV-1a checksum of everything before it.
+#pragma once
+
+#include <string>
+
+#include "strata/place/vocabulary.h"
+
+namespace strata {
+
+constexpr int kVocabularyFormatVersion = 1;
+
+void saveVocabulary(const Vocabulary& vocabulary, const std::string& path);  // atomic; throws IoError
+// Throws IoError when the file cannot be read and ParseError naming the file and the problem: another format, a
+// newer version, a size that disagrees with the file's length (truncated), a checksum that does not match
+// (corrupted), graph offsets or neighbours out of range.
+Vocabulary loadVocabulary(const std::string& path);
+
+}  // namespace strata
