@@ -2,6 +2,11 @@ strata_add_library(place SOURCES
   src/descriptors.cpp
   src/knn_graph.cpp
   src/quantizer.cpp
+  src/batched_search.cpp
   src/vocabulary.cpp
-  src/vocabulary_io.cpp)
-target_link_libraries(strata_place PUBLIC strata::core)
+  src/vocabulary_io.cpp
+  src/image_features.cpp)
+# OpenCV (SIFT, later RANSAC for geometric verification) only in the .cpp files.
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs features2d calib3d)
+target_link_libraries(strata_place PUBLIC strata::core PRIVATE ${OpenCV_LIBS})
+target_include_directories(strata_place SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

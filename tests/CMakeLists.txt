@@ -39,8 +39,8 @@ strata_add_test(mapping_tests unit
   SOURCES mapping/mapper_test.cpp mapping/room_detector_test.cpp mapping/scene_graph_mapping_test.cpp
   LIBS strata::mapping strata::sim strata::io)
 strata_add_test(data_tests data
-  SOURCES data/certified_optimum_test.cpp data/g2o_round_trip_test.cpp
-  LIBS strata::io)
+  SOURCES data/certified_optimum_test.cpp data/g2o_round_trip_test.cpp data/sift_features_test.cpp
+  LIBS strata::io strata::place)
 
 # The command-line tool: exit status and messages on good and bad input.
 if(TARGET strata)

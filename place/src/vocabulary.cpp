@@ -1,13 +1,13 @@
 #include "strata/place/vocabulary.h"
 
 #include <algorithm>
-#include <atomic>
 #include <limits>
 #include <string>
 #include <thread>
 
 #include "strata/core/errors.h"
 #include "strata/core/random.h"
+#include "strata/place/batched_search.h"
 
 namespace strata {
 namespace {
@@ -67,25 +67,13 @@ Vocabulary trainVocabulary(const Descriptors& x, const KMeansOptions& o) {
   std::vector<int> assignment(n, -1);
   std::vector<float> distance(n, 0);
   for (int it = 0; it < o.iterations; ++it) {
-    std::atomic<std::size_t> changed{0};
-    parallelFor(n, workers, [&](int begin, int end) {
-      std::size_t mine = 0;
-      for (int i = begin; i < end; ++i) {
-        int best = 0;
-        float best_d = std::numeric_limits<float>::infinity();
-        for (int c = 0; c < k; ++c) {
-          const float d = squaredDistance(x.row(i).data(), v.words.row(c).data(), dim);
-          if (d < best_d) {
-            best_d = d;
-            best = c;
-          }
-        }
-        mine += assignment[i] != best;
-        assignment[i] = best;
-        distance[i] = best_d;
-      }
-      changed += mine;
-    });
+    const BatchedNearest nearest = nearestWordsBatched(x, v.words, workers);
+    std::size_t changed = 0;
+    for (int i = 0; i < n; ++i) {
+      changed += assignment[i] != nearest.word[i];
+      assignment[i] = nearest.word[i];
+      distance[i] = nearest.squared_distance[i];
+    }
     // Means in double, in index order: the same result for any thread count.
     Eigen::MatrixXd sums = Eigen::MatrixXd::Zero(k, dim);
     std::vector<int> counts(k, 0);

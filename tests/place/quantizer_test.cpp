@@ -10,6 +10,7 @@
 
 #include "strata/core/errors.h"
 #include "strata/core/random.h"
+#include "strata/place/batched_search.h"
 
 namespace strata {
 namespace {
@@ -51,6 +52,18 @@ TEST(LinearScan, ReturnsTheNearestWordAndCountsEveryWord) {
     for (int w = 0; w < words.rows(); ++w) {
       EXPECT_LE(r.squared_distance, squaredDistance(queries.row(q).data(), words.row(w).data(), 8));
     }
+  }
+}
+
+TEST(BatchedSearch, AgreesWithTheLinearScan) {
+  const Descriptors words = randomPoints(300, 32, 11);
+  const Descriptors queries = randomPoints(2500, 32, 12);  // more than one block of queries
+  const BatchedNearest batched = nearestWordsBatched(queries, words, 2);
+  const LinearScanQuantizer linear(words);
+  for (int q = 0; q < queries.rows(); ++q) {
+    const Quantized exact = linear.quantize(queries.row(q).data());
+    EXPECT_EQ(batched.word[q], exact.word) << q;
+    EXPECT_NEAR(batched.squared_distance[q], exact.squared_distance, 1e-3f * (1 + exact.squared_distance));
   }
 }
 

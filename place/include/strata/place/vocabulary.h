@@ -26,8 +26,8 @@ struct KMeansOptions {
   std::function<void(int, int, std::size_t)> progress;
 };
 
-// k-means++ seeding (D^2 sampling from a seeded generator), then Lloyd iterations with exact assignment on
-// `threads` threads; an emptied cluster is re-seeded with the point farthest from its centre. Deterministic for a
+// k-means++ seeding (D^2 sampling from a seeded generator), then Lloyd iterations with exact assignment (batched
+// matrix products, batched_search.h) on `threads` threads; an emptied cluster is re-seeded with the point farthest from its centre. Deterministic for a
 // seed and thread count. Throws InvalidArgument when there are fewer descriptors than words.
 Vocabulary trainVocabulary(const Descriptors& training, const KMeansOptions& options);
 
