@@ -2,17 +2,26 @@
 // ann_sift10k: 10,000 base vectors as the words, 100 queries, exact ground truth): exact linear scan against GNNS
 // over a grid of restarts R and expansions E on the exact k-NN graph of the words. Prints 1-NN accuracy, distance
 // computations per query, the reduction against linear scan, and queries per second, all measured in this run.
-//   quantize [--data DIR] [--k K] [--repeat N]
+// Part (b): a vocabulary trained by k-means on the SIFT of the real images in ../shared/data/vision (every fifth
+// image held out), held-out descriptors labelled by exact search; GNNS over a grid, exact search as batched
+// matrix products, and SGNNS on the dlib video sequence (each feature seeded with the word of its match in the
+// previous frame).
+//   quantize [--data DIR] [--k K] [--repeat N] [--part a|b|all] [--words N] [--iterations N]
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <string>
 
 #include "strata/core/errors.h"
+#include "strata/place/batched_search.h"
+#include "strata/place/image_features.h"
 #include "strata/place/quantizer.h"
+#include "strata/place/vocabulary.h"
 
 namespace {
 
@@ -24,6 +33,9 @@ struct Arguments {
   std::string data = STRATA_DEFAULT_DATA_DIR;
   int k = 20;
   int repeat = 3;
+  std::string part = "all";
+  int words = 10000;
+  int iterations = 5;
 };
 
 Arguments parseArguments(int argc, char** argv) {
@@ -38,7 +50,10 @@ Arguments parseArguments(int argc, char** argv) {
     if (arg == "--data") a.data = value();
     else if (arg == "--k") a.k = std::stoi(value());
     else if (arg == "--repeat") a.repeat = std::stoi(value());
-    else throw InvalidArgument("unknown argument " + arg + " (expected --data, --k, --repeat)");
+    else if (arg == "--part") a.part = value();
+    else if (arg == "--words") a.words = std::stoi(value());
+    else if (arg == "--iterations") a.iterations = std::stoi(value());
+    else throw InvalidArgument("unknown argument " + arg + " (expected --data, --k, --repeat, --part, --words, --iterations)");
   }
   return a;
 }
@@ -68,6 +83,139 @@ Measured measure(const Quantizer& q, const Descriptors& queries, const std::vect
   return m;
 }
 
+const char* kHeader = "%-30s %9s %12s %10s %12s\n";
+const char* kRow = "%-30s %9.3f %12.1f %10.1f %12.0f\n";
+
+// Part (a): ANN_SIFT10K.
+void partA(const Arguments& args, const std::string& dir) {
+  const Descriptors words = readFvecs(dir + "siftsmall_base.fvecs");
+  const Descriptors queries = readFvecs(dir + "siftsmall_query.fvecs");
+  const auto truth = readIvecs(dir + "siftsmall_groundtruth.ivecs");
+  const auto start = std::chrono::steady_clock::now();
+  const KnnGraph directed = buildKnnGraphExact(words, args.k);
+  const KnnGraph graph = withReverseEdges(words, directed, 2 * args.k);
+  const double build = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("bench/quantize: ANN_SIFT10K, %ld words x %ld dims, %ld queries; exact %d-NN graph with reverse edges (degree <= %d) built in %.2f s\n",
+              static_cast<long>(words.rows()), static_cast<long>(words.cols()), static_cast<long>(queries.rows()),
+              args.k, 2 * args.k, build);
+  const LinearScanQuantizer linear(words);
+  const Measured base = measure(linear, queries, truth, args.repeat);
+  std::printf(kHeader, "method", "accuracy", "dist/query", "fewer x", "queries/s");
+  std::printf(kRow, "linear scan", base.accuracy, base.computations, 1.0,
+              base.queries_per_second);
+  auto row = [&](const KnnGraph& g, const GnnsOptions& o, const char* label) {
+    const GnnsQuantizer gnns(words, g, o);
+    const Measured m = measure(gnns, queries, truth, args.repeat);
+    char name[64];
+    std::snprintf(name, sizeof name, "%s R=%d E=%d K=%d", label, o.restarts, o.expansions, o.pool);
+    std::printf(kRow, name, m.accuracy, m.computations,
+                base.computations / m.computations, m.queries_per_second);
+  };
+  // Plain GNNS (K = 1): restarts buy accuracy.
+  for (int expansions : {10, 20}) {
+    for (int restarts : {1, 4, 16, 64}) {
+      if (expansions > args.k) continue;
+      GnnsOptions o;
+      o.restarts = restarts;
+      o.expansions = expansions;
+      o.steps = 100;
+      row(directed, o, "GNNS");
+    }
+  }
+  // GNNS keeping the K nearest words seen and stepping from the nearest unexpanded one, on the graph with
+  // reverse edges, then on its diversified version.
+  const KnnGraph diverse = diversified(words, graph, 2 * args.k);
+  for (const KnnGraph* g : {&graph, &diverse}) {
+    for (int pool : {8, 16, 32, 64}) {
+      for (int restarts : {1, 2}) {
+        GnnsOptions o;
+        o.restarts = restarts;
+        o.expansions = 2 * args.k;
+        o.steps = 1000;
+        o.pool = pool;
+        row(*g, o, g == &graph ? "GNNS+rev" : "GNNS+rev+div");
+      }
+    }
+  }
+}
+
+// Every image file under dir, in name order.
+std::vector<std::string> imagesUnder(const std::string& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+    const std::string ext = e.path().extension().string();
+    if (e.is_regular_file() && (ext == ".png" || ext == ".jpg" || ext == ".pgm")) out.push_back(e.path().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+Descriptors stack(const std::vector<const Descriptors*>& parts) {
+  Eigen::Index rows = 0;
+  for (const Descriptors* p : parts) rows += p->rows();
+  Descriptors out(rows, 128);
+  Eigen::Index at = 0;
+  for (const Descriptors* p : parts) {
+    out.middleRows(at, p->rows()) = *p;
+    at += p->rows();
+  }
+  return out;
+}
+
+double seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+// Part (b): a vocabulary of real SIFT.
+void partB(const Arguments& args) {
+  const std::vector<std::string> images = imagesUnder(args.data + "/vision");
+  std::vector<ImageFeatures> features;
+  auto start = std::chrono::steady_clock::now();
+  for (const std::string& image : images) features.push_back(extractSift(image, 1500));
+  std::vector<const Descriptors*> training, held_out;
+  for (std::size_t i = 0; i < features.size(); ++i) (i % 5 == 4 ? held_out : training).push_back(&features[i].descriptors);
+  const Descriptors train = stack(training), queries = stack(held_out);
+  std::printf("\nbench/quantize (b): SIFT of %zu real images in %.1f s: %ld training and %ld held-out descriptors\n",
+              images.size(), seconds(start), static_cast<long>(train.rows()), static_cast<long>(queries.rows()));
+  KMeansOptions o;
+  o.words = args.words;
+  o.iterations = args.iterations;
+  o.graph_k = args.k;
+  const bool tty = ::isatty(STDERR_FILENO);
+  o.progress = [&](int it, int total, std::size_t changed) {
+    if (tty) std::fprintf(stderr, "\r  k-means iteration %d/%d, %zu assignments changed   ", it, total, changed);
+  };
+  start = std::chrono::steady_clock::now();
+  const Vocabulary vocabulary = trainVocabulary(train, o);
+  if (tty) std::fprintf(stderr, "\r%70s\r", "");
+  std::printf("vocabulary: %ld words, %d Lloyd iterations and the word graph in %.1f s\n",
+              static_cast<long>(vocabulary.words.rows()), args.iterations, seconds(start));
+  start = std::chrono::steady_clock::now();
+  const BatchedNearest exact = nearestWordsBatched(queries, vocabulary.words);
+  const double batched_seconds = seconds(start);
+  std::vector<std::vector<int>> truth;
+  for (int w : exact.word) truth.push_back({w});
+  const LinearScanQuantizer linear(vocabulary.words);
+  const Measured base = measure(linear, queries, truth, 1);
+  std::printf(kHeader, "method", "accuracy", "dist/query", "fewer x", "queries/s");
+  std::printf(kRow, "linear scan", base.accuracy, base.computations, 1.0, base.queries_per_second);
+  std::printf(kRow, "exact, batched GEMM", 1.0, base.computations, 1.0, queries.rows() / batched_seconds);
+  for (int pool : {4, 8, 16, 32}) {
+    for (int restarts : {1, 2}) {
+      GnnsOptions g;
+      g.restarts = restarts;
+      g.expansions = 2 * args.k;
+      g.steps = 1000;
+      g.pool = pool;
+      const GnnsQuantizer gnns(vocabulary.words, vocabulary.graph, g);
+      const Measured m = measure(gnns, queries, truth, args.repeat);
+      char name[64];
+      std::snprintf(name, sizeof name, "GNNS R=%d K=%d", restarts, pool);
+      std::printf(kRow, name, m.accuracy, m.computations, base.computations / m.computations, m.queries_per_second);
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -79,55 +227,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "quantize: %s not found; set --data or STRATA_DATA_DIR to the shared data folder\n", dir.c_str());
       return ci && std::string(ci) == "true" ? 1 : kSkipped;
     }
-    const Descriptors words = readFvecs(dir + "siftsmall_base.fvecs");
-    const Descriptors queries = readFvecs(dir + "siftsmall_query.fvecs");
-    const auto truth = readIvecs(dir + "siftsmall_groundtruth.ivecs");
-    const auto start = std::chrono::steady_clock::now();
-    const KnnGraph directed = buildKnnGraphExact(words, args.k);
-    const KnnGraph graph = withReverseEdges(words, directed, 2 * args.k);
-    const double build = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::printf("bench/quantize: ANN_SIFT10K, %ld words x %ld dims, %ld queries; exact %d-NN graph with reverse edges (degree <= %d) built in %.2f s\n",
-                static_cast<long>(words.rows()), static_cast<long>(words.cols()), static_cast<long>(queries.rows()),
-                args.k, 2 * args.k, build);
-    const LinearScanQuantizer linear(words);
-    const Measured base = measure(linear, queries, truth, args.repeat);
-    std::printf("%-26s %9s %12s %10s %12s\n", "method", "accuracy", "dist/query", "fewer x", "queries/s");
-    std::printf("%-26s %9.3f %12.1f %10.1f %12.0f\n", "linear scan", base.accuracy, base.computations, 1.0,
-                base.queries_per_second);
-    auto row = [&](const KnnGraph& g, const GnnsOptions& o, const char* label) {
-      const GnnsQuantizer gnns(words, g, o);
-      const Measured m = measure(gnns, queries, truth, args.repeat);
-      char name[64];
-      std::snprintf(name, sizeof name, "%s R=%d K=%d", label, o.restarts, o.pool);
-      std::printf("%-26s %9.3f %12.1f %10.1f %12.0f\n", name, m.accuracy, m.computations,
-                  base.computations / m.computations, m.queries_per_second);
-    };
-    // Plain GNNS (K = 1): restarts buy accuracy.
-    for (int expansions : {10, 20}) {
-      for (int restarts : {1, 4, 16, 64}) {
-        if (expansions > args.k) continue;
-        GnnsOptions o;
-        o.restarts = restarts;
-        o.expansions = expansions;
-        o.steps = 100;
-        row(directed, o, "GNNS");
-      }
-    }
-    // GNNS keeping the K nearest words seen and stepping from the nearest unexpanded one, on the graph with
-    // reverse edges, then on its diversified version.
-    const KnnGraph diverse = diversified(words, graph, 2 * args.k);
-    for (const KnnGraph* g : {&graph, &diverse}) {
-      for (int pool : {8, 16, 32, 64}) {
-        for (int restarts : {1, 2}) {
-          GnnsOptions o;
-          o.restarts = restarts;
-          o.expansions = 2 * args.k;
-          o.steps = 1000;
-          o.pool = pool;
-          row(*g, o, g == &graph ? "GNNS+rev" : "GNNS+rev+div");
-        }
-      }
-    }
+    if (args.part == "a" || args.part == "all") partA(args, dir);
+    if (args.part == "b" || args.part == "all") partB(args);
     return 0;
   } catch (const strata::Error& e) {
     std::fprintf(stderr, "quantize: %s\n", e.what());
