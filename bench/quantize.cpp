@@ -166,6 +166,95 @@ double seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
 
+struct SequenceResult {
+  double accuracy = 0, computations = 0, seconds = 0;
+  std::size_t features = 0, seeded = 0;
+  double seeded_accuracy = 0, seeded_computations = 0;  // over the features that had a match
+};
+
+// Quantizes a video's frames in order; with `sequential`, a feature matched (ratio test) to one of the previous
+// frame's starts from that feature's word (SGNNS), the others search as plain GNNS.
+SequenceResult runSequence(const GnnsQuantizer& q, const std::vector<const ImageFeatures*>& frames,
+                           const std::vector<std::vector<int>>& truth, const std::vector<std::vector<bool>>& matched,
+                           bool sequential) {
+  SequenceResult r;
+  std::vector<int> previous_words;
+  long correct = 0, computations = 0, seeded_correct = 0, seeded_computations = 0;
+  const auto start = std::chrono::steady_clock::now();
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    const Descriptors& d = frames[f]->descriptors;
+    const std::vector<int> match =
+        sequential && f > 0 ? matchByRatio(d, frames[f - 1]->descriptors) : std::vector<int>(d.rows(), -1);
+    std::vector<int> words(d.rows());
+    for (Eigen::Index i = 0; i < d.rows(); ++i) {
+      QuantizeHint hint{-1, static_cast<std::uint64_t>(f * 100000 + i)};
+      if (match[i] >= 0) {
+        hint.start_word = previous_words[match[i]];
+        ++r.seeded;
+      }
+      const Quantized out = q.quantize(d.row(i).data(), hint);
+      words[i] = out.word;
+      correct += out.word == truth[f][i];
+      computations += out.distance_computations;
+      ++r.features;
+      if (f > 0 && (sequential ? match[i] >= 0 : matched[f][i])) {
+        seeded_correct += out.word == truth[f][i];
+        seeded_computations += out.distance_computations;
+      }
+    }
+    previous_words = std::move(words);
+  }
+  r.seconds = seconds(start);
+  r.accuracy = static_cast<double>(correct) / r.features;
+  r.computations = static_cast<double>(computations) / r.features;
+  std::size_t with_match = 0;
+  for (std::size_t f = 1; f < matched.size(); ++f) with_match += std::count(matched[f].begin(), matched[f].end(), true);
+  r.seeded_accuracy = static_cast<double>(seeded_correct) / std::max<std::size_t>(1, with_match);
+  r.seeded_computations = static_cast<double>(seeded_computations) / std::max<std::size_t>(1, with_match);
+  return r;
+}
+
+// Part (c): SGNNS against GNNS on a real video (the features' previous-frame matching is timed with SGNNS).
+void partC(const Arguments& args, const Vocabulary& vocabulary, const std::vector<ImageFeatures>& all,
+           const std::vector<std::string>& images) {
+  std::vector<const ImageFeatures*> frames;
+  std::vector<std::vector<int>> truth;
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    if (images[i].find("sequences/dlib_video_frames") == std::string::npos) continue;
+    frames.push_back(&all[i]);
+    truth.push_back(nearestWordsBatched(all[i].descriptors, vocabulary.words).word);
+  }
+  std::vector<std::vector<bool>> matched(frames.size());
+  for (std::size_t f = 1; f < frames.size(); ++f) {
+    for (int m : matchByRatio(frames[f]->descriptors, frames[f - 1]->descriptors)) matched[f].push_back(m >= 0);
+  }
+  std::printf("\nbench/quantize (c): the dlib video, %zu frames in order (a fifth of them held out of the training);\n"
+              "features matched to the previous frame (ratio 0.8) start SGNNS from that feature's word\n",
+              frames.size());
+  std::printf("%-30s %9s %12s %12s %9s %14s %14s\n", "method", "accuracy", "dist/query", "features/s", "matched",
+              "matched: acc", "matched: dist");
+  for (const bool sequential : {false, true}) {
+    for (int pool : {1, 2, 4, 8, 16, 32}) {
+      for (int seeded_pool : sequential ? std::vector<int>{1, 2, 4} : std::vector<int>{0}) {
+        GnnsOptions g;
+        g.restarts = 1;
+        g.seeded_restarts = 1;
+        g.expansions = 2 * args.k;
+        g.steps = 1000;
+        g.pool = pool;
+        g.seeded_pool = seeded_pool;
+        const GnnsQuantizer q(vocabulary.words, vocabulary.graph, g);
+        const SequenceResult r = runSequence(q, frames, truth, matched, sequential);
+        char name[64];
+        if (sequential) std::snprintf(name, sizeof name, "SGNNS K=%d, seeded K=%d", pool, seeded_pool);
+        else std::snprintf(name, sizeof name, "GNNS R=1 K=%d", pool);
+        std::printf("%-30s %9.3f %12.1f %12.0f %8.0f%% %14.3f %14.1f\n", name, r.accuracy, r.computations,
+                    r.features / r.seconds, 100.0 * r.seeded / r.features, r.seeded_accuracy, r.seeded_computations);
+      }
+    }
+  }
+}
+
 // Part (b): a vocabulary of real SIFT.
 void partB(const Arguments& args) {
   const std::vector<std::string> images = imagesUnder(args.data + "/vision");
@@ -214,6 +303,7 @@ void partB(const Arguments& args) {
       std::printf(kRow, name, m.accuracy, m.computations, base.computations / m.computations, m.queries_per_second);
     }
   }
+  partC(args, vocabulary, features, images);
 }
 
 }  // namespace

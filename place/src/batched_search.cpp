@@ -47,4 +47,29 @@ BatchedNearest nearestWordsBatched(const Descriptors& queries, const Descriptors
   return out;
 }
 
+std::vector<int> matchByRatio(const Descriptors& queries, const Descriptors& train, float ratio) {
+  if (queries.cols() != train.cols()) throw InvalidArgument("matchByRatio: the two sets differ in dimension");
+  std::vector<int> out(queries.rows(), -1);
+  if (train.rows() < 2) return out;
+  const Eigen::VectorXf train_norms = train.rowwise().squaredNorm();
+  const Eigen::MatrixXf dots = queries * train.transpose();
+  for (Eigen::Index i = 0; i < queries.rows(); ++i) {
+    const float qn = queries.row(i).squaredNorm();
+    float first = std::numeric_limits<float>::infinity(), second = first;
+    Eigen::Index best = -1;
+    for (Eigen::Index j = 0; j < train.rows(); ++j) {
+      const float d = std::max(0.0f, qn + train_norms[j] - 2 * dots(i, j));
+      if (d < first) {
+        second = first;
+        first = d;
+        best = j;
+      } else if (d < second) {
+        second = d;
+      }
+    }
+    if (first < ratio * ratio * second) out[i] = static_cast<int>(best);
+  }
+  return out;
+}
+
 }  // namespace strata

@@ -67,6 +67,13 @@ TEST(BatchedSearch, AgreesWithTheLinearScan) {
   }
 }
 
+TEST(BatchedSearch, RatioTestKeepsOnlyDistinctiveMatches) {
+  Descriptors train(3, 2), queries(2, 2);
+  train << 0, 0, 10, 0, 10.5f, 0;
+  queries << 0.5f, 0, 10.25f, 0;  // the first is distinctive, the second sits midway between two train points
+  EXPECT_EQ(matchByRatio(queries, train, 0.8f), (std::vector<int>{0, -1}));
+}
+
 // On a complete graph one greedy step sees every word: GNNS must be exact.
 TEST(Gnns, IsExactOnACompleteGraph) {
   const Descriptors words = randomPoints(12, 4, 3);

@@ -17,4 +17,9 @@ struct BatchedNearest {
 // On `threads` threads (0: all). Ties go to the lower word index.
 BatchedNearest nearestWordsBatched(const Descriptors& queries, const Descriptors& words, int threads = 0);
 
+// Lowe's ratio test between two sets (a feature of one frame against those of another): for each query row, the
+// index of its nearest train row when that is nearer than `ratio` times the second nearest (in distance, not
+// squared), else -1.
+std::vector<int> matchByRatio(const Descriptors& queries, const Descriptors& train, float ratio = 0.8f);
+
 }  // namespace strata

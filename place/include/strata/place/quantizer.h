@@ -51,6 +51,7 @@ struct GnnsOptions {
   // K: the descent keeps the `pool` nearest words seen and steps from the nearest one not yet expanded, stopping
   // when all of them are; 1 is plain GNNS (step to the nearest neighbour while it improves).
   int pool = 1;
+  int seeded_pool = 0;  // K for a descent from a start word (0: pool); a good start needs a smaller pool
 };
 
 class GnnsQuantizer final : public Quantizer {
