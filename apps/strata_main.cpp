@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include "optimize_command.h"
+#include "place_commands.h"
 #include "run_command.h"
 #include "simulate_command.h"
 #include "strata/core/errors.h"
@@ -17,6 +18,9 @@ int main(int argc, char** argv) {
   strata::cli::addSimulateCommand(app, simulate);
   strata::cli::RunArguments run;
   strata::cli::addRunCommand(app, run);
+  strata::cli::VocabArguments vocab;
+  strata::cli::LoopsArguments loops;
+  strata::cli::addPlaceCommands(app, vocab, loops);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -28,6 +32,8 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("optimize")) return strata::cli::runOptimize(optimize);
     if (app.got_subcommand("simulate")) return strata::cli::runSimulate(simulate);
     if (app.got_subcommand("run")) return strata::cli::runMapper(run);
+    if (app.got_subcommand("vocab")) return strata::cli::runVocabTrain(vocab);
+    if (app.got_subcommand("loops")) return strata::cli::runLoops(loops);
   } catch (const strata::Error& e) {
     std::cerr << "strata: " << e.what() << '\n';
     return 1;

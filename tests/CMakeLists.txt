@@ -57,6 +57,13 @@ if(TARGET strata)
   set_tests_properties(cli.simulate_small_render PROPERTIES LABELS unit)
 endif()
 
+if(TARGET strata)
+  add_test(NAME cli.loops_real_images
+           COMMAND ${CMAKE_COMMAND} -DSTRATA=$<TARGET_FILE:strata> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_loops
+                   -DDATA=${STRATA_DATA_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/loops_cli_test.cmake)
+  set_tests_properties(cli.loops_real_images PROPERTIES LABELS data)
+endif()
+
 # Installing Strata and building a small consumer project against the install tree.
 add_test(NAME install.consumer_project
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}

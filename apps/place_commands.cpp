@@ -1,0 +1,173 @@
+#include "place_commands.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "strata/core/errors.h"
+#include "strata/place/batched_search.h"
+#include "strata/place/bow_database.h"
+#include "strata/place/loop_detector.h"
+#include "strata/place/vocabulary_io.h"
+
+namespace strata::cli {
+namespace {
+
+bool naturalLess(const std::string& a, const std::string& b) {
+  std::size_t i = 0, j = 0;
+  while (i < a.size() && j < b.size()) {
+    if (std::isdigit(static_cast<unsigned char>(a[i])) && std::isdigit(static_cast<unsigned char>(b[j]))) {
+      std::size_t ie = i, je = j;
+      while (ie < a.size() && std::isdigit(static_cast<unsigned char>(a[ie]))) ++ie;
+      while (je < b.size() && std::isdigit(static_cast<unsigned char>(b[je]))) ++je;
+      const std::string na = a.substr(i, ie - i), nb = b.substr(j, je - j);
+      const std::string ta = na.substr(std::min(na.find_first_not_of('0'), na.size()));
+      const std::string tb = nb.substr(std::min(nb.find_first_not_of('0'), nb.size()));
+      if (ta.size() != tb.size()) return ta.size() < tb.size();
+      if (ta != tb) return ta < tb;
+      i = ie;
+      j = je;
+      continue;
+    }
+    if (a[i] != b[j]) return a[i] < b[j];
+    ++i;
+    ++j;
+  }
+  return a.size() - i < b.size() - j;
+}
+
+bool isImage(const std::filesystem::path& p) {
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".pgm" || ext == ".ppm" || ext == ".bmp";
+}
+
+double since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+std::vector<std::string> imagesInNaturalOrder(const std::string& folder) {
+  std::error_code error;
+  std::filesystem::directory_iterator it(folder, error);
+  if (error) throw IoError("cannot read folder " + folder + ": " + error.message());
+  std::vector<std::string> out;
+  for (const auto& e : it) {
+    if (e.is_regular_file() && isImage(e.path())) out.push_back(e.path().string());
+  }
+  std::sort(out.begin(), out.end(), naturalLess);
+  return out;
+}
+
+void addPlaceCommands(CLI::App& app, VocabArguments& vocab, LoopsArguments& loops) {
+  CLI::App* v = app.add_subcommand("vocab", "Visual vocabularies");
+  v->require_subcommand(1);
+  CLI::App* train = v->add_subcommand("train", "Train a vocabulary (k-means over SIFT) from images or folders of images");
+  train->add_option("inputs", vocab.inputs, "Images or folders of images")->required();
+  train->add_option("-o,--output", vocab.output, "Vocabulary file to write")->required();
+  train->add_option("--words", vocab.words, "Number of words")->check(CLI::Range(2, 10000000));
+  train->add_option("--iterations", vocab.iterations, "k-means (Lloyd) iterations")->check(CLI::Range(1, 1000));
+  train->add_option("--descriptor", vocab.descriptor, "Descriptor (sift)")->check(CLI::IsMember({"sift"}));
+  train->add_option("--max-features", vocab.max_features, "Features per image at most");
+  train->add_option("--seed", vocab.seed, "k-means++ seed");
+  CLI::App* l = app.add_subcommand("loops", "Detect loop closures over a folder of images taken as a camera sequence");
+  l->add_option("images", loops.images, "Folder of images, in natural name order")->required();
+  l->add_option("--vocab", loops.vocabulary, "Vocabulary file (strata vocab train)")->required();
+  l->add_flag("--json", loops.json, "One JSON object per accepted loop");
+  l->add_option("--exclude-recent", loops.exclude_recent, "The last frames are never loop candidates");
+  l->add_option("--consistency", loops.consistency, "Frames in a row that must close the same loop");
+  l->add_option("--min-inliers", loops.min_inliers, "Geometric inliers (essential matrix) to accept a loop");
+}
+
+int runVocabTrain(const VocabArguments& args) {
+  std::vector<std::string> images;
+  for (const std::string& input : args.inputs) {
+    if (std::filesystem::is_directory(input)) {
+      for (const std::string& f : imagesInNaturalOrder(input)) images.push_back(f);
+    } else {
+      images.push_back(input);
+    }
+  }
+  if (images.empty()) throw InvalidArgument("vocab train: no images in the inputs");
+  const bool tty = ::isatty(STDERR_FILENO);
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<ImageFeatures> features;
+  Eigen::Index total = 0;
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    features.push_back(extractSift(images[i], args.max_features));
+    total += features.back().descriptors.rows();
+    if (tty) std::fprintf(stderr, "\r  features: image %zu/%zu", i + 1, images.size());
+  }
+  Descriptors training(total, 128);
+  Eigen::Index at = 0;
+  for (const ImageFeatures& f : features) {
+    training.middleRows(at, f.descriptors.rows()) = f.descriptors;
+    at += f.descriptors.rows();
+  }
+  KMeansOptions o;
+  o.words = args.words;
+  o.iterations = args.iterations;
+  o.seed = args.seed;
+  o.progress = [&](int it, int n, std::size_t changed) {
+    if (tty) std::fprintf(stderr, "\r  k-means iteration %d/%d: %zu assignments changed     ", it, n, changed);
+  };
+  Vocabulary vocabulary = trainVocabulary(training, o);
+  // idf over the training images, their words by the exact assignment.
+  std::vector<std::vector<int>> image_words;
+  for (const ImageFeatures& f : features) image_words.push_back(nearestWordsBatched(f.descriptors, vocabulary.words).word);
+  vocabulary.idf = inverseDocumentFrequency(image_words, static_cast<int>(vocabulary.words.rows()));
+  saveVocabulary(vocabulary, args.output);
+  if (tty) std::fprintf(stderr, "\r%70s\r", "");
+  std::printf("strata vocab train: %zu images, %ld descriptors -> %ld words (%d iterations), %s, %.1f s\n", images.size(),
+              static_cast<long>(total), static_cast<long>(vocabulary.words.rows()), args.iterations, args.output.c_str(),
+              since(start));
+  return 0;
+}
+
+int runLoops(const LoopsArguments& args) {
+  const auto start = std::chrono::steady_clock::now();
+  const Vocabulary vocabulary = loadVocabulary(args.vocabulary);
+  const std::vector<std::string> images = imagesInNaturalOrder(args.images);
+  if (images.empty()) throw InvalidArgument("loops: no images in " + args.images);
+  LoopDetectorOptions o;
+  o.exclude_recent = args.exclude_recent;
+  o.consistency = args.consistency;
+  o.verification.min_inliers = args.min_inliers;
+  LoopDetector detector(vocabulary, o);
+  const bool tty = ::isatty(STDERR_FILENO);
+  int loops = 0;
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    const std::optional<LoopClosure> loop = detector.addFrame(extractSift(images[i]));
+    if (tty) std::fprintf(stderr, "\r  frame %zu/%zu", i + 1, images.size());
+    if (!loop) continue;
+    ++loops;
+    const std::string query = std::filesystem::path(images[loop->query]).filename().string();
+    const std::string match = std::filesystem::path(images[loop->match]).filename().string();
+    if (tty) std::fprintf(stderr, "\r%40s\r", "");
+    if (args.json) {
+      std::cout << nlohmann::json{{"query", query}, {"match", match}, {"query_index", loop->query},
+                                  {"match_index", loop->match}, {"score", loop->score},
+                                  {"inliers", loop->verification.inliers}, {"matches", loop->verification.matches}}
+                       .dump()
+                << std::endl;
+    } else {
+      std::printf("loop: %s -> %s  score %.3f  inliers %d of %d matches\n", query.c_str(), match.c_str(), loop->score,
+                  loop->verification.inliers, loop->verification.matches);
+    }
+  }
+  if (tty) std::fprintf(stderr, "\r%40s\r", "");
+  if (!args.json) {
+    std::printf("strata loops: %zu images, %d loops, %.1f s\n", images.size(), loops, since(start));
+  }
+  return 0;
+}
+
+}  // namespace strata::cli

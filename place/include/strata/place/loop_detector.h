@@ -1,0 +1,75 @@
+// The loop-closure detector over a camera sequence: each frame's features are quantized (SGNNS: seeded with the
+// word of the feature matched in the previous frame), turned into a tf-idf vector, scored against the database
+// (leaving out the frames just seen), and the best candidates are checked geometrically; optionally a loop must be
+// found again by the next frames (temporal consistency, DBoW2's "consecutive agreeing candidates").
+//
+// A loop is a return to a place the camera had lost sight of. Features are tracked from frame to frame (the same
+// ratio-test matches that seed SGNNS); the frames from which at least `covisible_tracks` features of the current
+// frame are still tracked are covisible with it, as in ORB-SLAM, and never loop candidates. A slow video then closes
+// no loop along a continuous sweep, a sparse sequence (a robot's keyframes) only leaves out the previous frame.
+// Tracks break where the ratio test drops a feature for one frame, so a second rule spans the gaps: frames whose
+// features match the previous frame's at `continuity` or more (the fraction of the smaller frame) continue one sweep,
+// and a sweep never closes a loop with itself.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "strata/place/bow_database.h"
+#include "strata/place/geometric_verification.h"
+#include "strata/place/quantizer.h"
+
+namespace strata {
+
+struct LoopDetectorOptions {
+  int exclude_recent = 1;        // the last frames are never loop candidates, whatever the tracks say
+  int covisible_tracks = 10;     // see above
+  double continuity = 0.3;       // see above
+  std::size_t candidates = 5;    // best BoW matches checked geometrically
+  double min_score = 0.0;        // BoW score below which a candidate is not checked
+  int consistency = 1;           // frames in a row that must close a loop to the same place (1: none required)
+  int consistency_window = 3;    // frames apart their matches may be and still agree
+  GnnsOptions quantizer = [] {
+    GnnsOptions g;
+    g.pool = 32;
+    g.seeded_pool = 4;
+    return g;
+  }();
+  VerificationOptions verification;
+};
+
+struct LoopClosure {
+  int query = -1, match = -1;
+  double score = 0;
+  Verification verification;
+};
+
+class LoopDetector {
+ public:
+  // The vocabulary must outlive the detector.
+  LoopDetector(const Vocabulary& vocabulary, LoopDetectorOptions options = {});
+  // Adds the next frame; returns the loop it closes, if one is accepted.
+  std::optional<LoopClosure> addFrame(const ImageFeatures& frame);
+  std::size_t frames() const { return database_.size(); }
+  long distanceComputations() const { return distance_computations_; }
+
+ private:
+  std::vector<int> quantize(const ImageFeatures& frame);
+  // The first frame still covisible with the frame just quantized (tracks that started there or later).
+  int firstCovisible(const std::vector<int>& origins) const;
+
+  const Vocabulary& vocabulary_;
+  LoopDetectorOptions options_;
+  GnnsQuantizer quantizer_;
+  BowDatabase database_;
+  std::vector<ImageFeatures> frames_;
+  std::vector<int> previous_words_;
+  std::vector<int> previous_origins_;  // per feature of the previous frame: the frame its track started in
+  std::vector<int> match_;             // per feature of the current frame: its match in the previous one, or -1
+  int sweep_start_ = 0;                // the first frame of the current continuous sweep
+  std::optional<LoopClosure> pending_;  // the last frame's verified loop, for consistency
+  int agreeing_ = 0;
+  long distance_computations_ = 0;
+};
+
+}  // namespace strata

@@ -1,0 +1,68 @@
+#include "strata/place/loop_detector.h"
+
+#include <algorithm>
+#include <cstdlib>
+
+#include "strata/place/batched_search.h"
+
+namespace strata {
+
+LoopDetector::LoopDetector(const Vocabulary& vocabulary, LoopDetectorOptions options)
+    : vocabulary_(vocabulary), options_(options), quantizer_(vocabulary.words, vocabulary.graph, options.quantizer) {}
+
+std::vector<int> LoopDetector::quantize(const ImageFeatures& frame) {
+  const Descriptors& d = frame.descriptors;
+  match_.assign(d.rows(), -1);
+  if (!frames_.empty()) match_ = matchByRatio(d, frames_.back().descriptors, options_.verification.ratio);
+  const std::vector<int>& match = match_;
+  std::vector<int> words(d.rows());
+  for (Eigen::Index i = 0; i < d.rows(); ++i) {
+    QuantizeHint hint{match[i] >= 0 ? previous_words_[match[i]] : -1, static_cast<std::uint64_t>(frames_.size() * 100003 + i)};
+    const Quantized q = quantizer_.quantize(d.row(i).data(), hint);
+    words[i] = q.word;
+    distance_computations_ += q.distance_computations;
+  }
+  return words;
+}
+
+int LoopDetector::firstCovisible(const std::vector<int>& origins) const {
+  const int current = static_cast<int>(database_.size());
+  std::vector<int> sorted = origins;
+  std::sort(sorted.begin(), sorted.end());
+  const std::size_t k = static_cast<std::size_t>(std::max(1, options_.covisible_tracks));
+  return sorted.size() >= k ? std::min(sorted[k - 1], current) : current;
+}
+
+std::optional<LoopClosure> LoopDetector::addFrame(const ImageFeatures& frame) {
+  const std::vector<int> words = quantize(frame);
+  const BowVector v = bowVector(words, vocabulary_.idf);
+  const int id = static_cast<int>(database_.size());
+  std::vector<int> origins(words.size(), id);
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    if (match_[i] >= 0) origins[i] = previous_origins_[match_[i]];
+  }
+  const long matched = std::count_if(match_.begin(), match_.end(), [](int m) { return m >= 0; });
+  const double smaller = frames_.empty() ? 0.0 : static_cast<double>(std::min(frame.descriptors.rows(), frames_.back().descriptors.rows()));
+  if (frames_.empty() || smaller == 0 || matched < options_.continuity * smaller) sweep_start_ = id;
+  const int before = std::min({id - std::max(1, options_.exclude_recent), firstCovisible(origins), sweep_start_});
+  std::optional<LoopClosure> found;
+  for (const BowMatch& m : database_.query(v, options_.candidates, before)) {
+    if (m.score < options_.min_score) break;
+    const Verification check = verifyPair(frames_[m.image], frame, options_.verification);
+    if (!check.accepted) continue;
+    found = LoopClosure{id, m.image, m.score, check};
+    break;
+  }
+  database_.add(v);
+  frames_.push_back(frame);
+  previous_words_ = words;
+  previous_origins_ = origins;
+  // Temporal consistency: the same place found again by consecutive frames.
+  if (found && pending_ && std::abs(found->match - pending_->match) <= options_.consistency_window) ++agreeing_;
+  else agreeing_ = found ? 1 : 0;
+  pending_ = found;
+  if (found && agreeing_ >= options_.consistency) return found;
+  return std::nullopt;
+}
+
+}  // namespace strata
