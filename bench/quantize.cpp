@@ -86,6 +86,10 @@ Measured measure(const Quantizer& q, const Descriptors& queries, const std::vect
 const char* kHeader = "%-30s %9s %12s %10s %12s\n";
 const char* kRow = "%-30s %9.3f %12.1f %10.1f %12.0f\n";
 
+double seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
 // Part (a): ANN_SIFT10K.
 void partA(const Arguments& args, const std::string& dir) {
   const Descriptors words = readFvecs(dir + "siftsmall_base.fvecs");
@@ -121,6 +125,27 @@ void partA(const Arguments& args, const std::string& dir) {
       o.steps = 100;
       row(directed, o, "GNNS");
     }
+  }
+  // The same pipeline from an approximate (NN-descent) graph, for vocabularies too large for the exact build.
+  const auto approximate_start = std::chrono::steady_clock::now();
+  const KnnGraph approximate = buildKnnGraphApproximate(words, args.k);
+  const double approximate_seconds = seconds(approximate_start);
+  std::size_t recalled = 0;
+  for (int i = 0; i < directed.nodes(); ++i) {
+    for (int e = 0; e < approximate.degree(i); ++e) {
+      recalled += std::count(directed.of(i), directed.of(i) + directed.degree(i), approximate.of(i)[e]);
+    }
+  }
+  std::printf("NN-descent %d-NN graph in %.2f s (exact: %.2f s), recall %.3f of the exact neighbours\n", args.k,
+              approximate_seconds, build, static_cast<double>(recalled) / directed.neighbours.size());
+  const KnnGraph approximate_diverse = diversified(words, withReverseEdges(words, approximate, 2 * args.k), 2 * args.k);
+  for (int restarts : {1, 2}) {
+    GnnsOptions o;
+    o.restarts = restarts;
+    o.expansions = 2 * args.k;
+    o.steps = 1000;
+    o.pool = 32;
+    row(approximate_diverse, o, "NN-descent+rev+div");
   }
   // GNNS keeping the K nearest words seen and stepping from the nearest unexpanded one, on the graph with
   // reverse edges, then on its diversified version.
@@ -162,9 +187,6 @@ Descriptors stack(const std::vector<const Descriptors*>& parts) {
   return out;
 }
 
-double seconds(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
-}
 
 struct SequenceResult {
   double accuracy = 0, computations = 0, seconds = 0;

@@ -36,6 +36,90 @@ KnnGraph buildKnnGraphExact(const Descriptors& points, int k, int threads) {
   return g;
 }
 
+namespace {
+
+// A node's k nearest so far, sorted by distance, each flagged new until it has been introduced to the others.
+struct NeighbourList {
+  std::vector<std::pair<float, int>> items;
+  std::vector<bool> fresh;
+
+  // Inserts j at distance d if it is nearer than the farthest and not present; returns whether it was inserted.
+  bool offer(int j, float d, int k) {
+    if (static_cast<int>(items.size()) == k && d >= items.back().first) return false;
+    for (const auto& [dd, jj] : items) {
+      if (jj == j) return false;
+    }
+    const auto at = std::upper_bound(items.begin(), items.end(), std::make_pair(d, j));
+    fresh.insert(fresh.begin() + (at - items.begin()), true);
+    items.insert(at, {d, j});
+    if (static_cast<int>(items.size()) > k) {
+      items.pop_back();
+      fresh.pop_back();
+    }
+    return true;
+  }
+};
+
+}  // namespace
+
+KnnGraph buildKnnGraphApproximate(const Descriptors& points, int k, std::uint64_t seed, int rounds, double delta) {
+  const int n = static_cast<int>(points.rows()), dim = static_cast<int>(points.cols());
+  if (k <= 0 || k >= n) throw InvalidArgument("k-NN graph: k must be in 1.." + std::to_string(n - 1) + ", got " + std::to_string(k));
+  auto distance = [&](int a, int b) { return squaredDistance(points.row(a).data(), points.row(b).data(), dim); };
+  std::vector<NeighbourList> lists(n);
+  std::uint64_t state = seed;
+  auto next = [&] {  // SplitMix64
+    state += 0x9e3779b97f4a7c15ULL;
+    std::uint64_t x = state;
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+    return x ^ (x >> 31);
+  };
+  for (int i = 0; i < n; ++i) {
+    while (static_cast<int>(lists[i].items.size()) < k) {
+      const int j = static_cast<int>(next() % n);
+      if (j != i) lists[i].offer(j, distance(i, j), k);
+    }
+  }
+  for (int round = 0; round < rounds; ++round) {
+    // Each node's new and old neighbours, forward and reverse.
+    std::vector<std::vector<int>> fresh(n), old(n);
+    for (int i = 0; i < n; ++i) {
+      for (std::size_t e = 0; e < lists[i].items.size(); ++e) {
+        const int j = lists[i].items[e].second;
+        (lists[i].fresh[e] ? fresh : old)[i].push_back(j);
+        (lists[i].fresh[e] ? fresh : old)[j].push_back(i);
+        lists[i].fresh[e] = false;
+      }
+    }
+    std::size_t updates = 0;
+    for (int i = 0; i < n; ++i) {
+      const auto& f = fresh[i];
+      for (std::size_t a = 0; a < f.size(); ++a) {
+        for (std::size_t b = a + 1; b < f.size(); ++b) {
+          if (f[a] == f[b]) continue;
+          const float d = distance(f[a], f[b]);
+          updates += lists[f[a]].offer(f[b], d, k) + lists[f[b]].offer(f[a], d, k);
+        }
+        for (int o : old[i]) {
+          if (o == f[a]) continue;
+          const float d = distance(f[a], o);
+          updates += lists[f[a]].offer(o, d, k) + lists[o].offer(f[a], d, k);
+        }
+      }
+    }
+    if (updates < delta * n * k) break;
+  }
+  KnnGraph g;
+  g.k = k;
+  g.offsets.assign(1, 0);
+  for (const NeighbourList& l : lists) {
+    for (const auto& [d, j] : l.items) g.neighbours.push_back(j);
+    g.offsets.push_back(static_cast<int>(g.neighbours.size()));
+  }
+  return g;
+}
+
 KnnGraph withReverseEdges(const Descriptors& points, const KnnGraph& graph, int max_degree) {
   const int n = graph.nodes(), dim = static_cast<int>(points.cols());
   if (n != points.rows()) throw InvalidArgument("withReverseEdges: the graph is not over these points");

@@ -96,8 +96,9 @@ Vocabulary trainVocabulary(const Descriptors& x, const KMeansOptions& o) {
   }
   v.idf.assign(k, 0.0f);
   const int graph_k = std::min(o.graph_k, k - 1);
-  v.graph = diversified(v.words, withReverseEdges(v.words, buildKnnGraphExact(v.words, graph_k, o.threads), 2 * graph_k),
-                        2 * graph_k);
+  const KnnGraph knn = k <= o.exact_graph_up_to ? buildKnnGraphExact(v.words, graph_k, o.threads)
+                                                : buildKnnGraphApproximate(v.words, graph_k, o.seed);
+  v.graph = diversified(v.words, withReverseEdges(v.words, knn, 2 * graph_k), 2 * graph_k);
   return v;
 }
 

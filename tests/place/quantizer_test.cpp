@@ -1,6 +1,7 @@
 // Quantizers on cases with known answers, the k-NN graph, and the Texmex readers on good and malformed files.
 #include "strata/place/quantizer.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -40,6 +41,23 @@ TEST(KnnGraph, ExactNeighboursOnALine) {
   EXPECT_EQ(std::vector<int>(both.of(2), both.of(2) + both.degree(2)), (std::vector<int>{1, 0, 3}));  // cut at 3
   EXPECT_THROW(buildKnnGraphExact(line, 6), InvalidArgument);
   EXPECT_THROW(buildKnnGraphExact(line, 0), InvalidArgument);
+}
+
+// NN-descent finds most of the exact neighbours (Dong et al. report about 0.9 recall and more at these sizes).
+TEST(KnnGraph, ApproximateBuildRecallsTheExactNeighbours) {
+  const Descriptors points = randomPoints(2000, 16, 13);
+  const KnnGraph exact = buildKnnGraphExact(points, 10);
+  const KnnGraph approximate = buildKnnGraphApproximate(points, 10, 7);
+  ASSERT_EQ(approximate.nodes(), 2000);
+  std::size_t found = 0;
+  for (int i = 0; i < 2000; ++i) {
+    ASSERT_EQ(approximate.degree(i), 10);
+    const std::vector<int> truth(exact.of(i), exact.of(i) + 10);
+    for (int e = 0; e < 10; ++e) found += std::count(truth.begin(), truth.end(), approximate.of(i)[e]);
+  }
+  EXPECT_GT(static_cast<double>(found) / (2000 * 10), 0.9);
+  const KnnGraph again = buildKnnGraphApproximate(points, 10, 7);
+  EXPECT_EQ(again.neighbours, approximate.neighbours);
 }
 
 TEST(LinearScan, ReturnsTheNearestWordAndCountsEveryWord) {

@@ -2,6 +2,7 @@
 // nearest first. GNNS searches on it (quantizer.h).
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "strata/place/descriptors.h"
@@ -21,6 +22,13 @@ struct KnnGraph {
 // Exact: every pair's distance, O(n^2 d), on `threads` threads (0: all). Throws InvalidArgument unless
 // 0 < k < points.rows().
 KnnGraph buildKnnGraphExact(const Descriptors& points, int k, int threads = 0);
+
+// Approximate, by NN-descent (Dong, Charikar and Li, WWW 2011): random lists, then rounds in which each node's
+// neighbours are introduced to each other (a neighbour of a neighbour is likely a neighbour), until fewer than
+// `delta` of the entries change in a round or `rounds` are done. Roughly n k^2 distances a round instead of n^2,
+// for vocabularies too large for the exact build. Deterministic for a seed.
+KnnGraph buildKnnGraphApproximate(const Descriptors& points, int k, std::uint64_t seed = 1, int rounds = 12,
+                                  double delta = 0.001);
 
 // The graph with its reverse edges added (j -> i wherever i -> j), each node's list sorted by distance and cut at
 // max_degree. A directed k-NN graph can leave clusters a greedy search cannot leave; the reverse edges connect

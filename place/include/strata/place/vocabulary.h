@@ -22,6 +22,7 @@ struct KMeansOptions {
   std::uint64_t seed = 1;
   int threads = 0;      // 0: all hardware threads
   int graph_k = 20;     // the words' k-NN graph (with reverse edges, diversified, degree <= 2 k)
+  int exact_graph_up_to = 20000;  // words; larger vocabularies get their graph by NN-descent
   // progress(iteration, iterations, changed assignments) after each Lloyd iteration
   std::function<void(int, int, std::size_t)> progress;
 };
