@@ -18,6 +18,7 @@
 #include <string>
 
 #include "strata/core/errors.h"
+#include "ann_peers.h"
 #include "strata/place/batched_search.h"
 #include "strata/place/image_features.h"
 #include "strata/place/quantizer.h"
@@ -255,6 +256,24 @@ void partC(const Arguments& args, const Vocabulary& vocabulary, const std::vecto
               frames.size());
   std::printf("%-30s %9s %12s %12s %9s %14s %14s\n", "method", "accuracy", "dist/query", "features/s", "matched",
               "matched: acc", "matched: dist");
+  // hnswlib on the same frames, one feature at a time (it has no use for the previous frame).
+  for (int ef : {10, 20, 40, 80}) {
+    const auto peer = bench::hnsw(vocabulary.words, ef);
+    long correct = 0, computations = 0, count = 0;
+    const auto start = std::chrono::steady_clock::now();
+    for (std::size_t f = 0; f < frames.size(); ++f) {
+      for (Eigen::Index i = 0; i < frames[f]->descriptors.rows(); ++i) {
+        const Quantized out = peer->quantize(frames[f]->descriptors.row(i).data());
+        correct += out.word == truth[f][i];
+        computations += out.distance_computations;
+        ++count;
+      }
+    }
+    char name[64];
+    std::snprintf(name, sizeof name, "hnswlib HNSW ef=%d", ef);
+    std::printf("%-30s %9.3f %12.1f %12.0f\n", name, static_cast<double>(correct) / count,
+                static_cast<double>(computations) / count, count / seconds(start));
+  }
   for (const bool sequential : {false, true}) {
     for (int pool : {1, 2, 4, 8, 16, 32}) {
       for (int seeded_pool : sequential ? std::vector<int>{1, 2, 4} : std::vector<int>{0}) {
@@ -324,6 +343,25 @@ void partB(const Arguments& args) {
       std::snprintf(name, sizeof name, "GNNS R=%d K=%d", restarts, pool);
       std::printf(kRow, name, m.accuracy, m.computations, base.computations / m.computations, m.queries_per_second);
     }
+  }
+  // The peers, on the same words and queries (FLANN counts checks, a lower bound of its distance computations).
+  for (int checks : {32, 64, 128, 256, 512, 1024, 2048}) {
+    char name[64];
+    std::snprintf(name, sizeof name, "FLANN k-means tree c=%d", checks);
+    const Measured m = measure(*bench::flannKMeansTree(vocabulary.words, checks), queries, truth, args.repeat);
+    std::printf(kRow, name, m.accuracy, m.computations, base.computations / m.computations, m.queries_per_second);
+  }
+  for (int checks : {64, 256, 1024, 4096}) {
+    char name[64];
+    std::snprintf(name, sizeof name, "FLANN 4 kd-trees c=%d", checks);
+    const Measured m = measure(*bench::flannKdTrees(vocabulary.words, checks), queries, truth, args.repeat);
+    std::printf(kRow, name, m.accuracy, m.computations, base.computations / m.computations, m.queries_per_second);
+  }
+  for (int ef : {10, 20, 40, 80, 160}) {
+    char name[64];
+    std::snprintf(name, sizeof name, "hnswlib HNSW ef=%d", ef);
+    const Measured m = measure(*bench::hnsw(vocabulary.words, ef), queries, truth, args.repeat);
+    std::printf(kRow, name, m.accuracy, m.computations, base.computations / m.computations, m.queries_per_second);
   }
   partC(args, vocabulary, features, images);
 }
