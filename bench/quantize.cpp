@@ -6,7 +6,7 @@
 // image held out), held-out descriptors labelled by exact search; GNNS over a grid, exact search as batched
 // matrix products, and SGNNS on the dlib video sequence (each feature seeded with the word of its match in the
 // previous frame).
-//   quantize [--data DIR] [--k K] [--repeat N] [--part a|b|all] [--words N] [--iterations N]
+//   quantize [--data DIR] [--k K] [--repeat N] [--part a|b|d|all] [--words N] [--iterations N]
 #include <unistd.h>
 
 #include <algorithm>
@@ -23,6 +23,7 @@
 #include "strata/place/image_features.h"
 #include "strata/place/quantizer.h"
 #include "strata/place/vocabulary.h"
+#include "strata/place/vocabulary_io.h"
 
 namespace {
 
@@ -366,6 +367,37 @@ void partB(const Arguments& args) {
   partC(args, vocabulary, features, images);
 }
 
+// Part (d): how long loading a 100,000-word vocabulary takes (words of 128 floats, a graph of degree 40; the values
+// do not matter for the time, so they are random).
+void partD() {
+  Vocabulary v;
+  const int words = 100000, degree = 40;
+  v.words = Descriptors::Random(words, 128);
+  v.idf.assign(words, 1.0f);
+  v.graph.k = degree;
+  v.graph.offsets.assign(1, 0);
+  std::uint64_t x = 1;
+  for (int i = 0; i < words; ++i) {
+    for (int e = 0; e < degree; ++e) {
+      x = x * 6364136223846793005ULL + 1442695040888963407ULL;
+      v.graph.neighbours.push_back(static_cast<int>((x >> 33) % words));
+    }
+    v.graph.offsets.push_back(static_cast<int>(v.graph.neighbours.size()));
+  }
+  const std::string path = (std::filesystem::temp_directory_path() / "strata_bench_vocabulary_100k.bin").string();
+  saveVocabulary(v, path);
+  double best = 1e300;
+  for (int r = 0; r < 5; ++r) {
+    const auto start = std::chrono::steady_clock::now();
+    const Vocabulary loaded = loadVocabulary(path);
+    best = std::min(best, seconds(start));
+    if (loaded.words.rows() != words) throw InvalidArgument("load gave the wrong size");
+  }
+  std::printf("\nbench/quantize (d): loading a 100,000-word vocabulary (%.0f MB, graph degree %d): %.1f ms (best of 5)\n",
+              std::filesystem::file_size(path) / 1e6, degree, 1e3 * best);
+  std::filesystem::remove(path);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -379,6 +411,7 @@ int main(int argc, char** argv) {
     }
     if (args.part == "a" || args.part == "all") partA(args, dir);
     if (args.part == "b" || args.part == "all") partB(args);
+    if (args.part == "d" || args.part == "all") partD();
     return 0;
   } catch (const strata::Error& e) {
     std::fprintf(stderr, "quantize: %s\n", e.what());

@@ -2,7 +2,6 @@
 
 #include <cstring>
 #include <fstream>
-#include <iterator>
 
 #include "strata/core/atomic_file.h"
 #include "strata/core/errors.h"
@@ -12,12 +11,17 @@ namespace {
 
 constexpr char kMagic[8] = {'S', 'T', 'R', 'A', 'T', 'A', 'V', 'B'};
 
-std::uint64_t fnv1a(const char* data, std::size_t n) {
+// FNV-1a over 8-byte little-endian words (then the tail bytes): eight times fewer steps than byte-wise, which keeps
+// checking a 100,000-word file within the load budget.
+std::uint64_t checksum(const char* data, std::size_t n) {
   std::uint64_t h = 1469598103934665603ULL;
-  for (std::size_t i = 0; i < n; ++i) {
-    h ^= static_cast<unsigned char>(data[i]);
-    h *= 1099511628211ULL;
+  std::size_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    std::uint64_t word;
+    std::memcpy(&word, data + i, 8);
+    h = (h ^ word) * 1099511628211ULL;
   }
+  for (; i < n; ++i) h = (h ^ static_cast<unsigned char>(data[i])) * 1099511628211ULL;
   return h;
 }
 
@@ -69,14 +73,16 @@ void saveVocabulary(const Vocabulary& v, const std::string& path) {
   putBytes(out, v.idf.data(), sizeof(float) * words);
   putBytes(out, v.graph.offsets.data(), sizeof(int) * v.graph.offsets.size());
   putBytes(out, v.graph.neighbours.data(), sizeof(int) * v.graph.neighbours.size());
-  put(out, fnv1a(out.data(), out.size()));
+  put(out, checksum(out.data(), out.size()));
   writeFileAtomically(path, [&](std::ostream& o) { o.write(out.data(), static_cast<std::streamsize>(out.size())); });
 }
 
 Vocabulary loadVocabulary(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw IoError("cannot open " + path);
-  const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string data(static_cast<std::size_t>(in.tellg()), '\0');
+  in.seekg(0);
+  if (!in.read(data.data(), static_cast<std::streamsize>(data.size()))) throw IoError("cannot read " + path);
   Cursor c(data, path);
   char magic[8];
   c.read(magic, sizeof magic, "header");
@@ -94,7 +100,7 @@ Vocabulary loadVocabulary(const std::string& path) {
                                   " dimensions, " + std::to_string(edges) + " edges) disagree with the file's " +
                                   std::to_string(data.size()) + " bytes (truncated or corrupted)");
   }
-  if (fnv1a(data.data(), data.size() - 8) != [&] {
+  if (checksum(data.data(), data.size() - 8) != [&] {
         std::uint64_t stored;
         std::memcpy(&stored, data.data() + data.size() - 8, 8);
         return stored;

@@ -2,7 +2,7 @@
 //
 // Layout (little-endian): magic "STRATAVB", uint32 version (1), uint32 words, uint32 dimension, uint32 graph k,
 // uint64 graph edges; float32 words[words * dimension]; float32 idf[words]; int32 offsets[words + 1]; int32
-// neighbours[edges]; uint64 FNV-1a checksum of everything before it.
+// neighbours[edges]; uint64 checksum of everything before it (FNV-1a over 8-byte words, then the tail bytes).
 #pragma once
 
 #include <string>
