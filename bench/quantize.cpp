@@ -6,12 +6,13 @@
 // image held out), held-out descriptors labelled by exact search; GNNS over a grid, exact search as batched
 // matrix products, and SGNNS on the dlib video sequence (each feature seeded with the word of its match in the
 // previous frame).
-//   quantize [--data DIR] [--k K] [--repeat N] [--part a|b|d|all] [--words N] [--iterations N]
+//   quantize [--data DIR] [--k K] [--repeat N] [--part a|b|d|all] [--words N] [--iterations N] [--plots DIR]
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <map>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -19,6 +20,7 @@
 
 #include "strata/core/errors.h"
 #include "ann_peers.h"
+#include "plot.h"
 #include "strata/place/batched_search.h"
 #include "strata/place/image_features.h"
 #include "strata/place/quantizer.h"
@@ -38,6 +40,7 @@ struct Arguments {
   std::string part = "all";
   int words = 10000;
   int iterations = 5;
+  std::string plots = ".";
 };
 
 Arguments parseArguments(int argc, char** argv) {
@@ -55,7 +58,8 @@ Arguments parseArguments(int argc, char** argv) {
     else if (arg == "--part") a.part = value();
     else if (arg == "--words") a.words = std::stoi(value());
     else if (arg == "--iterations") a.iterations = std::stoi(value());
-    else throw InvalidArgument("unknown argument " + arg + " (expected --data, --k, --repeat, --part, --words, --iterations)");
+    else if (arg == "--plots") a.plots = value();
+    else throw InvalidArgument("unknown argument " + arg + " (expected --data, --k, --repeat, --part, --words, --iterations, --plots)");
   }
   return a;
 }
@@ -331,39 +335,54 @@ void partB(const Arguments& args) {
   std::printf(kHeader, "method", "accuracy", "dist/query", "fewer x", "queries/s");
   std::printf(kRow, "linear scan", base.accuracy, base.computations, 1.0, base.queries_per_second);
   std::printf(kRow, "exact, batched GEMM", 1.0, base.computations, 1.0, queries.rows() / batched_seconds);
-  for (int pool : {4, 8, 16, 32}) {
-    for (int restarts : {1, 2}) {
+  // Every row also becomes a point of the two plots (accuracy against distance computations, and against speed).
+  std::map<std::string, bench::Series> by_computations, by_speed;
+  std::vector<std::string> order;
+  auto report = [&](const std::string& series, const std::string& row, const Measured& m) {
+    std::printf(kRow, row.c_str(), m.accuracy, m.computations, base.computations / m.computations, m.queries_per_second);
+    if (!by_computations.count(series)) order.push_back(series);
+    by_computations[series].name = by_speed[series].name = series;
+    by_computations[series].points.emplace_back(m.computations, m.accuracy);
+    by_speed[series].points.emplace_back(m.queries_per_second, m.accuracy);
+  };
+  by_speed["exact, batched GEMM"] = {"exact, batched GEMM", {{queries.rows() / batched_seconds, 1.0}}};
+  for (int restarts : {1, 2}) {
+    for (int pool : {4, 8, 16, 32}) {
       GnnsOptions g;
       g.restarts = restarts;
       g.expansions = 2 * args.k;
       g.steps = 1000;
       g.pool = pool;
       const GnnsQuantizer gnns(vocabulary.words, vocabulary.graph, g);
-      const Measured m = measure(gnns, queries, truth, args.repeat);
-      char name[64];
-      std::snprintf(name, sizeof name, "GNNS R=%d K=%d", restarts, pool);
-      std::printf(kRow, name, m.accuracy, m.computations, base.computations / m.computations, m.queries_per_second);
+      report("GNNS R=" + std::to_string(restarts), "GNNS R=" + std::to_string(restarts) + " K=" + std::to_string(pool),
+             measure(gnns, queries, truth, args.repeat));
     }
   }
   // The peers, on the same words and queries (FLANN counts checks, a lower bound of its distance computations).
   for (int checks : {32, 64, 128, 256, 512, 1024, 2048}) {
-    char name[64];
-    std::snprintf(name, sizeof name, "FLANN k-means tree c=%d", checks);
-    const Measured m = measure(*bench::flannKMeansTree(vocabulary.words, checks), queries, truth, args.repeat);
-    std::printf(kRow, name, m.accuracy, m.computations, base.computations / m.computations, m.queries_per_second);
+    report("FLANN k-means tree", "FLANN k-means tree c=" + std::to_string(checks),
+           measure(*bench::flannKMeansTree(vocabulary.words, checks), queries, truth, args.repeat));
   }
   for (int checks : {64, 256, 1024, 4096}) {
-    char name[64];
-    std::snprintf(name, sizeof name, "FLANN 4 kd-trees c=%d", checks);
-    const Measured m = measure(*bench::flannKdTrees(vocabulary.words, checks), queries, truth, args.repeat);
-    std::printf(kRow, name, m.accuracy, m.computations, base.computations / m.computations, m.queries_per_second);
+    report("FLANN 4 kd-trees", "FLANN 4 kd-trees c=" + std::to_string(checks),
+           measure(*bench::flannKdTrees(vocabulary.words, checks), queries, truth, args.repeat));
   }
   for (int ef : {10, 20, 40, 80, 160}) {
-    char name[64];
-    std::snprintf(name, sizeof name, "hnswlib HNSW ef=%d", ef);
-    const Measured m = measure(*bench::hnsw(vocabulary.words, ef), queries, truth, args.repeat);
-    std::printf(kRow, name, m.accuracy, m.computations, base.computations / m.computations, m.queries_per_second);
+    report("hnswlib HNSW", "hnswlib HNSW ef=" + std::to_string(ef),
+           measure(*bench::hnsw(vocabulary.words, ef), queries, truth, args.repeat));
   }
+  std::vector<bench::Series> computations, speed{by_speed["exact, batched GEMM"]};
+  for (const std::string& name : order) {
+    computations.push_back(by_computations[name]);
+    speed.push_back(by_speed[name]);
+  }
+  const std::string title = std::to_string(vocabulary.words.rows()) + " words of real SIFT, held-out descriptors";
+  bench::writeLogXPlot(args.plots + "/quantize_accuracy_vs_distances.png", title, "distance computations per query",
+                       "1-NN accuracy", computations, 0.7, 1.0);
+  bench::writeLogXPlot(args.plots + "/quantize_accuracy_vs_speed.png", title, "queries per second (one thread)",
+                       "1-NN accuracy", speed, 0.7, 1.0);
+  std::printf("plots: %s/quantize_accuracy_vs_distances.png, %s/quantize_accuracy_vs_speed.png\n", args.plots.c_str(),
+              args.plots.c_str());
   partC(args, vocabulary, features, images);
 }
 

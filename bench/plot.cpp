@@ -1,0 +1,95 @@
+#include "plot.h"
+
+#include <cairo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "strata/core/errors.h"
+
+namespace strata::bench {
+
+void writeLogXPlot(const std::string& path, const std::string& title, const std::string& x_label,
+                   const std::string& y_label, const std::vector<Series>& series, double y_min, double y_max) {
+  constexpr int W = 900, H = 600, L = 80, R = 220, T = 50, B = 60;
+  double x_lo = 1e300, x_hi = 0;
+  for (const Series& s : series) {
+    for (const auto& [x, y] : s.points) {
+      x_lo = std::min(x_lo, x);
+      x_hi = std::max(x_hi, x);
+    }
+  }
+  x_lo = std::pow(10, std::floor(std::log10(x_lo)));
+  x_hi = std::pow(10, std::ceil(std::log10(x_hi)));
+  auto px = [&](double x) { return L + (std::log10(x) - std::log10(x_lo)) / (std::log10(x_hi) - std::log10(x_lo)) * (W - L - R); };
+  auto py = [&](double y) { return T + (y_max - std::clamp(y, y_min, y_max)) / (y_max - y_min) * (H - T - B); };
+  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, W, H);
+  cairo_t* cr = cairo_create(surface);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, 12);
+  // Grid: decades on x, tenths on y.
+  cairo_set_line_width(cr, 1);
+  for (double x = x_lo; x <= x_hi * 1.0001; x *= 10) {
+    cairo_set_source_rgb(cr, 0.85, 0.85, 0.85);
+    cairo_move_to(cr, px(x), T);
+    cairo_line_to(cr, px(x), H - B);
+    cairo_stroke(cr);
+    char label[32];
+    std::snprintf(label, sizeof label, "%g", x);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_move_to(cr, px(x) - 10, H - B + 18);
+    cairo_show_text(cr, label);
+  }
+  for (int i = 0; i <= 10; ++i) {
+    const double y = y_min + (y_max - y_min) * i / 10;
+    cairo_set_source_rgb(cr, 0.85, 0.85, 0.85);
+    cairo_move_to(cr, L, py(y));
+    cairo_line_to(cr, W - R, py(y));
+    cairo_stroke(cr);
+    char label[32];
+    std::snprintf(label, sizeof label, "%.3g", y);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_move_to(cr, L - 45, py(y) + 4);
+    cairo_show_text(cr, label);
+  }
+  const double colours[][3] = {{0.85, 0.1, 0.1}, {0.1, 0.3, 0.9}, {0.1, 0.6, 0.2}, {0.6, 0.3, 0.7}, {0.9, 0.5, 0.1}, {0.3, 0.3, 0.3}};
+  for (std::size_t s = 0; s < series.size(); ++s) {
+    const double* c = colours[s % 6];
+    cairo_set_source_rgb(cr, c[0], c[1], c[2]);
+    cairo_set_line_width(cr, 2);
+    std::vector<std::pair<double, double>> points = series[s].points;
+    std::sort(points.begin(), points.end());
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (i == 0) cairo_move_to(cr, px(points[i].first), py(points[i].second));
+      else cairo_line_to(cr, px(points[i].first), py(points[i].second));
+    }
+    cairo_stroke(cr);
+    for (const auto& [x, y] : points) {
+      cairo_arc(cr, px(x), py(y), 3, 0, 2 * M_PI);
+      cairo_fill(cr);
+    }
+    cairo_rectangle(cr, W - R + 15, T + 20 * s, 14, 10);
+    cairo_fill(cr);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_move_to(cr, W - R + 35, T + 20 * s + 10);
+    cairo_show_text(cr, series[s].name.c_str());
+  }
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_set_font_size(cr, 15);
+  cairo_move_to(cr, L, 30);
+  cairo_show_text(cr, title.c_str());
+  cairo_set_font_size(cr, 12);
+  cairo_move_to(cr, (L + W - R) / 2.0 - 60, H - 15);
+  cairo_show_text(cr, x_label.c_str());
+  cairo_move_to(cr, 10, T - 10);
+  cairo_show_text(cr, y_label.c_str());
+  cairo_destroy(cr);
+  const cairo_status_t status = cairo_surface_write_to_png(surface, path.c_str());
+  cairo_surface_destroy(surface);
+  if (status != CAIRO_STATUS_SUCCESS) throw IoError(path + ": cannot write PNG: " + cairo_status_to_string(status));
+}
+
+}  // namespace strata::bench

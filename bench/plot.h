@@ -1,0 +1,19 @@
+// A small line plot (PNG through cairo) for benchmarks: several named series of (x, y) points, x on a log scale.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace strata::bench {
+
+struct Series {
+  std::string name;
+  std::vector<std::pair<double, double>> points;  // (x > 0, y)
+};
+
+// Throws IoError when the PNG cannot be written.
+void writeLogXPlot(const std::string& path, const std::string& title, const std::string& x_label,
+                   const std::string& y_label, const std::vector<Series>& series, double y_min, double y_max);
+
+}  // namespace strata::bench
