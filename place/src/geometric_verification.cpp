@@ -28,9 +28,9 @@ Verification verifyPair(const ImageFeatures& a, const ImageFeatures& b, const Ve
   cv::Mat R, t;
   v.inliers = cv::recoverPose(E, pa, pb, K, R, t, mask);
   v.accepted = v.inliers >= o.min_inliers;
+  // OpenCV's (R, t) map a's camera coordinates to b's; b's pose in a's frame is the inverse.
   for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) v.R_ab(r, c) = R.at<double>(c, r);  // OpenCV gives b <- a; we report a <- b
-    v.t_ab[r] = 0;
+    for (int c = 0; c < 3; ++c) v.R_ab(r, c) = R.at<double>(c, r);
   }
   const Vector3 t_ba(t.at<double>(0), t.at<double>(1), t.at<double>(2));
   v.t_ab = -(v.R_ab * t_ba);
