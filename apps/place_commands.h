@@ -31,8 +31,4 @@ void addPlaceCommands(CLI::App& app, VocabArguments& vocab, LoopsArguments& loop
 int runVocabTrain(const VocabArguments& args);
 int runLoops(const LoopsArguments& args);
 
-// Image files of a folder (png, jpg, jpeg, pgm, ppm, bmp) in natural name order: digit runs compare as numbers, so
-// image2 comes before image10. Throws IoError when the folder cannot be read.
-std::vector<std::string> imagesInNaturalOrder(const std::string& folder);
-
 }  // namespace strata::cli

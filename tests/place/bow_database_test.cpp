@@ -55,3 +55,34 @@ TEST(BowDatabase, RanksByScoreAndLeavesOutRecentImages) {
 }
 
 }  // namespace strata
+
+#include <filesystem>
+#include <fstream>
+
+#include "strata/place/image_folder.h"
+
+namespace strata {
+
+TEST(ImageFolder, NaturalNameOrder) {
+  EXPECT_TRUE(naturalLess("image2.png", "image10.png"));
+  EXPECT_FALSE(naturalLess("image10.png", "image2.png"));
+  EXPECT_TRUE(naturalLess("frame_000101.jpg", "frame_000102.jpg"));
+  EXPECT_TRUE(naturalLess("a9", "b1"));
+  EXPECT_FALSE(naturalLess("x007", "x7"));  // the same number: neither is less
+  EXPECT_FALSE(naturalLess("x7", "x007"));
+  EXPECT_TRUE(naturalLess("1.png", "10.png"));
+  EXPECT_TRUE(naturalLess("img", "img1"));
+}
+
+TEST(ImageFolder, ListsImagesOnlyInNaturalOrder) {
+  const auto dir = std::filesystem::temp_directory_path() / "strata_image_folder_test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  for (const char* name : {"10.png", "2.PNG", "1.jpg", "notes.txt", "3.pgm"}) std::ofstream(dir / name) << "x";
+  std::vector<std::string> names;
+  for (const std::string& path : imagesInNaturalOrder(dir.string())) names.push_back(std::filesystem::path(path).filename().string());
+  EXPECT_EQ(names, (std::vector<std::string>{"1.jpg", "2.PNG", "3.pgm", "10.png"}));
+  EXPECT_THROW(imagesInNaturalOrder((dir / "missing").string()), IoError);
+}
+
+}  // namespace strata
