@@ -165,6 +165,14 @@ void Mapper::dropRoom(std::size_t index) {
 
 void Mapper::placeInRooms() {
   for (const MapPlane& p : planes()) scene_.setLabel(p.key, toString(p.kind));
+  // The optimization moved the walls: a room whose walls no longer cut out a polygon is dropped, not queried.
+  for (std::size_t r = rooms_.size(); r-- > 0;) {
+    try {
+      scene_.footprint(rooms_[r].key);
+    } catch (const InvalidArgument&) {
+      dropRoom(r);
+    }
+  }
   std::vector<Vector3> positions;
   for (std::size_t k = 0; k < keyframes_; ++k) positions.push_back(pose(k).translation());
   // A room in which the robot climbed (over half the floor separation, on the stairs next to its floor) is a
