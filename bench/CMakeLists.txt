@@ -37,3 +37,7 @@ if(STRATA_BUILD_TESTS)
                                           --plots ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(bench.quantize_smoke PROPERTIES LABELS data SKIP_RETURN_CODE 77)
 endif()
+
+add_executable(sim_loops sim_loops.cpp)
+target_link_libraries(sim_loops PRIVATE strata::place strata::sim)
+strata_warnings(sim_loops)
