@@ -4,12 +4,14 @@
 // sequence it is tested on. Verification is the image-only one (essential matrix at the simulated focal length);
 // the metric pose from PnP for the mapper's loop factors is not built yet.
 //   sim_loops [--scene NAME] [--seed S] [--words N] [--exclude-recent N]
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <string>
 
 #include "strata/core/errors.h"
 #include "strata/place/loop_detector.h"
+#include "strata/place/metric_verification.h"
 #include "strata/sim/metrics.h"
 #include "strata/sim/simulator.h"
 
@@ -78,16 +80,45 @@ int main(int argc, char** argv) {
     options.covisible_tracks = 1000000;
     options.verification.focal = data.info.camera.fx;
     LoopDetector detector(vocabulary, options);
-    std::vector<std::pair<int, int>> loops;
+    std::vector<std::pair<int, int>> loops, metric_loops;
+    std::vector<double> translation_errors, rotation_errors;
+    const std::vector<ImageFeatures> frames = framesOf(data);
+    const PinholeCamera camera{data.info.camera.fx, data.info.camera.fy, data.info.camera.cx, data.info.camera.cy};
+    auto cameraPose = [&](const std::vector<SE3>& poses, int k) { return poses[k] * data.info.T_body_camera; };
     start = std::chrono::steady_clock::now();
-    for (const ImageFeatures& frame : framesOf(data)) {
-      const auto loop = detector.addFrame(frame);
-      if (loop) loops.emplace_back(loop->match, loop->query);
+    for (std::size_t k = 0; k < frames.size(); ++k) {
+      const auto loop = detector.addFrame(frames[k]);
+      if (!loop) continue;
+      loops.emplace_back(loop->match, loop->query);
+      // Metric check: the candidate's points from it and its successor, placed by the dead-reckoned odometry
+      // between them (locally accurate), then PnP for the query.
+      const int j = loop->match;
+      const SE3 T_jn = cameraPose(data.odometry, j).inverse() * cameraPose(data.odometry, j + 1);
+      const auto metric = verifyMetric(frames[j], frames[j + 1], T_jn, frames[k], camera);
+      if (!metric) continue;
+      metric_loops.emplace_back(j, loop->query);
+      const SE3 truth = cameraPose(data.truth->poses, j).inverse() * cameraPose(data.truth->poses, loop->query);
+      const SE3 error = truth.inverse() * metric->T_candidate_query;
+      translation_errors.push_back(error.translation().norm());
+      rotation_errors.push_back(error.rotation().log().norm() * 180 / M_PI);
     }
     const sim::LoopScore s = sim::scoreLoops(loops, data.truth->revisits);
-    std::printf("%zu keyframes in %.1f s: %zu loops, %zu correct; precision %.3f, recall %.3f (%zu of %zu queries with a revisit)\n",
-                data.odometry.size(), since(start), s.detected, s.correct, s.precision, s.recall, s.queries_found,
-                s.queries_with_revisit);
+    std::printf("%zu keyframes in %.1f s\n", data.odometry.size(), since(start));
+    std::printf("  BoW + essential matrix: %zu loops, %zu correct; precision %.3f, recall %.3f (%zu of %zu queries)\n",
+                s.detected, s.correct, s.precision, s.recall, s.queries_found, s.queries_with_revisit);
+    const sim::LoopScore m = sim::scoreLoops(metric_loops, data.truth->revisits);
+    std::printf("  + PnP on triangulated points: %zu loops, %zu correct; precision %.3f, recall %.3f (%zu of %zu queries)\n",
+                m.detected, m.correct, m.precision, m.recall, m.queries_found, m.queries_with_revisit);
+    if (!translation_errors.empty()) {
+      auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return v[v.size() / 2];
+      };
+      std::size_t within = 0;
+      for (std::size_t i = 0; i < translation_errors.size(); ++i) within += translation_errors[i] <= 0.05 && rotation_errors[i] <= 1.0;
+      std::printf("  PnP pose error: median %.3f m, %.2f deg; within 5 cm and 1 deg: %zu of %zu\n", median(translation_errors),
+                  median(rotation_errors), within, translation_errors.size());
+    }
     return 0;
   } catch (const strata::Error& e) {
     std::fprintf(stderr, "sim_loops: %s\n", e.what());

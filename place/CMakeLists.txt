@@ -8,6 +8,7 @@ strata_add_library(place SOURCES
   src/bow_database.cpp
   src/geometric_verification.cpp
   src/loop_detector.cpp
+  src/metric_verification.cpp
   src/image_folder.cpp
   src/image_features.cpp)
 # OpenCV (SIFT, later RANSAC for geometric verification) only in the .cpp files.
