@@ -3,7 +3,7 @@
 // The vocabulary is trained on another seed of the same scene (other descriptors, other route), never on the
 // sequence it is tested on. Verification is the image-only one (essential matrix at the simulated focal length);
 // the metric pose from PnP for the mapper's loop factors is not built yet.
-//   sim_loops [--scene NAME] [--seed S] [--words N] [--exclude-recent N]
+//   sim_loops [--scene NAME] [--seed S] [--words N] [--exclude-recent N] [--min-inliers N]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
   try {
     std::string scene = "office";
     std::uint64_t seed = 0;
-    int words = 5000, exclude_recent = 50;
+    int words = 5000, exclude_recent = 50, min_inliers = 30;
     for (int i = 1; i < argc; ++i) {
       const std::string arg = argv[i];
       if (i + 1 >= argc) throw InvalidArgument(arg + " needs a value");
@@ -55,6 +55,7 @@ int main(int argc, char** argv) {
       else if (arg == "--seed") seed = std::stoull(value);
       else if (arg == "--words") words = std::stoi(value);
       else if (arg == "--exclude-recent") exclude_recent = std::stoi(value);
+      else if (arg == "--min-inliers") min_inliers = std::stoi(value);
       else throw InvalidArgument("unknown argument " + arg);
     }
     sim::SceneDescription test = sim::sceneByNameOrPath(scene), training = test;
@@ -82,6 +83,7 @@ int main(int argc, char** argv) {
     LoopDetector detector(vocabulary, options);
     std::vector<std::pair<int, int>> loops, metric_loops;
     std::vector<double> translation_errors, rotation_errors;
+    std::size_t not_revisits = 0, accurate_not_revisits = 0;  // verified loops the ground truth does not list
     const std::vector<ImageFeatures> frames = framesOf(data);
     const PinholeCamera camera{data.info.camera.fx, data.info.camera.fy, data.info.camera.cx, data.info.camera.cy};
     auto cameraPose = [&](const std::vector<SE3>& poses, int k) { return poses[k] * data.info.T_body_camera; };
@@ -94,13 +96,20 @@ int main(int argc, char** argv) {
       // between them (locally accurate), then PnP for the query.
       const int j = loop->match;
       const SE3 T_jn = cameraPose(data.odometry, j).inverse() * cameraPose(data.odometry, j + 1);
-      const auto metric = verifyMetric(frames[j], frames[j + 1], T_jn, frames[k], camera);
+      MetricVerificationOptions metric_options;
+      metric_options.min_points = metric_options.min_inliers = min_inliers;
+      const auto metric = verifyMetric(frames[j], frames[j + 1], T_jn, frames[k], camera, metric_options);
       if (!metric) continue;
       metric_loops.emplace_back(j, loop->query);
       const SE3 truth = cameraPose(data.truth->poses, j).inverse() * cameraPose(data.truth->poses, loop->query);
       const SE3 error = truth.inverse() * metric->T_candidate_query;
       translation_errors.push_back(error.translation().norm());
       rotation_errors.push_back(error.rotation().log().norm() * 180 / M_PI);
+      const bool revisit = sim::scoreLoops({{j, loop->query}}, data.truth->revisits).correct == 1;
+      if (!revisit) {
+        ++not_revisits;
+        accurate_not_revisits += translation_errors.back() <= 0.1 && rotation_errors.back() <= 1.0;
+      }
     }
     const sim::LoopScore s = sim::scoreLoops(loops, data.truth->revisits);
     std::printf("%zu keyframes in %.1f s\n", data.odometry.size(), since(start));
@@ -118,6 +127,8 @@ int main(int argc, char** argv) {
       for (std::size_t i = 0; i < translation_errors.size(); ++i) within += translation_errors[i] <= 0.05 && rotation_errors[i] <= 1.0;
       std::printf("  PnP pose error: median %.3f m, %.2f deg; within 5 cm and 1 deg: %zu of %zu\n", median(translation_errors),
                   median(rotation_errors), within, translation_errors.size());
+      std::printf("  verified loops the ground truth does not list as revisits: %zu, of which %zu have a pose within 10 cm "
+                  "and 1 deg (real re-observations its rule leaves out)\n", not_revisits, accurate_not_revisits);
     }
     return 0;
   } catch (const strata::Error& e) {
