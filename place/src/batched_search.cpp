@@ -72,4 +72,13 @@ std::vector<int> matchByRatio(const Descriptors& queries, const Descriptors& tra
   return out;
 }
 
+std::vector<std::pair<int, int>> mutualMatches(const Descriptors& a, const Descriptors& b, float ratio) {
+  const std::vector<int> ab = matchByRatio(a, b, ratio), ba = matchByRatio(b, a, ratio);
+  std::vector<std::pair<int, int>> out;
+  for (std::size_t i = 0; i < ab.size(); ++i) {
+    if (ab[i] >= 0 && ba[ab[i]] == static_cast<int>(i)) out.emplace_back(static_cast<int>(i), ab[i]);
+  }
+  return out;
+}
+
 }  // namespace strata

@@ -8,15 +8,10 @@ namespace strata {
 
 Verification verifyPair(const ImageFeatures& a, const ImageFeatures& b, const VerificationOptions& o) {
   Verification v;
-  if (a.descriptors.rows() < 2 || b.descriptors.rows() < 2) return v;
-  // Mutual ratio-test matches: a -> b and back.
-  const std::vector<int> ab = matchByRatio(a.descriptors, b.descriptors, o.ratio);
-  const std::vector<int> ba = matchByRatio(b.descriptors, a.descriptors, o.ratio);
   std::vector<cv::Point2f> pa, pb;
-  for (std::size_t i = 0; i < ab.size(); ++i) {
-    if (ab[i] < 0 || ba[ab[i]] != static_cast<int>(i)) continue;
+  for (const auto& [i, j] : mutualMatches(a.descriptors, b.descriptors, o.ratio)) {
     pa.emplace_back(static_cast<float>(a.keypoints[i].x()), static_cast<float>(a.keypoints[i].y()));
-    pb.emplace_back(static_cast<float>(b.keypoints[ab[i]].x()), static_cast<float>(b.keypoints[ab[i]].y()));
+    pb.emplace_back(static_cast<float>(b.keypoints[j].x()), static_cast<float>(b.keypoints[j].y()));
   }
   v.matches = static_cast<int>(pa.size());
   if (v.matches < o.min_matches) return v;

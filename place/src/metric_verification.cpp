@@ -7,18 +7,6 @@
 namespace strata {
 namespace {
 
-// Mutual ratio-test matches between two frames, as (index in a, index in b).
-std::vector<std::pair<int, int>> mutualMatches(const ImageFeatures& a, const ImageFeatures& b, float ratio) {
-  std::vector<std::pair<int, int>> out;
-  if (a.descriptors.rows() < 2 || b.descriptors.rows() < 2) return out;
-  const std::vector<int> ab = matchByRatio(a.descriptors, b.descriptors, ratio);
-  const std::vector<int> ba = matchByRatio(b.descriptors, a.descriptors, ratio);
-  for (std::size_t i = 0; i < ab.size(); ++i) {
-    if (ab[i] >= 0 && ba[ab[i]] == static_cast<int>(i)) out.emplace_back(static_cast<int>(i), ab[i]);
-  }
-  return out;
-}
-
 Vector2 project(const PinholeCamera& c, const Vector3& p) { return {c.fx * p.x() / p.z() + c.cx, c.fy * p.y() / p.z() + c.cy}; }
 
 Vector3 ray(const PinholeCamera& c, const Vector2& u) { return Vector3((u.x() - c.cx) / c.fx, (u.y() - c.cy) / c.fy, 1.0); }
@@ -43,7 +31,7 @@ std::optional<MetricVerification> verifyMetric(const ImageFeatures& candidate, c
   // Points of the candidate frame, triangulated with its successor.
   std::vector<std::optional<Vector3>> points(candidate.keypoints.size());
   const SE3 T_nc = T_cn.inverse();
-  for (const auto& [i, j] : mutualMatches(candidate, next, o.ratio)) {
+  for (const auto& [i, j] : mutualMatches(candidate.descriptors, next.descriptors, o.ratio)) {
     const auto p = triangulate(ray(camera, candidate.keypoints[i]), T_cn.rotation() * ray(camera, next.keypoints[j]),
                                T_cn.translation());
     if (!p || p->z() <= 0.1 || p->z() > o.max_depth) continue;
@@ -57,7 +45,7 @@ std::optional<MetricVerification> verifyMetric(const ImageFeatures& candidate, c
   }
   std::vector<cv::Point3f> object;
   std::vector<cv::Point2f> image;
-  for (const auto& [q, c] : mutualMatches(query, candidate, o.ratio)) {
+  for (const auto& [q, c] : mutualMatches(query.descriptors, candidate.descriptors, o.ratio)) {
     if (!points[c]) continue;
     object.emplace_back(static_cast<float>(points[c]->x()), static_cast<float>(points[c]->y()), static_cast<float>(points[c]->z()));
     image.emplace_back(static_cast<float>(query.keypoints[q].x()), static_cast<float>(query.keypoints[q].y()));

@@ -3,6 +3,7 @@
 // assignment step of k-means.
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include "strata/place/descriptors.h"
@@ -21,5 +22,8 @@ BatchedNearest nearestWordsBatched(const Descriptors& queries, const Descriptors
 // index of its nearest train row when that is nearer than `ratio` times the second nearest (in distance, not
 // squared), else -1.
 std::vector<int> matchByRatio(const Descriptors& queries, const Descriptors& train, float ratio = 0.8f);
+
+// Matches that pass the ratio test both ways and agree, as (row in a, row in b).
+std::vector<std::pair<int, int>> mutualMatches(const Descriptors& a, const Descriptors& b, float ratio = 0.8f);
 
 }  // namespace strata
