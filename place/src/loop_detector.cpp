@@ -10,11 +10,8 @@ namespace strata {
 LoopDetector::LoopDetector(const Vocabulary& vocabulary, LoopDetectorOptions options)
     : vocabulary_(vocabulary), options_(options), quantizer_(vocabulary.words, vocabulary.graph, options.quantizer) {}
 
-std::vector<int> LoopDetector::quantize(const ImageFeatures& frame) {
+std::vector<int> LoopDetector::quantize(const ImageFeatures& frame, const std::vector<int>& match) {
   const Descriptors& d = frame.descriptors;
-  match_.assign(d.rows(), -1);
-  if (!frames_.empty()) match_ = matchByRatio(d, frames_.back().descriptors, options_.verification.ratio);
-  const std::vector<int>& match = match_;
   std::vector<int> words(d.rows());
   for (Eigen::Index i = 0; i < d.rows(); ++i) {
     QuantizeHint hint{match[i] >= 0 ? previous_words_[match[i]] : -1, static_cast<std::uint64_t>(frames_.size() * 100003 + i)};
@@ -34,14 +31,18 @@ int LoopDetector::firstCovisible(const std::vector<int>& origins) const {
 }
 
 std::optional<LoopClosure> LoopDetector::addFrame(const ImageFeatures& frame) {
-  const std::vector<int> words = quantize(frame);
+  // Each feature's match in the previous frame: its SGNNS seed and its track.
+  const std::vector<int> match = frames_.empty() ? std::vector<int>(frame.descriptors.rows(), -1)
+                                                 : matchByRatio(frame.descriptors, frames_.back().descriptors,
+                                                                options_.verification.ratio);
+  const std::vector<int> words = quantize(frame, match);
   const BowVector v = bowVector(words, vocabulary_.idf);
   const int id = static_cast<int>(database_.size());
   std::vector<int> origins(words.size(), id);
   for (std::size_t i = 0; i < words.size(); ++i) {
-    if (match_[i] >= 0) origins[i] = previous_origins_[match_[i]];
+    if (match[i] >= 0) origins[i] = previous_origins_[match[i]];
   }
-  const long matched = std::count_if(match_.begin(), match_.end(), [](int m) { return m >= 0; });
+  const long matched = std::count_if(match.begin(), match.end(), [](int m) { return m >= 0; });
   const double smaller = frames_.empty() ? 0.0 : static_cast<double>(std::min(frame.descriptors.rows(), frames_.back().descriptors.rows()));
   if (frames_.empty() || smaller == 0 || matched < options_.continuity * smaller) sweep_start_ = id;
   const int before = std::min({id - std::max(1, options_.exclude_recent), firstCovisible(origins), sweep_start_});

@@ -54,7 +54,8 @@ class LoopDetector {
   long distanceComputations() const { return distance_computations_; }
 
  private:
-  std::vector<int> quantize(const ImageFeatures& frame);
+  // The frame's words; `match` (per feature, its match in the previous frame or -1) seeds SGNNS.
+  std::vector<int> quantize(const ImageFeatures& frame, const std::vector<int>& match);
   // The first frame still covisible with the frame just quantized (tracks that started there or later).
   int firstCovisible(const std::vector<int>& origins) const;
 
@@ -65,7 +66,6 @@ class LoopDetector {
   std::vector<ImageFeatures> frames_;
   std::vector<int> previous_words_;
   std::vector<int> previous_origins_;  // per feature of the previous frame: the frame its track started in
-  std::vector<int> match_;             // per feature of the current frame: its match in the previous one, or -1
   int sweep_start_ = 0;                // the first frame of the current continuous sweep
   std::optional<LoopClosure> pending_;  // the last frame's verified loop, for consistency
   int agreeing_ = 0;
