@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "strata/core/errors.h"
+#include "strata/core/random.h"
 
 namespace strata {
 
@@ -67,13 +68,11 @@ KnnGraph buildKnnGraphApproximate(const Descriptors& points, int k, std::uint64_
   if (k <= 0 || k >= n) throw InvalidArgument("k-NN graph: k must be in 1.." + std::to_string(n - 1) + ", got " + std::to_string(k));
   auto distance = [&](int a, int b) { return squaredDistance(points.row(a).data(), points.row(b).data(), dim); };
   std::vector<NeighbourList> lists(n);
-  std::uint64_t state = seed;
-  auto next = [&] {  // SplitMix64
+  std::uint64_t state = seed;  // successive SplitMix64 words
+  auto next = [&] {
+    const std::uint64_t word = splitMix64(state);
     state += 0x9e3779b97f4a7c15ULL;
-    std::uint64_t x = state;
-    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-    return x ^ (x >> 31);
+    return word;
   };
   for (int i = 0; i < n; ++i) {
     while (static_cast<int>(lists[i].items.size()) < k) {

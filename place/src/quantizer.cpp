@@ -6,17 +6,10 @@
 #include <vector>
 
 #include "strata/core/errors.h"
+#include "strata/core/random.h"
 
 namespace strata {
 namespace {
-
-// SplitMix64: a stateless, well-mixed random word per (seed, restart).
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
 
 // Distances already computed for the current query (so revisits cost nothing), per thread.
 struct Visited {
@@ -98,7 +91,7 @@ Quantized GnnsQuantizer::quantize(const float* descriptor, const QuantizeHint& h
     if (pool.size() > pool_size) pool.pop_back();
   };
   for (int r = 0; r < restarts; ++r) {
-    const int start = seeded && r == 0 ? hint.start_word : static_cast<int>(mix(hint.seed * 1000003ULL + r) % n);
+    const int start = seeded && r == 0 ? hint.start_word : static_cast<int>(splitMix64(hint.seed * 1000003ULL + r) % n);
     pool.clear();
     offer(start, distanceTo(start));
     for (int t = 0; t < options_.steps; ++t) {

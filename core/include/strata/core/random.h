@@ -32,4 +32,14 @@ class Rng {
   double spare_ = 0;
 };
 
+// SplitMix64 (Steele, Lea and Flood 2014): a well-mixed 64-bit word from any 64-bit value, with no state. For
+// random choices that must follow from a key alone (a query's restart r), where seeding an engine per draw would
+// cost more than the draw.
+inline std::uint64_t splitMix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
 }  // namespace strata
