@@ -60,18 +60,14 @@ int runVocabTrain(const VocabArguments& args) {
   const bool tty = ::isatty(STDERR_FILENO);
   const auto start = std::chrono::steady_clock::now();
   std::vector<ImageFeatures> features;
-  Eigen::Index total = 0;
   for (std::size_t i = 0; i < images.size(); ++i) {
     features.push_back(extractSift(images[i], args.max_features));
-    total += features.back().descriptors.rows();
     if (tty) std::fprintf(stderr, "\r  features: image %zu/%zu", i + 1, images.size());
   }
-  Descriptors training(total, 128);
-  Eigen::Index at = 0;
-  for (const ImageFeatures& f : features) {
-    training.middleRows(at, f.descriptors.rows()) = f.descriptors;
-    at += f.descriptors.rows();
-  }
+  std::vector<const Descriptors*> parts;
+  for (const ImageFeatures& f : features) parts.push_back(&f.descriptors);
+  const Descriptors training = stackRows(parts);
+  const Eigen::Index total = training.rows();
   KMeansOptions o;
   o.words = args.words;
   o.iterations = args.iterations;

@@ -63,4 +63,19 @@ std::vector<std::vector<int>> readIvecs(const std::string& path) {
   return out;
 }
 
+Descriptors stackRows(const std::vector<const Descriptors*>& parts) {
+  Eigen::Index rows = 0, dimension = parts.empty() ? 0 : parts.front()->cols();
+  for (const Descriptors* p : parts) {
+    if (p->cols() != dimension) throw InvalidArgument("stackRows: descriptors of different dimensions");
+    rows += p->rows();
+  }
+  Descriptors out(rows, dimension);
+  Eigen::Index at = 0;
+  for (const Descriptors* p : parts) {
+    out.middleRows(at, p->rows()) = *p;
+    at += p->rows();
+  }
+  return out;
+}
+
 }  // namespace strata

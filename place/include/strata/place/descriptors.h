@@ -20,6 +20,10 @@ std::vector<std::vector<int>> readIvecs(const std::string& path);
 // Eight partial sums: without them the compiler may not reorder a float sum, so the loop stays scalar; with them it
 // runs in SIMD lanes (2.7x faster for 128 dimensions, measured). The order of the sum is fixed, so results are
 // deterministic.
+// The rows of several sets, one after the other (for training on many images); throws InvalidArgument when their
+// dimensions differ. No parts give an empty 0 x 0 set.
+Descriptors stackRows(const std::vector<const Descriptors*>& parts);
+
 inline float squaredDistance(const float* a, const float* b, int dimension) {
   float s[8] = {0, 0, 0, 0, 0, 0, 0, 0};
   int i = 0;
