@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_data.h"
 #include "ceres_autodiff_baseline.h"
 #include "pose_graph_manifest.h"
 #include "strata/core/errors.h"
@@ -27,11 +28,9 @@ namespace {
 
 using namespace strata;
 
-// Exit status for "data not found" outside CI, which ctest reports as skipped.
-constexpr int kSkipped = 77;
 
 struct Arguments {
-  std::string data = STRATA_DEFAULT_DATA_DIR;
+  std::string data = bench::dataDirectory();
   std::string only;
   int repeat = 3;
   int threads = 0;
@@ -39,7 +38,6 @@ struct Arguments {
 
 Arguments parseArguments(int argc, char** argv) {
   Arguments a;
-  if (const char* env = std::getenv("STRATA_DATA_DIR")) a.data = env;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     auto value = [&]() -> std::string {
@@ -128,12 +126,7 @@ int main(int argc, char** argv) {
   try {
     const Arguments args = parseArguments(argc, argv);
     const std::string manifest = args.data + "/posegraph/MANIFEST.tsv";
-    if (!std::ifstream(manifest)) {
-      const char* ci = std::getenv("CI");
-      std::fprintf(stderr, "pgo: %s not found; set --data or STRATA_DATA_DIR to the shared data folder\n",
-                   manifest.c_str());
-      return ci && std::string(ci) == "true" ? 1 : kSkipped;
-    }
+    if (!std::ifstream(manifest)) return bench::missingData("pgo", manifest);
     const auto datasets = testing::readPoseGraphManifest(manifest);
     const bool tty = ::isatty(STDERR_FILENO);
     std::printf("bench/pgo: Strata (chordal initialization) vs certified optima, and chi2 vs the Ceres-example "

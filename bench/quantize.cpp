@@ -20,6 +20,7 @@
 
 #include "strata/core/errors.h"
 #include "ann_peers.h"
+#include "bench_data.h"
 #include "plot.h"
 #include "strata/place/batched_search.h"
 #include "strata/place/image_features.h"
@@ -31,10 +32,8 @@ namespace {
 
 using namespace strata;
 
-constexpr int kSkipped = 77;  // data not found outside CI: ctest reports a skip
-
 struct Arguments {
-  std::string data = STRATA_DEFAULT_DATA_DIR;
+  std::string data = bench::dataDirectory();
   int k = 20;
   int repeat = 3;
   std::string part = "all";
@@ -45,7 +44,6 @@ struct Arguments {
 
 Arguments parseArguments(int argc, char** argv) {
   Arguments a;
-  if (const char* env = std::getenv("STRATA_DATA_DIR")) a.data = env;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     auto value = [&]() -> std::string {
@@ -181,19 +179,6 @@ std::vector<std::string> imagesUnder(const std::string& dir) {
   return out;
 }
 
-Descriptors stack(const std::vector<const Descriptors*>& parts) {
-  Eigen::Index rows = 0;
-  for (const Descriptors* p : parts) rows += p->rows();
-  Descriptors out(rows, 128);
-  Eigen::Index at = 0;
-  for (const Descriptors* p : parts) {
-    out.middleRows(at, p->rows()) = *p;
-    at += p->rows();
-  }
-  return out;
-}
-
-
 struct SequenceResult {
   double accuracy = 0, computations = 0, seconds = 0;
   std::size_t features = 0, seeded = 0;
@@ -309,7 +294,7 @@ void partB(const Arguments& args) {
   for (const std::string& image : images) features.push_back(extractSift(image, 1500));
   std::vector<const Descriptors*> training, held_out;
   for (std::size_t i = 0; i < features.size(); ++i) (i % 5 == 4 ? held_out : training).push_back(&features[i].descriptors);
-  const Descriptors train = stack(training), queries = stack(held_out);
+  const Descriptors train = stackRows(training), queries = stackRows(held_out);
   std::printf("\nbench/quantize (b): SIFT of %zu real images in %.1f s: %ld training and %ld held-out descriptors\n",
               images.size(), seconds(start), static_cast<long>(train.rows()), static_cast<long>(queries.rows()));
   KMeansOptions o;
@@ -423,11 +408,7 @@ int main(int argc, char** argv) {
   try {
     const Arguments args = parseArguments(argc, argv);
     const std::string dir = args.data + "/vision/descriptors/ann_sift10k/";
-    if (!std::ifstream(dir + "siftsmall_base.fvecs")) {
-      const char* ci = std::getenv("CI");
-      std::fprintf(stderr, "quantize: %s not found; set --data or STRATA_DATA_DIR to the shared data folder\n", dir.c_str());
-      return ci && std::string(ci) == "true" ? 1 : kSkipped;
-    }
+    if (!std::ifstream(dir + "siftsmall_base.fvecs")) return bench::missingData("quantize", dir);
     if (args.part == "a" || args.part == "all") partA(args, dir);
     if (args.part == "b" || args.part == "all") partB(args);
     if (args.part == "d" || args.part == "all") partD();
