@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "sim_mapping.h"
 #include "strata/core/errors.h"
 #include "strata/sim/metrics.h"
 #include "strata/sim/simulator.h"
@@ -23,15 +24,7 @@ MapperRun runSmall(MapperLayers layers) {
   MapperOptions options;
   options.layers = layers;
   Mapper mapper(options, d.odometry.front());
-  for (std::size_t k = 0; k < d.odometry.size(); ++k) {
-    KeyframeInput in;
-    if (k > 0) {
-      in.odometry = d.odometry[k - 1].between(d.odometry[k]);
-      in.odometry_information = Matrix6::Identity() * 1e3;
-    }
-    in.scan = d.scans[k].points;
-    mapper.addKeyframe(in);
-  }
+  testing::feedKeyframes(mapper, d);
   mapper.optimizeGlobal();
   MapperRun r;
   r.ate = sim::absoluteTrajectoryError(mapper.poses(), d.truth->poses).rmse;
@@ -84,13 +77,7 @@ TEST(Mapper, SameInputSameMap) {
   const sim::Dataset d = sim::simulate(sim::parseScene(sim::builtinSceneYaml("small"), "small")).dataset;
   auto run = [&] {
     Mapper mapper;
-    for (std::size_t k = 0; k < 60; ++k) {
-      KeyframeInput in;
-      if (k > 0) in.odometry = d.odometry[k - 1].between(d.odometry[k]);
-      in.odometry_information = Matrix6::Identity() * 1e3;
-      in.scan = d.scans[k].points;
-      mapper.addKeyframe(in);
-    }
+    testing::feedKeyframes(mapper, d, 60);
     return mapper.poses();
   };
   const auto a = run(), b = run();

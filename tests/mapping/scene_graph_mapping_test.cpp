@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "scene_graph_equality.h"
+#include "sim_mapping.h"
 #include "strata/io/scene_graph_json.h"
 #include "strata/mapping/mapper.h"
 #include "strata/sim/metrics.h"
@@ -20,16 +21,7 @@ Mapped mapScene(const std::string& name) {
   Mapped m{sim::simulate(sim::parseScene(sim::builtinSceneYaml(name), name)).dataset, nullptr};
   const sim::Dataset& d = m.dataset;
   m.mapper = std::make_unique<Mapper>(MapperOptions{}, d.odometry.front());
-  for (std::size_t k = 0; k < d.odometry.size(); ++k) {
-    KeyframeInput in;
-    if (k > 0) {
-      in.odometry = d.odometry[k - 1].between(d.odometry[k]);
-      in.odometry_information = Matrix6::Identity() * 1e3;
-    }
-    in.scan = d.scans[k].points;
-    in.T_body_lidar = d.info.T_body_lidar;
-    m.mapper->addKeyframe(in);
-  }
+  testing::feedKeyframes(*m.mapper, d);
   m.mapper->optimizeGlobal();
   return m;
 }
