@@ -4,7 +4,10 @@
 #include <chrono>
 #include <cmath>
 
+#include "strata/place/batched_search.h"
+#include "strata/place/bow_database.h"
 #include "strata/sim/metrics.h"
+#include "strata/sim/simulator.h"
 
 namespace strata::cli {
 namespace {
@@ -85,7 +88,72 @@ nlohmann::json floorScores(const MapperRun& run, const sim::GroundTruth& g) {
   return {{"floors_true", truth.size()}, {"floors_precision", s.precision}, {"floors_recall", s.recall}, {"floors_f1", s.f1}};
 }
 
+// A loop is correct when both keyframes see this many static landmarks in common: the same place, whatever
+// their distance and heading (the strict revisit rule's 15 shared landmarks decide which queries must be found).
+constexpr int kSamePlaceMinSharedPoints = 5;
+
+// The loops against the ground truth: which are re-observations, and how far their relative poses are off.
+nlohmann::json loopScores(const MapperRun& run, const sim::Dataset& d) {
+  std::vector<std::pair<int, int>> pairs;
+  std::vector<double> translation, rotation;
+  std::size_t within = 0;
+  for (const MapLoop& l : run.loops) {
+    pairs.emplace_back(l.match, l.query);
+    const SE3 error = d.truth->poses[l.match].between(d.truth->poses[l.query]).inverse() * l.T_match_query;
+    translation.push_back(error.translation().norm());
+    rotation.push_back(error.rotation().log().norm() * 180 / M_PI);
+    within += translation.back() <= 0.05 && rotation.back() <= 1.0;
+  }
+  const sim::LoopScore s = sim::scoreLoops(pairs, d.truth->revisits, sim::seeTheSamePlace(d, kSamePlaceMinSharedPoints));
+  auto largest = [](const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); };
+  return {{"loops_found", s.detected},
+          {"loops_true", s.queries_with_revisit},
+          {"loops_correct", s.correct},
+          {"loop_precision", s.precision},
+          {"loop_recall", s.recall},
+          {"loop_translation_error_median", percentile(translation, 0.5)},
+          {"loop_translation_error_max", largest(translation)},
+          {"loop_rotation_error_median", percentile(rotation, 0.5)},
+          {"loop_rotation_error_max", largest(rotation)},
+          {"loops_within_5cm_1deg", run.loops.empty() ? 1.0 : static_cast<double>(within) / static_cast<double>(run.loops.size())}};
+}
+
 }  // namespace
+
+std::vector<ImageFeatures> cameraFrames(const sim::Dataset& d) {
+  std::vector<ImageFeatures> frames(d.odometry.size());
+  std::vector<std::vector<const sim::FeatureObservation*>> by_frame(d.odometry.size());
+  for (const sim::FeatureObservation& f : d.features) {
+    if (f.keyframe < by_frame.size()) by_frame[f.keyframe].push_back(&f);
+  }
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    frames[k].width = d.info.camera.width;
+    frames[k].height = d.info.camera.height;
+    frames[k].descriptors.resize(static_cast<Eigen::Index>(by_frame[k].size()), sim::kDescriptorSize);
+    for (std::size_t i = 0; i < by_frame[k].size(); ++i) {
+      const sim::FeatureObservation& f = *by_frame[k][i];
+      frames[k].keypoints.emplace_back(f.u, f.v);
+      for (int j = 0; j < sim::kDescriptorSize; ++j) frames[k].descriptors(static_cast<Eigen::Index>(i), j) = f.descriptor[j];
+    }
+  }
+  return frames;
+}
+
+Vocabulary simulatedVocabulary(int words) {
+  sim::SceneDescription scene = sim::sceneByNameOrPath("office");
+  scene.seed = 1001;
+  const std::vector<ImageFeatures> frames = cameraFrames(sim::simulate(scene).dataset);
+  std::vector<const Descriptors*> parts;
+  for (const ImageFeatures& f : frames) parts.push_back(&f.descriptors);
+  KMeansOptions o;
+  o.words = words;
+  o.iterations = 3;
+  Vocabulary vocabulary = trainVocabulary(stackRows(parts), o);
+  std::vector<std::vector<int>> image_words;
+  for (const ImageFeatures& f : frames) image_words.push_back(nearestWordsBatched(f.descriptors, vocabulary.words).word);
+  vocabulary.idf = inverseDocumentFrequency(image_words, static_cast<int>(vocabulary.words.rows()));
+  return vocabulary;
+}
 
 Matrix6 odometryInformation(const sim::DatasetInfo& info, const SE3& delta) {
   const double d = delta.translation().norm();
@@ -106,8 +174,14 @@ double percentile(std::vector<double> v, double q) {
 MapperRun runMapperOnDataset(const sim::Dataset& d, const MapperOptions& options,
                              const std::function<void(std::size_t, std::size_t)>& progress) {
   const auto start = std::chrono::steady_clock::now();
-  Mapper mapper(options, d.odometry.front());
+  MapperOptions with_noise = options;
+  // The camera's pixel noise from the dataset's sensor model, as the odometry's information is.
+  if (d.info.pixel_noise > 0) with_noise.loops.verification.pixel_sigma = d.info.pixel_noise;
+  Mapper mapper(with_noise, d.odometry.front());
   MapperRun run;
+  std::vector<ImageFeatures> frames;
+  if (options.vocabulary) frames = cameraFrames(d);
+  const sim::PinholeIntrinsics& c = d.info.camera;
   for (std::size_t k = 0; k < d.odometry.size(); ++k) {
     KeyframeInput in;
     in.time = d.timestamps[k];
@@ -117,17 +191,22 @@ MapperRun runMapperOnDataset(const sim::Dataset& d, const MapperOptions& options
     }
     in.scan = d.scans[k].points;
     in.T_body_lidar = d.info.T_body_lidar;
-    run.keyframe_ms.push_back(mapper.addKeyframe(in).milliseconds);
+    if (!frames.empty()) in.camera = CameraInput{std::move(frames[k]), PinholeCamera{c.fx, c.fy, c.cx, c.cy}, d.info.T_body_camera};
+    const KeyframeReport report = mapper.addKeyframe(in);
+    run.keyframe_ms.push_back(report.milliseconds);
+    run.loop_ms.push_back(report.loop_milliseconds);
     if (progress) progress(k + 1, d.odometry.size());
   }
   const auto global_start = std::chrono::steady_clock::now();
-  if (options.layers != MapperLayers::Odometry) run.global = mapper.optimizeGlobal();
+  if (options.layers != MapperLayers::Odometry || !mapper.loops().empty()) run.global = mapper.optimizeGlobal();
   run.global_seconds = since(global_start);
   run.total_seconds = since(start);
   run.poses = mapper.poses();
   run.planes = mapper.planes();
   run.floors = mapper.floors();
   run.scene = mapper.scene();
+  run.loops = mapper.loops();
+  run.loops_enabled = options.vocabulary != nullptr;
   return run;
 }
 
@@ -142,6 +221,8 @@ nlohmann::json summarize(const MapperRun& run, const sim::Dataset& d) {
   j["stairwells_found"] = stairwells;
   j["keyframe_ms_median"] = percentile(run.keyframe_ms, 0.5);
   j["keyframe_ms_p99"] = percentile(run.keyframe_ms, 0.99);
+  j["loop_ms_median"] = percentile(run.loop_ms, 0.5);
+  j["loop_ms_p99"] = percentile(run.loop_ms, 0.99);
   j["global_seconds"] = run.global_seconds;
   j["global_iterations"] = run.global.iterations;
   j["total_seconds"] = run.total_seconds;
@@ -152,6 +233,7 @@ nlohmann::json summarize(const MapperRun& run, const sim::Dataset& d) {
     j.update(planeScores(run.planes, *d.truth));
     j.update(roomScores(run, *d.truth));
     j.update(floorScores(run, *d.truth));
+    if (!run.loops.empty() || run.loops_enabled) j.update(loopScores(run, d));
   }
   return j;
 }

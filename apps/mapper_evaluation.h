@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "strata/mapping/mapper.h"
+#include "strata/place/vocabulary.h"
 #include "strata/sim/dataset.h"
 
 namespace strata::cli {
@@ -17,13 +18,24 @@ struct MapperRun {
   std::vector<MapPlane> planes;
   std::vector<MapFloor> floors;
   SceneGraph scene;  // the map as the mapper left it
+  std::vector<MapLoop> loops;
+  bool loops_enabled = false;  // a vocabulary was given
   std::vector<double> keyframe_ms;
+  std::vector<double> loop_ms;  // the part of keyframe_ms spent on loop closure
   OptimizationSummary global;
   double global_seconds = 0;
   double total_seconds = 0;
 };
 
-// progress(done, total) after each keyframe.
+// The dataset's camera features, one frame per keyframe.
+std::vector<ImageFeatures> cameraFrames(const sim::Dataset& dataset);
+
+// A vocabulary for simulated datasets, trained on the camera features of a building no built-in scene drives
+// (the office layout at seed 1001; its appearance prototypes are that seed's, as a real vocabulary comes from other
+// images than the ones it indexes), idf over its keyframes. Deterministic.
+Vocabulary simulatedVocabulary(int words = 3000);
+
+// progress(done, total) after each keyframe. The keyframes carry the camera features when options.vocabulary is set.
 MapperRun runMapperOnDataset(const sim::Dataset& dataset, const MapperOptions& options,
                              const std::function<void(std::size_t, std::size_t)>& progress = {});
 
@@ -33,7 +45,10 @@ Matrix6 odometryInformation(const sim::DatasetInfo& info, const SE3& delta);
 
 // keyframes, map_planes, rooms_found, floors_found, keyframe_ms_median / _p99, global_seconds, total_seconds, and
 // with ground truth: ate_rmse, ate_rmse_odometry, rpe_trans, planes_* (walls), horizontal_* (floors and ceilings),
-// rooms_* (rooms and corridors), floors_true, floors_precision / _recall / _f1 (by elevation).
+// rooms_* (rooms and corridors), floors_true, floors_precision / _recall / _f1 (by elevation), and loops_found,
+// loops_true (keyframes with a true revisit), loop_precision, loop_recall (sim::scoreLoops, a loop between keyframes
+// that see the same place counting as correct), loop_translation_error_median / _max [m],
+// loop_rotation_error_median / _max [deg], loops_within_5cm_1deg (share of the loops).
 nlohmann::json summarize(const MapperRun& run, const sim::Dataset& dataset);
 
 double percentile(std::vector<double> values, double q);

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
@@ -17,6 +18,7 @@
 #include "strata/core/atomic_file.h"
 #include "strata/core/errors.h"
 #include "strata/mapping/mapper.h"
+#include "strata/place/vocabulary_io.h"
 #include "strata/sim/dataset.h"
 #include "strata/sim/simulator.h"
 
@@ -41,6 +43,9 @@ void addRunCommand(CLI::App& app, RunArguments& args) {
   cmd->add_option("-o,--output", args.output, "Directory for the estimated trajectory and map");
   cmd->add_option("--layers", args.layers, "What the mapper uses: odometry, planes, or full (planes and floors)")
       ->check(CLI::IsMember({"odometry", "planes", "full"}));
+  cmd->add_option("--loops", args.loops, "Loop closure from the camera features: on or off")->check(CLI::IsMember({"on", "off"}));
+  cmd->add_option("--vocab", args.vocabulary,
+                  "Vocabulary for loop closure (strata vocab train); default: one trained on another simulated building");
   cmd->add_flag("--json", args.json, "Print one JSON summary object as the last line of standard output");
 }
 
@@ -52,6 +57,14 @@ int runMapper(const RunArguments& args) {
   MapperOptions options;
   options.layers = parseMapperLayers(args.layers);
   const bool tty = ::isatty(STDERR_FILENO);
+  if (args.loops == "on" && !d.features.empty()) {
+    const auto vocabulary_start = std::chrono::steady_clock::now();
+    options.vocabulary = std::make_shared<const Vocabulary>(args.vocabulary.empty() ? simulatedVocabulary()
+                                                                                    : loadVocabulary(args.vocabulary));
+    std::fprintf(stderr, "  vocabulary of %ld words %s in %.1f s\n", static_cast<long>(options.vocabulary->words.rows()),
+                 args.vocabulary.empty() ? "trained on another simulated building" : "loaded",
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - vocabulary_start).count());
+  }
   const MapperRun run = runMapperOnDataset(d, options, [&](std::size_t done, std::size_t total) {
     if (tty && (done % 25 == 0 || done == total)) std::fprintf(stderr, "\r  keyframe %zu/%zu", done, total);
   });
@@ -59,6 +72,7 @@ int runMapper(const RunArguments& args) {
   nlohmann::json j = summarize(run, d);
   j["input"] = args.input;
   j["layers"] = args.layers;
+  j["loops"] = options.vocabulary != nullptr;
   j["load_seconds"] = load_seconds;
   if (!args.output.empty()) {
     ::mkdir(args.output.c_str(), 0755);
@@ -71,6 +85,17 @@ int runMapper(const RunArguments& args) {
                      {"extent_max", {p.extent_max.x(), p.extent_max.y(), p.extent_max.z()}}});
     }
     writeFileAtomically(args.output + "/planes.json", [&](std::ostream& out) { out << map.dump(1) << "\n"; });
+    nlohmann::json loops = nlohmann::json::array();
+    for (const MapLoop& l : run.loops) {
+      const Matrix6 covariance = l.information.inverse();
+      const Vector3 t = l.T_match_query.translation(), r = l.T_match_query.rotation().log();
+      loops.push_back({{"match", l.match}, {"query", l.query}, {"score", l.score}, {"inliers", l.inliers},
+                       {"rms_reprojection_px", l.rms_reprojection}, {"translation", {t.x(), t.y(), t.z()}},
+                       {"rotation_vector", {r.x(), r.y(), r.z()}},
+                       {"sigma_translation_m", std::sqrt(covariance.topLeftCorner<3, 3>().trace())},
+                       {"sigma_rotation_deg", std::sqrt(covariance.bottomRightCorner<3, 3>().trace()) * 180 / M_PI}});
+    }
+    writeFileAtomically(args.output + "/loops.json", [&](std::ostream& out) { out << loops.dump(1) << "\n"; });
     saveSceneGraph(run.scene, args.output + "/scene_graph.json");
     writeSceneGraphDot(args.output + "/scene_graph.dot", run.scene);
     writeMapPlans(run.scene, args.output);
@@ -94,12 +119,22 @@ int runMapper(const RunArguments& args) {
     std::printf("  rooms (and corridors): %zu found, %zu true, precision %.3f, recall %.3f, F1 %.3f\n",
                 j["rooms_found"].get<std::size_t>(), j["rooms_true"].get<std::size_t>(), j["rooms_precision"].get<double>(),
                 j["rooms_recall"].get<double>(), j["rooms_f1"].get<double>());
+    if (j.contains("loops_found")) {
+      std::printf("  loops: %zu found, %zu keyframes with a true revisit; precision %.3f, recall %.3f; pose error median "
+                  "%.3f m %.2f deg, max %.3f m %.2f deg, %.0f%% within 5 cm and 1 deg\n",
+                  j["loops_found"].get<std::size_t>(), j["loops_true"].get<std::size_t>(), j["loop_precision"].get<double>(),
+                  j["loop_recall"].get<double>(), j["loop_translation_error_median"].get<double>(),
+                  j["loop_rotation_error_median"].get<double>(), j["loop_translation_error_max"].get<double>(),
+                  j["loop_rotation_error_max"].get<double>(), 100 * j["loops_within_5cm_1deg"].get<double>());
+    }
   }
-  std::printf("  per keyframe: median %.1f ms, p99 %.1f ms; global optimization %.2f s (%d iterations); total %.2f s\n",
-              j["keyframe_ms_median"].get<double>(), j["keyframe_ms_p99"].get<double>(), run.global_seconds,
+  std::printf("  per keyframe: median %.1f ms, p99 %.1f ms (loop closure %.1f / %.1f); global optimization %.2f s (%d "
+              "iterations); total %.2f s\n",
+              j["keyframe_ms_median"].get<double>(), j["keyframe_ms_p99"].get<double>(), j["loop_ms_median"].get<double>(),
+              j["loop_ms_p99"].get<double>(), run.global_seconds,
               run.global.iterations, run.total_seconds);
   if (!args.output.empty()) {
-    std::printf("  wrote %s/{scene_graph.json, scene_graph.dot, map_floor_*.png, trajectory.tum, planes.json}\n",
+    std::printf("  wrote %s/{scene_graph.json, scene_graph.dot, map_floor_*.png, trajectory.tum, planes.json, loops.json}\n",
                 args.output.c_str());
   }
   if (args.json) std::cout << j.dump() << std::endl;

@@ -13,6 +13,8 @@ struct RunArguments {
   std::string output;
   std::string layers = "full";
   bool json = false;
+  std::string loops = "on";
+  std::string vocabulary;  // empty: trained on another simulated building
 };
 
 void addRunCommand(CLI::App& app, RunArguments& args);

@@ -9,6 +9,7 @@ strata_add_library(place SOURCES
   src/geometric_verification.cpp
   src/loop_detector.cpp
   src/metric_verification.cpp
+  src/triangulation.cpp
   src/image_folder.cpp
   src/image_features.cpp)
 # OpenCV (SIFT, later RANSAC for geometric verification) only in the .cpp files.

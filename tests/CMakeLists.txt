@@ -34,11 +34,17 @@ strata_add_test(semantics_tests unit
   LIBS strata::semantics)
 strata_add_test(place_tests unit
   SOURCES place/quantizer_test.cpp place/vocabulary_test.cpp place/bow_database_test.cpp
-          place/metric_verification_test.cpp
+          place/metric_verification_test.cpp place/triangulation_test.cpp
   LIBS strata::place)
 strata_add_test(mapping_tests unit
   SOURCES mapping/mapper_test.cpp mapping/room_detector_test.cpp mapping/scene_graph_mapping_test.cpp
+          mapping/feature_tracks_test.cpp
   LIBS strata::mapping strata::sim strata::io)
+if(TARGET strata_mapper_evaluation)  # the tools' scoring of mapper runs against sim ground truth
+  strata_add_test(loop_closure_tests unit
+    SOURCES mapping/loop_closure_test.cpp
+    LIBS strata_mapper_evaluation)
+endif()
 strata_add_test(data_tests data
   SOURCES data/certified_optimum_test.cpp data/g2o_round_trip_test.cpp data/sift_features_test.cpp
   LIBS strata::io strata::place)

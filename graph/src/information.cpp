@@ -44,4 +44,10 @@ SeSyncWeights seSyncWeights(const Matrix6& information_3d) {
   return {3.0 / (2.0 * rr.inverse().trace()), 3.0 / tt.inverse().trace()};
 }
 
+Matrix6 betweenInformationFromTangent(const Matrix6& tangent_information) {
+  Vector6 scale;
+  scale << 1, 1, 1, 2, 2, 2;
+  return scale.asDiagonal() * tangent_information * scale.asDiagonal();
+}
+
 }  // namespace strata

@@ -150,6 +150,24 @@ OptimizationSummary Optimizer::optimize() {
   return out;
 }
 
+std::optional<MatrixX> Optimizer::marginalCovariance(Key key) {
+  if (!impl_->in_problem.count(key) || impl_->graph.isConstant(key)) return std::nullopt;
+  impl_->syncConstantFlags();
+  double* x = impl_->graph.mutableParameters(key);
+  ceres::Covariance::Options options;
+  options.algorithm_type = ceres::SPARSE_QR;
+  options.num_threads = 1;
+  ceres::Covariance covariance(options);
+  const std::vector<std::pair<const double*, const double*>> blocks{{x, x}};
+  if (!covariance.Compute(blocks, &impl_->problem)) return std::nullopt;
+  const int n = tangentSize(impl_->graph.type(key));
+  MatrixX out(n, n);
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> block(n, n);
+  if (!covariance.GetCovarianceBlockInTangentSpace(x, x, block.data())) return std::nullopt;
+  out = block;
+  return out;
+}
+
 std::string OptimizationSummary::toString() const {
   std::ostringstream os;
   os.precision(10);

@@ -10,6 +10,7 @@
 
 #include "strata/core/errors.h"
 #include "strata/graph/between_factor.h"
+#include "strata/graph/information.h"
 #include "strata/graph/keyframe_floor_factor.h"
 #include "strata/graph/pose_plane_factor.h"
 
@@ -169,10 +170,38 @@ KeyframeReport Mapper::addKeyframe(const KeyframeInput& input) {
     if (options_.layers == MapperLayers::Full && options_.room_interval > 0 && (k + 1) % options_.room_interval == 0) {
       updateRooms();
     }
-    optimizeLocal();
   }
+  const auto loop_start = std::chrono::steady_clock::now();
+  closeLoops(input, &report);
+  report.loop_milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - loop_start).count();
+  if (options_.layers != MapperLayers::Odometry || !loops_.empty()) optimizeLocal();
   report.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return report;
+}
+
+void Mapper::closeLoops(const KeyframeInput& input, KeyframeReport* report) {
+  if (!options_.vocabulary) return;
+  if (!input.camera) {
+    if (loop_closer_) throw InvalidArgument("Mapper: a keyframe without camera features after keyframes with them");
+    return;
+  }
+  const std::size_t k = keyframes_ - 1;
+  if (!loop_closer_) {
+    if (k > 0) throw InvalidArgument("Mapper: camera features must come with every keyframe from the first on");
+    loop_closer_ = std::make_unique<LoopCloser>(*options_.vocabulary, input.camera->camera, input.camera->T_body_camera,
+                                                options_.loops);
+  }
+  // Keyframes older than the local window keep their poses until the global optimization.
+  const int first_moving = std::max(0, static_cast<int>(k) + 1 - options_.local_window - 1);
+  const auto loop = loop_closer_->addKeyframe(input.camera->features, [this](int i) { return pose(static_cast<std::size_t>(i)); },
+                                              first_moving);
+  if (!loop) return;
+  auto factor = std::make_shared<BetweenFactorSE3>(X(loop->match), X(loop->query), loop->T_match_query,
+                                                   betweenInformationFromTangent(loop->information));
+  if (options_.loop_loss_scale > 0) factor->setLoss(RobustLoss::huber(options_.loop_loss_scale));
+  graph_.add(factor);
+  loops_.push_back(*loop);
+  report->loop_closed = true;
 }
 
 namespace {
@@ -370,6 +399,7 @@ OptimizationSummary Mapper::optimizeGlobal() {
   o.num_threads = 1;
   optimizer_->setOptions(o);
   placeInRooms();
+  if (loop_closer_) loop_closer_->posesChanged();
   return s;
 }
 

@@ -30,14 +30,16 @@ int LoopDetector::firstCovisible(const std::vector<int>& origins) const {
   return sorted.size() >= k ? std::min(sorted[k - 1], current) : current;
 }
 
-std::optional<LoopClosure> LoopDetector::addFrame(const ImageFeatures& frame) {
+FrameLookup LoopDetector::lookUp(const ImageFeatures& frame) {
+  FrameLookup out;
+  out.frame = static_cast<int>(database_.size());
   // Each feature's match in the previous frame: its SGNNS seed and its track.
-  const std::vector<int> match = frames_.empty() ? std::vector<int>(frame.descriptors.rows(), -1)
-                                                 : matchByRatio(frame.descriptors, frames_.back().descriptors,
-                                                                options_.verification.ratio);
+  out.previous_match = frames_.empty() ? std::vector<int>(frame.descriptors.rows(), -1)
+                                       : matchByRatio(frame.descriptors, frames_.back().descriptors, options_.verification.ratio);
+  const std::vector<int>& match = out.previous_match;
   const std::vector<int> words = quantize(frame, match);
   const BowVector v = bowVector(words, vocabulary_.idf);
-  const int id = static_cast<int>(database_.size());
+  const int id = out.frame;
   std::vector<int> origins(words.size(), id);
   for (std::size_t i = 0; i < words.size(); ++i) {
     if (match[i] >= 0) origins[i] = previous_origins_[match[i]];
@@ -46,18 +48,26 @@ std::optional<LoopClosure> LoopDetector::addFrame(const ImageFeatures& frame) {
   const double smaller = frames_.empty() ? 0.0 : static_cast<double>(std::min(frame.descriptors.rows(), frames_.back().descriptors.rows()));
   if (frames_.empty() || smaller == 0 || matched < options_.continuity * smaller) sweep_start_ = id;
   const int before = std::min({id - std::max(1, options_.exclude_recent), firstCovisible(origins), sweep_start_});
-  std::optional<LoopClosure> found;
   for (const BowMatch& m : database_.query(v, options_.candidates, before)) {
     if (m.score < options_.min_score) break;
-    const Verification check = verifyPair(frames_[m.image], frame, options_.verification);
-    if (!check.accepted) continue;
-    found = LoopClosure{id, m.image, m.score, check};
-    break;
+    out.candidates.push_back(m);
   }
   database_.add(v);
   frames_.push_back(frame);
   previous_words_ = words;
   previous_origins_ = origins;
+  return out;
+}
+
+std::optional<LoopClosure> LoopDetector::addFrame(const ImageFeatures& frame) {
+  const FrameLookup lookup = lookUp(frame);
+  std::optional<LoopClosure> found;
+  for (const BowMatch& m : lookup.candidates) {
+    const Verification check = verifyPair(frames_[m.image], frame, options_.verification);
+    if (!check.accepted) continue;
+    found = LoopClosure{lookup.frame, m.image, m.score, check};
+    break;
+  }
   // Temporal consistency: the same place found again by consecutive frames.
   if (found && pending_ && std::abs(found->match - pending_->match) <= options_.consistency_window) ++agreeing_;
   else agreeing_ = found ? 1 : 0;

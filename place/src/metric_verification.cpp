@@ -2,55 +2,59 @@
 
 #include <opencv2/calib3d.hpp>
 
+#include <cmath>
+
 #include "strata/place/batched_search.h"
+#include "strata/place/triangulation.h"
 
 namespace strata {
 namespace {
 
-Vector2 project(const PinholeCamera& c, const Vector3& p) { return {c.fx * p.x() / p.z() + c.cx, c.fy * p.y() / p.z() + c.cy}; }
+SE3 fromOpenCv(const cv::Mat& rvec, const cv::Mat& tvec) {
+  cv::Mat R;
+  cv::Rodrigues(rvec, R);
+  Matrix3 m;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) m(r, c) = R.at<double>(r, c);
+  }
+  return SE3(SO3::fromMatrix(m), Vector3(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2)));
+}
 
-Vector3 ray(const PinholeCamera& c, const Vector2& u) { return Vector3((u.x() - c.cx) / c.fx, (u.y() - c.cy) / c.fy, 1.0); }
-
-// Midpoint triangulation of two rays (camera a at the origin, b at T_ab), in a's frame; nothing when nearly
-// parallel.
-std::optional<Vector3> triangulate(const Vector3& ra, const Vector3& rb_in_a, const Vector3& b_origin) {
-  const Vector3 w = -b_origin;
-  const double aa = ra.dot(ra), bb = rb_in_a.dot(rb_in_a), ab = ra.dot(rb_in_a);
-  const double den = aa * bb - ab * ab;
-  if (den < 1e-12 * aa * bb) return std::nullopt;
-  const double s = (ab * rb_in_a.dot(w) - bb * ra.dot(w)) / den;
-  const double t = (aa * rb_in_a.dot(w) - ab * ra.dot(w)) / den;
-  return 0.5 * (s * ra + (b_origin + t * rb_in_a));
+// Gauss-Newton information of the query pose (right perturbation, [translation, rotation] in the query frame)
+// from the inliers' pixel errors, and their RMS.
+Matrix6 poseInformation(const SE3& T_qc, const std::vector<cv::Point3f>& object, const std::vector<cv::Point2f>& image,
+                        const std::vector<int>& inliers, const PinholeCamera& camera, double pixel_sigma, double* rms) {
+  Matrix6 H = Matrix6::Zero();
+  double sum = 0;
+  for (int k : inliers) {
+    const Vector3 y = T_qc * Vector3(object[k].x, object[k].y, object[k].z);
+    Eigen::Matrix<double, 3, 6> dp;  // d (point in the query frame) / d perturbation
+    dp.leftCols<3>() = -Matrix3::Identity();
+    dp.rightCols<3>() = SO3::hat(y);
+    const Eigen::Matrix<double, 2, 6> J = camera.projectionJacobian(y) * dp;
+    H += J.transpose() * J;
+    sum += (camera.project(y) - Vector2(image[k].x, image[k].y)).squaredNorm();
+  }
+  *rms = inliers.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(inliers.size()));
+  const double sigma = std::max(pixel_sigma, *rms);
+  return H / (sigma * sigma);
 }
 
 }  // namespace
 
-std::optional<MetricVerification> verifyMetric(const ImageFeatures& candidate, const ImageFeatures& next,
-                                               const SE3& T_cn, const ImageFeatures& query, const PinholeCamera& camera,
-                                               const MetricVerificationOptions& o) {
-  // Points of the candidate frame, triangulated with its successor.
-  std::vector<std::optional<Vector3>> points(candidate.keypoints.size());
-  const SE3 T_nc = T_cn.inverse();
-  for (const auto& [i, j] : mutualMatches(candidate.descriptors, next.descriptors, o.ratio)) {
-    const auto p = triangulate(ray(camera, candidate.keypoints[i]), T_cn.rotation() * ray(camera, next.keypoints[j]),
-                               T_cn.translation());
-    if (!p || p->z() <= 0.1 || p->z() > o.max_depth) continue;
-    const Vector3 in_next = T_nc * *p;
-    if (in_next.z() <= 0.1) continue;
-    if ((project(camera, *p) - candidate.keypoints[i]).norm() > o.max_reprojection ||
-        (project(camera, in_next) - next.keypoints[j]).norm() > o.max_reprojection) {
-      continue;
-    }
-    points[i] = p;
-  }
+std::optional<MetricVerification> locateQuery(const std::vector<Vector3>& points, const Descriptors& point_descriptors,
+                                              const ImageFeatures& query, const PinholeCamera& camera,
+                                              const MetricVerificationOptions& o) {
   std::vector<cv::Point3f> object;
   std::vector<cv::Point2f> image;
-  for (const auto& [q, c] : mutualMatches(query.descriptors, candidate.descriptors, o.ratio)) {
-    if (!points[c]) continue;
-    object.emplace_back(static_cast<float>(points[c]->x()), static_cast<float>(points[c]->y()), static_cast<float>(points[c]->z()));
+  if (points.empty() || query.keypoints.empty()) return std::nullopt;
+  const std::vector<std::pair<int, int>> matches = mutualMatches(query.descriptors, point_descriptors, o.ratio);
+  for (const auto& [q, c] : matches) {
+    const Vector3& p = points[c];
+    object.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
     image.emplace_back(static_cast<float>(query.keypoints[q].x()), static_cast<float>(query.keypoints[q].y()));
   }
-  if (static_cast<int>(object.size()) < o.min_points) return std::nullopt;
+  if (static_cast<int>(object.size()) < std::max(o.min_points, 4)) return std::nullopt;
   const cv::Mat K = (cv::Mat_<double>(3, 3) << camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);
   cv::Mat rvec, tvec;
   std::vector<int> inliers;
@@ -58,27 +62,53 @@ std::optional<MetricVerification> verifyMetric(const ImageFeatures& candidate, c
                           0.999, inliers, cv::SOLVEPNP_EPNP)) {
     return std::nullopt;
   }
-  if (static_cast<int>(inliers.size()) < o.min_inliers) return std::nullopt;
-  // Refine on the inliers.
+  if (static_cast<int>(inliers.size()) < o.min_inliers ||
+      static_cast<double>(inliers.size()) < o.min_inlier_ratio * static_cast<double>(object.size())) {
+    return std::nullopt;
+  }
   std::vector<cv::Point3f> in_object;
   std::vector<cv::Point2f> in_image;
   for (int k : inliers) {
     in_object.push_back(object[k]);
     in_image.push_back(image[k]);
   }
+  // Refined on the inliers; kept only when it fits them better (the iterative solver can run off from a poor start).
+  double rms = 0, refined_rms = 0;
+  const SE3 T_ransac = fromOpenCv(rvec, tvec);
+  poseInformation(T_ransac, object, image, inliers, camera, o.pixel_sigma, &rms);
   cv::solvePnP(in_object, in_image, K, cv::noArray(), rvec, tvec, true, cv::SOLVEPNP_ITERATIVE);
-  cv::Mat R;
-  cv::Rodrigues(rvec, R);
-  Matrix3 R_qc;
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) R_qc(r, c) = R.at<double>(r, c);
-  }
-  const SE3 T_qc(SO3::fromMatrix(R_qc), Vector3(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2)));
+  const SE3 T_refined = fromOpenCv(rvec, tvec);
+  poseInformation(T_refined, object, image, inliers, camera, o.pixel_sigma, &refined_rms);
+  const SE3 T_qc = refined_rms <= rms ? T_refined : T_ransac;
+  if (std::min(rms, refined_rms) > o.max_reprojection) return std::nullopt;
   MetricVerification v;
   v.T_candidate_query = T_qc.inverse();
   v.points = static_cast<int>(object.size());
   v.inliers = static_cast<int>(inliers.size());
+  v.information = poseInformation(T_qc, object, image, inliers, camera, o.pixel_sigma, &v.rms_reprojection);
+  for (int k : inliers) v.inlier_matches.push_back(matches[k]);
   return v;
+}
+
+std::optional<MetricVerification> verifyMetric(const ImageFeatures& candidate, const ImageFeatures& next,
+                                               const SE3& T_cn, const ImageFeatures& query, const PinholeCamera& camera,
+                                               const MetricVerificationOptions& o) {
+  TriangulationOptions t;
+  t.max_reprojection = o.max_reprojection;
+  t.max_depth = o.max_depth;
+  t.min_parallax_deg = 0;
+  const std::vector<SE3> poses{SE3(), T_cn};
+  std::vector<Vector3> points;
+  std::vector<int> rows;
+  for (const auto& [i, j] : mutualMatches(candidate.descriptors, next.descriptors, o.ratio)) {
+    const auto p = triangulatePoint(poses, {candidate.keypoints[i], next.keypoints[j]}, camera, t);
+    if (!p || p->inliers.size() < 2) continue;
+    points.push_back(p->position);
+    rows.push_back(i);
+  }
+  Descriptors descriptors(static_cast<Eigen::Index>(rows.size()), candidate.descriptors.cols());
+  for (std::size_t r = 0; r < rows.size(); ++r) descriptors.row(static_cast<Eigen::Index>(r)) = candidate.descriptors.row(rows[r]);
+  return locateQuery(points, descriptors, query, camera, o);
 }
 
 }  // namespace strata

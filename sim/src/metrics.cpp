@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <memory>
 
 #include <Eigen/SVD>
 
@@ -182,7 +183,8 @@ MatchScore matchFloors(const std::vector<double>& estimates, const std::vector<d
   return greedy(candidates, estimates.size(), truth.size());
 }
 
-LoopScore scoreLoops(const std::vector<std::pair<int, int>>& detected, const std::vector<std::pair<int, int>>& truth) {
+LoopScore scoreLoops(const std::vector<std::pair<int, int>>& detected, const std::vector<std::pair<int, int>>& truth,
+                     const std::function<bool(int, int)>& same_place) {
   auto ordered = [](std::pair<int, int> p) { return p.first < p.second ? p : std::make_pair(p.second, p.first); };
   std::vector<std::pair<int, int>> t;
   for (const auto& p : truth) t.push_back(ordered(p));
@@ -197,9 +199,9 @@ LoopScore scoreLoops(const std::vector<std::pair<int, int>>& detected, const std
   std::vector<int> found;
   for (const auto& d : detected) {
     const auto p = ordered(d);
-    if (std::binary_search(t.begin(), t.end(), p)) {
+    if (std::binary_search(t.begin(), t.end(), p) || (same_place && same_place(p.first, p.second))) {
       ++s.correct;
-      found.push_back(p.second);
+      if (std::binary_search(queries.begin(), queries.end(), p.second)) found.push_back(p.second);
     }
   }
   std::sort(found.begin(), found.end());
@@ -208,6 +210,30 @@ LoopScore scoreLoops(const std::vector<std::pair<int, int>>& detected, const std
   s.precision = s.detected ? static_cast<double>(s.correct) / s.detected : 1.0;
   s.recall = s.queries_with_revisit ? static_cast<double>(s.queries_found) / s.queries_with_revisit : 1.0;
   return s;
+}
+
+std::function<bool(int, int)> seeTheSamePlace(const Dataset& d, int min_shared) {
+  if (!d.truth) throw InvalidArgument("seeTheSamePlace needs a dataset with ground truth");
+  auto seen = std::make_shared<std::vector<std::vector<std::int64_t>>>(d.odometry.size());
+  std::map<std::int64_t, bool> on_person;
+  for (const GroundTruth::Landmark& l : d.truth->landmarks) on_person[l.id] = l.person >= 0;
+  for (const FeatureObservation& f : d.features) {
+    const auto it = on_person.find(f.landmark);
+    if (f.keyframe < seen->size() && it != on_person.end() && !it->second) (*seen)[f.keyframe].push_back(f.landmark);
+  }
+  for (auto& s : *seen) std::sort(s.begin(), s.end());
+  return [seen, min_shared](int i, int j) {
+    if (i < 0 || j < 0 || static_cast<std::size_t>(std::max(i, j)) >= seen->size()) return false;
+    const auto& a = (*seen)[i];
+    const auto& b = (*seen)[j];
+    int common = 0;
+    for (std::size_t x = 0, y = 0; x < a.size() && y < b.size();) {
+      if (a[x] < b[y]) ++x;
+      else if (b[y] < a[x]) ++y;
+      else ++common, ++x, ++y;
+    }
+    return common >= min_shared;
+  };
 }
 
 double adjustedRandIndex(const std::vector<int>& truth, const std::vector<int>& predicted) {

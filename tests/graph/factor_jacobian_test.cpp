@@ -11,6 +11,8 @@
 #include "strata/graph/room_planes_factor.h"
 #include "strata/graph/pose_plane_factor.h"
 #include "strata/graph/prior_factor.h"
+#include "strata/graph/reprojection_factor.h"
+#include "strata/core/errors.h"
 
 namespace strata {
 namespace {
@@ -169,6 +171,46 @@ TEST(CoplanarFactor, JacobiansMatchNumericalDifferentiation) {
     const CoplanarFactor f(P(0), P(1), rng.uniform(0.005, 0.1), rng.uniform(0.01, 0.3));
     EXPECT_LT(testing::jacobianError(f, values), 1e-6);
   }
+}
+
+}  // namespace strata
+
+namespace strata {
+
+TEST(ReprojectionFactor, JacobiansMatchNumericalDifferentiation) {
+  Rng rng(21);
+  const PinholeCamera camera{520, 510, 320, 240};
+  // The camera looking along the body's x axis (z forward, x right, y down), a little off the body's origin.
+  const SE3 T_body_camera(SO3::fromMatrix((Matrix3() << 0, 0, 1, -1, 0, 0, 0, -1, 0).finished()), Vector3(0.2, 0, 0.5));
+  for (int k = 0; k < 20; ++k) {
+    const SE3 pose(SO3::exp(rng.normal3(0.5)), rng.normal3(2.0));
+    // A point in front of the camera, anywhere in its view.
+    const Vector3 in_camera(rng.uniform(-2, 2), rng.uniform(-1.5, 1.5), rng.uniform(2, 8));
+    const Vector3 point = pose * T_body_camera * in_camera;
+    const ReprojectionFactor f(X(0), L(0), camera.project(in_camera) + Vector2(rng.normal(0, 3), rng.normal(0, 3)), camera, T_body_camera,
+                               rng.uniform(0.5, 2), rng.uniform(0.1, 1));
+    EXPECT_LT(testing::jacobianError(f, {testing::parametersOf(pose), {point.x(), point.y(), point.z()}}), 1e-6);
+  }
+}
+
+TEST(ReprojectionFactor, KnownResidualsAndBehindTheCamera) {
+  const PinholeCamera camera{500, 500, 320, 240};
+  const SE3 pose(SO3::exp(Vector3(0, 0, 0.3)), Vector3(1, 2, 0));
+  // Camera = body: a point 4 m ahead and 0.4 m right lands 50 px right of the centre.
+  const Vector3 point = pose * Vector3(0.4, 0, 4);
+  const ReprojectionFactor exact(X(0), L(0), Vector2(370, 240), camera, SE3(), 1.0);
+  EXPECT_LT(testing::residualAt(exact, {testing::parametersOf(pose), {point.x(), point.y(), point.z()}}).norm(), 1e-9);
+  // Measured 3 px lower with sigma 0.5 and weight 0.25: residual (0, -3) * sqrt(0.25) / 0.5 = (0, -3).
+  const ReprojectionFactor off(X(0), L(0), Vector2(370, 243), camera, SE3(), 0.5, 0.25);
+  const Eigen::VectorXd r = testing::residualAt(off, {testing::parametersOf(pose), {point.x(), point.y(), point.z()}});
+  EXPECT_NEAR(r(0), 0, 1e-9);
+  EXPECT_NEAR(r(1), -3, 1e-9);
+  const Vector3 behind = pose * Vector3(0, 0, -2);
+  const std::vector<double> pose_parameters = testing::parametersOf(pose), behind_point{behind.x(), behind.y(), behind.z()};
+  const double* values[] = {pose_parameters.data(), behind_point.data()};
+  double residuals[2];
+  EXPECT_FALSE(exact.evaluate(values, residuals, nullptr));
+  EXPECT_THROW(ReprojectionFactor(X(0), L(0), Vector2(0, 0), camera, SE3(), 0.0), InvalidArgument);
 }
 
 }  // namespace strata

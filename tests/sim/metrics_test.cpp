@@ -133,4 +133,35 @@ TEST(Metrics, LoopClosurePrecisionAndRecall) {
   EXPECT_NEAR(s.recall, 2.0 / 3, 1e-12);
 }
 
+TEST(Metrics, LoopClosureReobservationsCountAsCorrectButNotAsRecall) {
+  const std::vector<std::pair<int, int>> truth{{1, 60}, {10, 100}};
+  // (40, 80) sees the same place although the strict rule does not list it; 80 has no strict revisit.
+  const auto same_place = [](int i, int j) { return i == 40 && j == 80; };
+  const LoopScore s = scoreLoops({{80, 40}, {100, 10}, {70, 3}}, truth, same_place);
+  EXPECT_EQ(s.correct, 2u);
+  EXPECT_NEAR(s.precision, 2.0 / 3, 1e-12);
+  EXPECT_EQ(s.queries_with_revisit, 2u);
+  EXPECT_EQ(s.queries_found, 1u);
+}
+
+TEST(Metrics, SeeTheSamePlaceCountsSharedStaticLandmarks) {
+  Dataset d;
+  d.odometry.resize(3);
+  d.truth.emplace();
+  d.truth->landmarks = {{1, Vector3::Zero(), -1}, {2, Vector3::Zero(), -1}, {3, Vector3::Zero(), 0}};  // 3 is on a person
+  auto see = [&](std::uint32_t k, std::int64_t l) {
+    FeatureObservation f;
+    f.keyframe = k;
+    f.landmark = l;
+    d.features.push_back(f);
+  };
+  see(0, 1), see(0, 2), see(0, 3), see(1, 1), see(1, 2), see(2, 3), see(2, 1);
+  const auto two = seeTheSamePlace(d, 2);
+  EXPECT_TRUE(two(0, 1));
+  EXPECT_FALSE(two(0, 2));  // one static landmark and one on a person in common
+  EXPECT_TRUE(seeTheSamePlace(d, 1)(0, 2));
+  EXPECT_FALSE(two(0, 7));  // no such keyframe
+  EXPECT_THROW(seeTheSamePlace(Dataset{}, 1), InvalidArgument);
+}
+
 }  // namespace strata::sim

@@ -20,6 +20,11 @@ MatrixX nearestPositiveDefinite(const MatrixX& M);
 // Upper-triangular U with U^T U = M, for whitening residuals; M must be positive definite.
 MatrixX sqrtInformation(const MatrixX& M);
 
+// BetweenFactorSE3's information from the information of a right perturbation T Exp([rho; phi]) of the measured
+// relative pose (what a least-squares estimate of it gives): the factor's rotation error is vec(q) ~ phi / 2, so the
+// rotation rows and columns scale by 2 (4 on the rotation block).
+Matrix6 betweenInformationFromTangent(const Matrix6& tangent_information);
+
 // SE-Sync's scalar weights, exactly as its g2o reader derives them (see docs/factors.md):
 //   2-D (order x, y, theta): tau = 2 / tr(Omega_tt^-1), kappa = Omega_33;
 //   3-D (order t, R):        tau = 3 / tr(Omega_tt^-1), kappa = 3 / (2 tr(Omega_RR^-1)).

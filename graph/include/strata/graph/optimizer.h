@@ -7,6 +7,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "strata/graph/factor_graph.h"
@@ -56,6 +57,10 @@ class Optimizer {
   Optimizer& operator=(const Optimizer&) = delete;
 
   OptimizationSummary optimize();
+  // The covariance of a variable's tangent increment at the current values (the inverse of the Gauss-Newton
+  // Hessian, marginalized over every other variable, constants held), after optimize(). Nothing when the problem
+  // is rank deficient there or the variable is constant or not in the problem.
+  std::optional<MatrixX> marginalCovariance(Key key);
   const OptimizerOptions& options() const;
   void setOptions(const OptimizerOptions& options);
 

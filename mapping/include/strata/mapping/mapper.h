@@ -5,11 +5,13 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "strata/graph/factor_graph.h"
 #include "strata/graph/optimizer.h"
 #include "strata/graph/scene_graph.h"
+#include "strata/mapping/loop_closer.h"
 #include "strata/semantics/plane_extractor.h"
 
 namespace strata {
@@ -69,6 +71,11 @@ struct MapperOptions {
   double merge_distance = 0.08;  // [m]
   // Doors: the robot went from one room to another with at most this many keyframes outside both (the doorway).
   int door_max_gap = 6;
+  // Loop closure (any layers): with a vocabulary and camera features in the keyframes, each verified loop becomes
+  // a BetweenFactorSE3 with the PnP information, Huber beyond loop_loss_scale sigmas.
+  std::shared_ptr<const Vocabulary> vocabulary;
+  LoopClosureOptions loops;
+  double loop_loss_scale = 3.0;
 };
 
 // A floor the robot drove on: the height its sensor travels at there.
@@ -81,12 +88,20 @@ struct MapFloor {
   int keyframes = 0;
 };
 
+// What the keyframe's camera saw: features with descriptors, its intrinsics and where it sits on the body.
+struct CameraInput {
+  ImageFeatures features;
+  PinholeCamera camera;
+  SE3 T_body_camera;
+};
+
 struct KeyframeInput {
   double time = 0;
   SE3 odometry;                               // T_{k-1}^-1 T_k as measured (ignored for the first keyframe)
   Matrix6 odometry_information = Matrix6::Identity();  // order [translation, rotation], for g2o's error
   std::vector<Eigen::Vector3f> scan;          // lidar frame
   SE3 T_body_lidar;
+  std::optional<CameraInput> camera;  // for loop closure
 };
 
 enum class PlaneKind { Wall, Horizontal, Other };
@@ -105,7 +120,9 @@ struct MapPlane {
 
 struct KeyframeReport {
   double milliseconds = 0;
+  double loop_milliseconds = 0;  // of which loop detection and verification
   int planes_observed = 0, planes_new = 0, planes_associated = 0;
+  bool loop_closed = false;
 };
 
 class Mapper {
@@ -133,12 +150,15 @@ class Mapper {
   // and doors found, by optimizeGlobal()).
   const SceneGraph& scene() const { return scene_; }
   const MapperOptions& options() const { return options_; }
+  // The verified loops, in the order they were closed.
+  const std::vector<MapLoop>& loops() const { return loops_; }
 
  private:
   void addPlanes(const KeyframeInput& input, KeyframeReport* report);
   // The map plane of `floor` an observation (world extent lo..hi) belongs to, or -1.
   int associate(const PlaneObservation& obs, const SE3& T_lw, int floor, const Vector3& lo, const Vector3& hi) const;
   void addFloor();
+  void closeLoops(const KeyframeInput& input, KeyframeReport* report);
   void optimizeLocal();
   // Rooms: detects them on the current planes and brings the room layer in line (mapper_rooms.cpp).
   void updateRooms();
@@ -175,6 +195,8 @@ class Mapper {
   std::vector<bool> tied_;    // per map plane: already tied to a wall of a lower floor
   std::vector<bool> merged_;  // per map plane: merged into another (its variable and node are gone)
   std::size_t next_room_ = 0;
+  std::unique_ptr<LoopCloser> loop_closer_;  // made at the first keyframe with camera features
+  std::vector<MapLoop> loops_;
 };
 
 }  // namespace strata

@@ -38,6 +38,13 @@ struct LoopDetectorOptions {
   VerificationOptions verification;
 };
 
+// A frame just added, with what the caller needs to verify its candidates itself (a mapper's metric check).
+struct FrameLookup {
+  int frame = -1;
+  std::vector<int> previous_match;  // per feature, its ratio-test match in the previous frame or -1
+  std::vector<BowMatch> candidates;  // best first, older than the covisible frames, not verified
+};
+
 struct LoopClosure {
   int query = -1, match = -1;
   double score = 0;
@@ -50,7 +57,10 @@ class LoopDetector {
   LoopDetector(const Vocabulary& vocabulary, LoopDetectorOptions options = {});
   // Adds the next frame; returns the loop it closes, if one is accepted.
   std::optional<LoopClosure> addFrame(const ImageFeatures& frame);
+  // Adds the next frame and returns its BoW candidates (min_score applied) without checking them.
+  FrameLookup lookUp(const ImageFeatures& frame);
   std::size_t frames() const { return database_.size(); }
+  const ImageFeatures& frame(int index) const { return frames_.at(static_cast<std::size_t>(index)); }
   long distanceComputations() const { return distance_computations_; }
 
  private:

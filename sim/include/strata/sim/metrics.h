@@ -1,12 +1,14 @@
 // The field's metrics, with the matching rules documented here and in docs/sim.md.
 #pragma once
 
+#include <functional>
 #include <limits>
 #include <utility>
 #include <vector>
 
 #include "strata/core/plane3.h"
 #include "strata/core/se3.h"
+#include "strata/sim/dataset.h"
 
 namespace strata::sim {
 
@@ -61,14 +63,20 @@ MatchScore matchFloors(const std::vector<double>& estimates, const std::vector<d
 double polygonArea(const std::vector<Vector2>& polygon);
 double intersectionArea(const std::vector<Vector2>& polygon, const std::vector<Vector2>& convex);
 
-// Loop closures: a detected pair (query, match) is correct when it is a true revisit pair (either order).
+// Loop closures: a detected pair (query, match) is correct when it is a true revisit pair (either order), or, when
+// `same_place` is given, when same_place(i, j) holds (a re-observation the strict revisit rule leaves out).
 // Precision = correct / detected. Recall is over query keyframes: of the keyframes j that have a true revisit
 // partner i < j, the fraction for which some correct loop with query j was detected.
 struct LoopScore {
   std::size_t detected = 0, correct = 0, queries_with_revisit = 0, queries_found = 0;
   double precision = 0, recall = 0;
 };
-LoopScore scoreLoops(const std::vector<std::pair<int, int>>& detected, const std::vector<std::pair<int, int>>& truth);
+LoopScore scoreLoops(const std::vector<std::pair<int, int>>& detected, const std::vector<std::pair<int, int>>& truth,
+                     const std::function<bool(int, int)>& same_place = {});
+
+// Keyframes whose camera features share at least `min_shared` static landmarks (not on people): they see the same
+// place, whatever their distance, heading or time apart. Needs the dataset's ground truth.
+std::function<bool(int, int)> seeTheSamePlace(const Dataset& dataset, int min_shared);
 
 // Adjusted Rand index (Hubert and Arabie 1985) between two labelings of the same items. 1 for identical
 // partitions (whatever the label names), about 0 for independent ones. Throws when the sizes differ.

@@ -1,0 +1,31 @@
+// Feature tracks over a keyframe sequence: a feature matched to one of the previous keyframe continues that
+// feature's track, any other starts a new one. A track is one landmark seen from consecutive keyframes; its
+// observations triangulate it with the keyframes' current poses.
+#pragma once
+
+#include <vector>
+
+namespace strata {
+
+class FeatureTracks {
+ public:
+  struct Observation {
+    int keyframe = 0, feature = 0;
+  };
+
+  // The next keyframe's features; previous_match[i] is feature i's match in the previous keyframe, or -1. Two
+  // features matched to one feature: the first continues its track, the second starts its own.
+  void addKeyframe(const std::vector<int>& previous_match);
+
+  std::size_t keyframes() const { return track_of_.size(); }
+  std::size_t size() const { return tracks_.size(); }
+  int trackOf(int keyframe, int feature) const { return track_of_.at(keyframe).at(feature); }
+  const std::vector<int>& tracksIn(int keyframe) const { return track_of_.at(keyframe); }
+  const std::vector<Observation>& observations(int track) const { return tracks_.at(track); }
+
+ private:
+  std::vector<std::vector<int>> track_of_;           // per keyframe, per feature
+  std::vector<std::vector<Observation>> tracks_;     // in keyframe order
+};
+
+}  // namespace strata

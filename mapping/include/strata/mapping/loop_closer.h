@@ -1,0 +1,90 @@
+// Loop closure for the mapper: each keyframe's camera features go to the BoW loop detector (SGNNS quantization,
+// covisible keyframes left out); each candidate it returns is verified metrically against the landmarks of the
+// candidate's neighbourhood — the feature tracks of keyframes candidate - window .. candidate + window,
+// triangulated with the mapper's current poses — by PnP with RANSAC. The first candidate that passes gives a
+// relative pose between the two keyframes' bodies with an information matrix, for a BetweenFactorSE3.
+//
+// The candidate's landmarks are triangulated with poses from one stretch of the route, so the measurement is
+// independent of the drift accumulated between the two visits: that drift is what the loop corrects.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <tuple>
+#include <optional>
+#include <vector>
+
+#include "strata/core/pinhole_camera.h"
+#include "strata/mapping/feature_tracks.h"
+#include "strata/place/loop_detector.h"
+#include "strata/place/metric_verification.h"
+#include "strata/place/triangulation.h"
+
+namespace strata {
+
+struct LoopClosureOptions {
+  LoopDetectorOptions detector = [] {
+    LoopDetectorOptions d;
+    d.exclude_recent = 30;  // keyframes: a robot's recent keyframes are tied by odometry and the local window
+    d.candidates = 8;
+    d.continuity = 2.0;  // keyframes are sparse: every keyframe would continue a "sweep"
+    d.covisible_tracks = 10;
+    return d;
+  }();
+  int window = 3;  // keyframes on each side of the candidate whose landmarks verify it
+  // A loop whose relative pose is this uncertain (square root of the covariance's trace, translation and rotation
+  // apart) is not kept: it would bend the map more than it corrects it.
+  double max_translation_sigma = 0.05;  // [m]
+  double max_rotation_sigma_deg = 1.0;
+  TriangulationOptions triangulation;
+  MetricVerificationOptions verification = [] {
+    MetricVerificationOptions v;
+    v.min_points = 15;
+    v.min_inliers = 15;
+    v.min_inlier_ratio = 0.0;
+    return v;
+  }();
+};
+
+// A verified loop: keyframe `query` seen from keyframe `match`'s place.
+struct MapLoop {
+  int match = -1, query = -1;
+  SE3 T_match_query;   // body frames
+  // Of a right perturbation T_match_query Exp([rho; phi]) (betweenInformationFromTangent gives the factor's).
+  Matrix6 information;
+  double score = 0;
+  int inliers = 0;
+  double rms_reprojection = 0;
+};
+
+class LoopCloser {
+ public:
+  // The vocabulary must outlive the closer.
+  LoopCloser(const Vocabulary& vocabulary, const PinholeCamera& camera, const SE3& T_body_camera,
+             LoopClosureOptions options = {});
+
+  // The next keyframe's features; body_pose(i) is keyframe i's current estimate (for every keyframe so far,
+  // this one included), and keyframes before first_moving keep their poses until posesChanged() (their
+  // landmarks are triangulated once). Returns the loop it closes, if one is verified.
+  std::optional<MapLoop> addKeyframe(const ImageFeatures& features, const std::function<SE3(int)>& body_pose,
+                                     int first_moving = 0);
+  // Every pose may have moved (a global optimization): landmarks are triangulated anew.
+  void posesChanged() { landmark_cache_.clear(); }
+
+  std::size_t keyframes() const { return tracks_.keyframes(); }
+  const FeatureTracks& tracks() const { return tracks_; }
+  long distanceComputations() const { return detector_.distanceComputations(); }
+
+ private:
+  std::optional<MapLoop> verify(int match, int query, const std::function<SE3(int)>& body_pose, int first_moving);
+
+  PinholeCamera camera_;
+  SE3 T_body_camera_;
+  LoopClosureOptions options_;
+  LoopDetector detector_;
+  FeatureTracks tracks_;
+  // (track, first, last keyframe of the views used) -> its triangulation, for settled neighbourhoods.
+  std::map<std::tuple<int, int, int>, std::optional<TriangulatedPoint>> landmark_cache_;
+};
+
+}  // namespace strata

@@ -1,0 +1,112 @@
+#include "strata/mapping/loop_closer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <set>
+
+#include "loop_refinement.h"
+
+namespace strata {
+
+LoopCloser::LoopCloser(const Vocabulary& vocabulary, const PinholeCamera& camera, const SE3& T_body_camera,
+                       LoopClosureOptions options)
+    : camera_(camera), T_body_camera_(T_body_camera), options_(options), detector_(vocabulary, options.detector) {}
+
+std::optional<MapLoop> LoopCloser::addKeyframe(const ImageFeatures& features, const std::function<SE3(int)>& body_pose,
+                                               int first_moving) {
+  const FrameLookup lookup = detector_.lookUp(features);
+  tracks_.addKeyframe(lookup.previous_match);
+  for (const BowMatch& candidate : lookup.candidates) {
+    std::optional<MapLoop> loop = verify(candidate.image, lookup.frame, body_pose, first_moving);
+    if (!loop) continue;
+    loop->score = candidate.score;
+    return loop;
+  }
+  return std::nullopt;
+}
+
+std::optional<MapLoop> LoopCloser::verify(int match, int query, const std::function<SE3(int)>& body_pose, int first_moving) {
+  // The landmarks of the tracks seen within `window` keyframes of the candidate, triangulated from their views
+  // within twice that (the neighbourhood), with the mapper's poses; each described by its view nearest the
+  // candidate.
+  const int first = std::max(0, match - 2 * options_.window);
+  const int last = std::min(query - 1, match + 2 * options_.window);
+  std::set<int> tracks;
+  for (int k = std::max(first, match - options_.window); k <= std::min(last, match + options_.window); ++k) {
+    tracks.insert(tracks_.tracksIn(k).begin(), tracks_.tracksIn(k).end());
+  }
+  detail::LoopProblem problem;
+  for (int k = first; k <= last; ++k) problem.neighbourhood.push_back(body_pose(k));
+  problem.anchor = match - first;
+  problem.camera = camera_;
+  problem.T_body_camera = T_body_camera_;
+  problem.pixel_sigma = options_.verification.pixel_sigma;
+  problem.max_reprojection = options_.verification.max_reprojection;
+  problem.min_query_views = options_.verification.min_inliers;
+  const SE3 T_candidate_world = (problem.neighbourhood[problem.anchor] * T_body_camera_).inverse();
+  std::vector<Vector3> points;  // candidate camera frame
+  std::vector<FeatureTracks::Observation> described;
+  for (int t : tracks) {
+    std::vector<FeatureTracks::Observation> views;
+    std::vector<SE3> poses;
+    std::vector<Vector2> pixels;
+    for (const FeatureTracks::Observation& o : tracks_.observations(t)) {
+      if (o.keyframe < first || o.keyframe > last) continue;
+      views.push_back(o);
+      poses.push_back(problem.neighbourhood[o.keyframe - first] * T_body_camera_);
+      pixels.push_back(detector_.frame(o.keyframe).keypoints[o.feature]);
+    }
+    std::optional<TriangulatedPoint> p;
+    const auto key = std::make_tuple(t, first, last);
+    const auto cached = last < first_moving ? landmark_cache_.find(key) : landmark_cache_.end();
+    if (cached != landmark_cache_.end()) {
+      p = cached->second;
+    } else {
+      if (views.size() >= 2) p = triangulatePoint(poses, pixels, camera_, options_.triangulation);
+      if (last < first_moving) {
+        if (landmark_cache_.size() > 500000) landmark_cache_.clear();  // bounded memory on long runs
+        landmark_cache_.emplace(key, p);
+      }
+    }
+    if (!p) continue;
+    detail::LocalLandmark landmark;
+    landmark.position = p->position;
+    for (int i : p->inliers) landmark.views.emplace_back(views[i].keyframe - first, pixels[i]);
+    problem.landmarks.push_back(std::move(landmark));
+    points.push_back(T_candidate_world * p->position);
+    const auto nearest = std::min_element(p->inliers.begin(), p->inliers.end(), [&](int a, int b) {
+      return std::abs(views[a].keyframe - match) < std::abs(views[b].keyframe - match);
+    });
+    described.push_back(views[*nearest]);
+  }
+  const ImageFeatures& query_frame = detector_.frame(query);
+  Descriptors descriptors(static_cast<Eigen::Index>(described.size()), query_frame.descriptors.cols());
+  for (std::size_t r = 0; r < described.size(); ++r) {
+    descriptors.row(static_cast<Eigen::Index>(r)) = detector_.frame(described[r].keyframe).descriptors.row(described[r].feature);
+  }
+  const auto v = locateQuery(points, descriptors, query_frame, camera_, options_.verification);
+  if (!v) return std::nullopt;
+  // The query side is the query alone. (Its previous keyframes, through the inlier features' tracks, were tried:
+  // the tracks' wrong links cost more than the extra views gave.)
+  problem.query_side.push_back(body_pose(query));
+  for (const auto& [feature, landmark] : v->inlier_matches) problem.query_views.push_back({0, landmark, query_frame.keypoints[feature]});
+  problem.query = problem.neighbourhood[problem.anchor] * T_body_camera_ * v->T_candidate_query * T_body_camera_.inverse();
+  const auto refined = detail::refineLoop(problem);
+  if (!refined || refined->rms_reprojection > options_.verification.max_reprojection) return std::nullopt;
+  const Matrix6& covariance = refined->covariance;
+  if ( std::sqrt(covariance.topLeftCorner<3, 3>().trace()) > options_.max_translation_sigma ||
+      std::sqrt(covariance.bottomRightCorner<3, 3>().trace()) > options_.max_rotation_sigma_deg * M_PI / 180) {
+    return std::nullopt;
+  }
+  MapLoop loop;
+  loop.match = match;
+  loop.query = query;
+  loop.T_match_query = refined->T_anchor_query;
+  loop.information = covariance.inverse();
+  loop.inliers = v->inliers;
+  loop.rms_reprojection = refined->rms_reprojection;
+  return loop;
+}
+
+}  // namespace strata

@@ -1,0 +1,51 @@
+// Bundle adjustment of a verified loop (internal to the loop closer): the candidate's neighbourhood keyframes,
+// their landmarks and the query camera, refined together on the reprojection errors, the candidate held fixed and
+// the neighbourhood's relative poses kept near the mapper's (they fix the scale). Then the marginal covariance of
+// the query pose.
+#pragma once
+
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "strata/core/pinhole_camera.h"
+#include "strata/core/se3.h"
+
+namespace strata::detail {
+
+struct LocalLandmark {
+  Vector3 position = Vector3::Zero();            // world
+  std::vector<std::pair<int, Vector2>> views;    // (index into the neighbourhood's poses, pixel)
+};
+
+struct LoopProblem {
+  std::vector<SE3> neighbourhood;  // body poses, world frame; neighbourhood[anchor] is the candidate
+  int anchor = 0;
+  std::vector<LocalLandmark> landmarks;
+  // The query and the keyframes just before it, as the mapper has them (relative poses kept near these); the last
+  // is the query. Their views of the candidate's landmarks: the PnP inliers and the same features' tracks.
+  std::vector<SE3> query_side;
+  struct QueryView {
+    int pose = 0, landmark = 0;
+    Vector2 pixel = Vector2::Zero();
+  };
+  std::vector<QueryView> query_views;
+  SE3 query;  // body pose from PnP, in the candidate side's world frame
+  PinholeCamera camera;
+  SE3 T_body_camera;
+  double pixel_sigma = 1.0;
+  double max_reprojection = 2.0;  // [px] views farther off after the first solve are dropped
+  int min_query_views = 15;       // the query's own views that must remain
+  double neighbour_translation_sigma = 0.02;  // [m] how far the mapper's relative poses may be off
+  double neighbour_rotation_sigma = 0.01;     // [rad]
+};
+
+struct RefinedLoop {
+  SE3 T_anchor_query;   // bodies
+  Matrix6 covariance;  // of a right perturbation of the query body pose, [translation, rotation]
+  double rms_reprojection = 0;  // [px] of the query side's views
+};
+
+std::optional<RefinedLoop> refineLoop(const LoopProblem& problem);
+
+}  // namespace strata::detail

@@ -1,0 +1,33 @@
+// Feature tracks on hand-made matches: continued, started, split where two features claim one.
+#include "strata/mapping/feature_tracks.h"
+
+#include <gtest/gtest.h>
+
+namespace strata {
+
+TEST(FeatureTracks, ContinuesMatchedFeaturesAndStartsTheOthers) {
+  FeatureTracks tracks;
+  tracks.addKeyframe({-1, -1, -1});  // three new tracks: 0, 1, 2
+  tracks.addKeyframe({2, -1, 0});    // feature 0 continues track 2, feature 1 starts track 3, feature 2 continues 0
+  tracks.addKeyframe({0, 0, 1});     // two features claim feature 0 of keyframe 1: the second starts track 4
+  EXPECT_EQ(tracks.size(), 5u);
+  EXPECT_EQ(tracks.tracksIn(1), (std::vector<int>{2, 3, 0}));
+  EXPECT_EQ(tracks.tracksIn(2), (std::vector<int>{2, 4, 3}));
+  const auto& long_track = tracks.observations(2);
+  ASSERT_EQ(long_track.size(), 3u);
+  EXPECT_EQ(long_track[0].keyframe, 0);
+  EXPECT_EQ(long_track[0].feature, 2);
+  EXPECT_EQ(long_track[2].keyframe, 2);
+  EXPECT_EQ(long_track[2].feature, 0);
+  EXPECT_EQ(tracks.observations(1).size(), 1u);  // feature 1 of keyframe 0 was never matched again
+  EXPECT_EQ(tracks.trackOf(2, 1), 4);
+}
+
+TEST(FeatureTracks, IgnoresMatchesOutsideThePreviousKeyframe) {
+  FeatureTracks tracks;
+  tracks.addKeyframe({-1});
+  tracks.addKeyframe({5, 0});  // feature 0 names a feature keyframe 0 does not have
+  EXPECT_EQ(tracks.tracksIn(1), (std::vector<int>{1, 0}));
+}
+
+}  // namespace strata

@@ -1,0 +1,52 @@
+// Loop closure in the mapper, end to end on the `small` building: a vocabulary trained on another seed's features,
+// then the mapper with odometry and loops only (no planes), scored against the simulator's revisits.
+#include <gtest/gtest.h>
+
+#include "mapper_evaluation.h"
+#include "strata/place/batched_search.h"
+#include "strata/place/bow_database.h"
+#include "strata/sim/simulator.h"
+
+namespace strata {
+namespace {
+
+std::shared_ptr<const Vocabulary> vocabularyFrom(const sim::Dataset& d, int words) {
+  const std::vector<ImageFeatures> frames = cli::cameraFrames(d);
+  std::vector<const Descriptors*> parts;
+  for (const ImageFeatures& f : frames) parts.push_back(&f.descriptors);
+  KMeansOptions o;
+  o.words = words;
+  o.iterations = 3;
+  auto vocabulary = std::make_shared<Vocabulary>(trainVocabulary(stackRows(parts), o));
+  std::vector<std::vector<int>> image_words;
+  for (const ImageFeatures& f : frames) image_words.push_back(nearestWordsBatched(f.descriptors, vocabulary->words).word);
+  vocabulary->idf = inverseDocumentFrequency(image_words, static_cast<int>(vocabulary->words.rows()));
+  return vocabulary;
+}
+
+}  // namespace
+
+TEST(LoopClosure, ClosesTheSmallBuildingsRevisitsWithAccuratePoses) {
+  sim::SceneDescription scene = sim::sceneByNameOrPath("small");
+  sim::SceneDescription other = scene;
+  other.seed = scene.seed + 500;
+  const sim::Dataset d = sim::simulate(scene).dataset;
+  MapperOptions options;
+  options.layers = MapperLayers::Odometry;
+  const cli::MapperRun without = cli::runMapperOnDataset(d, options);
+  options.vocabulary = vocabularyFrom(sim::simulate(other).dataset, 1000);
+  const cli::MapperRun with = cli::runMapperOnDataset(d, options);
+  const nlohmann::json s = cli::summarize(with, d);
+  ASSERT_GT(s["loops_true"].get<int>(), 0);
+  EXPECT_GT(s["loops_found"].get<int>(), 0);
+  EXPECT_EQ(s["loop_precision"].get<double>(), 1.0) << s.dump();
+  EXPECT_GE(s["loop_recall"].get<double>(), 0.5) << s.dump();
+  EXPECT_LT(s["loop_translation_error_median"].get<double>(), 0.03) << s.dump();
+  EXPECT_LT(s["loop_rotation_error_median"].get<double>(), 0.5) << s.dump();
+  // The loops pull the dead-reckoned route back together.
+  EXPECT_LT(s["ate_rmse"].get<double>(), 0.5 * cli::summarize(without, d)["ate_rmse"].get<double>()) << s.dump();
+  // Every loop is a BetweenFactorSE3 in the graph between the keyframes it names.
+  EXPECT_EQ(with.loops.size(), s["loops_found"].get<std::size_t>());
+}
+
+}  // namespace strata
