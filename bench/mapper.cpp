@@ -1,8 +1,11 @@
-// bench/mapper: the mapper on synthetic scenes with each set of layers, side by side: ATE, RPE, wall-plane F1,
-// floors, and per-keyframe time (median and p99).
+// bench/mapper: the mapper on synthetic scenes with each set of layers, and with loop closure, side by side: ATE,
+// RPE, wall-plane F1, floors, loop precision and recall with the share of loops within 5 cm and 1 degree, and
+// per-keyframe time (median and p99). The loop vocabulary is trained once on another building (simulatedVocabulary).
 //
 //   mapper [--scene small|office|tower|dynamic|SCENE.yaml ...]   (default: office)
 #include <cstdio>
+#include <memory>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -20,22 +23,30 @@ int main(int argc, char** argv) {
       else throw InvalidArgument("unknown argument " + arg + " (usage: mapper [--scene NAME_OR_YAML ...])");
     }
     if (scenes.empty()) scenes.push_back("office");
-    std::printf("%-10s %-9s %9s %9s %9s %8s %8s %8s %7s %10s %9s %8s\n", "scene", "layers", "keyframes", "ATE [m]",
-                "RPE [m]", "ATE/odo", "wall F1", "room F1", "floors", "median ms", "p99 ms", "total s");
+    const auto vocabulary = std::make_shared<const Vocabulary>(cli::simulatedVocabulary());
+    std::printf("%-10s %-15s %9s %9s %9s %8s %8s %8s %7s %8s %8s %8s %10s %9s %8s\n", "scene", "layers", "keyframes",
+                "ATE [m]", "RPE [m]", "ATE/odo", "wall F1", "room F1", "floors", "loop P", "loop R", "5cm/1deg",
+                "median ms", "p99 ms", "total s");
     for (const std::string& name : scenes) {
       const sim::SceneDescription scene = sim::sceneByNameOrPath(name);
       const sim::Dataset d = sim::simulate(scene).dataset;
-      for (MapperLayers layers : {MapperLayers::Odometry, MapperLayers::Planes, MapperLayers::Full}) {
+      const std::vector<std::pair<MapperLayers, bool>> runs{{MapperLayers::Odometry, false}, {MapperLayers::Planes, false},
+                                                             {MapperLayers::Full, false}, {MapperLayers::Odometry, true},
+                                                             {MapperLayers::Full, true}};
+      for (const auto& [layers, loops] : runs) {
         MapperOptions options;
         options.layers = layers;
+        if (loops) options.vocabulary = vocabulary;
         const nlohmann::json j = cli::summarize(cli::runMapperOnDataset(d, options), d);
         const double ate = j["ate_rmse"].get<double>(), odo = j["ate_rmse_odometry"].get<double>();
-        std::printf("%-10s %-9s %9zu %9.3f %9.3f %8.2f %8.3f %8.3f %4zu/%-2zu %10.1f %9.1f %8.1f\n", scene.name.c_str(),
-                    toString(layers), j["keyframes"].get<std::size_t>(), ate, j["rpe_trans"].get<double>(), ate / odo,
-                    j["planes_f1"].get<double>(), j["rooms_f1"].get<double>(), j["floors_found"].get<std::size_t>(),
-                    j["floors_true"].get<std::size_t>(),
-                    j["keyframe_ms_median"].get<double>(), j["keyframe_ms_p99"].get<double>(),
-                    j["total_seconds"].get<double>());
+        auto field = [&](const char* name) { return j.contains(name) ? j[name].get<double>() : 0.0; };
+        const std::string label = std::string(toString(layers)) + (loops ? "+loops" : "");
+        std::printf("%-10s %-15s %9zu %9.3f %9.3f %8.2f %8.3f %8.3f %4zu/%-2zu %8.3f %8.3f %8.3f %10.1f %9.1f %8.1f\n",
+                    scene.name.c_str(), label.c_str(), j["keyframes"].get<std::size_t>(), ate, j["rpe_trans"].get<double>(),
+                    ate / odo, j["planes_f1"].get<double>(), j["rooms_f1"].get<double>(),
+                    j["floors_found"].get<std::size_t>(), j["floors_true"].get<std::size_t>(), field("loop_precision"),
+                    field("loop_recall"), field("loops_within_5cm_1deg"), j["keyframe_ms_median"].get<double>(),
+                    j["keyframe_ms_p99"].get<double>(), j["total_seconds"].get<double>());
         std::fflush(stdout);
       }
     }

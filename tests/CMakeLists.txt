@@ -65,6 +65,13 @@ if(TARGET strata)
 endif()
 
 if(TARGET strata)
+  add_test(NAME cli.run_small_loops
+           COMMAND ${CMAKE_COMMAND} -DSTRATA=$<TARGET_FILE:strata> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_run
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_cli_test.cmake)
+  set_tests_properties(cli.run_small_loops PROPERTIES LABELS unit)
+endif()
+
+if(TARGET strata)
   add_test(NAME cli.loops_real_images
            COMMAND ${CMAKE_COMMAND} -DSTRATA=$<TARGET_FILE:strata> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_loops
                    -DDATA=${STRATA_DATA_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/loops_cli_test.cmake)

@@ -2,13 +2,18 @@
 
 namespace strata {
 
-void FeatureTracks::addKeyframe(const std::vector<int>& previous_match) {
+void FeatureTracks::addKeyframe(const std::vector<int>& previous_match, const std::vector<int>& second_match) {
   const int keyframe = static_cast<int>(track_of_.size());
   std::vector<int> tracks(previous_match.size(), -1);
+  // The track of feature m of keyframe `back` (1: the previous one, 2: the one before), if it may continue here.
+  auto continuable = [&](int back, int m) {
+    if (keyframe < back || m < 0 || m >= static_cast<int>(track_of_[keyframe - back].size())) return -1;
+    const int t = track_of_[keyframe - back][m];
+    return tracks_[t].back().keyframe == keyframe - back ? t : -1;  // not already continued since
+  };
   for (std::size_t i = 0; i < previous_match.size(); ++i) {
-    const int m = previous_match[i];
-    int t = keyframe > 0 && m >= 0 && m < static_cast<int>(track_of_.back().size()) ? track_of_.back()[m] : -1;
-    if (t >= 0 && tracks_[t].back().keyframe == keyframe) t = -1;  // already continued by another feature
+    int t = continuable(1, previous_match[i]);
+    if (t < 0 && i < second_match.size()) t = continuable(2, second_match[i]);
     if (t < 0) {
       t = static_cast<int>(tracks_.size());
       tracks_.emplace_back();

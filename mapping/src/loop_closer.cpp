@@ -6,6 +6,7 @@
 #include <set>
 
 #include "loop_refinement.h"
+#include "strata/place/batched_search.h"
 
 namespace strata {
 
@@ -16,7 +17,16 @@ LoopCloser::LoopCloser(const Vocabulary& vocabulary, const PinholeCamera& camera
 std::optional<MapLoop> LoopCloser::addKeyframe(const ImageFeatures& features, const std::function<SE3(int)>& body_pose,
                                                int first_moving) {
   const FrameLookup lookup = detector_.lookUp(features);
-  tracks_.addKeyframe(lookup.previous_match);
+  // Features the previous keyframe missed may be in the one before: their tracks continue across the gap.
+  std::vector<int> second(lookup.previous_match.size(), -1);
+  if (lookup.frame >= 2) {
+    const std::vector<int> to_second = matchByRatio(features.descriptors, detector_.frame(lookup.frame - 2).descriptors,
+                                                    options_.detector.verification.ratio);
+    for (std::size_t i = 0; i < second.size(); ++i) {
+      if (lookup.previous_match[i] < 0) second[i] = to_second[i];
+    }
+  }
+  tracks_.addKeyframe(lookup.previous_match, second);
   for (const BowMatch& candidate : lookup.candidates) {
     std::optional<MapLoop> loop = verify(candidate.image, lookup.frame, body_pose, first_moving);
     if (!loop) continue;

@@ -31,3 +31,19 @@ TEST(FeatureTracks, IgnoresMatchesOutsideThePreviousKeyframe) {
 }
 
 }  // namespace strata
+
+namespace strata {
+
+TEST(FeatureTracks, ContinuesAcrossAKeyframeThatMissedThePoint) {
+  FeatureTracks tracks;
+  tracks.addKeyframe({-1, -1});      // tracks 0, 1
+  tracks.addKeyframe({1});           // track 1 continues; track 0 missed
+  tracks.addKeyframe({-1, 0}, {0, 1});  // feature 0: track 0 across the gap; feature 1 continues track 1 directly
+  EXPECT_EQ(tracks.tracksIn(2), (std::vector<int>{0, 1}));
+  EXPECT_EQ(tracks.observations(0).size(), 2u);
+  // A track the previous keyframe continued is not taken again from the one before.
+  tracks.addKeyframe({-1}, {1});
+  EXPECT_EQ(tracks.tracksIn(3), (std::vector<int>{2}));
+}
+
+}  // namespace strata

@@ -1,5 +1,6 @@
 // Feature tracks over a keyframe sequence: a feature matched to one of the previous keyframe continues that
-// feature's track, any other starts a new one. A track is one landmark seen from consecutive keyframes; its
+// feature's track; one matched only to a feature of the keyframe before (whose track the previous keyframe did
+// not continue: the point was missed once) continues that track; any other starts a new one. A track is one landmark seen from consecutive keyframes; its
 // observations triangulate it with the keyframes' current poses.
 #pragma once
 
@@ -13,9 +14,10 @@ class FeatureTracks {
     int keyframe = 0, feature = 0;
   };
 
-  // The next keyframe's features; previous_match[i] is feature i's match in the previous keyframe, or -1. Two
-  // features matched to one feature: the first continues its track, the second starts its own.
-  void addKeyframe(const std::vector<int>& previous_match);
+  // The next keyframe's features; previous_match[i] is feature i's match in the previous keyframe, or -1, and
+  // second_match[i] (optional) its match in the keyframe before that. Two features matched to one feature: the
+  // first continues its track, the second starts its own.
+  void addKeyframe(const std::vector<int>& previous_match, const std::vector<int>& second_match = {});
 
   std::size_t keyframes() const { return track_of_.size(); }
   std::size_t size() const { return tracks_.size(); }
