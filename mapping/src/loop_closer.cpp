@@ -37,13 +37,31 @@ std::optional<MapLoop> LoopCloser::addKeyframe(const ImageFeatures& features, co
 }
 
 std::optional<MapLoop> LoopCloser::verify(int match, int query, const std::function<SE3(int)>& body_pose, int first_moving) {
-  // The landmarks of the tracks seen within `window` keyframes of the candidate, triangulated from their views
-  // within twice that (the neighbourhood), with the mapper's poses; each described by its view nearest the
-  // candidate.
-  const int first = std::max(0, match - 2 * options_.window);
-  const int last = std::min(query - 1, match + 2 * options_.window);
+  const int w = 2 * options_.window;
+  if (auto loop = locate(match, query, std::max(0, match - w), std::min(query - 1, match + w), options_.window, body_pose,
+                         first_moving)) {
+    return loop;
+  }
+  // The other way round: the candidate placed against the landmarks the query sees, triangulated with the
+  // keyframes just before it. Either side may lack parallax (a turn on the spot triangulates nothing).
+  auto back = locate(query, match, std::max(match + w + 1, query - w), query, 0, body_pose, first_moving);
+  if (!back) return std::nullopt;
+  // T_match_query = T_query_match^-1; a right perturbation d of T_query_match is -Ad(T_query_match) d of it.
+  const Matrix6 ad = back->T_match_query.adjoint();
+  const Matrix6 covariance = ad * back->information.inverse() * ad.transpose();
+  back->T_match_query = back->T_match_query.inverse();
+  back->information = covariance.inverse();
+  std::swap(back->match, back->query);
+  return back;
+}
+
+std::optional<MapLoop> LoopCloser::locate(int match, int query, int first, int last, int track_window,
+                                          const std::function<SE3(int)>& body_pose, int first_moving) {
+  // The landmarks of the tracks seen within track_window keyframes of `match`, triangulated from their views in
+  // first .. last (the neighbourhood) with the mapper's poses; each described by its view nearest `match`.
+  if (first > match || last < match) return std::nullopt;
   std::set<int> tracks;
-  for (int k = std::max(first, match - options_.window); k <= std::min(last, match + options_.window); ++k) {
+  for (int k = std::max(first, match - track_window); k <= std::min(last, match + track_window); ++k) {
     tracks.insert(tracks_.tracksIn(k).begin(), tracks_.tracksIn(k).end());
   }
   detail::LoopProblem problem;

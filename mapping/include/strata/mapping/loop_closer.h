@@ -1,7 +1,8 @@
 // Loop closure for the mapper: each keyframe's camera features go to the BoW loop detector (SGNNS quantization,
 // covisible keyframes left out); each candidate it returns is verified metrically against the landmarks of the
 // candidate's neighbourhood — the feature tracks of keyframes candidate - window .. candidate + window,
-// triangulated with the mapper's current poses — by PnP with RANSAC. The first candidate that passes gives a
+// triangulated with the mapper's current poses — by PnP with RANSAC (or, when that fails, the candidate against
+// the landmarks of the keyframes just before the query), then a bundle adjustment. The first candidate that passes gives a
 // relative pose between the two keyframes' bodies with an information matrix, for a BetweenFactorSE3.
 //
 // The candidate's landmarks are triangulated with poses from one stretch of the route, so the measurement is
@@ -77,6 +78,10 @@ class LoopCloser {
 
  private:
   std::optional<MapLoop> verify(int match, int query, const std::function<SE3(int)>& body_pose, int first_moving);
+  // Keyframe `query` placed against the landmarks seen within track_window keyframes of `match`, triangulated in
+  // its neighbourhood first .. last (which holds match).
+  std::optional<MapLoop> locate(int match, int query, int first, int last, int track_window,
+                                const std::function<SE3(int)>& body_pose, int first_moving);
 
   PinholeCamera camera_;
   SE3 T_body_camera_;
