@@ -143,8 +143,10 @@ Vocabulary simulatedVocabulary(int words) {
   sim::SceneDescription scene = sim::sceneByNameOrPath("office");
   scene.seed = 1001;
   const std::vector<ImageFeatures> frames = cameraFrames(sim::simulate(scene).dataset);
+  // k-means on every third keyframe's features (about 40,000 descriptors, 13 per word): a third of the time, and
+  // the idf below still counts every keyframe.
   std::vector<const Descriptors*> parts;
-  for (const ImageFeatures& f : frames) parts.push_back(&f.descriptors);
+  for (std::size_t k = 0; k < frames.size(); k += 3) parts.push_back(&frames[k].descriptors);
   KMeansOptions o;
   o.words = words;
   o.iterations = 3;

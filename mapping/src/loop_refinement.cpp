@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include "strata/graph/between_factor.h"
 #include "strata/graph/factor_graph.h"
@@ -17,6 +18,70 @@ double pixelError(const FactorGraph& graph, const ReprojectionFactor& f, double 
   Vector2 r;
   if (!f.evaluate(values, r.data(), nullptr)) return std::numeric_limits<double>::infinity();
   return r.norm() * sigma / std::sqrt(f.weight());
+}
+
+// The marginal covariance of one pose of a bundle-adjustment graph (poses X(i), landmarks L(l)): the Gauss-Newton
+// Hessian from the factors' Jacobians (robust losses as iteratively reweighted least squares), the landmarks
+// eliminated by their Schur complement, constant poses left out. Computed here rather than by Ceres' covariance
+// so that it is bit-for-bit deterministic (SuiteSparse's QR is multithreaded) and cheap for a few poses.
+std::optional<Matrix6> queryCovariance(const FactorGraph& graph, std::size_t landmarks, Key query) {
+  std::map<Key, int> pose_index;
+  for (const auto& factor : graph.factors()) {
+    for (Key k : factor->keys()) {
+      if (k.layer() == Layer::Pose && !graph.isConstant(k) && !pose_index.count(k)) {
+        const int next = static_cast<int>(pose_index.size());
+        pose_index[k] = next;
+      }
+    }
+  }
+  if (!pose_index.count(query)) return std::nullopt;
+  const int P = 6 * static_cast<int>(pose_index.size());
+  MatrixX H_pp = MatrixX::Zero(P, P);
+  std::vector<Matrix3> H_ll(landmarks, Matrix3::Zero());
+  std::vector<MatrixX> H_pl(landmarks, MatrixX::Zero(P, 3));
+  for (const auto& factor : graph.factors()) {
+    const int d = factor->residualDimension();
+    const std::vector<Key>& keys = factor->keys();
+    std::vector<const double*> values;
+    std::vector<std::vector<double>> jacobians(keys.size());
+    std::vector<double*> jacobian_pointers;
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      values.push_back(graph.parameters(keys[i]));
+      jacobians[i].resize(static_cast<std::size_t>(d * tangentSize(graph.type(keys[i]))));
+      jacobian_pointers.push_back(jacobians[i].data());
+    }
+    Eigen::VectorXd r(d);
+    if (!factor->evaluate(values.data(), r.data(), jacobian_pointers.data())) continue;
+    double weight = 1.0;  // Huber's rho'(|r|^2)
+    if (factor->loss().kind == RobustLoss::Kind::Huber && r.norm() > factor->loss().scale) weight = factor->loss().scale / r.norm();
+    // Each key's block: a pose's column offset in H_pp, or a landmark.
+    std::vector<MatrixX> J(keys.size());
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      const int n = tangentSize(graph.type(keys[i]));
+      J[i] = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(jacobians[i].data(), d, n);
+    }
+    for (std::size_t a = 0; a < keys.size(); ++a) {
+      const bool a_pose = pose_index.count(keys[a]) > 0, a_point = keys[a].layer() == Layer::Landmark;
+      for (std::size_t b = 0; b < keys.size(); ++b) {
+        const bool b_pose = pose_index.count(keys[b]) > 0;
+        const MatrixX block = weight * J[a].transpose() * J[b];
+        if (a_pose && b_pose) H_pp.block(6 * pose_index[keys[a]], 6 * pose_index[keys[b]], 6, 6) += block;
+        if (a_point && b_pose) H_pl[keys[a].index()].block(6 * pose_index[keys[b]], 0, 6, 3) += block.transpose();
+        if (a_point && keys[b] == keys[a]) H_ll[keys[a].index()] += block;
+      }
+    }
+  }
+  MatrixX S = H_pp;
+  for (std::size_t l = 0; l < landmarks; ++l) {
+    const Eigen::LDLT<Matrix3> ldlt(H_ll[l]);
+    if (ldlt.info() != Eigen::Success || !(H_ll[l].determinant() > 0)) continue;  // an unobserved landmark
+    S -= H_pl[l] * ldlt.solve(H_pl[l].transpose());
+  }
+  const Eigen::LDLT<MatrixX> ldlt(S);
+  if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return std::nullopt;
+  const MatrixX covariance = ldlt.solve(MatrixX::Identity(P, P));
+  const int q = 6 * pose_index[query];
+  return Matrix6(covariance.block(q, q, 6, 6));
 }
 
 }  // namespace
@@ -72,7 +137,7 @@ std::optional<RefinedLoop> refineLoop(const LoopProblem& p) {
   for (const Factor* f : outliers) graph.remove(f);
   if (!outliers.empty()) optimizer.optimize();
 
-  const auto covariance = optimizer.marginalCovariance(query_key);
+  const auto covariance = queryCovariance(graph, p.landmarks.size(), query_key);
   if (!covariance || !covariance->allFinite()) return std::nullopt;
   // The query's own views that remain: enough of them, and how well they fit.
   double sum = 0;

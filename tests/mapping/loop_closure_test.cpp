@@ -45,8 +45,13 @@ TEST(LoopClosure, ClosesTheSmallBuildingsRevisitsWithAccuratePoses) {
   EXPECT_LT(s["loop_rotation_error_median"].get<double>(), 0.5) << s.dump();
   // The loops pull the dead-reckoned route back together.
   EXPECT_LT(s["ate_rmse"].get<double>(), 0.5 * cli::summarize(without, d)["ate_rmse"].get<double>()) << s.dump();
-  // Every loop is a BetweenFactorSE3 in the graph between the keyframes it names.
   EXPECT_EQ(with.loops.size(), s["loops_found"].get<std::size_t>());
+  // The same input gives the same map, bit for bit.
+  const cli::MapperRun again = cli::runMapperOnDataset(d, options);
+  ASSERT_EQ(again.poses.size(), with.poses.size());
+  for (std::size_t k = 0; k < with.poses.size(); ++k) {
+    ASSERT_EQ(again.poses[k].translation(), with.poses[k].translation()) << "keyframe " << k;
+  }
 }
 
 }  // namespace strata

@@ -59,7 +59,8 @@ class Optimizer {
   OptimizationSummary optimize();
   // The covariance of a variable's tangent increment at the current values (the inverse of the Gauss-Newton
   // Hessian, marginalized over every other variable, constants held), after optimize(). Nothing when the problem
-  // is rank deficient there or the variable is constant or not in the problem.
+  // is rank deficient there or the variable is constant or not in the problem. Ceres' covariance (SuiteSparse's
+  // QR) may differ in the last bits between runs; the loop closer computes its own for bit-for-bit repeatability.
   std::optional<MatrixX> marginalCovariance(Key key);
   const OptimizerOptions& options() const;
   void setOptions(const OptimizerOptions& options);
