@@ -1,14 +1,15 @@
 // bench/sim_loops: the loop detector on a simulated building's camera keyframes, scored against the simulator's
 // true revisits (sim::scoreLoops: precision over detected pairs, recall over query keyframes with a revisit).
 // The vocabulary is trained on another seed of the same scene (other descriptors, other route), never on the
-// sequence it is tested on. Verification is the image-only one (essential matrix at the simulated focal length);
-// the metric pose from PnP for the mapper's loop factors is not built yet.
+// sequence it is tested on. Verification is the image-only one (essential matrix at the simulated focal length),
+// then the two-frame metric check; the mapper's own loop closure (docs/place.md) is scored by `strata run`.
 //   sim_loops [--scene NAME] [--seed S] [--words N] [--exclude-recent N] [--min-inliers N]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <string>
 
+#include "mapper_evaluation.h"
 #include "strata/core/errors.h"
 #include "strata/place/loop_detector.h"
 #include "strata/place/metric_verification.h"
@@ -18,23 +19,6 @@
 namespace {
 
 using namespace strata;
-
-std::vector<ImageFeatures> framesOf(const sim::Dataset& d) {
-  std::vector<ImageFeatures> frames(d.odometry.size());
-  std::vector<std::vector<const sim::FeatureObservation*>> by_frame(d.odometry.size());
-  for (const sim::FeatureObservation& f : d.features) by_frame[f.keyframe].push_back(&f);
-  for (std::size_t k = 0; k < frames.size(); ++k) {
-    frames[k].width = d.info.camera.width;
-    frames[k].height = d.info.camera.height;
-    frames[k].descriptors.resize(static_cast<Eigen::Index>(by_frame[k].size()), sim::kDescriptorSize);
-    for (std::size_t i = 0; i < by_frame[k].size(); ++i) {
-      const sim::FeatureObservation& f = *by_frame[k][i];
-      frames[k].keypoints.emplace_back(f.u, f.v);
-      for (int j = 0; j < sim::kDescriptorSize; ++j) frames[k].descriptors(static_cast<Eigen::Index>(i), j) = f.descriptor[j];
-    }
-  }
-  return frames;
-}
 
 double since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
@@ -84,7 +68,7 @@ int main(int argc, char** argv) {
     std::vector<std::pair<int, int>> loops, metric_loops;
     std::vector<double> translation_errors, rotation_errors;
     std::size_t not_revisits = 0, accurate_not_revisits = 0;  // verified loops the ground truth does not list
-    const std::vector<ImageFeatures> frames = framesOf(data);
+    const std::vector<ImageFeatures> frames = cli::cameraFrames(data);
     const PinholeCamera camera{data.info.camera.fx, data.info.camera.fy, data.info.camera.cx, data.info.camera.cy};
     auto cameraPose = [&](const std::vector<SE3>& poses, int k) { return poses[k] * data.info.T_body_camera; };
     start = std::chrono::steady_clock::now();
