@@ -55,6 +55,57 @@ std::optional<MapLoop> LoopCloser::verify(int match, int query, const std::funct
   return back;
 }
 
+void LoopCloser::triangulateNeighbourhood(const std::set<int>& tracks, int match, int first, int first_moving,
+                                          detail::LoopProblem* problem, std::vector<Vector3>* points,
+                                          Descriptors* descriptors) {
+  const int last = first + static_cast<int>(problem->neighbourhood.size()) - 1;
+  const SE3 T_match_world = (problem->neighbourhood[problem->anchor] * T_body_camera_).inverse();
+  std::vector<FeatureTracks::Observation> described;
+  for (int t : tracks) {
+    std::vector<FeatureTracks::Observation> views;
+    std::vector<SE3> poses;
+    std::vector<Vector2> pixels;
+    for (const FeatureTracks::Observation& o : tracks_.observations(t)) {
+      if (o.keyframe < first || o.keyframe > last) continue;
+      views.push_back(o);
+      poses.push_back(problem->neighbourhood[o.keyframe - first] * T_body_camera_);
+      pixels.push_back(detector_.frame(o.keyframe).keypoints[o.feature]);
+    }
+    const std::optional<TriangulatedPoint> p = triangulateTrack(t, first, last, first_moving, poses, pixels);
+    if (!p) continue;
+    detail::LocalLandmark landmark;
+    landmark.position = p->position;
+    for (int i : p->inliers) landmark.views.emplace_back(views[i].keyframe - first, pixels[i]);
+    problem->landmarks.push_back(std::move(landmark));
+    points->push_back(T_match_world * p->position);
+    const auto nearest = std::min_element(p->inliers.begin(), p->inliers.end(), [&](int a, int b) {
+      return std::abs(views[a].keyframe - match) < std::abs(views[b].keyframe - match);
+    });
+    described.push_back(views[*nearest]);
+  }
+  descriptors->resize(static_cast<Eigen::Index>(described.size()), detector_.frame(match).descriptors.cols());
+  for (std::size_t r = 0; r < described.size(); ++r) {
+    descriptors->row(static_cast<Eigen::Index>(r)) = detector_.frame(described[r].keyframe).descriptors.row(described[r].feature);
+  }
+}
+
+std::optional<TriangulatedPoint> LoopCloser::triangulateTrack(int track, int first, int last, int first_moving,
+                                                              const std::vector<SE3>& poses, const std::vector<Vector2>& pixels) {
+  const bool settled = last < first_moving;
+  const auto key = std::make_tuple(track, first, last);
+  if (settled) {
+    const auto cached = landmark_cache_.find(key);
+    if (cached != landmark_cache_.end()) return cached->second;
+  }
+  std::optional<TriangulatedPoint> p;
+  if (pixels.size() >= 2) p = triangulatePoint(poses, pixels, camera_, options_.triangulation);
+  if (settled) {
+    if (landmark_cache_.size() > 500000) landmark_cache_.clear();  // bounded memory on long runs
+    landmark_cache_.emplace(key, p);
+  }
+  return p;
+}
+
 std::optional<MapLoop> LoopCloser::locate(int match, int query, int first, int last, int track_window,
                                           const std::function<SE3(int)>& body_pose, int first_moving) {
   // The landmarks of the tracks seen within track_window keyframes of `match`, triangulated from their views in
@@ -72,47 +123,10 @@ std::optional<MapLoop> LoopCloser::locate(int match, int query, int first, int l
   problem.pixel_sigma = options_.verification.pixel_sigma;
   problem.max_reprojection = options_.verification.max_reprojection;
   problem.min_query_views = options_.verification.min_inliers;
-  const SE3 T_candidate_world = (problem.neighbourhood[problem.anchor] * T_body_camera_).inverse();
-  std::vector<Vector3> points;  // candidate camera frame
-  std::vector<FeatureTracks::Observation> described;
-  for (int t : tracks) {
-    std::vector<FeatureTracks::Observation> views;
-    std::vector<SE3> poses;
-    std::vector<Vector2> pixels;
-    for (const FeatureTracks::Observation& o : tracks_.observations(t)) {
-      if (o.keyframe < first || o.keyframe > last) continue;
-      views.push_back(o);
-      poses.push_back(problem.neighbourhood[o.keyframe - first] * T_body_camera_);
-      pixels.push_back(detector_.frame(o.keyframe).keypoints[o.feature]);
-    }
-    std::optional<TriangulatedPoint> p;
-    const auto key = std::make_tuple(t, first, last);
-    const auto cached = last < first_moving ? landmark_cache_.find(key) : landmark_cache_.end();
-    if (cached != landmark_cache_.end()) {
-      p = cached->second;
-    } else {
-      if (views.size() >= 2) p = triangulatePoint(poses, pixels, camera_, options_.triangulation);
-      if (last < first_moving) {
-        if (landmark_cache_.size() > 500000) landmark_cache_.clear();  // bounded memory on long runs
-        landmark_cache_.emplace(key, p);
-      }
-    }
-    if (!p) continue;
-    detail::LocalLandmark landmark;
-    landmark.position = p->position;
-    for (int i : p->inliers) landmark.views.emplace_back(views[i].keyframe - first, pixels[i]);
-    problem.landmarks.push_back(std::move(landmark));
-    points.push_back(T_candidate_world * p->position);
-    const auto nearest = std::min_element(p->inliers.begin(), p->inliers.end(), [&](int a, int b) {
-      return std::abs(views[a].keyframe - match) < std::abs(views[b].keyframe - match);
-    });
-    described.push_back(views[*nearest]);
-  }
+  std::vector<Vector3> points;  // in the camera frame of `match`
+  Descriptors descriptors;
+  triangulateNeighbourhood(tracks, match, first, first_moving, &problem, &points, &descriptors);
   const ImageFeatures& query_frame = detector_.frame(query);
-  Descriptors descriptors(static_cast<Eigen::Index>(described.size()), query_frame.descriptors.cols());
-  for (std::size_t r = 0; r < described.size(); ++r) {
-    descriptors.row(static_cast<Eigen::Index>(r)) = detector_.frame(described[r].keyframe).descriptors.row(described[r].feature);
-  }
   const auto v = locateQuery(points, descriptors, query_frame, camera_, options_.verification);
   if (!v) return std::nullopt;
   // The query side is the query alone. (Its previous keyframes, through the inlier features' tracks, were tried:
@@ -123,7 +137,7 @@ std::optional<MapLoop> LoopCloser::locate(int match, int query, int first, int l
   const auto refined = detail::refineLoop(problem);
   if (!refined || refined->rms_reprojection > options_.verification.max_reprojection) return std::nullopt;
   const Matrix6& covariance = refined->covariance;
-  if ( std::sqrt(covariance.topLeftCorner<3, 3>().trace()) > options_.max_translation_sigma ||
+  if (std::sqrt(covariance.topLeftCorner<3, 3>().trace()) > options_.max_translation_sigma ||
       std::sqrt(covariance.bottomRightCorner<3, 3>().trace()) > options_.max_rotation_sigma_deg * M_PI / 180) {
     return std::nullopt;
   }

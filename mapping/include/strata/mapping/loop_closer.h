@@ -11,6 +11,7 @@
 
 #include <functional>
 #include <map>
+#include <set>
 #include <tuple>
 #include <optional>
 #include <vector>
@@ -22,6 +23,9 @@
 #include "strata/place/triangulation.h"
 
 namespace strata {
+namespace detail {
+struct LoopProblem;
+}
 
 struct LoopClosureOptions {
   LoopDetectorOptions detector = [] {
@@ -82,6 +86,14 @@ class LoopCloser {
   // its neighbourhood first .. last (which holds match).
   std::optional<MapLoop> locate(int match, int query, int first, int last, int track_window,
                                 const std::function<SE3(int)>& body_pose, int first_moving);
+
+  // The tracks' points in the neighbourhood problem->neighbourhood (keyframes from `first`), into problem's
+  // landmarks, with their positions in match's camera frame and one descriptor row each.
+  void triangulateNeighbourhood(const std::set<int>& tracks, int match, int first, int first_moving,
+                                detail::LoopProblem* problem, std::vector<Vector3>* points, Descriptors* descriptors);
+  // One track's point from its views in first .. last; cached when those keyframes are settled.
+  std::optional<TriangulatedPoint> triangulateTrack(int track, int first, int last, int first_moving,
+                                                    const std::vector<SE3>& poses, const std::vector<Vector2>& pixels);
 
   PinholeCamera camera_;
   SE3 T_body_camera_;
