@@ -90,7 +90,8 @@ int runMapper(const RunArguments& args) {
       const Matrix6 covariance = l.information.inverse();
       const Vector3 t = l.T_match_query.translation(), r = l.T_match_query.rotation().log();
       loops.push_back({{"match", l.match}, {"query", l.query}, {"score", l.score}, {"inliers", l.inliers},
-                       {"rms_reprojection_px", l.rms_reprojection}, {"translation", {t.x(), t.y(), t.z()}},
+                       {"rms_reprojection_px", l.rms_reprojection},
+                       {"verified_by", l.from_query_side ? "query side" : "match side"}, {"translation", {t.x(), t.y(), t.z()}},
                        {"rotation_vector", {r.x(), r.y(), r.z()}},
                        {"sigma_translation_m", std::sqrt(covariance.topLeftCorner<3, 3>().trace())},
                        {"sigma_rotation_deg", std::sqrt(covariance.bottomRightCorner<3, 3>().trace()) * 180 / M_PI}});

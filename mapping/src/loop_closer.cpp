@@ -52,6 +52,7 @@ std::optional<MapLoop> LoopCloser::verify(int match, int query, const std::funct
   back->T_match_query = back->T_match_query.inverse();
   back->information = covariance.inverse();
   std::swap(back->match, back->query);
+  back->from_query_side = true;
   return back;
 }
 

@@ -60,6 +60,7 @@ struct MapLoop {
   double score = 0;
   int inliers = 0;
   double rms_reprojection = 0;
+  bool from_query_side = false;  // verified by the query's landmarks (the candidate's could not place it)
 };
 
 class LoopCloser {
