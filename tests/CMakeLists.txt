@@ -38,8 +38,10 @@ strata_add_test(place_tests unit
   LIBS strata::place)
 strata_add_test(mapping_tests unit
   SOURCES mapping/mapper_test.cpp mapping/room_detector_test.cpp mapping/scene_graph_mapping_test.cpp
-          mapping/feature_tracks_test.cpp
+          mapping/feature_tracks_test.cpp mapping/loop_refinement_test.cpp
   LIBS strata::mapping strata::sim strata::io)
+# The loop closer's bundle adjustment is internal to mapping/ (its header is in mapping/src).
+target_include_directories(mapping_tests PRIVATE ${PROJECT_SOURCE_DIR}/mapping/src)
 if(TARGET strata_mapper_evaluation)  # the tools' scoring of mapper runs against sim ground truth
   strata_add_test(loop_closure_tests unit
     SOURCES mapping/loop_closure_test.cpp
