@@ -125,8 +125,15 @@ std::optional<RefinedLoop> refineLoop(const LoopProblem& p) {
   OptimizerOptions o;
   o.max_iterations = 15;
   o.num_threads = 1;
+  // A view behind its camera at the start (a triangulation that another view contradicts) cannot be evaluated.
+  std::vector<const Factor*> behind;
+  for (const auto& factor : graph.factors()) {
+    const auto* f = dynamic_cast<const ReprojectionFactor*>(factor.get());
+    if (f && !std::isfinite(pixelError(graph, *f, p.pixel_sigma))) behind.push_back(f);
+  }
+  for (const Factor* f : behind) graph.remove(f);
   Optimizer optimizer(graph, o);
-  optimizer.optimize();
+  if (optimizer.optimize().termination == "FAILURE") return std::nullopt;
   // Views the solution does not explain (a track that joined two points, a wrong match) are dropped, and the
   // problem solved again without them.
   std::vector<const Factor*> outliers;
@@ -135,7 +142,7 @@ std::optional<RefinedLoop> refineLoop(const LoopProblem& p) {
     if (f && pixelError(graph, *f, p.pixel_sigma) > p.max_reprojection) outliers.push_back(f);
   }
   for (const Factor* f : outliers) graph.remove(f);
-  if (!outliers.empty()) optimizer.optimize();
+  if (!outliers.empty() && optimizer.optimize().termination == "FAILURE") return std::nullopt;
 
   const auto covariance = queryCovariance(graph, p.landmarks.size(), query_key);
   if (!covariance || !covariance->allFinite()) return std::nullopt;

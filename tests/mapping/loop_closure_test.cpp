@@ -55,3 +55,4 @@ TEST(LoopClosure, ClosesTheSmallBuildingsRevisitsWithAccuratePoses) {
 }
 
 }  // namespace strata
+
