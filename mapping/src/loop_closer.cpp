@@ -130,10 +130,7 @@ std::optional<MapLoop> LoopCloser::locate(int match, int query, int first, int l
   const ImageFeatures& query_frame = detector_.frame(query);
   const auto v = locateQuery(points, descriptors, query_frame, camera_, options_.verification);
   if (!v) return std::nullopt;
-  // The query side is the query alone. (Its previous keyframes, through the inlier features' tracks, were tried:
-  // the tracks' wrong links cost more than the extra views gave.)
-  problem.query_side.push_back(body_pose(query));
-  for (const auto& [feature, landmark] : v->inlier_matches) problem.query_views.push_back({0, landmark, query_frame.keypoints[feature]});
+  for (const auto& [feature, landmark] : v->inlier_matches) problem.query_views.emplace_back(landmark, query_frame.keypoints[feature]);
   problem.query = problem.neighbourhood[problem.anchor] * T_body_camera_ * v->T_candidate_query * T_body_camera_.inverse();
   const auto refined = detail::refineLoop(problem);
   if (!refined || refined->rms_reprojection > options_.verification.max_reprojection) return std::nullopt;

@@ -88,24 +88,17 @@ std::optional<Matrix6> queryCovariance(const FactorGraph& graph, std::size_t lan
 
 std::optional<RefinedLoop> refineLoop(const LoopProblem& p) {
   FactorGraph graph;
-  const std::size_t n = p.neighbourhood.size(), m = p.query_side.size();
-  if (m == 0) return std::nullopt;
-  const Key query_key = X(n + m - 1);
+  const std::size_t n = p.neighbourhood.size();
+  const Key query_key = X(n);  // poses 0 .. n-1: the candidate's neighbourhood; n: the query, placed by PnP
   const double st = p.neighbour_translation_sigma, sr = p.neighbour_rotation_sigma;
   Matrix6 prior = Matrix6::Zero();
   prior.diagonal() << Vector3::Constant(1 / (st * st)), Vector3::Constant(4 / (sr * sr));  // g2o's half-angle error
-  // Poses 0 .. n-1: the candidate side; n .. n+m-1: the query side, placed by PnP and the mapper's relative poses.
-  auto chain = [&](const std::vector<SE3>& poses, std::size_t offset) {
-    for (std::size_t i = 0; i + 1 < poses.size(); ++i) {
-      graph.emplace<BetweenFactorSE3>(X(offset + i), X(offset + i + 1), poses[i].between(poses[i + 1]), prior);
-    }
-  };
   for (std::size_t i = 0; i < n; ++i) graph.addPose3(X(i), p.neighbourhood[i]);
   graph.setConstant(X(p.anchor));
-  const SE3 query_mapper = p.query_side.back();
-  for (std::size_t i = 0; i < m; ++i) graph.addPose3(X(n + i), p.query * query_mapper.between(p.query_side[i]));
-  chain(p.neighbourhood, 0);
-  chain(p.query_side, n);
+  graph.addPose3(query_key, p.query);
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    graph.emplace<BetweenFactorSE3>(X(i), X(i + 1), p.neighbourhood[i].between(p.neighbourhood[i + 1]), prior);
+  }
   const RobustLoss loss = RobustLoss::huber(2.0);
   for (std::size_t l = 0; l < p.landmarks.size(); ++l) {
     graph.addPoint3(L(l), p.landmarks[l].position);
@@ -115,12 +108,10 @@ std::optional<RefinedLoop> refineLoop(const LoopProblem& p) {
       graph.add(f);
     }
   }
-  std::vector<const ReprojectionFactor*> query_factors;
-  for (const LoopProblem::QueryView& v : p.query_views) {
-    auto f = std::make_shared<ReprojectionFactor>(X(n + v.pose), L(v.landmark), v.pixel, p.camera, p.T_body_camera, p.pixel_sigma);
+  for (const auto& [l, pixel] : p.query_views) {
+    auto f = std::make_shared<ReprojectionFactor>(query_key, L(l), pixel, p.camera, p.T_body_camera, p.pixel_sigma);
     f->setLoss(loss);
     graph.add(f);
-    query_factors.push_back(f.get());
   }
   OptimizerOptions o;
   o.max_iterations = 15;

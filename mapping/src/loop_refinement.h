@@ -22,14 +22,7 @@ struct LoopProblem {
   std::vector<SE3> neighbourhood;  // body poses, world frame; neighbourhood[anchor] is the candidate
   int anchor = 0;
   std::vector<LocalLandmark> landmarks;
-  // The query and the keyframes just before it, as the mapper has them (relative poses kept near these); the last
-  // is the query. Their views of the candidate's landmarks: the PnP inliers and the same features' tracks.
-  std::vector<SE3> query_side;
-  struct QueryView {
-    int pose = 0, landmark = 0;
-    Vector2 pixel = Vector2::Zero();
-  };
-  std::vector<QueryView> query_views;
+  std::vector<std::pair<int, Vector2>> query_views;  // (landmark, pixel) of the PnP inliers
   SE3 query;  // body pose from PnP, in the candidate side's world frame
   PinholeCamera camera;
   SE3 T_body_camera;

@@ -30,9 +30,8 @@ TEST(LoopRefinement, RecoversTheQueryAndItsCovariance) {
     }
     p.landmarks.push_back(landmark);
     const Vector3 q = query_truth.inverse() * X;
-    p.query_views.push_back({0, l, p.camera.project(q) + Vector2(rng.normal(0, 0.5), rng.normal(0, 0.5))});
+    p.query_views.emplace_back(l, p.camera.project(q) + Vector2(rng.normal(0, 0.5), rng.normal(0, 0.5)));
   }
-  p.query_side = {SE3()};  // the mapper's guess of the query does not matter with one query-side pose
   p.query = query_truth * SE3(SO3::exp(Vector3(0.01, 0, -0.01)), Vector3(0.05, -0.03, 0.02));  // PnP's start
   const auto refined = refineLoop(p);
   ASSERT_TRUE(refined);
@@ -57,7 +56,7 @@ TEST(LoopRefinement, RecoversTheQueryAndItsCovariance) {
       graph.emplace<ReprojectionFactor>(X(v), L(l), pixel, p.camera, p.T_body_camera, p.pixel_sigma);
     }
   }
-  for (const auto& v : p.query_views) graph.emplace<ReprojectionFactor>(X(3), L(v.landmark), v.pixel, p.camera, p.T_body_camera, p.pixel_sigma);
+  for (const auto& [l, pixel] : p.query_views) graph.emplace<ReprojectionFactor>(X(3), L(l), pixel, p.camera, p.T_body_camera, p.pixel_sigma);
   Optimizer optimizer(graph);
   optimizer.optimize();
   const auto ceres = optimizer.marginalCovariance(X(3));
