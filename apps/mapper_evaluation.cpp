@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 
-#include "strata/place/batched_search.h"
 #include "strata/place/bow_database.h"
 #include "strata/sim/metrics.h"
 #include "strata/sim/simulator.h"
@@ -139,22 +138,26 @@ std::vector<ImageFeatures> cameraFrames(const sim::Dataset& d) {
   return frames;
 }
 
-Vocabulary simulatedVocabulary(int words) {
-  sim::SceneDescription scene = sim::sceneByNameOrPath("office");
-  scene.seed = 1001;
-  const std::vector<ImageFeatures> frames = cameraFrames(sim::simulate(scene).dataset);
-  // k-means on every third keyframe's features (about 40,000 descriptors, 13 per word): a third of the time, and
-  // the idf below still counts every keyframe.
+Vocabulary vocabularyFromDataset(const sim::Dataset& dataset, int words, int keyframe_stride) {
+  const std::vector<ImageFeatures> frames = cameraFrames(dataset);
   std::vector<const Descriptors*> parts;
-  for (std::size_t k = 0; k < frames.size(); k += 3) parts.push_back(&frames[k].descriptors);
+  for (std::size_t k = 0; k < frames.size(); k += static_cast<std::size_t>(std::max(1, keyframe_stride))) {
+    parts.push_back(&frames[k].descriptors);
+  }
   KMeansOptions o;
   o.words = words;
   o.iterations = 3;
   Vocabulary vocabulary = trainVocabulary(stackRows(parts), o);
-  std::vector<std::vector<int>> image_words;
-  for (const ImageFeatures& f : frames) image_words.push_back(nearestWordsBatched(f.descriptors, vocabulary.words).word);
-  vocabulary.idf = inverseDocumentFrequency(image_words, static_cast<int>(vocabulary.words.rows()));
+  vocabulary.idf = inverseDocumentFrequency(vocabulary, frames);
   return vocabulary;
+}
+
+Vocabulary simulatedVocabulary(int words) {
+  sim::SceneDescription scene = sim::sceneByNameOrPath("office");
+  scene.seed = 1001;
+  // k-means on every third keyframe's features (about 40,000 descriptors, 13 per word): a third of the time, and
+  // the idf still counts every keyframe.
+  return vocabularyFromDataset(sim::simulate(scene).dataset, words, 3);
 }
 
 Matrix6 odometryInformation(const sim::DatasetInfo& info, const SE3& delta) {

@@ -35,6 +35,9 @@ std::vector<ImageFeatures> cameraFrames(const sim::Dataset& dataset);
 // images than the ones it indexes), idf over its keyframes. Deterministic.
 Vocabulary simulatedVocabulary(int words = 3000);
 
+// k-means (3 Lloyd iterations) on the camera features of every keyframe_stride-th keyframe, idf over all of them.
+Vocabulary vocabularyFromDataset(const sim::Dataset& dataset, int words, int keyframe_stride = 1);
+
 // progress(done, total) after each keyframe. The keyframes carry the camera features when options.vocabulary is set.
 MapperRun runMapperOnDataset(const sim::Dataset& dataset, const MapperOptions& options,
                              const std::function<void(std::size_t, std::size_t)>& progress = {});

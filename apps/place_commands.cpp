@@ -12,7 +12,6 @@
 #include <nlohmann/json.hpp>
 
 #include "strata/core/errors.h"
-#include "strata/place/batched_search.h"
 #include "strata/place/bow_database.h"
 #include "strata/place/image_folder.h"
 #include "strata/place/loop_detector.h"
@@ -76,10 +75,7 @@ int runVocabTrain(const VocabArguments& args) {
     if (tty) std::fprintf(stderr, "\r  k-means iteration %d/%d: %zu assignments changed     ", it, n, changed);
   };
   Vocabulary vocabulary = trainVocabulary(training, o);
-  // idf over the training images, their words by the exact assignment.
-  std::vector<std::vector<int>> image_words;
-  for (const ImageFeatures& f : features) image_words.push_back(nearestWordsBatched(f.descriptors, vocabulary.words).word);
-  vocabulary.idf = inverseDocumentFrequency(image_words, static_cast<int>(vocabulary.words.rows()));
+  vocabulary.idf = inverseDocumentFrequency(vocabulary, features);  // over the training images
   saveVocabulary(vocabulary, args.output);
   if (tty) std::fprintf(stderr, "\r%70s\r", "");
   std::printf("strata vocab train: %zu images, %ld descriptors -> %ld words (%d iterations), %s, %.1f s\n", images.size(),

@@ -6,6 +6,7 @@
 #include <unordered_map>
 
 #include "strata/core/errors.h"
+#include "strata/place/batched_search.h"
 
 namespace strata {
 
@@ -86,6 +87,12 @@ std::vector<BowMatch> BowDatabase::query(const BowVector& v, std::size_t max_res
   });
   if (out.size() > max_results) out.resize(max_results);
   return out;
+}
+
+std::vector<float> inverseDocumentFrequency(const Vocabulary& vocabulary, const std::vector<ImageFeatures>& images) {
+  std::vector<std::vector<int>> image_words;
+  for (const ImageFeatures& f : images) image_words.push_back(nearestWordsBatched(f.descriptors, vocabulary.words).word);
+  return inverseDocumentFrequency(image_words, static_cast<int>(vocabulary.words.rows()));
 }
 
 }  // namespace strata

@@ -3,28 +3,9 @@
 #include <gtest/gtest.h>
 
 #include "mapper_evaluation.h"
-#include "strata/place/batched_search.h"
-#include "strata/place/bow_database.h"
 #include "strata/sim/simulator.h"
 
 namespace strata {
-namespace {
-
-std::shared_ptr<const Vocabulary> vocabularyFrom(const sim::Dataset& d, int words) {
-  const std::vector<ImageFeatures> frames = cli::cameraFrames(d);
-  std::vector<const Descriptors*> parts;
-  for (const ImageFeatures& f : frames) parts.push_back(&f.descriptors);
-  KMeansOptions o;
-  o.words = words;
-  o.iterations = 3;
-  auto vocabulary = std::make_shared<Vocabulary>(trainVocabulary(stackRows(parts), o));
-  std::vector<std::vector<int>> image_words;
-  for (const ImageFeatures& f : frames) image_words.push_back(nearestWordsBatched(f.descriptors, vocabulary->words).word);
-  vocabulary->idf = inverseDocumentFrequency(image_words, static_cast<int>(vocabulary->words.rows()));
-  return vocabulary;
-}
-
-}  // namespace
 
 TEST(LoopClosure, ClosesTheSmallBuildingsRevisitsWithAccuratePoses) {
   sim::SceneDescription scene = sim::sceneByNameOrPath("small");
@@ -34,7 +15,7 @@ TEST(LoopClosure, ClosesTheSmallBuildingsRevisitsWithAccuratePoses) {
   MapperOptions options;
   options.layers = MapperLayers::Odometry;
   const cli::MapperRun without = cli::runMapperOnDataset(d, options);
-  options.vocabulary = vocabularyFrom(sim::simulate(other).dataset, 1000);
+  options.vocabulary = std::make_shared<const Vocabulary>(cli::vocabularyFromDataset(sim::simulate(other).dataset, 1000));
   const cli::MapperRun with = cli::runMapperOnDataset(d, options);
   const nlohmann::json s = cli::summarize(with, d);
   ASSERT_GT(s["loops_true"].get<int>(), 0);

@@ -6,6 +6,7 @@
 #include <map>
 #include <vector>
 
+#include "strata/place/image_features.h"
 #include "strata/place/vocabulary.h"
 
 namespace strata {
@@ -22,6 +23,8 @@ double l1Score(const BowVector& a, const BowVector& b);
 
 // idf from training images' words: log(N / n_w), n_w the images containing w (words never seen get log(N)).
 std::vector<float> inverseDocumentFrequency(const std::vector<std::vector<int>>& image_words, int vocabulary_size);
+// The same over images given by their features, each descriptor taking its nearest word (exact assignment).
+std::vector<float> inverseDocumentFrequency(const Vocabulary& vocabulary, const std::vector<ImageFeatures>& images);
 
 struct BowMatch {
   int image = -1;
