@@ -29,12 +29,13 @@ double since(std::chrono::steady_clock::time_point start) {
 void addPlaceCommands(CLI::App& app, VocabArguments& vocab, LoopsArguments& loops) {
   CLI::App* v = app.add_subcommand("vocab", "Visual vocabularies");
   v->require_subcommand(1);
-  CLI::App* train = v->add_subcommand("train", "Train a vocabulary (k-means over SIFT) from images or folders of images");
+  CLI::App* train = v->add_subcommand("train", "Train a vocabulary (k-means over SIFT, k-majority over ORB) from images or folders of images");
   train->add_option("inputs", vocab.inputs, "Images or folders of images")->required();
   train->add_option("-o,--output", vocab.output, "Vocabulary file to write")->required();
   train->add_option("--words", vocab.words, "Number of words")->check(CLI::Range(2, 10000000));
   train->add_option("--iterations", vocab.iterations, "k-means (Lloyd) iterations")->check(CLI::Range(1, 1000));
-  train->add_option("--descriptor", vocab.descriptor, "Descriptor (sift)")->check(CLI::IsMember({"sift"}));
+  train->add_option("--descriptor", vocab.descriptor, "Descriptor: sift (float, k-means) or orb (binary, k-majority)")
+      ->check(CLI::IsMember({"sift", "orb"}));
   train->add_option("--max-features", vocab.max_features, "Features per image at most");
   train->add_option("--seed", vocab.seed, "k-means++ seed");
   CLI::App* l = app.add_subcommand("loops", "Detect loop closures over a folder of images taken as a camera sequence");
@@ -58,9 +59,10 @@ int runVocabTrain(const VocabArguments& args) {
   if (images.empty()) throw InvalidArgument("vocab train: no images in the inputs");
   const bool tty = ::isatty(STDERR_FILENO);
   const auto start = std::chrono::steady_clock::now();
+  const DescriptorKind kind = args.descriptor == "orb" ? DescriptorKind::Binary : DescriptorKind::Float;
   std::vector<ImageFeatures> features;
   for (std::size_t i = 0; i < images.size(); ++i) {
-    features.push_back(extractSift(images[i], args.max_features));
+    features.push_back(extractFeatures(images[i], kind, args.max_features));
     if (tty) std::fprintf(stderr, "\r  features: image %zu/%zu", i + 1, images.size());
   }
   std::vector<const Descriptors*> parts;
@@ -71,6 +73,7 @@ int runVocabTrain(const VocabArguments& args) {
   o.words = args.words;
   o.iterations = args.iterations;
   o.seed = args.seed;
+  o.kind = kind;
   o.progress = [&](int it, int n, std::size_t changed) {
     if (tty) std::fprintf(stderr, "\r  k-means iteration %d/%d: %zu assignments changed     ", it, n, changed);
   };
@@ -78,8 +81,8 @@ int runVocabTrain(const VocabArguments& args) {
   vocabulary.idf = inverseDocumentFrequency(vocabulary, features);  // over the training images
   saveVocabulary(vocabulary, args.output);
   if (tty) std::fprintf(stderr, "\r%70s\r", "");
-  std::printf("strata vocab train: %zu images, %ld descriptors -> %ld words (%d iterations), %s, %.1f s\n", images.size(),
-              static_cast<long>(total), static_cast<long>(vocabulary.words.rows()), args.iterations, args.output.c_str(),
+  std::printf("strata vocab train: %zu images, %ld %s descriptors -> %ld words (%d iterations), %s, %.1f s\n",
+              images.size(), static_cast<long>(total), args.descriptor.c_str(), static_cast<long>(vocabulary.words.rows()), args.iterations, args.output.c_str(),
               since(start));
   return 0;
 }
@@ -97,7 +100,7 @@ int runLoops(const LoopsArguments& args) {
   const bool tty = ::isatty(STDERR_FILENO);
   int loops = 0;
   for (std::size_t i = 0; i < images.size(); ++i) {
-    const std::optional<LoopClosure> loop = detector.addFrame(extractSift(images[i]));
+    const std::optional<LoopClosure> loop = detector.addFrame(extractFeatures(images[i], vocabulary.kind));
     if (tty) std::fprintf(stderr, "\r  frame %zu/%zu", i + 1, images.size());
     if (!loop) continue;
     ++loops;

@@ -1,5 +1,6 @@
 strata_add_library(place SOURCES
   src/descriptors.cpp
+  src/binary_descriptors.cpp
   src/knn_graph.cpp
   src/quantizer.cpp
   src/batched_search.cpp

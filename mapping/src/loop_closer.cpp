@@ -21,7 +21,7 @@ std::optional<MapLoop> LoopCloser::addKeyframe(const ImageFeatures& features, co
   std::vector<int> second(lookup.previous_match.size(), -1);
   if (lookup.frame >= 2) {
     const std::vector<int> to_second = matchByRatio(features.descriptors, detector_.frame(lookup.frame - 2).descriptors,
-                                                    options_.detector.verification.ratio);
+                                                    options_.detector.verification.ratio, features.kind);
     for (std::size_t i = 0; i < second.size(); ++i) {
       if (lookup.previous_match[i] < 0) second[i] = to_second[i];
     }

@@ -47,10 +47,12 @@ BatchedNearest nearestWordsBatched(const Descriptors& queries, const Descriptors
   return out;
 }
 
-std::vector<int> matchByRatio(const Descriptors& queries, const Descriptors& train, float ratio) {
+std::vector<int> matchByRatio(const Descriptors& queries, const Descriptors& train, float ratio, DescriptorKind kind) {
   if (queries.cols() != train.cols()) throw InvalidArgument("matchByRatio: the two sets differ in dimension");
   std::vector<int> out(queries.rows(), -1);
   if (train.rows() < 2) return out;
+  // d below is the squared Euclidean distance: the Hamming distance itself for bit vectors.
+  const float squared_ratio = kind == DescriptorKind::Binary ? ratio : ratio * ratio;
   const Eigen::VectorXf train_norms = train.rowwise().squaredNorm();
   const Eigen::MatrixXf dots = queries * train.transpose();
   for (Eigen::Index i = 0; i < queries.rows(); ++i) {
@@ -67,13 +69,13 @@ std::vector<int> matchByRatio(const Descriptors& queries, const Descriptors& tra
         second = d;
       }
     }
-    if (first < ratio * ratio * second) out[i] = static_cast<int>(best);
+    if (first < squared_ratio * second) out[i] = static_cast<int>(best);
   }
   return out;
 }
 
-std::vector<std::pair<int, int>> mutualMatches(const Descriptors& a, const Descriptors& b, float ratio) {
-  const std::vector<int> ab = matchByRatio(a, b, ratio), ba = matchByRatio(b, a, ratio);
+std::vector<std::pair<int, int>> mutualMatches(const Descriptors& a, const Descriptors& b, float ratio, DescriptorKind kind) {
+  const std::vector<int> ab = matchByRatio(a, b, ratio, kind), ba = matchByRatio(b, a, ratio, kind);
   std::vector<std::pair<int, int>> out;
   for (std::size_t i = 0; i < ab.size(); ++i) {
     if (ab[i] >= 0 && ba[ab[i]] == static_cast<int>(i)) out.emplace_back(static_cast<int>(i), ab[i]);

@@ -9,7 +9,7 @@ namespace strata {
 Verification verifyPair(const ImageFeatures& a, const ImageFeatures& b, const VerificationOptions& o) {
   Verification v;
   std::vector<cv::Point2f> pa, pb;
-  for (const auto& [i, j] : mutualMatches(a.descriptors, b.descriptors, o.ratio)) {
+  for (const auto& [i, j] : mutualMatches(a.descriptors, b.descriptors, o.ratio, a.kind)) {
     pa.emplace_back(static_cast<float>(a.keypoints[i].x()), static_cast<float>(a.keypoints[i].y()));
     pb.emplace_back(static_cast<float>(b.keypoints[j].x()), static_cast<float>(b.keypoints[j].y()));
   }

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <string>
+
+#include "strata/core/errors.h"
 
 #include "strata/place/batched_search.h"
 
@@ -31,11 +34,20 @@ int LoopDetector::firstCovisible(const std::vector<int>& origins) const {
 }
 
 FrameLookup LoopDetector::lookUp(const ImageFeatures& frame) {
+  if (frame.kind != vocabulary_.kind) {
+    throw InvalidArgument(std::string("loop detector: ") + (frame.kind == DescriptorKind::Binary ? "binary" : "float") +
+                          " descriptors for a " + (vocabulary_.kind == DescriptorKind::Binary ? "binary" : "float") + " vocabulary");
+  }
+  if (frame.descriptors.rows() > 0 && frame.descriptors.cols() != vocabulary_.words.cols()) {
+    throw InvalidArgument("loop detector: descriptors of " + std::to_string(frame.descriptors.cols()) +
+                          " dimensions for a vocabulary of " + std::to_string(vocabulary_.words.cols()) +
+                          " (SIFT has 128, ORB bits 256)");
+  }
   FrameLookup out;
   out.frame = static_cast<int>(database_.size());
   // Each feature's match in the previous frame: its SGNNS seed and its track.
   out.previous_match = frames_.empty() ? std::vector<int>(frame.descriptors.rows(), -1)
-                                       : matchByRatio(frame.descriptors, frames_.back().descriptors, options_.verification.ratio);
+                                       : matchByRatio(frame.descriptors, frames_.back().descriptors, options_.verification.ratio, frame.kind);
   const std::vector<int>& match = out.previous_match;
   const std::vector<int> words = quantize(frame, match);
   const BowVector v = bowVector(words, vocabulary_.idf);

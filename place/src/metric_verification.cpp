@@ -48,7 +48,7 @@ std::optional<MetricVerification> locateQuery(const std::vector<Vector3>& points
   std::vector<cv::Point3f> object;
   std::vector<cv::Point2f> image;
   if (points.empty() || query.keypoints.empty()) return std::nullopt;
-  const std::vector<std::pair<int, int>> matches = mutualMatches(query.descriptors, point_descriptors, o.ratio);
+  const std::vector<std::pair<int, int>> matches = mutualMatches(query.descriptors, point_descriptors, o.ratio, query.kind);
   for (const auto& [q, c] : matches) {
     const Vector3& p = points[c];
     object.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
@@ -100,7 +100,7 @@ std::optional<MetricVerification> verifyMetric(const ImageFeatures& candidate, c
   const std::vector<SE3> poses{SE3(), T_cn};
   std::vector<Vector3> points;
   std::vector<int> rows;
-  for (const auto& [i, j] : mutualMatches(candidate.descriptors, next.descriptors, o.ratio)) {
+  for (const auto& [i, j] : mutualMatches(candidate.descriptors, next.descriptors, o.ratio, candidate.kind)) {
     const auto p = triangulatePoint(poses, {candidate.keypoints[i], next.keypoints[j]}, camera, t);
     if (!p || p->inliers.size() < 2) continue;
     points.push_back(p->position);

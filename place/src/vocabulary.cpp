@@ -53,6 +53,15 @@ Descriptors seedCentres(const Descriptors& x, int k, Rng& rng, int workers) {
   return centres;
 }
 
+// k-majority's centre: a bit is set when more than half of its cluster has it, cleared when fewer; a tie keeps it.
+template <class Row>
+void setMajorityBits(const Eigen::RowVectorXd& ones, int count, Row centre) {
+  for (Eigen::Index j = 0; j < ones.size(); ++j) {
+    const double twice = 2 * ones(j);
+    if (twice != count) centre(j) = twice > count ? 1.0f : 0.0f;
+  }
+}
+
 }  // namespace
 
 Vocabulary trainVocabulary(const Descriptors& x, const KMeansOptions& o) {
@@ -60,6 +69,8 @@ Vocabulary trainVocabulary(const Descriptors& x, const KMeansOptions& o) {
   if (k < 2 || n < k) {
     throw InvalidArgument("k-means: " + std::to_string(k) + " words need at least as many descriptors, got " + std::to_string(n));
   }
+  const bool binary = o.kind == DescriptorKind::Binary;
+  if (binary && !isBitVectorSet(x)) throw InvalidArgument("k-majority: the training descriptors are not bit vectors (0/1 values)");
   const int workers = workerCount(o.threads);
   Rng rng(o.seed);
   Vocabulary v;
@@ -83,7 +94,11 @@ Vocabulary trainVocabulary(const Descriptors& x, const KMeansOptions& o) {
     }
     for (int c = 0; c < k; ++c) {
       if (counts[c] > 0) {
-        v.words.row(c) = (sums.row(c) / counts[c]).cast<float>();
+        if (binary) {
+          setMajorityBits(sums.row(c), counts[c], v.words.row(c));
+        } else {
+          v.words.row(c) = (sums.row(c) / counts[c]).cast<float>();
+        }
         continue;
       }
       // An empty cluster takes the point worst served by its centre.
@@ -94,6 +109,7 @@ Vocabulary trainVocabulary(const Descriptors& x, const KMeansOptions& o) {
     if (o.progress) o.progress(it + 1, o.iterations, changed);
     if (changed == 0) break;
   }
+  v.kind = o.kind;
   v.idf.assign(k, 0.0f);
   const int graph_k = std::min(o.graph_k, k - 1);
   const KnnGraph knn = k <= o.exact_graph_up_to ? buildKnnGraphExact(v.words, graph_k, o.threads)

@@ -69,7 +69,13 @@ void saveVocabulary(const Vocabulary& v, const std::string& path) {
   put(out, dim);
   put(out, static_cast<std::uint32_t>(v.graph.k));
   put(out, static_cast<std::uint64_t>(v.graph.neighbours.size()));
-  putBytes(out, v.words.data(), sizeof(float) * words * dim);
+  put(out, static_cast<std::uint32_t>(v.kind));
+  if (v.kind == DescriptorKind::Binary) {
+    const std::vector<std::uint8_t> packed = packBits(v.words);
+    putBytes(out, packed.data(), packed.size());
+  } else {
+    putBytes(out, v.words.data(), sizeof(float) * words * dim);
+  }
   putBytes(out, v.idf.data(), sizeof(float) * words);
   putBytes(out, v.graph.offsets.data(), sizeof(int) * v.graph.offsets.size());
   putBytes(out, v.graph.neighbours.data(), sizeof(int) * v.graph.neighbours.size());
@@ -94,7 +100,12 @@ Vocabulary loadVocabulary(const std::string& path) {
   }
   const auto words = c.get<std::uint32_t>("header"), dim = c.get<std::uint32_t>("header"), k = c.get<std::uint32_t>("header");
   const auto edges = c.get<std::uint64_t>("header");
-  const std::size_t expected = c.position() + 4ull * words * dim + 4ull * words + 4ull * (words + 1ull) + 4ull * edges + 8;
+  const auto kind = version >= 2 ? c.get<std::uint32_t>("header") : 0u;
+  if (kind > 1) throw ParseError(path, 0, "descriptor kind " + std::to_string(kind) + " is not known (0 float, 1 binary)");
+  const bool binary = kind == 1;
+  if (binary && dim % 8 != 0) throw ParseError(path, 0, "binary words of " + std::to_string(dim) + " bits are not whole bytes");
+  const std::size_t word_bytes = binary ? 1ull * words * (dim / 8) : 4ull * words * dim;
+  const std::size_t expected = c.position() + word_bytes + 4ull * words + 4ull * (words + 1ull) + 4ull * edges + 8;
   if (words == 0 || dim == 0 || expected != data.size()) {
     throw ParseError(path, 0, "sizes in the header (" + std::to_string(words) + " words of " + std::to_string(dim) +
                                   " dimensions, " + std::to_string(edges) + " edges) disagree with the file's " +
@@ -108,8 +119,15 @@ Vocabulary loadVocabulary(const std::string& path) {
     throw ParseError(path, 0, "checksum mismatch (corrupted)");
   }
   Vocabulary v;
-  v.words.resize(words, dim);
-  c.read(v.words.data(), 4ull * words * dim, "words");
+  v.kind = binary ? DescriptorKind::Binary : DescriptorKind::Float;
+  if (binary) {
+    std::vector<std::uint8_t> packed(word_bytes);
+    c.read(packed.data(), word_bytes, "words");
+    v.words = unpackBits(packed.data(), words, static_cast<int>(dim / 8));
+  } else {
+    v.words.resize(words, dim);
+    c.read(v.words.data(), word_bytes, "words");
+  }
   v.idf.resize(words);
   c.read(v.idf.data(), 4ull * words, "idf weights");
   v.graph.k = static_cast<int>(k);

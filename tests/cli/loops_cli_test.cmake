@@ -1,6 +1,7 @@
-# strata vocab train + strata loops on the real image data: a small vocabulary trained on the OpenCV samples and the
-# dlib video, then the DBoW2 demo's revisit (image3 -> image1), the TUM desk revisit (10 -> 1) and nothing on the
-# dlib video (a continuous sweep, no loop); bad inputs end with a message and status 1.
+# strata vocab train + strata loops on the real image data: small vocabularies (SIFT with k-means, ORB with
+# k-majority) trained on the OpenCV samples and the dlib video, then with each the DBoW2 demo's revisit
+# (image3 -> image1), the TUM desk revisit (10 -> 1) and nothing on the dlib video (a continuous sweep, no loop);
+# bad inputs end with a message and status 1.
 if(DEFINED ENV{STRATA_DATA_DIR})
   set(DATA $ENV{STRATA_DATA_DIR})
 endif()
@@ -21,8 +22,21 @@ if(NOT status EQUAL 0 OR NOT EXISTS ${WORK}/vocab.bin)
   message(FATAL_ERROR "vocab train failed: ${out}\n${err}")
 endif()
 
+execute_process(COMMAND ${STRATA} vocab train ${VISION}/images/opencv_samples ${VISION}/sequences/dlib_video_frames
+                        -o ${WORK}/orb.bin --words 1000 --iterations 3 --descriptor orb --max-features 500
+                RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT status EQUAL 0 OR NOT out MATCHES "orb descriptors")
+  message(FATAL_ERROR "vocab train --descriptor orb failed: ${out}\n${err}")
+endif()
+
 function(expect_loops folder expected)
-  execute_process(COMMAND ${STRATA} loops ${VISION}/${folder} --vocab ${WORK}/vocab.bin --json
+  foreach(vocabulary vocab.bin orb.bin)
+    expect_loops_with(${folder} "${expected}" ${vocabulary})
+  endforeach()
+endfunction()
+
+function(expect_loops_with folder expected vocabulary)
+  execute_process(COMMAND ${STRATA} loops ${VISION}/${folder} --vocab ${WORK}/${vocabulary} --json
                   RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT status EQUAL 0)
     message(FATAL_ERROR "loops ${folder} failed: ${err}")
@@ -35,7 +49,7 @@ function(expect_loops folder expected)
     list(APPEND found "${q}>${m}")
   endforeach()
   if(NOT "${found}" STREQUAL "${expected}")
-    message(FATAL_ERROR "loops ${folder}: expected [${expected}], got [${found}]")
+    message(FATAL_ERROR "loops ${folder} with ${vocabulary}: expected [${expected}], got [${found}]")
   endif()
 endfunction()
 expect_loops(loop_closure/dbow2_demo_bicocca "image3.png>image1.png")

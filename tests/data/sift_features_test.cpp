@@ -1,4 +1,4 @@
-// SIFT through OpenCV on a real image (the DBoW2 demo's Bicocca frames), and clear errors for unreadable images.
+// SIFT and ORB through OpenCV on a real image (the DBoW2 demo's Bicocca frames), and clear errors for unreadable images.
 #include <filesystem>
 #include <fstream>
 
@@ -20,6 +20,23 @@ TEST(SiftFeatures, ExtractsDescriptorsInsideARealImage) {
   ASSERT_EQ(static_cast<Eigen::Index>(f.keypoints.size()), f.descriptors.rows());
   for (const Vector2& k : f.keypoints) EXPECT_TRUE(k.x() >= 0 && k.x() < 640 && k.y() >= 0 && k.y() < 480);
   EXPECT_LE(extractSift(image, 50).descriptors.rows(), 50);
+}
+
+TEST(OrbFeatures, ExtractsBitVectorsInsideARealImage) {
+  STRATA_REQUIRE_DATA_FILE(image, "vision/loop_closure/dbow2_demo_bicocca/image0.png");
+  const ImageFeatures f = extractOrb(image, 300);
+  EXPECT_EQ(f.kind, DescriptorKind::Binary);
+  EXPECT_GT(f.descriptors.rows(), 200);
+  EXPECT_LE(f.descriptors.rows(), 300);
+  EXPECT_EQ(f.descriptors.cols(), 256);
+  EXPECT_TRUE(isBitVectorSet(f.descriptors));
+  ASSERT_EQ(static_cast<Eigen::Index>(f.keypoints.size()), f.descriptors.rows());
+  // About half the bits of a BRIEF test are set.
+  const double ones = f.descriptors.sum() / static_cast<double>(f.descriptors.size());
+  EXPECT_GT(ones, 0.3);
+  EXPECT_LT(ones, 0.7);
+  EXPECT_EQ(extractFeatures(image, DescriptorKind::Float, 50).kind, DescriptorKind::Float);
+  EXPECT_THROW(extractOrb("/nonexistent/strata.png"), IoError);
 }
 
 TEST(SiftFeatures, UnreadableImagesAreIoErrors) {

@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "strata/place/binary_descriptors.h"
 #include "strata/place/descriptors.h"
 
 namespace strata {
@@ -19,11 +20,14 @@ struct BatchedNearest {
 BatchedNearest nearestWordsBatched(const Descriptors& queries, const Descriptors& words, int threads = 0);
 
 // Lowe's ratio test between two sets (a feature of one frame against those of another): for each query row, the
-// index of its nearest train row when that is nearer than `ratio` times the second nearest (in distance, not
-// squared), else -1.
-std::vector<int> matchByRatio(const Descriptors& queries, const Descriptors& train, float ratio = 0.8f);
+// index of its nearest train row when that is nearer than `ratio` times the second nearest, else -1. The ratio is
+// of the descriptors' own distance: Euclidean for floats, Hamming for bit vectors (the squared Euclidean distance
+// there), so the usual thresholds of both kinds apply.
+std::vector<int> matchByRatio(const Descriptors& queries, const Descriptors& train, float ratio = 0.8f,
+                              DescriptorKind kind = DescriptorKind::Float);
 
 // Matches that pass the ratio test both ways and agree, as (row in a, row in b).
-std::vector<std::pair<int, int>> mutualMatches(const Descriptors& a, const Descriptors& b, float ratio = 0.8f);
+std::vector<std::pair<int, int>> mutualMatches(const Descriptors& a, const Descriptors& b, float ratio = 0.8f,
+                                               DescriptorKind kind = DescriptorKind::Float);
 
 }  // namespace strata

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 
+#include "strata/place/binary_descriptors.h"
 #include "strata/place/descriptors.h"
 #include "strata/place/knn_graph.h"
 
@@ -14,10 +15,14 @@ struct Vocabulary {
   Descriptors words;
   std::vector<float> idf;  // per word: log(N / n_w) over the training images (0 until computed)
   KnnGraph graph;
+  DescriptorKind kind = DescriptorKind::Float;  // Binary: the words are bit vectors (binary_descriptors.h)
 };
 
 struct KMeansOptions {
   int words = 1000;
+  // Binary: k-majority (Grana et al., 2013) over bit vectors: each centre bit is the majority of its cluster's bits
+  // (a tie keeps the bit it had), so the words stay bit vectors and the distance stays Hamming.
+  DescriptorKind kind = DescriptorKind::Float;
   int iterations = 10;  // Lloyd iterations after k-means++ seeding (stops early when no assignment changes)
   std::uint64_t seed = 1;
   int threads = 0;      // 0: all hardware threads
@@ -27,9 +32,11 @@ struct KMeansOptions {
   std::function<void(int, int, std::size_t)> progress;
 };
 
-// k-means++ seeding (D^2 sampling from a seeded generator), then Lloyd iterations with exact assignment (batched
-// matrix products, batched_search.h) on `threads` threads; an emptied cluster is re-seeded with the point farthest from its centre. Deterministic for a
-// seed and thread count. Throws InvalidArgument when there are fewer descriptors than words.
+// k-means++ seeding (sampling by squared distance to the nearest centre, from a seeded generator: D^2 for floats, the
+// Hamming distance itself for bits), then Lloyd iterations with exact assignment (batched matrix products,
+// batched_search.h) on `threads` threads; an emptied cluster is re-seeded with the point farthest from its centre.
+// Deterministic for a seed and thread count. Throws InvalidArgument when there are fewer descriptors than words, or
+// when binary training is given values other than 0 and 1.
 Vocabulary trainVocabulary(const Descriptors& training, const KMeansOptions& options);
 
 }  // namespace strata
