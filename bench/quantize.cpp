@@ -6,7 +6,11 @@
 // image held out), held-out descriptors labelled by exact search; GNNS over a grid, exact search as batched
 // matrix products, and SGNNS on the dlib video sequence (each feature seeded with the word of its match in the
 // previous frame).
-//   quantize [--data DIR] [--k K] [--repeat N] [--part a|b|d|all] [--words N] [--iterations N] [--plots DIR]
+// Part (e): a 100,000-word vocabulary trained by approximate k-means (GNNS assignment) on the SIFT of the real
+// images in ../shared/data/vision and Debian's visp-images-data (apt-get install visp-images-data; without it,
+// fewer descriptors), every fifth image held out: training time, loading time, and GNNS against linear scan.
+//   quantize [--data DIR] [--k K] [--repeat N] [--part a|b|d|e|all] [--words N] [--iterations N] [--plots DIR]
+//            [--big-words N] [--visp DIR] [--queries N]
 #include <unistd.h>
 
 #include <algorithm>
@@ -40,6 +44,9 @@ struct Arguments {
   int words = 10000;
   int iterations = 5;
   std::string plots = ".";
+  int big_words = 100000;
+  std::string visp = "/usr/share/visp-images-data/ViSP-images";
+  int queries = 5000;
 };
 
 Arguments parseArguments(int argc, char** argv) {
@@ -57,7 +64,11 @@ Arguments parseArguments(int argc, char** argv) {
     else if (arg == "--words") a.words = std::stoi(value());
     else if (arg == "--iterations") a.iterations = std::stoi(value());
     else if (arg == "--plots") a.plots = value();
-    else throw InvalidArgument("unknown argument " + arg + " (expected --data, --k, --repeat, --part, --words, --iterations, --plots)");
+    else if (arg == "--big-words") a.big_words = std::stoi(value());
+    else if (arg == "--visp") a.visp = value();
+    else if (arg == "--queries") a.queries = std::stoi(value());
+    else throw InvalidArgument("unknown argument " + arg + " (expected --data, --k, --repeat, --part, --words, --iterations, "
+                               "--plots, --big-words, --visp, --queries)");
   }
   return a;
 }
@@ -173,7 +184,7 @@ std::vector<std::string> imagesUnder(const std::string& dir) {
   std::vector<std::string> out;
   for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
     const std::string ext = e.path().extension().string();
-    if (e.is_regular_file() && (ext == ".png" || ext == ".jpg" || ext == ".pgm")) out.push_back(e.path().string());
+    if (e.is_regular_file() && (ext == ".png" || ext == ".jpg" || ext == ".pgm" || ext == ".ppm")) out.push_back(e.path().string());
   }
   std::sort(out.begin(), out.end());
   return out;
@@ -371,6 +382,18 @@ void partB(const Arguments& args) {
   partC(args, vocabulary, features, images);
 }
 
+// Best-of-five time to load a vocabulary file.
+double loadSeconds(const std::string& path, Eigen::Index words) {
+  double best = 1e300;
+  for (int r = 0; r < 5; ++r) {
+    const auto start = std::chrono::steady_clock::now();
+    const Vocabulary loaded = loadVocabulary(path);
+    best = std::min(best, seconds(start));
+    if (loaded.words.rows() != words) throw InvalidArgument("load gave the wrong size");
+  }
+  return best;
+}
+
 // Part (d): how long loading a 100,000-word vocabulary takes (words of 128 floats, a graph of degree 40; the values
 // do not matter for the time, so they are random).
 void partD() {
@@ -390,16 +413,75 @@ void partD() {
   }
   const std::string path = (std::filesystem::temp_directory_path() / "strata_bench_vocabulary_100k.bin").string();
   saveVocabulary(v, path);
-  double best = 1e300;
-  for (int r = 0; r < 5; ++r) {
-    const auto start = std::chrono::steady_clock::now();
-    const Vocabulary loaded = loadVocabulary(path);
-    best = std::min(best, seconds(start));
-    if (loaded.words.rows() != words) throw InvalidArgument("load gave the wrong size");
-  }
+  const double best = loadSeconds(path, words);
   std::printf("\nbench/quantize (d): loading a 100,000-word vocabulary (%.0f MB, graph degree %d): %.1f ms (best of 5)\n",
               std::filesystem::file_size(path) / 1e6, degree, 1e3 * best);
   std::filesystem::remove(path);
+}
+
+// Part (e): a large vocabulary by approximate k-means.
+void partE(const Arguments& args) {
+  std::vector<std::string> images = imagesUnder(args.data + "/vision");
+  const bool visp = !args.visp.empty() && std::filesystem::is_directory(args.visp);
+  if (visp) {
+    for (const std::string& image : imagesUnder(args.visp)) images.push_back(image);
+  }
+  std::vector<const Descriptors*> training, held_out;
+  std::vector<ImageFeatures> features;
+  features.reserve(images.size());
+  auto start = std::chrono::steady_clock::now();
+  for (const std::string& image : images) features.push_back(extractSift(image, 1500));
+  for (std::size_t i = 0; i < features.size(); ++i) (i % 5 == 4 ? held_out : training).push_back(&features[i].descriptors);
+  const Descriptors train = stackRows(training), all_queries = stackRows(held_out);
+  std::printf("\nbench/quantize (e): SIFT of %zu real images (%s) in %.1f s: %ld training, %ld held-out descriptors\n",
+              images.size(), visp ? "../shared/data/vision and visp-images-data" : "../shared/data/vision only: visp-images-data not found",
+              seconds(start), static_cast<long>(train.rows()), static_cast<long>(all_queries.rows()));
+  KMeansOptions o;
+  o.words = args.big_words;
+  o.iterations = args.iterations;
+  o.graph_k = args.k;
+  o.graph_assignment_from = std::min(o.graph_assignment_from, args.big_words);
+  const bool tty = ::isatty(STDERR_FILENO);
+  start = std::chrono::steady_clock::now();
+  o.progress = [&](int it, int total, std::size_t changed) {
+    if (tty) std::fprintf(stderr, "\r  approximate k-means iteration %d/%d, %zu assignments changed, %.0f s   ", it, total, changed, seconds(start));
+  };
+  const Vocabulary vocabulary = trainVocabulary(train, o);
+  if (tty) std::fprintf(stderr, "\r%78s\r", "");
+  std::printf("vocabulary: %ld words by approximate k-means (%d iterations, GNNS assignment) and the word graph in %.1f s\n",
+              static_cast<long>(vocabulary.words.rows()), args.iterations, seconds(start));
+  const std::string path = (std::filesystem::temp_directory_path() / "strata_bench_vocabulary_big.bin").string();
+  saveVocabulary(vocabulary, path);
+  std::printf("loading it (%.0f MB): %.1f ms (best of 5)\n", std::filesystem::file_size(path) / 1e6,
+              1e3 * loadSeconds(path, vocabulary.words.rows()));
+  std::filesystem::remove(path);
+  // An even subsample of the held-out descriptors, labelled by exact search.
+  const Eigen::Index n = std::min<Eigen::Index>(args.queries, all_queries.rows());
+  Descriptors queries(n, all_queries.cols());
+  for (Eigen::Index i = 0; i < n; ++i) queries.row(i) = all_queries.row(i * all_queries.rows() / n);
+  std::vector<std::vector<int>> truth;
+  for (int w : nearestWordsBatched(queries, vocabulary.words).word) truth.push_back({w});
+  const LinearScanQuantizer linear(vocabulary.words);
+  const Measured base = measure(linear, queries.topRows(std::min<Eigen::Index>(n, 500)), truth, 1);
+  std::printf("%ld held-out queries\n", static_cast<long>(n));
+  std::printf(kHeader, "method", "accuracy", "dist/query", "fewer x", "queries/s");
+  std::printf(kRow, "linear scan (500 queries)", base.accuracy, base.computations, 1.0, base.queries_per_second);
+  double best_fewer = 0;
+  for (int restarts : {1, 2}) {
+    for (int pool : {32, 64, 128, 256}) {
+      GnnsOptions g;
+      g.restarts = restarts;
+      g.expansions = 2 * args.k;
+      g.steps = 1 << 20;
+      g.pool = pool;
+      const Measured m = measure(GnnsQuantizer(vocabulary.words, vocabulary.graph, g), queries, truth, args.repeat);
+      std::printf(kRow, ("GNNS R=" + std::to_string(restarts) + " K=" + std::to_string(pool)).c_str(), m.accuracy,
+                  m.computations, base.computations / m.computations, m.queries_per_second);
+      if (m.accuracy >= 0.99) best_fewer = std::max(best_fewer, base.computations / m.computations);
+    }
+  }
+  if (best_fewer > 0) std::printf("GNNS at >= 99%% accuracy: %.1fx fewer distance computations than linear scan\n", best_fewer);
+  else std::printf("GNNS did not reach 99%% accuracy on this grid\n");
 }
 
 }  // namespace
@@ -412,6 +494,7 @@ int main(int argc, char** argv) {
     if (args.part == "a" || args.part == "all") partA(args, dir);
     if (args.part == "b" || args.part == "all") partB(args);
     if (args.part == "d" || args.part == "all") partD();
+    if (args.part == "e" || args.part == "all") partE(args);
     return 0;
   } catch (const strata::Error& e) {
     std::fprintf(stderr, "quantize: %s\n", e.what());

@@ -1,6 +1,7 @@
 #include "strata/place/vocabulary.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <string>
 #include <thread>
@@ -8,6 +9,7 @@
 #include "strata/core/errors.h"
 #include "strata/core/random.h"
 #include "strata/place/batched_search.h"
+#include "strata/place/quantizer.h"
 
 namespace strata {
 namespace {
@@ -62,6 +64,100 @@ void setMajorityBits(const Eigen::RowVectorXd& ones, int count, Row centre) {
   }
 }
 
+// Seeds per group: one each (a group is a region of the data), the rest in proportion to the groups' costs, as
+// k-means++ would draw them, by largest remainder, never more than a group's size.
+std::vector<int> seedShares(const std::vector<int>& sizes, const std::vector<double>& costs, int k) {
+  const std::size_t groups = sizes.size();
+  std::vector<int> share(groups, 0);
+  int left = k;
+  for (std::size_t g = 0; g < groups; ++g) {
+    share[g] = sizes[g] > 0 ? 1 : 0;
+    left -= share[g];
+  }
+  while (left > 0) {  // each pass hands out what it can; capped groups drop out
+    double total = 0;
+    for (std::size_t g = 0; g < groups; ++g) total += share[g] < sizes[g] ? costs[g] : 0.0;
+    std::vector<std::pair<double, std::size_t>> remainders;
+    int given = 0;
+    for (std::size_t g = 0; g < groups; ++g) {
+      if (share[g] >= sizes[g]) continue;
+      const double exact = total > 0 ? left * costs[g] / total : static_cast<double>(left) / groups;
+      const int whole = std::min(sizes[g] - share[g], static_cast<int>(exact));
+      share[g] += whole;
+      given += whole;
+      remainders.emplace_back(exact - whole, g);
+    }
+    std::sort(remainders.begin(), remainders.end(), [](const auto& a, const auto& b) { return a.first != b.first ? a.first > b.first : a.second < b.second; });
+    for (const auto& [r, g] : remainders) {
+      if (given >= left) break;
+      if (share[g] < sizes[g]) {
+        ++share[g];
+        ++given;
+      }
+    }
+    left -= given;
+  }
+  return share;
+}
+
+// Two-level k-means++ for large vocabularies: sqrt(k) centres by k-means++, the descriptors grouped by the nearest
+// of them, each group's share of seeds (seedShares) drawn by k-means++ inside the group. About n sqrt(k) distances
+// instead of the n k of k-means++ over all, and unlike a random sample it spreads seeds over separated regions.
+Descriptors seedCentresInGroups(const Descriptors& x, int k, Rng& rng, int workers) {
+  const int top = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(k))));
+  const BatchedNearest group = nearestWordsBatched(x, seedCentres(x, top, rng, workers), workers);
+  std::vector<std::vector<int>> members(top);
+  std::vector<double> costs(top, 0.0);
+  for (Eigen::Index i = 0; i < x.rows(); ++i) {
+    members[group.word[i]].push_back(static_cast<int>(i));
+    costs[group.word[i]] += group.squared_distance[i];
+  }
+  std::vector<int> sizes(top);
+  for (int g = 0; g < top; ++g) sizes[g] = static_cast<int>(members[g].size());
+  const std::vector<int> share = seedShares(sizes, costs, k);
+  Descriptors centres(k, x.cols());
+  int next = 0;
+  for (int g = 0; g < top; ++g) {
+    if (share[g] == 0) continue;
+    Descriptors part(sizes[g], x.cols());
+    for (int i = 0; i < sizes[g]; ++i) part.row(i) = x.row(members[g][i]);
+    centres.middleRows(next, share[g]) = seedCentres(part, share[g], rng, workers);
+    next += share[g];
+  }
+  return centres;
+}
+
+KnnGraph wordGraph(const Descriptors& words, const KMeansOptions& o) {
+  const int k = static_cast<int>(words.rows()), graph_k = std::min(o.graph_k, k - 1);
+  const KnnGraph knn = k <= o.exact_graph_up_to ? buildKnnGraphExact(words, graph_k, o.threads)
+                                                : buildKnnGraphApproximate(words, graph_k, o.seed);
+  return diversified(words, withReverseEdges(words, knn, 2 * graph_k), 2 * graph_k);
+}
+
+// Each point's nearest centre by GNNS on the centres' graph, started from the point's previous centre (the first
+// time from random words): centres move little between iterations, so a short descent finds the new nearest one,
+// and the distance never exceeds that to the previous centre.
+BatchedNearest nearestByGraph(const Descriptors& x, const Descriptors& centres, const std::vector<int>& previous,
+                              const KMeansOptions& o, int workers) {
+  GnnsOptions g;
+  g.restarts = 2;
+  g.steps = 1 << 20;
+  g.expansions = 2 * o.graph_k;
+  g.pool = o.assignment_pool;
+  const KnnGraph graph = wordGraph(centres, o);
+  const GnnsQuantizer search(centres, graph, g);
+  const int n = static_cast<int>(x.rows());
+  BatchedNearest out{std::vector<int>(n), std::vector<float>(n)};
+  parallelFor(n, workers, [&](int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      const Quantized q = search.quantize(x.row(i).data(), {previous[i], o.seed * 1000003ULL + static_cast<std::uint64_t>(i)});
+      out.word[i] = q.word;
+      out.squared_distance[i] = q.squared_distance;
+    }
+  });
+  return out;
+}
+
 }  // namespace
 
 Vocabulary trainVocabulary(const Descriptors& x, const KMeansOptions& o) {
@@ -72,13 +168,15 @@ Vocabulary trainVocabulary(const Descriptors& x, const KMeansOptions& o) {
   const bool binary = o.kind == DescriptorKind::Binary;
   if (binary && !isBitVectorSet(x)) throw InvalidArgument("k-majority: the training descriptors are not bit vectors (0/1 values)");
   const int workers = workerCount(o.threads);
+  const bool by_graph = k >= o.graph_assignment_from;
   Rng rng(o.seed);
   Vocabulary v;
-  v.words = seedCentres(x, k, rng, workers);
+  v.words = by_graph ? seedCentresInGroups(x, k, rng, workers) : seedCentres(x, k, rng, workers);
   std::vector<int> assignment(n, -1);
   std::vector<float> distance(n, 0);
   for (int it = 0; it < o.iterations; ++it) {
-    const BatchedNearest nearest = nearestWordsBatched(x, v.words, workers);
+    const BatchedNearest nearest = by_graph ? nearestByGraph(x, v.words, assignment, o, workers)
+                                            : nearestWordsBatched(x, v.words, workers);
     std::size_t changed = 0;
     for (int i = 0; i < n; ++i) {
       changed += assignment[i] != nearest.word[i];
@@ -111,10 +209,7 @@ Vocabulary trainVocabulary(const Descriptors& x, const KMeansOptions& o) {
   }
   v.kind = o.kind;
   v.idf.assign(k, 0.0f);
-  const int graph_k = std::min(o.graph_k, k - 1);
-  const KnnGraph knn = k <= o.exact_graph_up_to ? buildKnnGraphExact(v.words, graph_k, o.threads)
-                                                : buildKnnGraphApproximate(v.words, graph_k, o.seed);
-  v.graph = diversified(v.words, withReverseEdges(v.words, knn, 2 * graph_k), 2 * graph_k);
+  v.graph = wordGraph(v.words, o);
   return v;
 }
 

@@ -8,6 +8,7 @@
 
 #include "strata/core/errors.h"
 #include "strata/core/random.h"
+#include "strata/place/batched_search.h"
 #include "strata/place/vocabulary_io.h"
 
 namespace strata {
@@ -52,6 +53,37 @@ TEST(KMeans, FindsTheCentresOfSeparatedClusters) {
     EXPECT_LT(best, 0.5f) << "cluster " << c;  // the mean of 40 points with unit noise
   }
   EXPECT_EQ(v.graph.nodes(), 5);
+}
+
+TEST(KMeans, ApproximateKMeansQuantizesAsWellAsExactKMeans) {
+  // 25 clusters of 16 points on a 5 x 5 grid 20 apart (in 2 of 32 dimensions, unit noise in all): more words than
+  // the graph's degree, so the assignment really searches the graph.
+  Rng rng(1);
+  Descriptors x(400, 32);
+  for (int i = 0; i < 400; ++i) {
+    for (int j = 0; j < 32; ++j) x(i, j) = static_cast<float>(rng.normal(0, 1));
+    x(i, 0) += 20.0f * static_cast<float>(i % 5);
+    x(i, 1) += 20.0f * static_cast<float>((i / 5) % 5);
+  }
+  auto error = [&](const Vocabulary& v) {
+    const BatchedNearest nearest = nearestWordsBatched(x, v.words, 1);
+    double sum = 0;
+    for (float d : nearest.squared_distance) sum += d;
+    return sum / static_cast<double>(x.rows());
+  };
+  KMeansOptions o;
+  o.words = 25;
+  o.graph_k = 4;
+  o.iterations = 20;
+  const double exact = error(trainVocabulary(x, o));
+  o.graph_assignment_from = 2;  // always
+  o.assignment_pool = 8;
+  o.threads = 1;
+  const Vocabulary approximate = trainVocabulary(x, o);
+  EXPECT_LT(error(approximate), 1.05 * exact);
+  EXPECT_LT(exact, 60.0);  // most clusters found: one word on two clusters would cost 100 for their points
+  o.threads = 2;
+  EXPECT_EQ(trainVocabulary(x, o).words, approximate.words);
 }
 
 TEST(KMeans, SameSeedSameWordsWhateverTheThreads) {
