@@ -196,25 +196,33 @@ struct SequenceResult {
   double seeded_accuracy = 0, seeded_computations = 0;  // over the features that had a match
 };
 
-// Quantizes a video's frames in order; with `sequential`, a feature matched (ratio test) to one of the previous
-// frame's starts from that feature's word (SGNNS), the others search as plain GNNS.
+enum class Seeding { None, Matched, Nearest };
+
+// Quantizes a video's frames in order. Seeding::Matched: a feature matched (ratio test) to one of the previous
+// frame's starts from that feature's word (SGNNS), the others search as plain GNNS; Seeding::Nearest: the others
+// start from the word of their nearest previous feature (a weak seed).
 SequenceResult runSequence(const GnnsQuantizer& q, const std::vector<const ImageFeatures*>& frames,
                            const std::vector<std::vector<int>>& truth, const std::vector<std::vector<bool>>& matched,
-                           bool sequential) {
+                           Seeding seeding) {
+  const bool sequential = seeding != Seeding::None;
   SequenceResult r;
   std::vector<int> previous_words;
   long correct = 0, computations = 0, seeded_correct = 0, seeded_computations = 0;
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t f = 0; f < frames.size(); ++f) {
     const Descriptors& d = frames[f]->descriptors;
-    const std::vector<int> match =
-        sequential && f > 0 ? matchByRatio(d, frames[f - 1]->descriptors) : std::vector<int>(d.rows(), -1);
+    const RatioMatches previous = sequential && f > 0 ? ratioMatches(d, frames[f - 1]->descriptors)
+                                                      : RatioMatches{std::vector<int>(d.rows(), -1), std::vector<int>(d.rows(), -1)};
+    const std::vector<int>& match = previous.match;
     std::vector<int> words(d.rows());
     for (Eigen::Index i = 0; i < d.rows(); ++i) {
       QuantizeHint hint{-1, static_cast<std::uint64_t>(f * 100000 + i)};
       if (match[i] >= 0) {
         hint.start_word = previous_words[match[i]];
         ++r.seeded;
+      } else if (seeding == Seeding::Nearest && previous.nearest[i] >= 0) {
+        hint.start_word = previous_words[previous.nearest[i]];
+        hint.weak = true;
       }
       const Quantized out = q.quantize(d.row(i).data(), hint);
       words[i] = out.word;
@@ -258,6 +266,7 @@ void partC(const Arguments& args, const Vocabulary& vocabulary, const std::vecto
   std::printf("%-30s %9s %12s %12s %9s %14s %14s\n", "method", "accuracy", "dist/query", "features/s", "matched",
               "matched: acc", "matched: dist");
   // hnswlib on the same frames, one feature at a time (it has no use for the previous frame).
+  double hnsw99 = 0, sgnns99 = 0;  // the fastest at >= 99% accuracy, features per second
   for (int ef : {10, 20, 40, 80}) {
     const auto peer = bench::hnsw(vocabulary.words, ef);
     long correct = 0, computations = 0, count = 0;
@@ -272,28 +281,67 @@ void partC(const Arguments& args, const Vocabulary& vocabulary, const std::vecto
     }
     char name[64];
     std::snprintf(name, sizeof name, "hnswlib HNSW ef=%d", ef);
-    std::printf("%-30s %9.3f %12.1f %12.0f\n", name, static_cast<double>(correct) / count,
-                static_cast<double>(computations) / count, count / seconds(start));
+    const double accuracy = static_cast<double>(correct) / count, per_second = count / seconds(start);
+    std::printf("%-30s %9.3f %12.1f %12.0f\n", name, accuracy, static_cast<double>(computations) / count, per_second);
+    if (accuracy >= 0.99) hnsw99 = std::max(hnsw99, per_second);
   }
-  for (const bool sequential : {false, true}) {
-    for (int pool : {1, 2, 4, 8, 16, 32}) {
-      for (int seeded_pool : sequential ? std::vector<int>{1, 2, 4} : std::vector<int>{0}) {
-        GnnsOptions g;
-        g.restarts = 1;
-        g.seeded_restarts = 1;
-        g.expansions = 2 * args.k;
-        g.steps = 1000;
-        g.pool = pool;
-        g.seeded_pool = seeded_pool;
-        const GnnsQuantizer q(vocabulary.words, vocabulary.graph, g);
-        const SequenceResult r = runSequence(q, frames, truth, matched, sequential);
-        char name[64];
-        if (sequential) std::snprintf(name, sizeof name, "SGNNS K=%d, seeded K=%d", pool, seeded_pool);
-        else std::snprintf(name, sizeof name, "GNNS R=1 K=%d", pool);
-        std::printf("%-30s %9.3f %12.1f %12.0f %8.0f%% %14.3f %14.1f\n", name, r.accuracy, r.computations,
-                    r.features / r.seconds, 100.0 * r.seeded / r.features, r.seeded_accuracy, r.seeded_computations);
+  // GNNS's accuracy against distance computations, to compare the seeded runs with at the same accuracy.
+  std::vector<std::pair<double, double>> gnns_curve;  // (accuracy, computations)
+  auto row = [&](const std::string& name, const SequenceResult& r) {
+    std::printf("%-30s %9.3f %12.1f %12.0f %8.0f%% %14.3f %14.1f\n", name.c_str(), r.accuracy, r.computations,
+                r.features / r.seconds, 100.0 * r.seeded / r.features, r.seeded_accuracy, r.seeded_computations);
+  };
+  GnnsOptions g;
+  g.restarts = 1;
+  g.seeded_restarts = 1;
+  g.expansions = 2 * args.k;
+  g.steps = 1000;
+  for (int pool : {1, 2, 4, 8, 12, 16, 24, 32, 48, 64}) {
+    g.pool = pool;
+    const SequenceResult r = runSequence(GnnsQuantizer(vocabulary.words, vocabulary.graph, g), frames, truth, matched, Seeding::None);
+    gnns_curve.emplace_back(r.accuracy, r.computations);
+    row("GNNS R=1 K=" + std::to_string(pool), r);
+  }
+  std::sort(gnns_curve.begin(), gnns_curve.end());
+  // GNNS's computations at an accuracy, linearly between the measured points (none beyond the best one).
+  auto gnnsAt = [&](double accuracy) {
+    for (std::size_t i = 1; i < gnns_curve.size(); ++i) {
+      const auto& [a0, c0] = gnns_curve[i - 1];
+      const auto& [a1, c1] = gnns_curve[i];
+      if (accuracy <= a1) return accuracy <= a0 ? c0 : c0 + (c1 - c0) * (accuracy - a0) / (a1 - a0);
+    }
+    return -1.0;
+  };
+  double best_ratio = 0;
+  std::string best_name;
+  for (const Seeding seeding : {Seeding::Matched, Seeding::Nearest}) {
+    for (int pool : {8, 16, 32}) {
+      for (int seeded_pool : {1, 2, 4}) {
+        for (int weak_pool : seeding == Seeding::Nearest ? std::vector<int>{4, 8, 16, 24} : std::vector<int>{0}) {
+          g.pool = pool;
+          g.seeded_pool = seeded_pool;
+          g.weak_seed_pool = weak_pool;
+          const SequenceResult r = runSequence(GnnsQuantizer(vocabulary.words, vocabulary.graph, g), frames, truth, matched, seeding);
+          std::string name = "SGNNS K=" + std::to_string(pool) + " seeded K=" + std::to_string(seeded_pool);
+          if (seeding == Seeding::Nearest) name += " weak K=" + std::to_string(weak_pool);
+          row(name, r);
+          const double gnns = gnnsAt(r.accuracy);
+          if (r.accuracy >= 0.99) sgnns99 = std::max(sgnns99, r.features / r.seconds);
+          if (r.accuracy >= 0.99 && gnns > 0 && gnns / r.computations > best_ratio) {
+            best_ratio = gnns / r.computations;
+            best_name = name;
+          }
+        }
       }
     }
+  }
+  if (best_ratio > 0) {
+    std::printf("SGNNS at >= 99%% accuracy: %.2fx fewer distance computations per feature than GNNS at the same accuracy "
+                "(%s; GNNS interpolated between its measured pools)\n", best_ratio, best_name.c_str());
+  }
+  if (hnsw99 > 0 && sgnns99 > 0) {
+    std::printf("at >= 99%% accuracy SGNNS (with its previous-frame matching) is %.2fx as fast as hnswlib (%.0f against %.0f "
+                "features/s)\n", sgnns99 / hnsw99, sgnns99, hnsw99);
   }
 }
 
@@ -366,6 +414,19 @@ void partB(const Arguments& args) {
   for (int ef : {10, 20, 40, 80, 160}) {
     report("hnswlib HNSW", "hnswlib HNSW ef=" + std::to_string(ef),
            measure(*bench::hnsw(vocabulary.words, ef), queries, truth, args.repeat));
+  }
+  // Wall time at 99% accuracy: each method's fastest setting that reaches it, against GNNS's.
+  auto fastestAt99 = [&](const std::string& series) {
+    double best = 0;
+    for (const auto& [qps, accuracy] : by_speed[series].points) {
+      if (accuracy >= 0.99) best = std::max(best, qps);
+    }
+    return best;
+  };
+  const double gnns99 = std::max(fastestAt99("GNNS R=1"), fastestAt99("GNNS R=2"));
+  for (const std::string peer : {"exact, batched GEMM", "FLANN k-means tree", "FLANN 4 kd-trees", "hnswlib HNSW"}) {
+    const double q = fastestAt99(peer);
+    if (q > 0 && gnns99 > 0) std::printf("at >= 99%% accuracy GNNS is %.2fx as fast as %s (%.0f against %.0f queries/s)\n", gnns99 / q, peer.c_str(), gnns99, q);
   }
   std::vector<bench::Series> computations, speed{by_speed["exact, batched GEMM"]};
   for (const std::string& name : order) {

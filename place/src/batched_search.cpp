@@ -47,10 +47,10 @@ BatchedNearest nearestWordsBatched(const Descriptors& queries, const Descriptors
   return out;
 }
 
-std::vector<int> matchByRatio(const Descriptors& queries, const Descriptors& train, float ratio, DescriptorKind kind) {
+RatioMatches ratioMatches(const Descriptors& queries, const Descriptors& train, float ratio, DescriptorKind kind) {
   if (queries.cols() != train.cols()) throw InvalidArgument("matchByRatio: the two sets differ in dimension");
-  std::vector<int> out(queries.rows(), -1);
-  if (train.rows() < 2) return out;
+  RatioMatches out{std::vector<int>(queries.rows(), -1), std::vector<int>(queries.rows(), -1)};
+  if (train.rows() == 0) return out;
   // d below is the squared Euclidean distance: the Hamming distance itself for bit vectors.
   const float squared_ratio = kind == DescriptorKind::Binary ? ratio : ratio * ratio;
   const Eigen::VectorXf train_norms = train.rowwise().squaredNorm();
@@ -69,9 +69,15 @@ std::vector<int> matchByRatio(const Descriptors& queries, const Descriptors& tra
         second = d;
       }
     }
-    if (first < squared_ratio * second) out[i] = static_cast<int>(best);
+    out.nearest[i] = static_cast<int>(best);
+    // One train row has no second nearest to compare with: no match.
+    if (train.rows() >= 2 && first < squared_ratio * second) out.match[i] = static_cast<int>(best);
   }
   return out;
+}
+
+std::vector<int> matchByRatio(const Descriptors& queries, const Descriptors& train, float ratio, DescriptorKind kind) {
+  return ratioMatches(queries, train, ratio, kind).match;
 }
 
 std::vector<std::pair<int, int>> mutualMatches(const Descriptors& a, const Descriptors& b, float ratio, DescriptorKind kind) {

@@ -13,11 +13,15 @@ namespace strata {
 LoopDetector::LoopDetector(const Vocabulary& vocabulary, LoopDetectorOptions options)
     : vocabulary_(vocabulary), options_(options), quantizer_(vocabulary.words, vocabulary.graph, options.quantizer) {}
 
-std::vector<int> LoopDetector::quantize(const ImageFeatures& frame, const std::vector<int>& match) {
+std::vector<int> LoopDetector::quantize(const ImageFeatures& frame, const RatioMatches& previous) {
   const Descriptors& d = frame.descriptors;
   std::vector<int> words(d.rows());
   for (Eigen::Index i = 0; i < d.rows(); ++i) {
-    QuantizeHint hint{match[i] >= 0 ? previous_words_[match[i]] : -1, static_cast<std::uint64_t>(frames_.size() * 100003 + i)};
+    QuantizeHint hint{-1, static_cast<std::uint64_t>(frames_.size() * 100003 + i)};
+    if (previous.nearest[i] >= 0) {
+      hint.start_word = previous_words_[previous.nearest[i]];
+      hint.weak = previous.match[i] < 0;
+    }
     const Quantized q = quantizer_.quantize(d.row(i).data(), hint);
     words[i] = q.word;
     distance_computations_ += q.distance_computations;
@@ -45,11 +49,13 @@ FrameLookup LoopDetector::lookUp(const ImageFeatures& frame) {
   }
   FrameLookup out;
   out.frame = static_cast<int>(database_.size());
-  // Each feature's match in the previous frame: its SGNNS seed and its track.
-  out.previous_match = frames_.empty() ? std::vector<int>(frame.descriptors.rows(), -1)
-                                       : matchByRatio(frame.descriptors, frames_.back().descriptors, options_.verification.ratio, frame.kind);
+  // Each feature's nearest feature and ratio-test match in the previous frame: its SGNNS seed and its track.
+  const RatioMatches previous = frames_.empty()
+                                    ? RatioMatches{std::vector<int>(frame.descriptors.rows(), -1), std::vector<int>(frame.descriptors.rows(), -1)}
+                                    : ratioMatches(frame.descriptors, frames_.back().descriptors, options_.verification.ratio, frame.kind);
+  out.previous_match = previous.match;
   const std::vector<int>& match = out.previous_match;
-  const std::vector<int> words = quantize(frame, match);
+  const std::vector<int> words = quantize(frame, previous);
   const BowVector v = bowVector(words, vocabulary_.idf);
   const int id = out.frame;
   std::vector<int> origins(words.size(), id);

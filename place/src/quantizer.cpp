@@ -54,7 +54,7 @@ GnnsQuantizer::GnnsQuantizer(const Descriptors& words, const KnnGraph& graph, Gn
                           std::to_string(words.rows()) + " words");
   }
   if (options.restarts < 1 || options.steps < 1 || options.expansions < 1 || options.seeded_restarts < 1 ||
-      options.pool < 1 || options.seeded_pool < 0) {
+      options.pool < 1 || options.seeded_pool < 0 || options.weak_seed_pool < 0) {
     throw InvalidArgument("GNNS: restarts, steps, expansions, seeded restarts and pool must be positive");
   }
 }
@@ -83,7 +83,8 @@ Quantized GnnsQuantizer::quantize(const float* descriptor, const QuantizeHint& h
     bool expanded;
   };
   std::vector<Entry> pool;
-  const std::size_t pool_size = static_cast<std::size_t>(seeded && options_.seeded_pool > 0 ? options_.seeded_pool : options_.pool);
+  const int seeded_pool = hint.weak ? options_.weak_seed_pool : options_.seeded_pool;
+  const std::size_t pool_size = static_cast<std::size_t>(seeded && seeded_pool > 0 ? seeded_pool : options_.pool);
   auto offer = [&](int w, float d) {
     if (pool.size() == pool_size && d >= pool.back().d) return;
     const auto at = std::upper_bound(pool.begin(), pool.end(), d, [](float x, const Entry& e) { return x < e.d; });

@@ -90,6 +90,11 @@ TEST(BatchedSearch, RatioTestKeepsOnlyDistinctiveMatches) {
   train << 0, 0, 10, 0, 10.5f, 0;
   queries << 0.5f, 0, 10.25f, 0;  // the first is distinctive, the second sits midway between two train points
   EXPECT_EQ(matchByRatio(queries, train, 0.8f), (std::vector<int>{0, -1}));
+  const RatioMatches both = ratioMatches(queries, train, 0.8f);
+  EXPECT_EQ(both.match, (std::vector<int>{0, -1}));
+  EXPECT_EQ(both.nearest, (std::vector<int>{0, 1}));  // the ambiguous one still has a nearest row
+  EXPECT_EQ(ratioMatches(queries, train.topRows(1)).nearest, (std::vector<int>{0, 0}));
+  EXPECT_EQ(ratioMatches(queries, train.topRows(1)).match, (std::vector<int>{-1, -1}));  // no second to compare
 }
 
 // On a complete graph one greedy step sees every word: GNNS must be exact.
@@ -136,6 +141,32 @@ TEST(Sgnns, StartingAtTheAnswerCostsOneStep) {
     EXPECT_EQ(r.word, exact);
     EXPECT_LE(r.distance_computations, 1 + sgnns.options().expansions);
   }
+}
+
+TEST(Sgnns, AWeakStartSearchesWithItsOwnPool) {
+  const Descriptors words = randomPoints(300, 16, 7);
+  const KnnGraph g = buildKnnGraphExact(words, 10);
+  GnnsOptions o;
+  o.restarts = 1;
+  o.steps = 1000;
+  o.seeded_pool = 1;
+  o.weak_seed_pool = 24;
+  const GnnsQuantizer sgnns(words, g, o);
+  const LinearScanQuantizer linear(words);
+  const Descriptors queries = randomPoints(40, 16, 8);
+  long strong = 0, weak = 0;
+  int weak_exact = 0;
+  for (int q = 0; q < queries.rows(); ++q) {
+    const int start = (q * 37) % 300;  // an unrelated start: the weak search must recover from it
+    strong += sgnns.quantize(queries.row(q).data(), {start, 1, false}).distance_computations;
+    const Quantized r = sgnns.quantize(queries.row(q).data(), {start, 1, true});
+    weak += r.distance_computations;
+    weak_exact += r.word == linear.quantize(queries.row(q).data()).word;
+  }
+  EXPECT_GT(weak, 2 * strong);  // a pool of 24 expands far more than a pool of 1
+  EXPECT_GE(weak_exact, 36);
+  o.weak_seed_pool = -1;
+  EXPECT_THROW(GnnsQuantizer(words, g, o), InvalidArgument);
 }
 
 TEST(Gnns, SameSeedSameAnswerAndRejectsAMismatchedGraph) {

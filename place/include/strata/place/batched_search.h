@@ -19,6 +19,15 @@ struct BatchedNearest {
 // On `threads` threads (0: all). Ties go to the lower word index.
 BatchedNearest nearestWordsBatched(const Descriptors& queries, const Descriptors& words, int threads = 0);
 
+// Per query row, its nearest train row (-1 when train is empty) and, when that passes Lowe's ratio test (below),
+// the same row as a match (else -1).
+struct RatioMatches {
+  std::vector<int> nearest;
+  std::vector<int> match;
+};
+RatioMatches ratioMatches(const Descriptors& queries, const Descriptors& train, float ratio = 0.8f,
+                          DescriptorKind kind = DescriptorKind::Float);
+
 // Lowe's ratio test between two sets (a feature of one frame against those of another): for each query row, the
 // index of its nearest train row when that is nearer than `ratio` times the second nearest, else -1. The ratio is
 // of the descriptors' own distance: Euclidean for floats, Hamming for bit vectors (the squared Euclidean distance

@@ -1,5 +1,5 @@
 // The loop-closure detector over a camera sequence: each frame's features are quantized (SGNNS: seeded with the
-// word of the feature matched in the previous frame), turned into a tf-idf vector, scored against the database
+// word of the feature matched in the previous frame, or more weakly of the nearest one), turned into a tf-idf vector, scored against the database
 // (leaving out the frames just seen), and the best candidates are checked geometrically; optionally a loop must be
 // found again by the next frames (temporal consistency, DBoW2's "consecutive agreeing candidates").
 //
@@ -15,6 +15,7 @@
 #include <optional>
 #include <vector>
 
+#include "strata/place/batched_search.h"
 #include "strata/place/bow_database.h"
 #include "strata/place/geometric_verification.h"
 #include "strata/place/quantizer.h"
@@ -33,6 +34,7 @@ struct LoopDetectorOptions {
     GnnsOptions g;
     g.pool = 32;
     g.seeded_pool = 4;
+    g.weak_seed_pool = 16;
     return g;
   }();
   VerificationOptions verification;
@@ -64,8 +66,9 @@ class LoopDetector {
   long distanceComputations() const { return distance_computations_; }
 
  private:
-  // The frame's words; `match` (per feature, its match in the previous frame or -1) seeds SGNNS.
-  std::vector<int> quantize(const ImageFeatures& frame, const std::vector<int>& match);
+  // The frame's words; each feature's nearest feature in the previous frame seeds SGNNS (a weak seed when the
+  // ratio test did not match them).
+  std::vector<int> quantize(const ImageFeatures& frame, const RatioMatches& previous);
   // The first frame still covisible with the frame just quantized (tracks that started there or later).
   int firstCovisible(const std::vector<int>& origins) const;
 

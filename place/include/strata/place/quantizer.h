@@ -5,6 +5,8 @@
 //     move to the nearest of its first E graph neighbours while that is nearer to the query, for at most T steps;
 //     R restarts from random words; the nearest word seen wins. With a hint (SGNNS, Hajebi & Zhang 2013: the word
 //     of the feature matched in the previous frame), the first descent starts there and `seeded_restarts` replace R.
+//     A feature the ratio test leaves unmatched still has a nearest feature in the previous frame, usually a
+//     near view of the same or a similar patch: its word is a weaker start, searched with a larger pool.
 // Random starts are drawn from the hint's seed, so the same query and seed give the same answer.
 #pragma once
 
@@ -19,6 +21,7 @@ namespace strata {
 struct QuantizeHint {
   int start_word = -1;     // SGNNS: where to start (-1: none)
   std::uint64_t seed = 0;  // for the random restarts
+  bool weak = false;       // the start is the word of the nearest previous feature, not of a ratio-test match
 };
 
 struct Quantized {
@@ -52,6 +55,7 @@ struct GnnsOptions {
   // when all of them are; 1 is plain GNNS (step to the nearest neighbour while it improves).
   int pool = 1;
   int seeded_pool = 0;  // K for a descent from a start word (0: pool); a good start needs a smaller pool
+  int weak_seed_pool = 0;  // K for a descent from a weak start (0: pool)
 };
 
 class GnnsQuantizer final : public Quantizer {
