@@ -9,6 +9,33 @@
 #include "strata/place/batched_search.h"
 
 namespace strata {
+namespace {
+
+// The largest squared descriptor distance among matches already accepted: how far apart true matches'
+// descriptors are in this data, whatever the descriptor.
+float largestDescriptorDistance(const std::vector<std::pair<int, int>>& matches, const ImageFeatures& query,
+                                const Descriptors& point_descriptors) {
+  float largest = 0;
+  for (const auto& [feature, point] : matches) {
+    largest = std::max(largest, squaredDistance(query.descriptors.row(feature).data(), point_descriptors.row(point).data(),
+                                                static_cast<int>(point_descriptors.cols())));
+  }
+  return largest;
+}
+
+// Landmarks the query's views rest on that the candidate (the neighbourhood's anchor) itself observes. The
+// neighbourhood's other keyframes may place the query as well, but a loop between two keyframes that share no
+// landmark is a loop to somewhere else.
+int landmarksSharedWithAnchor(const detail::LoopProblem& problem) {
+  std::set<int> shared;
+  for (const auto& [landmark, pixel] : problem.query_views) {
+    const auto& views = problem.landmarks[static_cast<std::size_t>(landmark)].views;
+    if (std::any_of(views.begin(), views.end(), [&](const auto& v) { return v.first == problem.anchor; })) shared.insert(landmark);
+  }
+  return static_cast<int>(shared.size());
+}
+
+}  // namespace
 
 LoopCloser::LoopCloser(const Vocabulary& vocabulary, const PinholeCamera& camera, const SE3& T_body_camera,
                        LoopClosureOptions options)
@@ -131,6 +158,14 @@ std::optional<MapLoop> LoopCloser::locate(int match, int query, int first, int l
   const auto v = locateQuery(points, descriptors, query_frame, camera_, options_.verification);
   if (!v) return std::nullopt;
   for (const auto& [feature, landmark] : v->inlier_matches) problem.query_views.emplace_back(landmark, query_frame.keypoints[feature]);
+  if (options_.match_by_projection) {
+    for (const auto& [feature, landmark] : matchByProjection(points, descriptors, query_frame, camera_, v->T_candidate_query,
+                                                               v->inlier_matches, options_.projection_radius,
+                                                               largestDescriptorDistance(v->inlier_matches, query_frame, descriptors))) {
+      problem.query_views.emplace_back(landmark, query_frame.keypoints[feature]);
+    }
+  }
+  if (landmarksSharedWithAnchor(problem) < options_.min_shared_landmarks) return std::nullopt;
   problem.query = problem.neighbourhood[problem.anchor] * T_body_camera_ * v->T_candidate_query * T_body_camera_.inverse();
   const auto refined = detail::refineLoop(problem);
   if (!refined || refined->rms_reprojection > options_.verification.max_reprojection) return std::nullopt;

@@ -18,9 +18,11 @@ std::vector<int> LoopDetector::quantize(const ImageFeatures& frame, const RatioM
   std::vector<int> words(d.rows());
   for (Eigen::Index i = 0; i < d.rows(); ++i) {
     QuantizeHint hint{-1, static_cast<std::uint64_t>(frames_.size() * 100003 + i)};
-    if (previous.nearest[i] >= 0) {
+    if (previous.match[i] >= 0) {
+      hint.start_word = previous_words_[previous.match[i]];
+    } else if (options_.weak_seeds && previous.nearest[i] >= 0) {
       hint.start_word = previous_words_[previous.nearest[i]];
-      hint.weak = previous.match[i] < 0;
+      hint.weak = true;
     }
     const Quantized q = quantizer_.quantize(d.row(i).data(), hint);
     words[i] = q.word;

@@ -3,6 +3,7 @@
 #include <opencv2/calib3d.hpp>
 
 #include <cmath>
+#include <limits>
 
 #include "strata/place/batched_search.h"
 #include "strata/place/triangulation.h"
@@ -58,7 +59,7 @@ std::optional<MetricVerification> locateQuery(const std::vector<Vector3>& points
   const cv::Mat K = (cv::Mat_<double>(3, 3) << camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);
   cv::Mat rvec, tvec;
   std::vector<int> inliers;
-  if (!cv::solvePnPRansac(object, image, K, cv::noArray(), rvec, tvec, false, 300, static_cast<float>(o.max_reprojection),
+  if (!cv::solvePnPRansac(object, image, K, cv::noArray(), rvec, tvec, false, o.ransac_iterations, static_cast<float>(o.max_reprojection),
                           0.999, inliers, cv::SOLVEPNP_EPNP)) {
     return std::nullopt;
   }
@@ -88,6 +89,51 @@ std::optional<MetricVerification> locateQuery(const std::vector<Vector3>& points
   v.information = poseInformation(T_qc, object, image, inliers, camera, o.pixel_sigma, &v.rms_reprojection);
   for (int k : inliers) v.inlier_matches.push_back(matches[k]);
   return v;
+}
+
+std::vector<std::pair<int, int>> matchByProjection(const std::vector<Vector3>& points, const Descriptors& point_descriptors,
+                                                   const ImageFeatures& query, const PinholeCamera& camera,
+                                                   const SE3& T_candidate_query,
+                                                   const std::vector<std::pair<int, int>>& matched, double radius,
+                                                   float max_squared_distance) {
+  const std::size_t features = query.keypoints.size();
+  std::vector<bool> feature_taken(features, false), point_taken(points.size(), false);
+  for (const auto& [f, p] : matched) {
+    feature_taken[static_cast<std::size_t>(f)] = true;
+    point_taken[static_cast<std::size_t>(p)] = true;
+  }
+  constexpr float kNone = std::numeric_limits<float>::infinity();
+  std::vector<int> best_feature(points.size(), -1), best_point(features, -1);
+  std::vector<float> point_best(points.size(), kNone), feature_best(features, kNone);
+  const SE3 T_query_candidate = T_candidate_query.inverse();
+  const int dim = static_cast<int>(point_descriptors.cols());
+  for (std::size_t p = 0; p < points.size(); ++p) {
+    if (point_taken[p]) continue;
+    const Vector3 in_query = T_query_candidate * points[p];
+    if (in_query.z() <= 0) continue;
+    const Vector2 pixel = camera.project(in_query);
+    for (std::size_t f = 0; f < features; ++f) {
+      if (feature_taken[f] || (query.keypoints[f] - pixel).norm() > radius) continue;
+      const float d = squaredDistance(query.descriptors.row(static_cast<Eigen::Index>(f)).data(),
+                                      point_descriptors.row(static_cast<Eigen::Index>(p)).data(), dim);
+      if (d < point_best[p]) {
+        point_best[p] = d;
+        best_feature[p] = static_cast<int>(f);
+      }
+      if (d < feature_best[f]) {
+        feature_best[f] = d;
+        best_point[f] = static_cast<int>(p);
+      }
+    }
+  }
+  std::vector<std::pair<int, int>> out;
+  for (std::size_t p = 0; p < points.size(); ++p) {
+    const int f = best_feature[p];
+    if (f >= 0 && best_point[static_cast<std::size_t>(f)] == static_cast<int>(p) && point_best[p] <= max_squared_distance) {
+      out.emplace_back(f, static_cast<int>(p));
+    }
+  }
+  return out;
 }
 
 std::optional<MetricVerification> verifyMetric(const ImageFeatures& candidate, const ImageFeatures& next,

@@ -72,3 +72,28 @@ TEST(MetricVerification, RefusesUnrelatedViews) {
 }
 
 }  // namespace strata
+
+namespace strata {
+
+// Three points and four features with a known answer: the point already matched stays out, an ambiguous pair of
+// look-alike descriptors is settled by position, a feature too far from any projection and a descriptor too far
+// from its point find nothing.
+TEST(MatchByProjection, MatchesByPositionAndDescriptor) {
+  const PinholeCamera camera{500, 500, 320, 240};
+  const SE3 T_candidate_query(SO3(), Vector3(0.2, 0, 0));
+  // Points in the candidate frame; in the query (x - 0.2) they project to (320 + 500 (x - 0.2) / z, 240 + 500 y / z).
+  const std::vector<Vector3> points{{0.2, 0, 5}, {1.2, 0, 5}, {0.2, 1, 5}, {-0.8, 0, 5}};
+  Descriptors point_descriptors(4, 2);
+  point_descriptors << 0, 0, 10, 10, 10, 10.5f, 50, 50;  // points 1 and 2 look alike
+  ImageFeatures query;
+  query.keypoints = {{320, 240}, {421, 241}, {319, 339}, {220, 240}, {600, 400}};
+  query.descriptors.resize(5, 2);
+  query.descriptors << 0, 0, 10.2f, 10.2f, 10.3f, 10.4f, 90, 90, 10, 10;
+  const std::vector<std::pair<int, int>> matched{{0, 0}};
+  const auto found = matchByProjection(points, point_descriptors, query, camera, T_candidate_query, matched, 4.0, 4.0f);
+  EXPECT_EQ(found, (std::vector<std::pair<int, int>>{{1, 1}, {2, 2}}));  // point 3's feature is 40 apart: no match
+  // A query camera placed 1 m to the side projects everything elsewhere: nothing within the radius.
+  EXPECT_TRUE(matchByProjection(points, point_descriptors, query, camera, SE3(SO3(), Vector3(1.2, 0, 0)), matched, 4.0, 4.0f).empty());
+}
+
+}  // namespace strata

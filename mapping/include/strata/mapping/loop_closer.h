@@ -36,7 +36,14 @@ struct LoopClosureOptions {
     d.covisible_tracks = 10;
     return d;
   }();
-  int window = 3;  // keyframes on each side of the candidate whose landmarks verify it
+  int window = 4;  // keyframes on each side of the candidate whose landmarks verify it
+  // After PnP, the candidate side's landmarks projected into the query find more matches (matchByProjection,
+  // within this radius [px] and no farther by descriptor than the PnP inliers), for the bundle adjustment.
+  bool match_by_projection = true;
+  double projection_radius = 4.0;
+  // Of the landmarks the query's views rest on, this many must be seen by the candidate keyframe itself (the
+  // others by its neighbours): the two keyframes of a loop see the same place.
+  int min_shared_landmarks = 5;
   // A loop whose relative pose is this uncertain (square root of the covariance's trace, translation and rotation
   // apart) is not kept: it would bend the map more than it corrects it.
   double max_translation_sigma = 0.05;  // [m]

@@ -30,11 +30,12 @@ struct LoopDetectorOptions {
   double min_score = 0.0;        // BoW score below which a candidate is not checked
   int consistency = 1;           // frames in a row that must close a loop to the same place (1: none required)
   int consistency_window = 3;    // frames apart their matches may be and still agree
+  bool weak_seeds = true;        // features without a ratio-test match start SGNNS from their nearest one's word
   GnnsOptions quantizer = [] {
     GnnsOptions g;
     g.pool = 32;
     g.seeded_pool = 4;
-    g.weak_seed_pool = 16;
+    g.weak_seed_pool = 32;
     return g;
   }();
   VerificationOptions verification;

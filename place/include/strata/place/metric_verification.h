@@ -24,6 +24,9 @@ struct MetricVerificationOptions {
   int min_inliers = 30;           // PnP inliers to accept
   double min_inlier_ratio = 0;    // inliers / matched points to accept
   double pixel_sigma = 1.0;       // [px] floor of the pixel noise the information assumes
+  // RANSAC's hypotheses at most (it stops sooner once 99.9% sure). On tower's loop closure 2,000 instead of 300
+  // moved recall from 0.899 to 0.900 for 2.8 times the run time; AP3P's minimal sets instead of EPnP's: 0.876.
+  int ransac_iterations = 300;
 };
 
 struct MetricVerification {
@@ -40,6 +43,17 @@ struct MetricVerification {
 std::optional<MetricVerification> locateQuery(const std::vector<Vector3>& points, const Descriptors& point_descriptors,
                                               const ImageFeatures& query, const PinholeCamera& camera,
                                               const MetricVerificationOptions& options = {});
+
+// Matches by projection (ORB-SLAM's search by projection), for after a first pose: each point not in `matched`
+// is projected into the query camera at T_candidate_query; a feature not in `matched` within `radius` px is its
+// match when each is the other's nearest by descriptor among those within the radius and their squared
+// descriptor distance is at most `max_squared_distance`. The position settles what the ratio test could not
+// (repeated texture makes many true matches ambiguous by descriptor alone). Returns (query feature, point) pairs.
+std::vector<std::pair<int, int>> matchByProjection(const std::vector<Vector3>& points, const Descriptors& point_descriptors,
+                                                   const ImageFeatures& query, const PinholeCamera& camera,
+                                                   const SE3& T_candidate_query,
+                                                   const std::vector<std::pair<int, int>>& matched, double radius,
+                                                   float max_squared_distance);
 
 // `T_candidate_next`: the successor camera's pose in the candidate camera's frame. Returns nothing when too few
 // points or inliers support a pose.
