@@ -29,7 +29,8 @@ double since(std::chrono::steady_clock::time_point start) {
 void addPlaceCommands(CLI::App& app, VocabArguments& vocab, LoopsArguments& loops) {
   CLI::App* v = app.add_subcommand("vocab", "Visual vocabularies");
   v->require_subcommand(1);
-  CLI::App* train = v->add_subcommand("train", "Train a vocabulary (k-means over SIFT, k-majority over ORB) from images or folders of images");
+  CLI::App* train = v->add_subcommand(
+      "train", "Train a vocabulary (k-means over SIFT, k-majority over ORB) from images or folders of images");
   train->add_option("inputs", vocab.inputs, "Images or folders of images")->required();
   train->add_option("-o,--output", vocab.output, "Vocabulary file to write")->required();
   train->add_option("--words", vocab.words, "Number of words")->check(CLI::Range(2, 10000000));
@@ -82,8 +83,8 @@ int runVocabTrain(const VocabArguments& args) {
   saveVocabulary(vocabulary, args.output);
   if (tty) std::fprintf(stderr, "\r%70s\r", "");
   std::printf("strata vocab train: %zu images, %ld %s descriptors -> %ld words (%d iterations), %s, %.1f s\n",
-              images.size(), static_cast<long>(total), args.descriptor.c_str(), static_cast<long>(vocabulary.words.rows()), args.iterations, args.output.c_str(),
-              since(start));
+              images.size(), static_cast<long>(total), args.descriptor.c_str(),
+              static_cast<long>(vocabulary.words.rows()), args.iterations, args.output.c_str(), since(start));
   return 0;
 }
 

@@ -5,7 +5,6 @@
 #include <string>
 
 #include "strata/core/errors.h"
-
 #include "strata/place/batched_search.h"
 
 namespace strata {

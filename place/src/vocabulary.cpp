@@ -87,7 +87,8 @@ std::vector<int> seedShares(const std::vector<int>& sizes, const std::vector<dou
       given += whole;
       remainders.emplace_back(exact - whole, g);
     }
-    std::sort(remainders.begin(), remainders.end(), [](const auto& a, const auto& b) { return a.first != b.first ? a.first > b.first : a.second < b.second; });
+    std::sort(remainders.begin(), remainders.end(),
+              [](const auto& a, const auto& b) { return a.first != b.first ? a.first > b.first : a.second < b.second; });
     for (const auto& [r, g] : remainders) {
       if (given >= left) break;
       if (share[g] < sizes[g]) {

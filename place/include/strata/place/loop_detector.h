@@ -1,7 +1,8 @@
 // The loop-closure detector over a camera sequence: each frame's features are quantized (SGNNS: seeded with the
-// word of the feature matched in the previous frame, or more weakly of the nearest one), turned into a tf-idf vector, scored against the database
-// (leaving out the frames just seen), and the best candidates are checked geometrically; optionally a loop must be
-// found again by the next frames (temporal consistency, DBoW2's "consecutive agreeing candidates").
+// word of the feature matched in the previous frame, or more weakly of the nearest one), turned into a tf-idf
+// vector, scored against the database (leaving out the frames just seen), and the best candidates are checked
+// geometrically; optionally a loop must be found again by the next frames (temporal consistency, DBoW2's
+// "consecutive agreeing candidates").
 //
 // A loop is a return to a place the camera had lost sight of. Features are tracked from frame to frame (the same
 // ratio-test matches that seed SGNNS); the frames from which at least `covisible_tracks` features of the current
