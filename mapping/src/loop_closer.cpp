@@ -150,7 +150,7 @@ std::optional<MapLoop> LoopCloser::locate(int match, int query, int first, int l
   problem.T_body_camera = T_body_camera_;
   problem.pixel_sigma = options_.verification.pixel_sigma;
   problem.max_reprojection = options_.verification.max_reprojection;
-  problem.min_query_views = options_.verification.min_inliers;
+  problem.min_query_views = options_.min_views;
   std::vector<Vector3> points;  // in the camera frame of `match`
   Descriptors descriptors;
   triangulateNeighbourhood(tracks, match, first, first_moving, &problem, &points, &descriptors);

@@ -44,6 +44,9 @@ struct LoopClosureOptions {
   // Of the landmarks the query's views rest on, this many must be seen by the candidate keyframe itself (the
   // others by its neighbours): the two keyframes of a loop see the same place.
   int min_shared_landmarks = 5;
+  // The query's views (PnP inliers and matches by projection) the bundle adjustment must keep. PnP itself needs
+  // fewer (verification below): the matches by projection come after it.
+  int min_views = 15;
   // A loop whose relative pose is this uncertain (square root of the covariance's trace, translation and rotation
   // apart) is not kept: it would bend the map more than it corrects it.
   double max_translation_sigma = 0.05;  // [m]
@@ -51,8 +54,8 @@ struct LoopClosureOptions {
   TriangulationOptions triangulation;
   MetricVerificationOptions verification = [] {
     MetricVerificationOptions v;
-    v.min_points = 15;
-    v.min_inliers = 15;
+    v.min_points = 10;
+    v.min_inliers = 10;
     v.min_inlier_ratio = 0.0;
     return v;
   }();
