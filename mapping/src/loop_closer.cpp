@@ -30,7 +30,8 @@ int landmarksSharedWithAnchor(const detail::LoopProblem& problem) {
   std::set<int> shared;
   for (const auto& [landmark, pixel] : problem.query_views) {
     const auto& views = problem.landmarks[static_cast<std::size_t>(landmark)].views;
-    if (std::any_of(views.begin(), views.end(), [&](const auto& v) { return v.first == problem.anchor; })) shared.insert(landmark);
+    const bool seen = std::any_of(views.begin(), views.end(), [&](const auto& v) { return v.first == problem.anchor; });
+    if (seen) shared.insert(landmark);
   }
   return static_cast<int>(shared.size());
 }
