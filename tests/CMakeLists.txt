@@ -51,33 +51,20 @@ strata_add_test(data_tests data
   SOURCES data/certified_optimum_test.cpp data/g2o_round_trip_test.cpp data/sift_features_test.cpp
   LIBS strata::io strata::place)
 
-# The command-line tool: exit status and messages on good and bad input.
-if(TARGET strata)
-  add_test(NAME cli.optimize_synthetic_json
-           COMMAND ${CMAKE_COMMAND} -DSTRATA=$<TARGET_FILE:strata> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/optimize_cli_test.cmake)
-  set_tests_properties(cli.optimize_synthetic_json PROPERTIES LABELS unit)
-endif()
+# The command-line tool: exit status and messages on good and bad input, each a CMake script under cli/ driving
+# strata: strata_add_cli_test(NAME LABEL SCRIPT WORK_DIR [-DVAR=VALUE...]).
+function(strata_add_cli_test name label script work)
+  add_test(NAME ${name}
+           COMMAND ${CMAKE_COMMAND} -DSTRATA=$<TARGET_FILE:strata> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/${work} ${ARGN}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/${script})
+  set_tests_properties(${name} PROPERTIES LABELS ${label})
+endfunction()
 
 if(TARGET strata)
-  add_test(NAME cli.simulate_small_render
-           COMMAND ${CMAKE_COMMAND} -DSTRATA=$<TARGET_FILE:strata> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_sim
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulate_cli_test.cmake)
-  set_tests_properties(cli.simulate_small_render PROPERTIES LABELS unit)
-endif()
-
-if(TARGET strata)
-  add_test(NAME cli.run_small_loops
-           COMMAND ${CMAKE_COMMAND} -DSTRATA=$<TARGET_FILE:strata> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_run
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_cli_test.cmake)
-  set_tests_properties(cli.run_small_loops PROPERTIES LABELS unit)
-endif()
-
-if(TARGET strata)
-  add_test(NAME cli.loops_real_images
-           COMMAND ${CMAKE_COMMAND} -DSTRATA=$<TARGET_FILE:strata> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_loops
-                   -DDATA=${STRATA_DATA_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/loops_cli_test.cmake)
-  set_tests_properties(cli.loops_real_images PROPERTIES LABELS data)
+  strata_add_cli_test(cli.optimize_synthetic_json unit optimize_cli_test.cmake cli)
+  strata_add_cli_test(cli.simulate_small_render unit simulate_cli_test.cmake cli_sim)
+  strata_add_cli_test(cli.run_small_loops unit run_cli_test.cmake cli_run)
+  strata_add_cli_test(cli.loops_real_images data loops_cli_test.cmake cli_loops -DDATA=${STRATA_DATA_DIR})
 endif()
 
 # Installing Strata and building a small consumer project against the install tree.
