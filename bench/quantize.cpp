@@ -345,15 +345,33 @@ void partC(const Arguments& args, const Vocabulary& vocabulary, const std::vecto
   }
 }
 
+// SIFT of each image (1,500 at most); the descriptors of every fifth image held out of the training set.
+struct HeldOutSplit {
+  std::vector<ImageFeatures> features;  // per image
+  Descriptors train, held_out;
+};
+
+HeldOutSplit siftWithHeldOut(const std::vector<std::string>& images) {
+  HeldOutSplit split;
+  split.features.reserve(images.size());
+  for (const std::string& image : images) split.features.push_back(extractSift(image, 1500));
+  std::vector<const Descriptors*> training, held_out;
+  for (std::size_t i = 0; i < split.features.size(); ++i) {
+    (i % 5 == 4 ? held_out : training).push_back(&split.features[i].descriptors);
+  }
+  split.train = stackRows(training);
+  split.held_out = stackRows(held_out);
+  return split;
+}
+
 // Part (b): a vocabulary of real SIFT.
 void partB(const Arguments& args) {
   const std::vector<std::string> images = imagesUnder(args.data + "/vision");
-  std::vector<ImageFeatures> features;
   auto start = std::chrono::steady_clock::now();
-  for (const std::string& image : images) features.push_back(extractSift(image, 1500));
-  std::vector<const Descriptors*> training, held_out;
-  for (std::size_t i = 0; i < features.size(); ++i) (i % 5 == 4 ? held_out : training).push_back(&features[i].descriptors);
-  const Descriptors train = stackRows(training), queries = stackRows(held_out);
+  const HeldOutSplit split = siftWithHeldOut(images);
+  const std::vector<ImageFeatures>& features = split.features;
+  const Descriptors& train = split.train;
+  const Descriptors& queries = split.held_out;
   std::printf("\nbench/quantize (b): SIFT of %zu real images in %.1f s: %ld training and %ld held-out descriptors\n",
               images.size(), seconds(start), static_cast<long>(train.rows()), static_cast<long>(queries.rows()));
   KMeansOptions o;
@@ -487,13 +505,10 @@ void partE(const Arguments& args) {
   if (visp) {
     for (const std::string& image : imagesUnder(args.visp)) images.push_back(image);
   }
-  std::vector<const Descriptors*> training, held_out;
-  std::vector<ImageFeatures> features;
-  features.reserve(images.size());
   auto start = std::chrono::steady_clock::now();
-  for (const std::string& image : images) features.push_back(extractSift(image, 1500));
-  for (std::size_t i = 0; i < features.size(); ++i) (i % 5 == 4 ? held_out : training).push_back(&features[i].descriptors);
-  const Descriptors train = stackRows(training), all_queries = stackRows(held_out);
+  const HeldOutSplit split = siftWithHeldOut(images);
+  const Descriptors& train = split.train;
+  const Descriptors& all_queries = split.held_out;
   std::printf("\nbench/quantize (e): SIFT of %zu real images (%s) in %.1f s: %ld training, %ld held-out descriptors\n",
               images.size(), visp ? "../shared/data/vision and visp-images-data" : "../shared/data/vision only: visp-images-data not found",
               seconds(start), static_cast<long>(train.rows()), static_cast<long>(all_queries.rows()));
