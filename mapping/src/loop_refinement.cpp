@@ -52,8 +52,7 @@ std::optional<Matrix6> queryCovariance(const FactorGraph& graph, std::size_t lan
     }
     Eigen::VectorXd r(d);
     if (!factor->evaluate(values.data(), r.data(), jacobian_pointers.data())) continue;
-    double weight = 1.0;  // Huber's rho'(|r|^2)
-    if (factor->loss().kind == RobustLoss::Kind::Huber && r.norm() > factor->loss().scale) weight = factor->loss().scale / r.norm();
+    const double weight = factor->loss().weight(r.squaredNorm());
     // Each key's block: a pose's column offset in H_pp, or a landmark.
     std::vector<MatrixX> J(keys.size());
     for (std::size_t i = 0; i < keys.size(); ++i) {

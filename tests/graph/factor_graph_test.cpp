@@ -45,6 +45,27 @@ TEST(FactorGraph, ObjectiveSumsSquaredResidualsAndAppliesRobustLoss) {
   EXPECT_NEAR(g.objective(), 9.0 + (2.0 * 3.0 - 1.0), 1e-12);
 }
 
+// rho' of each loss: 1 inside Huber's scale, scale / |r| beyond it; 1 / (1 + |r|^2 / scale^2) for Cauchy. It is
+// the derivative of the objective's rho: checked against a central difference of the objective too.
+TEST(RobustLoss, WeightIsTheLossDerivative) {
+  EXPECT_EQ(RobustLoss::none().weight(9.0), 1.0);
+  EXPECT_EQ(RobustLoss::huber(1.0).weight(0.25), 1.0);
+  EXPECT_DOUBLE_EQ(RobustLoss::huber(1.0).weight(4.0), 0.5);
+  EXPECT_DOUBLE_EQ(RobustLoss::cauchy(2.0).weight(4.0), 0.5);
+  for (const RobustLoss loss : {RobustLoss::huber(1.0), RobustLoss::cauchy(1.0)}) {
+    auto objective = [&](double x) {
+      FactorGraph g;
+      g.addPose2(X(0), Pose2(x, 0, 0));
+      auto f = std::make_shared<PriorFactorSE2>(X(0), Pose2(), Matrix3::Identity());
+      f->setLoss(loss);
+      g.add(f);
+      return g.objective();
+    };
+    const double x = 3.0, h = 1e-5;  // |r|^2 = x^2; d rho / d(x^2) = (d rho / dx) / (2 x)
+    EXPECT_NEAR(loss.weight(x * x), (objective(x + h) - objective(x - h)) / (2 * h) / (2 * x), 1e-6);
+  }
+}
+
 // A square of four poses with one wrong odometry edge and a loop closure: the optimum spreads the error,
 // and the result does not depend on how the graph was grown.
 TEST(Optimizer, SolvesSmallLoopAndGrowsIncrementally) {

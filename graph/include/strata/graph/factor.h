@@ -4,6 +4,7 @@
 // factor's contribution to the objective is |r|^2 (or rho(|r|^2) with a robust loss).
 #pragma once
 
+#include <cmath>
 #include <vector>
 
 #include "strata/core/key.h"
@@ -20,6 +21,20 @@ struct RobustLoss {
   static RobustLoss none() { return {}; }
   static RobustLoss huber(double scale) { return {Kind::Huber, scale}; }
   static RobustLoss cauchy(double scale) { return {Kind::Cauchy, scale}; }
+
+  // rho'(|r|^2): the weight of a factor's Gauss-Newton terms at this residual (iteratively reweighted least squares).
+  double weight(double squared_norm) const {
+    const double s2 = scale * scale;
+    switch (kind) {
+      case Kind::Huber:
+        return squared_norm <= s2 ? 1.0 : scale / std::sqrt(squared_norm);
+      case Kind::Cauchy:
+        return 1.0 / (1.0 + squared_norm / s2);
+      case Kind::None:
+        break;
+    }
+    return 1.0;
+  }
 };
 
 class Factor {
