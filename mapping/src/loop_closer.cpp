@@ -42,8 +42,9 @@ LoopCloser::LoopCloser(const Vocabulary& vocabulary, const PinholeCamera& camera
                        LoopClosureOptions options)
     : camera_(camera), T_body_camera_(T_body_camera), options_(options), detector_(vocabulary, options.detector) {}
 
-std::optional<MapLoop> LoopCloser::addKeyframe(const ImageFeatures& features, const std::function<SE3(int)>& body_pose,
-                                               int first_moving) {
+std::optional<MapLoop> LoopCloser::addKeyframe(const ImageFeatures& features, std::vector<PlaneMeasurement> planes,
+                                               const std::function<SE3(int)>& body_pose, int first_moving) {
+  planes_.push_back(std::move(planes));
   const FrameLookup lookup = detector_.lookUp(features);
   // Features the previous keyframe missed may be in the one before: their tracks continue across the gap.
   std::vector<int> second(lookup.previous_match.size(), -1);
@@ -152,6 +153,10 @@ std::optional<MapLoop> LoopCloser::locate(int match, int query, int first, int l
   problem.pixel_sigma = options_.verification.pixel_sigma;
   problem.max_reprojection = options_.verification.max_reprojection;
   problem.min_query_views = options_.min_views;
+  problem.anchor_planes = planes_[static_cast<std::size_t>(match)];
+  problem.query_planes = planes_[static_cast<std::size_t>(query)];
+  problem.plane_angle_gate = options_.plane_angle_gate_deg * M_PI / 180;
+  problem.plane_distance_gate = options_.plane_distance_gate;
   std::vector<Vector3> points;  // in the camera frame of `match`
   Descriptors descriptors;
   triangulateNeighbourhood(tracks, match, first, first_moving, &problem, &points, &descriptors);
@@ -182,6 +187,7 @@ std::optional<MapLoop> LoopCloser::locate(int match, int query, int first, int l
   loop.information = covariance.inverse();
   loop.inliers = v->inliers;
   loop.rms_reprojection = refined->rms_reprojection;
+  loop.shared_planes = refined->shared_planes;
   return loop;
 }
 

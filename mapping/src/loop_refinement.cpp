@@ -1,5 +1,7 @@
 #include "loop_refinement.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -7,6 +9,7 @@
 #include "strata/graph/between_factor.h"
 #include "strata/graph/factor_graph.h"
 #include "strata/graph/optimizer.h"
+#include "strata/graph/pose_plane_factor.h"
 #include "strata/graph/reprojection_factor.h"
 
 namespace strata::detail {
@@ -20,20 +23,23 @@ double pixelError(const FactorGraph& graph, const ReprojectionFactor& f, double 
   return r.norm() * sigma / std::sqrt(f.weight());
 }
 
-// The marginal covariance of one pose of a bundle-adjustment graph (poses X(i), landmarks L(l)): the Gauss-Newton
-// Hessian from the factors' Jacobians (robust losses as iteratively reweighted least squares), the landmarks
-// eliminated by their Schur complement, constant poses left out. Computed here rather than by Ceres' covariance
+// The marginal covariance of one pose of a bundle-adjustment graph (poses, and landmarks and planes of 3 dof each):
+// the Gauss-Newton Hessian from the factors' Jacobians (robust losses as iteratively reweighted least squares), the
+// landmarks and planes eliminated by their Schur complement, constant poses left out. Computed here rather than by Ceres' covariance
 // so that it is bit-for-bit deterministic (SuiteSparse's QR is multithreaded) and cheap for a few poses.
-std::optional<Matrix6> queryCovariance(const FactorGraph& graph, std::size_t landmarks, Key query) {
-  std::map<Key, int> pose_index;
+std::optional<Matrix6> queryCovariance(const FactorGraph& graph, Key query) {
+  std::map<Key, int> pose_index, point_index;  // point: any 3-dof variable (landmark, plane)
   for (const auto& factor : graph.factors()) {
     for (Key k : factor->keys()) {
-      if (k.layer() == Layer::Pose && !graph.isConstant(k) && !pose_index.count(k)) {
-        const int next = static_cast<int>(pose_index.size());
-        pose_index[k] = next;
+      if (graph.isConstant(k)) continue;
+      auto& index = graph.type(k) == VariableType::Pose3 ? pose_index : point_index;
+      if (!index.count(k)) {
+        const int next = static_cast<int>(index.size());
+        index[k] = next;
       }
     }
   }
+  const std::size_t landmarks = point_index.size();
   if (!pose_index.count(query)) return std::nullopt;
   const int P = 6 * static_cast<int>(pose_index.size());
   MatrixX H_pp = MatrixX::Zero(P, P);
@@ -60,13 +66,13 @@ std::optional<Matrix6> queryCovariance(const FactorGraph& graph, std::size_t lan
       J[i] = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(jacobians[i].data(), d, n);
     }
     for (std::size_t a = 0; a < keys.size(); ++a) {
-      const bool a_pose = pose_index.count(keys[a]) > 0, a_point = keys[a].layer() == Layer::Landmark;
+      const bool a_pose = pose_index.count(keys[a]) > 0, a_point = point_index.count(keys[a]) > 0;
       for (std::size_t b = 0; b < keys.size(); ++b) {
         const bool b_pose = pose_index.count(keys[b]) > 0;
         const MatrixX block = weight * J[a].transpose() * J[b];
         if (a_pose && b_pose) H_pp.block(6 * pose_index[keys[a]], 6 * pose_index[keys[b]], 6, 6) += block;
-        if (a_point && b_pose) H_pl[keys[a].index()].block(6 * pose_index[keys[b]], 0, 6, 3) += block.transpose();
-        if (a_point && keys[b] == keys[a]) H_ll[keys[a].index()] += block;
+        if (a_point && b_pose) H_pl[point_index[keys[a]]].block(6 * pose_index[keys[b]], 0, 6, 3) += block.transpose();
+        if (a_point && keys[b] == keys[a]) H_ll[point_index[keys[a]]] += block;
       }
     }
   }
@@ -81,6 +87,86 @@ std::optional<Matrix6> queryCovariance(const FactorGraph& graph, std::size_t lan
   const MatrixX covariance = ldlt.solve(MatrixX::Identity(P, P));
   const int q = 6 * pose_index[query];
   return Matrix6(covariance.block(q, q, 6, 6));
+}
+
+
+// The anchor plane each query plane is, under the relative pose T_query_anchor: the only one within the gates, for
+// which that query plane is the only one too. Pairs (anchor, query).
+std::vector<std::pair<int, int>> associatePlanes(const LoopProblem& p, const SE3& T_query_anchor) {
+  const auto near = [&](const Plane3& predicted, const Plane3& measured) {
+    const double cos_angle = predicted.normal().dot(measured.normal());
+    return cos_angle > std::cos(p.plane_angle_gate) &&
+           std::abs(predicted.distance() - measured.distance()) < p.plane_distance_gate;
+  };
+  const std::size_t na = p.anchor_planes.size(), nq = p.query_planes.size();
+  std::vector<int> anchor_hits(na, 0), query_hits(nq, 0), partner(nq, -1);
+  for (std::size_t a = 0; a < na; ++a) {
+    const Plane3 predicted = p.anchor_planes[a].plane.transformedBy(T_query_anchor);
+    for (std::size_t q = 0; q < nq; ++q) {
+      if (!near(predicted, p.query_planes[q].plane)) continue;
+      ++anchor_hits[a];
+      ++query_hits[q];
+      partner[q] = static_cast<int>(a);
+    }
+  }
+  std::vector<std::pair<int, int>> pairs;
+  for (std::size_t q = 0; q < nq; ++q) {
+    if (query_hits[q] == 1 && anchor_hits[static_cast<std::size_t>(partner[q])] == 1) pairs.emplace_back(partner[q], q);
+  }
+  return pairs;
+}
+
+// The squared whitened residual of a factor at the graph's values.
+double chi2(const FactorGraph& graph, const Factor& f) {
+  std::vector<const double*> values;
+  for (Key k : f.keys()) values.push_back(graph.parameters(k));
+  Eigen::VectorXd r(f.residualDimension());
+  if (!f.evaluate(values.data(), r.data(), nullptr)) return std::numeric_limits<double>::infinity();
+  return r.squaredNorm();
+}
+
+// The planes both keyframes saw, as plane variables measured from the anchor and from the query, solved with the
+// rest; shared planes the solution does not explain (wrong associations) are dropped, the worst first, and the
+// problem solved again. Returns how many remain; nothing when the solver fails.
+std::optional<int> addSharedPlanes(const LoopProblem& p, Key query_key, FactorGraph* graph, Optimizer* optimizer) {
+  const Key anchor_key = X(static_cast<std::uint64_t>(p.anchor));
+  const SE3 T_world_anchor = graph->pose3(anchor_key);
+  const auto pairs = associatePlanes(p, graph->pose3(query_key).inverse() * T_world_anchor);
+  if (pairs.empty()) return 0;
+  const RobustLoss loss = RobustLoss::huber(2.0);
+  std::vector<std::array<const Factor*, 2>> factors;
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    const PlaneMeasurement& a = p.anchor_planes[static_cast<std::size_t>(pairs[i].first)];
+    const PlaneMeasurement& q = p.query_planes[static_cast<std::size_t>(pairs[i].second)];
+    graph->addPlane3(P(i), a.plane.transformedBy(T_world_anchor));
+    auto from_anchor = std::make_shared<PosePlaneFactor>(anchor_key, P(i), a.plane, a.information);
+    auto from_query = std::make_shared<PosePlaneFactor>(query_key, P(i), q.plane, q.information);
+    from_anchor->setLoss(loss);
+    from_query->setLoss(loss);
+    graph->add(from_anchor);
+    graph->add(from_query);
+    factors.push_back({from_anchor.get(), from_query.get()});
+  }
+  // One wrong plane pulls the others off too: the worst is dropped, one at a time, until all fit.
+  std::vector<bool> kept(pairs.size(), true);
+  for (std::size_t round = 0; round <= pairs.size(); ++round) {
+    if (optimizer->optimize().termination == "FAILURE") return std::nullopt;
+    double worst = p.plane_outlier_chi2;
+    int drop = -1;
+    for (std::size_t i = 0; i < factors.size(); ++i) {
+      const double c = kept[i] ? chi2(*graph, *factors[i][0]) + chi2(*graph, *factors[i][1]) : 0;
+      if (c > worst) {
+        worst = c;
+        drop = static_cast<int>(i);
+      }
+    }
+    if (drop < 0) break;
+    graph->remove(factors[static_cast<std::size_t>(drop)][0]);
+    graph->remove(factors[static_cast<std::size_t>(drop)][1]);
+    graph->removeVariable(P(static_cast<std::uint64_t>(drop)));
+    kept[static_cast<std::size_t>(drop)] = false;
+  }
+  return static_cast<int>(std::count(kept.begin(), kept.end(), true));
 }
 
 }  // namespace
@@ -134,7 +220,9 @@ std::optional<RefinedLoop> refineLoop(const LoopProblem& p) {
   for (const Factor* f : outliers) graph.remove(f);
   if (!outliers.empty() && optimizer.optimize().termination == "FAILURE") return std::nullopt;
 
-  const auto covariance = queryCovariance(graph, p.landmarks.size(), query_key);
+  const std::optional<int> shared_planes = addSharedPlanes(p, query_key, &graph, &optimizer);
+  if (!shared_planes) return std::nullopt;
+  const auto covariance = queryCovariance(graph, query_key);
   if (!covariance || !covariance->allFinite()) return std::nullopt;
   // The query's own views that remain: enough of them, and how well they fit.
   double sum = 0;
@@ -149,6 +237,7 @@ std::optional<RefinedLoop> refineLoop(const LoopProblem& p) {
   RefinedLoop out;
   out.rms_reprojection = std::sqrt(sum / count);
   out.covariance = *covariance;
+  out.shared_planes = *shared_planes;
   out.T_anchor_query = graph.pose3(X(p.anchor)).between(graph.pose3(query_key));
   return out;
 }

@@ -165,21 +165,31 @@ KeyframeReport Mapper::addKeyframe(const KeyframeInput& input) {
   planes_seen_.emplace_back();
   if (options_.layers == MapperLayers::Full) addFloor();
   scene_.addNode(X(k), "keyframe", homeOf(floor_of_.empty() ? -1 : floor_of_.back()));
+  // Planes serve the map (beyond odometry layers) and the loop closer (with a vocabulary).
+  std::vector<PlaneObservation> observed;
+  if (options_.layers != MapperLayers::Odometry || options_.vocabulary) {
+    for (PlaneObservation& obs : extractPlanes(input.scan, options_.extraction)) {
+      if (secondLargestSide(obs.extent_min, obs.extent_max) >= options_.min_plane_extent && !obs.sample.empty()) {
+        observed.push_back(std::move(obs));
+      }
+    }
+  }
   if (options_.layers != MapperLayers::Odometry) {
-    addPlanes(input, &report);
+    addPlanes(input, observed, &report);
     if (options_.layers == MapperLayers::Full && options_.room_interval > 0 && (k + 1) % options_.room_interval == 0) {
       updateRooms();
     }
   }
   const auto loop_start = std::chrono::steady_clock::now();
-  closeLoops(input, &report);
+  closeLoops(input, observed, &report);
   report.loop_milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - loop_start).count();
   if (options_.layers != MapperLayers::Odometry || !loops_.empty()) optimizeLocal();
   report.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return report;
 }
 
-void Mapper::closeLoops(const KeyframeInput& input, KeyframeReport* report) {
+void Mapper::closeLoops(const KeyframeInput& input, const std::vector<PlaneObservation>& observed,
+                        KeyframeReport* report) {
   if (!options_.vocabulary) return;
   if (!input.camera) {
     if (loop_closer_) throw InvalidArgument("Mapper: a keyframe without camera features after keyframes with them");
@@ -193,8 +203,12 @@ void Mapper::closeLoops(const KeyframeInput& input, KeyframeReport* report) {
   }
   // Keyframes older than the local window keep their poses until the global optimization.
   const int first_moving = std::max(0, static_cast<int>(k) + 1 - options_.local_window - 1);
-  const auto loop = loop_closer_->addKeyframe(input.camera->features, [this](int i) { return pose(static_cast<std::size_t>(i)); },
-                                              first_moving);
+  std::vector<PlaneMeasurement> planes;
+  for (const PlaneObservation& obs : observed) {
+    planes.push_back({obs.plane.transformedBy(input.T_body_lidar), obs.information});
+  }
+  const auto loop = loop_closer_->addKeyframe(input.camera->features, std::move(planes),
+                                              [this](int i) { return pose(static_cast<std::size_t>(i)); }, first_moving);
   if (!loop) return;
   auto factor = std::make_shared<BetweenFactorSE3>(X(loop->match), X(loop->query), loop->T_match_query,
                                                    betweenInformationFromTangent(loop->information));
@@ -259,7 +273,8 @@ void Mapper::addFloor() {
   graph_.emplace<KeyframeFloorFactor>(X(k), floors_[floor].key, options_.floor_sigma);
 }
 
-void Mapper::addPlanes(const KeyframeInput& input, KeyframeReport* report) {
+void Mapper::addPlanes(const KeyframeInput& input, const std::vector<PlaneObservation>& observed,
+                       KeyframeReport* report) {
   const std::size_t k = keyframes_ - 1;
   const SE3 T_wl = pose(k) * input.T_body_lidar;
   const SE3 T_lw = T_wl.inverse();
@@ -272,8 +287,7 @@ void Mapper::addPlanes(const KeyframeInput& input, KeyframeReport* report) {
   }
   const Vector3 up = T_lw.rotation() * Vector3::UnitZ();  // the world's up in the sensor frame
   std::set<int> used;
-  for (const PlaneObservation& obs : extractPlanes(input.scan, options_.extraction)) {
-    if (secondLargestSide(obs.extent_min, obs.extent_max) < options_.min_plane_extent || obs.sample.empty()) continue;
+  for (const PlaneObservation& obs : observed) {
     if (on_stairs && std::abs(obs.plane.normal().dot(up)) > 0.2) continue;  // only walls on the stairs
     ++report->planes_observed;
     Vector3 lo, hi, mid_lo, mid_hi;

@@ -1,5 +1,6 @@
 // The loop closer's bundle adjustment on a synthetic case with a known answer: three keyframes along a wall of
-// points, a query displaced from them; the refined relative pose and its covariance against Ceres' own.
+// points, a query displaced from them; the refined relative pose and its covariance against Ceres' own. Then a
+// narrow view of few points, which planes both keyframes measured pin down.
 #include "loop_refinement.h"
 
 #include <gtest/gtest.h>
@@ -62,6 +63,73 @@ TEST(LoopRefinement, RecoversTheQueryAndItsCovariance) {
   const auto ceres = optimizer.marginalCovariance(X(3));
   ASSERT_TRUE(ceres);
   EXPECT_LT((*ceres - MatrixX(refined->covariance)).norm(), 1e-2 * ceres->norm());  // 0.1% here
+}
+
+namespace {
+
+// The plane n . x + d = 0 of the world as the body at T_world_body measures it, a little off.
+PlaneMeasurement measure(const Plane3& world, const SE3& T_world_body, Rng& rng, double sigma) {
+  PlaneMeasurement m;
+  m.plane = world.transformedBy(T_world_body.inverse()).retract(rng.normal3(sigma));
+  m.information = Matrix3::Identity() / (sigma * sigma);
+  return m;
+}
+
+}  // namespace
+
+TEST(LoopRefinement, SharedPlanesPinDownANarrowView) {
+  Rng rng(5);
+  LoopProblem p;
+  p.camera = PinholeCamera{};
+  p.pixel_sigma = 0.5;
+  for (int i = 0; i < 3; ++i) p.neighbourhood.emplace_back(SO3::exp(Vector3(0, 0.02 * i, 0)), Vector3(0.4 * i, 0, 0));
+  p.anchor = 1;
+  const SE3 query_truth(SO3::exp(Vector3(0.01, -0.05, 0.02)), Vector3(0.5, 0.1, 0.4));
+  for (int l = 0; l < 20; ++l) {  // a small patch far away: sideways motion and yaw look alike
+    const Vector3 X(rng.uniform(0, 0.6), rng.uniform(-0.3, 0.3), rng.uniform(7, 7.5));
+    LocalLandmark landmark;
+    landmark.position = X + rng.normal3(0.02);
+    for (int v = 0; v < 3; ++v) {
+      landmark.views.emplace_back(v, p.camera.project(p.neighbourhood[v].inverse() * X) + Vector2(rng.normal(0, 0.5), rng.normal(0, 0.5)));
+    }
+    p.landmarks.push_back(landmark);
+    p.query_views.emplace_back(l, p.camera.project(query_truth.inverse() * X) + Vector2(rng.normal(0, 0.5), rng.normal(0, 0.5)));
+  }
+  p.query = query_truth * SE3(SO3::exp(Vector3(0.01, 0, -0.01)), Vector3(0.05, -0.03, 0.02));
+  const SE3 truth = p.neighbourhood[p.anchor].between(query_truth);
+  const auto visual = refineLoop(p);
+  ASSERT_TRUE(visual);
+  EXPECT_EQ(visual->shared_planes, 0);
+
+  // Walls on four sides, measured from both; the anchor also sees a panel 8 cm in front of one of them, which
+  // leaves that wall ambiguous: it is not used.
+  const std::vector<Plane3> walls = {Plane3(Vector3(1, 0, 0), 3), Plane3(Vector3(-1, 0, 0), 4),
+                                     Plane3(Vector3(0, 1, 0), 2), Plane3(Vector3(0, -1, 0), 2.5),
+                                     Plane3(Vector3(0, 0, -1), 10)};
+  for (const Plane3& wall : walls) {
+    p.anchor_planes.push_back(measure(wall, p.neighbourhood[p.anchor], rng, 0.003));
+    p.query_planes.push_back(measure(wall, query_truth, rng, 0.003));
+  }
+  p.anchor_planes.push_back(measure(Plane3(Vector3(0, -1, 0), 2.42), p.neighbourhood[p.anchor], rng, 0.003));
+  const auto joint = refineLoop(p);
+  ASSERT_TRUE(joint);
+  EXPECT_EQ(joint->shared_planes, 4);
+  const SE3 error = truth.inverse() * joint->T_anchor_query;
+  const SE3 visual_error = truth.inverse() * visual->T_anchor_query;
+  EXPECT_GT(visual_error.translation().norm(), 0.05);  // 15 cm, 1.2 degrees here
+  EXPECT_LT(error.translation().norm(), 0.01);         // 5 mm, 0.3 degrees
+  EXPECT_LT(error.rotation().log().norm(), 0.25 * visual_error.rotation().log().norm());
+  // Much better known than from the camera alone.
+  const auto traces = [](const Matrix6& c) { return Vector2(c.topLeftCorner<3, 3>().trace(), c.bottomRightCorner<3, 3>().trace()); };
+  EXPECT_LT(traces(joint->covariance).x(), 0.1 * traces(visual->covariance).x());
+  EXPECT_LT(traces(joint->covariance).y(), 0.1 * traces(visual->covariance).y());
+
+  // A plane measured wrongly on the query side (as if it were another wall) is found out and dropped.
+  p.query_planes[0].plane = p.query_planes[0].plane.retract(Vector3(0, 0, 0.15));
+  const auto with_outlier = refineLoop(p);
+  ASSERT_TRUE(with_outlier);
+  EXPECT_EQ(with_outlier->shared_planes, 3);
+  EXPECT_LT((truth.inverse() * with_outlier->T_anchor_query).translation().norm(), 0.01);
 }
 
 }  // namespace strata::detail

@@ -2,8 +2,9 @@
 // covisible keyframes left out); each candidate it returns is verified metrically against the landmarks of the
 // candidate's neighbourhood — the feature tracks of keyframes candidate - window .. candidate + window,
 // triangulated with the mapper's current poses — by PnP with RANSAC (or, when that fails, the candidate against
-// the landmarks of the keyframes just before the query), then a bundle adjustment. The first candidate that passes gives a
-// relative pose between the two keyframes' bodies with an information matrix, for a BetweenFactorSE3.
+// the landmarks of the keyframes just before the query), then a bundle adjustment, which also takes the planes the
+// two keyframes' lidar scans share, when they have them. The first candidate that passes gives a relative pose
+// between the two keyframes' bodies with an information matrix, for a BetweenFactorSE3.
 //
 // The candidate's landmarks are triangulated with poses from one stretch of the route, so the measurement is
 // independent of the drift accumulated between the two visits: that drift is what the loop corrects.
@@ -18,6 +19,7 @@
 
 #include "strata/core/pinhole_camera.h"
 #include "strata/mapping/feature_tracks.h"
+#include "strata/mapping/plane_measurement.h"
 #include "strata/place/loop_detector.h"
 #include "strata/place/metric_verification.h"
 #include "strata/place/triangulation.h"
@@ -47,6 +49,10 @@ struct LoopClosureOptions {
   // The query's views (PnP inliers and matches by projection) the bundle adjustment must keep. PnP itself needs
   // fewer (verification below): the matches by projection come after it.
   int min_views = 15;
+  // Planes of the two keyframes' scans are one when, under the visual solution, their normals agree within
+  // plane_angle_gate_deg and their offsets within plane_distance_gate (and nothing else of either is as close).
+  double plane_angle_gate_deg = 6;
+  double plane_distance_gate = 0.2;  // [m]
   // A loop whose relative pose is this uncertain (square root of the covariance's trace, translation and rotation
   // apart) is not kept: it would bend the map more than it corrects it.
   double max_translation_sigma = 0.05;  // [m]
@@ -69,6 +75,7 @@ struct MapLoop {
   Matrix6 information;
   double score = 0;
   int inliers = 0;
+  int shared_planes = 0;  // planes of both keyframes' scans in the solution
   double rms_reprojection = 0;
   bool from_query_side = false;  // verified by the query's landmarks (the candidate's could not place it)
 };
@@ -79,11 +86,11 @@ class LoopCloser {
   LoopCloser(const Vocabulary& vocabulary, const PinholeCamera& camera, const SE3& T_body_camera,
              LoopClosureOptions options = {});
 
-  // The next keyframe's features; body_pose(i) is keyframe i's current estimate (for every keyframe so far,
+  // The next keyframe's features and the planes of its scan (none without a lidar); body_pose(i) is keyframe i's current estimate (for every keyframe so far,
   // this one included), and keyframes before first_moving keep their poses until posesChanged() (their
   // landmarks are triangulated once). Returns the loop it closes, if one is verified.
-  std::optional<MapLoop> addKeyframe(const ImageFeatures& features, const std::function<SE3(int)>& body_pose,
-                                     int first_moving = 0);
+  std::optional<MapLoop> addKeyframe(const ImageFeatures& features, std::vector<PlaneMeasurement> planes,
+                                     const std::function<SE3(int)>& body_pose, int first_moving = 0);
   // Every pose may have moved (a global optimization): landmarks are triangulated anew.
   void posesChanged() { landmark_cache_.clear(); }
 
@@ -111,6 +118,7 @@ class LoopCloser {
   LoopClosureOptions options_;
   LoopDetector detector_;
   FeatureTracks tracks_;
+  std::vector<std::vector<PlaneMeasurement>> planes_;  // per keyframe
   // (track, first, last keyframe of the views used) -> its triangulation, for settled neighbourhoods.
   std::map<std::tuple<int, int, int>, std::optional<TriangulatedPoint>> landmark_cache_;
 };

@@ -154,11 +154,11 @@ class Mapper {
   const std::vector<MapLoop>& loops() const { return loops_; }
 
  private:
-  void addPlanes(const KeyframeInput& input, KeyframeReport* report);
+  void addPlanes(const KeyframeInput& input, const std::vector<PlaneObservation>& observed, KeyframeReport* report);
   // The map plane of `floor` an observation (world extent lo..hi) belongs to, or -1.
   int associate(const PlaneObservation& obs, const SE3& T_lw, int floor, const Vector3& lo, const Vector3& hi) const;
   void addFloor();
-  void closeLoops(const KeyframeInput& input, KeyframeReport* report);
+  void closeLoops(const KeyframeInput& input, const std::vector<PlaneObservation>& observed, KeyframeReport* report);
   void optimizeLocal();
   // Rooms: detects them on the current planes and brings the room layer in line (mapper_rooms.cpp).
   void updateRooms();
