@@ -5,6 +5,7 @@ strata_add_library(graph SOURCES
   src/chordal_between_factor.cpp
   src/prior_factor.cpp
   src/pose_plane_factor.cpp
+  src/pose_object_factor.cpp
   src/reprojection_factor.cpp
   src/keyframe_floor_factor.cpp
   src/room_planes_factor.cpp

@@ -9,6 +9,7 @@
 #include "strata/graph/floor_room_factor.h"
 #include "strata/graph/keyframe_floor_factor.h"
 #include "strata/graph/room_planes_factor.h"
+#include "strata/graph/pose_object_factor.h"
 #include "strata/graph/pose_plane_factor.h"
 #include "strata/graph/prior_factor.h"
 #include "strata/graph/reprojection_factor.h"
@@ -176,6 +177,18 @@ TEST(CoplanarFactor, JacobiansMatchNumericalDifferentiation) {
 }  // namespace strata
 
 namespace strata {
+
+TEST(PoseObjectFactor, JacobiansMatchNumericalDifferentiation) {
+  Rng rng(22);
+  for (int k = 0; k < 20; ++k) {
+    const SE3 pose(SO3::exp(rng.normal3(0.8)), rng.normal3(3.0));
+    const Vector3 object = rng.normal3(4.0);
+    Matrix3 A;
+    for (int i = 0; i < 9; ++i) A.data()[i] = rng.normal();
+    const PoseObjectFactor f(X(0), O(0), pose.inverse() * object + rng.normal3(0.3), A * A.transpose() + Matrix3::Identity());
+    EXPECT_LT(testing::jacobianError(f, {testing::parametersOf(pose), {object.x(), object.y(), object.z()}}), 1e-6);
+  }
+}
 
 TEST(ReprojectionFactor, JacobiansMatchNumericalDifferentiation) {
   Rng rng(21);

@@ -10,6 +10,7 @@
 #include "strata/graph/coplanar_factor.h"
 #include "strata/graph/floor_room_factor.h"
 #include "strata/graph/keyframe_floor_factor.h"
+#include "strata/graph/pose_object_factor.h"
 #include "strata/graph/pose_plane_factor.h"
 #include "strata/graph/prior_factor.h"
 #include "strata/graph/room_planes_factor.h"
@@ -142,6 +143,19 @@ TEST(PosePlaneFactor, ZeroAtThePredictionAndKnownOffsets) {
 }  // namespace strata
 
 namespace strata {
+
+TEST(PoseObjectFactor, ZeroAtThePredictionAndKnownOffsets) {
+  // A chair at (4, -1, 0.45) seen from a keyframe at (3, -2, 1.2) turned a quarter left: 1 m ahead (the body's x
+  // was the world's y), 1 m to the right (-y in the body), 0.75 m below.
+  const SE3 pose(SO3::exp(Vector3(0, 0, M_PI / 2)), Vector3(3, -2, 1.2));
+  const std::vector<double> chair = {4, -1, 0.45};
+  const PoseObjectFactor exact(X(0), O(0), Vector3(1, -1, -0.75), Matrix3::Identity());
+  EXPECT_LT(residualAt(exact, {parametersOf(pose), chair}).norm(), 1e-12);
+  // Measured 0.2 m farther ahead with a sigma of 0.1 m along x: a residual of 2 there.
+  const PoseObjectFactor farther(X(0), O(0), Vector3(1.2, -1, -0.75), Vector3(100, 1, 1).asDiagonal());
+  EXPECT_TRUE(residualAt(farther, {parametersOf(pose), chair}).isApprox(Vector3(-2, 0, 0), 1e-9));
+  EXPECT_THROW(PoseObjectFactor(X(0), O(0), Vector3::Zero(), -Matrix3::Identity()), InvalidArgument);
+}
 
 TEST(KeyframeFloorFactor, ResidualIsTheHeightAboveTheFloorsTravelHeight) {
   const KeyframeFloorFactor f(X(0), F(0), 0.02);
