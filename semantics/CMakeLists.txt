@@ -10,6 +10,9 @@ foreach(component common filters sample_consensus segmentation search kdtree oct
 endforeach()
 
 strata_add_library(semantics SOURCES
-  src/plane_extractor.cpp)
+  src/plane_extractor.cpp
+  src/object_clusters.cpp
+  src/dirichlet_process_associator.cpp
+  src/nearest_neighbour_associator.cpp)
 target_link_libraries(strata_semantics PUBLIC strata::graph PRIVATE ${STRATA_PCL_LIBRARIES})
 target_include_directories(strata_semantics SYSTEM PRIVATE ${STRATA_PCL_INCLUDE_DIR})

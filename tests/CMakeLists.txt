@@ -30,7 +30,7 @@ strata_add_test(sim_tests unit
   SOURCES sim/scene_test.cpp sim/simulation_test.cpp sim/dataset_io_test.cpp sim/metrics_test.cpp
   LIBS strata::sim)
 strata_add_test(semantics_tests unit
-  SOURCES semantics/plane_extractor_test.cpp
+  SOURCES semantics/plane_extractor_test.cpp semantics/object_association_test.cpp
   LIBS strata::semantics)
 strata_add_test(place_tests unit
   SOURCES place/quantizer_test.cpp place/vocabulary_test.cpp place/binary_vocabulary_test.cpp place/bow_database_test.cpp
