@@ -3,7 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
+#include <set>
+#include <string>
 
+#include "strata/core/errors.h"
 #include "strata/place/bow_database.h"
 #include "strata/sim/metrics.h"
 #include "strata/sim/simulator.h"
@@ -117,6 +121,77 @@ nlohmann::json loopScores(const MapperRun& run, const sim::Dataset& d) {
           {"loops_within_5cm_1deg", run.loops.empty() ? 1.0 : static_cast<double>(within) / static_cast<double>(run.loops.size())}};
 }
 
+
+// The dataset's detections per keyframe, as indices.
+std::vector<std::vector<std::size_t>> detectionsByKeyframe(const sim::Dataset& d) {
+  std::vector<std::vector<std::size_t>> out(d.odometry.size());
+  for (std::size_t i = 0; i < d.detections.size(); ++i) {
+    if (d.detections[i].keyframe >= out.size()) {
+      throw InvalidArgument("detection " + std::to_string(i) + " names keyframe " + std::to_string(d.detections[i].keyframe) +
+                            " of " + std::to_string(out.size()));
+    }
+    out[d.detections[i].keyframe].push_back(i);
+  }
+  return out;
+}
+
+// A detection in the body frame with the dataset's detector noise (sigma per axis growing with range; a default
+// when the recording does not say).
+ObjectMeasurement objectMeasurement(const sim::DatasetInfo& info, const sim::Detection& det) {
+  constexpr double kDefaultNoisePerMetre = 0.05, kMinSigma = 0.02;
+  const double per_metre = info.detection_position_noise > 0 ? info.detection_position_noise : kDefaultNoisePerMetre;
+  const double sigma = std::max(kMinSigma, per_metre * det.position.norm());
+  ObjectMeasurement m;
+  m.position = info.T_body_camera * det.position;
+  m.covariance = sigma * sigma * Matrix3::Identity();  // isotropic: the same in any frame
+  m.size = info.T_body_camera.rotation().matrix().cwiseAbs() * det.size;
+  m.probabilities = det.probabilities;
+  return m;
+}
+
+// The object layer against the ground truth (see summarize()).
+nlohmann::json objectScores(const MapperRun& run, const sim::Dataset& d, int min_detections) {
+  std::vector<int> truth, predicted;
+  std::map<int, int> true_counts;
+  int next_singleton = -2;
+  for (std::size_t i = 0; i < d.detections.size(); ++i) {
+    const sim::Detection& det = d.detections[i];
+    if (det.person >= 0) continue;  // people are not objects of the map
+    truth.push_back(det.object >= 0 ? det.object : next_singleton--);
+    if (det.object >= 0) ++true_counts[det.object];
+    predicted.push_back(run.detection_objects[i] >= 0 ? run.detection_objects[i] : next_singleton--);
+  }
+  std::size_t objects_true = 0;
+  for (const auto& [object, count] : true_counts) objects_true += count >= min_detections;
+  // objectsIn(room) against the truth: per true room, the classes of its objects that were seen often enough,
+  // against those of the objects under the map's room at that place.
+  std::size_t rooms_true = 0, rooms_correct = 0;
+  const sim::GroundTruth& g = *d.truth;
+  for (const auto& room : g.rooms) {
+    std::multiset<std::string> expected, found;
+    for (const auto& o : g.objects) {
+      const auto seen = true_counts.find(o.id);
+      if (o.room == room.id && seen != true_counts.end() && seen->second >= min_detections) {
+        expected.insert(d.info.class_names[static_cast<std::size_t>(o.label)]);
+      }
+    }
+    if (expected.empty()) continue;
+    ++rooms_true;
+    const Vector3 inside(room.center.x(), room.center.y(), g.floors[static_cast<std::size_t>(room.floor)].elevation + 1.0);
+    if (const std::optional<Key> mapped = run.scene.roomAt(inside)) {
+      for (Key o : run.scene.objectsIn(*mapped)) found.insert(run.scene.node(o).label);
+    }
+    rooms_correct += found == expected;
+  }
+  return {{"objects_found", run.objects.size()},
+          {"object_rooms_true", rooms_true},
+          {"object_rooms_correct", rooms_correct},
+          {"objects_true", objects_true},
+          {"object_count_error", sim::countError(run.objects.size(), objects_true)},
+          {"object_ari", truth.empty() ? 1.0 : sim::adjustedRandIndex(truth, predicted)},
+          {"object_detections", truth.size()}};
+}
+
 }  // namespace
 
 std::vector<ImageFeatures> cameraFrames(const sim::Dataset& d) {
@@ -182,8 +257,11 @@ MapperRun runMapperOnDataset(const sim::Dataset& d, const MapperOptions& options
   MapperOptions with_noise = options;
   // The camera's pixel noise from the dataset's sensor model, as the odometry's information is.
   if (d.info.pixel_noise > 0) with_noise.loops.verification.pixel_sigma = d.info.pixel_noise;
+  with_noise.class_names = d.info.class_names;
   Mapper mapper(with_noise, d.odometry.front());
   MapperRun run;
+  const std::vector<std::vector<std::size_t>> detections = detectionsByKeyframe(d);
+  std::vector<std::size_t> detection_order;  // dataset indices in the order the mapper was given them
   std::vector<ImageFeatures> frames;
   if (options.vocabulary) frames = cameraFrames(d);
   const sim::PinholeIntrinsics& c = d.info.camera;
@@ -197,6 +275,12 @@ MapperRun runMapperOnDataset(const sim::Dataset& d, const MapperOptions& options
     in.scan = d.scans[k].points;
     in.T_body_lidar = d.info.T_body_lidar;
     if (!frames.empty()) in.camera = CameraInput{std::move(frames[k]), PinholeCamera{c.fx, c.fy, c.cx, c.cy}, d.info.T_body_camera};
+    if (options.association != ObjectAssociation::None) {
+      for (std::size_t i : detections[k]) {
+        in.objects.push_back(objectMeasurement(d.info, d.detections[i]));
+        detection_order.push_back(i);
+      }
+    }
     const KeyframeReport report = mapper.addKeyframe(in);
     run.keyframe_ms.push_back(report.milliseconds);
     run.loop_ms.push_back(report.loop_milliseconds);
@@ -212,10 +296,15 @@ MapperRun runMapperOnDataset(const sim::Dataset& d, const MapperOptions& options
   run.scene = mapper.scene();
   run.loops = mapper.loops();
   run.loops_enabled = options.vocabulary != nullptr;
+  run.objects = mapper.objects();
+  run.objects_enabled = options.association != ObjectAssociation::None;
+  run.detection_objects.assign(d.detections.size(), -1);
+  const std::vector<int> assigned = mapper.detectionObjects();
+  for (std::size_t n = 0; n < assigned.size(); ++n) run.detection_objects[detection_order[n]] = assigned[n];
   return run;
 }
 
-nlohmann::json summarize(const MapperRun& run, const sim::Dataset& d) {
+nlohmann::json summarize(const MapperRun& run, const sim::Dataset& d, int min_object_detections) {
   nlohmann::json j;
   j["keyframes"] = run.poses.size();
   j["map_planes"] = run.planes.size();
@@ -239,6 +328,7 @@ nlohmann::json summarize(const MapperRun& run, const sim::Dataset& d) {
     j.update(roomScores(run, *d.truth));
     j.update(floorScores(run, *d.truth));
     if (!run.loops.empty() || run.loops_enabled) j.update(loopScores(run, d));
+    if (run.objects_enabled) j.update(objectScores(run, d, min_object_detections));
   }
   return j;
 }

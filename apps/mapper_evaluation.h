@@ -20,6 +20,9 @@ struct MapperRun {
   SceneGraph scene;  // the map as the mapper left it
   std::vector<MapLoop> loops;
   bool loops_enabled = false;  // a vocabulary was given
+  std::vector<MapObject> objects;      // confirmed
+  std::vector<int> detection_objects;  // per dataset detection: its object's index (-1: dynamic or not given)
+  bool objects_enabled = false;
   std::vector<double> keyframe_ms;
   std::vector<double> loop_ms;  // the part of keyframe_ms spent on loop closure
   OptimizationSummary global;
@@ -51,8 +54,13 @@ Matrix6 odometryInformation(const sim::DatasetInfo& info, const SE3& delta);
 // rooms_* (rooms and corridors), floors_true, floors_precision / _recall / _f1 (by elevation), and loops_found,
 // loops_true (keyframes with a true revisit), loop_precision, loop_recall (sim::scoreLoops, a loop between keyframes
 // that see the same place counting as correct), loop_translation_error_median / _max [m],
-// loop_rotation_error_median / _max [deg], loops_within_5cm_1deg (share of the loops).
-nlohmann::json summarize(const MapperRun& run, const sim::Dataset& dataset);
+// loop_rotation_error_median / _max [deg], loops_within_5cm_1deg (share of the loops), and with objects:
+// objects_found (confirmed), objects_true (true objects with at least min_object_detections detections),
+// object_count_error, object_ari (over the detections of static objects and false positives, each false positive
+// its own true object; a detection taken for dynamic is its own object), object_detections (their count),
+// object_rooms_true (true rooms with such objects) and object_rooms_correct (those whose map room holds objects of
+// exactly the same classes, SceneGraph::objectsIn).
+nlohmann::json summarize(const MapperRun& run, const sim::Dataset& dataset, int min_object_detections = 3);
 
 double percentile(std::vector<double> values, double q);
 

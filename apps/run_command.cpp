@@ -46,6 +46,9 @@ void addRunCommand(CLI::App& app, RunArguments& args) {
   cmd->add_option("--loops", args.loops, "Loop closure from the camera features: on or off")->check(CLI::IsMember({"on", "off"}));
   cmd->add_option("--vocab", args.vocabulary,
                   "Vocabulary for loop closure (strata vocab train); default: one trained on another simulated building");
+  cmd->add_option("--association", args.association,
+                  "Object data association: dp (Dirichlet process), nearest (nearest-neighbour gating) or none")
+      ->check(CLI::IsMember({"dp", "nearest", "none"}));
   cmd->add_flag("--json", args.json, "Print one JSON summary object as the last line of standard output");
 }
 
@@ -56,6 +59,7 @@ int runMapper(const RunArguments& args) {
   if (d.odometry.empty()) throw InvalidArgument(args.input + ": the dataset has no keyframes");
   MapperOptions options;
   options.layers = parseMapperLayers(args.layers);
+  options.association = parseObjectAssociation(args.association);
   const bool tty = ::isatty(STDERR_FILENO);
   if (args.loops == "on" && !d.features.empty()) {
     const auto vocabulary_start = std::chrono::steady_clock::now();
@@ -72,6 +76,7 @@ int runMapper(const RunArguments& args) {
   nlohmann::json j = summarize(run, d);
   j["input"] = args.input;
   j["layers"] = args.layers;
+  j["association"] = args.association;
   j["loops"] = options.vocabulary != nullptr;
   j["load_seconds"] = load_seconds;
   if (!args.output.empty()) {
@@ -122,11 +127,19 @@ int runMapper(const RunArguments& args) {
                 j["rooms_recall"].get<double>(), j["rooms_f1"].get<double>());
     if (j.contains("loops_found")) {
       std::printf("  loops: %zu found, %zu keyframes with a true revisit; precision %.3f, recall %.3f; pose error median "
-                  "%.3f m %.2f deg, max %.3f m %.2f deg, %.0f%% within 5 cm and 1 deg\n",
+                  "%.3f m %.2f deg, max %.3f m %.2f deg, %.1f%% within 5 cm and 1 deg\n",
                   j["loops_found"].get<std::size_t>(), j["loops_true"].get<std::size_t>(), j["loop_precision"].get<double>(),
                   j["loop_recall"].get<double>(), j["loop_translation_error_median"].get<double>(),
                   j["loop_rotation_error_median"].get<double>(), j["loop_translation_error_max"].get<double>(),
                   j["loop_rotation_error_max"].get<double>(), 100 * j["loops_within_5cm_1deg"].get<double>());
+    }
+    if (j.contains("objects_found")) {
+      std::printf("  objects (%s): %zu found, %zu true, count error %.3f, ARI %.3f over %zu detections; rooms with the "
+                  "right objects %zu of %zu\n",
+                  args.association.c_str(), j["objects_found"].get<std::size_t>(), j["objects_true"].get<std::size_t>(),
+                  j["object_count_error"].get<double>(), j["object_ari"].get<double>(),
+                  j["object_detections"].get<std::size_t>(), j["object_rooms_correct"].get<std::size_t>(),
+                  j["object_rooms_true"].get<std::size_t>());
     }
   }
   std::printf("  per keyframe: median %.1f ms, p99 %.1f ms (loop closure %.1f / %.1f); global optimization %.2f s (%d "

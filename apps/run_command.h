@@ -15,6 +15,7 @@ struct RunArguments {
   bool json = false;
   std::string loops = "on";
   std::string vocabulary;  // empty: trained on another simulated building
+  std::string association = "dp";
 };
 
 void addRunCommand(CLI::App& app, RunArguments& args);

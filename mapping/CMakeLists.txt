@@ -2,6 +2,7 @@ strata_add_library(mapping SOURCES
   src/mapper.cpp
   src/mapper_rooms.cpp
   src/mapper_merge.cpp
+  src/mapper_objects.cpp
   src/room_detector.cpp
   src/feature_tracks.cpp
   src/loop_closer.cpp

@@ -180,6 +180,7 @@ KeyframeReport Mapper::addKeyframe(const KeyframeInput& input) {
       updateRooms();
     }
   }
+  addObjects(input);
   const auto loop_start = std::chrono::steady_clock::now();
   closeLoops(input, observed, &report);
   report.loop_milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - loop_start).count();
@@ -205,6 +206,7 @@ void Mapper::closeLoops(const KeyframeInput& input, const std::vector<PlaneObser
   const int first_moving = std::max(0, static_cast<int>(k) + 1 - options_.local_window - 1);
   std::vector<PlaneMeasurement> planes;
   for (const PlaneObservation& obs : observed) {
+    if (secondLargestSide(obs.extent_min, obs.extent_max) < options_.loops.plane_min_extent) continue;
     planes.push_back({obs.plane.transformedBy(input.T_body_lidar), obs.information});
   }
   const auto loop = loop_closer_->addKeyframe(input.camera->features, std::move(planes),
@@ -389,6 +391,11 @@ void Mapper::optimizeLocal() {
     const bool moving = std::any_of(r.walls.begin(), r.walls.end(), [&](Key w) { return !graph_.isConstant(w); });
     graph_.setConstant(r.key, !moving);
   }
+  std::set<int> seen;
+  for (std::size_t i = first; i <= k; ++i) {
+    for (std::size_t d : detections_in_[i]) seen.insert(detections_[d].object);
+  }
+  for (int id : object_variables_) graph_.setConstant(O(static_cast<std::uint64_t>(id)), !seen.count(id));
   if (k > 0) {
     OptimizerOptions o = optimizer_->options();
     o.max_iterations = options_.local_iterations;
@@ -405,6 +412,8 @@ OptimizationSummary Mapper::optimizeGlobal() {
     if (!merged_[m]) graph_.setConstant(planes_[m].key, false);
   }
   for (const MapFloor& f : floors_) graph_.setConstant(f.key, false);
+  refineObjects(true);
+  for (int id : object_variables_) graph_.setConstant(O(static_cast<std::uint64_t>(id)), false);
   OptimizerOptions o = optimizer_->options();
   o.max_iterations = options_.global_iterations;
   o.num_threads = 0;
@@ -413,6 +422,7 @@ OptimizationSummary Mapper::optimizeGlobal() {
   o.num_threads = 1;
   optimizer_->setOptions(o);
   placeInRooms();
+  placeObjects();
   if (loop_closer_) loop_closer_->posesChanged();
   return s;
 }

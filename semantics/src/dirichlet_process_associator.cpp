@@ -28,7 +28,7 @@ int DirichletProcessAssociator::choose(int i, bool most_probable) {
   const int keyframe = clusters_->detection(i).keyframe;
   std::vector<int> ids{-1};
   std::vector<double> log_p{std::log(options_.alpha) + clusters_->newObjectLogLikelihood(i, options_.new_object_spread)};
-  for (int id : clusters_->objectIds()) {
+  for (int id : clusters_->objectsNear(i, options_.candidate_radius)) {
     if (clusters_->seenIn(id, keyframe) || clusters_->mahalanobis2(i, id) > options_.candidate_chi2) continue;
     ids.push_back(id);
     log_p.push_back(std::log(static_cast<double>(clusters_->size(id))) + clusters_->logLikelihood(i, id));
@@ -44,13 +44,13 @@ int DirichletProcessAssociator::choose(int i, bool most_probable) {
   return ids.back();
 }
 
-std::vector<int> DirichletProcessAssociator::refine(const std::vector<ObjectDetection>& detections) {
+std::vector<int> DirichletProcessAssociator::refine(const std::vector<ObjectDetection>& detections, bool every_keyframe) {
   clusters_->update(detections);
   int newest = std::numeric_limits<int>::min();
   for (const ObjectDetection& d : detections) newest = std::max(newest, d.keyframe);
   std::vector<int> window, before;
   for (int i = 0; i < clusters_->detections(); ++i) {
-    if (clusters_->detection(i).keyframe > newest - options_.window_keyframes) {
+    if (every_keyframe || clusters_->detection(i).keyframe > newest - options_.window_keyframes) {
       window.push_back(i);
       before.push_back(clusters_->objectOf(i));
     }

@@ -17,7 +17,7 @@ int NearestNeighbourAssociator::add(const ObjectDetection& detection) {
   const int label = static_cast<int>(std::max_element(p.begin(), p.end()) - p.begin());
   int nearest = -1;
   double best = options_.gate_chi2;
-  for (int id : clusters_->objectIds()) {
+  for (int id : clusters_->objectsNear(i, options_.candidate_radius)) {
     if (clusters_->seenIn(id, detection.keyframe) || clusters_->belief(id).label() != label) continue;
     const double d2 = clusters_->mahalanobis2(i, id);
     if (d2 < best) {
@@ -28,7 +28,7 @@ int NearestNeighbourAssociator::add(const ObjectDetection& detection) {
   return clusters_->assign(i, nearest);
 }
 
-std::vector<int> NearestNeighbourAssociator::refine(const std::vector<ObjectDetection>& detections) {
+std::vector<int> NearestNeighbourAssociator::refine(const std::vector<ObjectDetection>& detections, bool) {
   clusters_->update(detections);
   return {};
 }

@@ -82,6 +82,7 @@ int ObjectClusters::assign(int i, int id) {
   for (int c = 0; c < classes_; ++c) o.counts[static_cast<std::size_t>(c)] += d.probabilities[static_cast<std::size_t>(c)];
   o.members.push_back(i);
   o.keyframes.insert(d.keyframe);
+  o.stale = true;
   assignment_[static_cast<std::size_t>(i)] = id;
   return id;
 }
@@ -100,6 +101,7 @@ void ObjectClusters::unassign(int i) {
     for (int c = 0; c < classes_; ++c) o.counts[static_cast<std::size_t>(c)] -= d.probabilities[static_cast<std::size_t>(c)];
     o.members.erase(std::find(o.members.begin(), o.members.end(), i));
     o.keyframes.erase(o.keyframes.find(d.keyframe));
+    o.stale = true;
   }
   assignment_[static_cast<std::size_t>(i)] = -1;
 }
@@ -116,16 +118,26 @@ const ObjectClusters::Object& ObjectClusters::object(int id) const {
   return it->second;
 }
 
+const ObjectClusters::Object& ObjectClusters::fused(int id) const {
+  const Object& o = object(id);
+  if (o.stale) {
+    o.covariance = o.information.inverse();
+    o.position = o.covariance * o.information_position;
+    o.stale = false;
+  }
+  return o;
+}
+
 int ObjectClusters::size(int id) const { return static_cast<int>(object(id).members.size()); }
 
 bool ObjectClusters::seenIn(int id, int keyframe) const { return object(id).keyframes.count(keyframe) > 0; }
 
 ObjectBelief ObjectClusters::belief(int id) const {
-  const Object& o = object(id);
+  const Object& o = fused(id);
   ObjectBelief b;
   b.id = id;
-  b.covariance = o.information.inverse();
-  b.position = b.covariance * o.information_position;
+  b.covariance = o.covariance;
+  b.position = o.position;
   const double total = classes_ * class_prior_ + static_cast<double>(o.members.size());
   for (double c : o.counts) b.class_probabilities.push_back((class_prior_ + c) / total);
   b.detections = o.members;
@@ -133,13 +145,14 @@ ObjectBelief ObjectClusters::belief(int id) const {
 }
 
 double ObjectClusters::logLikelihood(int i, int id) const {
-  const ObjectBelief b = belief(id);
+  const Object& o = fused(id);
   const ObjectDetection& d = detection(i);
+  const double total = classes_ * class_prior_ + static_cast<double>(o.members.size());
   double agreement = 0;
-  for (int c = 0; c < classes_; ++c) {
-    agreement += d.probabilities[static_cast<std::size_t>(c)] * b.class_probabilities[static_cast<std::size_t>(c)];
+  for (std::size_t c = 0; c < static_cast<std::size_t>(classes_); ++c) {
+    agreement += d.probabilities[c] * (class_prior_ + o.counts[c]) / total;
   }
-  return logGaussian(d.position - b.position, b.covariance + d.covariance) + std::log(classes_ * agreement);
+  return logGaussian(d.position - o.position, o.covariance + d.covariance) + std::log(classes_ * agreement);
 }
 
 double ObjectClusters::newObjectLogLikelihood(int i, double new_object_spread) const {
@@ -148,10 +161,19 @@ double ObjectClusters::newObjectLogLikelihood(int i, double new_object_spread) c
 }
 
 double ObjectClusters::mahalanobis2(int i, int id) const {
-  const ObjectBelief b = belief(id);
+  const Object& o = fused(id);
   const ObjectDetection& d = detection(i);
-  const Vector3 r = d.position - b.position;
-  return r.dot((b.covariance + d.covariance).ldlt().solve(r));
+  const Vector3 r = d.position - o.position;
+  return r.dot((o.covariance + d.covariance).ldlt().solve(r));
+}
+
+std::vector<int> ObjectClusters::objectsNear(int i, double radius) const {
+  std::vector<int> ids;
+  const Vector3& p = detection(i).position;
+  for (const auto& [id, o] : objects_) {
+    if ((fused(id).position - p).squaredNorm() <= radius * radius) ids.push_back(id);
+  }
+  return ids;
 }
 
 }  // namespace detail

@@ -28,6 +28,8 @@ class ObjectClusters {
   const ObjectDetection& detection(int i) const { return detections_[static_cast<std::size_t>(i)]; }
   int detections() const { return static_cast<int>(detections_.size()); }
   std::vector<int> objectIds() const;
+  // The objects whose fused position is within radius of the detection, by id.
+  std::vector<int> objectsNear(int detection, double radius) const;
   bool exists(int object) const { return objects_.count(object) > 0; }
   int size(int object) const;
   // Whether the object already has a detection from this keyframe (other than `except`).
@@ -51,7 +53,13 @@ class ObjectClusters {
     std::vector<double> counts;
     std::vector<int> members;
     std::multiset<int> keyframes;
+    // The fused position and its covariance, recomputed when the members change.
+    mutable bool stale = true;
+    mutable Vector3 position = Vector3::Zero();
+    mutable Matrix3 covariance = Matrix3::Identity();
   };
+  // The object with its fused position up to date.
+  const Object& fused(int id) const;
   const Object& object(int id) const;
   // The detection's value checked and stored with its information (it must be unassigned).
   void store(int detection, const ObjectDetection& value);

@@ -319,6 +319,7 @@ json infoJson(const Dataset& d) {
                          {"min_rotation", i.odometry_min_rotation_noise}};
   j["lidar_noise"] = i.lidar_noise;
   j["pixel_noise"] = i.pixel_noise;
+  j["detection_noise"] = {{"position_per_metre", i.detection_position_noise}, {"size_relative", i.detection_size_noise}};
   j["keyframes"] = d.timestamps.size();
   return j;
 }
@@ -344,6 +345,11 @@ DatasetInfo readInfo(const std::string& path, std::size_t* keyframes) {
   i.odometry_min_rotation_noise = r.get<double>(o, "min_rotation");
   i.lidar_noise = r.get<double>(j, "lidar_noise");
   i.pixel_noise = r.get<double>(j, "pixel_noise");
+  if (j.contains("detection_noise")) {  // optional: recordings made before it, or elsewhere, may lack it
+    const json& n = r.at(j, "detection_noise");
+    i.detection_position_noise = r.get<double>(n, "position_per_metre");
+    i.detection_size_noise = r.get<double>(n, "size_relative");
+  }
   *keyframes = r.get<std::size_t>(j, "keyframes");
   return i;
 }

@@ -551,6 +551,8 @@ Dataset Simulator::assemble() {
   d.info.odometry_min_rotation_noise = o.min_rotation_noise_deg * M_PI / 180;
   d.info.lidar_noise = scene_.sensors.lidar.noise;
   d.info.pixel_noise = c.pixel_noise;
+  d.info.detection_position_noise = scene_.sensors.detector.position_noise;
+  d.info.detection_size_noise = scene_.sensors.detector.size_noise;
   std::vector<SE3> poses;
   for (const Keyframe& k : keyframes_) {
     d.timestamps.push_back(k.time);

@@ -101,6 +101,9 @@ TEST(DatasetIo, ReaderGivesBackExactlyWhatWasWritten) {
   EXPECT_EQ(read.truth->planes[3].d, original.truth->planes[3].d);
   EXPECT_EQ(read.detections.size(), original.detections.size());
   EXPECT_EQ(read.detections[0].probabilities, original.detections[0].probabilities);
+  EXPECT_GT(original.info.detection_position_noise, 0);
+  EXPECT_EQ(read.info.detection_position_noise, original.info.detection_position_noise);
+  EXPECT_EQ(read.info.detection_size_noise, original.info.detection_size_noise);
 }
 
 TEST(DatasetIo, RecordingsWithoutGroundTruthRead) {

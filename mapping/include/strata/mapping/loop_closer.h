@@ -53,10 +53,15 @@ struct LoopClosureOptions {
   // plane_angle_gate_deg and their offsets within plane_distance_gate (and nothing else of either is as close).
   double plane_angle_gate_deg = 6;
   double plane_distance_gate = 0.2;  // [m]
+  // Only patches at least this wide (second largest side) serve loops: walls, floors and ceilings. Furniture tops
+  // and fronts are smaller, their fits tilt by degrees, and many alike stand at one height, which a loop could take
+  // for one another. Applied by the mapper, which has the patches' extents.
+  double plane_min_extent = 1.5;  // [m]
   // A loop whose relative pose is this uncertain (square root of the covariance's trace, translation and rotation
-  // apart) is not kept: it would bend the map more than it corrects it.
-  double max_translation_sigma = 0.05;  // [m]
-  double max_rotation_sigma_deg = 1.0;
+  // apart) is not kept: a loop is meant to be right within 5 cm and 1 degree, and these are half of that (two
+  // sigmas). Another candidate, or the next keyframe, may close the loop better.
+  double max_translation_sigma = 0.025;  // [m]
+  double max_rotation_sigma_deg = 0.5;
   TriangulationOptions triangulation;
   MetricVerificationOptions verification = [] {
     MetricVerificationOptions v;

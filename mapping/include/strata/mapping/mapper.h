@@ -5,6 +5,7 @@
 #pragma once
 
 #include <memory>
+#include <set>
 #include <optional>
 #include <vector>
 
@@ -12,6 +13,8 @@
 #include "strata/graph/optimizer.h"
 #include "strata/graph/scene_graph.h"
 #include "strata/mapping/loop_closer.h"
+#include "strata/semantics/dirichlet_process_associator.h"
+#include "strata/semantics/nearest_neighbour_associator.h"
 #include "strata/semantics/plane_extractor.h"
 
 namespace strata {
@@ -21,6 +24,12 @@ namespace strata {
 enum class MapperLayers { Odometry, Planes, Full };
 const char* toString(MapperLayers layers);
 MapperLayers parseMapperLayers(const std::string& name);  // "odometry", "planes", "full"; throws InvalidArgument
+
+// How detections become objects: none (no object layer), the Dirichlet-process associator, or the
+// nearest-neighbour baseline.
+enum class ObjectAssociation { None, DirichletProcess, NearestNeighbour };
+const char* toString(ObjectAssociation association);
+ObjectAssociation parseObjectAssociation(const std::string& name);  // "none", "dp", "nearest"; throws InvalidArgument
 
 struct MapperOptions {
   MapperLayers layers = MapperLayers::Full;
@@ -76,6 +85,19 @@ struct MapperOptions {
   std::shared_ptr<const Vocabulary> vocabulary;
   LoopClosureOptions loops;
   double loop_loss_scale = 3.0;
+  // Objects (any layers, with detections in the keyframes): each detection whose most likely class is not dynamic
+  // goes to the associator; its object is a Point3 tied to the keyframe by a PoseObjectFactor (Huber beyond
+  // object_loss_scale sigmas). Every object_refine_interval keyframes, and after the global optimization (over all
+  // keyframes), the associator revises its assignments at the current poses and the factors follow. An object is
+  // in the map (objects(), the scene graph) once min_object_detections detections support it.
+  ObjectAssociation association = ObjectAssociation::DirichletProcess;
+  DirichletProcessOptions dirichlet_process;
+  NearestNeighbourOptions nearest_neighbour;
+  std::vector<std::string> class_names;              // the detections' classes, in order (object node labels)
+  std::vector<std::string> dynamic_classes = {"person"};  // things that move: not objects of the map
+  int object_refine_interval = 10;
+  int min_object_detections = 3;
+  double object_loss_scale = 3.0;
 };
 
 // A floor the robot drove on: the height its sensor travels at there.
@@ -95,6 +117,14 @@ struct CameraInput {
   SE3 T_body_camera;
 };
 
+// An object detection in the body frame: the box centre with its covariance, the box size, class probabilities.
+struct ObjectMeasurement {
+  Vector3 position = Vector3::Zero();
+  Matrix3 covariance = Matrix3::Identity();
+  Vector3 size = Vector3::Zero();
+  std::vector<double> probabilities;
+};
+
 struct KeyframeInput {
   double time = 0;
   SE3 odometry;                               // T_{k-1}^-1 T_k as measured (ignored for the first keyframe)
@@ -102,6 +132,7 @@ struct KeyframeInput {
   std::vector<Eigen::Vector3f> scan;          // lidar frame
   SE3 T_body_lidar;
   std::optional<CameraInput> camera;  // for loop closure
+  std::vector<ObjectMeasurement> objects;  // detections, for the object layer
 };
 
 enum class PlaneKind { Wall, Horizontal, Other };
@@ -116,6 +147,16 @@ struct MapPlane {
   int floor = -1;  // the floor it was seen from (Full layers), -1 when floors are not tracked
   double sensor_height = 0;  // the sensor's height when the plane was first seen (world z)
   PlaneKind kind = PlaneKind::Other;  // see Mapper::planes()
+};
+
+// An object of the map, in the world frame.
+struct MapObject {
+  Key key = O(0);
+  int label = 0;  // class index (MapperOptions::class_names)
+  Vector3 position = Vector3::Zero();
+  Vector3 size = Vector3::Zero();  // mean of its detections' box sizes, world axes
+  std::vector<double> class_probabilities;
+  int detections = 0;
 };
 
 struct KeyframeReport {
@@ -152,6 +193,11 @@ class Mapper {
   const MapperOptions& options() const { return options_; }
   // The verified loops, in the order they were closed.
   const std::vector<MapLoop>& loops() const { return loops_; }
+  // The objects with at least min_object_detections detections, by key.
+  std::vector<MapObject> objects() const;
+  // Per detection given (in the order given, dynamic ones included), the index of its object's key O(i), whether
+  // or not the object has enough detections to be in the map; -1 for a dynamic detection.
+  std::vector<int> detectionObjects() const;
 
  private:
   void addPlanes(const KeyframeInput& input, const std::vector<PlaneObservation>& observed, KeyframeReport* report);
@@ -172,6 +218,13 @@ class Mapper {
   // Keyframes into the rooms that contain them, walls under their rooms, doors where the robot changed rooms.
   void placeInRooms();
   std::optional<Key> homeOf(int floor) const;  // the floor's node, or the building when floors are not tracked
+  // Objects (mapper_objects.cpp): this keyframe's detections to the associator and the graph; the associator's
+  // revisions into the graph; the confirmed objects into the scene graph, under their rooms.
+  void addObjects(const KeyframeInput& input);
+  void refineObjects(bool every_keyframe);
+  void attachDetection(std::size_t detection);
+  ObjectDetection worldDetection(std::size_t detection) const;
+  void placeObjects();
 
   struct MapRoom {
     Key key = R(0);
@@ -197,6 +250,17 @@ class Mapper {
   std::size_t next_room_ = 0;
   std::unique_ptr<LoopCloser> loop_closer_;  // made at the first keyframe with camera features
   std::vector<MapLoop> loops_;
+  struct MapDetection {
+    std::size_t keyframe = 0;
+    ObjectMeasurement measurement;
+    int object = -1;                  // the associator's id; -1 for a dynamic detection
+    const Factor* factor = nullptr;   // its PoseObjectFactor
+  };
+  std::unique_ptr<ObjectAssociator> associator_;  // made at the first detection
+  std::vector<MapDetection> detections_;
+  std::vector<std::size_t> associated_;  // detections_ indices in the associator's order
+  std::vector<std::vector<std::size_t>> detections_in_;  // per keyframe
+  std::set<int> object_variables_;  // associator ids with a variable in the graph
 };
 
 }  // namespace strata

@@ -33,7 +33,10 @@ struct DirichletProcessOptions {
   double class_prior = 0.1;
   int window_keyframes = 60;        // refine() revisits the detections of this many recent keyframes
   int sampling_sweeps = 3;          // Gibbs sweeps with draws, then one that takes the most probable choice
-  double candidate_chi2 = 50;       // objects farther (squared Mahalanobis distance) are not considered at all
+  // Objects farther than candidate_radius [m], or than candidate_chi2 in squared Mahalanobis distance, are not
+  // considered at all (their probability is nil next to a new object's).
+  double candidate_radius = 3.0;
+  double candidate_chi2 = 50;
   std::uint64_t seed = 1;
 };
 
@@ -44,7 +47,7 @@ class DirichletProcessAssociator final : public ObjectAssociator {
   ~DirichletProcessAssociator() override;
 
   int add(const ObjectDetection& detection) override;
-  std::vector<int> refine(const std::vector<ObjectDetection>& detections) override;
+  std::vector<int> refine(const std::vector<ObjectDetection>& detections, bool every_keyframe = false) override;
   int objectOf(int detection) const override;
   std::vector<ObjectBelief> objects() const override;
 

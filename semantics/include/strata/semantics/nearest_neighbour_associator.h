@@ -13,7 +13,8 @@ class ObjectClusters;
 }
 
 struct NearestNeighbourOptions {
-  double gate_chi2 = 11.34;  // 3 degrees of freedom, 99%
+  double gate_chi2 = 11.34;      // 3 degrees of freedom, 99%
+  double candidate_radius = 3.0;  // [m] objects farther are not considered
 };
 
 class NearestNeighbourAssociator final : public ObjectAssociator {
@@ -22,7 +23,7 @@ class NearestNeighbourAssociator final : public ObjectAssociator {
   ~NearestNeighbourAssociator() override;
 
   int add(const ObjectDetection& detection) override;
-  std::vector<int> refine(const std::vector<ObjectDetection>& detections) override;
+  std::vector<int> refine(const std::vector<ObjectDetection>& detections, bool every_keyframe = false) override;
   int objectOf(int detection) const override;
   std::vector<ObjectBelief> objects() const override;
 

@@ -39,9 +39,10 @@ class ObjectAssociator {
   // InvalidArgument when the class probabilities do not have the associator's number of classes.
   virtual int add(const ObjectDetection& detection) = 0;
   // The detections' positions and covariances again, at the map's new poses (one per detection added, same
-  // order), then any revision of the assignments the associator makes. Returns the detections whose object
-  // changed.
-  virtual std::vector<int> refine(const std::vector<ObjectDetection>& detections) = 0;
+  // order), then any revision of the assignments the associator makes: over the recent keyframes' detections, or
+  // over all of them (every_keyframe, after a global optimization). Returns the detections whose object changed.
+  // Throws InvalidArgument when the count is wrong.
+  virtual std::vector<int> refine(const std::vector<ObjectDetection>& detections, bool every_keyframe = false) = 0;
   // The object a detection is assigned to.
   virtual int objectOf(int detection) const = 0;
   // The objects that have detections, by id.

@@ -30,6 +30,9 @@ struct DatasetInfo {
   double odometry_translation_noise = 0, odometry_rotation_noise = 0;          // per metre [m], [rad]
   double odometry_min_translation_noise = 0, odometry_min_rotation_noise = 0;  // [m], [rad]
   double lidar_noise = 0, pixel_noise = 0;
+  // Object detector: sigma per axis of a box centre, per metre of range (camera frame); relative sigma of its size.
+  // 0 when the recording does not say.
+  double detection_position_noise = 0, detection_size_noise = 0;
 };
 
 enum class PointLabel : std::uint8_t { Unknown = 0, Wall = 1, Floor = 2, Ceiling = 3, Object = 4, Person = 5, Stairs = 6 };
