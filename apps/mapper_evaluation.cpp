@@ -213,6 +213,18 @@ std::vector<ImageFeatures> cameraFrames(const sim::Dataset& d) {
   return frames;
 }
 
+std::vector<std::vector<double>> dynamicProbabilities(const sim::Dataset& d, const std::vector<std::string>& dynamic_classes) {
+  std::vector<std::vector<double>> out(d.odometry.size());
+  for (const sim::FeatureObservation& f : d.features) {
+    if (f.keyframe >= out.size()) continue;
+    const bool dynamic = f.semantic_class >= 0 && static_cast<std::size_t>(f.semantic_class) < d.info.class_names.size() &&
+                         std::find(dynamic_classes.begin(), dynamic_classes.end(),
+                                   d.info.class_names[static_cast<std::size_t>(f.semantic_class)]) != dynamic_classes.end();
+    out[f.keyframe].push_back(dynamic ? f.semantic_probability : 0.0);
+  }
+  return out;
+}
+
 Vocabulary vocabularyFromDataset(const sim::Dataset& dataset, int words, int keyframe_stride) {
   const std::vector<ImageFeatures> frames = cameraFrames(dataset);
   std::vector<const Descriptors*> parts;
@@ -256,14 +268,18 @@ MapperRun runMapperOnDataset(const sim::Dataset& d, const MapperOptions& options
   const auto start = std::chrono::steady_clock::now();
   MapperOptions with_noise = options;
   // The camera's pixel noise from the dataset's sensor model, as the odometry's information is.
-  if (d.info.pixel_noise > 0) with_noise.loops.verification.pixel_sigma = d.info.pixel_noise;
+  if (d.info.pixel_noise > 0) with_noise.loops.verification.pixel_sigma = with_noise.landmark_pixel_sigma = d.info.pixel_noise;
   with_noise.class_names = d.info.class_names;
   Mapper mapper(with_noise, d.odometry.front());
   MapperRun run;
   const std::vector<std::vector<std::size_t>> detections = detectionsByKeyframe(d);
   std::vector<std::size_t> detection_order;  // dataset indices in the order the mapper was given them
   std::vector<ImageFeatures> frames;
-  if (options.vocabulary) frames = cameraFrames(d);
+  std::vector<std::vector<double>> dynamic;
+  if (options.vocabulary) {
+    frames = cameraFrames(d);
+    dynamic = dynamicProbabilities(d, options.dynamic_classes);
+  }
   const sim::PinholeIntrinsics& c = d.info.camera;
   for (std::size_t k = 0; k < d.odometry.size(); ++k) {
     KeyframeInput in;
@@ -274,7 +290,9 @@ MapperRun runMapperOnDataset(const sim::Dataset& d, const MapperOptions& options
     }
     in.scan = d.scans[k].points;
     in.T_body_lidar = d.info.T_body_lidar;
-    if (!frames.empty()) in.camera = CameraInput{std::move(frames[k]), PinholeCamera{c.fx, c.fy, c.cx, c.cy}, d.info.T_body_camera};
+    if (!frames.empty()) {
+      in.camera = CameraInput{std::move(frames[k]), PinholeCamera{c.fx, c.fy, c.cx, c.cy}, d.info.T_body_camera, std::move(dynamic[k])};
+    }
     if (options.association != ObjectAssociation::None) {
       for (std::size_t i : detections[k]) {
         in.objects.push_back(objectMeasurement(d.info, d.detections[i]));

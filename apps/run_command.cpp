@@ -49,6 +49,9 @@ void addRunCommand(CLI::App& app, RunArguments& args) {
   cmd->add_option("--association", args.association,
                   "Object data association: dp (Dirichlet process), nearest (nearest-neighbour gating) or none")
       ->check(CLI::IsMember({"dp", "nearest", "none"}));
+  cmd->add_option("--semantic-weights", args.semantic_weights,
+                  "Weigh camera observations by how likely they lie on a person: on or off")
+      ->check(CLI::IsMember({"on", "off"}));
   cmd->add_flag("--json", args.json, "Print one JSON summary object as the last line of standard output");
 }
 
@@ -60,6 +63,7 @@ int runMapper(const RunArguments& args) {
   MapperOptions options;
   options.layers = parseMapperLayers(args.layers);
   options.association = parseObjectAssociation(args.association);
+  options.semantic_weights = args.semantic_weights == "on";
   const bool tty = ::isatty(STDERR_FILENO);
   if (args.loops == "on" && !d.features.empty()) {
     const auto vocabulary_start = std::chrono::steady_clock::now();
@@ -77,6 +81,7 @@ int runMapper(const RunArguments& args) {
   j["input"] = args.input;
   j["layers"] = args.layers;
   j["association"] = args.association;
+  j["semantic_weights"] = options.semantic_weights;
   j["loops"] = options.vocabulary != nullptr;
   j["load_seconds"] = load_seconds;
   if (!args.output.empty()) {

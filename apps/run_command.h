@@ -16,6 +16,7 @@ struct RunArguments {
   std::string loops = "on";
   std::string vocabulary;  // empty: trained on another simulated building
   std::string association = "dp";
+  std::string semantic_weights = "on";
 };
 
 void addRunCommand(CLI::App& app, RunArguments& args);

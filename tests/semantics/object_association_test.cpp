@@ -1,6 +1,6 @@
 // The object associators on hand-made cases with a known answer: two objects far apart; two objects of different
 // classes at one place, seen together; a false positive among many true detections; and the same answer for the
-// same seed.
+// same seed; the semantic weight of a camera observation.
 #include <gtest/gtest.h>
 
 #include <map>
@@ -11,6 +11,7 @@
 #include "strata/core/random.h"
 #include "strata/semantics/dirichlet_process_associator.h"
 #include "strata/semantics/nearest_neighbour_associator.h"
+#include "strata/semantics/semantic_weight.h"
 
 namespace strata {
 namespace {
@@ -146,6 +147,20 @@ TEST(ObjectAssociation, RejectsMalformedDetections) {
   EXPECT_THROW(associator.add(d), InvalidArgument);
   EXPECT_TRUE(associator.objects().empty());  // nothing half-added
   EXPECT_THROW(DirichletProcessAssociator(kClasses, [] { DirichletProcessOptions o; o.alpha = 0; return o; }()), InvalidArgument);
+}
+
+}  // namespace strata
+
+namespace strata {
+
+TEST(SemanticWeight, StaticCountsFullyAndAPersonAlmostNot) {
+  EXPECT_DOUBLE_EQ(semanticWeight(0.0), 1.0);
+  EXPECT_DOUBLE_EQ(semanticWeight(0.5), 0.25);
+  EXPECT_DOUBLE_EQ(semanticWeight(1.0), 0.01);       // the floor: never nothing at all
+  EXPECT_DOUBLE_EQ(semanticWeight(0.99, 0.05), 0.05);
+  EXPECT_DOUBLE_EQ(semanticWeight(-0.2), 1.0);       // probabilities outside [0, 1] are clamped
+  EXPECT_DOUBLE_EQ(semanticWeight(1.7), 0.01);
+  EXPECT_GT(semanticWeight(0.3), semanticWeight(0.6));
 }
 
 }  // namespace strata

@@ -101,6 +101,9 @@ class LoopCloser {
 
   std::size_t keyframes() const { return tracks_.keyframes(); }
   const FeatureTracks& tracks() const { return tracks_; }
+  const ImageFeatures& frame(int keyframe) const { return detector_.frame(keyframe); }
+  const PinholeCamera& camera() const { return camera_; }
+  const SE3& bodyToCamera() const { return T_body_camera_; }
   long distanceComputations() const { return detector_.distanceComputations(); }
 
  private:

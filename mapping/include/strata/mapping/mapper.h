@@ -4,6 +4,7 @@
 // keyframe and a global one on demand, which also places every keyframe in its room and finds the doors.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <set>
 #include <optional>
@@ -98,6 +99,16 @@ struct MapperOptions {
   int object_refine_interval = 10;
   int min_object_detections = 3;
   double object_loss_scale = 3.0;
+  // Landmarks (with loop closure, whose feature tracks they use): a track seen from landmark_min_views keyframes
+  // is triangulated with the current poses into a Point3 with a ReprojectionFactor per view (pixel sigma
+  // landmark_pixel_sigma, Huber beyond landmark_loss_scale sigmas), each weighted by semanticWeight of its
+  // feature's dynamic probability when semantic_weights is on (1 otherwise); later views add factors.
+  bool landmarks = true;
+  bool semantic_weights = true;
+  int landmark_min_views = 3;
+  double landmark_pixel_sigma = 1.0;
+  double landmark_loss_scale = 2.0;
+  double landmark_max_reprojection = 8.0;  // [px] a view farther off at the current estimate is not added
 };
 
 // A floor the robot drove on: the height its sensor travels at there.
@@ -115,6 +126,8 @@ struct CameraInput {
   ImageFeatures features;
   PinholeCamera camera;
   SE3 T_body_camera;
+  // Per feature, the probability that it lies on something dynamic (a person's box); empty: none is.
+  std::vector<double> dynamic_probability;
 };
 
 // An object detection in the body frame: the box centre with its covariance, the box size, class probabilities.
@@ -225,6 +238,8 @@ class Mapper {
   void attachDetection(std::size_t detection);
   ObjectDetection worldDetection(std::size_t detection) const;
   void placeObjects();
+  // Landmarks (mapper_landmarks.cpp): this keyframe's tracked features into landmarks and reprojection factors.
+  void addLandmarks(const CameraInput& camera);
 
   struct MapRoom {
     Key key = R(0);
@@ -261,6 +276,10 @@ class Mapper {
   std::vector<std::size_t> associated_;  // detections_ indices in the associator's order
   std::vector<std::vector<std::size_t>> detections_in_;  // per keyframe
   std::set<int> object_variables_;  // associator ids with a variable in the graph
+  std::set<int> landmark_tracks_;   // tracks with a landmark L(track)
+  std::map<int, std::size_t> landmark_last_seen_;  // per landmark track, the last keyframe observing it
+  std::vector<std::vector<int>> landmarks_seen_;  // per keyframe, the landmarks (tracks) it observes
+  std::vector<std::vector<double>> dynamic_probability_;  // per keyframe, per feature
 };
 
 }  // namespace strata

@@ -1,0 +1,70 @@
+// The mapper's landmark layer: the loop closer's feature tracks, triangulated once seen from enough keyframes,
+// become Point3 landmarks with a ReprojectionFactor per view, weighted by how likely the feature is on something
+// that moves.
+#include <algorithm>
+#include <cmath>
+
+#include "strata/graph/reprojection_factor.h"
+#include "strata/mapping/mapper.h"
+#include "strata/place/triangulation.h"
+#include "strata/semantics/semantic_weight.h"
+
+namespace strata {
+
+void Mapper::addLandmarks(const CameraInput& camera) {
+  const std::size_t k = keyframes_ - 1;
+  dynamic_probability_.push_back(camera.dynamic_probability);
+  landmarks_seen_.emplace_back();
+  if (!options_.landmarks || !loop_closer_) return;
+  const FeatureTracks& tracks = loop_closer_->tracks();
+  const PinholeCamera& intrinsics = loop_closer_->camera();
+  const SE3& T_bc = loop_closer_->bodyToCamera();
+  const auto weight = [&](std::size_t keyframe, int feature) {
+    const std::vector<double>& p = dynamic_probability_[keyframe];
+    if (!options_.semantic_weights || p.empty()) return 1.0;
+    return semanticWeight(p.at(static_cast<std::size_t>(feature)));
+  };
+  // A view is added when the landmark projects into it near the feature (a track can jump to another point; a
+  // view behind the camera cannot be evaluated at all, which would stop the solver).
+  const auto observe = [&](int track, std::size_t keyframe, int feature) {
+    const Key landmark = L(static_cast<std::uint64_t>(track));
+    const Vector2& pixel = loop_closer_->frame(static_cast<int>(keyframe)).keypoints.at(static_cast<std::size_t>(feature));
+    auto f = std::make_shared<ReprojectionFactor>(X(keyframe), landmark, pixel, intrinsics, T_bc,
+                                                  options_.landmark_pixel_sigma, weight(keyframe, feature));
+    const double* values[] = {graph_.parameters(X(keyframe)), graph_.parameters(landmark)};
+    Vector2 r;
+    if (!f->evaluate(values, r.data(), nullptr) ||
+        r.norm() * options_.landmark_pixel_sigma / std::sqrt(f->weight()) > options_.landmark_max_reprojection) {
+      return;
+    }
+    if (options_.landmark_loss_scale > 0) f->setLoss(RobustLoss::huber(options_.landmark_loss_scale));
+    graph_.add(f);
+    landmarks_seen_[keyframe].push_back(track);
+    std::size_t& last = landmark_last_seen_[track];
+    last = std::max(last, keyframe);
+    graph_.setConstant(L(static_cast<std::uint64_t>(track)), false);
+  };
+  const std::vector<int>& here = tracks.tracksIn(static_cast<int>(k));
+  for (std::size_t feature = 0; feature < here.size(); ++feature) {
+    const int track = here[feature];
+    if (landmark_tracks_.count(track)) {
+      observe(track, k, static_cast<int>(feature));
+      continue;
+    }
+    const std::vector<FeatureTracks::Observation>& views = tracks.observations(track);
+    if (static_cast<int>(views.size()) < options_.landmark_min_views) continue;
+    std::vector<SE3> poses;
+    std::vector<Vector2> pixels;
+    for (const FeatureTracks::Observation& o : views) {
+      poses.push_back(pose(static_cast<std::size_t>(o.keyframe)) * T_bc);
+      pixels.push_back(loop_closer_->frame(o.keyframe).keypoints.at(static_cast<std::size_t>(o.feature)));
+    }
+    const std::optional<TriangulatedPoint> point = triangulatePoint(poses, pixels, intrinsics, options_.loops.triangulation);
+    if (!point || static_cast<int>(point->inliers.size()) < options_.landmark_min_views) continue;
+    graph_.addPoint3(L(static_cast<std::uint64_t>(track)), point->position);
+    landmark_tracks_.insert(track);
+    for (int i : point->inliers) observe(track, static_cast<std::size_t>(views[i].keyframe), views[i].feature);
+  }
+}
+
+}  // namespace strata
