@@ -156,19 +156,19 @@ std::vector<int> Mapper::detectionObjects() const {
 void Mapper::placeObjects() {
   for (Key key : scene_.nodes(Layer::Object)) scene_.removeNode(key);
   for (const MapObject& o : objects()) {
-    const std::optional<Key> room = scene_.roomAt(o.position);
-    std::optional<Key> parent = room;
-    if (!parent) {
-      // Outside every room: under the floor the robot was on when it saw the object.
-      int floor = -1;
-      for (std::size_t i : associated_) {
-        if (detections_[i].object == static_cast<int>(o.key.index())) {
-          floor = floor_of_.empty() ? -1 : floor_of_[detections_[i].keyframe];
-          break;
-        }
+    // The room is looked up at the height of the sensor that saw the object: a room's height range is that of its
+    // walls as the lidar saw them, which need not reach down to a chair's seat.
+    const MapDetection* seen_by = nullptr;
+    for (std::size_t i : associated_) {
+      if (detections_[i].object == static_cast<int>(o.key.index())) {
+        seen_by = &detections_[i];
+        break;
       }
-      parent = homeOf(floor);
     }
+    const Vector3 at(o.position.x(), o.position.y(), pose(seen_by->keyframe).translation().z());
+    std::optional<Key> parent = scene_.roomAt(at);
+    // Outside every room: under the floor the robot was on when it saw the object.
+    if (!parent) parent = homeOf(floor_of_.empty() ? -1 : floor_of_[seen_by->keyframe]);
     const auto label = static_cast<std::size_t>(o.label);
     scene_.addNode(o.key, label < options_.class_names.size() ? options_.class_names[label] : "class" + std::to_string(label), parent);
     scene_.setBox(o.key, AlignedBox3(o.position - 0.5 * o.size, o.position + 0.5 * o.size));
