@@ -9,7 +9,12 @@ namespace strata {
 
 ReprojectionFactor::ReprojectionFactor(Key pose, Key landmark, const Vector2& measured, const PinholeCamera& camera,
                                        const SE3& T_body_camera, double sigma, double weight)
-    : Factor({pose, landmark}, {VariableType::Pose3, VariableType::Point3}), measured_(measured), camera_(camera), weight_(weight) {
+    : Factor({pose, landmark}, {VariableType::Pose3, VariableType::Point3}),
+      measured_(measured),
+      camera_(camera),
+      T_body_camera_(T_body_camera),
+      weight_(weight),
+      sigma_(sigma) {
   if (!(sigma > 0) || !(weight > 0)) {
     throw InvalidArgument("ReprojectionFactor: sigma and weight must be positive (got " + std::to_string(sigma) + ", " +
                           std::to_string(weight) + ")");

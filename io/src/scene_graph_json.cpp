@@ -14,7 +14,9 @@
 #include "strata/graph/coplanar_factor.h"
 #include "strata/graph/floor_room_factor.h"
 #include "strata/graph/keyframe_floor_factor.h"
+#include "strata/graph/pose_object_factor.h"
 #include "strata/graph/pose_plane_factor.h"
+#include "strata/graph/reprojection_factor.h"
 #include "strata/graph/prior_factor.h"
 #include "strata/graph/room_planes_factor.h"
 
@@ -186,6 +188,33 @@ const std::vector<FactorCodec>& codecs() {
             needKeys(k, 2, w);
             const Plane3 measured = plane3FromParameters(numbers(j, "measured", 4, w).data());
             return std::make_shared<PosePlaneFactor>(k[0], k[1], measured, squareMatrix<3>(j, "information", w));
+          }),
+      codec<PoseObjectFactor>(
+          "PoseObjectFactor",
+          [](const PoseObjectFactor& f, Json& j) {
+            j["measured"] = parametersJson(f.measured().data(), 3);
+            j["information"] = matrixJson(f.information());
+          },
+          [](const std::vector<Key>& k, const Json& j, const Where& w) -> std::shared_ptr<Factor> {
+            needKeys(k, 2, w);
+            const std::vector<double> z = numbers(j, "measured", 3, w);
+            return std::make_shared<PoseObjectFactor>(k[0], k[1], Vector3(z[0], z[1], z[2]), squareMatrix<3>(j, "information", w));
+          }),
+      codec<ReprojectionFactor>(
+          "ReprojectionFactor",
+          [](const ReprojectionFactor& f, Json& j) {
+            j["measured"] = parametersJson(f.measured().data(), 2);
+            const PinholeCamera& c = f.camera();
+            j["camera"] = {c.fx, c.fy, c.cx, c.cy};
+            j["T_body_camera"] = valueJson(f.bodyToCamera(), 7);
+            j["sigma"] = f.sigma();
+            j["weight"] = f.weight();
+          },
+          [](const std::vector<Key>& k, const Json& j, const Where& w) -> std::shared_ptr<Factor> {
+            needKeys(k, 2, w);
+            const std::vector<double> z = numbers(j, "measured", 2, w), c = numbers(j, "camera", 4, w);
+            return std::make_shared<ReprojectionFactor>(k[0], k[1], Vector2(z[0], z[1]), PinholeCamera{c[0], c[1], c[2], c[3]},
+                                                        se3(j, "T_body_camera", w), number(j, "sigma", w), number(j, "weight", w));
           }),
       codec<KeyframeFloorFactor>(
           "KeyframeFloorFactor", [](const KeyframeFloorFactor& f, Json& j) { j["sigma"] = f.sigma(); },

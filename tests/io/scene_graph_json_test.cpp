@@ -15,7 +15,9 @@
 #include "strata/graph/chordal_between_factor.h"
 #include "strata/graph/coplanar_factor.h"
 #include "strata/graph/keyframe_floor_factor.h"
+#include "strata/graph/pose_object_factor.h"
 #include "strata/graph/pose_plane_factor.h"
+#include "strata/graph/reprojection_factor.h"
 #include "strata/graph/prior_factor.h"
 #include "strata/io/scene_graph_dot.h"
 
@@ -49,6 +51,14 @@ SceneGraph everyKindOfFactor() {
   f.emplace<PriorFactorSE2>(X(10), Pose2(0.1, 0.2, 1.0 / 3), Matrix3::Identity());
   f.setPoint3(R(0), Vector3(1.0 / 3, 2.0 / 7, -0.0));
   f.emplace<CoplanarFactor>(P(0), P(12), 0.01, 0.05);
+  f.addPoint3(O(4), Vector3(1.5, -2.0 / 3, 0.45));
+  f.emplace<PoseObjectFactor>(X(1), O(4), Vector3(2.0 / 3, 1, -0.7), Matrix3::Identity() * 44.4);
+  const SE3 T_body_camera(SO3::exp(Vector3(0.1, -0.2, 0.3)), Vector3(0.2, 0, 0.5));
+  f.addPoint3(L(9), f.pose3(X(1)) * T_body_camera * Vector3(0.3, 1.0 / 7, 4.2));  // in front of the camera
+  auto view = std::make_shared<ReprojectionFactor>(X(1), L(9), Vector2(320.25, 1.0 / 3), PinholeCamera{520, 510, 319.5, 239.5},
+                                                   T_body_camera, 0.7, 0.36);
+  view->setLoss(RobustLoss::huber(2.0));
+  f.add(view);
   return g;
 }
 
@@ -120,6 +130,10 @@ TEST(SceneGraphJson, MalformedFilesNameTheLineAndTheProblem) {
   EXPECT_NE(e.find("two parents"), std::string::npos) << e;
   e = errorOf(replaceFirst(good, "\"type\":\"Scalar\",\"value\":[1.2]", "\"type\":\"Scalar\",\"value\":[null]"));
   EXPECT_NE(e.find("non-number"), std::string::npos) << e;
+  e = errorOf(replaceFirst(good, "\"weight\":0.36", "\"weight\":0"));
+  EXPECT_NE(e.find("weight must be positive"), std::string::npos) << e;
+  e = errorOf(replaceFirst(good, "\"camera\":[520.0,510.0,319.5,239.5]", "\"camera\":[520.0,510.0]"));
+  EXPECT_NE(e.find("'camera' needs 4 numbers"), std::string::npos) << e;
 }
 
 TEST(SceneGraphDot, DrawsTheHierarchyAndDoors) {

@@ -21,13 +21,18 @@ class ReprojectionFactor final : public Factor {
   bool evaluate(const double* const* values, double* residuals, double** jacobians) const override;
   const Vector2& measured() const { return measured_; }
   double weight() const { return weight_; }
+  double sigma() const { return sigma_; }
+  const PinholeCamera& camera() const { return camera_; }
+  const SE3& bodyToCamera() const { return T_body_camera_; }
 
  private:
   Vector2 measured_;
   PinholeCamera camera_;
   Matrix3 R_cb_;
   Vector3 t_cb_;
+  SE3 T_body_camera_;
   double weight_;
+  double sigma_;
   double scale_;  // sqrt(weight) / sigma
 };
 
