@@ -3,6 +3,8 @@
 // narrow view of few points, which planes both keyframes measured pin down.
 #include "loop_refinement.h"
 
+#include <functional>
+
 #include <gtest/gtest.h>
 
 #include "strata/core/random.h"
@@ -13,27 +15,40 @@
 
 namespace strata::detail {
 
-TEST(LoopRefinement, RecoversTheQueryAndItsCovariance) {
-  Rng rng(3);
+namespace {
+
+// Three keyframes `spacing` apart along x (the middle one the anchor) and a query at query_truth, all seeing the
+// points `where` draws (pixel noise 0.5 px; the points as triangulated 2 cm off); PnP's start a little off.
+LoopProblem threeKeyframes(Rng& rng, double spacing, const SE3& query_truth, int points,
+                           const std::function<Vector3(Rng&)>& where) {
   LoopProblem p;
   p.camera = PinholeCamera{};
   p.pixel_sigma = 0.5;
-  for (int i = 0; i < 3; ++i) p.neighbourhood.emplace_back(SO3::exp(Vector3(0, 0.02 * i, 0)), Vector3(0.6 * i, 0, 0));
+  for (int i = 0; i < 3; ++i) p.neighbourhood.emplace_back(SO3::exp(Vector3(0, 0.02 * i, 0)), Vector3(spacing * i, 0, 0));
   p.anchor = 1;
-  const SE3 query_truth(SO3::exp(Vector3(0.01, -0.1, 0.02)), Vector3(0.3, 0.1, 0.5));
-  for (int l = 0; l < 80; ++l) {
-    const Vector3 X(rng.uniform(-3, 4), rng.uniform(-2, 2), rng.uniform(4, 8));
+  const auto pixel = [&](const SE3& pose, const Vector3& X) -> Vector2 {  // not an Eigen expression of temporaries
+    return p.camera.project(pose.inverse() * X) + Vector2(rng.normal(0, 0.5), rng.normal(0, 0.5));
+  };
+  for (int l = 0; l < points; ++l) {
+    const Vector3 X = where(rng);
     LocalLandmark landmark;
-    landmark.position = X + rng.normal3(0.02);  // as triangulated, a little off
-    for (int v = 0; v < 3; ++v) {
-      const Vector3 c = p.neighbourhood[v].inverse() * X;
-      landmark.views.emplace_back(v, p.camera.project(c) + Vector2(rng.normal(0, 0.5), rng.normal(0, 0.5)));
-    }
+    landmark.position = X + rng.normal3(0.02);
+    for (int v = 0; v < 3; ++v) landmark.views.emplace_back(v, pixel(p.neighbourhood[v], X));
     p.landmarks.push_back(landmark);
-    const Vector3 q = query_truth.inverse() * X;
-    p.query_views.emplace_back(l, p.camera.project(q) + Vector2(rng.normal(0, 0.5), rng.normal(0, 0.5)));
+    p.query_views.emplace_back(l, pixel(query_truth, X));
   }
-  p.query = query_truth * SE3(SO3::exp(Vector3(0.01, 0, -0.01)), Vector3(0.05, -0.03, 0.02));  // PnP's start
+  p.query = query_truth * SE3(SO3::exp(Vector3(0.01, 0, -0.01)), Vector3(0.05, -0.03, 0.02));
+  return p;
+}
+
+}  // namespace
+
+TEST(LoopRefinement, RecoversTheQueryAndItsCovariance) {
+  Rng rng(3);
+  const SE3 query_truth(SO3::exp(Vector3(0.01, -0.1, 0.02)), Vector3(0.3, 0.1, 0.5));
+  LoopProblem p = threeKeyframes(rng, 0.6, query_truth, 80, [](Rng& r) {
+    return Vector3(r.uniform(-3, 4), r.uniform(-2, 2), r.uniform(4, 8));
+  });
   const auto refined = refineLoop(p);
   ASSERT_TRUE(refined);
   const SE3 truth = p.neighbourhood[p.anchor].between(query_truth);
@@ -79,23 +94,11 @@ PlaneMeasurement measure(const Plane3& world, const SE3& T_world_body, Rng& rng,
 
 TEST(LoopRefinement, SharedPlanesPinDownANarrowView) {
   Rng rng(5);
-  LoopProblem p;
-  p.camera = PinholeCamera{};
-  p.pixel_sigma = 0.5;
-  for (int i = 0; i < 3; ++i) p.neighbourhood.emplace_back(SO3::exp(Vector3(0, 0.02 * i, 0)), Vector3(0.4 * i, 0, 0));
-  p.anchor = 1;
   const SE3 query_truth(SO3::exp(Vector3(0.01, -0.05, 0.02)), Vector3(0.5, 0.1, 0.4));
-  for (int l = 0; l < 20; ++l) {  // a small patch far away: sideways motion and yaw look alike
-    const Vector3 X(rng.uniform(0, 0.6), rng.uniform(-0.3, 0.3), rng.uniform(7, 7.5));
-    LocalLandmark landmark;
-    landmark.position = X + rng.normal3(0.02);
-    for (int v = 0; v < 3; ++v) {
-      landmark.views.emplace_back(v, p.camera.project(p.neighbourhood[v].inverse() * X) + Vector2(rng.normal(0, 0.5), rng.normal(0, 0.5)));
-    }
-    p.landmarks.push_back(landmark);
-    p.query_views.emplace_back(l, p.camera.project(query_truth.inverse() * X) + Vector2(rng.normal(0, 0.5), rng.normal(0, 0.5)));
-  }
-  p.query = query_truth * SE3(SO3::exp(Vector3(0.01, 0, -0.01)), Vector3(0.05, -0.03, 0.02));
+  // A small patch far away: sideways motion and yaw look alike.
+  LoopProblem p = threeKeyframes(rng, 0.4, query_truth, 20, [](Rng& r) {
+    return Vector3(r.uniform(0, 0.6), r.uniform(-0.3, 0.3), r.uniform(7, 7.5));
+  });
   const SE3 truth = p.neighbourhood[p.anchor].between(query_truth);
   const auto visual = refineLoop(p);
   ASSERT_TRUE(visual);
