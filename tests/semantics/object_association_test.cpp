@@ -1,6 +1,6 @@
 // The object associators on hand-made cases with a known answer: two objects far apart; two objects of different
-// classes at one place, seen together; a false positive among many true detections; and the same answer for the
-// same seed; the semantic weight of a camera observation.
+// classes at one place, seen together; a false positive among many true detections; a split that corrected poses
+// mend; the same answer for the same seed; and the semantic weight of a camera observation.
 #include <gtest/gtest.h>
 
 #include <map>
@@ -117,6 +117,25 @@ TEST(ObjectAssociation, OneFalsePositiveAmongManyTrueDetections) {
   EXPECT_EQ(sizes.size(), 2u);
   EXPECT_EQ(sizes[0], 30);
   EXPECT_EQ(sizes[3], 1);
+}
+
+TEST(ObjectAssociation, RefineMergesWhatBadPosesSplit) {
+  // One chair seen 20 times; the first 6 views came from poses 1.5 m off, which made a second chair online. Once
+  // the poses are corrected, the Gibbs sweeps join them.
+  DirichletProcessAssociator associator(kClasses);
+  Rng rng(7);
+  std::vector<ObjectDetection> seen, corrected;
+  for (int k = 0; k < 20; ++k) {
+    corrected.push_back(detect(k, Vector3(2, 1, 0.45), 0, 0.08, rng));
+    seen.push_back(corrected.back());
+    if (k < 6) seen.back().position += Vector3(1.5, 0, 0);
+  }
+  for (int k = 19; k >= 0; --k) associator.add(seen[static_cast<std::size_t>(k)]);  // the good views first
+  EXPECT_EQ(associator.objects().size(), 2u);
+  const std::vector<int> changed = associator.refine(corrected);
+  ASSERT_EQ(associator.objects().size(), 1u);
+  EXPECT_EQ(associator.objects().front().detections.size(), 20u);
+  EXPECT_GE(changed.size(), 6u);  // at least the six; the merged object may keep either id
 }
 
 TEST(ObjectAssociation, SameSeedSameAssignments) {
