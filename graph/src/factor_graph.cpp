@@ -163,14 +163,18 @@ double applyLoss(const RobustLoss& loss, double squared_norm) {
 
 }  // namespace
 
-double factorObjective(const FactorGraph& graph, const Factor& factor) {
+double factorSquaredError(const FactorGraph& graph, const Factor& factor) {
   std::vector<const double*> values;
   for (Key key : factor.keys()) values.push_back(graph.parameters(key));
   std::vector<double> r(factor.residualDimension());
   if (!factor.evaluate(values.data(), r.data(), nullptr)) return std::numeric_limits<double>::infinity();
   double squared = 0;
   for (double v : r) squared += v * v;
-  return applyLoss(factor.loss(), squared);
+  return squared;
+}
+
+double factorObjective(const FactorGraph& graph, const Factor& factor) {
+  return applyLoss(factor.loss(), factorSquaredError(graph, factor));  // infinite stays infinite
 }
 
 double FactorGraph::objective() const {

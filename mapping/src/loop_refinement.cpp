@@ -16,12 +16,7 @@ namespace strata::detail {
 namespace {
 
 // A reprojection factor's error in pixels at the graph's values (infinite behind the camera).
-double pixelError(const FactorGraph& graph, const ReprojectionFactor& f, double sigma) {
-  const double* values[] = {graph.parameters(f.keys()[0]), graph.parameters(f.keys()[1])};
-  Vector2 r;
-  if (!f.evaluate(values, r.data(), nullptr)) return std::numeric_limits<double>::infinity();
-  return r.norm() * sigma / std::sqrt(f.weight());
-}
+double pixelError(const FactorGraph& graph, const ReprojectionFactor& f) { return f.pixels(factorSquaredError(graph, f)); }
 
 // The marginal covariance of one pose of a bundle-adjustment graph (poses, and landmarks and planes of 3 dof each):
 // the Gauss-Newton Hessian from the factors' Jacobians (robust losses as iteratively reweighted least squares), the
@@ -116,15 +111,6 @@ std::vector<std::pair<int, int>> associatePlanes(const LoopProblem& p, const SE3
   return pairs;
 }
 
-// The squared whitened residual of a factor at the graph's values.
-double chi2(const FactorGraph& graph, const Factor& f) {
-  std::vector<const double*> values;
-  for (Key k : f.keys()) values.push_back(graph.parameters(k));
-  Eigen::VectorXd r(f.residualDimension());
-  if (!f.evaluate(values.data(), r.data(), nullptr)) return std::numeric_limits<double>::infinity();
-  return r.squaredNorm();
-}
-
 // The planes both keyframes saw, as plane variables measured from the anchor and from the query, solved with the
 // rest; shared planes the solution does not explain (wrong associations) are dropped, the worst first, and the
 // problem solved again. Returns how many remain; nothing when the solver fails.
@@ -154,7 +140,7 @@ std::optional<int> addSharedPlanes(const LoopProblem& p, Key query_key, FactorGr
     double worst = p.plane_outlier_chi2;
     int drop = -1;
     for (std::size_t i = 0; i < factors.size(); ++i) {
-      const double c = kept[i] ? chi2(*graph, *factors[i][0]) + chi2(*graph, *factors[i][1]) : 0;
+      const double c = kept[i] ? factorSquaredError(*graph, *factors[i][0]) + factorSquaredError(*graph, *factors[i][1]) : 0;
       if (c > worst) {
         worst = c;
         drop = static_cast<int>(i);
@@ -205,7 +191,7 @@ std::optional<RefinedLoop> refineLoop(const LoopProblem& p) {
   std::vector<const Factor*> behind;
   for (const auto& factor : graph.factors()) {
     const auto* f = dynamic_cast<const ReprojectionFactor*>(factor.get());
-    if (f && !std::isfinite(pixelError(graph, *f, p.pixel_sigma))) behind.push_back(f);
+    if (f && !std::isfinite(pixelError(graph, *f))) behind.push_back(f);
   }
   for (const Factor* f : behind) graph.remove(f);
   Optimizer optimizer(graph, o);
@@ -215,7 +201,7 @@ std::optional<RefinedLoop> refineLoop(const LoopProblem& p) {
   std::vector<const Factor*> outliers;
   for (const auto& factor : graph.factors()) {
     const auto* f = dynamic_cast<const ReprojectionFactor*>(factor.get());
-    if (f && pixelError(graph, *f, p.pixel_sigma) > p.max_reprojection) outliers.push_back(f);
+    if (f && pixelError(graph, *f) > p.max_reprojection) outliers.push_back(f);
   }
   for (const Factor* f : outliers) graph.remove(f);
   if (!outliers.empty() && optimizer.optimize().termination == "FAILURE") return std::nullopt;
@@ -230,7 +216,7 @@ std::optional<RefinedLoop> refineLoop(const LoopProblem& p) {
   for (const auto& factor : graph.factors()) {
     const auto* f = dynamic_cast<const ReprojectionFactor*>(factor.get());
     if (!f || f->keys()[0] != query_key) continue;
-    sum += std::pow(pixelError(graph, *f, p.pixel_sigma), 2);
+    sum += std::pow(pixelError(graph, *f), 2);
     ++count;
   }
   if (count < p.min_query_views) return std::nullopt;

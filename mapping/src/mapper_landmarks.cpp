@@ -2,7 +2,6 @@
 // become Point3 landmarks with a ReprojectionFactor per view, weighted by how likely the feature is on something
 // that moves.
 #include <algorithm>
-#include <cmath>
 
 #include "strata/graph/reprojection_factor.h"
 #include "strata/mapping/mapper.h"
@@ -31,18 +30,13 @@ void Mapper::addLandmarks(const CameraInput& camera) {
     const Vector2& pixel = loop_closer_->frame(static_cast<int>(keyframe)).keypoints.at(static_cast<std::size_t>(feature));
     auto f = std::make_shared<ReprojectionFactor>(X(keyframe), landmark, pixel, intrinsics, T_bc,
                                                   options_.landmark_pixel_sigma, weight(keyframe, feature));
-    const double* values[] = {graph_.parameters(X(keyframe)), graph_.parameters(landmark)};
-    Vector2 r;
-    if (!f->evaluate(values, r.data(), nullptr) ||
-        r.norm() * options_.landmark_pixel_sigma / std::sqrt(f->weight()) > options_.landmark_max_reprojection) {
-      return;
-    }
+    if (!(f->pixels(factorSquaredError(graph_, *f)) <= options_.landmark_max_reprojection)) return;  // also behind
     if (options_.landmark_loss_scale > 0) f->setLoss(RobustLoss::huber(options_.landmark_loss_scale));
     graph_.add(f);
     landmarks_seen_[keyframe].push_back(track);
     std::size_t& last = landmark_last_seen_[track];
     last = std::max(last, keyframe);
-    graph_.setConstant(L(static_cast<std::uint64_t>(track)), false);
+    graph_.setConstant(landmark, false);
   };
   const std::vector<int>& here = tracks.tracksIn(static_cast<int>(k));
   for (std::size_t feature = 0; feature < here.size(); ++feature) {

@@ -218,6 +218,10 @@ TEST(ReprojectionFactor, KnownResidualsAndBehindTheCamera) {
   const Eigen::VectorXd r = testing::residualAt(off, {testing::parametersOf(pose), {point.x(), point.y(), point.z()}});
   EXPECT_NEAR(r(0), 0, 1e-9);
   EXPECT_NEAR(r(1), -3, 1e-9);
+  EXPECT_NEAR(off.pixels(r.squaredNorm()), 3, 1e-9);
+  const ReprojectionFactor loose(X(0), L(0), Vector2(370, 243), camera, SE3(), 1.5, 1.0);  // residual -2: still 3 px
+  EXPECT_NEAR(loose.pixels(testing::residualAt(loose, {testing::parametersOf(pose), {point.x(), point.y(), point.z()}}).squaredNorm()),
+              3, 1e-9);
   const Vector3 behind = pose * Vector3(0, 0, -2);
   const std::vector<double> pose_parameters = testing::parametersOf(pose), behind_point{behind.x(), behind.y(), behind.z()};
   const double* values[] = {pose_parameters.data(), behind_point.data()};

@@ -94,6 +94,9 @@ class FactorGraph {
   std::vector<Removal> removals_;
 };
 
+// |r|^2 of one factor (whitened, before its robust loss) at the graph's current values; infinite where it cannot be
+// evaluated (a point behind a camera). The factor need not be in the graph, only its variables.
+double factorSquaredError(const FactorGraph& graph, const Factor& factor);
 // Evaluates rho(|r|^2) of one factor at the graph's current values.
 double factorObjective(const FactorGraph& graph, const Factor& factor);
 

@@ -6,6 +6,8 @@
 // then rejects the step.
 #pragma once
 
+#include <cmath>
+
 #include "strata/core/pinhole_camera.h"
 #include "strata/core/se3.h"
 #include "strata/graph/factor.h"
@@ -22,6 +24,8 @@ class ReprojectionFactor final : public Factor {
   const Vector2& measured() const { return measured_; }
   double weight() const { return weight_; }
   double sigma() const { return sigma_; }
+  // The distance in pixels between prediction and measurement for a squared (whitened) error |r|^2 of this factor.
+  double pixels(double squared_error) const { return std::sqrt(squared_error) / scale_; }
   const PinholeCamera& camera() const { return camera_; }
   const SE3& bodyToCamera() const { return T_body_camera_; }
 
