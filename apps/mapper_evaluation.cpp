@@ -213,13 +213,11 @@ std::vector<ImageFeatures> cameraFrames(const sim::Dataset& d) {
   return frames;
 }
 
-std::vector<std::vector<double>> dynamicProbabilities(const sim::Dataset& d, const std::vector<std::string>& dynamic_classes) {
+std::vector<std::vector<double>> dynamicProbabilities(const sim::Dataset& d, const MapperOptions& options) {
   std::vector<std::vector<double>> out(d.odometry.size());
   for (const sim::FeatureObservation& f : d.features) {
     if (f.keyframe >= out.size()) continue;
-    const bool dynamic = f.semantic_class >= 0 && static_cast<std::size_t>(f.semantic_class) < d.info.class_names.size() &&
-                         std::find(dynamic_classes.begin(), dynamic_classes.end(),
-                                   d.info.class_names[static_cast<std::size_t>(f.semantic_class)]) != dynamic_classes.end();
+    const bool dynamic = f.semantic_class >= 0 && isDynamicClass(options, static_cast<std::size_t>(f.semantic_class));
     out[f.keyframe].push_back(dynamic ? f.semantic_probability : 0.0);
   }
   return out;
@@ -278,7 +276,7 @@ MapperRun runMapperOnDataset(const sim::Dataset& d, const MapperOptions& options
   std::vector<std::vector<double>> dynamic;
   if (options.vocabulary) {
     frames = cameraFrames(d);
-    dynamic = dynamicProbabilities(d, options.dynamic_classes);
+    dynamic = dynamicProbabilities(d, with_noise);
   }
   const sim::PinholeIntrinsics& c = d.info.camera;
   for (std::size_t k = 0; k < d.odometry.size(); ++k) {

@@ -33,8 +33,9 @@ struct MapperRun {
 // The dataset's camera features, one frame per keyframe.
 std::vector<ImageFeatures> cameraFrames(const sim::Dataset& dataset);
 // Per keyframe and feature (in cameraFrames' order), the probability that it lies on a dynamic class: its
-// detection box's confidence when the box is of one of dynamic_classes, else 0.
-std::vector<std::vector<double>> dynamicProbabilities(const sim::Dataset& dataset, const std::vector<std::string>& dynamic_classes);
+// detection box's confidence when the box's class is dynamic (isDynamicClass; options.class_names must be the
+// dataset's), else 0.
+std::vector<std::vector<double>> dynamicProbabilities(const sim::Dataset& dataset, const MapperOptions& options);
 
 // A vocabulary for simulated datasets, trained on the camera features of a building no built-in scene drives
 // (the office layout at seed 1001; its appearance prototypes are that seed's, as a real vocabulary comes from other

@@ -25,17 +25,12 @@ ObjectAssociation parseObjectAssociation(const std::string& name) {
   throw InvalidArgument("unknown association '" + name + "' (expected dp, nearest or none)");
 }
 
-namespace {
-
-int mostLikely(const std::vector<double>& p) {
-  return static_cast<int>(std::max_element(p.begin(), p.end()) - p.begin());
-}
-
-bool isDynamic(const std::vector<double>& probabilities, const MapperOptions& o) {
-  const auto label = static_cast<std::size_t>(mostLikely(probabilities));
+bool isDynamicClass(const MapperOptions& o, std::size_t label) {
   return label < o.class_names.size() &&
          std::find(o.dynamic_classes.begin(), o.dynamic_classes.end(), o.class_names[label]) != o.dynamic_classes.end();
 }
+
+namespace {
 
 ObjectDetection inWorld(std::size_t keyframe, const SE3& T_world_body, const ObjectMeasurement& m) {
   ObjectDetection d;
@@ -71,7 +66,7 @@ void Mapper::addObjects(const KeyframeInput& input) {
     MapDetection d;
     d.keyframe = k;
     d.measurement = m;
-    if (!isDynamic(m.probabilities, options_)) d.object = associator_->add(inWorld(k, pose(k), m));  // may throw
+    if (!isDynamicClass(options_, static_cast<std::size_t>(mostLikelyClass(m.probabilities)))) d.object = associator_->add(inWorld(k, pose(k), m));  // may throw
     detections_.push_back(d);
     detections_in_[k].push_back(detections_.size() - 1);
     if (d.object < 0) continue;
@@ -137,6 +132,8 @@ std::vector<MapObject> Mapper::objects() const {
     m.position = graph_.point3(m.key);
     m.class_probabilities = o.class_probabilities;
     m.detections = static_cast<int>(o.detections.size());
+    const int earliest = *std::min_element(o.detections.begin(), o.detections.end());
+    m.first_keyframe = detections_[associated_[static_cast<std::size_t>(earliest)]].keyframe;
     for (int c : o.detections) {
       const MapDetection& d = detections_[associated_[static_cast<std::size_t>(c)]];
       m.size += pose(d.keyframe).rotation().matrix().cwiseAbs() * d.measurement.size;
@@ -158,17 +155,10 @@ void Mapper::placeObjects() {
   for (const MapObject& o : objects()) {
     // The room is looked up at the height of the sensor that saw the object: a room's height range is that of its
     // walls as the lidar saw them, which need not reach down to a chair's seat.
-    const MapDetection* seen_by = nullptr;
-    for (std::size_t i : associated_) {
-      if (detections_[i].object == static_cast<int>(o.key.index())) {
-        seen_by = &detections_[i];
-        break;
-      }
-    }
-    const Vector3 at(o.position.x(), o.position.y(), pose(seen_by->keyframe).translation().z());
+    const Vector3 at(o.position.x(), o.position.y(), pose(o.first_keyframe).translation().z());
     std::optional<Key> parent = scene_.roomAt(at);
     // Outside every room: under the floor the robot was on when it saw the object.
-    if (!parent) parent = homeOf(floor_of_.empty() ? -1 : floor_of_[seen_by->keyframe]);
+    if (!parent) parent = homeOf(floor_of_.empty() ? -1 : floor_of_[o.first_keyframe]);
     const auto label = static_cast<std::size_t>(o.label);
     scene_.addNode(o.key, label < options_.class_names.size() ? options_.class_names[label] : "class" + std::to_string(label), parent);
     scene_.setBox(o.key, AlignedBox3(o.position - 0.5 * o.size, o.position + 0.5 * o.size));

@@ -13,8 +13,7 @@ NearestNeighbourAssociator::~NearestNeighbourAssociator() = default;
 
 int NearestNeighbourAssociator::add(const ObjectDetection& detection) {
   const int i = clusters_->append(detection);
-  const auto& p = detection.probabilities;
-  const int label = static_cast<int>(std::max_element(p.begin(), p.end()) - p.begin());
+  const int label = mostLikelyClass(detection.probabilities);
   int nearest = -1;
   double best = options_.gate_chi2;
   for (int id : clusters_->objectsNear(i, options_.candidate_radius)) {

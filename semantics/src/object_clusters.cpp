@@ -8,9 +8,11 @@
 
 namespace strata {
 
-int ObjectBelief::label() const {
-  return static_cast<int>(std::max_element(class_probabilities.begin(), class_probabilities.end()) - class_probabilities.begin());
+int mostLikelyClass(const std::vector<double>& p) {
+  return static_cast<int>(std::max_element(p.begin(), p.end()) - p.begin());
 }
+
+int ObjectBelief::label() const { return mostLikelyClass(class_probabilities); }
 
 namespace detail {
 namespace {

@@ -41,6 +41,14 @@ LoopProblem threeKeyframes(Rng& rng, double spacing, const SE3& query_truth, int
   return p;
 }
 
+// The plane n . x + d = 0 of the world as the body at T_world_body measures it, a little off.
+PlaneMeasurement measure(const Plane3& world, const SE3& T_world_body, Rng& rng, double sigma) {
+  PlaneMeasurement m;
+  m.plane = world.transformedBy(T_world_body.inverse()).retract(rng.normal3(sigma));
+  m.information = Matrix3::Identity() / (sigma * sigma);
+  return m;
+}
+
 }  // namespace
 
 TEST(LoopRefinement, RecoversTheQueryAndItsCovariance) {
@@ -80,17 +88,6 @@ TEST(LoopRefinement, RecoversTheQueryAndItsCovariance) {
   EXPECT_LT((*ceres - MatrixX(refined->covariance)).norm(), 1e-2 * ceres->norm());  // 0.1% here
 }
 
-namespace {
-
-// The plane n . x + d = 0 of the world as the body at T_world_body measures it, a little off.
-PlaneMeasurement measure(const Plane3& world, const SE3& T_world_body, Rng& rng, double sigma) {
-  PlaneMeasurement m;
-  m.plane = world.transformedBy(T_world_body.inverse()).retract(rng.normal3(sigma));
-  m.information = Matrix3::Identity() / (sigma * sigma);
-  return m;
-}
-
-}  // namespace
 
 TEST(LoopRefinement, SharedPlanesPinDownANarrowView) {
   Rng rng(5);

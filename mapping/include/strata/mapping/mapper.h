@@ -32,6 +32,10 @@ enum class ObjectAssociation { None, DirichletProcess, NearestNeighbour };
 const char* toString(ObjectAssociation association);
 ObjectAssociation parseObjectAssociation(const std::string& name);  // "none", "dp", "nearest"; throws InvalidArgument
 
+struct MapperOptions;
+// Whether class_names[label] is one of dynamic_classes (a label without a name is not).
+bool isDynamicClass(const MapperOptions& options, std::size_t label);
+
 struct MapperOptions {
   MapperLayers layers = MapperLayers::Full;
   int local_window = 15;          // keyframes optimized after each new one
@@ -170,6 +174,7 @@ struct MapObject {
   Vector3 size = Vector3::Zero();  // mean of its detections' box sizes, world axes
   std::vector<double> class_probabilities;
   int detections = 0;
+  std::size_t first_keyframe = 0;  // that of its earliest detection
 };
 
 struct KeyframeReport {

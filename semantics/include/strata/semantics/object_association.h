@@ -15,6 +15,9 @@
 
 namespace strata {
 
+// The index of the largest class probability (the first of equals).
+int mostLikelyClass(const std::vector<double>& probabilities);
+
 struct ObjectDetection {
   int keyframe = 0;
   Vector3 position = Vector3::Zero();        // world, at the current pose estimate
