@@ -29,9 +29,11 @@ int DirichletProcessAssociator::choose(int i, bool most_probable) {
   std::vector<int> ids{-1};
   std::vector<double> log_p{std::log(options_.alpha) + clusters_->newObjectLogLikelihood(i, options_.new_object_spread)};
   for (int id : clusters_->objectsNear(i, options_.candidate_radius)) {
-    if (clusters_->seenIn(id, keyframe) || clusters_->mahalanobis2(i, id) > options_.candidate_chi2) continue;
+    if (clusters_->seenIn(id, keyframe)) continue;
+    const detail::ObjectClusters::Fit fit = clusters_->fit(i, id);
+    if (fit.mahalanobis2 > options_.candidate_chi2) continue;
     ids.push_back(id);
-    log_p.push_back(std::log(static_cast<double>(clusters_->size(id))) + clusters_->logLikelihood(i, id));
+    log_p.push_back(std::log(static_cast<double>(clusters_->size(id))) + fit.log_likelihood);
   }
   const auto best = std::max_element(log_p.begin(), log_p.end());
   if (most_probable) return ids[static_cast<std::size_t>(best - log_p.begin())];

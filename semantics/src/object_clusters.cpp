@@ -17,11 +17,16 @@ int ObjectBelief::label() const { return mostLikelyClass(class_probabilities); }
 namespace detail {
 namespace {
 
-double logGaussian(const Vector3& residual, const Matrix3& covariance) {
+// The squared Mahalanobis distance of a residual and its Gaussian log-density.
+struct Gaussian {
+  double mahalanobis2 = 0, log_density = 0;
+};
+
+Gaussian gaussian(const Vector3& residual, const Matrix3& covariance) {
   const Eigen::LLT<Matrix3> llt(covariance);
-  const Vector3 whitened = llt.matrixL().solve(residual);
+  const double mahalanobis2 = llt.matrixL().solve(residual).squaredNorm();
   const double log_det = 2 * llt.matrixL().toDenseMatrix().diagonal().array().log().sum();
-  return -0.5 * (whitened.squaredNorm() + log_det + 3 * std::log(2 * M_PI));
+  return {mahalanobis2, -0.5 * (mahalanobis2 + log_det + 3 * std::log(2 * M_PI))};
 }
 
 }  // namespace
@@ -140,33 +145,27 @@ ObjectBelief ObjectClusters::belief(int id) const {
   b.id = id;
   b.covariance = o.covariance;
   b.position = o.position;
-  const double total = classes_ * class_prior_ + static_cast<double>(o.members.size());
-  for (double c : o.counts) b.class_probabilities.push_back((class_prior_ + c) / total);
+  for (std::size_t c = 0; c < static_cast<std::size_t>(classes_); ++c) b.class_probabilities.push_back(classProbability(o, c));
   b.detections = o.members;
   return b;
 }
 
-double ObjectClusters::logLikelihood(int i, int id) const {
+double ObjectClusters::classProbability(const Object& o, std::size_t c) const {
+  return (class_prior_ + o.counts[c]) / (classes_ * class_prior_ + static_cast<double>(o.members.size()));
+}
+
+ObjectClusters::Fit ObjectClusters::fit(int i, int id) const {
   const Object& o = fused(id);
   const ObjectDetection& d = detection(i);
-  const double total = classes_ * class_prior_ + static_cast<double>(o.members.size());
   double agreement = 0;
-  for (std::size_t c = 0; c < static_cast<std::size_t>(classes_); ++c) {
-    agreement += d.probabilities[c] * (class_prior_ + o.counts[c]) / total;
-  }
-  return logGaussian(d.position - o.position, o.covariance + d.covariance) + std::log(classes_ * agreement);
+  for (std::size_t c = 0; c < static_cast<std::size_t>(classes_); ++c) agreement += d.probabilities[c] * classProbability(o, c);
+  const Gaussian position = gaussian(d.position - o.position, o.covariance + d.covariance);
+  return {position.mahalanobis2, position.log_density + std::log(classes_ * agreement)};
 }
 
 double ObjectClusters::newObjectLogLikelihood(int i, double new_object_spread) const {
   const ObjectDetection& d = detection(i);
-  return logGaussian(Vector3::Zero(), d.covariance + new_object_spread * new_object_spread * Matrix3::Identity());
-}
-
-double ObjectClusters::mahalanobis2(int i, int id) const {
-  const Object& o = fused(id);
-  const ObjectDetection& d = detection(i);
-  const Vector3 r = d.position - o.position;
-  return r.dot((o.covariance + d.covariance).ldlt().solve(r));
+  return gaussian(Vector3::Zero(), d.covariance + new_object_spread * new_object_spread * Matrix3::Identity()).log_density;
 }
 
 std::vector<int> ObjectClusters::objectsNear(int i, double radius) const {

@@ -37,14 +37,17 @@ class ObjectClusters {
 
   // The object's position (fusion of its detections) and class belief; the object must have detections.
   ObjectBelief belief(int object) const;
-  // log p(detection | object's other detections), up to a constant shared with newObjectLogLikelihood: the
-  // Gaussian predictive of its position and the class term log(C sum_c q_c theta_c).
-  double logLikelihood(int detection, int object) const;
+  // How the detection fits the object (its other detections): the squared Mahalanobis distance from the object's
+  // position with both covariances, and log p(detection | object) up to a constant shared with
+  // newObjectLogLikelihood (the Gaussian predictive of the position and the class term log(C sum_c q_c theta_c)).
+  struct Fit {
+    double mahalanobis2 = 0, log_likelihood = 0;
+  };
+  Fit fit(int detection, int object) const;
   // The same for an object with no detections yet: the position's density spread new_object_spread around the
   // detection; the class term is 0 (theta uniform).
   double newObjectLogLikelihood(int detection, double new_object_spread) const;
-  // Squared Mahalanobis distance of the detection from the object's position, with both covariances.
-  double mahalanobis2(int detection, int object) const;
+  double mahalanobis2(int detection, int object) const { return fit(detection, object).mahalanobis2; }
 
  private:
   struct Object {
@@ -61,6 +64,7 @@ class ObjectClusters {
   // The object with its fused position up to date.
   const Object& fused(int id) const;
   const Object& object(int id) const;
+  double classProbability(const Object& o, std::size_t c) const;  // the Dirichlet belief's mean
   // The detection's value checked and stored with its information (it must be unassigned).
   void store(int detection, const ObjectDetection& value);
 
