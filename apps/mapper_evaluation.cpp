@@ -213,10 +213,21 @@ std::vector<ImageFeatures> cameraFrames(const sim::Dataset& d) {
   return frames;
 }
 
-std::vector<std::vector<double>> dynamicProbabilities(const sim::Dataset& d, const MapperOptions& options) {
+std::vector<std::vector<double>> dynamicProbabilities(const sim::Dataset& d, const MapperOptions& options,
+                                                      DynamicEvidence evidence) {
+  std::map<std::int64_t, bool> on_person;
+  if (evidence == DynamicEvidence::GroundTruth) {
+    if (!d.truth) throw InvalidArgument("dynamic probabilities from the ground truth: the dataset has none");
+    for (const sim::GroundTruth::Landmark& l : d.truth->landmarks) on_person[l.id] = l.person >= 0;
+  }
   std::vector<std::vector<double>> out(d.odometry.size());
   for (const sim::FeatureObservation& f : d.features) {
     if (f.keyframe >= out.size()) continue;
+    if (evidence == DynamicEvidence::GroundTruth) {
+      const auto it = on_person.find(f.landmark);
+      out[f.keyframe].push_back(it != on_person.end() && it->second ? 1.0 : 0.0);
+      continue;
+    }
     const bool dynamic = f.semantic_class >= 0 && isDynamicClass(options, static_cast<std::size_t>(f.semantic_class));
     out[f.keyframe].push_back(dynamic ? f.semantic_probability : 0.0);
   }
@@ -262,7 +273,7 @@ double percentile(std::vector<double> v, double q) {
 }
 
 MapperRun runMapperOnDataset(const sim::Dataset& d, const MapperOptions& options,
-                             const std::function<void(std::size_t, std::size_t)>& progress) {
+                             const std::function<void(std::size_t, std::size_t)>& progress, DynamicEvidence evidence) {
   const auto start = std::chrono::steady_clock::now();
   MapperOptions with_noise = options;
   // The camera's pixel noise from the dataset's sensor model, as the odometry's information is.
@@ -276,7 +287,7 @@ MapperRun runMapperOnDataset(const sim::Dataset& d, const MapperOptions& options
   std::vector<std::vector<double>> dynamic;
   if (options.vocabulary) {
     frames = cameraFrames(d);
-    dynamic = dynamicProbabilities(d, with_noise);
+    dynamic = dynamicProbabilities(d, with_noise, evidence);
   }
   const sim::PinholeIntrinsics& c = d.info.camera;
   for (std::size_t k = 0; k < d.odometry.size(); ++k) {

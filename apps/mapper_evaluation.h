@@ -32,10 +32,15 @@ struct MapperRun {
 
 // The dataset's camera features, one frame per keyframe.
 std::vector<ImageFeatures> cameraFrames(const sim::Dataset& dataset);
-// Per keyframe and feature (in cameraFrames' order), the probability that it lies on a dynamic class: its
-// detection box's confidence when the box's class is dynamic (isDynamicClass; options.class_names must be the
-// dataset's), else 0.
-std::vector<std::vector<double>> dynamicProbabilities(const sim::Dataset& dataset, const MapperOptions& options);
+// Where the features' dynamic probabilities come from. Detector: the feature's detection box's confidence when the
+// box's class is dynamic (isDynamicClass; options.class_names must be the dataset's), else 0. GroundTruth: 1 for a
+// feature on a person, 0 for any other: what a perfect segmentation would give, the most any weighting can do.
+enum class DynamicEvidence { Detector, GroundTruth };
+
+// Per keyframe and feature (in cameraFrames' order), the probability that it lies on something dynamic. Throws
+// InvalidArgument for GroundTruth on a dataset without ground truth.
+std::vector<std::vector<double>> dynamicProbabilities(const sim::Dataset& dataset, const MapperOptions& options,
+                                                      DynamicEvidence evidence = DynamicEvidence::Detector);
 
 // A vocabulary for simulated datasets, trained on the camera features of a building no built-in scene drives
 // (the office layout at seed 1001; its appearance prototypes are that seed's, as a real vocabulary comes from other
@@ -45,9 +50,11 @@ Vocabulary simulatedVocabulary(int words = 3000);
 // k-means (3 Lloyd iterations) on the camera features of every keyframe_stride-th keyframe, idf over all of them.
 Vocabulary vocabularyFromDataset(const sim::Dataset& dataset, int words, int keyframe_stride = 1);
 
-// progress(done, total) after each keyframe. The keyframes carry the camera features when options.vocabulary is set.
+// progress(done, total) after each keyframe. The keyframes carry the camera features when options.vocabulary is
+// set, with their dynamic probabilities from `evidence`.
 MapperRun runMapperOnDataset(const sim::Dataset& dataset, const MapperOptions& options,
-                             const std::function<void(std::size_t, std::size_t)>& progress = {});
+                             const std::function<void(std::size_t, std::size_t)>& progress = {},
+                             DynamicEvidence evidence = DynamicEvidence::Detector);
 
 // The odometry information between two keyframes from the dataset's noise model (g2o's error: the rotation part is
 // about half the angle, hence 4 / sigma^2).

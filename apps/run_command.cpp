@@ -50,7 +50,10 @@ void addRunCommand(CLI::App& app, RunArguments& args) {
                   "Object data association: dp (Dirichlet process), nearest (nearest-neighbour gating) or none")
       ->check(CLI::IsMember({"dp", "nearest", "none"}));
   cmd->add_option("--semantic-weights", args.semantic_weights,
-                  "Weigh camera observations by how likely they lie on a person: on or off")
+                  "Weigh camera observations by how likely they lie on a person: on, off, or truth (the simulator's "
+                  "ground truth as the probabilities: the most weighting can do)")
+      ->check(CLI::IsMember({"on", "off", "truth"}));
+  cmd->add_option("--landmarks", args.landmarks, "Landmarks from the loop closer's feature tracks in the map: on or off")
       ->check(CLI::IsMember({"on", "off"}));
   cmd->add_flag("--json", args.json, "Print one JSON summary object as the last line of standard output");
 }
@@ -63,7 +66,12 @@ int runMapper(const RunArguments& args) {
   MapperOptions options;
   options.layers = parseMapperLayers(args.layers);
   options.association = parseObjectAssociation(args.association);
-  options.semantic_weights = args.semantic_weights == "on";
+  options.semantic_weights = args.semantic_weights != "off";
+  const DynamicEvidence evidence = args.semantic_weights == "truth" ? DynamicEvidence::GroundTruth : DynamicEvidence::Detector;
+  if (evidence == DynamicEvidence::GroundTruth && !d.truth) {
+    throw InvalidArgument(args.input + ": --semantic-weights truth needs a dataset with ground truth");
+  }
+  options.landmarks = args.landmarks == "on";
   const bool tty = ::isatty(STDERR_FILENO);
   if (args.loops == "on" && !d.features.empty()) {
     const auto vocabulary_start = std::chrono::steady_clock::now();
@@ -75,13 +83,14 @@ int runMapper(const RunArguments& args) {
   }
   const MapperRun run = runMapperOnDataset(d, options, [&](std::size_t done, std::size_t total) {
     if (tty && (done % 25 == 0 || done == total)) std::fprintf(stderr, "\r  keyframe %zu/%zu", done, total);
-  });
+  }, evidence);
   if (tty) std::fprintf(stderr, "\r%60s\r", "");
   nlohmann::json j = summarize(run, d);
   j["input"] = args.input;
   j["layers"] = args.layers;
   j["association"] = args.association;
-  j["semantic_weights"] = options.semantic_weights;
+  j["semantic_weights"] = args.semantic_weights;
+  j["landmarks"] = options.landmarks;
   j["loops"] = options.vocabulary != nullptr;
   j["load_seconds"] = load_seconds;
   if (!args.output.empty()) {

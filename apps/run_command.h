@@ -17,6 +17,7 @@ struct RunArguments {
   std::string vocabulary;  // empty: trained on another simulated building
   std::string association = "dp";
   std::string semantic_weights = "on";
+  std::string landmarks = "on";
 };
 
 void addRunCommand(CLI::App& app, RunArguments& args);

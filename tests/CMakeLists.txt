@@ -44,7 +44,7 @@ strata_add_test(mapping_tests unit
 target_include_directories(mapping_tests PRIVATE ${PROJECT_SOURCE_DIR}/mapping/src)
 if(TARGET strata_mapper_evaluation)  # the tools' scoring of mapper runs against sim ground truth
   strata_add_test(loop_closure_tests unit
-    SOURCES mapping/loop_closure_test.cpp mapping/object_mapping_test.cpp
+    SOURCES mapping/loop_closure_test.cpp mapping/object_mapping_test.cpp mapping/semantic_weight_mapping_test.cpp
     LIBS strata_mapper_evaluation)
 endif()
 strata_add_test(data_tests data

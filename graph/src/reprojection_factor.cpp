@@ -13,16 +13,18 @@ ReprojectionFactor::ReprojectionFactor(Key pose, Key landmark, const Vector2& me
       measured_(measured),
       camera_(camera),
       T_body_camera_(T_body_camera),
-      weight_(weight),
       sigma_(sigma) {
-  if (!(sigma > 0) || !(weight > 0)) {
-    throw InvalidArgument("ReprojectionFactor: sigma and weight must be positive (got " + std::to_string(sigma) + ", " +
-                          std::to_string(weight) + ")");
-  }
+  if (!(sigma > 0)) throw InvalidArgument("ReprojectionFactor: sigma must be positive (got " + std::to_string(sigma) + ")");
   const SE3 T_cb = T_body_camera.inverse();
   R_cb_ = T_cb.rotation().matrix();
   t_cb_ = T_cb.translation();
-  scale_ = std::sqrt(weight) / sigma;
+  setWeight(weight);
+}
+
+void ReprojectionFactor::setWeight(double weight) {
+  if (!(weight > 0)) throw InvalidArgument("ReprojectionFactor: weight must be positive (got " + std::to_string(weight) + ")");
+  weight_ = weight;
+  scale_ = std::sqrt(weight) / sigma_;
 }
 
 bool ReprojectionFactor::evaluate(const double* const* values, double* residuals, double** jacobians) const {

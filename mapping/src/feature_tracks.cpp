@@ -1,8 +1,11 @@
 #include "strata/mapping/feature_tracks.h"
 
+#include <algorithm>
+
 namespace strata {
 
-void FeatureTracks::addKeyframe(const std::vector<int>& previous_match, const std::vector<int>& second_match) {
+void FeatureTracks::addKeyframe(const std::vector<int>& previous_match, const std::vector<int>& second_match,
+                                const std::vector<double>& dynamic_probability) {
   const int keyframe = static_cast<int>(track_of_.size());
   std::vector<int> tracks(previous_match.size(), -1);
   // The track of feature m of keyframe `back` (1: the previous one, 2: the one before), if it may continue here.
@@ -17,8 +20,12 @@ void FeatureTracks::addKeyframe(const std::vector<int>& previous_match, const st
     if (t < 0) {
       t = static_cast<int>(tracks_.size());
       tracks_.emplace_back();
+      dynamic_.push_back(0.0);
     }
     tracks_[t].push_back({keyframe, static_cast<int>(i)});
+    if (i < dynamic_probability.size()) {
+      dynamic_[t] = 1 - (1 - dynamic_[t]) * (1 - std::clamp(dynamic_probability[i], 0.0, 1.0));
+    }
     tracks[i] = t;
   }
   track_of_.push_back(std::move(tracks));

@@ -7,6 +7,7 @@
 
 #include "loop_refinement.h"
 #include "strata/place/batched_search.h"
+#include "strata/semantics/semantic_weight.h"
 
 namespace strata {
 namespace {
@@ -43,7 +44,8 @@ LoopCloser::LoopCloser(const Vocabulary& vocabulary, const PinholeCamera& camera
     : camera_(camera), T_body_camera_(T_body_camera), options_(options), detector_(vocabulary, options.detector) {}
 
 std::optional<MapLoop> LoopCloser::addKeyframe(const ImageFeatures& features, std::vector<PlaneMeasurement> planes,
-                                               const std::function<SE3(int)>& body_pose, int first_moving) {
+                                               const std::function<SE3(int)>& body_pose, int first_moving,
+                                               const std::vector<double>& dynamic_probability) {
   planes_.push_back(std::move(planes));
   const FrameLookup lookup = detector_.lookUp(features);
   // Features the previous keyframe missed may be in the one before: their tracks continue across the gap.
@@ -55,7 +57,7 @@ std::optional<MapLoop> LoopCloser::addKeyframe(const ImageFeatures& features, st
       if (lookup.previous_match[i] < 0) second[i] = to_second[i];
     }
   }
-  tracks_.addKeyframe(lookup.previous_match, second);
+  tracks_.addKeyframe(lookup.previous_match, second, dynamic_probability);
   for (const BowMatch& candidate : lookup.candidates) {
     std::optional<MapLoop> loop = verify(candidate.image, lookup.frame, body_pose, first_moving);
     if (!loop) continue;
@@ -92,6 +94,8 @@ void LoopCloser::triangulateNeighbourhood(const std::set<int>& tracks, int match
   const SE3 T_match_world = (problem->neighbourhood[problem->anchor] * T_body_camera_).inverse();
   std::vector<FeatureTracks::Observation> described;
   for (int t : tracks) {
+    const double dynamic = tracks_.dynamicProbability(t);
+    if (dynamic > options_.max_dynamic_probability) continue;
     std::vector<FeatureTracks::Observation> views;
     std::vector<SE3> poses;
     std::vector<Vector2> pixels;
@@ -105,6 +109,7 @@ void LoopCloser::triangulateNeighbourhood(const std::set<int>& tracks, int match
     if (!p) continue;
     detail::LocalLandmark landmark;
     landmark.position = p->position;
+    landmark.weight = semanticWeight(dynamic);
     for (int i : p->inliers) landmark.views.emplace_back(views[i].keyframe - first, pixels[i]);
     problem->landmarks.push_back(std::move(landmark));
     points->push_back(T_match_world * p->position);

@@ -174,13 +174,15 @@ std::optional<RefinedLoop> refineLoop(const LoopProblem& p) {
   for (std::size_t l = 0; l < p.landmarks.size(); ++l) {
     graph.addPoint3(L(l), p.landmarks[l].position);
     for (const auto& [v, pixel] : p.landmarks[l].views) {
-      auto f = std::make_shared<ReprojectionFactor>(X(v), L(l), pixel, p.camera, p.T_body_camera, p.pixel_sigma);
+      auto f = std::make_shared<ReprojectionFactor>(X(v), L(l), pixel, p.camera, p.T_body_camera, p.pixel_sigma,
+                                                    p.landmarks[l].weight);
       f->setLoss(loss);
       graph.add(f);
     }
   }
   for (const auto& [l, pixel] : p.query_views) {
-    auto f = std::make_shared<ReprojectionFactor>(query_key, L(l), pixel, p.camera, p.T_body_camera, p.pixel_sigma);
+    auto f = std::make_shared<ReprojectionFactor>(query_key, L(l), pixel, p.camera, p.T_body_camera, p.pixel_sigma,
+                                                  p.landmarks[static_cast<std::size_t>(l)].weight);
     f->setLoss(loss);
     graph.add(f);
   }

@@ -19,6 +19,7 @@ namespace strata::detail {
 struct LocalLandmark {
   Vector3 position = Vector3::Zero();            // world
   std::vector<std::pair<int, Vector2>> views;    // (index into the neighbourhood's poses, pixel)
+  double weight = 1;  // of each of its views, the query's too: less when the point may be on a moving thing
 };
 
 struct LoopProblem {

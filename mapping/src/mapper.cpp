@@ -184,7 +184,7 @@ KeyframeReport Mapper::addKeyframe(const KeyframeInput& input) {
   const auto loop_start = std::chrono::steady_clock::now();
   closeLoops(input, observed, &report);
   report.loop_milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - loop_start).count();
-  if (options_.layers != MapperLayers::Odometry || !loops_.empty() || !landmark_tracks_.empty()) optimizeLocal();
+  if (options_.layers != MapperLayers::Odometry || !loops_.empty() || !landmarks_.empty()) optimizeLocal();
   report.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return report;
 }
@@ -210,8 +210,10 @@ void Mapper::closeLoops(const KeyframeInput& input, const std::vector<PlaneObser
     planes.push_back({obs.plane.transformedBy(input.T_body_lidar), obs.information});
   }
   const auto loop = loop_closer_->addKeyframe(input.camera->features, std::move(planes),
-                                              [this](int i) { return pose(static_cast<std::size_t>(i)); }, first_moving);
-  addLandmarks(*input.camera);
+                                              [this](int i) { return pose(static_cast<std::size_t>(i)); }, first_moving,
+                                              options_.semantic_weights ? input.camera->dynamic_probability
+                                                                        : std::vector<double>{});
+  addLandmarks();
   if (!loop) return;
   auto factor = std::make_shared<BetweenFactorSE3>(X(loop->match), X(loop->query), loop->T_match_query,
                                                    betweenInformationFromTangent(loop->information));
@@ -400,7 +402,7 @@ void Mapper::optimizeLocal() {
   // Landmarks last seen by the keyframe that just left the window are held from now on.
   if (first > 0 && first - 1 < landmarks_seen_.size()) {
     for (int t : landmarks_seen_[first - 1]) {
-      if (landmark_last_seen_[t] == first - 1) graph_.setConstant(L(static_cast<std::uint64_t>(t)));
+      if (landmarks_.at(t).last_seen == first - 1) graph_.setConstant(L(static_cast<std::uint64_t>(t)));
     }
   }
   if (k > 0) {
@@ -421,7 +423,7 @@ OptimizationSummary Mapper::optimizeGlobal() {
   for (const MapFloor& f : floors_) graph_.setConstant(f.key, false);
   refineObjects(true);
   for (int id : object_variables_) graph_.setConstant(O(static_cast<std::uint64_t>(id)), false);
-  for (int t : landmark_tracks_) graph_.setConstant(L(static_cast<std::uint64_t>(t)), false);
+  for (const auto& [track, landmark] : landmarks_) graph_.setConstant(L(static_cast<std::uint64_t>(track)), false);
   OptimizerOptions o = optimizer_->options();
   o.max_iterations = options_.global_iterations;
   o.num_threads = 0;

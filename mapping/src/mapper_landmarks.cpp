@@ -1,5 +1,5 @@
 // The mapper's landmark layer: the loop closer's feature tracks, triangulated once seen from enough keyframes,
-// become Point3 landmarks with a ReprojectionFactor per view, weighted by how likely the feature is on something
+// become Point3 landmarks with a ReprojectionFactor per view, weighted by how likely the track is on something
 // that moves.
 #include <algorithm>
 
@@ -10,38 +10,40 @@
 
 namespace strata {
 
-void Mapper::addLandmarks(const CameraInput& camera) {
+void Mapper::addLandmarks() {
   const std::size_t k = keyframes_ - 1;
-  dynamic_probability_.push_back(camera.dynamic_probability);
   landmarks_seen_.emplace_back();
   if (!options_.landmarks || !loop_closer_) return;
   const FeatureTracks& tracks = loop_closer_->tracks();
   const PinholeCamera& intrinsics = loop_closer_->camera();
   const SE3& T_bc = loop_closer_->bodyToCamera();
-  const auto weight = [&](std::size_t keyframe, int feature) {
-    const std::vector<double>& p = dynamic_probability_[keyframe];
-    if (!options_.semantic_weights || p.empty()) return 1.0;
-    return semanticWeight(p.at(static_cast<std::size_t>(feature)));
-  };
   // A view is added when the landmark projects into it near the feature (a track can jump to another point; a
   // view behind the camera cannot be evaluated at all, which would stop the solver).
   const auto observe = [&](int track, std::size_t keyframe, int feature) {
-    const Key landmark = L(static_cast<std::uint64_t>(track));
+    const Key key = L(static_cast<std::uint64_t>(track));
+    MapLandmark& landmark = landmarks_[track];
     const Vector2& pixel = loop_closer_->frame(static_cast<int>(keyframe)).keypoints.at(static_cast<std::size_t>(feature));
-    auto f = std::make_shared<ReprojectionFactor>(X(keyframe), landmark, pixel, intrinsics, T_bc,
-                                                  options_.landmark_pixel_sigma, weight(keyframe, feature));
+    auto f = std::make_shared<ReprojectionFactor>(X(keyframe), key, pixel, intrinsics, T_bc, options_.landmark_pixel_sigma,
+                                                  landmark.weight);
     if (!(f->pixels(factorSquaredError(graph_, *f)) <= options_.landmark_max_reprojection)) return;  // also behind
     if (options_.landmark_loss_scale > 0) f->setLoss(RobustLoss::huber(options_.landmark_loss_scale));
     graph_.add(f);
+    landmark.views.push_back(std::move(f));
     landmarks_seen_[keyframe].push_back(track);
-    std::size_t& last = landmark_last_seen_[track];
-    last = std::max(last, keyframe);
-    graph_.setConstant(landmark, false);
+    landmark.last_seen = std::max(landmark.last_seen, keyframe);
+    graph_.setConstant(key, false);
   };
   const std::vector<int>& here = tracks.tracksIn(static_cast<int>(k));
   for (std::size_t feature = 0; feature < here.size(); ++feature) {
     const int track = here[feature];
-    if (landmark_tracks_.count(track)) {
+    const double weight = semanticWeight(tracks.dynamicProbability(track));
+    const auto known = landmarks_.find(track);
+    if (known != landmarks_.end()) {
+      // This view may have shown the point on a person: the earlier views weigh as little from now on.
+      if (weight != known->second.weight) {
+        known->second.weight = weight;
+        for (const auto& view : known->second.views) view->setWeight(weight);
+      }
       observe(track, k, static_cast<int>(feature));
       continue;
     }
@@ -56,7 +58,7 @@ void Mapper::addLandmarks(const CameraInput& camera) {
     const std::optional<TriangulatedPoint> point = triangulatePoint(poses, pixels, intrinsics, options_.loops.triangulation);
     if (!point || static_cast<int>(point->inliers.size()) < options_.landmark_min_views) continue;
     graph_.addPoint3(L(static_cast<std::uint64_t>(track)), point->position);
-    landmark_tracks_.insert(track);
+    landmarks_[track].weight = weight;
     for (int i : point->inliers) observe(track, static_cast<std::size_t>(views[i].keyframe), views[i].feature);
   }
 }

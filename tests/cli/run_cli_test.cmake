@@ -1,5 +1,5 @@
 # strata run: the mapper with loop closure on the small building, its JSON summary and output files; loops off;
-# a vocabulary file that does not exist.
+# a vocabulary file that does not exist; semantic evidence from a ground truth the dataset lacks.
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 execute_process(COMMAND ${STRATA} run small -o ${WORK}/small --json
@@ -41,4 +41,15 @@ endif()
 execute_process(COMMAND ${STRATA} run small --vocab ${WORK}/missing.bin RESULT_VARIABLE status ERROR_VARIABLE err)
 if(status EQUAL 0 OR NOT err MATCHES "missing.bin")
   message(FATAL_ERROR "a missing vocabulary should fail naming the file: ${status} ${err}")
+endif()
+
+# The ground truth as semantic evidence needs a ground truth: a recording without one is refused, by name.
+execute_process(COMMAND ${STRATA} simulate small -o ${WORK}/recording RESULT_VARIABLE status ERROR_VARIABLE err)
+if(NOT status EQUAL 0)
+  message(FATAL_ERROR "simulate small failed: ${err}")
+endif()
+file(REMOVE_RECURSE ${WORK}/recording/groundtruth)
+execute_process(COMMAND ${STRATA} run ${WORK}/recording --semantic-weights truth RESULT_VARIABLE status ERROR_VARIABLE err)
+if(status EQUAL 0 OR NOT err MATCHES "ground truth")
+  message(FATAL_ERROR "--semantic-weights truth without a ground truth should fail saying so: ${status} ${err}")
 endif()

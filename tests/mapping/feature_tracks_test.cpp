@@ -47,3 +47,21 @@ TEST(FeatureTracks, ContinuesAcrossAKeyframeThatMissedThePoint) {
 }
 
 }  // namespace strata
+
+namespace strata {
+
+TEST(FeatureTracks, EachViewsDynamicEvidenceAddsUp) {
+  FeatureTracks tracks;
+  tracks.addKeyframe({-1, -1}, {}, {0.0, 0.5});  // tracks 0 (static so far), 1 (on a person)
+  tracks.addKeyframe({0, 1}, {}, {0.2, 0.0});    // the person detector missed track 1's person this time
+  tracks.addKeyframe({0, 1});                    // no semantic evidence at all
+  EXPECT_DOUBLE_EQ(tracks.dynamicProbability(0), 0.2);
+  EXPECT_DOUBLE_EQ(tracks.dynamicProbability(1), 0.5);
+  tracks.addKeyframe({0, 1}, {}, {0.0, 0.5});    // seen on the person again: 1 - 0.5 * 0.5
+  EXPECT_DOUBLE_EQ(tracks.dynamicProbability(1), 0.75);
+  EXPECT_DOUBLE_EQ(tracks.dynamicProbability(0), 0.2);
+  tracks.addKeyframe({-1}, {}, {1.5});           // out of range: clamped
+  EXPECT_DOUBLE_EQ(tracks.dynamicProbability(2), 1.0);
+}
+
+}  // namespace strata

@@ -1,8 +1,10 @@
 // The loop closer's bundle adjustment on a synthetic case with a known answer: three keyframes along a wall of
 // points, a query displaced from them; the refined relative pose and its covariance against Ceres' own. Then a
-// narrow view of few points, which planes both keyframes measured pin down.
+// narrow view of few points, which planes both keyframes measured pin down; and a person who moved a little
+// between the visits, whose points the semantic weights leave out.
 #include "loop_refinement.h"
 
+#include <cmath>
 #include <functional>
 
 #include <gtest/gtest.h>
@@ -88,6 +90,40 @@ TEST(LoopRefinement, RecoversTheQueryAndItsCovariance) {
   EXPECT_LT((*ceres - MatrixX(refined->covariance)).norm(), 1e-2 * ceres->norm());  // 0.1% here
 }
 
+TEST(LoopRefinement, AWeightedDownPersonDoesNotDragTheQuery) {
+  Rng rng(7);
+  const SE3 query_truth(SO3::exp(Vector3(0.01, -0.1, 0.02)), Vector3(0.3, 0.1, 0.5));
+  LoopProblem p = threeKeyframes(rng, 0.6, query_truth, 80, [](Rng& r) {
+    return Vector3(r.uniform(-3, 4), r.uniform(-2, 2), r.uniform(4, 8));
+  });
+  // A person of 40 points, who stood still for the neighbourhood and stepped 1.5 cm aside before the query:
+  // under 2 px, within every gate.
+  const Vector3 step(0.015, 0, 0);
+  for (int i = 0; i < 40; ++i) {
+    const Vector3 X(rng.uniform(-0.3, 0.3), rng.uniform(-0.9, 0.9), rng.uniform(3.9, 4.1));
+    LocalLandmark person;
+    person.position = X;
+    for (int v = 0; v < 3; ++v) person.views.emplace_back(v, p.camera.project(p.neighbourhood[v].inverse() * X));
+    p.query_views.emplace_back(static_cast<int>(p.landmarks.size()), p.camera.project(query_truth.inverse() * (X + step)));
+    p.landmarks.push_back(person);
+  }
+  const SE3 truth = p.neighbourhood[p.anchor].between(query_truth);
+  const auto error = [&](const LoopProblem& problem) {
+    const auto refined = refineLoop(problem);
+    EXPECT_TRUE(refined);
+    return refined ? (truth.inverse() * refined->T_anchor_query).translation().norm() : 1e9;
+  };
+  const double unweighted = error(p);
+  for (std::size_t l = 80; l < p.landmarks.size(); ++l) p.landmarks[l].weight = 0.01;
+  const double weighted = error(p);
+  LoopProblem no_person = p;
+  no_person.landmarks.resize(80);
+  no_person.query_views.resize(80);
+  const double alone = error(no_person);
+  EXPECT_GT(unweighted, 0.015);  // 24 mm here
+  EXPECT_LT(weighted, 0.5 * unweighted);
+  EXPECT_LT(std::abs(weighted - alone), 0.002);  // as if the person were not there: 5.8 and 6.6 mm
+}
 
 TEST(LoopRefinement, SharedPlanesPinDownANarrowView) {
   Rng rng(5);

@@ -23,6 +23,10 @@ class ReprojectionFactor final : public Factor {
   bool evaluate(const double* const* values, double* residuals, double** jacobians) const override;
   const Vector2& measured() const { return measured_; }
   double weight() const { return weight_; }
+  // A revised weight (the evidence that the feature is on a moving thing grew). Factors are evaluated afresh at
+  // every iteration, so it holds from the next optimization on, in a live Optimizer too. Throws InvalidArgument
+  // unless weight > 0.
+  void setWeight(double weight);
   double sigma() const { return sigma_; }
   // The distance in pixels between prediction and measurement for a squared (whitened) error |r|^2 of this factor.
   double pixels(double squared_error) const { return std::sqrt(squared_error) / scale_; }

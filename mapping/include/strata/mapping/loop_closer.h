@@ -62,6 +62,9 @@ struct LoopClosureOptions {
   // sigmas). Another candidate, or the next keyframe, may close the loop better.
   double max_translation_sigma = 0.025;  // [m]
   double max_rotation_sigma_deg = 0.5;
+  // Tracks more likely on a moving thing than this (FeatureTracks::dynamicProbability) give no landmark: PnP's
+  // RANSAC samples cannot be weighed, and a person standing in the same place on both visits would agree.
+  double max_dynamic_probability = 0.5;
   TriangulationOptions triangulation;
   MetricVerificationOptions verification = [] {
     MetricVerificationOptions v;
@@ -93,9 +96,13 @@ class LoopCloser {
 
   // The next keyframe's features and the planes of its scan (none without a lidar); body_pose(i) is keyframe i's current estimate (for every keyframe so far,
   // this one included), and keyframes before first_moving keep their poses until posesChanged() (their
-  // landmarks are triangulated once). Returns the loop it closes, if one is verified.
+  // landmarks are triangulated once). dynamic_probability (per feature, optional) is how likely each feature
+  // lies on something that moves: a landmark is weighed in the bundle adjustment by semanticWeight of its track's
+  // dynamic probability, and one more likely moving than not (above max_dynamic_probability) is not used at all.
+  // Returns the loop it closes, if one is verified.
   std::optional<MapLoop> addKeyframe(const ImageFeatures& features, std::vector<PlaneMeasurement> planes,
-                                     const std::function<SE3(int)>& body_pose, int first_moving = 0);
+                                     const std::function<SE3(int)>& body_pose, int first_moving = 0,
+                                     const std::vector<double>& dynamic_probability = {});
   // Every pose may have moved (a global optimization): landmarks are triangulated anew.
   void posesChanged() { landmark_cache_.clear(); }
 

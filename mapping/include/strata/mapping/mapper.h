@@ -20,6 +20,8 @@
 
 namespace strata {
 
+class ReprojectionFactor;
+
 // Odometry: the odometry chain only. Planes: plus wall, floor and ceiling planes from the scans. Full: plus the
 // floors the robot drives on and the rooms and corridors their walls bound.
 enum class MapperLayers { Odometry, Planes, Full };
@@ -105,8 +107,11 @@ struct MapperOptions {
   double object_loss_scale = 3.0;
   // Landmarks (with loop closure, whose feature tracks they use): a track seen from landmark_min_views keyframes
   // is triangulated with the current poses into a Point3 with a ReprojectionFactor per view (pixel sigma
-  // landmark_pixel_sigma, Huber beyond landmark_loss_scale sigmas), each weighted by semanticWeight of its
-  // feature's dynamic probability when semantic_weights is on (1 otherwise); later views add factors.
+  // landmark_pixel_sigma, Huber beyond landmark_loss_scale sigmas); later views add factors. With
+  // semantic_weights on, the features' dynamic probabilities (CameraInput) go with the tracks: every view of a
+  // landmark is weighted by semanticWeight of its track's (FeatureTracks::dynamicProbability, revised as views
+  // come), and the loop closer weighs its bundle adjustment the same way and leaves out tracks likely on a
+  // moving thing. Off, every view weighs 1.
   bool landmarks = true;
   bool semantic_weights = true;
   int landmark_min_views = 3;
@@ -244,7 +249,7 @@ class Mapper {
   ObjectDetection worldDetection(std::size_t detection) const;
   void placeObjects();
   // Landmarks (mapper_landmarks.cpp): this keyframe's tracked features into landmarks and reprojection factors.
-  void addLandmarks(const CameraInput& camera);
+  void addLandmarks();
 
   struct MapRoom {
     Key key = R(0);
@@ -281,10 +286,13 @@ class Mapper {
   std::vector<std::size_t> associated_;  // detections_ indices in the associator's order
   std::vector<std::vector<std::size_t>> detections_in_;  // per keyframe
   std::set<int> object_variables_;  // associator ids with a variable in the graph
-  std::set<int> landmark_tracks_;   // tracks with a landmark L(track)
-  std::map<int, std::size_t> landmark_last_seen_;  // per landmark track, the last keyframe observing it
+  struct MapLandmark {
+    std::size_t last_seen = 0;  // the last keyframe observing it
+    double weight = 1;          // of each view: semanticWeight of its track's dynamic probability
+    std::vector<std::shared_ptr<ReprojectionFactor>> views;
+  };
+  std::map<int, MapLandmark> landmarks_;          // per track with a landmark L(track)
   std::vector<std::vector<int>> landmarks_seen_;  // per keyframe, the landmarks (tracks) it observes
-  std::vector<std::vector<double>> dynamic_probability_;  // per keyframe, per feature
 };
 
 }  // namespace strata
