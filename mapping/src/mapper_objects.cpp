@@ -96,18 +96,21 @@ void Mapper::refineObjects(bool every_keyframe) {
   std::vector<ObjectDetection> all;
   for (std::size_t i : associated_) all.push_back(worldDetection(i));
   const std::vector<int> changed = associator_->refine(all, every_keyframe);
+  std::set<int> touched;  // objects that lost or gained a detection
   for (int c : changed) {
     const std::size_t i = associated_[static_cast<std::size_t>(c)];
     graph_.remove(detections_[i].factor);
+    touched.insert(detections_[i].object);
     detections_[i].object = associator_->objectOf(c);
+    touched.insert(detections_[i].object);
     attachDetection(i);
   }
-  // Objects left without detections go; the others start from their detections' fused position (a merge can move
-  // an object far from where its variable was).
+  // Objects left without detections go; those whose detections changed start from their detections' fused
+  // position (a merge can move an object far from where its variable was); the others keep their estimates.
   std::set<int> live;
   for (const ObjectBelief& o : associator_->objects()) {
     live.insert(o.id);
-    if (!changed.empty()) graph_.setPoint3(O(static_cast<std::uint64_t>(o.id)), o.position);
+    if (touched.count(o.id)) graph_.setPoint3(O(static_cast<std::uint64_t>(o.id)), o.position);
   }
   for (auto it = object_variables_.begin(); it != object_variables_.end();) {
     if (live.count(*it)) {
