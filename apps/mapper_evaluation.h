@@ -34,7 +34,7 @@ struct MapperRun {
 std::vector<ImageFeatures> cameraFrames(const sim::Dataset& dataset);
 // Where the features' dynamic probabilities come from. Detector: the feature's detection box's confidence when the
 // box's class is dynamic (isDynamicClass; options.class_names must be the dataset's), else 0. GroundTruth: 1 for a
-// feature on a person, 0 for any other: what a perfect segmentation would give, the most any weighting can do.
+// feature on a person, 0 for any other: what a perfect segmentation would give.
 enum class DynamicEvidence { Detector, GroundTruth };
 
 // Per keyframe and feature (in cameraFrames' order), the probability that it lies on something dynamic. Throws

@@ -51,7 +51,7 @@ void addRunCommand(CLI::App& app, RunArguments& args) {
       ->check(CLI::IsMember({"dp", "nearest", "none"}));
   cmd->add_option("--semantic-weights", args.semantic_weights,
                   "Weigh camera observations by how likely they lie on a person: on, off, or truth (the simulator's "
-                  "ground truth as the probabilities: the most weighting can do)")
+                  "ground truth as the probabilities, as a perfect segmentation would give them)")
       ->check(CLI::IsMember({"on", "off", "truth"}));
   cmd->add_option("--landmarks", args.landmarks, "Landmarks from the loop closer's feature tracks in the map: on or off")
       ->check(CLI::IsMember({"on", "off"}));
