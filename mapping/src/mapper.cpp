@@ -209,10 +209,11 @@ void Mapper::closeLoops(const KeyframeInput& input, const std::vector<PlaneObser
     if (secondLargestSide(obs.extent_min, obs.extent_max) < options_.loops.plane_min_extent) continue;
     planes.push_back({obs.plane.transformedBy(input.T_body_lidar), obs.information});
   }
+  static const std::vector<double> kNoEvidence;
+  const std::vector<double>& dynamic = options_.semantic_weights ? input.camera->dynamic_probability : kNoEvidence;
   const auto loop = loop_closer_->addKeyframe(input.camera->features, std::move(planes),
                                               [this](int i) { return pose(static_cast<std::size_t>(i)); }, first_moving,
-                                              options_.semantic_weights ? input.camera->dynamic_probability
-                                                                        : std::vector<double>{});
+                                              dynamic);
   addLandmarks();
   if (!loop) return;
   auto factor = std::make_shared<BetweenFactorSE3>(X(loop->match), X(loop->query), loop->T_match_query,

@@ -19,12 +19,12 @@ void Mapper::addLandmarks() {
   const SE3& T_bc = loop_closer_->bodyToCamera();
   // A view is added when the landmark projects into it near the feature (a track can jump to another point; a
   // view behind the camera cannot be evaluated at all, which would stop the solver).
-  const auto observe = [&](int track, std::size_t keyframe, int feature) {
+  const auto observe = [&](int track, std::size_t keyframe, int feature, double weight) {
     const Key key = L(static_cast<std::uint64_t>(track));
     MapLandmark& landmark = landmarks_[track];
     const Vector2& pixel = loop_closer_->frame(static_cast<int>(keyframe)).keypoints.at(static_cast<std::size_t>(feature));
     auto f = std::make_shared<ReprojectionFactor>(X(keyframe), key, pixel, intrinsics, T_bc, options_.landmark_pixel_sigma,
-                                                  landmark.weight);
+                                                  weight);
     if (!(f->pixels(factorSquaredError(graph_, *f)) <= options_.landmark_max_reprojection)) return;  // also behind
     if (options_.landmark_loss_scale > 0) f->setLoss(RobustLoss::huber(options_.landmark_loss_scale));
     graph_.add(f);
@@ -39,12 +39,13 @@ void Mapper::addLandmarks() {
     const double weight = semanticWeight(tracks.dynamicProbability(track));
     const auto known = landmarks_.find(track);
     if (known != landmarks_.end()) {
-      // This view may have shown the point on a person: the earlier views weigh as little from now on.
-      if (weight != known->second.weight) {
-        known->second.weight = weight;
-        for (const auto& view : known->second.views) view->setWeight(weight);
+      // This view may have shown the point on a person: the earlier views weigh as little from now on (all of a
+      // landmark's views share one weight).
+      const auto& earlier = known->second.views;
+      if (!earlier.empty() && earlier.front()->weight() != weight) {
+        for (const auto& view : earlier) view->setWeight(weight);
       }
-      observe(track, k, static_cast<int>(feature));
+      observe(track, k, static_cast<int>(feature), weight);
       continue;
     }
     const std::vector<FeatureTracks::Observation>& views = tracks.observations(track);
@@ -58,8 +59,7 @@ void Mapper::addLandmarks() {
     const std::optional<TriangulatedPoint> point = triangulatePoint(poses, pixels, intrinsics, options_.loops.triangulation);
     if (!point || static_cast<int>(point->inliers.size()) < options_.landmark_min_views) continue;
     graph_.addPoint3(L(static_cast<std::uint64_t>(track)), point->position);
-    landmarks_[track].weight = weight;
-    for (int i : point->inliers) observe(track, static_cast<std::size_t>(views[i].keyframe), views[i].feature);
+    for (int i : point->inliers) observe(track, static_cast<std::size_t>(views[i].keyframe), views[i].feature, weight);
   }
 }
 

@@ -288,7 +288,7 @@ class Mapper {
   std::set<int> object_variables_;  // associator ids with a variable in the graph
   struct MapLandmark {
     std::size_t last_seen = 0;  // the last keyframe observing it
-    double weight = 1;          // of each view: semanticWeight of its track's dynamic probability
+    // One weight for all: semanticWeight of the track's dynamic probability.
     std::vector<std::shared_ptr<ReprojectionFactor>> views;
   };
   std::map<int, MapLandmark> landmarks_;          // per track with a landmark L(track)
