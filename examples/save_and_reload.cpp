@@ -22,7 +22,7 @@ int main() {
   const Vector3 probe = mapper->pose(0).translation();
   const bool same_answer = loaded.roomAt(probe) == map.roomAt(probe);
   std::printf("saved %zu nodes, %zu variables, %zu factors to %s/small.json\n", map.nodeCount(),
-              map.graph().variableCount(), map.graph().factors().size(), dir.c_str());
+              map.graph().variableCount(), map.graph().factorCount(), dir.c_str());
   std::printf("reloaded: same file %s, same objective %s, same room at the start %s\n", same_text ? "yes" : "NO",
               same_cost ? "yes" : "NO", same_answer ? "yes" : "NO");
   return same_text && same_cost && same_answer ? 0 : 1;

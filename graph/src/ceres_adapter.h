@@ -1,6 +1,8 @@
 // Internal: a Strata Factor seen by Ceres as a cost function, and the Pose3 manifold it needs.
 #pragma once
 
+#include <memory>
+
 #include <ceres/ceres.h>
 
 #include "strata/graph/factor.h"
@@ -15,6 +17,8 @@ class FactorCostFunction final : public ceres::CostFunction {
   static constexpr int kMaxVariables = 8;
   explicit FactorCostFunction(std::shared_ptr<const Factor> factor);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  // A factor on the same variables with the same residual size (FactorGraph::replace), between solves.
+  void setFactor(std::shared_ptr<const Factor> factor) { factor_ = std::move(factor); }
 
  private:
   std::shared_ptr<const Factor> factor_;

@@ -1,5 +1,6 @@
 #include "strata/graph/factor_graph.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -111,38 +112,77 @@ const double* FactorGraph::parameters(Key key) const { return variable(key).x.da
 
 double* FactorGraph::mutableParameters(Key key) { return variable(key).x.data(); }
 
-void FactorGraph::add(std::shared_ptr<const Factor> factor) {
+FactorId FactorGraph::add(std::shared_ptr<const Factor> factor) {
   if (!factor) throw InvalidArgument("null factor");
   const auto& keys = factor->keys();
   const auto& types = factor->variableTypes();
   for (std::size_t i = 0; i < keys.size(); ++i) variableOfType(keys[i], types[i]);
-  factors_.push_back(std::move(factor));
+  const auto id = static_cast<FactorId>(next_factor_++);
+  for (Key k : keys) {
+    std::vector<FactorId>& on = factors_of_[k];
+    if (on.empty() || on.back() != id) on.push_back(id);  // a key twice in one factor is listed once
+  }
+  factors_.emplace(id, std::move(factor));
+  return id;
 }
 
-void FactorGraph::remove(const Factor* factor) {
-  for (std::size_t i = 0; i < factors_.size(); ++i) {
-    if (factors_[i].get() != factor) continue;
-    Removal r;
-    r.factor = factor;
-    r.index = i;
-    removals_.push_back(r);
-    factors_.erase(factors_.begin() + static_cast<std::ptrdiff_t>(i));
-    return;
+const Factor& FactorGraph::factor(FactorId id) const {
+  const auto it = factors_.find(id);
+  if (it == factors_.end()) {
+    throw InvalidArgument("factor " + std::to_string(static_cast<std::uint64_t>(id)) + " is not in the graph");
   }
-  throw InvalidArgument("remove: the factor is not in the graph");
+  return *it->second;
+}
+
+const std::vector<FactorId>& FactorGraph::factorsOf(Key key) const {
+  static const std::vector<FactorId> kNone;
+  const auto it = factors_of_.find(key);
+  return it == factors_of_.end() ? kNone : it->second;
+}
+
+void FactorGraph::remove(FactorId id) {
+  const auto it = factors_.find(id);
+  if (it == factors_.end()) throw InvalidArgument("remove: the factor is not in the graph");
+  for (Key k : it->second->keys()) {
+    const auto on = factors_of_.find(k);
+    if (on == factors_of_.end()) continue;  // a key listed twice, already dropped
+    std::vector<FactorId>& ids = on->second;
+    const auto at = std::lower_bound(ids.begin(), ids.end(), id);
+    if (at != ids.end() && *at == id) ids.erase(at);
+    if (ids.empty()) factors_of_.erase(on);
+  }
+  factors_.erase(it);
+  Change c;
+  c.kind = Change::Kind::RemoveFactor;
+  c.factor = id;
+  changes_.push_back(c);
+}
+
+void FactorGraph::replace(FactorId id, std::shared_ptr<const Factor> factor) {
+  const auto it = factors_.find(id);
+  if (it == factors_.end()) throw InvalidArgument("replace: the factor is not in the graph");
+  if (!factor) throw InvalidArgument("replace: null factor");
+  const Factor& old = *it->second;
+  const bool same_loss = factor->loss().kind == old.loss().kind && factor->loss().scale == old.loss().scale;
+  if (factor->keys() != old.keys() || factor->variableTypes() != old.variableTypes() ||
+      factor->residualDimension() != old.residualDimension() || !same_loss) {
+    throw InvalidArgument("replace: the new factor needs the same keys, variable types, residual size and loss");
+  }
+  it->second = std::move(factor);
+  Change c;
+  c.kind = Change::Kind::ReplaceFactor;
+  c.factor = id;
+  changes_.push_back(c);
 }
 
 void FactorGraph::removeVariable(Key key) {
   Variable& v = variable(key);
-  for (const auto& f : factors_) {
-    for (Key k : f->keys()) {
-      if (k == key) throw InvalidArgument("cannot remove " + key.toString() + ": a factor still uses it");
-    }
-  }
-  Removal r;
-  r.key = key;
-  r.parameters = v.x.data();
-  removals_.push_back(r);
+  if (!factorsOf(key).empty()) throw InvalidArgument("cannot remove " + key.toString() + ": a factor still uses it");
+  Change c;
+  c.kind = Change::Kind::RemoveVariable;
+  c.key = key;
+  c.parameters = v.x.data();
+  changes_.push_back(c);
   variables_.erase(key);
 }
 
@@ -179,7 +219,7 @@ double factorObjective(const FactorGraph& graph, const Factor& factor) {
 
 double FactorGraph::objective() const {
   double total = 0;
-  for (const auto& f : factors_) total += factorObjective(*this, *f);
+  for (const auto& [id, f] : factors_) total += factorObjective(*this, *f);
   return total;
 }
 

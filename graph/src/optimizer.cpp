@@ -38,29 +38,39 @@ struct Optimizer::Impl {
     return p;
   }
 
-  // Replays the graph's removals since the last call, in order, so factors_added stays the length of the prefix of
-  // graph.factors() that is in the problem.
-  void applyRemovals() {
-    const auto& removals = graph.removals();
-    for (; removals_applied < removals.size(); ++removals_applied) {
-      const FactorGraph::Removal& r = removals[removals_applied];
-      if (r.factor == nullptr) {
-        if (in_problem.erase(r.key) > 0) problem.RemoveParameterBlock(r.parameters);
-        continue;
+  // Replays the graph's changes since the last call, in order. Factors with ids from next_factor on have not been
+  // added yet: their removals and replacements need nothing here.
+  void applyChanges() {
+    const auto& changes = graph.changes();
+    for (; changes_applied < changes.size(); ++changes_applied) {
+      const FactorGraph::Change& c = changes[changes_applied];
+      switch (c.kind) {
+        case FactorGraph::Change::Kind::RemoveVariable:
+          if (in_problem.erase(c.key) > 0) problem.RemoveParameterBlock(c.parameters);
+          break;
+        case FactorGraph::Change::Kind::RemoveFactor: {
+          const auto it = residual_of.find(c.factor);
+          if (it == residual_of.end()) break;  // never added
+          problem.RemoveResidualBlock(it->second.residual);
+          residual_of.erase(it);
+          break;
+        }
+        case FactorGraph::Change::Kind::ReplaceFactor: {
+          const auto it = residual_of.find(c.factor);
+          // Not added yet, or removed by a later change: nothing to follow.
+          if (it == residual_of.end() || !graph.contains(c.factor)) break;
+          it->second.cost->setFactor(graph.factors().at(c.factor));
+          break;
+        }
       }
-      if (r.index >= factors_added) continue;  // never added
-      const auto it = residual_of.find(r.factor);
-      problem.RemoveResidualBlock(it->second);
-      residual_of.erase(it);
-      --factors_added;
     }
   }
 
   void addNewFactors() {
     const auto& factors = graph.factors();
     std::vector<double*> blocks;
-    for (; factors_added < factors.size(); ++factors_added) {
-      const auto& factor = factors[factors_added];
+    for (auto it = factors.lower_bound(next_factor); it != factors.end(); ++it) {
+      const auto& [id, factor] = *it;
       blocks.clear();
       for (std::size_t i = 0; i < factor->keys().size(); ++i) {
         const Key key = factor->keys()[i];
@@ -71,8 +81,9 @@ struct Optimizer::Impl {
         }
         blocks.push_back(x);
       }
-      residual_of[factor.get()] =
-          problem.AddResidualBlock(new detail::FactorCostFunction(factor), detail::makeLoss(factor->loss()), blocks);
+      auto* cost = new detail::FactorCostFunction(factor);
+      residual_of[id] = {problem.AddResidualBlock(cost, detail::makeLoss(factor->loss()), blocks), cost};
+      next_factor = static_cast<FactorId>(static_cast<std::uint64_t>(id) + 1);
     }
   }
 
@@ -108,10 +119,14 @@ struct Optimizer::Impl {
   FactorGraph& graph;
   OptimizerOptions options;
   ceres::Problem problem;
-  std::size_t factors_added = 0;
-  std::size_t removals_applied = 0;
+  FactorId next_factor{};  // the factors before it have been added
+  std::size_t changes_applied = 0;
   std::unordered_set<Key> in_problem;
-  std::unordered_map<const Factor*, ceres::ResidualBlockId> residual_of;
+  struct Residual {
+    ceres::ResidualBlockId residual;
+    detail::FactorCostFunction* cost;  // owned by the problem
+  };
+  std::unordered_map<FactorId, Residual> residual_of;
 };
 
 Optimizer::Optimizer(FactorGraph& graph, OptimizerOptions options)
@@ -124,7 +139,7 @@ const OptimizerOptions& Optimizer::options() const { return impl_->options; }
 void Optimizer::setOptions(const OptimizerOptions& options) { impl_->options = options; }
 
 OptimizationSummary Optimizer::optimize() {
-  impl_->applyRemovals();
+  impl_->applyChanges();
   impl_->addNewFactors();
   impl_->syncConstantFlags();
   OptimizationSummary out;

@@ -27,6 +27,12 @@ void ReprojectionFactor::setWeight(double weight) {
   scale_ = std::sqrt(weight) / sigma_;
 }
 
+std::shared_ptr<ReprojectionFactor> ReprojectionFactor::withWeight(double weight) const {
+  auto out = std::make_shared<ReprojectionFactor>(*this);
+  out->setWeight(weight);
+  return out;
+}
+
 bool ReprojectionFactor::evaluate(const double* const* values, double* residuals, double** jacobians) const {
   const Eigen::Map<const Quaternion> q(values[0]);
   const Eigen::Map<const Vector3> t(values[0] + 4);

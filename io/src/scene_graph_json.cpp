@@ -509,7 +509,7 @@ std::string sceneGraphToJson(const SceneGraph& scene) {
     if (g.isConstant(k)) j["constant"] = true;
     variables.push_back(j);
   }
-  for (const auto& f : g.factors()) factors.push_back(factorJson(*f));
+  for (const auto& [id, f] : g.factors()) factors.push_back(factorJson(*f));
   for (Layer layer : {Layer::Building, Layer::Floor, Layer::Room, Layer::Plane, Layer::Object, Layer::Landmark, Layer::Pose}) {
     for (Key k : scene.nodes(layer)) nodes.push_back(nodeJson(scene.node(k)));
   }

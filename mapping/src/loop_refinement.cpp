@@ -1,8 +1,8 @@
 #include "loop_refinement.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <map>
 
@@ -24,7 +24,7 @@ double pixelError(const FactorGraph& graph, const ReprojectionFactor& f) { retur
 // so that it is bit-for-bit deterministic (SuiteSparse's QR is multithreaded) and cheap for a few poses.
 std::optional<Matrix6> queryCovariance(const FactorGraph& graph, Key query) {
   std::map<Key, int> pose_index, point_index;  // point: any 3-dof variable (landmark, plane)
-  for (const auto& factor : graph.factors()) {
+  for (const auto& [id, factor] : graph.factors()) {
     for (Key k : factor->keys()) {
       if (graph.isConstant(k)) continue;
       auto& index = graph.type(k) == VariableType::Pose3 ? pose_index : point_index;
@@ -40,7 +40,7 @@ std::optional<Matrix6> queryCovariance(const FactorGraph& graph, Key query) {
   MatrixX H_pp = MatrixX::Zero(P, P);
   std::vector<Matrix3> H_ll(landmarks, Matrix3::Zero());
   std::vector<MatrixX> H_pl(landmarks, MatrixX::Zero(P, 3));
-  for (const auto& factor : graph.factors()) {
+  for (const auto& [id, factor] : graph.factors()) {
     const int d = factor->residualDimension();
     const std::vector<Key>& keys = factor->keys();
     std::vector<const double*> values;
@@ -120,7 +120,11 @@ std::optional<int> addSharedPlanes(const LoopProblem& p, Key query_key, FactorGr
   const auto pairs = associatePlanes(p, graph->pose3(query_key).inverse() * T_world_anchor);
   if (pairs.empty()) return 0;
   const RobustLoss loss = RobustLoss::huber(2.0);
-  std::vector<std::array<const Factor*, 2>> factors;
+  struct SharedPlane {
+    FactorId from_anchor, from_query;
+    std::shared_ptr<const Factor> anchor_factor, query_factor;
+  };
+  std::vector<SharedPlane> factors;
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     const PlaneMeasurement& a = p.anchor_planes[static_cast<std::size_t>(pairs[i].first)];
     const PlaneMeasurement& q = p.query_planes[static_cast<std::size_t>(pairs[i].second)];
@@ -129,9 +133,8 @@ std::optional<int> addSharedPlanes(const LoopProblem& p, Key query_key, FactorGr
     auto from_query = std::make_shared<PosePlaneFactor>(query_key, P(i), q.plane, q.information);
     from_anchor->setLoss(loss);
     from_query->setLoss(loss);
-    graph->add(from_anchor);
-    graph->add(from_query);
-    factors.push_back({from_anchor.get(), from_query.get()});
+    const FactorId anchor_id = graph->add(from_anchor), query_id = graph->add(from_query);
+    factors.push_back({anchor_id, query_id, from_anchor, from_query});
   }
   // One wrong plane pulls the others off too: the worst is dropped, one at a time, until all fit.
   std::vector<bool> kept(pairs.size(), true);
@@ -140,15 +143,17 @@ std::optional<int> addSharedPlanes(const LoopProblem& p, Key query_key, FactorGr
     double worst = p.plane_outlier_chi2;
     int drop = -1;
     for (std::size_t i = 0; i < factors.size(); ++i) {
-      const double c = kept[i] ? factorSquaredError(*graph, *factors[i][0]) + factorSquaredError(*graph, *factors[i][1]) : 0;
+      const double c = kept[i] ? factorSquaredError(*graph, *factors[i].anchor_factor) +
+                                     factorSquaredError(*graph, *factors[i].query_factor)
+                               : 0;
       if (c > worst) {
         worst = c;
         drop = static_cast<int>(i);
       }
     }
     if (drop < 0) break;
-    graph->remove(factors[static_cast<std::size_t>(drop)][0]);
-    graph->remove(factors[static_cast<std::size_t>(drop)][1]);
+    graph->remove(factors[static_cast<std::size_t>(drop)].from_anchor);
+    graph->remove(factors[static_cast<std::size_t>(drop)].from_query);
     graph->removeVariable(P(static_cast<std::uint64_t>(drop)));
     kept[static_cast<std::size_t>(drop)] = false;
   }
@@ -171,42 +176,42 @@ std::optional<RefinedLoop> refineLoop(const LoopProblem& p) {
     graph.emplace<BetweenFactorSE3>(X(i), X(i + 1), p.neighbourhood[i].between(p.neighbourhood[i + 1]), prior);
   }
   const RobustLoss loss = RobustLoss::huber(2.0);
+  // Every view, in the graph's order, with its factor (the views are what gets dropped and counted below).
+  std::vector<std::pair<FactorId, std::shared_ptr<const ReprojectionFactor>>> views;
+  const auto addView = [&](Key pose, std::size_t l, const Vector2& pixel) {
+    auto f = std::make_shared<ReprojectionFactor>(pose, L(l), pixel, p.camera, p.T_body_camera, p.pixel_sigma,
+                                                  p.landmarks[l].weight);
+    f->setLoss(loss);
+    views.emplace_back(graph.add(f), f);
+  };
   for (std::size_t l = 0; l < p.landmarks.size(); ++l) {
     graph.addPoint3(L(l), p.landmarks[l].position);
-    for (const auto& [v, pixel] : p.landmarks[l].views) {
-      auto f = std::make_shared<ReprojectionFactor>(X(v), L(l), pixel, p.camera, p.T_body_camera, p.pixel_sigma,
-                                                    p.landmarks[l].weight);
-      f->setLoss(loss);
-      graph.add(f);
-    }
+    for (const auto& [v, pixel] : p.landmarks[l].views) addView(X(v), l, pixel);
   }
-  for (const auto& [l, pixel] : p.query_views) {
-    auto f = std::make_shared<ReprojectionFactor>(query_key, L(l), pixel, p.camera, p.T_body_camera, p.pixel_sigma,
-                                                  p.landmarks[static_cast<std::size_t>(l)].weight);
-    f->setLoss(loss);
-    graph.add(f);
-  }
+  for (const auto& [l, pixel] : p.query_views) addView(query_key, static_cast<std::size_t>(l), pixel);
+  // Drops the views `drop` says are wrong; returns whether any was.
+  const auto dropViews = [&](const std::function<bool(const ReprojectionFactor&)>& drop) {
+    const std::size_t before = views.size();
+    views.erase(std::remove_if(views.begin(), views.end(),
+                               [&](const auto& view) {
+                                 if (!drop(*view.second)) return false;
+                                 graph.remove(view.first);
+                                 return true;
+                               }),
+                views.end());
+    return views.size() < before;
+  };
   OptimizerOptions o;
   o.max_iterations = 15;
   o.num_threads = 1;
   // A view behind its camera at the start (a triangulation that another view contradicts) cannot be evaluated.
-  std::vector<const Factor*> behind;
-  for (const auto& factor : graph.factors()) {
-    const auto* f = dynamic_cast<const ReprojectionFactor*>(factor.get());
-    if (f && !std::isfinite(pixelError(graph, *f))) behind.push_back(f);
-  }
-  for (const Factor* f : behind) graph.remove(f);
+  dropViews([&](const ReprojectionFactor& f) { return !std::isfinite(pixelError(graph, f)); });
   Optimizer optimizer(graph, o);
   if (optimizer.optimize().termination == "FAILURE") return std::nullopt;
   // Views the solution does not explain (a track that joined two points, a wrong match) are dropped, and the
   // problem solved again without them.
-  std::vector<const Factor*> outliers;
-  for (const auto& factor : graph.factors()) {
-    const auto* f = dynamic_cast<const ReprojectionFactor*>(factor.get());
-    if (f && pixelError(graph, *f) > p.max_reprojection) outliers.push_back(f);
-  }
-  for (const Factor* f : outliers) graph.remove(f);
-  if (!outliers.empty() && optimizer.optimize().termination == "FAILURE") return std::nullopt;
+  const bool outliers = dropViews([&](const ReprojectionFactor& f) { return pixelError(graph, f) > p.max_reprojection; });
+  if (outliers && optimizer.optimize().termination == "FAILURE") return std::nullopt;
 
   const std::optional<int> shared_planes = addSharedPlanes(p, query_key, &graph, &optimizer);
   if (!shared_planes) return std::nullopt;
@@ -215,9 +220,8 @@ std::optional<RefinedLoop> refineLoop(const LoopProblem& p) {
   // The query's own views that remain: enough of them, and how well they fit.
   double sum = 0;
   int count = 0;
-  for (const auto& factor : graph.factors()) {
-    const auto* f = dynamic_cast<const ReprojectionFactor*>(factor.get());
-    if (!f || f->keys()[0] != query_key) continue;
+  for (const auto& [id, f] : views) {
+    if (f->keys()[0] != query_key) continue;
     sum += std::pow(pixelError(graph, *f), 2);
     ++count;
   }

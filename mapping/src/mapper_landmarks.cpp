@@ -27,8 +27,8 @@ void Mapper::addLandmarks() {
                                                   weight);
     if (!(f->pixels(factorSquaredError(graph_, *f)) <= options_.landmark_max_reprojection)) return;  // also behind
     if (options_.landmark_loss_scale > 0) f->setLoss(RobustLoss::huber(options_.landmark_loss_scale));
-    graph_.add(f);
-    landmark.views.push_back(std::move(f));
+    const FactorId id = graph_.add(f);
+    landmark.views.emplace_back(id, std::move(f));
     landmarks_seen_[keyframe].push_back(track);
     landmark.last_seen = std::max(landmark.last_seen, keyframe);
     graph_.setConstant(key, false);
@@ -41,9 +41,12 @@ void Mapper::addLandmarks() {
     if (known != landmarks_.end()) {
       // This view may have shown the point on a person: the earlier views weigh as little from now on (all of a
       // landmark's views share one weight).
-      const auto& earlier = known->second.views;
-      if (!earlier.empty() && earlier.front()->weight() != weight) {
-        for (const auto& view : earlier) view->setWeight(weight);
+      auto& earlier = known->second.views;
+      if (!earlier.empty() && earlier.front().second->weight() != weight) {
+        for (auto& [id, view] : earlier) {
+          view = view->withWeight(weight);
+          graph_.replace(id, view);
+        }
       }
       observe(track, k, static_cast<int>(feature), weight);
       continue;

@@ -37,12 +37,9 @@ void Mapper::mergePlane(int from, int into) {
   for (std::size_t r = rooms_.size(); r-- > 0;) {
     if (std::binary_search(rooms_[r].walls.begin(), rooms_[r].walls.end(), gone)) dropRoom(r);
   }
-  std::vector<std::shared_ptr<const Factor>> uses;
-  for (const auto& f : graph_.factors()) {
-    if (std::find(f->keys().begin(), f->keys().end(), gone) != f->keys().end()) uses.push_back(f);
-  }
-  for (const auto& f : uses) {
-    graph_.remove(f.get());
+  for (FactorId id : std::vector<FactorId>(graph_.factorsOf(gone))) {
+    const std::shared_ptr<const Factor> f = graph_.factors().at(id);
+    graph_.remove(id);
     if (dynamic_cast<const CoplanarFactor*>(f.get())) {
       // A tie across floors (lower plane first): the upper plane, if it stays, may be tied anew.
       const Key upper = f->keys()[1];

@@ -87,8 +87,7 @@ void Mapper::attachDetection(std::size_t i) {
   }
   auto factor = std::make_shared<PoseObjectFactor>(X(d.keyframe), key, d.measurement.position, d.measurement.covariance.inverse());
   if (options_.object_loss_scale > 0) factor->setLoss(RobustLoss::huber(options_.object_loss_scale));
-  graph_.add(factor);
-  d.factor = factor.get();
+  d.factor = graph_.add(factor);
 }
 
 void Mapper::refineObjects(bool every_keyframe) {

@@ -146,9 +146,8 @@ Key Mapper::roomFor(const std::vector<std::pair<Key, Key>>& pairs, int floor, bo
                                                     along, 1.0)
                : std::make_shared<RoomPlanesFactor>(r.key, pairs, options_.room_centre_sigma, options_.room_parallel_sigma);
   if (options_.room_loss_scale > 0) planes_factor->setLoss(RobustLoss::huber(options_.room_loss_scale));
-  graph_.add(planes_factor);
-  r.planes_factor = planes_factor.get();
-  if (floor >= 0) r.floor_factor = &graph_.emplace<FloorRoomFactor>(floors_[floor].key, r.key, options_.floor_sigma);
+  r.planes_factor = graph_.add(planes_factor);
+  if (floor >= 0) r.floor_factor = graph_.emplace<FloorRoomFactor>(floors_[floor].key, r.key, options_.floor_sigma);
   rooms_.push_back(r);
   return r.key;
 }
@@ -158,7 +157,7 @@ void Mapper::dropRoom(std::size_t index) {
   for (Key child : scene_.children(r.key)) scene_.setParent(child, homeOf(r.floor));
   scene_.removeNode(r.key);
   graph_.remove(r.planes_factor);
-  if (r.floor_factor) graph_.remove(r.floor_factor);
+  if (r.floor_factor) graph_.remove(*r.floor_factor);
   graph_.removeVariable(r.key);
   rooms_.erase(rooms_.begin() + static_cast<std::ptrdiff_t>(index));
 }

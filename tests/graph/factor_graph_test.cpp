@@ -162,23 +162,76 @@ TEST(Optimizer, MirrorsFactorAndVariableRemovals) {
   const Matrix3 info = Matrix3::Identity();
   Optimizer optimizer(g);
   g.emplace<BetweenFactorSE2>(X(0), X(1), Pose2(1, 0, 0), info);
-  const auto& wrong = g.emplace<BetweenFactorSE2>(X(1), X(2), Pose2(5, 0, 0), info);
+  const FactorId wrong = g.emplace<BetweenFactorSE2>(X(1), X(2), Pose2(5, 0, 0), info);
   optimizer.optimize();
   EXPECT_NEAR(g.pose2(X(2)).x(), 6, 1e-6);
   g.addPose2(X(3), Pose2(9, 9, 0));
-  const auto& spur = g.emplace<BetweenFactorSE2>(X(2), X(3), Pose2(1, 0, 0), info);
-  g.remove(&wrong);
+  const FactorId spur = g.emplace<BetweenFactorSE2>(X(2), X(3), Pose2(1, 0, 0), info);
+  g.remove(wrong);
   g.emplace<BetweenFactorSE2>(X(1), X(2), Pose2(1, 0, 0), info);
-  g.remove(&spur);  // never reached the problem
+  g.remove(spur);  // never reached the problem
   g.removeVariable(X(3));
-  EXPECT_EQ(g.factors().size(), 2u);
+  EXPECT_EQ(g.factorCount(), 2u);
   const OptimizationSummary s = optimizer.optimize();
   EXPECT_LT(s.final_cost, 1e-14) << s.toString();
   EXPECT_NEAR(g.pose2(X(2)).x(), 2, 1e-6);
   EXPECT_FALSE(g.contains(X(3)));
-  EXPECT_THROW(g.remove(&wrong), InvalidArgument);
+  EXPECT_THROW(g.remove(wrong), InvalidArgument);
   EXPECT_THROW(g.removeVariable(X(1)), InvalidArgument);  // still constrained
   EXPECT_THROW(g.removeVariable(X(7)), InvalidArgument);
+}
+
+// The variable index: each key's factors in the order they were added, kept as factors come and go.
+TEST(FactorGraph, IndexesTheFactorsOfEachVariable) {
+  FactorGraph g;
+  for (int i = 0; i < 3; ++i) g.addPose2(X(i), Pose2(i, 0, 0));
+  const Matrix3 info = Matrix3::Identity();
+  const FactorId a = g.emplace<BetweenFactorSE2>(X(0), X(1), Pose2(1, 0, 0), info);
+  const FactorId b = g.emplace<BetweenFactorSE2>(X(1), X(2), Pose2(1, 0, 0), info);
+  const FactorId c = g.emplace<PriorFactorSE2>(X(1), Pose2(1, 0, 0), info);
+  EXPECT_LT(a, b);
+  EXPECT_LT(b, c);
+  EXPECT_EQ(g.factorsOf(X(1)), (std::vector<FactorId>{a, b, c}));
+  EXPECT_EQ(g.factorsOf(X(2)), (std::vector<FactorId>{b}));
+  EXPECT_TRUE(g.factorsOf(X(9)).empty());
+  g.remove(b);
+  EXPECT_EQ(g.factorsOf(X(1)), (std::vector<FactorId>{a, c}));
+  EXPECT_TRUE(g.factorsOf(X(2)).empty());
+  EXPECT_FALSE(g.contains(b));
+  EXPECT_THROW(g.factor(b), InvalidArgument);
+  EXPECT_EQ(g.factor(c).keys(), (std::vector<Key>{X(1)}));
+  std::vector<FactorId> order;
+  for (const auto& [id, f] : g.factors()) order.push_back(id);
+  EXPECT_EQ(order, (std::vector<FactorId>{a, c}));
+  g.removeVariable(X(2));  // nothing uses it now
+  EXPECT_FALSE(g.contains(X(2)));
+}
+
+// A factor replaced in the graph (a revised weight) is what a live Optimizer evaluates from its next solve on;
+// a replacement on other variables is refused.
+TEST(Optimizer, FollowsAReplacedFactor) {
+  FactorGraph g;
+  g.addPose2(X(0), Pose2());
+  g.addPose2(X(1), Pose2(1, 0, 0));
+  g.setConstant(X(0));
+  Optimizer optimizer(g);
+  g.emplace<BetweenFactorSE2>(X(0), X(1), Pose2(1, 0, 0), Matrix3::Identity());
+  const FactorId pull = g.emplace<PriorFactorSE2>(X(1), Pose2(3, 0, 0), Matrix3::Identity());
+  optimizer.optimize();
+  EXPECT_NEAR(g.pose2(X(1)).x(), 2, 1e-3);  // halfway: equal weights
+  g.replace(pull, std::make_shared<PriorFactorSE2>(X(1), Pose2(3, 0, 0), Matrix3::Identity() * 1e-6));
+  optimizer.optimize();
+  EXPECT_NEAR(g.pose2(X(1)).x(), 1, 1e-3);  // the prior weighs (almost) nothing now
+  EXPECT_THROW(g.replace(pull, std::make_shared<PriorFactorSE2>(X(0), Pose2(), Matrix3::Identity())), InvalidArgument);
+  auto robust = std::make_shared<PriorFactorSE2>(X(1), Pose2(3, 0, 0), Matrix3::Identity());
+  robust->setLoss(RobustLoss::huber(1.0));
+  EXPECT_THROW(g.replace(pull, robust), InvalidArgument);  // another loss: not the same factor
+  // Replaced before the optimizer saw it, then removed: the problem never holds it.
+  const FactorId late = g.emplace<PriorFactorSE2>(X(1), Pose2(9, 0, 0), Matrix3::Identity());
+  g.replace(late, std::make_shared<PriorFactorSE2>(X(1), Pose2(8, 0, 0), Matrix3::Identity()));
+  g.remove(late);
+  optimizer.optimize();
+  EXPECT_NEAR(g.pose2(X(1)).x(), 1, 1e-3);
 }
 
 TEST(FactorGraph, StoresPointsAndScalars) {

@@ -236,16 +236,20 @@ TEST(ReprojectionFactor, ARevisedWeightScalesTheResidualNotThePixels) {
   const SE3 pose(SO3::exp(Vector3(0.1, -0.2, 0.3)), Vector3(1, 2, 0));
   const Vector3 point = pose * Vector3(0.4, 0, 4);  // at pixel (370, 240)
   const std::vector<std::vector<double>> at{testing::parametersOf(pose), {point.x(), point.y(), point.z()}};
-  ReprojectionFactor f(X(0), L(0), Vector2(366, 243), camera, SE3(), 0.5);  // 5 px off, residual 10
-  EXPECT_NEAR(testing::residualAt(f, at).norm(), 10, 1e-9);
-  f.setWeight(0.04);
-  EXPECT_DOUBLE_EQ(f.weight(), 0.04);
-  const Eigen::VectorXd r = testing::residualAt(f, at);
+  ReprojectionFactor original(X(0), L(0), Vector2(366, 243), camera, SE3(), 0.5);  // 5 px off, residual 10
+  original.setLoss(RobustLoss::huber(2.0));
+  EXPECT_NEAR(testing::residualAt(original, at).norm(), 10, 1e-9);
+  const auto f = original.withWeight(0.04);
+  EXPECT_DOUBLE_EQ(f->weight(), 0.04);
+  EXPECT_DOUBLE_EQ(original.weight(), 1.0);  // factors do not change
+  EXPECT_EQ(f->loss().kind, RobustLoss::Kind::Huber);
+  EXPECT_EQ(f->loss().scale, 2.0);
+  const Eigen::VectorXd r = testing::residualAt(*f, at);
   EXPECT_NEAR(r.norm(), 2, 1e-9);
-  EXPECT_NEAR(f.pixels(r.squaredNorm()), 5, 1e-9);
-  EXPECT_LT(testing::jacobianError(f, at), 1e-6);
-  EXPECT_THROW(f.setWeight(-1), InvalidArgument);
-  EXPECT_DOUBLE_EQ(f.weight(), 0.04);
+  EXPECT_NEAR(f->pixels(r.squaredNorm()), 5, 1e-9);
+  EXPECT_LT(testing::jacobianError(*f, at), 1e-6);
+  EXPECT_THROW(original.withWeight(-1), InvalidArgument);
+  EXPECT_THROW(original.withWeight(0), InvalidArgument);
 }
 
 }  // namespace strata

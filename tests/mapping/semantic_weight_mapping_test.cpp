@@ -23,7 +23,7 @@ ViewWeights viewWeights(const FactorGraph& graph, const sim::Dataset& d) {
   std::map<std::tuple<std::uint64_t, float, float>, std::int64_t> feature_landmark;
   for (const sim::FeatureObservation& f : d.features) feature_landmark[{f.keyframe, f.u, f.v}] = f.landmark;
   ViewWeights w;
-  for (const auto& factor : graph.factors()) {
+  for (const auto& [id, factor] : graph.factors()) {
     const auto* r = dynamic_cast<const ReprojectionFactor*>(factor.get());
     if (!r) continue;
     const auto it = feature_landmark.find({r->keys()[0].index(), static_cast<float>(r->measured().x()),

@@ -35,9 +35,10 @@ inline void expectSameSceneGraph(const SceneGraph& a, const SceneGraph& b) {
     EXPECT_TRUE(sameBits(ga.parameters(k), gb.parameters(k), ambientSize(ga.type(k)))) << k;
     EXPECT_EQ(ga.isConstant(k), gb.isConstant(k)) << k;
   }
-  ASSERT_EQ(ga.factors().size(), gb.factors().size());
-  for (std::size_t i = 0; i < ga.factors().size(); ++i) {
-    const Factor &fa = *ga.factors()[i], &fb = *gb.factors()[i];
+  ASSERT_EQ(ga.factorCount(), gb.factorCount());
+  auto ia = ga.factors().begin(), ib = gb.factors().begin();
+  for (std::size_t i = 0; i < ga.factorCount(); ++i, ++ia, ++ib) {
+    const Factor &fa = *ia->second, &fb = *ib->second;
     ASSERT_EQ(typeid(fa), typeid(fb)) << "factor " << i;
     EXPECT_EQ(fa.keys(), fb.keys()) << "factor " << i;
     EXPECT_EQ(fa.loss().kind, fb.loss().kind) << "factor " << i;

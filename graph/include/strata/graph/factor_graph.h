@@ -5,8 +5,10 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <map>
 #include <memory>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -14,6 +16,10 @@
 #include "strata/graph/factor.h"
 
 namespace strata {
+
+// A factor's handle in its graph, given by add(): ids grow in the order factors are added and are never reused, so
+// the graph's factor order is the order of their ids.
+enum class FactorId : std::uint64_t {};
 
 class FactorGraph {
  public:
@@ -45,31 +51,39 @@ class FactorGraph {
   bool isConstant(Key key) const;
 
   // Throws InvalidArgument when a key of the factor is missing or of the wrong type.
-  void add(std::shared_ptr<const Factor> factor);
+  FactorId add(std::shared_ptr<const Factor> factor);
   template <class FactorType, class... Args>
-  const FactorType& emplace(Args&&... args) {
-    auto factor = std::make_shared<const FactorType>(std::forward<Args>(args)...);
-    add(factor);
-    return *factor;
+  FactorId emplace(Args&&... args) {
+    return add(std::make_shared<const FactorType>(std::forward<Args>(args)...));
   }
-  const std::vector<std::shared_ptr<const Factor>>& factors() const { return factors_; }
+  using FactorMap = std::map<FactorId, std::shared_ptr<const Factor>>;
+  // Every factor by id, in the order they were added.
+  const FactorMap& factors() const { return factors_; }
+  std::size_t factorCount() const { return factors_.size(); }
+  bool contains(FactorId id) const { return factors_.count(id) > 0; }
+  // Throws InvalidArgument for an id that is not (or no longer) in the graph.
+  const Factor& factor(FactorId id) const;
+  // The factors on a variable, in id order (empty for an unknown key).
+  const std::vector<FactorId>& factorsOf(Key key) const;
 
-  // Removes one factor (found by address); throws InvalidArgument when it is not in the graph. The order of the
-  // other factors is kept. Linear in the number of factors: meant for revised hypotheses (a room re-detected), not
-  // for every keyframe.
-  void remove(const Factor* factor);
+  // Removes one factor; throws InvalidArgument when it is not in the graph. The order of the others is kept.
+  void remove(FactorId id);
+  // Puts `factor` in the place of factor `id` (a revised weight, say): the same keys, variable types, residual
+  // dimension and robust loss, or InvalidArgument. Factors are immutable; this is how one changes, and an Optimizer
+  // mirroring the graph evaluates the new one from its next optimize().
+  void replace(FactorId id, std::shared_ptr<const Factor> factor);
   // Removes a variable no factor uses; throws InvalidArgument when it is unknown or still constrained.
   void removeVariable(Key key);
 
-  // What was removed, in order, for an Optimizer that mirrors the graph. A factor's `index` is its position in
-  // factors() just before it was removed.
-  struct Removal {
-    const Factor* factor = nullptr;  // null for a variable
-    std::size_t index = 0;
-    Key key = Key(Layer::Pose, 0);
-    double* parameters = nullptr;  // of a removed variable; no longer valid storage
+  // What was removed or replaced, in order, for an Optimizer that mirrors the graph.
+  struct Change {
+    enum class Kind { RemoveFactor, ReplaceFactor, RemoveVariable };
+    Kind kind = Kind::RemoveFactor;
+    FactorId factor{};               // RemoveFactor, ReplaceFactor
+    Key key = Key(Layer::Pose, 0);   // RemoveVariable
+    double* parameters = nullptr;    // RemoveVariable: its storage, no longer valid
   };
-  const std::vector<Removal>& removals() const { return removals_; }
+  const std::vector<Change>& changes() const { return changes_; }
 
   // Sum over factors of rho(|r|^2) (|r|^2 without a robust loss): twice Ceres' cost.
   double objective() const;
@@ -90,8 +104,10 @@ class FactorGraph {
   void insert(Key key, VariableType type, const double* x);
 
   std::map<Key, Variable> variables_;
-  std::vector<std::shared_ptr<const Factor>> factors_;
-  std::vector<Removal> removals_;
+  FactorMap factors_;
+  std::uint64_t next_factor_ = 0;
+  std::unordered_map<Key, std::vector<FactorId>> factors_of_;  // the variable index, each list in id order
+  std::vector<Change> changes_;
 };
 
 // |r|^2 of one factor (whitened, before its robust loss) at the graph's current values; infinite where it cannot be

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cmath>
+#include <memory>
 
 #include "strata/core/pinhole_camera.h"
 #include "strata/core/se3.h"
@@ -23,10 +24,9 @@ class ReprojectionFactor final : public Factor {
   bool evaluate(const double* const* values, double* residuals, double** jacobians) const override;
   const Vector2& measured() const { return measured_; }
   double weight() const { return weight_; }
-  // A revised weight (the evidence that the feature is on a moving thing grew). Factors are evaluated afresh at
-  // every iteration, so it holds from the next optimization on, in a live Optimizer too. Throws InvalidArgument
-  // unless weight > 0.
-  void setWeight(double weight);
+  // The same observation with a revised weight (the evidence that the feature is on a moving thing grew), its
+  // robust loss kept: what FactorGraph::replace takes. Throws InvalidArgument unless weight > 0.
+  std::shared_ptr<ReprojectionFactor> withWeight(double weight) const;
   double sigma() const { return sigma_; }
   // The distance in pixels between prediction and measurement for a squared (whitened) error |r|^2 of this factor.
   double pixels(double squared_error) const { return std::sqrt(squared_error) / scale_; }
@@ -34,6 +34,8 @@ class ReprojectionFactor final : public Factor {
   const SE3& bodyToCamera() const { return T_body_camera_; }
 
  private:
+  void setWeight(double weight);
+
   Vector2 measured_;
   PinholeCamera camera_;
   Matrix3 R_cb_;

@@ -255,8 +255,8 @@ class Mapper {
     Key key = R(0);
     int floor = -1;
     std::vector<Key> walls;  // sorted, for matching re-detections
-    const Factor* planes_factor = nullptr;
-    const Factor* floor_factor = nullptr;
+    FactorId planes_factor{};
+    std::optional<FactorId> floor_factor;
   };
 
   MapperOptions options_;
@@ -279,7 +279,7 @@ class Mapper {
     std::size_t keyframe = 0;
     ObjectMeasurement measurement;
     int object = -1;                  // the associator's id; -1 for a dynamic detection
-    const Factor* factor = nullptr;   // its PoseObjectFactor
+    FactorId factor{};                // its PoseObjectFactor
   };
   std::unique_ptr<ObjectAssociator> associator_;  // made at the first detection
   std::vector<MapDetection> detections_;
@@ -289,7 +289,7 @@ class Mapper {
   struct MapLandmark {
     std::size_t last_seen = 0;  // the last keyframe observing it
     // One weight for all: semanticWeight of the track's dynamic probability.
-    std::vector<std::shared_ptr<ReprojectionFactor>> views;
+    std::vector<std::pair<FactorId, std::shared_ptr<const ReprojectionFactor>>> views;
   };
   std::map<int, MapLandmark> landmarks_;          // per track with a landmark L(track)
   std::vector<std::vector<int>> landmarks_seen_;  // per keyframe, the landmarks (tracks) it observes
