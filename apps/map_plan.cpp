@@ -45,23 +45,27 @@ class MapPlan {
   void rooms() {
     for (Key room : scene_.children(floor_)) {
       if (room.layer() != Layer::Room) continue;
-      const std::string& label = scene_.node(room).label;
-      const std::vector<Vector2> fp = scene_.footprint(room);
+      const RoomKind kind = scene_.get<RoomNode>(room).kind;
+      const std::optional<std::vector<Vector2>> footprint = scene_.findFootprint(room);
+      if (!footprint) continue;  // walls that cut out no polygon (a loaded map): nothing to draw
+      const std::vector<Vector2>& fp = *footprint;
       for (std::size_t i = 0; i < fp.size(); ++i) {
         if (i == 0) cairo_move_to(cr_, px(fp[i].x()), py(fp[i].y()));
         else cairo_line_to(cr_, px(fp[i].x()), py(fp[i].y()));
       }
       cairo_close_path(cr_);
-      if (label == "corridor") cairo_set_source_rgba(cr_, 0.85, 0.85, 0.85, 0.6);
-      else if (label == "stairwell") cairo_set_source_rgba(cr_, 0.98, 0.90, 0.60, 0.6);
-      else cairo_set_source_rgba(cr_, 0.75, 0.87, 0.97, 0.6);
+      switch (kind) {
+        case RoomKind::Corridor: cairo_set_source_rgba(cr_, 0.85, 0.85, 0.85, 0.6); break;
+        case RoomKind::Stairwell: cairo_set_source_rgba(cr_, 0.98, 0.90, 0.60, 0.6); break;
+        case RoomKind::Room: cairo_set_source_rgba(cr_, 0.75, 0.87, 0.97, 0.6); break;
+      }
       cairo_fill_preserve(cr_);
       cairo_set_source_rgb(cr_, 0.3, 0.4, 0.6);
       cairo_set_line_width(cr_, 1);
       cairo_stroke(cr_);
       const Vector3 c = scene_.position(room);
       char text[96];
-      std::snprintf(text, sizeof text, "%s %s %.0f m2", room.toString().c_str(), label.c_str(), scene_.area(room));
+      std::snprintf(text, sizeof text, "%s %s %.0f m2", room.toString().c_str(), toString(kind), scene_.area(room));
       cairo_set_source_rgb(cr_, 0.1, 0.1, 0.1);
       cairo_set_font_size(cr_, 11);
       cairo_move_to(cr_, px(c.x()) - 30, py(c.y()));
@@ -74,10 +78,11 @@ class MapPlan {
     cairo_set_source_rgb(cr_, 0.1, 0.1, 0.1);
     cairo_set_line_width(cr_, 3);
     for (Key p : scene_.nodes(Layer::Plane)) {
-      if (scene_.node(p).label != "wall" || scene_.floorOf(p) != floor_ || scene_.node(p).box.isEmpty()) continue;
+      const PlaneNode& wall = scene_.get<PlaneNode>(p);
+      if (wall.kind != PlaneKind::Wall || scene_.floorOf(p) != floor_ || wall.extent.isEmpty()) continue;
       const Plane3 plane = scene_.graph().plane3(p);
       const Vector2 n = plane.normal().head<2>().normalized(), u(-n.y(), n.x());
-      const AlignedBox3& box = scene_.node(p).box;
+      const AlignedBox3& box = wall.extent;
       double lo = 1e300, hi = -1e300;
       for (int c = 0; c < 4; ++c) {
         const Vector2 q(c & 1 ? box.max().x() : box.min().x(), c & 2 ? box.max().y() : box.min().y());

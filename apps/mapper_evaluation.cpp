@@ -54,10 +54,13 @@ std::vector<sim::RoomCandidate> mapRooms(const MapperRun& run) {
   const SceneGraph& scene = run.scene;
   std::vector<sim::RoomCandidate> out;
   for (Key room : scene.nodes(Layer::Room)) {
-    if (scene.node(room).label == "stairwell") continue;  // scored with the gt stairs, not the rooms
-    const RoomWalls& walls = scene.node(room).walls;
+    const RoomNode& node = scene.get<RoomNode>(room);
+    if (node.kind == RoomKind::Stairwell) continue;  // scored with the gt stairs, not the rooms
+    const RoomWalls& walls = node.walls;
     double z = 0;
-    for (const auto& [a, b] : walls.pairs) z += (scene.node(a).box.min().z() + scene.node(b).box.min().z()) / (2 * walls.pairs.size());
+    for (const auto& [a, b] : walls.pairs) {
+      z += (scene.get<PlaneNode>(a).extent.min().z() + scene.get<PlaneNode>(b).extent.min().z()) / (2 * walls.pairs.size());
+    }
     const std::optional<Key> floor = scene.floorOf(room);
     if (floor && floor->index() < run.floors.size() && std::isfinite(run.floors[floor->index()].elevation)) {
       z = run.floors[floor->index()].elevation;
@@ -179,7 +182,7 @@ nlohmann::json objectScores(const MapperRun& run, const sim::Dataset& d, int min
     ++rooms_true;
     const Vector3 inside(room.center.x(), room.center.y(), g.floors[static_cast<std::size_t>(room.floor)].elevation + 1.0);
     if (const std::optional<Key> mapped = run.scene.roomAt(inside)) {
-      for (Key o : run.scene.objectsIn(*mapped)) found.insert(run.scene.node(o).label);
+      for (Key o : run.scene.objectsIn(*mapped)) found.insert(run.scene.get<ObjectNode>(o).class_name);
     }
     rooms_correct += found == expected;
   }
@@ -337,7 +340,7 @@ nlohmann::json summarize(const MapperRun& run, const sim::Dataset& d, int min_ob
   j["map_planes"] = run.planes.size();
   j["floors_found"] = run.floors.size();
   std::size_t stairwells = 0;
-  for (Key r : run.scene.nodes(Layer::Room)) stairwells += run.scene.node(r).label == "stairwell";
+  for (Key r : run.scene.nodes(Layer::Room)) stairwells += run.scene.get<RoomNode>(r).kind == RoomKind::Stairwell;
   j["rooms_found"] = run.scene.nodes(Layer::Room).size() - stairwells;
   j["stairwells_found"] = stairwells;
   j["keyframe_ms_median"] = percentile(run.keyframe_ms, 0.5);

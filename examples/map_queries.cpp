@@ -29,7 +29,7 @@ int main() {
   // The rooms of floor 1 (the upper floor), each with its neighbours.
   for (Key room : map.children(F(1))) {
     if (room.layer() != Layer::Room) continue;
-    std::printf("  %s (%s, %.1f m2) is next to: %s\n", room.toString().c_str(), map.node(room).label.c_str(),
+    std::printf("  %s (%s, %.1f m2) is next to: %s\n", room.toString().c_str(), toString(map.get<RoomNode>(room).kind),
                 map.area(room), names(map.adjacentRooms(room)).c_str());
   }
 
@@ -46,7 +46,7 @@ int main() {
 
   // The three planes nearest to where the robot is.
   for (Key p : map.nearest(Layer::Plane, here, 3)) {
-    std::printf("  nearby plane %s: %s\n", p.toString().c_str(), map.node(p).label.c_str());
+    std::printf("  nearby plane %s: %s\n", p.toString().c_str(), toString(map.get<PlaneNode>(p).kind));
   }
   return room_here ? 0 : 1;
 }

@@ -13,10 +13,10 @@ int main() {
   // Each room's objects, counted by class.
   for (Key room : map.nodes(Layer::Room)) {
     std::map<std::string, int> by_class;
-    for (Key object : map.objectsIn(room)) ++by_class[map.node(object).label];
+    for (Key object : map.objectsIn(room)) ++by_class[map.get<ObjectNode>(object).class_name];
     if (by_class.empty()) continue;
-    std::printf("  %s (%s):", room.toString().c_str(), map.node(room).label.c_str());
-    for (const auto& [label, count] : by_class) std::printf(" %d %s", count, label.c_str());
+    std::printf("  %s (%s):", room.toString().c_str(), toString(map.get<RoomNode>(room).kind));
+    for (const auto& [class_name, count] : by_class) std::printf(" %d %s", count, class_name.c_str());
     std::printf("\n");
   }
 
@@ -24,7 +24,7 @@ int main() {
   const Vector3 here = mapper->pose(mapper->keyframes() - 1).translation();
   const std::vector<Key> near = map.nearest(Layer::Object, here, map.nodes(Layer::Object).size());
   for (Key object : near) {
-    if (map.node(object).label != "chair") continue;
+    if (map.get<ObjectNode>(object).class_name != "chair") continue;
     const Vector3 at = map.position(object);
     const std::optional<Key> room = map.roomAt(at);
     std::printf("nearest chair to (%.1f, %.1f, %.1f): %s at (%.2f, %.2f, %.2f), %.1f m away, in %s\n", here.x(), here.y(),

@@ -6,7 +6,6 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_2.h>
 
-#include "strata/core/errors.h"
 
 namespace strata::detail {
 namespace {
@@ -22,13 +21,22 @@ Polygon toCgal(const std::vector<Vector2>& corners) {
 
 }  // namespace
 
-std::vector<Vector2> counterClockwiseSimplePolygon(std::vector<Vector2> corners, const std::string& what) {
+std::optional<std::vector<Vector2>> counterClockwiseSimplePolygon(std::vector<Vector2> corners, std::string* why) {
   for (const Vector2& c : corners) {
-    if (!c.allFinite()) throw InvalidArgument(what + ": footprint corner is not finite");
+    if (!c.allFinite()) {
+      *why = "footprint corner is not finite";
+      return std::nullopt;
+    }
   }
   const Polygon p = toCgal(corners);
-  if (corners.size() < 3 || !p.is_simple()) throw InvalidArgument(what + ": footprint is not a simple polygon");
-  if (p.orientation() == CGAL::ZERO) throw InvalidArgument(what + ": footprint has no area");
+  if (corners.size() < 3 || !p.is_simple()) {
+    *why = "footprint is not a simple polygon";
+    return std::nullopt;
+  }
+  if (p.orientation() == CGAL::ZERO) {
+    *why = "footprint has no area";
+    return std::nullopt;
+  }
   if (p.orientation() == CGAL::CLOCKWISE) std::reverse(corners.begin(), corners.end());
   return corners;
 }

@@ -1,6 +1,7 @@
 // Footprint polygons of rooms (CGAL behind a small interface, so CGAL stays in one .cpp file).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -8,9 +9,9 @@
 
 namespace strata::detail {
 
-// The corners in counter-clockwise order; throws InvalidArgument (naming `what`) when they do not form a simple
-// polygon with a positive area.
-std::vector<Vector2> counterClockwiseSimplePolygon(std::vector<Vector2> corners, const std::string& what);
+// The corners in counter-clockwise order; nothing when they do not form a simple polygon with a positive area (then
+// *why says what is wrong).
+std::optional<std::vector<Vector2>> counterClockwiseSimplePolygon(std::vector<Vector2> corners, std::string* why);
 double polygonArea(const std::vector<Vector2>& polygon);
 // Inside or on the boundary.
 bool polygonContains(const std::vector<Vector2>& polygon, const Vector2& p);

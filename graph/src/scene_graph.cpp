@@ -20,11 +20,11 @@ struct Line2 {
   double d;
 };
 
-Line2 wallLine(const Plane3& plane, Key key) {
+std::optional<Line2> wallLine(const Plane3& plane) {
   const Vector2 n = plane.normal().head<2>();
   const double norm = n.norm();
-  if (norm < 0.5) throw InvalidArgument("plane " + name(key) + " is not a wall (its normal is not horizontal)");
-  return {n / norm, plane.distance() / norm};
+  if (norm < 0.5) return std::nullopt;  // not a wall: the normal is not horizontal
+  return Line2{n / norm, plane.distance() / norm};
 }
 
 std::optional<Vector2> intersect(const Line2& a, const Line2& b) {
@@ -37,15 +37,66 @@ std::optional<Vector2> intersect(const Line2& a, const Line2& b) {
 
 }  // namespace
 
-void SceneGraph::addNode(Key key, const std::string& label, std::optional<Key> parent) {
+const char* toString(PlaneKind kind) {
+  switch (kind) {
+    case PlaneKind::Wall: return "wall";
+    case PlaneKind::Horizontal: return "horizontal";
+    case PlaneKind::Other: break;
+  }
+  return "other";
+}
+
+const char* toString(RoomKind kind) {
+  switch (kind) {
+    case RoomKind::Room: return "room";
+    case RoomKind::Corridor: return "corridor";
+    case RoomKind::Stairwell: break;
+  }
+  return "stairwell";
+}
+
+NodeAttributes defaultAttributes(Layer layer) {
+  switch (layer) {
+    case Layer::Building: return BuildingNode{};
+    case Layer::Floor: return FloorNode{};
+    case Layer::Room: return RoomNode{};
+    case Layer::Plane: return PlaneNode{};
+    case Layer::Object: return ObjectNode{};
+    case Layer::Landmark: return LandmarkNode{};
+    case Layer::Pose: break;
+  }
+  return KeyframeNode{};
+}
+
+bool attributesFit(Layer layer, const NodeAttributes& attributes) {
+  return defaultAttributes(layer).index() == attributes.index();
+}
+
+std::string describe(const SceneNode& node) {
+  struct Describe {
+    std::string operator()(const BuildingNode&) const { return "building"; }
+    std::string operator()(const FloorNode&) const { return "floor"; }
+    std::string operator()(const RoomNode& r) const { return toString(r.kind); }
+    std::string operator()(const PlaneNode& p) const { return toString(p.kind); }
+    std::string operator()(const ObjectNode& o) const { return o.class_name; }
+    std::string operator()(const LandmarkNode&) const { return "landmark"; }
+    std::string operator()(const KeyframeNode&) const { return "keyframe"; }
+  };
+  return std::visit(Describe{}, node.attributes);
+}
+
+void SceneGraph::addNode(Key key, NodeAttributes attributes, std::optional<Key> parent) {
   if (hasNode(key)) throw InvalidArgument("scene node " + name(key) + " already exists");
   if (parent && !hasNode(*parent)) throw InvalidArgument("parent " + name(*parent) + " of " + name(key) + " does not exist");
+  checkAttributes(key, attributes);
   SceneNode n;
   n.key = key;
-  n.label = label;
-  nodes_.emplace(key, n);
+  n.attributes = std::move(attributes);
+  nodes_.emplace(key, std::move(n));
   if (parent) setParent(key, parent);
 }
+
+void SceneGraph::addNode(Key key, std::optional<Key> parent) { addNode(key, defaultAttributes(key.layer()), parent); }
 
 SceneNode& SceneGraph::mutableNode(Key key) {
   const auto it = nodes_.find(key);
@@ -54,6 +105,16 @@ SceneNode& SceneGraph::mutableNode(Key key) {
 }
 
 const SceneNode& SceneGraph::node(Key key) const { return const_cast<SceneGraph*>(this)->mutableNode(key); }
+
+const SceneNode* SceneGraph::findNode(Key key) const {
+  const auto it = nodes_.find(key);
+  return it == nodes_.end() ? nullptr : &it->second;
+}
+
+void SceneGraph::throwWrongKind(Key key) const {
+  if (!hasNode(key)) throw InvalidArgument("no scene node " + name(key));
+  throw InvalidArgument("scene node " + name(key) + " is a " + describe(node(key)) + ", not of the kind asked for");
+}
 
 bool SceneGraph::hasNode(Key key) const { return nodes_.count(key) > 0; }
 
@@ -81,24 +142,37 @@ void SceneGraph::removeNode(Key key) {
   nodes_.erase(key);
 }
 
-void SceneGraph::setLabel(Key key, const std::string& label) { mutableNode(key).label = label; }
+void SceneGraph::setAttributes(Key key, NodeAttributes attributes) {
+  SceneNode& n = mutableNode(key);
+  checkAttributes(key, attributes);
+  n.attributes = std::move(attributes);
+}
 
-void SceneGraph::setBox(Key key, const AlignedBox3& box) { mutableNode(key).box = box; }
-
-void SceneGraph::setRoomWalls(Key room, const RoomWalls& walls) {
-  if (room.layer() != Layer::Room) throw InvalidArgument(name(room) + " is not a room");
-  if (walls.pairs.empty() || walls.pairs.size() > 2) throw InvalidArgument("room " + name(room) + " needs one or two wall pairs");
-  for (const auto& [a, b] : walls.pairs) {
-    for (Key k : {a, b}) {
-      if (!graph_.contains(k) || graph_.type(k) != VariableType::Plane3) {
-        throw InvalidArgument("wall " + name(k) + " of room " + name(room) + " is not a plane of the graph");
+void SceneGraph::checkAttributes(Key key, const NodeAttributes& attributes) const {
+  if (!attributesFit(key.layer(), attributes)) {
+    throw InvalidArgument("scene node " + name(key) + ": these attributes are not those of its layer");
+  }
+  if (const RoomNode* room = std::get_if<RoomNode>(&attributes); room && !room->walls.pairs.empty()) {
+    const RoomWalls& walls = room->walls;
+    if (walls.pairs.size() > 2) throw InvalidArgument("room " + name(key) + " needs one or two wall pairs");
+    for (const auto& [a, b] : walls.pairs) {
+      for (Key k : {a, b}) {
+        if (!graph_.contains(k) || graph_.type(k) != VariableType::Plane3) {
+          throw InvalidArgument("wall " + name(k) + " of room " + name(key) + " is not a plane of the graph");
+        }
       }
     }
+    if (walls.pairs.size() == 1 && !(walls.along_max > walls.along_min)) {
+      throw InvalidArgument("corridor " + name(key) + " needs along_max > along_min");
+    }
   }
-  if (walls.pairs.size() == 1 && !(walls.along_max > walls.along_min)) {
-    throw InvalidArgument("corridor " + name(room) + " needs along_max > along_min");
-  }
-  mutableNode(room).walls = walls;
+}
+
+void SceneGraph::setRoomWalls(Key room, const RoomWalls& walls) {
+  RoomNode r = get<RoomNode>(room);
+  if (walls.pairs.empty()) throw InvalidArgument("room " + name(room) + " needs one or two wall pairs");
+  r.walls = walls;
+  setAttributes(room, r);
 }
 
 void SceneGraph::addDoor(const Door& door) {
@@ -126,45 +200,90 @@ std::optional<Key> SceneGraph::floorOf(Key key) const {
   return std::nullopt;
 }
 
-std::vector<Key> SceneGraph::objectsIn(Key room, const std::string& label) const {
+std::vector<Key> SceneGraph::objectsIn(Key room, const std::string& class_name) const {
   std::vector<Key> out;
   for (Key c : node(room).children) {
-    if (c.layer() == Layer::Object && (label.empty() || node(c).label == label)) out.push_back(c);
+    const ObjectNode* object = find<ObjectNode>(c);
+    if (object && (class_name.empty() || object->class_name == class_name)) out.push_back(c);
   }
   return out;
 }
 
-std::vector<Vector2> SceneGraph::footprint(Key room) const {
-  const SceneNode& n = node(room);
-  if (room.layer() != Layer::Room || n.walls.pairs.empty()) throw InvalidArgument(name(room) + " is not a room with walls");
-  const auto line = [&](Key k) { return wallLine(graph_.plane3(k), k); };
+namespace {
+
+// The corners of the strip between a corridor's walls a and b from along_min to along_max.
+std::optional<std::vector<Vector2>> corridorCorners(const Line2& a, const Line2& b, const RoomWalls& walls, std::string* why) {
+  const Vector2 u(-a.n.y(), a.n.x());
   std::vector<Vector2> corners;
-  if (n.walls.pairs.size() == 1) {
-    const auto [ka, kb] = n.walls.pairs[0];
-    const Line2 a = line(ka), b = line(kb);
-    const Vector2 u(-a.n.y(), a.n.x());
-    for (const Line2& l : {a, b}) {
-      if (std::abs(l.n.dot(u)) > std::sin(10 * M_PI / 180)) {
-        throw InvalidArgument("corridor " + name(room) + ": its walls are not parallel");
-      }
-      for (double s : {n.walls.along_min, n.walls.along_max}) {
-        // The point of the line at u . p = s.
-        Matrix2 A;
-        A << l.n.transpose(), u.transpose();
-        corners.push_back(A.inverse() * Vector2(-l.d, s));
-      }
+  for (const Line2& l : {a, b}) {
+    if (std::abs(l.n.dot(u)) > std::sin(10 * M_PI / 180)) {
+      *why = "its walls are not parallel";
+      return std::nullopt;
     }
-    std::swap(corners[2], corners[3]);  // a(min), a(max), b(max), b(min): around the strip
-  } else {
-    const Line2 a0 = line(n.walls.pairs[0].first), b0 = line(n.walls.pairs[0].second);
-    const Line2 a1 = line(n.walls.pairs[1].first), b1 = line(n.walls.pairs[1].second);
-    for (const auto& [p, q] : {std::pair{a0, a1}, {a1, b0}, {b0, b1}, {b1, a0}}) {
-      const auto c = intersect(p, q);
-      if (!c) throw InvalidArgument("room " + name(room) + ": its wall pairs are parallel to each other");
-      corners.push_back(*c);
+    for (double s : {walls.along_min, walls.along_max}) {
+      // The point of the line at u . p = s.
+      Matrix2 A;
+      A << l.n.transpose(), u.transpose();
+      corners.push_back(A.inverse() * Vector2(-l.d, s));
     }
   }
-  return detail::counterClockwiseSimplePolygon(corners, name(room));
+  std::swap(corners[2], corners[3]);  // a(min), a(max), b(max), b(min): around the strip
+  return corners;
+}
+
+// The corners of the rectangle two pairs of opposite walls cut out.
+std::optional<std::vector<Vector2>> roomCorners(const Line2& a0, const Line2& b0, const Line2& a1, const Line2& b1,
+                                                std::string* why) {
+  std::vector<Vector2> corners;
+  for (const auto& [p, q] : {std::pair{a0, a1}, {a1, b0}, {b0, b1}, {b1, a0}}) {
+    const auto c = intersect(p, q);
+    if (!c) {
+      *why = "its wall pairs are parallel to each other";
+      return std::nullopt;
+    }
+    corners.push_back(*c);
+  }
+  return corners;
+}
+
+}  // namespace
+
+std::optional<std::vector<Vector2>> SceneGraph::footprintOrWhy(Key room, std::string* why) const {
+  const RoomNode* r = find<RoomNode>(room);
+  if (!r || r->walls.pairs.empty()) {
+    *why = "is not a room with walls";
+    return std::nullopt;
+  }
+  std::vector<Line2> lines;
+  for (const auto& [a, b] : r->walls.pairs) {
+    for (Key k : {a, b}) {
+      const std::optional<Line2> line = wallLine(graph_.plane3(k));
+      if (!line) {
+        *why = "its wall " + name(k) + " is not vertical";
+        return std::nullopt;
+      }
+      lines.push_back(*line);
+    }
+  }
+  const std::optional<std::vector<Vector2>> corners = lines.size() == 2
+                                                          ? corridorCorners(lines[0], lines[1], r->walls, why)
+                                                          : roomCorners(lines[0], lines[1], lines[2], lines[3], why);
+  if (!corners) return std::nullopt;
+  return detail::counterClockwiseSimplePolygon(*corners, why);
+}
+
+std::optional<std::vector<Vector2>> SceneGraph::findFootprint(Key room) const {
+  std::string why;
+  return footprintOrWhy(room, &why);
+}
+
+std::vector<Vector2> SceneGraph::footprint(Key room) const {
+  const RoomNode* r = find<RoomNode>(room);
+  if (!r || r->walls.pairs.empty()) throw InvalidArgument(name(room) + " is not a room with walls");
+  std::string why;
+  std::optional<std::vector<Vector2>> polygon = footprintOrWhy(room, &why);
+  if (!polygon) throw InvalidArgument(describe(node(room)) + " " + name(room) + ": " + why);
+  return std::move(*polygon);
 }
 
 double SceneGraph::area(Key room) const { return detail::polygonArea(footprint(room)); }
@@ -177,13 +296,15 @@ AlignedBox3 SceneGraph::boundingBox(Key key) const {
       if (graph_.contains(key)) box.extend(graph_.pose3(key).translation());
       return box;
     case Layer::Room: {
-      if (n.walls.pairs.empty()) return n.box;
+      const RoomNode& room = get<RoomNode>(key);
+      if (room.walls.pairs.empty()) return box;
       double z_lo = std::numeric_limits<double>::infinity(), z_hi = -z_lo;
-      for (const auto& [a, b] : n.walls.pairs) {
+      for (const auto& [a, b] : room.walls.pairs) {
         for (Key w : {a, b}) {
-          if (!hasNode(w) || node(w).box.isEmpty()) continue;
-          z_lo = std::min(z_lo, node(w).box.min().z());
-          z_hi = std::max(z_hi, node(w).box.max().z());
+          const PlaneNode* wall = find<PlaneNode>(w);
+          if (!wall || wall->extent.isEmpty()) continue;
+          z_lo = std::min(z_lo, wall->extent.min().z());
+          z_hi = std::max(z_hi, wall->extent.max().z());
         }
       }
       if (z_lo > z_hi && graph_.contains(key)) z_lo = z_hi = graph_.point3(key).z();
@@ -200,9 +321,14 @@ AlignedBox3 SceneGraph::boundingBox(Key key) const {
         box.extend(boundingBox(c));
       }
       return box;
-    default:
-      return n.box;
+    case Layer::Plane:
+      return get<PlaneNode>(key).extent;
+    case Layer::Object:
+      return get<ObjectNode>(key).box;
+    case Layer::Landmark:
+      break;
   }
+  return box;
 }
 
 Vector3 SceneGraph::position(Key key) const {
@@ -229,10 +355,10 @@ std::vector<std::optional<Key>> SceneGraph::roomsAt(const std::vector<Vector3>& 
   };
   std::vector<Candidate> rooms;
   for (Key room : nodes(Layer::Room)) {
-    if (node(room).walls.pairs.empty()) continue;
-    std::vector<Vector2> fp = footprint(room);
-    const double a = detail::polygonArea(fp);
-    rooms.push_back({room, std::move(fp), boundingBox(room), a});
+    std::optional<std::vector<Vector2>> fp = findFootprint(room);
+    if (!fp) continue;  // no walls yet, or walls that cut out no polygon: no point is in it
+    const double a = detail::polygonArea(*fp);
+    rooms.push_back({room, std::move(*fp), boundingBox(room), a});
   }
   // Smallest first, so the first room that contains a point is the answer.
   std::stable_sort(rooms.begin(), rooms.end(), [](const Candidate& x, const Candidate& y) { return x.area < y.area; });
@@ -272,14 +398,16 @@ std::vector<Key> SceneGraph::adjacentRooms(Key room, double wall_gap, double min
   const auto fp = footprint(room);
   const AlignedBox3 box = boundingBox(room);
   for (Key other : nodes(Layer::Room)) {
-    if (other == room || out.count(other) || node(other).walls.pairs.empty()) continue;
+    if (other == room || out.count(other)) continue;
+    const std::optional<std::vector<Vector2>> other_fp = findFootprint(other);
+    if (!other_fp) continue;
     // Walls are shared on one floor: rooms under different floors never are, and without floors the height
     // ranges must overlap.
     const std::optional<Key> floor = floorOf(room), other_floor = floorOf(other);
     if (floor && other_floor && floor != other_floor) continue;
     const AlignedBox3 other_box = boundingBox(other);
     if (other_box.min().z() > box.max().z() || other_box.max().z() < box.min().z()) continue;
-    if (detail::polygonsShareEdge(fp, footprint(other), wall_gap, min_shared)) out.insert(other);
+    if (detail::polygonsShareEdge(fp, *other_fp, wall_gap, min_shared)) out.insert(other);
   }
   return {out.begin(), out.end()};
 }

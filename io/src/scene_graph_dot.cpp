@@ -31,13 +31,11 @@ std::string quoted(const std::string& text) {
 
 void writeNode(std::ostream& out, const SceneGraph& scene, Key key) {
   const SceneNode& n = scene.node(key);
-  std::string label = key.toString() + "\\n" + n.label;
-  if (key.layer() == Layer::Room && !n.walls.pairs.empty()) {
-    try {
-      label += "\\n" + std::to_string(static_cast<int>(scene.area(key) + 0.5)) + " m2";
-    } catch (const std::exception&) {
-      label += "\\n(no footprint)";
-    }
+  std::string label = key.toString() + "\\n" + describe(n);
+  const RoomNode* room = n.find<RoomNode>();
+  if (room && !room->walls.pairs.empty()) {
+    label += scene.findFootprint(key) ? "\\n" + std::to_string(static_cast<int>(scene.area(key) + 0.5)) + " m2"
+                                      : "\\n(no footprint)";
   }
   out << "  " << quoted(key.toString()) << " [shape=" << shapeOf(key.layer()) << ", label=\"" << label << "\"];\n";
   std::size_t keyframes = 0;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <fstream>
 #include <functional>
+#include <initializer_list>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -287,15 +288,28 @@ Json factorJson(const Factor& f) {
   throw InvalidArgument("cannot save a factor on " + f.keys().front().toString() + ": its type has no JSON form");
 }
 
+Json boxJson(const AlignedBox3& b) {
+  return {b.min().x(), b.min().y(), b.min().z(), b.max().x(), b.max().y(), b.max().z()};
+}
+
+// Version 2: a node's attributes by its layer (version 1 had a free-text label, a box and walls for any node).
 Json nodeJson(const SceneNode& n) {
-  Json j = {{"key", n.key.toString()}, {"label", n.label}};
+  Json j = {{"key", n.key.toString()}};
   j["parent"] = n.parent ? Json(n.parent->toString()) : Json();
   j["children"] = keysJson(n.children);
-  if (!n.box.isEmpty()) j["box"] = {n.box.min().x(), n.box.min().y(), n.box.min().z(), n.box.max().x(), n.box.max().y(), n.box.max().z()};
-  if (!n.walls.pairs.empty()) {
-    Json pairs = Json::array();
-    for (const auto& [a, b] : n.walls.pairs) pairs.push_back({a.toString(), b.toString()});
-    j["walls"] = {{"pairs", pairs}, {"along", {n.walls.along_min, n.walls.along_max}}};
+  if (const PlaneNode* plane = n.find<PlaneNode>()) {
+    j["kind"] = toString(plane->kind);
+    if (!plane->extent.isEmpty()) j["extent"] = boxJson(plane->extent);
+  } else if (const RoomNode* room = n.find<RoomNode>()) {
+    j["kind"] = toString(room->kind);
+    if (!room->walls.pairs.empty()) {
+      Json pairs = Json::array();
+      for (const auto& [a, b] : room->walls.pairs) pairs.push_back({a.toString(), b.toString()});
+      j["walls"] = {{"pairs", pairs}, {"along", {room->walls.along_min, room->walls.along_max}}};
+    }
+  } else if (const ObjectNode* object = n.find<ObjectNode>()) {
+    j["class"] = object->class_name;
+    if (!object->box.isEmpty()) j["box"] = boxJson(object->box);
   }
   return j;
 }
@@ -361,9 +375,9 @@ class Reader {
     const Where top{source_, 1};
     if (!doc_.is_object() || doc_.value("format", "") != kFormat) top.fail(std::string("not a ") + kFormat + " file");
     if (!doc_.contains("version") || !doc_["version"].is_number_integer()) top.fail("missing integer 'version'");
-    const int version = doc_["version"].get<int>();
-    if (version < 1 || version > kSceneGraphJsonVersion) {
-      top.fail("version " + std::to_string(version) + " is not supported (this build reads up to " +
+    version_ = doc_["version"].get<int>();
+    if (version_ < 1 || version_ > kSceneGraphJsonVersion) {
+      top.fail("version " + std::to_string(version_) + " is not supported (this build reads up to " +
                std::to_string(kSceneGraphJsonVersion) + ")");
     }
   }
@@ -372,7 +386,10 @@ class Reader {
     SceneGraph scene;
     forEach("variables", [&](const Json& j, const Where& w) { readVariable(scene.graph(), j, w); });
     forEach("factors", [&](const Json& j, const Where& w) { readFactor(scene.graph(), j, w); });
-    forEach("nodes", [&](const Json& j, const Where& w) { scene.addNode(key(j, "key", w), string(j, "label", w)); });
+    forEach("nodes", [&](const Json& j, const Where& w) {
+      const Key k = key(j, "key", w);
+      scene.addNode(k, version_ == 1 ? attributesV1(k, j, w) : attributes(k, j, w));
+    });
     forEach("nodes", [&](const Json& j, const Where& w) { readHierarchy(scene, j, w); });
     forEach("nodes", [&](const Json& j, const Where& w) { checkParent(scene, j, w); });
     forEach("doors", [&](const Json& j, const Where& w) {
@@ -467,21 +484,66 @@ class Reader {
       if (scene.node(c).parent) w.fail("node " + c.toString() + " has two parents");
       scene.setParent(c, k);
     }
-    if (j.contains("box")) {
-      const std::vector<double> b = numbers(j, "box", 6, w);
-      scene.setBox(k, AlignedBox3(Vector3(b[0], b[1], b[2]), Vector3(b[3], b[4], b[5])));
+  }
+
+  static AlignedBox3 box(const Json& j, const char* field, const Where& w) {
+    if (!j.contains(field)) return {};
+    const std::vector<double> b = numbers(j, field, 6, w);
+    return AlignedBox3(Vector3(b[0], b[1], b[2]), Vector3(b[3], b[4], b[5]));
+  }
+
+  static RoomWalls walls(const Json& j, const Where& w) {
+    RoomWalls out;
+    if (!j.contains("walls")) return out;
+    if (!j["walls"].contains("pairs") || !j["walls"]["pairs"].is_array()) w.fail("room walls need 'pairs'");
+    for (const Json& p : j["walls"]["pairs"]) {
+      if (!p.is_array() || p.size() != 2 || !p[0].is_string() || !p[1].is_string()) w.fail("a wall pair is two keys");
+      out.pairs.emplace_back(Key::parse(p[0].get<std::string>()), Key::parse(p[1].get<std::string>()));
     }
-    if (j.contains("walls")) {
-      RoomWalls walls;
-      if (!j["walls"].contains("pairs") || !j["walls"]["pairs"].is_array()) w.fail("room walls need 'pairs'");
-      for (const Json& p : j["walls"]["pairs"]) {
-        if (!p.is_array() || p.size() != 2 || !p[0].is_string() || !p[1].is_string()) w.fail("a wall pair is two keys");
-        walls.pairs.emplace_back(Key::parse(p[0].get<std::string>()), Key::parse(p[1].get<std::string>()));
-      }
-      const std::vector<double> along = numbers(j["walls"], "along", 2, w);
-      walls.along_min = along[0];
-      walls.along_max = along[1];
-      scene.setRoomWalls(k, walls);
+    if (out.pairs.empty() || out.pairs.size() > 2) w.fail("a room has one or two wall pairs");
+    const std::vector<double> along = numbers(j["walls"], "along", 2, w);
+    out.along_min = along[0];
+    out.along_max = along[1];
+    return out;
+  }
+
+  template <class Kind>
+  static Kind kindNamed(const std::string& name, std::initializer_list<Kind> kinds, const char* what, const Where& w) {
+    for (Kind k : kinds) {
+      if (name == toString(k)) return k;
+    }
+    w.fail(std::string("unknown ") + what + " kind '" + name + "'");
+  }
+
+  // Version 2: the attributes of the key's layer.
+  static NodeAttributes attributes(Key k, const Json& j, const Where& w) {
+    switch (k.layer()) {
+      case Layer::Plane:
+        return PlaneNode{kindNamed(string(j, "kind", w), {PlaneKind::Wall, PlaneKind::Horizontal, PlaneKind::Other}, "plane", w),
+                         box(j, "extent", w)};
+      case Layer::Room:
+        return RoomNode{kindNamed(string(j, "kind", w), {RoomKind::Room, RoomKind::Corridor, RoomKind::Stairwell}, "room", w),
+                        walls(j, w)};
+      case Layer::Object:
+        return ObjectNode{string(j, "class", w), box(j, "box", w)};
+      default:
+        return defaultAttributes(k.layer());
+    }
+  }
+
+  // Version 1: the label said what a plane, room or object is ("plane" for a plane not classified yet).
+  static NodeAttributes attributesV1(Key k, const Json& j, const Where& w) {
+    const std::string label = string(j, "label", w);
+    switch (k.layer()) {
+      case Layer::Plane:
+        if (label == "plane") return PlaneNode{PlaneKind::Other, box(j, "box", w)};
+        return PlaneNode{kindNamed(label, {PlaneKind::Wall, PlaneKind::Horizontal, PlaneKind::Other}, "plane", w), box(j, "box", w)};
+      case Layer::Room:
+        return RoomNode{kindNamed(label, {RoomKind::Room, RoomKind::Corridor, RoomKind::Stairwell}, "room", w), walls(j, w)};
+      case Layer::Object:
+        return ObjectNode{label, box(j, "box", w)};
+      default:
+        return defaultAttributes(k.layer());
     }
   }
 
@@ -496,6 +558,7 @@ class Reader {
   const std::string& source_;
   std::map<std::string, std::vector<std::size_t>> lines_;
   Json doc_;
+  int version_ = 0;
 };
 
 }  // namespace

@@ -52,15 +52,6 @@ std::vector<Vector3> largestRunAlong(std::vector<Vector3> points, const Vector2&
 
 }  // namespace
 
-const char* toString(PlaneKind kind) {
-  switch (kind) {
-    case PlaneKind::Wall: return "wall";
-    case PlaneKind::Horizontal: return "horizontal";
-    case PlaneKind::Other: break;
-  }
-  return "other";
-}
-
 namespace {
 
 bool isVertical(const MapPlane& p) { return std::abs(p.plane.normal().z()) < std::sin(10 * M_PI / 180); }
@@ -101,10 +92,18 @@ Mapper::Mapper(MapperOptions options, SE3 first_pose) : options_(std::move(optio
   o.max_iterations = options_.local_iterations;
   o.num_threads = 1;  // local problems are small; threads cost more than they give
   optimizer_ = std::make_unique<Optimizer>(graph_, o);
-  scene_.addNode(B(0), "building");
+  scene_.addNode(B(0));
 }
 
 Mapper::~Mapper() = default;
+
+void Mapper::setPlaneNode(const MapPlane& p) {
+  scene_.setAttributes(p.key, PlaneNode{scene_.get<PlaneNode>(p.key).kind, AlignedBox3(p.extent_min, p.extent_max)});
+}
+
+void Mapper::setPlaneKind(Key plane, PlaneKind kind) {
+  scene_.setAttributes(plane, PlaneNode{kind, scene_.get<PlaneNode>(plane).extent});
+}
 
 std::vector<SE3> Mapper::poses() const {
   std::vector<SE3> out;
@@ -164,7 +163,7 @@ KeyframeReport Mapper::addKeyframe(const KeyframeInput& input) {
   ++keyframes_;
   planes_seen_.emplace_back();
   if (options_.layers == MapperLayers::Full) addFloor();
-  scene_.addNode(X(k), "keyframe", homeOf(floor_of_.empty() ? -1 : floor_of_.back()));
+  scene_.addNode(X(k), homeOf(floor_of_.empty() ? -1 : floor_of_.back()));
   // Planes serve the map (beyond odometry layers) and the loop closer (with a vocabulary).
   std::vector<PlaneObservation> observed;
   if (options_.layers != MapperLayers::Odometry || options_.vocabulary) {
@@ -272,7 +271,7 @@ void Mapper::addFloor() {
     graph_.addScalar(f.key, z);
     floor = static_cast<int>(floors_.size());
     floors_.push_back(f);
-    scene_.addNode(f.key, "floor", B(0));
+    scene_.addNode(f.key, B(0));
   }
   ++floors_[floor].keyframes;
   floor_of_.back() = floor;
@@ -330,14 +329,13 @@ void Mapper::addPlanes(const KeyframeInput& input, const std::vector<PlaneObserv
       best = static_cast<int>(planes_.size());
       planes_.push_back(p);
       merged_.push_back(false);
-      scene_.addNode(p.key, "plane", homeOf(floor));
-      scene_.setBox(p.key, AlignedBox3(lo, hi));
+      scene_.addNode(p.key, PlaneNode{PlaneKind::Other, AlignedBox3(lo, hi)}, homeOf(floor));
       ++report->planes_new;
     } else {
       if (!on_stairs) {  // from the stairs the patch may reach into the next floor: it does not grow the extent
         planes_[best].extent_min = planes_[best].extent_min.cwiseMin(lo);
         planes_[best].extent_max = planes_[best].extent_max.cwiseMax(hi);
-        scene_.setBox(planes_[best].key, AlignedBox3(planes_[best].extent_min, planes_[best].extent_max));
+        setPlaneNode(planes_[best]);
       }
       ++report->planes_associated;
     }

@@ -64,7 +64,7 @@ void Mapper::mergePlane(int from, int into) {
   k.extent_min = k.extent_min.cwiseMin(planes_[from].extent_min);
   k.extent_max = k.extent_max.cwiseMax(planes_[from].extent_max);
   k.observations += planes_[from].observations;
-  scene_.setBox(kept, AlignedBox3(k.extent_min, k.extent_max));
+  setPlaneNode(k);
   merged_[from] = true;
 }
 

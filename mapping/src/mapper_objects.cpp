@@ -162,8 +162,8 @@ void Mapper::placeObjects() {
     // Outside every room: under the floor the robot was on when it saw the object.
     if (!parent) parent = homeOf(floor_of_.empty() ? -1 : floor_of_[o.first_keyframe]);
     const auto label = static_cast<std::size_t>(o.label);
-    scene_.addNode(o.key, label < options_.class_names.size() ? options_.class_names[label] : "class" + std::to_string(label), parent);
-    scene_.setBox(o.key, AlignedBox3(o.position - 0.5 * o.size, o.position + 0.5 * o.size));
+    const std::string class_name = label < options_.class_names.size() ? options_.class_names[label] : "class" + std::to_string(label);
+    scene_.addNode(o.key, ObjectNode{class_name, AlignedBox3(o.position - 0.5 * o.size, o.position + 0.5 * o.size)}, parent);
   }
 }
 

@@ -54,7 +54,7 @@ std::optional<Key> Mapper::homeOf(int floor) const {
 void Mapper::updateRooms() {
   mergeDuplicatePlanes();
   const std::vector<MapPlane> planes = this->planes();
-  for (const MapPlane& p : planes) scene_.setLabel(p.key, toString(p.kind));
+  for (const MapPlane& p : planes) setPlaneKind(p.key, p.kind);
   std::vector<bool> kept(rooms_.size(), false);
   std::vector<RobotPath> paths;
   for (std::size_t k = 0; k < floor_of_.size(); ++k) {
@@ -76,10 +76,11 @@ void Mapper::updateRooms() {
       graph_.setPoint3(key, Vector3(d.center.x(), d.center.y(), graph_.point3(key).z()));
       kept.push_back(true);
     }
-    try {
-      scene_.setRoomWalls(key, roomWalls(d, pairs, graph_.plane3(pairs[0].first)));
-      scene_.footprint(key);  // a rectangle the walls really cut out, or the room is dropped below
-    } catch (const InvalidArgument&) {
+    // A rectangle the walls really cut out, or the room is dropped below.
+    const RoomWalls room_walls = roomWalls(d, pairs, graph_.plane3(pairs[0].first));
+    const bool strip = room_walls.pairs.size() > 1 || room_walls.along_max > room_walls.along_min;
+    if (strip) scene_.setRoomWalls(key, room_walls);
+    if (!strip || !scene_.findFootprint(key)) {
       kept[std::find_if(rooms_.begin(), rooms_.end(), [&](const MapRoom& r) { return r.key == key; }) - rooms_.begin()] = false;
     }
   }
@@ -139,7 +140,7 @@ Key Mapper::roomFor(const std::vector<std::pair<Key, Key>>& pairs, int floor, bo
   r.walls = sortedWalls(pairs);
   const double height = floor >= 0 ? graph_.scalar(floors_[floor].key) : planes_.at(pairs[0].first.index()).sensor_height;
   graph_.addPoint3(r.key, Vector3(0, 0, height));
-  scene_.addNode(r.key, corridor ? "corridor" : "room", homeOf(floor));
+  scene_.addNode(r.key, RoomNode{corridor ? RoomKind::Corridor : RoomKind::Room, {}}, homeOf(floor));
   // A corridor's centre is held loosely along it, where it was detected (its walls say nothing about that).
   auto planes_factor =
       corridor ? std::make_shared<RoomPlanesFactor>(r.key, pairs[0], options_.room_centre_sigma, options_.room_parallel_sigma,
@@ -163,14 +164,10 @@ void Mapper::dropRoom(std::size_t index) {
 }
 
 void Mapper::placeInRooms() {
-  for (const MapPlane& p : planes()) scene_.setLabel(p.key, toString(p.kind));
+  for (const MapPlane& p : planes()) setPlaneKind(p.key, p.kind);
   // The optimization moved the walls: a room whose walls no longer cut out a polygon is dropped, not queried.
   for (std::size_t r = rooms_.size(); r-- > 0;) {
-    try {
-      scene_.footprint(rooms_[r].key);
-    } catch (const InvalidArgument&) {
-      dropRoom(r);
-    }
+    if (!scene_.findFootprint(rooms_[r].key)) dropRoom(r);
   }
   std::vector<Vector3> positions;
   for (std::size_t k = 0; k < keyframes_; ++k) positions.push_back(pose(k).translation());
@@ -189,9 +186,13 @@ void Mapper::placeInRooms() {
       highest = std::max(highest, p.z());
     }
     const double climbed = highest - lowest;
-    const std::string& label = scene_.node(r.key).label;
-    if (climbed >= 0.5 * options_.floor_separation) scene_.setLabel(r.key, "stairwell");
-    else if (label == "stairwell") scene_.setLabel(r.key, r.walls.size() == 2 ? "corridor" : "room");
+    RoomNode room = scene_.get<RoomNode>(r.key);
+    if (climbed >= 0.5 * options_.floor_separation) {
+      room.kind = RoomKind::Stairwell;
+    } else if (room.kind == RoomKind::Stairwell) {
+      room.kind = room.walls.pairs.size() == 1 ? RoomKind::Corridor : RoomKind::Room;
+    }
+    scene_.setAttributes(r.key, room);
   }
   const std::vector<std::optional<Key>> rooms = scene_.roomsAt(positions);
   scene_.clearDoors();

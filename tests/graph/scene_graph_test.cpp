@@ -32,6 +32,33 @@ TEST_F(SceneGraphQueries, NodesParentAndChildren) {
   EXPECT_THROW(g.parent(R(9)), InvalidArgument);
 }
 
+// Attributes are typed by layer: find gives null for a missing node or another kind, get throws then.
+TEST_F(SceneGraphQueries, TypedAttributesWithFindAndGet) {
+  EXPECT_EQ(g.get<RoomNode>(R(2)).kind, RoomKind::Corridor);
+  EXPECT_EQ(g.get<RoomNode>(R(0)).walls.pairs.size(), 2u);
+  EXPECT_EQ(g.get<PlaneNode>(P(0)).kind, PlaneKind::Wall);
+  EXPECT_EQ(g.get<ObjectNode>(O(1)).class_name, "table");
+  EXPECT_EQ(g.find<RoomNode>(R(9)), nullptr);   // no such node
+  EXPECT_EQ(g.find<RoomNode>(P(0)), nullptr);   // not a room
+  EXPECT_EQ(g.findNode(R(9)), nullptr);
+  EXPECT_EQ(g.findNode(R(0))->parent, F(0));
+  EXPECT_THROW(g.get<RoomNode>(P(0)), InvalidArgument);
+  EXPECT_THROW(g.get<ObjectNode>(O(9)), InvalidArgument);
+  EXPECT_EQ(describe(g.node(R(2))), "corridor");
+  EXPECT_EQ(describe(g.node(O(0))), "chair");
+  EXPECT_EQ(describe(g.node(X(0))), "keyframe");
+  // Attributes of another layer are refused, on adding and on setting.
+  EXPECT_THROW(g.addNode(R(7), PlaneNode{}), InvalidArgument);
+  EXPECT_THROW(g.setAttributes(P(0), RoomNode{}), InvalidArgument);
+  g.setAttributes(R(0), RoomNode{RoomKind::Stairwell, g.get<RoomNode>(R(0)).walls});
+  EXPECT_EQ(g.get<RoomNode>(R(0)).kind, RoomKind::Stairwell);
+  EXPECT_NEAR(g.area(R(0)), 16, 1e-12);
+  g.addNode(R(7), F(0));  // a room of default attributes: no walls, no footprint, no point in it
+  EXPECT_EQ(g.get<RoomNode>(R(7)).kind, RoomKind::Room);
+  EXPECT_FALSE(g.findFootprint(R(7)));
+  EXPECT_EQ(g.roomAt(Vector3(2, 2, 1)), R(0));
+}
+
 TEST_F(SceneGraphQueries, RoomAtAPoint) {
   EXPECT_EQ(g.roomAt(Vector3(2, 2, 1)), R(0));
   EXPECT_EQ(g.roomAt(Vector3(6, 2, 1)), R(1));
@@ -110,7 +137,7 @@ TEST_F(SceneGraphQueries, DegenerateRoomsAreRejectedWithAReason) {
   g.graph().addPlane3(P(100), Plane3(Vector3::UnitX(), -1));
   g.graph().addPlane3(P(101), Plane3(-Vector3::UnitX(), 3));
   g.graph().addPoint3(R(9), Vector3(2, 2, 1.2));
-  g.addNode(R(9), "room", F(0));
+  g.addNode(R(9), RoomNode{}, F(0));
   g.setRoomWalls(R(9), {{{P(0), P(1)}, {P(100), P(101)}}});
   try {
     g.footprint(R(9));
@@ -118,6 +145,8 @@ TEST_F(SceneGraphQueries, DegenerateRoomsAreRejectedWithAReason) {
   } catch (const InvalidArgument& e) {
     EXPECT_NE(std::string(e.what()).find("parallel"), std::string::npos) << e.what();
   }
+  EXPECT_FALSE(g.findFootprint(R(9)));  // the same answer, without an exception
+  EXPECT_EQ(g.roomAt(Vector3(2, 2, 1.2)), R(0));  // a room without a footprint holds no point
   EXPECT_THROW(g.setRoomWalls(R(9), {{{P(0), P(999)}}, 0, 1}), InvalidArgument);  // not a plane of the graph
   EXPECT_THROW(g.setRoomWalls(R(9), {{{P(0), P(1)}}, 1, 1}), InvalidArgument);    // empty corridor
   EXPECT_THROW(g.setParent(B(0), F(0)), InvalidArgument);                           // a cycle

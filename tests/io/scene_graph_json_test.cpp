@@ -114,7 +114,7 @@ TEST(SceneGraphJson, MalformedFilesNameTheLineAndTheProblem) {
 
   EXPECT_NE(errorOf(good.substr(0, good.size() / 2)).find("scene.json:"), std::string::npos);  // truncated
   EXPECT_NE(errorOf("[1, 2]").find("not a strata-scene-graph file"), std::string::npos);
-  EXPECT_NE(errorOf(replaceFirst(good, "\"version\": 1", "\"version\": 2")).find("version 2 is not supported"), std::string::npos);
+  EXPECT_NE(errorOf(replaceFirst(good, "\"version\": 2", "\"version\": 3")).find("version 3 is not supported"), std::string::npos);
   std::string e = errorOf(replaceFirst(good, "\"type\":\"RoomPlanesFactor\"", "\"type\":\"WormholeFactor\""));
   EXPECT_NE(e.find(at_factor + "unknown factor type 'WormholeFactor'"), std::string::npos) << e;
   e = errorOf(replaceFirst(good, "\"centre_sigma\":", "\"centre_sigmx\":"));
@@ -134,6 +134,60 @@ TEST(SceneGraphJson, MalformedFilesNameTheLineAndTheProblem) {
   EXPECT_NE(e.find("weight must be positive"), std::string::npos) << e;
   e = errorOf(replaceFirst(good, "\"camera\":[520.0,510.0,319.5,239.5]", "\"camera\":[520.0,510.0]"));
   EXPECT_NE(e.find("'camera' needs 4 numbers"), std::string::npos) << e;
+  e = errorOf(replaceFirst(good, "\"kind\":\"corridor\"", "\"kind\":\"ballroom\""));
+  EXPECT_NE(e.find("unknown room kind 'ballroom'"), std::string::npos) << e;
+  e = errorOf(replaceFirst(good, "\"kind\":\"wall\"", "\"kind\":\"door\""));
+  EXPECT_NE(e.find("unknown plane kind 'door'"), std::string::npos) << e;
+  e = errorOf(replaceFirst(good, "\"class\":\"chair\"", "\"klass\":\"chair\""));
+  EXPECT_NE(e.find("missing string 'class'"), std::string::npos) << e;
+  e = errorOf(replaceFirst(good, "\"extent\":[", "\"extent\":[1,"));
+  EXPECT_NE(e.find("'extent' needs 6 numbers"), std::string::npos) << e;
+  e = errorOf(replaceFirst(good, "\"pairs\":[[\"p0\"", "\"pairs\":[[\"x0\""));
+  EXPECT_NE(e.find("wall x0 of room"), std::string::npos) << e;
+}
+
+// Version 1 said what a node is in a free-text label; it reads into the same typed attributes ("plane": a plane
+// not classified yet).
+TEST(SceneGraphJson, ReadsVersionOne) {
+  const std::string v1 = R"({
+  "format": "strata-scene-graph",
+  "version": 1,
+  "variables": [
+    {"key":"p0","type":"Plane3","value":[1.0,0.0,0.0,0.0]},
+    {"key":"p1","type":"Plane3","value":[-1.0,0.0,0.0,4.0]},
+    {"key":"p2","type":"Plane3","value":[0.0,0.0,1.0,0.0]},
+    {"key":"r0","type":"Point3","value":[2.0,0.0,1.0]}
+  ],
+  "factors": [],
+  "nodes": [
+    {"key":"b0","label":"building","parent":null,"children":["r0","p2","o0"]},
+    {"key":"r0","label":"stairwell","parent":"b0","children":["p0","p1"],"walls":{"pairs":[["p0","p1"]],"along":[-1.0,3.0]}},
+    {"key":"p0","label":"wall","parent":"r0","children":[],"box":[0,-3,0,0,1,3]},
+    {"key":"p1","label":"wall","parent":"r0","children":[],"box":[4,-3,0,4,1,3]},
+    {"key":"p2","label":"plane","parent":"b0","children":[]},
+    {"key":"o0","label":"chair","parent":"b0","children":[],"box":[1,0,0,2,1,1]},
+    {"key":"x0","label":"keyframe","parent":null,"children":[]}
+  ],
+  "doors": []
+}
+)";
+  const SceneGraph g = sceneGraphFromJson(v1, "v1.json");
+  EXPECT_EQ(g.get<RoomNode>(R(0)).kind, RoomKind::Stairwell);
+  EXPECT_EQ(g.get<RoomNode>(R(0)).walls.pairs, (std::vector<std::pair<Key, Key>>{{P(0), P(1)}}));
+  EXPECT_EQ(g.get<PlaneNode>(P(0)).kind, PlaneKind::Wall);
+  EXPECT_EQ(g.get<PlaneNode>(P(1)).extent.max(), Vector3(4, 1, 3));
+  EXPECT_EQ(g.get<PlaneNode>(P(2)).kind, PlaneKind::Other);
+  EXPECT_TRUE(g.get<PlaneNode>(P(2)).extent.isEmpty());
+  EXPECT_EQ(g.get<ObjectNode>(O(0)).class_name, "chair");
+  EXPECT_NE(g.find<KeyframeNode>(X(0)), nullptr);
+  EXPECT_NEAR(g.area(R(0)), 16, 1e-12);
+  EXPECT_EQ(g.objectsIn(B(0), "chair"), std::vector<Key>{O(0)});
+  // Saved again, it is version 2 and reads back the same.
+  const std::string v2 = sceneGraphToJson(g);
+  EXPECT_NE(v2.find("\"version\": 2"), std::string::npos);
+  testing::expectSameSceneGraph(g, sceneGraphFromJson(v2, "v2.json"));
+  const std::string bad = replaceFirst(v1, "\"label\":\"stairwell\"", "\"label\":\"attic\"");
+  EXPECT_NE(errorOf(bad).find("unknown room kind 'attic'"), std::string::npos) << errorOf(bad);
 }
 
 TEST(SceneGraphDot, DrawsTheHierarchyAndDoors) {

@@ -14,7 +14,7 @@ namespace strata::testing {
 class HandMadeScene {
  public:
   HandMadeScene() {
-    g.addNode(B(0), "building");
+    g.addNode(B(0));
     addFloor(0, 1.2);
     addFloor(1, 4.2);
     addRoom(R(0), F(0), 0, 4, 0, 4, 0, 3);
@@ -35,21 +35,20 @@ class HandMadeScene {
  private:
   void addFloor(int i, double height) {
     g.graph().addScalar(F(i), height);
-    g.addNode(F(i), "floor", B(0));
+    g.addNode(F(i), B(0));
   }
 
   // A wall at n . p + d = 0 facing n, with its observed extent.
   Key addWall(const Vector3& n, double d, const Vector3& lo, const Vector3& hi, Key room) {
     const Key key = P(next_plane_++);
     g.graph().addPlane3(key, Plane3(n, d));
-    g.addNode(key, "wall", room);
-    g.setBox(key, AlignedBox3(lo, hi));
+    g.addNode(key, PlaneNode{PlaneKind::Wall, AlignedBox3(lo, hi)}, room);
     return key;
   }
 
   void addRoom(Key room, Key floor, double x0, double x1, double y0, double y1, double z0, double z1) {
     g.graph().addPoint3(room, Vector3((x0 + x1) / 2, (y0 + y1) / 2, g.graph().scalar(floor)));
-    g.addNode(room, "room", floor);
+    g.addNode(room, RoomNode{RoomKind::Room, {}}, floor);
     const Key w0 = addWall(Vector3::UnitX(), -x0, Vector3(x0, y0, z0), Vector3(x0, y1, z1), room);
     const Key w1 = addWall(-Vector3::UnitX(), x1, Vector3(x1, y0, z0), Vector3(x1, y1, z1), room);
     const Key w2 = addWall(Vector3::UnitY(), -y0, Vector3(x0, y0, z0), Vector3(x1, y0, z1), room);
@@ -62,7 +61,7 @@ class HandMadeScene {
   // A corridor along x between the walls y = y0 and y = y1, from x0 to x1.
   void addCorridor(Key room, Key floor, double y0, double y1, double x0, double x1, double z0, double z1) {
     g.graph().addPoint3(room, Vector3((x0 + x1) / 2, (y0 + y1) / 2, g.graph().scalar(floor)));
-    g.addNode(room, "corridor", floor);
+    g.addNode(room, RoomNode{RoomKind::Corridor, {}}, floor);
     const Key w0 = addWall(Vector3::UnitY(), -y0, Vector3(x0, y0, z0), Vector3(x1, y0, z1), room);
     const Key w1 = addWall(-Vector3::UnitY(), y1, Vector3(x0, y1, z0), Vector3(x1, y1, z1), room);
     // u = (-n_y, n_x) of the first wall's normal (0, 1) is (-1, 0): u . p runs from -x1 to -x0.
@@ -73,12 +72,12 @@ class HandMadeScene {
 
   void addKeyframe(int i, const Vector3& t, Key room) {
     g.graph().addPose3(X(i), SE3(SO3(), t));
-    g.addNode(X(i), "keyframe", room);
+    g.addNode(X(i), room);
   }
 
-  void addObject(int i, const std::string& label, const Vector3& centre, Key room) {
-    g.addNode(O(i), label, room);
-    g.setBox(O(i), AlignedBox3(centre - Vector3::Constant(0.3), centre + Vector3::Constant(0.3)));
+  void addObject(int i, const std::string& class_name, const Vector3& centre, Key room) {
+    g.addNode(O(i), ObjectNode{class_name, AlignedBox3(centre - Vector3::Constant(0.3), centre + Vector3::Constant(0.3))},
+              room);
   }
 
   int next_plane_ = 0;

@@ -27,6 +27,30 @@ inline void expectSameBox(const AlignedBox3& a, const AlignedBox3& b, Key k) {
   }
 }
 
+// Hierarchy and attributes, doubles bit for bit.
+inline void expectSameNode(const SceneNode& na, const SceneNode& nb) {
+  const Key k = na.key;
+  EXPECT_EQ(na.key, nb.key);
+  EXPECT_EQ(na.parent, nb.parent) << k;
+  EXPECT_EQ(na.children, nb.children) << k;
+  ASSERT_EQ(na.attributes.index(), nb.attributes.index()) << k;
+  if (const PlaneNode* pa = na.find<PlaneNode>()) {
+    EXPECT_EQ(pa->kind, nb.find<PlaneNode>()->kind) << k;
+    expectSameBox(pa->extent, nb.find<PlaneNode>()->extent, k);
+  }
+  if (const ObjectNode* oa = na.find<ObjectNode>()) {
+    EXPECT_EQ(oa->class_name, nb.find<ObjectNode>()->class_name) << k;
+    expectSameBox(oa->box, nb.find<ObjectNode>()->box, k);
+  }
+  if (const RoomNode* ra = na.find<RoomNode>()) {
+    const RoomNode& rb = *nb.find<RoomNode>();
+    EXPECT_EQ(ra->kind, rb.kind) << k;
+    EXPECT_EQ(ra->walls.pairs, rb.walls.pairs) << k;
+    EXPECT_TRUE(sameBits(&ra->walls.along_min, &rb.walls.along_min, 1) && sameBits(&ra->walls.along_max, &rb.walls.along_max, 1))
+        << k;
+  }
+}
+
 inline void expectSameSceneGraph(const SceneGraph& a, const SceneGraph& b) {
   const FactorGraph &ga = a.graph(), &gb = b.graph();
   ASSERT_EQ(ga.keys(), gb.keys());
@@ -50,13 +74,7 @@ inline void expectSameSceneGraph(const SceneGraph& a, const SceneGraph& b) {
   for (Layer layer : {Layer::Building, Layer::Floor, Layer::Room, Layer::Plane, Layer::Object, Layer::Landmark, Layer::Pose}) {
     ASSERT_EQ(a.nodes(layer), b.nodes(layer));
     for (Key k : a.nodes(layer)) {
-      const SceneNode &na = a.node(k), &nb = b.node(k);
-      EXPECT_EQ(na.label, nb.label) << k;
-      EXPECT_EQ(na.parent, nb.parent) << k;
-      EXPECT_EQ(na.children, nb.children) << k;
-      expectSameBox(na.box, nb.box, k);
-      EXPECT_EQ(na.walls.pairs, nb.walls.pairs) << k;
-      EXPECT_TRUE(sameBits(&na.walls.along_min, &nb.walls.along_min, 1) && sameBits(&na.walls.along_max, &nb.walls.along_max, 1)) << k;
+      expectSameNode(a.node(k), b.node(k));
     }
   }
   ASSERT_EQ(a.doors().size(), b.doors().size());

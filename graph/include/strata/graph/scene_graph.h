@@ -14,32 +14,10 @@
 #include <utility>
 #include <vector>
 
-#include <Eigen/Geometry>
-
 #include "strata/graph/factor_graph.h"
+#include "strata/graph/scene_node.h"
 
 namespace strata {
-
-using AlignedBox3 = Eigen::AlignedBox<double, 3>;
-
-inline Key B(std::uint64_t i) { return Key(Layer::Building, i); }
-
-// How a room's footprint follows its walls: the rectangle cut out by two pairs of opposite walls, or for a corridor
-// (one pair) the strip between them from `along_min` to `along_max` along the first wall's direction
-// u = (-n_y, n_x) of its normal n, measured as u . p.
-struct RoomWalls {
-  std::vector<std::pair<Key, Key>> pairs;
-  double along_min = 0, along_max = 0;  // corridors only
-};
-
-struct SceneNode {
-  Key key = B(0);
-  std::string label;                  // "keyframe", "wall", "room", "corridor", "floor", "building", an object class
-  std::optional<Key> parent;
-  std::vector<Key> children;          // in the order they were attached
-  AlignedBox3 box;                    // world-frame extent as observed (planes, objects); empty when not known
-  RoomWalls walls;                    // rooms only
-};
 
 // A door: an opening the robot passed through from one room to the other.
 struct Door {
@@ -53,21 +31,39 @@ class SceneGraph {
   const FactorGraph& graph() const { return graph_; }
 
   // --- building the hierarchy (each throws InvalidArgument naming the key on a misuse) ---
-  // Adds a node under `parent` (which must exist); the key must be new.
-  void addNode(Key key, const std::string& label, std::optional<Key> parent = std::nullopt);
+  // Adds a node under `parent` (which must exist); the key must be new, and the attributes those of its layer (a
+  // RoomNode for a room key, its walls as setAttributes() needs them). Without attributes, the layer's defaults.
+  void addNode(Key key, NodeAttributes attributes, std::optional<Key> parent = std::nullopt);
+  void addNode(Key key, std::optional<Key> parent = std::nullopt);
   // Moves a node under another parent (or to the top); a node cannot become its own ancestor.
   void setParent(Key key, std::optional<Key> parent);
   // Removes a node without children (and its doors); its variable, if any, stays in graph().
   void removeNode(Key key);
-  void setLabel(Key key, const std::string& label);
-  void setBox(Key key, const AlignedBox3& box);
-  // Rooms: the walls (plane nodes with Plane3 variables) whose current values give the footprint.
+  // New attributes for a node, of its layer's type; a room's walls must be plane variables of graph() (one or two
+  // pairs; a corridor's along_max > along_min).
+  void setAttributes(Key key, NodeAttributes attributes);
+  // A room's walls, its kind kept.
   void setRoomWalls(Key room, const RoomWalls& walls);
   void addDoor(const Door& door);  // both rooms must exist and differ
   void clearDoors() { doors_.clear(); }
 
   bool hasNode(Key key) const;
+  // The node; node() throws InvalidArgument when there is none, findNode() gives null.
   const SceneNode& node(Key key) const;
+  const SceneNode* findNode(Key key) const;
+  // A node's typed attributes: find<RoomNode>(key) is null when there is no such node or it is no room; get<T>
+  // throws InvalidArgument then.
+  template <class T>
+  const T* find(Key key) const {
+    const SceneNode* n = findNode(key);
+    return n ? n->find<T>() : nullptr;
+  }
+  template <class T>
+  const T& get(Key key) const {
+    const T* attributes = find<T>(key);
+    if (!attributes) throwWrongKind(key);
+    return *attributes;
+  }
   const std::vector<Door>& doors() const { return doors_; }
   std::size_t nodeCount() const { return nodes_.size(); }
 
@@ -83,8 +79,8 @@ class SceneGraph {
   std::vector<std::optional<Key>> roomsAt(const std::vector<Vector3>& points) const;
   // The floor above key in the hierarchy (key itself for a floor).
   std::optional<Key> floorOf(Key key) const;
-  // Objects under a room, all of them or those whose label is `label`.
-  std::vector<Key> objectsIn(Key room, const std::string& label = "") const;
+  // Objects under a room, all of them or those of one class.
+  std::vector<Key> objectsIn(Key room, const std::string& class_name = "") const;
   // The k nodes of the layer nearest to p (by position(), ties by key), nearest first.
   std::vector<Key> nearest(Layer layer, const Vector3& p, std::size_t k) const;
   // Rooms connected to this one by a door (a stairwell's door may lead to another floor), or sharing a wall: on
@@ -94,8 +90,10 @@ class SceneGraph {
   // The shortest sequence of rooms from a to b (both included) stepping through doors; empty when b cannot be
   // reached.
   std::vector<Key> path(Key a, Key b) const;
-  // Counter-clockwise corners in the world x-y plane from the room's current walls; throws when key is no room or
-  // its walls do not cut out a polygon (parallel walls chosen as a pair of pairs).
+  // Counter-clockwise corners in the world x-y plane from the room's current walls; nothing when key is no room
+  // with walls, or its walls do not cut out a simple polygon (parallel walls chosen as a pair of pairs, corridor
+  // walls that are not parallel). footprint() throws InvalidArgument saying why instead.
+  std::optional<std::vector<Vector2>> findFootprint(Key room) const;
   std::vector<Vector2> footprint(Key room) const;
   double area(Key room) const;  // of the footprint [m^2]
   // World-frame box: a room's footprint times its height range, a floor's or the building's children together,
@@ -107,6 +105,9 @@ class SceneGraph {
 
  private:
   SceneNode& mutableNode(Key key);
+  [[noreturn]] void throwWrongKind(Key key) const;
+  void checkAttributes(Key key, const NodeAttributes& attributes) const;  // throws InvalidArgument
+  std::optional<std::vector<Vector2>> footprintOrWhy(Key room, std::string* why) const;
 
   FactorGraph graph_;
   std::map<Key, SceneNode> nodes_;

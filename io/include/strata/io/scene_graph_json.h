@@ -1,8 +1,9 @@
 // Saving and loading a whole SceneGraph as JSON, losslessly: every variable (type, value, constant flag), every
-// factor (type, keys, measurement, information or sigmas, robust loss), every scene node (label, parent, children
-// in order, box, room walls) and every door. Doubles are written in their shortest round-trip form, so
+// factor (type, keys, measurement, information or sigmas, robust loss), every scene node (parent, children in
+// order, and its layer's attributes: a plane's kind and extent, a room's kind and walls, an object's class and box)
+// and every door. Doubles are written in their shortest round-trip form, so
 // load(save(g)) has bit-identical values and factors that evaluate bit-identically. Schema: docs/formats.md
-// ("Scene graph JSON"), format "strata-scene-graph", version 1.
+// ("Scene graph JSON"), format "strata-scene-graph", version 2 (version 1, with free-text node labels, is read too).
 //
 // The file lists one variable, factor, node or door per line, so messages can name the line of a bad entry.
 #pragma once
@@ -13,7 +14,7 @@
 
 namespace strata {
 
-constexpr int kSceneGraphJsonVersion = 1;
+constexpr int kSceneGraphJsonVersion = 2;
 
 std::string sceneGraphToJson(const SceneGraph& scene);
 // Throws InvalidArgument when the graph holds a factor type the format does not know.

@@ -157,9 +157,6 @@ struct KeyframeInput {
   std::vector<ObjectMeasurement> objects;  // detections, for the object layer
 };
 
-enum class PlaneKind { Wall, Horizontal, Other };
-const char* toString(PlaneKind kind);
-
 // A plane of the map, in the world frame.
 struct MapPlane {
   Key key = P(0);
@@ -223,6 +220,8 @@ class Mapper {
   std::vector<int> detectionObjects() const;
 
  private:
+  void setPlaneNode(const MapPlane& plane);  // its extent into the scene graph
+  void setPlaneKind(Key plane, PlaneKind kind);
   void addPlanes(const KeyframeInput& input, const std::vector<PlaneObservation>& observed, KeyframeReport* report);
   // The map plane of `floor` an observation (world extent lo..hi) belongs to, or -1.
   int associate(const PlaneObservation& obs, const SE3& T_lw, int floor, const Vector3& lo, const Vector3& hi) const;

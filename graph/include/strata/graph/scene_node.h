@@ -1,0 +1,82 @@
+// The nodes of a SceneGraph: where a node sits in the hierarchy, and the typed attributes of its layer (a room's
+// kind and walls, a plane's kind and observed extent, an object's class and box).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "strata/core/key.h"
+
+namespace strata {
+
+using AlignedBox3 = Eigen::AlignedBox<double, 3>;
+
+inline Key B(std::uint64_t i) { return Key(Layer::Building, i); }
+
+// Wall: a wall of a room or corridor. Horizontal: a floor or ceiling. Other: furniture, stair steps, and planes not
+// classified yet.
+enum class PlaneKind { Wall, Horizontal, Other };
+const char* toString(PlaneKind kind);  // "wall", "horizontal", "other"
+
+// A room proper (four walls), a corridor (two facing walls), or a stairwell (a room or corridor the robot climbed
+// in).
+enum class RoomKind { Room, Corridor, Stairwell };
+const char* toString(RoomKind kind);  // "room", "corridor", "stairwell"
+
+// How a room's footprint follows its walls: the rectangle cut out by two pairs of opposite walls, or for a corridor
+// (one pair) the strip between them from `along_min` to `along_max` along the first wall's direction
+// u = (-n_y, n_x) of its normal n, measured as u . p.
+struct RoomWalls {
+  std::vector<std::pair<Key, Key>> pairs;
+  double along_min = 0, along_max = 0;  // corridors only
+};
+
+// One attribute type per layer. The geometry that the factor graph estimates (a keyframe's pose, a plane, a room's
+// centre) lives there, not here; these hold what the graph does not: kinds, extents as observed, walls, classes.
+struct BuildingNode {};
+struct FloorNode {};
+struct RoomNode {
+  RoomKind kind = RoomKind::Room;
+  RoomWalls walls;  // empty until set: then the footprint follows the walls' current values
+};
+struct PlaneNode {
+  PlaneKind kind = PlaneKind::Other;
+  AlignedBox3 extent;  // world frame, of its observed patches; empty when not known
+};
+struct ObjectNode {
+  std::string class_name;  // the detector's class ("chair")
+  AlignedBox3 box;         // world frame; empty when not known
+};
+struct LandmarkNode {};
+struct KeyframeNode {};
+
+using NodeAttributes =
+    std::variant<BuildingNode, FloorNode, RoomNode, PlaneNode, ObjectNode, LandmarkNode, KeyframeNode>;
+
+// The attributes a node of this layer starts with (a BuildingNode for a building key, ...).
+NodeAttributes defaultAttributes(Layer layer);
+// Whether the attributes are of the type the layer's nodes carry.
+bool attributesFit(Layer layer, const NodeAttributes& attributes);
+
+struct SceneNode {
+  Key key = B(0);
+  std::optional<Key> parent;
+  std::vector<Key> children;  // in the order they were attached
+  NodeAttributes attributes;
+
+  // The attributes as T, or null when the node is of another kind.
+  template <class T>
+  const T* find() const {
+    return std::get_if<T>(&attributes);
+  }
+};
+
+// What a node is, in a word or two: "keyframe", "wall", "corridor", an object's class. For drawings and DOT files.
+std::string describe(const SceneNode& node);
+
+}  // namespace strata
