@@ -43,6 +43,7 @@ add_subdirectory(sim)
 add_subdirectory(semantics)
 add_subdirectory(place)
 add_subdirectory(mapping)
+add_subdirectory(eval)
 
 if(STRATA_BUILD_APPS)
   find_package(CLI11 REQUIRED)

@@ -9,7 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "mapper_evaluation.h"
+#include "strata/eval/mapper_scores.h"
+#include "strata/eval/vocabularies.h"
 #include "strata/core/errors.h"
 #include "strata/sim/simulator.h"
 
@@ -23,7 +24,7 @@ int main(int argc, char** argv) {
       else throw InvalidArgument("unknown argument " + arg + " (usage: mapper [--scene NAME_OR_YAML ...])");
     }
     if (scenes.empty()) scenes.push_back("office");
-    const auto vocabulary = std::make_shared<const Vocabulary>(cli::simulatedVocabulary());
+    const auto vocabulary = std::make_shared<const Vocabulary>(eval::simulatedVocabulary());
     std::printf("%-10s %-15s %9s %9s %9s %8s %8s %8s %7s %8s %8s %8s %10s %9s %8s\n", "scene", "layers", "keyframes",
                 "ATE [m]", "RPE [m]", "ATE/odo", "wall F1", "room F1", "floors", "loop P", "loop R", "5cm/1deg",
                 "median ms", "p99 ms", "total s");
@@ -36,17 +37,15 @@ int main(int argc, char** argv) {
       for (const auto& [layers, loops] : runs) {
         MapperOptions options;
         options.layers = layers;
-        if (loops) options.vocabulary = vocabulary;
-        const nlohmann::json j = cli::summarize(cli::runMapperOnDataset(d, options), d);
-        const double ate = j["ate_rmse"].get<double>(), odo = j["ate_rmse_odometry"].get<double>();
-        auto field = [&](const char* name) { return j.contains(name) ? j[name].get<double>() : 0.0; };
+        if (loops) options.loops.vocabulary = vocabulary;
+        const eval::MapperScores s = eval::scoreMapperRun(eval::runMapper(d, options), d);
+        const eval::TruthScores& t = *s.truth;
+        const eval::LoopScores l = t.loops.value_or(eval::LoopScores{0, 0, 0, 0, 0, 0, 0, 0, 0, 0});
         const std::string label = std::string(toString(layers)) + (loops ? "+loops" : "");
         std::printf("%-10s %-15s %9zu %9.3f %9.3f %8.2f %8.3f %8.3f %4zu/%-2zu %8.3f %8.3f %8.3f %10.1f %9.1f %8.1f\n",
-                    scene.name.c_str(), label.c_str(), j["keyframes"].get<std::size_t>(), ate, j["rpe_trans"].get<double>(),
-                    ate / odo, j["planes_f1"].get<double>(), j["rooms_f1"].get<double>(),
-                    j["floors_found"].get<std::size_t>(), j["floors_true"].get<std::size_t>(), field("loop_precision"),
-                    field("loop_recall"), field("loops_within_5cm_1deg"), j["keyframe_ms_median"].get<double>(),
-                    j["keyframe_ms_p99"].get<double>(), j["total_seconds"].get<double>());
+                    scene.name.c_str(), label.c_str(), s.keyframes, t.ate_rmse, t.rpe_trans, t.ate_rmse / t.ate_rmse_odometry,
+                    t.walls.f1, t.rooms.f1, s.floors_found, t.floors.truth, l.precision, l.recall, l.within_5cm_1deg,
+                    s.keyframe_ms_median, s.keyframe_ms_p99, s.total_seconds);
         std::fflush(stdout);
       }
     }

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "mapper_evaluation.h"
+#include "strata/eval/mapper_scores.h"
 #include "strata/core/errors.h"
 #include "strata/sim/simulator.h"
 
@@ -21,11 +21,10 @@ struct Scores {
 
 Scores score(const strata::sim::Dataset& d, strata::ObjectAssociation association) {
   strata::MapperOptions options;
-  options.association = association;
-  const nlohmann::json j = strata::cli::summarize(strata::cli::runMapperOnDataset(d, options), d);
-  return {j["object_ari"].get<double>(),         j["object_count_error"].get<double>(),
-          j["objects_found"].get<std::size_t>(), j["objects_true"].get<std::size_t>(),
-          j["object_rooms_correct"].get<std::size_t>(), j["object_rooms_true"].get<std::size_t>()};
+  options.objects.association = association;
+  const strata::eval::ObjectScores o =
+      *strata::eval::scoreMapperRun(strata::eval::runMapper(d, options), d).truth->objects;
+  return {o.ari, o.count_error, o.found, o.truth, o.rooms_correct, o.rooms_truth};
 }
 
 }  // namespace

@@ -9,8 +9,9 @@
 #include <cstdio>
 #include <string>
 
-#include "mapper_evaluation.h"
+#include "strata/core/angles.h"
 #include "strata/core/errors.h"
+#include "strata/eval/dataset_adapter.h"
 #include "strata/place/loop_detector.h"
 #include "strata/place/metric_verification.h"
 #include "strata/sim/metrics.h"
@@ -68,7 +69,7 @@ int main(int argc, char** argv) {
     std::vector<std::pair<int, int>> loops, metric_loops;
     std::vector<double> translation_errors, rotation_errors;
     std::size_t not_revisits = 0, accurate_not_revisits = 0;  // verified loops the ground truth does not list
-    const std::vector<ImageFeatures> frames = cli::cameraFrames(data);
+    const std::vector<ImageFeatures> frames = eval::cameraFrames(data);
     const PinholeCamera camera{data.info.camera.fx, data.info.camera.fy, data.info.camera.cx, data.info.camera.cy};
     auto cameraPose = [&](const std::vector<SE3>& poses, int k) { return poses[k] * data.info.T_body_camera; };
     start = std::chrono::steady_clock::now();
@@ -88,7 +89,7 @@ int main(int argc, char** argv) {
       const SE3 truth = cameraPose(data.truth->poses, j).inverse() * cameraPose(data.truth->poses, loop->query);
       const SE3 error = truth.inverse() * metric->T_candidate_query;
       translation_errors.push_back(error.translation().norm());
-      rotation_errors.push_back(error.rotation().log().norm() * 180 / M_PI);
+      rotation_errors.push_back(rad2deg(error.rotation().log().norm()));
       const bool revisit = sim::scoreLoops({{j, loop->query}}, data.truth->revisits).correct == 1;
       if (!revisit) {
         ++not_revisits;

@@ -17,5 +17,5 @@ function(strata_add_library name)
 endfunction()
 
 function(strata_warnings target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
 endfunction()

@@ -2,7 +2,8 @@ include(GoogleTest)
 
 add_library(strata_test_support INTERFACE)
 target_include_directories(strata_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_compile_definitions(strata_test_support INTERFACE STRATA_DEFAULT_DATA_DIR="${STRATA_DATA_DIR}")
+target_compile_definitions(strata_test_support INTERFACE STRATA_DEFAULT_DATA_DIR="${STRATA_DATA_DIR}"
+                                                          STRATA_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
 target_link_libraries(strata_test_support INTERFACE GTest::gtest GTest::gtest_main)
 
 # strata_add_test(NAME LABEL SOURCES ... LIBS ...): one GoogleTest executable, its tests registered with ctest.
@@ -37,16 +38,16 @@ strata_add_test(place_tests unit
           place/metric_verification_test.cpp place/triangulation_test.cpp
   LIBS strata::place)
 strata_add_test(mapping_tests unit
-  SOURCES mapping/mapper_test.cpp mapping/room_detector_test.cpp mapping/scene_graph_mapping_test.cpp
-          mapping/feature_tracks_test.cpp mapping/loop_refinement_test.cpp
-  LIBS strata::mapping strata::sim strata::io)
+  SOURCES mapping/mapper_test.cpp mapping/mapper_options_test.cpp mapping/room_detector_test.cpp
+          mapping/scene_graph_mapping_test.cpp mapping/feature_tracks_test.cpp mapping/loop_refinement_test.cpp
+  LIBS strata::mapping strata::eval strata::io)
 # The loop closer's bundle adjustment is internal to mapping/ (its header is in mapping/src).
 target_include_directories(mapping_tests PRIVATE ${PROJECT_SOURCE_DIR}/mapping/src)
-if(TARGET strata_mapper_evaluation)  # the tools' scoring of mapper runs against sim ground truth
-  strata_add_test(loop_closure_tests unit
-    SOURCES mapping/loop_closure_test.cpp mapping/object_mapping_test.cpp mapping/semantic_weight_mapping_test.cpp
-    LIBS strata_mapper_evaluation)
-endif()
+# Whole runs of the mapper scored against the simulator's ground truth (strata::eval).
+strata_add_test(loop_closure_tests unit
+  SOURCES mapping/loop_closure_test.cpp mapping/object_mapping_test.cpp mapping/semantic_weight_mapping_test.cpp
+          mapping/same_map_test.cpp
+  LIBS strata::eval strata::io)
 strata_add_test(data_tests data
   SOURCES data/certified_optimum_test.cpp data/g2o_round_trip_test.cpp data/sift_features_test.cpp
   LIBS strata::io strata::place)

@@ -6,12 +6,18 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_2.h>
 
+#include "strata/core/angles.h"
 
 namespace strata::detail {
 namespace {
 
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Polygon = CGAL::Polygon_2<Kernel>;
+
+// Shared edges run opposite ways (each polygon counter-clockwise) to within this.
+constexpr double kAntiparallelToleranceDeg = 10;
+// Shorter edges have no direction.
+constexpr double kMinEdgeLength = 1e-9;  // [m]
 
 Polygon toCgal(const std::vector<Vector2>& corners) {
   Polygon p;
@@ -51,12 +57,12 @@ bool polygonsShareEdge(const std::vector<Vector2>& a, const std::vector<Vector2>
   for (std::size_t i = 0; i < a.size(); ++i) {
     const Vector2 p0 = a[i], p1 = a[(i + 1) % a.size()];
     const double length = (p1 - p0).norm();
-    if (length < 1e-9) continue;
+    if (length < kMinEdgeLength) continue;
     const Vector2 u = (p1 - p0) / length, normal(-u.y(), u.x());
     for (std::size_t j = 0; j < b.size(); ++j) {
       const Vector2 q0 = b[j], q1 = b[(j + 1) % b.size()];
       const double q_length = (q1 - q0).norm();
-      if (q_length < 1e-9 || (q1 - q0).dot(u) / q_length > -std::cos(10 * M_PI / 180)) continue;
+      if (q_length < kMinEdgeLength || (q1 - q0).dot(u) / q_length > -std::cos(deg2rad(kAntiparallelToleranceDeg))) continue;
       if (std::abs(normal.dot(q0 - p0)) > gap || std::abs(normal.dot(q1 - p0)) > gap) continue;
       const double lo = std::max(0.0, std::min(u.dot(q0 - p0), u.dot(q1 - p0)));
       const double hi = std::min(length, std::max(u.dot(q0 - p0), u.dot(q1 - p0)));

@@ -7,12 +7,17 @@
 #include <set>
 
 #include "room_footprint.h"
+#include "strata/core/angles.h"
 #include "strata/core/errors.h"
 
 namespace strata {
 namespace {
 
 std::string name(Key key) { return key.toString(); }
+
+// Wall lines within this of parallel cut out no corner (their intersection is far off and ill-conditioned), and a
+// corridor's two walls must be parallel to within it.
+constexpr double kParallelToleranceDeg = 10;
 
 // The line a vertical wall plane draws on the x-y plane, as n . p + d = 0 with a unit 2-D normal.
 struct Line2 {
@@ -31,7 +36,7 @@ std::optional<Vector2> intersect(const Line2& a, const Line2& b) {
   Matrix2 A;
   A << a.n.transpose(), b.n.transpose();
   const double det = A.determinant();
-  if (std::abs(det) < std::sin(10 * M_PI / 180)) return std::nullopt;  // (nearly) parallel
+  if (std::abs(det) < std::sin(deg2rad(kParallelToleranceDeg))) return std::nullopt;  // (nearly) parallel
   return A.inverse() * Vector2(-a.d, -b.d);
 }
 
@@ -216,7 +221,7 @@ std::optional<std::vector<Vector2>> corridorCorners(const Line2& a, const Line2&
   const Vector2 u(-a.n.y(), a.n.x());
   std::vector<Vector2> corners;
   for (const Line2& l : {a, b}) {
-    if (std::abs(l.n.dot(u)) > std::sin(10 * M_PI / 180)) {
+    if (std::abs(l.n.dot(u)) > std::sin(deg2rad(kParallelToleranceDeg))) {
       *why = "its walls are not parallel";
       return std::nullopt;
     }

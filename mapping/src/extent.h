@@ -20,6 +20,13 @@ inline std::pair<double, double> spanAlong(const Vector3& lo, const Vector3& hi,
   return {a, b};
 }
 
+// The second largest side of the box [lo, hi]: a patch smaller than a threshold in it is too small for a wall.
+inline double secondLargestSide(const Vector3& lo, const Vector3& hi) {
+  Vector3 s = (hi - lo).cwiseAbs();
+  std::sort(s.data(), s.data() + 3);
+  return s[1];
+}
+
 // The polygon in counter-clockwise order (reversed when it is clockwise).
 inline std::vector<Vector2> counterClockwise(std::vector<Vector2> polygon) {
   double area2 = 0;

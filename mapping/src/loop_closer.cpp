@@ -6,6 +6,7 @@
 #include <set>
 
 #include "loop_refinement.h"
+#include "strata/core/angles.h"
 #include "strata/place/batched_search.h"
 #include "strata/semantics/semantic_weight.h"
 
@@ -160,7 +161,7 @@ std::optional<MapLoop> LoopCloser::locate(int match, int query, int first, int l
   problem.min_query_views = options_.min_views;
   problem.anchor_planes = planes_[static_cast<std::size_t>(match)];
   problem.query_planes = planes_[static_cast<std::size_t>(query)];
-  problem.plane_angle_gate = options_.plane_angle_gate_deg * M_PI / 180;
+  problem.plane_angle_gate = deg2rad(options_.plane_angle_gate_deg);
   problem.plane_distance_gate = options_.plane_distance_gate;
   std::vector<Vector3> points;  // in the camera frame of `match`
   Descriptors descriptors;
@@ -182,7 +183,7 @@ std::optional<MapLoop> LoopCloser::locate(int match, int query, int first, int l
   if (!refined || refined->rms_reprojection > options_.verification.max_reprojection) return std::nullopt;
   const Matrix6& covariance = refined->covariance;
   if (std::sqrt(covariance.topLeftCorner<3, 3>().trace()) > options_.max_translation_sigma ||
-      std::sqrt(covariance.bottomRightCorner<3, 3>().trace()) > options_.max_rotation_sigma_deg * M_PI / 180) {
+      std::sqrt(covariance.bottomRightCorner<3, 3>().trace()) > deg2rad(options_.max_rotation_sigma_deg)) {
     return std::nullopt;
   }
   MapLoop loop;

@@ -15,6 +15,11 @@
 namespace strata::detail {
 namespace {
 
+// Views and shared planes count linearly beyond this many sigmas (a wrong match or association).
+constexpr double kLossScale = 2.0;
+// Each solve of the small loop problem; it starts from PnP, near its optimum.
+constexpr int kIterations = 15;
+
 // A reprojection factor's error in pixels at the graph's values (infinite behind the camera).
 double pixelError(const FactorGraph& graph, const ReprojectionFactor& f) { return f.pixels(factorSquaredError(graph, f)); }
 
@@ -119,7 +124,7 @@ std::optional<int> addSharedPlanes(const LoopProblem& p, Key query_key, FactorGr
   const SE3 T_world_anchor = graph->pose3(anchor_key);
   const auto pairs = associatePlanes(p, graph->pose3(query_key).inverse() * T_world_anchor);
   if (pairs.empty()) return 0;
-  const RobustLoss loss = RobustLoss::huber(2.0);
+  const RobustLoss loss = RobustLoss::huber(kLossScale);
   struct SharedPlane {
     FactorId from_anchor, from_query;
     std::shared_ptr<const Factor> anchor_factor, query_factor;
@@ -175,7 +180,7 @@ std::optional<RefinedLoop> refineLoop(const LoopProblem& p) {
   for (std::size_t i = 0; i + 1 < n; ++i) {
     graph.emplace<BetweenFactorSE3>(X(i), X(i + 1), p.neighbourhood[i].between(p.neighbourhood[i + 1]), prior);
   }
-  const RobustLoss loss = RobustLoss::huber(2.0);
+  const RobustLoss loss = RobustLoss::huber(kLossScale);
   // Every view, in the graph's order, with its factor (the views are what gets dropped and counted below).
   std::vector<std::pair<FactorId, std::shared_ptr<const ReprojectionFactor>>> views;
   const auto addView = [&](Key pose, std::size_t l, const Vector2& pixel) {
@@ -202,7 +207,7 @@ std::optional<RefinedLoop> refineLoop(const LoopProblem& p) {
     return views.size() < before;
   };
   OptimizerOptions o;
-  o.max_iterations = 15;
+  o.max_iterations = kIterations;
   o.num_threads = 1;
   // A view behind its camera at the start (a triangulation that another view contradicts) cannot be evaluated.
   dropViews([&](const ReprojectionFactor& f) { return !std::isfinite(pixelError(graph, f)); });

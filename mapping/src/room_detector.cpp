@@ -5,8 +5,27 @@
 #include <algorithm>
 #include <cmath>
 
+#include "strata/core/angles.h"
+
 namespace strata {
 namespace {
+
+// Two walls of a pair face each other over at least this much of their length.
+constexpr double kMinFacingOverlap = 1.0;  // [m]
+// Consecutive path points farther apart than this are a jump (a gap in the keyframes), not a walk between them.
+constexpr double kMaxPathStep = 2.0;  // [m]
+// A wall stands between two others, or inside a stretch, when it is at least this far in from the ends.
+constexpr double kInsideMargin = 0.3;  // [m]
+// A wall crossing a corridor closes it when it spans this share of the corridor's width, where the robot did not
+// walk through it (this far in from the corridor's walls).
+constexpr double kCrossingShare = 0.7;
+constexpr double kWalkedThroughMargin = 0.2;  // [m]
+// A wall parallel to a corridor's pair, between them, splits it when the two run side by side over this.
+constexpr double kSplitOverlap = 1.0;  // [m]
+// A room's wall spans its side when it covers half of it (to within the overlap margin); a parallel wall inside
+// the room cuts it when it reaches this far along its side.
+constexpr double kSpanShare = 0.5;
+constexpr double kCutOverlap = 0.5;  // [m]
 
 struct Wall {
   int index;
@@ -35,7 +54,7 @@ bool walkedThrough(const Wall& k, const Vector2& across, double lo, double hi, c
     for (std::size_t i = 1; i < path.points.size(); ++i) {
       const Vector2 &p = path.points[i - 1], &q = path.points[i];
       const double sp = k.normal.dot(p) + k.offset, sq = k.normal.dot(q) + k.offset;
-      if ((sp > 0) == (sq > 0) || (q - p).norm() > 2.0) continue;
+      if ((sp > 0) == (sq > 0) || (q - p).norm() > kMaxPathStep) continue;
       const Vector2 x = p + (sp / (sp - sq)) * (q - p);
       if (across.dot(x) > lo && across.dot(x) < hi) return true;
     }
@@ -48,8 +67,8 @@ bool walkedThrough(const Wall& k, const Vector2& across, double lo, double hi, c
 std::vector<DetectedRoom> detectRooms(const std::vector<MapPlane>& planes, const RoomDetectorOptions& o,
                                       const std::vector<RobotPath>& paths) {
   std::vector<DetectedRoom> rooms;
-  const double cos_parallel = std::cos(o.parallel_deg * M_PI / 180);
-  const double sin_perpendicular = std::sin(o.parallel_deg * M_PI / 180);
+  const double cos_parallel = std::cos(deg2rad(o.parallel_deg));
+  const double sin_perpendicular = std::sin(deg2rad(o.parallel_deg));
   int max_floor = -1;
   for (const MapPlane& p : planes) max_floor = std::max(max_floor, p.floor);
   for (int floor = -1; floor <= max_floor; ++floor) {
@@ -73,7 +92,7 @@ std::vector<DetectedRoom> detectRooms(const std::vector<MapPlane>& planes, const
         const Vector2 u(-walls[i].normal.y(), walls[i].normal.x());
         const auto [ai, bi] = spanAlong(walls[i], u);
         const auto [aj, bj] = spanAlong(walls[j], u);
-        if (std::min(bi, bj) - std::max(ai, aj) < 1.0) continue;  // they must face each other over a metre at least
+        if (std::min(bi, bj) - std::max(ai, aj) < kMinFacingOverlap) continue;
         pairs.push_back({static_cast<int>(i), static_cast<int>(j), gap});
       }
     }
@@ -94,10 +113,10 @@ std::vector<DetectedRoom> detectRooms(const std::vector<MapPlane>& planes, const
         const double along = k.normal.dot(u);
         if (std::abs(along) < cos_parallel) continue;  // not perpendicular to the pair
         const double position = -k.offset / along;
-        if (position < s0 + 0.3 || position > s1 - 0.3) continue;
+        if (position < s0 + kInsideMargin || position > s1 - kInsideMargin) continue;
         const auto [k0, k1] = spanAlong(k, a.normal);
-        crossed = std::min(k1, across1) - std::max(k0, across0) > 0.7 * pairs[p].gap &&
-                  !walkedThrough(k, a.normal, across0 + 0.2, across1 - 0.2, paths, floor);
+        crossed = std::min(k1, across1) - std::max(k0, across0) > kCrossingShare * pairs[p].gap &&
+                  !walkedThrough(k, a.normal, across0 + kWalkedThroughMargin, across1 - kWalkedThroughMargin, paths, floor);
         if (crossed) break;
       }
       // Nor may a wall parallel to the pair stand between them along their common stretch (the pair would then
@@ -106,9 +125,9 @@ std::vector<DetectedRoom> detectRooms(const std::vector<MapPlane>& planes, const
         if (crossed) break;
         if (&k == &a || &k == &b || std::abs(k.normal.dot(a.normal)) < cos_parallel) continue;
         const double position = -k.offset * k.normal.dot(a.normal);  // along a's normal
-        if (position < across0 + 0.3 || position > across1 - 0.3) continue;
+        if (position < across0 + kInsideMargin || position > across1 - kInsideMargin) continue;
         const auto [k0, k1] = spanAlong(k, u);
-        crossed = std::min(k1, s1) - std::max(k0, s0) > 1.0;
+        crossed = std::min(k1, s1) - std::max(k0, s0) > kSplitOverlap;
       }
       if (crossed) continue;
       corridor[p] = true;
@@ -144,7 +163,7 @@ std::vector<DetectedRoom> detectRooms(const std::vector<MapPlane>& planes, const
           const Vector2 u(-w.normal.y(), w.normal.x());
           const auto [lo, hi] = spanAlong(w, u);
           const double s0 = std::min(u.dot(p0), u.dot(p1)), s1 = std::max(u.dot(p0), u.dot(p1));
-          return std::min(hi, s1) - std::max(lo, s0) > 0.5 * (s1 - s0) - o.overlap_margin;
+          return std::min(hi, s1) - std::max(lo, s0) > kSpanShare * (s1 - s0) - o.overlap_margin;
         };
         if (!spans(a, footprint[0], footprint[3]) || !spans(b, footprint[1], footprint[2]) ||
             !spans(c, footprint[0], footprint[1]) || !spans(d, footprint[2], footprint[3])) {
@@ -160,11 +179,11 @@ std::vector<DetectedRoom> detectRooms(const std::vector<MapPlane>& planes, const
           } else {
             return false;
           }
-          if (g < 0.3 || g > gap - 0.3) return false;
+          if (g < kInsideMargin || g > gap - kInsideMargin) return false;
           const Vector2 u(-k.normal.y(), k.normal.x());
           const auto [lo, hi] = spanAlong(k, u);
           const double s0 = std::min(u.dot(p0), u.dot(p1)), s1 = std::max(u.dot(p0), u.dot(p1));
-          return std::min(hi, s1) - std::max(lo, s0) > 0.5;
+          return std::min(hi, s1) - std::max(lo, s0) > kCutOverlap;
         };
         bool cut = false;
         for (const Wall& k : walls) {

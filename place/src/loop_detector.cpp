@@ -25,7 +25,6 @@ std::vector<int> LoopDetector::quantize(const ImageFeatures& frame, const RatioM
     }
     const Quantized q = quantizer_.quantize(d.row(i).data(), hint);
     words[i] = q.word;
-    distance_computations_ += q.distance_computations;
   }
   return words;
 }

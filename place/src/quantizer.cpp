@@ -49,6 +49,7 @@ Quantized LinearScanQuantizer::quantize(const float* descriptor, const QuantizeH
 
 GnnsQuantizer::GnnsQuantizer(const Descriptors& words, const KnnGraph& graph, GnnsOptions options)
     : words_(words), graph_(graph), options_(options) {
+  if (words.rows() == 0) throw InvalidArgument("GNNS: the vocabulary has no words");
   if (graph.nodes() != words.rows()) {
     throw InvalidArgument("GNNS: the graph has " + std::to_string(graph.nodes()) + " nodes for " +
                           std::to_string(words.rows()) + " words");

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "strata/core/angles.h"
+
 namespace strata {
 namespace {
 
@@ -106,7 +108,7 @@ std::optional<TriangulatedPoint> triangulatePoint(const std::vector<SE3>& T_worl
     }
   }
   TriangulatedPoint t;
-  t.parallax_deg = widest * 180 / M_PI;
+  t.parallax_deg = rad2deg(widest);
   if (t.parallax_deg < o.min_parallax_deg) return std::nullopt;
   t.position = *X;
   t.inliers = views;

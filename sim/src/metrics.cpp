@@ -7,6 +7,7 @@
 
 #include <Eigen/SVD>
 
+#include "strata/core/angles.h"
 #include "strata/core/errors.h"
 
 namespace strata::sim {
@@ -105,7 +106,7 @@ ErrorStatistics relativePoseError(const std::vector<SE3>& estimate, const std::v
 MatchScore matchPlanes(const std::vector<PlaneCandidate>& estimates, const std::vector<PlaneCandidate>& truth,
                        double max_angle_deg, double max_offset, bool same_facing) {
   std::vector<std::tuple<double, int, int>> candidates;
-  const double max_angle = max_angle_deg * M_PI / 180;
+  const double max_angle = deg2rad(max_angle_deg);
   for (std::size_t e = 0; e < estimates.size(); ++e) {
     for (std::size_t t = 0; t < truth.size(); ++t) {
       const PlaneCandidate &a = estimates[e], &b = truth[t];

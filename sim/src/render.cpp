@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "strata/core/angles.h"
 #include "strata/core/errors.h"
 
 namespace strata::sim {
@@ -211,7 +212,7 @@ class FloorPlan {
     text(kMargin, 30, line, 18, false);
     cairo_select_font_face(cr_, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
     std::snprintf(line, sizeof line, "building frame (the building stands yawed %.0f deg in the world)",
-                  w_.T_world_building.rotation().log().z() * 180 / M_PI);
+                  rad2deg(w_.T_world_building.rotation().log().z()));
     text(kMargin, 48, line, 12, false);
   }
 

@@ -2,6 +2,7 @@
 
 #include <atomic>
 
+#include "strata/core/angles.h"
 #include "strata/core/pose2.h"
 
 #include <algorithm>
@@ -224,9 +225,9 @@ class Simulator {
     const int azimuths = static_cast<int>(std::lround(360.0 / spec.horizontal_step_deg));
     for (int b = 0; b < spec.beams; ++b) {
       const double elevation = spec.beams == 1 ? 0.0
-                                               : (-0.5 + static_cast<double>(b) / (spec.beams - 1)) * spec.vertical_fov_deg * M_PI / 180;
+                                               : deg2rad((-0.5 + static_cast<double>(b) / (spec.beams - 1)) * spec.vertical_fov_deg);
       for (int a = 0; a < azimuths; ++a) {
-        const double azimuth = a * spec.horizontal_step_deg * M_PI / 180;
+        const double azimuth = deg2rad(a * spec.horizontal_step_deg);
         const Vector3 local(std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth), std::sin(elevation));
         Hit hit;
         if (!raycaster_.cast(o, R * local, spec.max_range, &hit, people)) continue;
@@ -428,7 +429,7 @@ class Simulator {
       const SE3 rel = truth[k - 1].between(truth[k]);
       const double d = rel.translation().norm();
       const double st = std::max(o.min_translation_noise, o.translation_noise * d);
-      const double sr = std::max(o.min_rotation_noise_deg, o.rotation_noise_deg * d) * M_PI / 180;
+      const double sr = deg2rad(std::max(o.min_rotation_noise_deg, o.rotation_noise_deg * d));
       Vector6 xi;
       xi << rng.normal3(st), rng.normal3(sr);
       out.push_back(out.back() * (rel * SE3::exp(xi)));
@@ -445,7 +446,7 @@ class Simulator {
       std::sort(seen[k].begin(), seen[k].end());
     }
     std::vector<std::pair<int, int>> out;
-    const double max_angle = kRevisitMaxAngleDeg * M_PI / 180;
+    const double max_angle = deg2rad(kRevisitMaxAngleDeg);
     for (std::size_t j = 0; j < keyframes_.size(); ++j) {
       for (std::size_t i = 0; i + kRevisitMinFrames <= j; ++i) {
         if (keyframes_[i].floor != keyframes_[j].floor) continue;
@@ -479,7 +480,7 @@ class Simulator {
 
 GroundTruth Simulator::truth(const std::vector<SE3>& poses) const {
   const SE3& T = w_.T_world_building;
-  const double yaw = scene_.building.yaw_deg * M_PI / 180;
+  const double yaw = deg2rad(scene_.building.yaw_deg);
   GroundTruth g;
   g.poses = poses;
   g.building_yaw = yaw;
@@ -546,9 +547,9 @@ Dataset Simulator::assemble() {
   d.info.camera = {c.width, c.height, c.fx, c.fy, c.cx, c.cy};
   d.info.T_body_camera = T_body_camera_;
   d.info.odometry_translation_noise = o.translation_noise;
-  d.info.odometry_rotation_noise = o.rotation_noise_deg * M_PI / 180;
+  d.info.odometry_rotation_noise = deg2rad(o.rotation_noise_deg);
   d.info.odometry_min_translation_noise = o.min_translation_noise;
-  d.info.odometry_min_rotation_noise = o.min_rotation_noise_deg * M_PI / 180;
+  d.info.odometry_min_rotation_noise = deg2rad(o.min_rotation_noise_deg);
   d.info.lidar_noise = scene_.sensors.lidar.noise;
   d.info.pixel_noise = c.pixel_noise;
   d.info.detection_position_noise = scene_.sensors.detector.position_noise;

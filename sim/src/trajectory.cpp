@@ -1,5 +1,6 @@
 #include "strata/sim/trajectory.h"
 
+#include "strata/core/angles.h"
 #include "strata/core/pose2.h"
 
 #include <algorithm>
@@ -191,7 +192,7 @@ std::vector<Waypoint> planRoute(const World& world, const TrajectorySpec& spec, 
 std::vector<Keyframe> sampleKeyframes(const World& world, const std::vector<Waypoint>& route, const TrajectorySpec& spec) {
   std::vector<Keyframe> out;
   if (route.empty()) return out;
-  const double max_turn = spec.keyframe_angle_deg * M_PI / 180, omega = spec.angular_speed_deg * M_PI / 180;
+  const double max_turn = deg2rad(spec.keyframe_angle_deg), omega = deg2rad(spec.angular_speed_deg);
   double time = 0, heading = 0;
   if (route.size() > 1) {
     const Vector3 d = route[1].position - route[0].position;

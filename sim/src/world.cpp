@@ -5,6 +5,7 @@
 #include <map>
 #include <sstream>
 
+#include "strata/core/angles.h"
 #include "strata/core/errors.h"
 
 namespace strata::sim {
@@ -346,12 +347,6 @@ const std::vector<std::string>& classNames() {
   return names;
 }
 
-int classIndex(const std::string& name) {
-  const auto& names = classNames();
-  const auto it = std::find(names.begin(), names.end(), name);
-  return it == names.end() ? -1 : static_cast<int>(it - names.begin());
-}
-
 const char* toString(SurfaceKind kind) {
   switch (kind) {
     case SurfaceKind::Floor: return "floor";
@@ -405,7 +400,7 @@ World buildWorld(const SceneDescription& scene, Rng& rng) {
   World w;
   w.name = scene.name;
   const BuildingSpec& b = scene.building;
-  w.T_world_building = SE3(SO3::exp(Vector3(0, 0, b.yaw_deg * M_PI / 180)), Vector3(b.origin[0], b.origin[1], b.origin[2]));
+  w.T_world_building = SE3(SO3::exp(Vector3(0, 0, deg2rad(b.yaw_deg))), Vector3(b.origin[0], b.origin[1], b.origin[2]));
   w.wall_thickness = b.wall_thickness;
   w.slab_thickness = b.slab_thickness;
   w.door_height = b.door_height;

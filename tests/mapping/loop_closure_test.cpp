@@ -2,7 +2,8 @@
 // then the mapper with odometry and loops only (no planes), scored against the simulator's revisits.
 #include <gtest/gtest.h>
 
-#include "mapper_evaluation.h"
+#include "strata/eval/mapper_scores.h"
+#include "strata/eval/vocabularies.h"
 #include "strata/sim/simulator.h"
 
 namespace strata {
@@ -14,21 +15,22 @@ TEST(LoopClosure, ClosesTheSmallBuildingsRevisitsWithAccuratePoses) {
   const sim::Dataset d = sim::simulate(scene).dataset;
   MapperOptions options;
   options.layers = MapperLayers::Odometry;
-  const cli::MapperRun without = cli::runMapperOnDataset(d, options);
-  options.vocabulary = std::make_shared<const Vocabulary>(cli::vocabularyFromDataset(sim::simulate(other).dataset, 1000));
-  const cli::MapperRun with = cli::runMapperOnDataset(d, options);
-  const nlohmann::json s = cli::summarize(with, d);
-  ASSERT_GT(s["loops_true"].get<int>(), 0);
-  EXPECT_GT(s["loops_found"].get<int>(), 0);
-  EXPECT_EQ(s["loop_precision"].get<double>(), 1.0) << s.dump();
-  EXPECT_GE(s["loop_recall"].get<double>(), 0.5) << s.dump();
-  EXPECT_LT(s["loop_translation_error_median"].get<double>(), 0.03) << s.dump();
-  EXPECT_LT(s["loop_rotation_error_median"].get<double>(), 0.5) << s.dump();
+  const eval::MapperRun without = eval::runMapper(d, options);
+  options.loops.vocabulary = std::make_shared<const Vocabulary>(eval::vocabularyFromDataset(sim::simulate(other).dataset, 1000));
+  const eval::MapperRun with = eval::runMapper(d, options);
+  const eval::TruthScores s = *eval::scoreMapperRun(with, d).truth;
+  const eval::LoopScores& loops = *s.loops;
+  ASSERT_GT(loops.truth, 0u);
+  EXPECT_GT(loops.found, 0u);
+  EXPECT_EQ(loops.precision, 1.0);
+  EXPECT_GE(loops.recall, 0.5);
+  EXPECT_LT(loops.translation_error_median, 0.03);
+  EXPECT_LT(loops.rotation_error_median, 0.5);
   // The loops pull the dead-reckoned route back together.
-  EXPECT_LT(s["ate_rmse"].get<double>(), 0.5 * cli::summarize(without, d)["ate_rmse"].get<double>()) << s.dump();
-  EXPECT_EQ(with.loops.size(), s["loops_found"].get<std::size_t>());
+  EXPECT_LT(s.ate_rmse, 0.5 * eval::scoreMapperRun(without, d).truth->ate_rmse);
+  EXPECT_EQ(with.loops.size(), loops.found);
   // The same input gives the same map, bit for bit.
-  const cli::MapperRun again = cli::runMapperOnDataset(d, options);
+  const eval::MapperRun again = eval::runMapper(d, options);
   ASSERT_EQ(again.poses.size(), with.poses.size());
   for (std::size_t k = 0; k < with.poses.size(); ++k) {
     ASSERT_EQ(again.poses[k].translation(), with.poses[k].translation()) << "keyframe " << k;

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "sim_mapping.h"
+#include "strata/core/angles.h"
 #include "strata/core/errors.h"
 #include "strata/sim/metrics.h"
 #include "strata/sim/simulator.h"
@@ -23,8 +24,8 @@ MapperRun runSmall(MapperLayers layers) {
   static const sim::Dataset d = sim::simulate(sim::parseScene(sim::builtinSceneYaml("small"), "small")).dataset;
   MapperOptions options;
   options.layers = layers;
-  Mapper mapper(options, d.odometry.front());
-  testing::feedKeyframes(mapper, d);
+  const std::unique_ptr<Mapper> mapped = testing::mapDataset(d, options);
+  Mapper& mapper = *mapped;
   mapper.optimizeGlobal();
   MapperRun r;
   r.ate = sim::absoluteTrajectoryError(mapper.poses(), d.truth->poses).rmse;
@@ -75,11 +76,7 @@ TEST(Mapper, SurvivesDegenerateScans) {
 
 TEST(Mapper, SameInputSameMap) {
   const sim::Dataset d = sim::simulate(sim::parseScene(sim::builtinSceneYaml("small"), "small")).dataset;
-  auto run = [&] {
-    Mapper mapper;
-    testing::feedKeyframes(mapper, d, 60);
-    return mapper.poses();
-  };
+  auto run = [&] { return testing::mapDataset(d, MapperOptions{}, 60)->poses(); };
   const auto a = run(), b = run();
   for (std::size_t k = 0; k < a.size(); ++k) {
     EXPECT_EQ(a[k].translation(), b[k].translation());
@@ -128,7 +125,7 @@ TEST(Mapper, AssociationGateTellsOffsetWallsApart) {
     EXPECT_EQ(planesFacing(mapper, -Vector3::UnitX()), second > 5.1 ? 2u : 1u) << "second wall at x = " << second;
   }
   // With a prediction trusted to 0.15 m only, the offset walls fall inside the gate: the gate is what decides.
-  options.association_distance_sigma = 0.15;
+  options.planes.association_distance_sigma = 0.15;
   Mapper loose(options);
   KeyframeInput in;
   in.scan = wallScan(5.0, -3.0, 0.0);
@@ -144,7 +141,7 @@ TEST(Mapper, LeavesNoDuplicatedPlanes) {
   for (std::size_t i = 0; i < r.planes.size(); ++i) {
     for (std::size_t j = i + 1; j < r.planes.size(); ++j) {
       const MapPlane &a = r.planes[i], &b = r.planes[j];
-      const bool same = a.floor == b.floor && a.plane.normal().dot(b.plane.normal()) > std::cos(3 * M_PI / 180) &&
+      const bool same = a.floor == b.floor && a.plane.normal().dot(b.plane.normal()) > std::cos(deg2rad(3)) &&
                         std::abs(a.plane.distance() - b.plane.distance()) < 0.08 &&
                         a.extent_min.z() < b.extent_max.z() && b.extent_min.z() < a.extent_max.z();
       EXPECT_FALSE(same) << a.key << " and " << b.key;

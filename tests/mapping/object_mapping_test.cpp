@@ -3,7 +3,7 @@
 // scored against the ground truth.
 #include <gtest/gtest.h>
 
-#include "mapper_evaluation.h"
+#include "strata/eval/mapper_scores.h"
 #include "strata/core/errors.h"
 #include "strata/sim/simulator.h"
 
@@ -12,15 +12,15 @@ namespace strata {
 TEST(ObjectMapping, TheDirichletProcessFindsTheSmallBuildingsObjects) {
   const sim::Dataset d = sim::simulate(sim::sceneByNameOrPath("small")).dataset;
   MapperOptions options;
-  const nlohmann::json dp = cli::summarize(cli::runMapperOnDataset(d, options), d);
-  options.association = ObjectAssociation::NearestNeighbour;
-  const nlohmann::json nearest = cli::summarize(cli::runMapperOnDataset(d, options), d);
-  ASSERT_GT(dp["objects_true"].get<int>(), 5) << dp.dump();
-  EXPECT_GE(dp["object_ari"].get<double>(), 0.95) << dp.dump();
-  EXPECT_LE(dp["object_count_error"].get<double>(), 0.05) << dp.dump();
-  EXPECT_GT(dp["object_ari"].get<double>(), nearest["object_ari"].get<double>()) << nearest.dump();
+  const eval::ObjectScores dp = *eval::scoreMapperRun(eval::runMapper(d, options), d).truth->objects;
+  options.objects.association = ObjectAssociation::NearestNeighbour;
+  const eval::ObjectScores nearest = *eval::scoreMapperRun(eval::runMapper(d, options), d).truth->objects;
+  ASSERT_GT(dp.truth, 5u);
+  EXPECT_GE(dp.ari, 0.95);
+  EXPECT_LE(dp.count_error, 0.05);
+  EXPECT_GT(dp.ari, nearest.ari);
   // Every room holds the objects it should, by class.
-  EXPECT_EQ(dp["object_rooms_correct"], dp["object_rooms_true"]) << dp.dump();
+  EXPECT_EQ(dp.rooms_correct, dp.rooms_truth);
 }
 
 TEST(ObjectMapping, RejectsUnknownAssociations) { EXPECT_THROW(parseObjectAssociation("kmeans"), InvalidArgument); }

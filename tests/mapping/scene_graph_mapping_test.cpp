@@ -20,8 +20,7 @@ struct Mapped {
 Mapped mapScene(const std::string& name) {
   Mapped m{sim::simulate(sim::parseScene(sim::builtinSceneYaml(name), name)).dataset, nullptr};
   const sim::Dataset& d = m.dataset;
-  m.mapper = std::make_unique<Mapper>(MapperOptions{}, d.odometry.front());
-  testing::feedKeyframes(*m.mapper, d);
+  m.mapper = testing::mapDataset(d, MapperOptions{});
   m.mapper->optimizeGlobal();
   return m;
 }

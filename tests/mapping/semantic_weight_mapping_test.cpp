@@ -4,7 +4,8 @@
 
 #include <map>
 
-#include "mapper_evaluation.h"
+#include "strata/eval/mapper_scores.h"
+#include "strata/eval/vocabularies.h"
 #include "strata/graph/reprojection_factor.h"
 #include "strata/sim/simulator.h"
 
@@ -52,11 +53,11 @@ TEST(SemanticWeights, PeoplesFeaturesCountLittleAndStaticOnesFully) {
   const sim::Dataset d = sim::simulate(scene).dataset;
   MapperOptions options;
   options.layers = MapperLayers::Odometry;
-  options.association = ObjectAssociation::None;
-  options.vocabulary = std::make_shared<const Vocabulary>(cli::vocabularyFromDataset(sim::simulate(other).dataset, 1000));
-  const cli::MapperRun weighted = cli::runMapperOnDataset(d, options);
+  options.objects.association = ObjectAssociation::None;
+  options.loops.vocabulary = std::make_shared<const Vocabulary>(eval::vocabularyFromDataset(sim::simulate(other).dataset, 1000));
+  const eval::MapperRun weighted = eval::runMapper(d, options);
   options.semantic_weights = false;
-  const cli::MapperRun unweighted = cli::runMapperOnDataset(d, options);
+  const eval::MapperRun unweighted = eval::runMapper(d, options);
 
   const ViewWeights with = viewWeights(weighted.scene.graph(), d), without = viewWeights(unweighted.scene.graph(), d);
   ASSERT_GT(with.people_views, 20) << "the scene should put people's features into the map";
@@ -64,8 +65,8 @@ TEST(SemanticWeights, PeoplesFeaturesCountLittleAndStaticOnesFully) {
   EXPECT_GT(with.static_points, 0.97);
   EXPECT_EQ(without.on_people, 1.0);
   EXPECT_EQ(without.static_points, 1.0);
-  const double ate_with = cli::summarize(weighted, d)["ate_rmse"].get<double>();
-  const double ate_without = cli::summarize(unweighted, d)["ate_rmse"].get<double>();
+  const double ate_with = eval::scoreMapperRun(weighted, d).truth->ate_rmse;
+  const double ate_without = eval::scoreMapperRun(unweighted, d).truth->ate_rmse;
   // What people's features do to the map depends on where they walk; the weights must at least not cost the map
   // its accuracy (as weighing static features down would).
   EXPECT_LE(ate_with, 1.02 * ate_without) << "ATE with weights " << ate_with << " m, without " << ate_without << " m";

@@ -182,6 +182,9 @@ TEST(Gnns, SameSeedSameAnswerAndRejectsAMismatchedGraph) {
   GnnsOptions bad;
   bad.restarts = 0;
   EXPECT_THROW(GnnsQuantizer(words, g, bad), InvalidArgument);
+  // An empty vocabulary has no word to start a descent from (its restarts would divide by zero).
+  const Descriptors none(0, 8);
+  EXPECT_THROW(GnnsQuantizer(none, KnnGraph{}, GnnsOptions{}), InvalidArgument);
 }
 
 namespace {

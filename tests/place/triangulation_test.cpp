@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "strata/core/angles.h"
 #include "strata/core/random.h"
 
 namespace strata {
@@ -34,7 +35,7 @@ TEST(Triangulation, ExactViewsGiveThePoint) {
   EXPECT_EQ(p->inliers.size(), 3u);
   // The widest angle is between the rays from the first and the last camera.
   const Vector3 a = (X - poses.front().translation()).normalized(), b = (X - poses.back().translation()).normalized();
-  EXPECT_NEAR(p->parallax_deg, 180 / M_PI * std::acos(a.dot(b)), 1e-6);
+  EXPECT_NEAR(p->parallax_deg, rad2deg(std::acos(a.dot(b))), 1e-6);
 }
 
 TEST(Triangulation, NoisyViewsAndAnOutlier) {

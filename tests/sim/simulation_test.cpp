@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "strata/core/angles.h"
 #include "strata/sim/simulator.h"
 
 namespace strata::sim {
@@ -146,7 +147,7 @@ TEST(Simulation, EveryLabelledRevisitIsOne) {
     EXPECT_GE(j - i, kRevisitMinFrames);
     EXPECT_EQ(g.keyframe_floor[i], g.keyframe_floor[j]);
     EXPECT_LE((g.poses[i].translation() - g.poses[j].translation()).norm(), kRevisitMaxDistance);
-    EXPECT_LE(g.poses[i].rotation().between(g.poses[j].rotation()).log().norm(), kRevisitMaxAngleDeg * M_PI / 180 + 1e-9);
+    EXPECT_LE(g.poses[i].rotation().between(g.poses[j].rotation()).log().norm(), deg2rad(kRevisitMaxAngleDeg) + 1e-9);
     std::vector<std::int64_t> common;
     std::set_intersection(seen[i].begin(), seen[i].end(), seen[j].begin(), seen[j].end(), std::back_inserter(common));
     EXPECT_GE(static_cast<int>(common.size()), kRevisitMinSharedPoints);

@@ -15,6 +15,9 @@ inline std::string dataDirectory() {
   return env && *env ? std::string(env) : std::string(STRATA_DEFAULT_DATA_DIR);
 }
 
+// A file of the repository's own test fixtures (tests/fixtures), small files kept with the tests.
+inline std::string fixturePath(const std::string& name) { return std::string(STRATA_FIXTURE_DIR) + "/" + name; }
+
 inline bool fileExists(const std::string& path) {
   struct stat st {};
   return ::stat(path.c_str(), &st) == 0;

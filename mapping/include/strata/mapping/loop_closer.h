@@ -111,7 +111,6 @@ class LoopCloser {
   const ImageFeatures& frame(int keyframe) const { return detector_.frame(keyframe); }
   const PinholeCamera& camera() const { return camera_; }
   const SE3& bodyToCamera() const { return T_body_camera_; }
-  long distanceComputations() const { return detector_.distanceComputations(); }
 
  private:
   std::optional<MapLoop> verify(int match, int query, const std::function<SE3(int)>& body_pose, int first_moving);

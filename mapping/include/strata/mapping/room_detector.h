@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "strata/mapping/mapper.h"
+#include "strata/mapping/map_types.h"
 
 namespace strata {
 

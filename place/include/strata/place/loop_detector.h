@@ -65,7 +65,6 @@ class LoopDetector {
   FrameLookup lookUp(const ImageFeatures& frame);
   std::size_t frames() const { return database_.size(); }
   const ImageFeatures& frame(int index) const { return frames_.at(static_cast<std::size_t>(index)); }
-  long distanceComputations() const { return distance_computations_; }
 
  private:
   // The frame's words; each feature's nearest feature in the previous frame seeds SGNNS (a weak seed when the
@@ -84,7 +83,6 @@ class LoopDetector {
   int sweep_start_ = 0;                // the first frame of the current continuous sweep
   std::optional<LoopClosure> pending_;  // the last frame's verified loop, for consistency
   int agreeing_ = 0;
-  long distance_computations_ = 0;
 };
 
 }  // namespace strata

@@ -14,7 +14,6 @@ namespace strata::sim {
 
 // Indoor object classes; "person" is the dynamic class. Index = class id in every output.
 const std::vector<std::string>& classNames();
-int classIndex(const std::string& name);  // -1 when unknown
 constexpr int kPersonClass = 7;
 
 // An axis-aligned box in the building frame.

@@ -1,0 +1,68 @@
+// A mapper run scored against its dataset's ground truth: trajectory errors, walls, floors and ceilings, rooms,
+// floors, loops and objects, each as precision / recall / F1 or the field's usual error figures.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <vector>
+
+#include "strata/eval/mapper_run.h"
+#include "strata/sim/dataset.h"
+
+namespace strata::eval {
+
+// Found against true by one-to-one matching (sim/metrics.h).
+struct MatchedCount {
+  std::size_t found = 0, truth = 0;
+  double precision = 0, recall = 0, f1 = 0;
+};
+
+// Loops against the true revisits (sim::scoreLoops): a loop between keyframes that see the same place counts as
+// correct; the relative pose's error against the ground truth's.
+struct LoopScores {
+  std::size_t found = 0;
+  std::size_t truth = 0;  // keyframes with a true revisit
+  std::size_t correct = 0;
+  double precision = 0, recall = 0;
+  double translation_error_median = 0, translation_error_max = 0;  // [m]
+  double rotation_error_median = 0, rotation_error_max = 0;        // [deg]
+  double within_5cm_1deg = 1;  // share of the loops
+};
+
+// Objects: the true objects are those with at least min_object_detections detections; the ARI is over the
+// detections of static objects and false positives (each false positive its own true object; a detection taken
+// for dynamic its own object). Rooms: true rooms with such objects, and those whose map room holds objects of
+// exactly the same classes (SceneGraph::objectsIn).
+struct ObjectScores {
+  std::size_t found = 0, truth = 0;
+  double count_error = 0;
+  double ari = 1;
+  std::size_t detections = 0;
+  std::size_t rooms_truth = 0, rooms_correct = 0;
+};
+
+struct TruthScores {
+  double ate_rmse = 0, ate_rmse_odometry = 0, rpe_trans = 0;  // [m]
+  MatchedCount walls;       // wall planes against the true walls (each face its own)
+  MatchedCount horizontal;  // floors and ceilings
+  MatchedCount rooms;       // rooms and corridors (footprint IoU >= 0.5 on the same level); stairwells apart
+  std::size_t stairwells_truth = 0;
+  MatchedCount floors;      // by elevation within 0.5 m
+  std::optional<LoopScores> loops;      // with loop closure
+  std::optional<ObjectScores> objects;  // with the object layer
+};
+
+struct MapperScores {
+  std::size_t keyframes = 0, map_planes = 0, floors_found = 0, rooms_found = 0, stairwells_found = 0, doors = 0;
+  double keyframe_ms_median = 0, keyframe_ms_p99 = 0, loop_ms_median = 0, loop_ms_p99 = 0;
+  double global_seconds = 0, total_seconds = 0;
+  int global_iterations = 0;
+  std::optional<TruthScores> truth;  // when the dataset has ground truth
+};
+
+MapperScores scoreMapperRun(const MapperRun& run, const sim::Dataset& dataset);
+
+// The q-quantile (0..1) by the nearest-rank rule; 0 for no values.
+double percentile(std::vector<double> values, double q);
+
+}  // namespace strata::eval

@@ -1,0 +1,126 @@
+#include "strata/eval/dataset_adapter.h"
+
+#include <algorithm>
+#include <map>
+#include <string>
+
+#include "strata/core/errors.h"
+
+namespace strata::eval {
+namespace {
+
+// The dataset's detections per keyframe, as indices.
+std::vector<std::vector<std::size_t>> detectionsByKeyframe(const sim::Dataset& d) {
+  std::vector<std::vector<std::size_t>> out(d.odometry.size());
+  for (std::size_t i = 0; i < d.detections.size(); ++i) {
+    if (d.detections[i].keyframe >= out.size()) {
+      throw InvalidArgument("detection " + std::to_string(i) + " names keyframe " + std::to_string(d.detections[i].keyframe) +
+                            " of " + std::to_string(out.size()));
+    }
+    out[d.detections[i].keyframe].push_back(i);
+  }
+  return out;
+}
+
+}  // namespace
+
+DatasetAdapter::DatasetAdapter(const sim::Dataset& dataset, const MapperOptions& options, DynamicEvidence evidence)
+    : dataset_(dataset), options_(options), detections_(detectionsByKeyframe(dataset)) {
+  if (dataset.odometry.empty()) throw InvalidArgument("the dataset has no keyframes");
+  // The camera's pixel noise from the dataset's sensor model, as the odometry's information is.
+  if (dataset.info.pixel_noise > 0) {
+    options_.loops.closer.verification.pixel_sigma = options_.landmarks.pixel_sigma = dataset.info.pixel_noise;
+  }
+  options_.objects.class_names = dataset.info.class_names;
+  if (options_.loops.vocabulary) {
+    frames_ = cameraFrames(dataset);
+    dynamic_ = dynamicProbabilities(dataset, options_.objects, evidence);
+  } else if (evidence == DynamicEvidence::GroundTruth && !dataset.truth) {
+    throw InvalidArgument("dynamic probabilities from the ground truth: the dataset has none");
+  }
+  if (options_.objects.association != ObjectAssociation::None) {
+    for (const auto& in_keyframe : detections_) detection_order_.insert(detection_order_.end(), in_keyframe.begin(), in_keyframe.end());
+  }
+}
+
+KeyframeInput DatasetAdapter::keyframe(std::size_t k) const {
+  const sim::Dataset& d = dataset_;
+  KeyframeInput in;
+  if (k > 0) {
+    in.odometry = d.odometry[k - 1].between(d.odometry[k]);
+    in.odometry_information = odometryInformation(d.info, in.odometry);
+  }
+  in.scan = d.scans.at(k).points;
+  in.T_body_lidar = d.info.T_body_lidar;
+  if (!frames_.empty()) {
+    const sim::PinholeIntrinsics& c = d.info.camera;
+    in.camera = CameraInput{frames_[k], PinholeCamera{c.fx, c.fy, c.cx, c.cy}, d.info.T_body_camera, dynamic_[k]};
+  }
+  if (options_.objects.association != ObjectAssociation::None) {
+    for (std::size_t i : detections_[k]) in.objects.push_back(objectMeasurement(d.info, d.detections[i]));
+  }
+  return in;
+}
+
+Matrix6 odometryInformation(const sim::DatasetInfo& info, const SE3& delta) {
+  const double d = delta.translation().norm();
+  const double st = std::max(info.odometry_min_translation_noise, info.odometry_translation_noise * d);
+  const double sr = std::max(info.odometry_min_rotation_noise, info.odometry_rotation_noise * d);
+  Matrix6 information = Matrix6::Zero();
+  information.diagonal() << Vector3::Constant(1 / (st * st)), Vector3::Constant(4 / (sr * sr));
+  return information;
+}
+
+ObjectMeasurement objectMeasurement(const sim::DatasetInfo& info, const sim::Detection& det) {
+  constexpr double kDefaultNoisePerMetre = 0.05, kMinSigma = 0.02;
+  const double per_metre = info.detection_position_noise > 0 ? info.detection_position_noise : kDefaultNoisePerMetre;
+  const double sigma = std::max(kMinSigma, per_metre * det.position.norm());
+  ObjectMeasurement m;
+  m.position = info.T_body_camera * det.position;
+  m.covariance = sigma * sigma * Matrix3::Identity();  // isotropic: the same in any frame
+  m.size = info.T_body_camera.rotation().matrix().cwiseAbs() * det.size;
+  m.probabilities = det.probabilities;
+  return m;
+}
+
+std::vector<ImageFeatures> cameraFrames(const sim::Dataset& d) {
+  std::vector<ImageFeatures> frames(d.odometry.size());
+  std::vector<std::vector<const sim::FeatureObservation*>> by_frame(d.odometry.size());
+  for (const sim::FeatureObservation& f : d.features) {
+    if (f.keyframe < by_frame.size()) by_frame[f.keyframe].push_back(&f);
+  }
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    frames[k].width = d.info.camera.width;
+    frames[k].height = d.info.camera.height;
+    frames[k].descriptors.resize(static_cast<Eigen::Index>(by_frame[k].size()), sim::kDescriptorSize);
+    for (std::size_t i = 0; i < by_frame[k].size(); ++i) {
+      const sim::FeatureObservation& f = *by_frame[k][i];
+      frames[k].keypoints.emplace_back(f.u, f.v);
+      for (int j = 0; j < sim::kDescriptorSize; ++j) frames[k].descriptors(static_cast<Eigen::Index>(i), j) = f.descriptor[j];
+    }
+  }
+  return frames;
+}
+
+std::vector<std::vector<double>> dynamicProbabilities(const sim::Dataset& d, const ObjectLayerOptions& objects,
+                                                      DynamicEvidence evidence) {
+  std::map<std::int64_t, bool> on_person;
+  if (evidence == DynamicEvidence::GroundTruth) {
+    if (!d.truth) throw InvalidArgument("dynamic probabilities from the ground truth: the dataset has none");
+    for (const sim::GroundTruth::Landmark& l : d.truth->landmarks) on_person[l.id] = l.person >= 0;
+  }
+  std::vector<std::vector<double>> out(d.odometry.size());
+  for (const sim::FeatureObservation& f : d.features) {
+    if (f.keyframe >= out.size()) continue;
+    if (evidence == DynamicEvidence::GroundTruth) {
+      const auto it = on_person.find(f.landmark);
+      out[f.keyframe].push_back(it != on_person.end() && it->second ? 1.0 : 0.0);
+      continue;
+    }
+    const bool dynamic = f.semantic_class >= 0 && isDynamicClass(objects, static_cast<std::size_t>(f.semantic_class));
+    out[f.keyframe].push_back(dynamic ? f.semantic_probability : 0.0);
+  }
+  return out;
+}
+
+}  // namespace strata::eval

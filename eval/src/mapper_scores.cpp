@@ -1,0 +1,203 @@
+#include "strata/eval/mapper_scores.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <string>
+
+#include "strata/core/angles.h"
+#include "strata/sim/metrics.h"
+
+namespace strata::eval {
+namespace {
+
+MatchedCount matched(std::size_t found, std::size_t truth, const sim::MatchScore& s) {
+  return {found, truth, s.precision, s.recall, s.f1};
+}
+
+// Wall planes against the gt walls, or horizontal planes against the gt floors and ceilings.
+MatchedCount planeScores(const std::vector<MapPlane>& planes, const sim::GroundTruth& g, bool walls) {
+  std::vector<sim::PlaneCandidate> estimates, truth;
+  for (const MapPlane& p : planes) {
+    if (p.kind == (walls ? PlaneKind::Wall : PlaneKind::Horizontal)) estimates.push_back({p.plane, p.extent_min.z(), p.extent_max.z()});
+  }
+  // Inside the floor's height (walls and slabs of the floors above and below must not match it).
+  constexpr double kInside = 0.2;  // [m]
+  for (const auto& p : g.planes) {
+    if ((p.kind == "wall") != walls) continue;
+    const auto& f = g.floors[p.floor];
+    truth.push_back({Plane3(p.normal, p.d), f.elevation + (walls ? kInside : -kInside), f.ceiling - (walls ? kInside : -kInside)});
+  }
+  // Wall faces: the map's face the sensor and the ground truth's face into their rooms, so each face is matched
+  // on its own side. (The ground truth's floors and ceilings carry no facing.)
+  constexpr double kMaxAngleDeg = 10, kMaxOffset = 0.2;
+  return matched(estimates.size(), truth.size(), sim::matchPlanes(estimates, truth, kMaxAngleDeg, kMaxOffset, walls));
+}
+
+// The map's rooms: footprint and level, the elevation of the floor they are on (else the mean bottom of their
+// walls' patches).
+std::vector<sim::RoomCandidate> mapRooms(const MapperRun& run) {
+  const SceneGraph& scene = run.scene;
+  std::vector<sim::RoomCandidate> out;
+  for (Key room : scene.nodes(Layer::Room)) {
+    const RoomNode& node = scene.get<RoomNode>(room);
+    if (node.kind == RoomKind::Stairwell) continue;  // scored with the gt stairs, not the rooms
+    double z = 0;
+    for (const auto& [a, b] : node.walls.pairs) {
+      z += (scene.get<PlaneNode>(a).extent.min().z() + scene.get<PlaneNode>(b).extent.min().z()) / (2 * node.walls.pairs.size());
+    }
+    const std::optional<Key> floor = scene.floorOf(room);
+    if (floor && floor->index() < run.floors.size() && std::isfinite(run.floors[floor->index()].elevation)) {
+      z = run.floors[floor->index()].elevation;
+    }
+    out.push_back({scene.footprint(room), z});
+  }
+  return out;
+}
+
+MatchedCount roomScores(const MapperRun& run, const sim::GroundTruth& g, std::size_t* stairwells) {
+  std::vector<sim::RoomCandidate> truth;
+  *stairwells = 0;
+  for (const auto& r : g.rooms) {
+    if (r.type == "stairs") {
+      ++*stairwells;
+      continue;
+    }
+    truth.push_back({r.footprint, g.floors[r.floor].elevation});
+  }
+  const std::vector<sim::RoomCandidate> estimates = mapRooms(run);
+  return matched(estimates.size(), truth.size(), sim::matchRooms(estimates, truth));
+}
+
+MatchedCount floorScores(const MapperRun& run, const sim::GroundTruth& g) {
+  std::vector<double> estimates, truth;
+  for (const MapFloor& f : run.floors) {
+    if (std::isfinite(f.elevation)) estimates.push_back(f.elevation);
+  }
+  for (const auto& f : g.floors) truth.push_back(f.elevation);
+  return matched(estimates.size(), truth.size(), sim::matchFloors(estimates, truth));
+}
+
+// A loop is correct when both keyframes see this many static landmarks in common: the same place, whatever
+// their distance and heading (the strict revisit rule's 15 shared landmarks decide which queries must be found).
+constexpr int kSamePlaceMinSharedPoints = 5;
+// A loop is meant to be right within these.
+constexpr double kLoopTranslationTolerance = 0.05, kLoopRotationToleranceDeg = 1.0;
+
+LoopScores loopScores(const MapperRun& run, const sim::Dataset& d) {
+  std::vector<std::pair<int, int>> pairs;
+  std::vector<double> translation, rotation;
+  std::size_t within = 0;
+  for (const MapLoop& l : run.loops) {
+    pairs.emplace_back(l.match, l.query);
+    const SE3 error = d.truth->poses[l.match].between(d.truth->poses[l.query]).inverse() * l.T_match_query;
+    translation.push_back(error.translation().norm());
+    rotation.push_back(rad2deg(error.rotation().log().norm()));
+    within += translation.back() <= kLoopTranslationTolerance && rotation.back() <= kLoopRotationToleranceDeg;
+  }
+  const sim::LoopScore s = sim::scoreLoops(pairs, d.truth->revisits, sim::seeTheSamePlace(d, kSamePlaceMinSharedPoints));
+  const auto largest = [](const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); };
+  LoopScores out;
+  out.found = s.detected;
+  out.truth = s.queries_with_revisit;
+  out.correct = s.correct;
+  out.precision = s.precision;
+  out.recall = s.recall;
+  out.translation_error_median = percentile(translation, 0.5);
+  out.translation_error_max = largest(translation);
+  out.rotation_error_median = percentile(rotation, 0.5);
+  out.rotation_error_max = largest(rotation);
+  out.within_5cm_1deg = run.loops.empty() ? 1.0 : static_cast<double>(within) / static_cast<double>(run.loops.size());
+  return out;
+}
+
+// Per true room, the classes of its objects seen often enough, against those of the objects under the map's room
+// at that place.
+void roomObjectScores(const MapperRun& run, const sim::Dataset& d, const std::map<int, int>& true_counts, ObjectScores* out) {
+  const sim::GroundTruth& g = *d.truth;
+  constexpr double kSensorHeightAboveFloor = 1.0;  // [m] where the room is looked up, as a robot's sensor would be
+  for (const auto& room : g.rooms) {
+    std::multiset<std::string> expected, found;
+    for (const auto& o : g.objects) {
+      const auto seen = true_counts.find(o.id);
+      if (o.room == room.id && seen != true_counts.end() && seen->second >= run.min_object_detections) {
+        expected.insert(d.info.class_names[static_cast<std::size_t>(o.label)]);
+      }
+    }
+    if (expected.empty()) continue;
+    ++out->rooms_truth;
+    const double elevation = g.floors[static_cast<std::size_t>(room.floor)].elevation;
+    const Vector3 inside(room.center.x(), room.center.y(), elevation + kSensorHeightAboveFloor);
+    if (const std::optional<Key> mapped = run.scene.roomAt(inside)) {
+      for (Key o : run.scene.objectsIn(*mapped)) found.insert(run.scene.get<ObjectNode>(o).class_name);
+    }
+    out->rooms_correct += found == expected;
+  }
+}
+
+ObjectScores objectScores(const MapperRun& run, const sim::Dataset& d) {
+  std::vector<int> truth, predicted;
+  std::map<int, int> true_counts;
+  int next_singleton = -2;
+  for (std::size_t i = 0; i < d.detections.size(); ++i) {
+    const sim::Detection& det = d.detections[i];
+    if (det.person >= 0) continue;  // people are not objects of the map
+    truth.push_back(det.object >= 0 ? det.object : next_singleton--);
+    if (det.object >= 0) ++true_counts[det.object];
+    predicted.push_back(run.detection_objects[i] >= 0 ? run.detection_objects[i] : next_singleton--);
+  }
+  ObjectScores out;
+  for (const auto& [object, count] : true_counts) out.truth += count >= run.min_object_detections;
+  out.found = run.objects.size();
+  out.count_error = sim::countError(out.found, out.truth);
+  out.ari = truth.empty() ? 1.0 : sim::adjustedRandIndex(truth, predicted);
+  out.detections = truth.size();
+  roomObjectScores(run, d, true_counts, &out);
+  return out;
+}
+
+TruthScores truthScores(const MapperRun& run, const sim::Dataset& d) {
+  const sim::GroundTruth& g = *d.truth;
+  TruthScores t;
+  t.ate_rmse = sim::absoluteTrajectoryError(run.poses, g.poses).rmse;
+  t.ate_rmse_odometry = sim::absoluteTrajectoryError(d.odometry, g.poses).rmse;
+  t.rpe_trans = sim::relativePoseError(run.poses, g.poses).rmse;
+  t.walls = planeScores(run.planes, g, true);
+  t.horizontal = planeScores(run.planes, g, false);
+  t.rooms = roomScores(run, g, &t.stairwells_truth);
+  t.floors = floorScores(run, g);
+  if (!run.loops.empty() || run.loops_enabled) t.loops = loopScores(run, d);
+  if (run.objects_enabled) t.objects = objectScores(run, d);
+  return t;
+}
+
+}  // namespace
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const std::size_t rank = static_cast<std::size_t>(std::ceil(q * v.size()));
+  return v[std::min(v.size() - 1, rank > 0 ? rank - 1 : 0)];
+}
+
+MapperScores scoreMapperRun(const MapperRun& run, const sim::Dataset& d) {
+  MapperScores s;
+  s.keyframes = run.poses.size();
+  s.map_planes = run.planes.size();
+  s.floors_found = run.floors.size();
+  for (Key r : run.scene.nodes(Layer::Room)) s.stairwells_found += run.scene.get<RoomNode>(r).kind == RoomKind::Stairwell;
+  s.rooms_found = run.scene.nodes(Layer::Room).size() - s.stairwells_found;
+  s.doors = run.scene.doors().size();
+  s.keyframe_ms_median = percentile(run.keyframe_ms, 0.5);
+  s.keyframe_ms_p99 = percentile(run.keyframe_ms, 0.99);
+  s.loop_ms_median = percentile(run.loop_ms, 0.5);
+  s.loop_ms_p99 = percentile(run.loop_ms, 0.99);
+  s.global_seconds = run.global_seconds;
+  s.global_iterations = run.global.iterations;
+  s.total_seconds = run.total_seconds;
+  if (d.truth) s.truth = truthScores(run, d);
+  return s;
+}
+
+}  // namespace strata::eval

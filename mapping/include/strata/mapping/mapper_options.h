@@ -1,0 +1,184 @@
+// The mapper's options: one struct per layer (planes, floors, rooms, objects, landmarks, loops) and the pipeline's
+// own (which layers, the local window, iterations). validate() says what is wrong with a set of them.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "strata/mapping/loop_closer.h"
+#include "strata/mapping/room_detector.h"
+#include "strata/place/triangulation.h"
+#include "strata/place/vocabulary.h"
+#include "strata/semantics/dirichlet_process_associator.h"
+#include "strata/semantics/nearest_neighbour_associator.h"
+#include "strata/semantics/plane_extractor.h"
+
+namespace strata {
+
+// Odometry: the odometry chain only. Planes: plus wall, floor and ceiling planes from the scans. Full: plus the
+// floors the robot drives on and the rooms and corridors their walls bound.
+enum class MapperLayers { Odometry, Planes, Full };
+const char* toString(MapperLayers layers);
+MapperLayers parseMapperLayers(const std::string& name);  // "odometry", "planes", "full"; throws InvalidArgument
+
+// How detections become objects: none (no object layer), the Dirichlet-process associator, or the
+// nearest-neighbour baseline.
+enum class ObjectAssociation { None, DirichletProcess, NearestNeighbour };
+const char* toString(ObjectAssociation association);
+ObjectAssociation parseObjectAssociation(const std::string& name);  // "none", "dp", "nearest"; throws InvalidArgument
+
+// Planes from the lidar scans, associated to the map, classified; duplicates merged and walls tied across floors.
+struct PlaneLayerOptions {
+  PlaneExtractorOptions extraction;
+  double min_extent = 0.8;  // [m] patches smaller (second largest side) are not used
+  // Association of an observed plane with a map plane predicted in the sensor frame: the same face (normals within
+  // angle_gate_deg), height ranges that meet (to within extent_margin), and the squared Mahalanobis distance of
+  // PosePlaneFactor's residual below association_chi2 (3 dof, 99%), with the measurement's covariance plus what
+  // the prediction may be off by (association_angle_sigma_deg on the normal, association_distance_sigma on the
+  // offset). The nearest wins.
+  double angle_gate_deg = 8;
+  double association_angle_sigma_deg = 1.0;
+  double association_distance_sigma = 0.05;  // [m]
+  double association_chi2 = 11.34;
+  double extent_margin = 0.1;  // [m]
+  double loss_scale = 2.0;     // Huber scale of plane factors, in sigmas (0: plain least squares)
+  // An observed patch is a wall candidate when its normal's component along the world's up is below
+  // wall_max_up_component (on the stairs only those are used); its horizontal extent is taken from its points
+  // within wall_band_height of the sensor's height, the longest run of them with no gap over the extraction's
+  // cluster_tolerance + wall_run_gap_margin (a wall's patch can run on along the floor and meet another wall).
+  double wall_max_up_component = 0.2;
+  double wall_band_height = 0.9;     // [m]
+  double wall_run_gap_margin = 0.2;  // [m]
+  // Kinds. Wall: within level_tolerance_deg of vertical, seen from min_wall_observations keyframes, at least
+  // wall_min_width wide, reaching from below the sensor to at least wall_min_top above it, and not furniture: a
+  // parallel plane (within furniture_parallel_deg) furniture_min_offset to furniture_depth in front of a wider and
+  // taller wall, side by side with it over more than furniture_min_overlap of its width (a cabinet, a sofa).
+  // Horizontal: within level_tolerance_deg of level and at least horizontal_min_size across (floors, ceilings).
+  // Other: the rest (furniture, stair steps).
+  double level_tolerance_deg = 10;
+  int min_wall_observations = 3;
+  double wall_min_width = 1.2;  // [m]
+  double wall_min_top = 1.0;    // [m] above the sensor: furniture is lower than walls
+  double furniture_parallel_deg = 5;
+  double furniture_min_offset = 0.05;  // [m]
+  double furniture_depth = 1.5;        // [m]
+  double furniture_min_overlap = 0.5;  // of the furniture plane's width
+  double horizontal_min_size = 2.0;    // [m]
+  // Walls through floors (Full layers): a settled wall (tie_min_observations) is tied by a CoplanarFactor (Huber
+  // beyond tie_loss_scale sigmas) to the wall of a lower floor it continues (same facing within tie_angle_deg,
+  // offsets within tie_distance_gate, side by side along at least tie_min_overlap), so that each floor's map stays
+  // in line with the floor below after the stairs.
+  int tie_min_observations = 10;
+  double tie_angle_deg = 3;
+  double tie_distance_gate = 0.35;  // [m]
+  double tie_min_overlap = 2.0;     // [m]
+  double tie_normal_sigma = 0.01;   // [rad]
+  double tie_distance_sigma = 0.05;  // [m]
+  double tie_loss_scale = 2.0;
+  // Duplicates (Full layers): two planes of one floor facing the same way within merge_angle_deg, merge_distance
+  // apart, whose height ranges meet, are one plane (checked with the rooms and before the global optimization).
+  double merge_angle_deg = 3;
+  double merge_distance = 0.08;  // [m]
+};
+
+// Floors (Full layers): a keyframe whose height changed by less than level_step since the previous one is on a
+// floor, the one whose travel height is within floor_separation / 2 (a new floor otherwise); it keeps that height
+// within floor_sigma. A floor's surface (MapFloor::elevation) is the lowest plane of kind Horizontal facing up
+// (normal z above surface_min_normal_z), seen surface_min_observations times from the floor, between
+// surface_min_depth and max_sensor_height below the sensor.
+struct FloorLayerOptions {
+  double level_step = 0.08;        // [m]
+  double floor_separation = 1.5;   // [m]
+  double floor_sigma = 0.03;       // [m]
+  double max_sensor_height = 2.0;  // [m] above the floor the robot stands on
+  double surface_min_depth = 0.2;  // [m] below the sensor (tables and desks are higher up)
+  double surface_min_normal_z = 0.9;
+  int surface_min_observations = 2;
+};
+
+// Rooms (Full layers): detected every MapperOptions::revision_interval keyframes; each room's centre is tied to its
+// walls by a RoomPlanesFactor (centre within centre_sigma of midway, opposite walls parallel within
+// parallel_sigma, Huber beyond loss_scale sigmas; a corridor's centre held within corridor_along_sigma of where it
+// was detected along it) and to its floor's height by a FloorRoomFactor (height_sigma).
+struct RoomLayerOptions {
+  RoomDetectorOptions detection;
+  double centre_sigma = 0.1;     // [m]
+  double parallel_sigma = 0.02;  // [rad, about 1.1 degrees]
+  double loss_scale = 3.0;
+  double corridor_along_sigma = 1.0;  // [m]
+  double height_sigma = 0.03;         // [m]
+  // Doors: the robot went from one room to another with at most door_max_gap keyframes outside both (the
+  // doorway); a door within door_merge_distance of one already known between the same rooms is that one.
+  int door_max_gap = 6;
+  double door_merge_distance = 1.5;  // [m]
+  // A room in which the robot climbed over stairwell_min_climb of the floor separation (on the stairs, within the
+  // floor separation of the room's height) is a stairwell.
+  double stairwell_min_climb = 0.5;
+};
+
+// Objects (any layers, with detections in the keyframes): each detection whose most likely class is not dynamic
+// goes to the associator; its object is a Point3 tied to the keyframe by a PoseObjectFactor (Huber beyond
+// loss_scale sigmas). Every refine_interval keyframes, and before the global optimization (over all keyframes),
+// the associator revises its assignments at the current poses and the factors follow. An object is in the map
+// (objects(), the scene graph) once min_detections detections support it.
+struct ObjectLayerOptions {
+  ObjectAssociation association = ObjectAssociation::DirichletProcess;
+  DirichletProcessOptions dirichlet_process;
+  NearestNeighbourOptions nearest_neighbour;
+  std::vector<std::string> class_names;                   // the detections' classes, in order
+  std::vector<std::string> dynamic_classes = {"person"};  // things that move: not objects of the map
+  int refine_interval = 10;
+  int min_detections = 3;
+  double loss_scale = 3.0;
+};
+
+// Whether class_names[label] is one of dynamic_classes (a label without a name is not).
+bool isDynamicClass(const ObjectLayerOptions& options, std::size_t label);
+
+// Landmarks (with loop closure, whose feature tracks they use): a track seen from min_views keyframes is
+// triangulated with the current poses into a Point3 with a ReprojectionFactor per view (pixel_sigma, Huber beyond
+// loss_scale sigmas) for the views within max_reprojection of it; later views add factors. Every view of a
+// landmark is weighted by semanticWeight of its track's dynamic probability (revised as views come; 1 with
+// MapperOptions::semantic_weights off).
+struct LandmarkLayerOptions {
+  bool enabled = true;
+  int min_views = 3;
+  double pixel_sigma = 1.0;
+  double loss_scale = 2.0;
+  double max_reprojection = 8.0;  // [px] a view farther off at the current estimate is not added
+  TriangulationOptions triangulation;
+};
+
+// Loop closure (any layers): with a vocabulary and camera features in the keyframes, each verified loop becomes a
+// BetweenFactorSE3 with the loop's information, Huber beyond loss_scale sigmas.
+struct LoopLayerOptions {
+  std::shared_ptr<const Vocabulary> vocabulary;  // none: no loop closure (and no landmarks)
+  LoopClosureOptions closer;
+  double loss_scale = 3.0;
+};
+
+struct MapperOptions {
+  MapperLayers layers = MapperLayers::Full;
+  int local_window = 15;  // keyframes optimized after each new one
+  int local_iterations = 4;
+  int global_iterations = 50;
+  // Every revision_interval keyframes (Planes and Full layers) the plane kinds are revised; with Full layers
+  // duplicated planes are merged, rooms detected and walls tied across floors then too (0: only at the global
+  // optimization).
+  int revision_interval = 20;
+  // The features' dynamic probabilities (CameraInput) go with the tracks: landmark views and the loop closer's
+  // bundle adjustment are weighted by them, and tracks likely on a moving thing give no loop evidence.
+  bool semantic_weights = true;
+  PlaneLayerOptions planes;
+  FloorLayerOptions floors;
+  RoomLayerOptions rooms;
+  ObjectLayerOptions objects;
+  LandmarkLayerOptions landmarks;
+  LoopLayerOptions loops;
+};
+
+// Throws InvalidArgument naming the first option out of its range ("MapperOptions: planes.loss_scale must be ...").
+void validate(const MapperOptions& options);
+
+}  // namespace strata

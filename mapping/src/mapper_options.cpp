@@ -1,0 +1,197 @@
+#include "strata/mapping/mapper_options.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "strata/core/errors.h"
+
+namespace strata {
+
+const char* toString(MapperLayers layers) {
+  switch (layers) {
+    case MapperLayers::Odometry: return "odometry";
+    case MapperLayers::Planes: return "planes";
+    case MapperLayers::Full: break;
+  }
+  return "full";
+}
+
+MapperLayers parseMapperLayers(const std::string& name) {
+  if (name == "odometry") return MapperLayers::Odometry;
+  if (name == "planes") return MapperLayers::Planes;
+  if (name == "full") return MapperLayers::Full;
+  throw InvalidArgument("unknown layers '" + name + "' (expected odometry, planes or full)");
+}
+
+const char* toString(ObjectAssociation association) {
+  switch (association) {
+    case ObjectAssociation::None: return "none";
+    case ObjectAssociation::DirichletProcess: return "dp";
+    case ObjectAssociation::NearestNeighbour: break;
+  }
+  return "nearest";
+}
+
+ObjectAssociation parseObjectAssociation(const std::string& name) {
+  if (name == "none") return ObjectAssociation::None;
+  if (name == "dp") return ObjectAssociation::DirichletProcess;
+  if (name == "nearest") return ObjectAssociation::NearestNeighbour;
+  throw InvalidArgument("unknown association '" + name + "' (expected dp, nearest or none)");
+}
+
+bool isDynamicClass(const ObjectLayerOptions& o, std::size_t label) {
+  return label < o.class_names.size() &&
+         std::find(o.dynamic_classes.begin(), o.dynamic_classes.end(), o.class_names[label]) != o.dynamic_classes.end();
+}
+
+namespace {
+
+// Each check throws InvalidArgument naming the option, its value and what it must be (NaN fails every check).
+class Check {
+ public:
+  explicit Check(const char* group) : group_(group) {}
+  const Check& positive(const char* name, double v) const { return require(v > 0, name, v, "> 0"); }
+  const Check& nonNegative(const char* name, double v) const { return require(v >= 0, name, v, ">= 0"); }
+  const Check& atLeast(const char* name, double v, double lo) const { return require(v >= lo, name, v, ">= " + text(lo)); }
+  // lo < v <= hi
+  const Check& within(const char* name, double v, double lo, double hi) const {
+    return require(v > lo && v <= hi, name, v, "in (" + text(lo) + ", " + text(hi) + "]");
+  }
+
+ private:
+  static std::string text(double v) {
+    std::ostringstream out;
+    out << v;
+    return out.str();
+  }
+  const Check& require(bool ok, const char* name, double v, const std::string& what) const {
+    if (!ok) throw InvalidArgument(std::string("MapperOptions: ") + group_ + name + " must be " + what + " (got " + text(v) + ")");
+    return *this;
+  }
+  const char* group_;
+};
+
+void validatePlanes(const PlaneLayerOptions& o) {
+  const PlaneExtractorOptions& e = o.extraction;
+  Check("planes.extraction.")
+      .nonNegative("voxel_size", e.voxel_size)
+      .positive("distance_threshold", e.distance_threshold)
+      .atLeast("min_inliers", e.min_inliers, 3)
+      .nonNegative("max_planes", e.max_planes)
+      .atLeast("ransac_iterations", e.ransac_iterations, 1)
+      .positive("min_sigma", e.min_sigma)
+      .atLeast("max_effective_points", e.max_effective_points, 1)
+      .atLeast("max_sample", e.max_sample, 1)
+      .nonNegative("min_patch_width", e.min_patch_width)
+      .positive("cluster_tolerance", e.cluster_tolerance);
+  Check("planes.")
+      .nonNegative("min_extent", o.min_extent)
+      .within("angle_gate_deg", o.angle_gate_deg, 0, 90)
+      .positive("association_angle_sigma_deg", o.association_angle_sigma_deg)
+      .positive("association_distance_sigma", o.association_distance_sigma)
+      .positive("association_chi2", o.association_chi2)
+      .nonNegative("extent_margin", o.extent_margin)
+      .nonNegative("loss_scale", o.loss_scale)
+      .within("wall_max_up_component", o.wall_max_up_component, 0, 1)
+      .positive("wall_band_height", o.wall_band_height)
+      .nonNegative("wall_run_gap_margin", o.wall_run_gap_margin)
+      .within("level_tolerance_deg", o.level_tolerance_deg, 0, 45)
+      .atLeast("min_wall_observations", o.min_wall_observations, 1)
+      .nonNegative("wall_min_width", o.wall_min_width)
+      .nonNegative("wall_min_top", o.wall_min_top)
+      .within("furniture_parallel_deg", o.furniture_parallel_deg, 0, 90)
+      .nonNegative("furniture_min_offset", o.furniture_min_offset)
+      .nonNegative("furniture_depth", o.furniture_depth)
+      .within("furniture_min_overlap", o.furniture_min_overlap, 0, 1)
+      .nonNegative("horizontal_min_size", o.horizontal_min_size)
+      .atLeast("tie_min_observations", o.tie_min_observations, 1)
+      .within("tie_angle_deg", o.tie_angle_deg, 0, 90)
+      .positive("tie_distance_gate", o.tie_distance_gate)
+      .nonNegative("tie_min_overlap", o.tie_min_overlap)
+      .positive("tie_normal_sigma", o.tie_normal_sigma)
+      .positive("tie_distance_sigma", o.tie_distance_sigma)
+      .positive("tie_loss_scale", o.tie_loss_scale)
+      .within("merge_angle_deg", o.merge_angle_deg, 0, 90)
+      .nonNegative("merge_distance", o.merge_distance);
+}
+
+void validateFloors(const FloorLayerOptions& o) {
+  Check("floors.")
+      .positive("level_step", o.level_step)
+      .positive("floor_separation", o.floor_separation)
+      .positive("floor_sigma", o.floor_sigma)
+      .positive("max_sensor_height", o.max_sensor_height)
+      .nonNegative("surface_min_depth", o.surface_min_depth)
+      .within("surface_min_normal_z", o.surface_min_normal_z, 0, 1)
+      .atLeast("surface_min_observations", o.surface_min_observations, 1);
+}
+
+void validateRooms(const RoomLayerOptions& o) {
+  const RoomDetectorOptions& d = o.detection;
+  Check("rooms.detection.")
+      .positive("min_width", d.min_width)
+      .atLeast("max_width", d.max_width, d.min_width)
+      .within("parallel_deg", d.parallel_deg, 0, 45)
+      .nonNegative("overlap_margin", d.overlap_margin)
+      .positive("corridor_ratio", d.corridor_ratio);
+  Check("rooms.")
+      .positive("centre_sigma", o.centre_sigma)
+      .positive("parallel_sigma", o.parallel_sigma)
+      .nonNegative("loss_scale", o.loss_scale)
+      .positive("corridor_along_sigma", o.corridor_along_sigma)
+      .positive("height_sigma", o.height_sigma)
+      .nonNegative("door_max_gap", o.door_max_gap)
+      .nonNegative("door_merge_distance", o.door_merge_distance)
+      .positive("stairwell_min_climb", o.stairwell_min_climb);
+}
+
+void validateObjects(const ObjectLayerOptions& o) {
+  Check("objects.")
+      .nonNegative("refine_interval", o.refine_interval)
+      .atLeast("min_detections", o.min_detections, 1)
+      .nonNegative("loss_scale", o.loss_scale);
+}
+
+void validateLandmarks(const LandmarkLayerOptions& o) {
+  Check("landmarks.")
+      .atLeast("min_views", o.min_views, 2)
+      .positive("pixel_sigma", o.pixel_sigma)
+      .nonNegative("loss_scale", o.loss_scale)
+      .positive("max_reprojection", o.max_reprojection);
+}
+
+void validateLoops(const LoopLayerOptions& o) {
+  const LoopClosureOptions& c = o.closer;
+  Check("loops.closer.")
+      .nonNegative("window", c.window)
+      .positive("projection_radius", c.projection_radius)
+      .nonNegative("min_shared_landmarks", c.min_shared_landmarks)
+      .atLeast("min_views", c.min_views, 1)
+      .within("plane_angle_gate_deg", c.plane_angle_gate_deg, 0, 90)
+      .positive("plane_distance_gate", c.plane_distance_gate)
+      .nonNegative("plane_min_extent", c.plane_min_extent)
+      .positive("max_translation_sigma", c.max_translation_sigma)
+      .positive("max_rotation_sigma_deg", c.max_rotation_sigma_deg)
+      .within("max_dynamic_probability", c.max_dynamic_probability, 0, 1)
+      .positive("verification.pixel_sigma", c.verification.pixel_sigma);
+  Check("loops.").nonNegative("loss_scale", o.loss_scale);
+}
+
+}  // namespace
+
+void validate(const MapperOptions& o) {
+  Check("")
+      .atLeast("local_window", o.local_window, 1)
+      .nonNegative("local_iterations", o.local_iterations)
+      .nonNegative("global_iterations", o.global_iterations)
+      .nonNegative("revision_interval", o.revision_interval);
+  validatePlanes(o.planes);
+  validateFloors(o.floors);
+  validateRooms(o.rooms);
+  validateObjects(o.objects);
+  validateLandmarks(o.landmarks);
+  validateLoops(o.loops);
+}
+
+}  // namespace strata

@@ -1,0 +1,62 @@
+// The mapper's room layer (Full layers): rooms and corridors from the room detector as Point3 centres tied to their
+// walls and floor, kept while re-detected on the same walls and dropped when not; after a global optimization,
+// stairwells, each keyframe in the room it is in, and the doors the robot walked through.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "floor_layer.h"
+#include "strata/graph/scene_graph.h"
+#include "strata/mapping/map_types.h"
+#include "strata/mapping/mapper_options.h"
+#include "strata/mapping/room_detector.h"
+
+namespace strata {
+
+class RoomLayer {
+ public:
+  RoomLayer(const RoomLayerOptions& options, SceneGraph& scene, const FloorLayer& floors);
+
+  // Rooms detected on the planes (as classified) along the robot's path over its first `keyframes` keyframes:
+  // the same walls keep their room, new ones get one, rooms not found again (or whose walls cut out no polygon)
+  // go.
+  void detect(const std::vector<MapPlane>& planes, std::size_t keyframes);
+  // The rooms built on a plane that is about to go.
+  void dropRoomsOn(Key wall);
+  // Each wall under the (first) room it bounds, the other planes under their floor.
+  void adoptPlanes(const std::vector<MapPlane>& planes);
+
+  // A room moves while one of its walls does.
+  void setActive();
+  void releaseAll();
+
+  // After a global optimization: rooms whose walls no longer cut out a polygon go; stairwells are told from rooms;
+  // keyframes go under the rooms that contain them; doors where the robot changed rooms.
+  void placeKeyframes(std::size_t keyframes);
+
+ private:
+  struct MapRoom {
+    Key key = R(0);
+    int floor = -1;
+    std::vector<Key> walls;  // sorted, for matching re-detections
+    FactorId planes_factor{};
+    std::optional<FactorId> floor_factor;
+  };
+
+  std::vector<RobotPath> paths(std::size_t keyframes) const;
+  // A new room on its walls (a corridor's centre held at `along`, see RoomPlanesFactor).
+  Key add(const std::vector<std::pair<Key, Key>>& pairs, int floor, bool corridor, double along, double height);
+  void drop(std::size_t index);
+  void classifyStairwells(const std::vector<Vector3>& positions);
+  void placeInRooms(const std::vector<Vector3>& positions);
+
+  RoomLayerOptions options_;
+  SceneGraph& scene_;
+  FactorGraph& graph_;
+  const FloorLayer& floors_;
+  std::vector<MapRoom> rooms_;
+  std::size_t next_room_ = 0;
+};
+
+}  // namespace strata
