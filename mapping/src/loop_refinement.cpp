@@ -23,72 +23,85 @@ constexpr int kIterations = 15;
 // A reprojection factor's error in pixels at the graph's values (infinite behind the camera).
 double pixelError(const FactorGraph& graph, const ReprojectionFactor& f) { return f.pixels(factorSquaredError(graph, f)); }
 
-// The marginal covariance of one pose of a bundle-adjustment graph (poses, and landmarks and planes of 3 dof each):
-// the Gauss-Newton Hessian from the factors' Jacobians (robust losses as iteratively reweighted least squares), the
-// landmarks and planes eliminated by their Schur complement, constant poses left out. Computed here rather than by Ceres' covariance
-// so that it is bit-for-bit deterministic (SuiteSparse's QR is multithreaded) and cheap for a few poses.
-std::optional<Matrix6> queryCovariance(const FactorGraph& graph, Key query) {
-  std::map<Key, int> pose_index, point_index;  // point: any 3-dof variable (landmark, plane)
+// The Gauss-Newton Hessian of a bundle-adjustment graph over its free variables: poses (6 dof) and points (any
+// 3-dof variable: landmarks, planes), each indexed in the order the factors first name it.
+struct BundleHessian {
+  std::map<Key, int> pose_index, point_index;
+  MatrixX H_pp;
+  std::vector<Matrix3> H_ll;
+  std::vector<MatrixX> H_pl;
+};
+
+BundleHessian indexFreeVariables(const FactorGraph& graph) {
+  BundleHessian h;
   for (const auto& [id, factor] : graph.factors()) {
     for (Key k : factor->keys()) {
       if (graph.isConstant(k)) continue;
-      auto& index = graph.type(k) == VariableType::Pose3 ? pose_index : point_index;
+      auto& index = graph.type(k) == VariableType::Pose3 ? h.pose_index : h.point_index;
       if (!index.count(k)) {
         const int next = static_cast<int>(index.size());
         index[k] = next;
       }
     }
   }
-  const std::size_t landmarks = point_index.size();
-  if (!pose_index.count(query)) return std::nullopt;
-  const int P = 6 * static_cast<int>(pose_index.size());
-  MatrixX H_pp = MatrixX::Zero(P, P);
-  std::vector<Matrix3> H_ll(landmarks, Matrix3::Zero());
-  std::vector<MatrixX> H_pl(landmarks, MatrixX::Zero(P, 3));
-  for (const auto& [id, factor] : graph.factors()) {
-    const int d = factor->residualDimension();
-    const std::vector<Key>& keys = factor->keys();
-    std::vector<const double*> values;
-    std::vector<std::vector<double>> jacobians(keys.size());
-    std::vector<double*> jacobian_pointers;
-    for (std::size_t i = 0; i < keys.size(); ++i) {
-      values.push_back(graph.parameters(keys[i]));
-      jacobians[i].resize(static_cast<std::size_t>(d * tangentSize(graph.type(keys[i]))));
-      jacobian_pointers.push_back(jacobians[i].data());
-    }
-    Eigen::VectorXd r(d);
-    if (!factor->evaluate(values.data(), r.data(), jacobian_pointers.data())) continue;
-    const double weight = factor->loss().weight(r.squaredNorm());
-    // Each key's block: a pose's column offset in H_pp, or a landmark.
-    std::vector<MatrixX> J(keys.size());
-    for (std::size_t i = 0; i < keys.size(); ++i) {
-      const int n = tangentSize(graph.type(keys[i]));
-      J[i] = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(jacobians[i].data(), d, n);
-    }
-    for (std::size_t a = 0; a < keys.size(); ++a) {
-      const bool a_pose = pose_index.count(keys[a]) > 0, a_point = point_index.count(keys[a]) > 0;
-      for (std::size_t b = 0; b < keys.size(); ++b) {
-        const bool b_pose = pose_index.count(keys[b]) > 0;
-        const MatrixX block = weight * J[a].transpose() * J[b];
-        if (a_pose && b_pose) H_pp.block(6 * pose_index[keys[a]], 6 * pose_index[keys[b]], 6, 6) += block;
-        if (a_point && b_pose) H_pl[point_index[keys[a]]].block(6 * pose_index[keys[b]], 0, 6, 3) += block.transpose();
-        if (a_point && keys[b] == keys[a]) H_ll[point_index[keys[a]]] += block;
-      }
+  const int P = 6 * static_cast<int>(h.pose_index.size());
+  h.H_pp = MatrixX::Zero(P, P);
+  h.H_ll.assign(h.point_index.size(), Matrix3::Zero());
+  h.H_pl.assign(h.point_index.size(), MatrixX::Zero(P, 3));
+  return h;
+}
+
+// One factor's weight * J^T J into the Hessian's blocks (robust losses as iteratively reweighted least squares).
+void addFactor(const FactorGraph& graph, const Factor& factor, BundleHessian* h) {
+  const int d = factor.residualDimension();
+  const std::vector<Key>& keys = factor.keys();
+  std::vector<const double*> values;
+  std::vector<std::vector<double>> jacobians(keys.size());
+  std::vector<double*> jacobian_pointers;
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    values.push_back(graph.parameters(keys[i]));
+    jacobians[i].resize(static_cast<std::size_t>(d * tangentSize(graph.type(keys[i]))));
+    jacobian_pointers.push_back(jacobians[i].data());
+  }
+  Eigen::VectorXd r(d);
+  if (!factor.evaluate(values.data(), r.data(), jacobian_pointers.data())) return;
+  const double weight = factor.loss().weight(r.squaredNorm());
+  std::vector<MatrixX> J(keys.size());
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const int n = tangentSize(graph.type(keys[i]));
+    J[i] = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(jacobians[i].data(), d, n);
+  }
+  for (std::size_t a = 0; a < keys.size(); ++a) {
+    const bool a_pose = h->pose_index.count(keys[a]) > 0, a_point = h->point_index.count(keys[a]) > 0;
+    for (std::size_t b = 0; b < keys.size(); ++b) {
+      const bool b_pose = h->pose_index.count(keys[b]) > 0;
+      const MatrixX block = weight * J[a].transpose() * J[b];
+      if (a_pose && b_pose) h->H_pp.block(6 * h->pose_index[keys[a]], 6 * h->pose_index[keys[b]], 6, 6) += block;
+      if (a_point && b_pose) h->H_pl[h->point_index[keys[a]]].block(6 * h->pose_index[keys[b]], 0, 6, 3) += block.transpose();
+      if (a_point && keys[b] == keys[a]) h->H_ll[h->point_index[keys[a]]] += block;
     }
   }
-  MatrixX S = H_pp;
-  for (std::size_t l = 0; l < landmarks; ++l) {
-    const Eigen::LDLT<Matrix3> ldlt(H_ll[l]);
-    if (ldlt.info() != Eigen::Success || !(H_ll[l].determinant() > 0)) continue;  // an unobserved landmark
-    S -= H_pl[l] * ldlt.solve(H_pl[l].transpose());
+}
+
+// The marginal covariance of one pose of a bundle-adjustment graph: the points eliminated from the Hessian by
+// their Schur complement, constant poses left out. Computed here rather than by Ceres' covariance so that it is
+// bit-for-bit deterministic (SuiteSparse's QR is multithreaded) and cheap for a few poses.
+std::optional<Matrix6> queryCovariance(const FactorGraph& graph, Key query) {
+  BundleHessian h = indexFreeVariables(graph);
+  if (!h.pose_index.count(query)) return std::nullopt;
+  for (const auto& [id, factor] : graph.factors()) addFactor(graph, *factor, &h);
+  MatrixX S = h.H_pp;
+  for (std::size_t l = 0; l < h.H_ll.size(); ++l) {
+    const Eigen::LDLT<Matrix3> ldlt(h.H_ll[l]);
+    if (ldlt.info() != Eigen::Success || !(h.H_ll[l].determinant() > 0)) continue;  // an unobserved landmark
+    S -= h.H_pl[l] * ldlt.solve(h.H_pl[l].transpose());
   }
   const Eigen::LDLT<MatrixX> ldlt(S);
   if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return std::nullopt;
-  const MatrixX covariance = ldlt.solve(MatrixX::Identity(P, P));
-  const int q = 6 * pose_index[query];
+  const MatrixX covariance = ldlt.solve(MatrixX::Identity(S.rows(), S.cols()));
+  const int q = 6 * h.pose_index[query];
   return Matrix6(covariance.block(q, q, 6, 6));
 }
-
 
 // The anchor plane each query plane is, under the relative pose T_query_anchor: the only one within the gates, for
 // which that query plane is the only one too. Pairs (anchor, query).
@@ -165,77 +178,94 @@ std::optional<int> addSharedPlanes(const LoopProblem& p, Key query_key, FactorGr
   return static_cast<int>(std::count(kept.begin(), kept.end(), true));
 }
 
-}  // namespace
-
-std::optional<RefinedLoop> refineLoop(const LoopProblem& p) {
+// The loop's bundle-adjustment graph, and every view in it with its factor (views are what gets dropped and
+// counted).
+struct Bundle {
   FactorGraph graph;
-  const std::size_t n = p.neighbourhood.size();
-  const Key query_key = X(n);  // poses 0 .. n-1: the candidate's neighbourhood; n: the query, placed by PnP
-  const double st = p.neighbour_translation_sigma, sr = p.neighbour_rotation_sigma;
-  Matrix6 prior = Matrix6::Zero();
-  prior.diagonal() << Vector3::Constant(1 / (st * st)), Vector3::Constant(4 / (sr * sr));  // g2o's half-angle error
-  for (std::size_t i = 0; i < n; ++i) graph.addPose3(X(i), p.neighbourhood[i]);
-  graph.setConstant(X(p.anchor));
-  graph.addPose3(query_key, p.query);
-  for (std::size_t i = 0; i + 1 < n; ++i) {
-    graph.emplace<BetweenFactorSE3>(X(i), X(i + 1), p.neighbourhood[i].between(p.neighbourhood[i + 1]), prior);
-  }
-  const RobustLoss loss = RobustLoss::huber(kLossScale);
-  // Every view, in the graph's order, with its factor (the views are what gets dropped and counted below).
   std::vector<std::pair<FactorId, std::shared_ptr<const ReprojectionFactor>>> views;
-  const auto addView = [&](Key pose, std::size_t l, const Vector2& pixel) {
-    auto f = std::make_shared<ReprojectionFactor>(pose, L(l), pixel, p.camera, p.T_body_camera, p.pixel_sigma,
-                                                  p.landmarks[l].weight);
-    f->setLoss(loss);
-    views.emplace_back(graph.add(f), f);
-  };
-  for (std::size_t l = 0; l < p.landmarks.size(); ++l) {
-    graph.addPoint3(L(l), p.landmarks[l].position);
-    for (const auto& [v, pixel] : p.landmarks[l].views) addView(X(v), l, pixel);
-  }
-  for (const auto& [l, pixel] : p.query_views) addView(query_key, static_cast<std::size_t>(l), pixel);
-  // Drops the views `drop` says are wrong; returns whether any was.
-  const auto dropViews = [&](const std::function<bool(const ReprojectionFactor&)>& drop) {
+
+  // Drops the views `wrong` picks; returns whether there was one.
+  bool drop(const std::function<bool(const ReprojectionFactor&)>& wrong) {
     const std::size_t before = views.size();
     views.erase(std::remove_if(views.begin(), views.end(),
                                [&](const auto& view) {
-                                 if (!drop(*view.second)) return false;
+                                 if (!wrong(*view.second)) return false;
                                  graph.remove(view.first);
                                  return true;
                                }),
                 views.end());
     return views.size() < before;
+  }
+};
+
+// Poses 0 .. n-1: the candidate's neighbourhood, tied by their relative poses (which fix the scale), the anchor
+// held; n: the query, placed by PnP; the landmarks with their views.
+void buildBundle(const LoopProblem& p, Key query_key, Bundle* b) {
+  const std::size_t n = p.neighbourhood.size();
+  const double st = p.neighbour_translation_sigma, sr = p.neighbour_rotation_sigma;
+  Matrix6 prior = Matrix6::Zero();
+  prior.diagonal() << Vector3::Constant(1 / (st * st)), Vector3::Constant(4 / (sr * sr));  // g2o's half-angle error
+  for (std::size_t i = 0; i < n; ++i) b->graph.addPose3(X(i), p.neighbourhood[i]);
+  b->graph.setConstant(X(p.anchor));
+  b->graph.addPose3(query_key, p.query);
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    b->graph.emplace<BetweenFactorSE3>(X(i), X(i + 1), p.neighbourhood[i].between(p.neighbourhood[i + 1]), prior);
+  }
+  const RobustLoss loss = RobustLoss::huber(kLossScale);
+  const auto addView = [&](Key pose, std::size_t l, const Vector2& pixel) {
+    auto f = std::make_shared<ReprojectionFactor>(pose, L(l), pixel, p.camera, p.T_body_camera, p.pixel_sigma,
+                                                  p.landmarks[l].weight);
+    f->setLoss(loss);
+    b->views.emplace_back(b->graph.add(f), f);
   };
+  for (std::size_t l = 0; l < p.landmarks.size(); ++l) {
+    b->graph.addPoint3(L(l), p.landmarks[l].position);
+    for (const auto& [v, pixel] : p.landmarks[l].views) addView(X(v), l, pixel);
+  }
+  for (const auto& [l, pixel] : p.query_views) addView(query_key, static_cast<std::size_t>(l), pixel);
+}
+
+// The RMS pixel error of the query's own views that remain, when there are at least min_views of them.
+std::optional<double> queryRms(const Bundle& b, Key query_key, int min_views) {
+  double sum = 0;
+  int count = 0;
+  for (const auto& [id, f] : b.views) {
+    if (f->keys()[0] != query_key) continue;
+    sum += std::pow(pixelError(b.graph, *f), 2);
+    ++count;
+  }
+  if (count < min_views) return std::nullopt;
+  return std::sqrt(sum / count);
+}
+
+}  // namespace
+
+std::optional<RefinedLoop> refineLoop(const LoopProblem& p) {
+  const Key query_key = X(p.neighbourhood.size());
+  Bundle b;
+  buildBundle(p, query_key, &b);
   OptimizerOptions o;
   o.max_iterations = kIterations;
   o.num_threads = 1;
   // A view behind its camera at the start (a triangulation that another view contradicts) cannot be evaluated.
-  dropViews([&](const ReprojectionFactor& f) { return !std::isfinite(pixelError(graph, f)); });
-  Optimizer optimizer(graph, o);
+  b.drop([&](const ReprojectionFactor& f) { return !std::isfinite(pixelError(b.graph, f)); });
+  Optimizer optimizer(b.graph, o);
   if (optimizer.optimize().termination == "FAILURE") return std::nullopt;
   // Views the solution does not explain (a track that joined two points, a wrong match) are dropped, and the
   // problem solved again without them.
-  const bool outliers = dropViews([&](const ReprojectionFactor& f) { return pixelError(graph, f) > p.max_reprojection; });
+  const bool outliers = b.drop([&](const ReprojectionFactor& f) { return pixelError(b.graph, f) > p.max_reprojection; });
   if (outliers && optimizer.optimize().termination == "FAILURE") return std::nullopt;
-
-  const std::optional<int> shared_planes = addSharedPlanes(p, query_key, &graph, &optimizer);
+  const std::optional<int> shared_planes = addSharedPlanes(p, query_key, &b.graph, &optimizer);
   if (!shared_planes) return std::nullopt;
-  const auto covariance = queryCovariance(graph, query_key);
+  const auto covariance = queryCovariance(b.graph, query_key);
   if (!covariance || !covariance->allFinite()) return std::nullopt;
-  // The query's own views that remain: enough of them, and how well they fit.
-  double sum = 0;
-  int count = 0;
-  for (const auto& [id, f] : views) {
-    if (f->keys()[0] != query_key) continue;
-    sum += std::pow(pixelError(graph, *f), 2);
-    ++count;
-  }
-  if (count < p.min_query_views) return std::nullopt;
+  const std::optional<double> rms = queryRms(b, query_key, p.min_query_views);
+  if (!rms) return std::nullopt;
   RefinedLoop out;
-  out.rms_reprojection = std::sqrt(sum / count);
+  out.rms_reprojection = *rms;
   out.covariance = *covariance;
   out.shared_planes = *shared_planes;
-  out.T_anchor_query = graph.pose3(X(p.anchor)).between(graph.pose3(query_key));
+  out.T_anchor_query = b.graph.pose3(X(p.anchor)).between(b.graph.pose3(query_key));
   return out;
 }
 

@@ -95,44 +95,14 @@ void PlaneLayer::addKeyframe(std::size_t k, const SE3& T_body_lidar, const std::
   const Vector3 up = T_lw.rotation() * Vector3::UnitZ();  // the world's up in the sensor frame
   std::set<int> used;
   for (const PlaneObservation& obs : observed) {
-    const double up_component = std::abs(obs.plane.normal().dot(up));
-    if (on_stairs && up_component > options_.wall_max_up_component) continue;  // only walls on the stairs
+    if (on_stairs && std::abs(obs.plane.normal().dot(up)) > options_.wall_max_up_component) continue;  // walls only
     ++report->planes_observed;
-    Vector3 lo, hi, mid_lo, mid_hi;
-    boundingBox(T_wl, obs.sample, &lo, &hi);
-    if (up_component < options_.wall_max_up_component) {
-      // A wall's patch can run on along the floor (its lidar rings inside the band, joined at the wall's foot):
-      // its horizontal extent is taken at the sensor's height, where the wall is.
-      // The floor strip can also join the wall to a coplanar piece of another wall across the room (a door jamb
-      // in line with it): at sensor height the two are apart, and only the larger run along the wall is kept.
-      std::vector<Vector3> middle;
-      for (const Vector3& q : obs.sample) {
-        if (std::abs(q.dot(up)) < options_.wall_band_height) middle.push_back(T_wl * q);
-      }
-      if (!middle.empty()) {
-        const Vector3 n = T_wl.rotation() * obs.plane.normal();
-        middle = largestRunAlong(middle, Vector2(-n.y(), n.x()).normalized(),
-                                 options_.extraction.cluster_tolerance + options_.wall_run_gap_margin);
-        boundingBox(SE3(), middle, &mid_lo, &mid_hi);
-        lo.head<2>() = mid_lo.head<2>();
-        hi.head<2>() = mid_hi.head<2>();
-      }
-    }
+    Vector3 lo, hi;
+    worldExtent(obs, T_wl, up, &lo, &hi);
     int best = associate(obs, T_lw, floor, lo, hi);
     if (best < 0 && on_stairs) continue;
     if (best < 0) {
-      MapPlane p;
-      p.key = P(planes_.size());
-      graph_.addPlane3(p.key, obs.plane.transformedBy(T_wl));
-      p.extent_min = lo;
-      p.extent_max = hi;
-      p.floor = floor;
-      p.sensor_height = T_wl.translation().z();
-      best = static_cast<int>(planes_.size());
-      planes_.push_back(p);
-      merged_.push_back(false);
-      tied_.push_back(false);
-      scene_.addNode(p.key, PlaneNode{PlaneKind::Other, AlignedBox3(lo, hi)}, floors_.home(floor));
+      best = addPlane(obs, T_wl, lo, hi, floor);
       ++report->planes_new;
     } else {
       if (!on_stairs) {  // from the stairs the patch may reach into the next floor: it does not grow the extent
@@ -149,6 +119,42 @@ void PlaneLayer::addKeyframe(std::size_t k, const SE3& T_body_lidar, const std::
     // The measurement in the body frame (the factor's pose is the body's).
     observe(k, best, obs.plane.transformedBy(T_body_lidar), obs.information);
   }
+}
+
+void PlaneLayer::worldExtent(const PlaneObservation& obs, const SE3& T_wl, const Vector3& up, Vector3* lo, Vector3* hi) const {
+  boundingBox(T_wl, obs.sample, lo, hi);
+  if (!(std::abs(obs.plane.normal().dot(up)) < options_.wall_max_up_component)) return;
+  // A wall's patch can run on along the floor (its lidar rings inside the band, joined at the wall's foot): its
+  // horizontal extent is taken at the sensor's height, where the wall is. The floor strip can also join the wall
+  // to a coplanar piece of another wall across the room (a door jamb in line with it): at sensor height the two
+  // are apart, and only the larger run along the wall is kept.
+  std::vector<Vector3> middle;
+  for (const Vector3& q : obs.sample) {
+    if (std::abs(q.dot(up)) < options_.wall_band_height) middle.push_back(T_wl * q);
+  }
+  if (middle.empty()) return;
+  const Vector3 n = T_wl.rotation() * obs.plane.normal();
+  middle = largestRunAlong(middle, Vector2(-n.y(), n.x()).normalized(),
+                           options_.extraction.cluster_tolerance + options_.wall_run_gap_margin);
+  Vector3 mid_lo, mid_hi;
+  boundingBox(SE3(), middle, &mid_lo, &mid_hi);
+  lo->head<2>() = mid_lo.head<2>();
+  hi->head<2>() = mid_hi.head<2>();
+}
+
+int PlaneLayer::addPlane(const PlaneObservation& obs, const SE3& T_wl, const Vector3& lo, const Vector3& hi, int floor) {
+  MapPlane p;
+  p.key = P(planes_.size());
+  graph_.addPlane3(p.key, obs.plane.transformedBy(T_wl));
+  p.extent_min = lo;
+  p.extent_max = hi;
+  p.floor = floor;
+  p.sensor_height = T_wl.translation().z();
+  planes_.push_back(p);
+  merged_.push_back(false);
+  tied_.push_back(false);
+  scene_.addNode(p.key, PlaneNode{PlaneKind::Other, AlignedBox3(lo, hi)}, floors_.home(floor));
+  return static_cast<int>(planes_.size()) - 1;
 }
 
 void PlaneLayer::observe(std::size_t k, int plane, const Plane3& measured, const Matrix3& information) {

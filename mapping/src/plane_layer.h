@@ -45,6 +45,10 @@ class PlaneLayer {
  private:
   // The map plane of `floor` an observation (world extent lo..hi) belongs to, or -1.
   int associate(const PlaneObservation& obs, const SE3& T_lw, int floor, const Vector3& lo, const Vector3& hi) const;
+  // The patch's extent in the world frame (a wall's along it at the sensor's height); up is the world's up in the
+  // sensor frame.
+  void worldExtent(const PlaneObservation& obs, const SE3& T_wl, const Vector3& up, Vector3* lo, Vector3* hi) const;
+  int addPlane(const PlaneObservation& obs, const SE3& T_wl, const Vector3& lo, const Vector3& hi, int floor);
   void merge(int from, int into);
   void observe(std::size_t k, int plane, const Plane3& measured, const Matrix3& information);
   void setNodeExtent(const MapPlane& plane);
