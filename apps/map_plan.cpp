@@ -128,7 +128,8 @@ class MapPlan {
     int rooms = 0;
     for (Key c : scene_.children(floor_)) rooms += c.layer() == Layer::Room;
     char line[160];
-    std::snprintf(line, sizeof line, "estimated map, floor %s: %d rooms, corridors and stairwells (blue: trajectory, red: doors)",
+    std::snprintf(line, sizeof line,
+                  "estimated map, floor %s: %d rooms, corridors and stairwells (blue: trajectory, red: doors)",
                   floor_.toString().c_str(), rooms);
     cairo_set_source_rgb(cr_, 0, 0, 0);
     cairo_set_font_size(cr_, 16);

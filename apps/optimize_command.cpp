@@ -35,8 +35,8 @@ Input loadInput(const OptimizeArguments& args) {
     SyntheticPoseGraph s = makeSpherePoseGraph(sphere);
     in.file.graph = std::move(s.graph);
     in.ground_truth = std::move(s.ground_truth);
-    in.name = "synthetic sphere " + std::to_string(args.rings) + "x" + std::to_string(args.poses_per_ring) +
-              " (seed " + std::to_string(args.seed) + ")";
+    in.name = "synthetic sphere " + std::to_string(args.rings) + "x" + std::to_string(args.poses_per_ring) + " (seed " +
+              std::to_string(args.seed) + ")";
     return in;
   }
   if (args.input.empty()) throw InvalidArgument("optimize needs an input file, or --synthetic");
@@ -115,9 +115,9 @@ void printHuman(const nlohmann::json& j) {
               j["final_cost"].get<double>(), j["chi2"].get<double>(),
               j["sesync_cost"].is_null() ? "n/a (non-positive weights)"
                                          : std::to_string(j["sesync_cost"].get<double>()).c_str());
-  std::printf("  iterations %d, init %.3f s, solve %.3f s, total %.3f s (reading %.3f s)\n",
-              j["iterations"].get<int>(), j["init_seconds"].get<double>(), j["solve_seconds"].get<double>(),
-              j["total_seconds"].get<double>(), j["load_seconds"].get<double>());
+  std::printf("  iterations %d, init %.3f s, solve %.3f s, total %.3f s (reading %.3f s)\n", j["iterations"].get<int>(),
+              j["init_seconds"].get<double>(), j["solve_seconds"].get<double>(), j["total_seconds"].get<double>(),
+              j["load_seconds"].get<double>());
   std::printf("  termination %s: %s\n", j["termination"].get<std::string>().c_str(),
               j["message"].get<std::string>().c_str());
   if (j.contains("position_rmse")) {
@@ -159,9 +159,10 @@ int runOptimize(const OptimizeArguments& args) {
   const Input in = loadInput(args);
   const double load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (const std::string& w : in.file.warnings) std::cerr << "strata: warning: " << w << '\n';
-  if (in.file.skipped_lines > 0) std::cerr << "strata: skipped " << in.file.skipped_lines << " lines with unknown tags\n";
-  const nlohmann::json j = std::visit(
-      [&](const auto& graph) { return optimizeAndReport(graph, in, args, load_seconds); }, in.file.graph);
+  if (in.file.skipped_lines > 0)
+    std::cerr << "strata: skipped " << in.file.skipped_lines << " lines with unknown tags\n";
+  const nlohmann::json j =
+      std::visit([&](const auto& graph) { return optimizeAndReport(graph, in, args, load_seconds); }, in.file.graph);
   printHuman(j);
   if (args.json) std::cout << j.dump() << std::endl;
   return 0;

@@ -109,9 +109,13 @@ int runLoops(const LoopsArguments& args) {
     const std::string match = std::filesystem::path(images[loop->match]).filename().string();
     if (tty) std::fprintf(stderr, "\r%40s\r", "");
     if (args.json) {
-      std::cout << nlohmann::json{{"query", query}, {"match", match}, {"query_index", loop->query},
-                                  {"match_index", loop->match}, {"score", loop->score},
-                                  {"inliers", loop->verification.inliers}, {"matches", loop->verification.matches}}
+      std::cout << nlohmann::json{{"query", query},
+                                  {"match", match},
+                                  {"query_index", loop->query},
+                                  {"match_index", loop->match},
+                                  {"score", loop->score},
+                                  {"inliers", loop->verification.inliers},
+                                  {"matches", loop->verification.matches}}
                        .dump()
                 << std::endl;
     } else {

@@ -42,14 +42,17 @@ sim::Dataset loadDataset(const std::string& input) {
 }  // namespace
 
 void addRunCommand(CLI::App& app, RunArguments& args) {
-  CLI::App* cmd = app.add_subcommand("run", "Run the mapper on a scene (small, office, tower, dynamic, SCENE.yaml) or a dataset directory");
+  CLI::App* cmd = app.add_subcommand(
+      "run", "Run the mapper on a scene (small, office, tower, dynamic, SCENE.yaml) or a dataset directory");
   cmd->add_option("input", args.input, "Built-in scene, scene YAML file or dataset directory")->required();
   cmd->add_option("-o,--output", args.output, "Directory for the estimated trajectory and map");
   cmd->add_option("--layers", args.layers, "What the mapper uses: odometry, planes, or full (planes and floors)")
       ->check(CLI::IsMember({"odometry", "planes", "full"}));
-  cmd->add_option("--loops", args.loops, "Loop closure from the camera features: on or off")->check(CLI::IsMember({"on", "off"}));
-  cmd->add_option("--vocab", args.vocabulary,
-                  "Vocabulary for loop closure (strata vocab train); default: one trained on another simulated building");
+  cmd->add_option("--loops", args.loops, "Loop closure from the camera features: on or off")
+      ->check(CLI::IsMember({"on", "off"}));
+  cmd->add_option(
+      "--vocab", args.vocabulary,
+      "Vocabulary for loop closure (strata vocab train); default: one trained on another simulated building");
   cmd->add_option("--association", args.association,
                   "Object data association: dp (Dirichlet process), nearest (nearest-neighbour gating) or none")
       ->check(CLI::IsMember({"dp", "nearest", "none"}));
@@ -57,7 +60,8 @@ void addRunCommand(CLI::App& app, RunArguments& args) {
                   "Weigh camera observations by how likely they lie on a person: on, off, or truth (the simulator's "
                   "ground truth as the probabilities, as a perfect segmentation would give them)")
       ->check(CLI::IsMember({"on", "off", "truth"}));
-  cmd->add_option("--landmarks", args.landmarks, "Landmarks from the loop closer's feature tracks in the map: on or off")
+  cmd->add_option("--landmarks", args.landmarks,
+                  "Landmarks from the loop closer's feature tracks in the map: on or off")
       ->check(CLI::IsMember({"on", "off"}));
   cmd->add_flag("--json", args.json, "Print one JSON summary object as the last line of standard output");
 }
@@ -72,9 +76,10 @@ MapperOptions mapperOptions(const RunArguments& args, const sim::Dataset& d) {
   options.landmarks.enabled = args.landmarks == "on";
   if (args.loops == "on" && !d.features.empty()) {
     const auto start = std::chrono::steady_clock::now();
-    options.loops.vocabulary = std::make_shared<const Vocabulary>(args.vocabulary.empty() ? eval::simulatedVocabulary()
-                                                                                          : loadVocabulary(args.vocabulary));
-    std::fprintf(stderr, "  vocabulary of %ld words %s in %.1f s\n", static_cast<long>(options.loops.vocabulary->words.rows()),
+    options.loops.vocabulary = std::make_shared<const Vocabulary>(
+        args.vocabulary.empty() ? eval::simulatedVocabulary() : loadVocabulary(args.vocabulary));
+    std::fprintf(stderr, "  vocabulary of %ld words %s in %.1f s\n",
+                 static_cast<long>(options.loops.vocabulary->words.rows()),
                  args.vocabulary.empty() ? "trained on another simulated building" : "loaded",
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
@@ -84,8 +89,12 @@ MapperOptions mapperOptions(const RunArguments& args, const sim::Dataset& d) {
 nlohmann::json planesJson(const std::vector<MapPlane>& planes) {
   nlohmann::json map = nlohmann::json::array();
   for (const MapPlane& p : planes) {
-    map.push_back({{"key", p.key.toString()}, {"kind", toString(p.kind)}, {"floor", p.floor}, {"observations", p.observations},
-                   {"normal", {p.plane.normal().x(), p.plane.normal().y(), p.plane.normal().z()}}, {"d", p.plane.distance()},
+    map.push_back({{"key", p.key.toString()},
+                   {"kind", toString(p.kind)},
+                   {"floor", p.floor},
+                   {"observations", p.observations},
+                   {"normal", {p.plane.normal().x(), p.plane.normal().y(), p.plane.normal().z()}},
+                   {"d", p.plane.distance()},
                    {"extent_min", {p.extent_min.x(), p.extent_min.y(), p.extent_min.z()}},
                    {"extent_max", {p.extent_max.x(), p.extent_max.y(), p.extent_max.z()}}});
   }
@@ -97,9 +106,13 @@ nlohmann::json loopsJson(const std::vector<MapLoop>& loops) {
   for (const MapLoop& l : loops) {
     const Matrix6 covariance = l.information.inverse();
     const Vector3 t = l.T_match_query.translation(), r = l.T_match_query.rotation().log();
-    out.push_back({{"match", l.match}, {"query", l.query}, {"score", l.score}, {"inliers", l.inliers},
+    out.push_back({{"match", l.match},
+                   {"query", l.query},
+                   {"score", l.score},
+                   {"inliers", l.inliers},
                    {"rms_reprojection_px", l.rms_reprojection},
-                   {"verified_by", l.from_query_side ? "query side" : "match side"}, {"translation", {t.x(), t.y(), t.z()}},
+                   {"verified_by", l.from_query_side ? "query side" : "match side"},
+                   {"translation", {t.x(), t.y(), t.z()}},
                    {"rotation_vector", {r.x(), r.y(), r.z()}},
                    {"sigma_translation_m", std::sqrt(covariance.topLeftCorner<3, 3>().trace())},
                    {"sigma_rotation_deg", rad2deg(std::sqrt(covariance.bottomRightCorner<3, 3>().trace()))}});
@@ -120,39 +133,44 @@ void writeMap(const eval::MapperRun& run, const sim::Dataset& d, const std::stri
 
 void printTruth(const eval::TruthScores& t, std::size_t floors_found, const std::string& association) {
   std::printf("  ATE %.3f m (odometry alone %.3f m), RPE %.3f m\n", t.ate_rmse, t.ate_rmse_odometry, t.rpe_trans);
-  std::printf("  wall planes: %zu found, %zu true, precision %.3f, recall %.3f, F1 %.3f\n", t.walls.found, t.walls.truth,
-              t.walls.precision, t.walls.recall, t.walls.f1);
+  std::printf("  wall planes: %zu found, %zu true, precision %.3f, recall %.3f, F1 %.3f\n", t.walls.found,
+              t.walls.truth, t.walls.precision, t.walls.recall, t.walls.f1);
   std::printf("  floors and ceilings: %zu found, %zu true, F1 %.3f; floors (by elevation): %zu of %zu, F1 %.3f\n",
               t.horizontal.found, t.horizontal.truth, t.horizontal.f1, floors_found, t.floors.truth, t.floors.f1);
   std::printf("  rooms (and corridors): %zu found, %zu true, precision %.3f, recall %.3f, F1 %.3f\n", t.rooms.found,
               t.rooms.truth, t.rooms.precision, t.rooms.recall, t.rooms.f1);
   if (t.loops) {
     const eval::LoopScores& l = *t.loops;
-    std::printf("  loops: %zu found, %zu keyframes with a true revisit; precision %.3f, recall %.3f; pose error median "
-                "%.3f m %.2f deg, max %.3f m %.2f deg, %.1f%% within 5 cm and 1 deg\n",
-                l.found, l.truth, l.precision, l.recall, l.translation_error_median, l.rotation_error_median,
-                l.translation_error_max, l.rotation_error_max, 100 * l.within_5cm_1deg);
+    std::printf(
+        "  loops: %zu found, %zu keyframes with a true revisit; precision %.3f, recall %.3f; pose error median "
+        "%.3f m %.2f deg, max %.3f m %.2f deg, %.1f%% within 5 cm and 1 deg\n",
+        l.found, l.truth, l.precision, l.recall, l.translation_error_median, l.rotation_error_median,
+        l.translation_error_max, l.rotation_error_max, 100 * l.within_5cm_1deg);
   }
   if (t.objects) {
     const eval::ObjectScores& o = *t.objects;
-    std::printf("  objects (%s): %zu found, %zu true, count error %.3f, ARI %.3f over %zu detections; rooms with the "
-                "right objects %zu of %zu\n",
-                association.c_str(), o.found, o.truth, o.count_error, o.ari, o.detections, o.rooms_correct, o.rooms_truth);
+    std::printf(
+        "  objects (%s): %zu found, %zu true, count error %.3f, ARI %.3f over %zu detections; rooms with the "
+        "right objects %zu of %zu\n",
+        association.c_str(), o.found, o.truth, o.count_error, o.ari, o.detections, o.rooms_correct, o.rooms_truth);
   }
 }
 
 void printSummary(const RunArguments& args, const eval::MapperScores& s) {
   std::printf("strata run: %s, layers %s\n", args.input.c_str(), args.layers.c_str());
-  std::printf("  %zu keyframes, %zu planes in the map, %zu rooms and corridors, %zu stairwells, %zu doors, %zu floors\n",
-              s.keyframes, s.map_planes, s.rooms_found, s.stairwells_found, s.doors, s.floors_found);
+  std::printf(
+      "  %zu keyframes, %zu planes in the map, %zu rooms and corridors, %zu stairwells, %zu doors, %zu floors\n",
+      s.keyframes, s.map_planes, s.rooms_found, s.stairwells_found, s.doors, s.floors_found);
   if (s.truth) printTruth(*s.truth, s.floors_found, args.association);
-  std::printf("  per keyframe: median %.1f ms, p99 %.1f ms (loop closure %.1f / %.1f); global optimization %.2f s (%d "
-              "iterations); total %.2f s\n",
-              s.keyframe_ms_median, s.keyframe_ms_p99, s.loop_ms_median, s.loop_ms_p99, s.global_seconds,
-              s.global_iterations, s.total_seconds);
+  std::printf(
+      "  per keyframe: median %.1f ms, p99 %.1f ms (loop closure %.1f / %.1f); global optimization %.2f s (%d "
+      "iterations); total %.2f s\n",
+      s.keyframe_ms_median, s.keyframe_ms_p99, s.loop_ms_median, s.loop_ms_p99, s.global_seconds, s.global_iterations,
+      s.total_seconds);
   if (!args.output.empty()) {
-    std::printf("  wrote %s/{scene_graph.json, scene_graph.dot, map_floor_*.png, trajectory.tum, planes.json, loops.json}\n",
-                args.output.c_str());
+    std::printf(
+        "  wrote %s/{scene_graph.json, scene_graph.dot, map_floor_*.png, trajectory.tum, planes.json, loops.json}\n",
+        args.output.c_str());
   }
 }
 
@@ -170,9 +188,12 @@ int runMapper(const RunArguments& args) {
   }
   const MapperOptions options = mapperOptions(args, d);
   const bool tty = ::isatty(STDERR_FILENO);
-  const eval::MapperRun run = eval::runMapper(d, options, [&](std::size_t done, std::size_t total) {
-    if (tty && (done % 25 == 0 || done == total)) std::fprintf(stderr, "\r  keyframe %zu/%zu", done, total);
-  }, evidence);
+  const eval::MapperRun run = eval::runMapper(
+      d, options,
+      [&](std::size_t done, std::size_t total) {
+        if (tty && (done % 25 == 0 || done == total)) std::fprintf(stderr, "\r  keyframe %zu/%zu", done, total);
+      },
+      evidence);
   if (tty) std::fprintf(stderr, "\r%60s\r", "");
   const eval::MapperScores scores = eval::scoreMapperRun(run, d);
   nlohmann::json j = toJson(scores);

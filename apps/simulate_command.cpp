@@ -16,7 +16,8 @@
 namespace strata::cli {
 
 void addSimulateCommand(CLI::App& app, SimulateArguments& args) {
-  CLI::App* cmd = app.add_subcommand("simulate", "Generate a synthetic dataset from a scene (small, office, tower, dynamic, or a YAML file)");
+  CLI::App* cmd = app.add_subcommand(
+      "simulate", "Generate a synthetic dataset from a scene (small, office, tower, dynamic, or a YAML file)");
   cmd->add_option("scene", args.scene, "Built-in scene name or scene YAML file")->required();
   cmd->add_option("-o,--output", args.output, "Dataset directory to write");
   cmd->add_option("--seed", args.seed, "Override the scene's seed");
@@ -70,14 +71,15 @@ int runSimulate(const SimulateArguments& args) {
   j["simulate_seconds"] = sim_seconds;
   j["total_seconds"] = total;
   j["floor_plans"] = plans;
-  std::printf("strata simulate: %s (seed %llu) -> %s\n", scene.name.c_str(), static_cast<unsigned long long>(scene.seed),
-              args.output.c_str());
+  std::printf("strata simulate: %s (seed %llu) -> %s\n", scene.name.c_str(),
+              static_cast<unsigned long long>(scene.seed), args.output.c_str());
   std::printf("  %zu floors, %zu rooms (+%zu corridors and stairwells), %zu planes, %zu objects, %zu people\n",
               g.floors.size(), rooms, g.rooms.size() - rooms, g.planes.size(), g.objects.size(), g.people.size());
   std::printf("  %zu keyframes over %.0f s; %zu lidar points, %zu camera features of %zu landmarks, %zu detections\n",
               s.dataset.timestamps.size(), j["duration_seconds"].get<double>(), points, s.dataset.features.size(),
               g.landmarks.size(), s.dataset.detections.size());
-  std::printf("  %zu true revisit pairs; simulated in %.2f s, %.2f s with writing\n", g.revisits.size(), sim_seconds, total);
+  std::printf("  %zu true revisit pairs; simulated in %.2f s, %.2f s with writing\n", g.revisits.size(), sim_seconds,
+              total);
   for (const std::string& p : plans) std::printf("  wrote %s\n", p.c_str());
   if (args.json) std::cout << j.dump() << std::endl;
   return 0;

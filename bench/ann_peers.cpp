@@ -2,8 +2,8 @@
 
 #include <atomic>
 
-#include <flann/flann.hpp>
 #include <hnswlib/hnswlib.h>
+#include <flann/flann.hpp>
 
 namespace strata::bench {
 namespace {
@@ -64,8 +64,10 @@ class CountedL2Space final : public hnswlib::SpaceInterface<float> {
 class HnswPeer final : public Quantizer {
  public:
   HnswPeer(const Descriptors& words, int ef, int M, int ef_construction)
-      : space_(static_cast<std::size_t>(words.cols())), index_(&space_, static_cast<std::size_t>(words.rows()), M, ef_construction, 1) {
-    for (Eigen::Index i = 0; i < words.rows(); ++i) index_.addPoint(words.row(i).data(), static_cast<hnswlib::labeltype>(i));
+      : space_(static_cast<std::size_t>(words.cols())),
+        index_(&space_, static_cast<std::size_t>(words.rows()), M, ef_construction, 1) {
+    for (Eigen::Index i = 0; i < words.rows(); ++i)
+      index_.addPoint(words.row(i).data(), static_cast<hnswlib::labeltype>(i));
     index_.setEf(ef);
   }
   Quantized quantize(const float* descriptor, const QuantizeHint&) const override {

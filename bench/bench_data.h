@@ -16,7 +16,8 @@ inline std::string dataDirectory() {
 
 // Says what is missing and returns the exit status to end with.
 inline int missingData(const char* program, const std::string& path) {
-  std::fprintf(stderr, "%s: %s not found; set --data or STRATA_DATA_DIR to the shared data folder\n", program, path.c_str());
+  std::fprintf(stderr, "%s: %s not found; set --data or STRATA_DATA_DIR to the shared data folder\n", program,
+               path.c_str());
   const char* ci = std::getenv("CI");
   return ci && std::string(ci) == "true" ? 1 : 77;
 }

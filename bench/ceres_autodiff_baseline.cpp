@@ -27,7 +27,8 @@ struct Se2Error {
     // Normalize to (-pi, pi] the way Ceres' example does.
     const T two_pi = T(2.0 * M_PI);
     e[2] = angle - two_pi * floor((angle + T(M_PI)) / two_pi);
-    for (int r = 0; r < 3; ++r) residual[r] = sqrt_info_(r, 0) * e[0] + sqrt_info_(r, 1) * e[1] + sqrt_info_(r, 2) * e[2];
+    for (int r = 0; r < 3; ++r)
+      residual[r] = sqrt_info_(r, 0) * e[0] + sqrt_info_(r, 1) * e[1] + sqrt_info_(r, 2) * e[2];
     return true;
   }
   Pose2 z_;

@@ -5,13 +5,13 @@
 //   mapper [--scene small|office|tower|dynamic|SCENE.yaml ...]   (default: office)
 #include <cstdio>
 #include <memory>
-#include <utility>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "strata/core/errors.h"
 #include "strata/eval/mapper_scores.h"
 #include "strata/eval/vocabularies.h"
-#include "strata/core/errors.h"
 #include "strata/sim/simulator.h"
 
 int main(int argc, char** argv) {
@@ -31,9 +31,11 @@ int main(int argc, char** argv) {
     for (const std::string& name : scenes) {
       const sim::SceneDescription scene = sim::sceneByNameOrPath(name);
       const sim::Dataset d = sim::simulate(scene).dataset;
-      const std::vector<std::pair<MapperLayers, bool>> runs{{MapperLayers::Odometry, false}, {MapperLayers::Planes, false},
-                                                             {MapperLayers::Full, false}, {MapperLayers::Odometry, true},
-                                                             {MapperLayers::Full, true}};
+      const std::vector<std::pair<MapperLayers, bool>> runs{{MapperLayers::Odometry, false},
+                                                            {MapperLayers::Planes, false},
+                                                            {MapperLayers::Full, false},
+                                                            {MapperLayers::Odometry, true},
+                                                            {MapperLayers::Full, true}};
       for (const auto& [layers, loops] : runs) {
         MapperOptions options;
         options.layers = layers;
@@ -43,9 +45,9 @@ int main(int argc, char** argv) {
         const eval::LoopScores l = t.loops.value_or(eval::LoopScores{0, 0, 0, 0, 0, 0, 0, 0, 0, 0});
         const std::string label = std::string(toString(layers)) + (loops ? "+loops" : "");
         std::printf("%-10s %-15s %9zu %9.3f %9.3f %8.2f %8.3f %8.3f %4zu/%-2zu %8.3f %8.3f %8.3f %10.1f %9.1f %8.1f\n",
-                    scene.name.c_str(), label.c_str(), s.keyframes, t.ate_rmse, t.rpe_trans, t.ate_rmse / t.ate_rmse_odometry,
-                    t.walls.f1, t.rooms.f1, s.floors_found, t.floors.truth, l.precision, l.recall, l.within_5cm_1deg,
-                    s.keyframe_ms_median, s.keyframe_ms_p99, s.total_seconds);
+                    scene.name.c_str(), label.c_str(), s.keyframes, t.ate_rmse, t.rpe_trans,
+                    t.ate_rmse / t.ate_rmse_odometry, t.walls.f1, t.rooms.f1, s.floors_found, t.floors.truth,
+                    l.precision, l.recall, l.within_5cm_1deg, s.keyframe_ms_median, s.keyframe_ms_p99, s.total_seconds);
         std::fflush(stdout);
       }
     }

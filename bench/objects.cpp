@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "strata/eval/mapper_scores.h"
 #include "strata/core/errors.h"
+#include "strata/eval/mapper_scores.h"
 #include "strata/sim/simulator.h"
 
 namespace {
@@ -38,7 +38,8 @@ int main(int argc, char** argv) {
       const std::string arg = argv[i];
       if (arg == "--scene" && i + 1 < argc) scenes.push_back(argv[++i]);
       else if (arg == "--seeds" && i + 1 < argc) seeds = std::stoi(argv[++i]);
-      else throw InvalidArgument("unknown argument " + arg + " (usage: objects [--scene NAME_OR_YAML ...] [--seeds N])");
+      else
+        throw InvalidArgument("unknown argument " + arg + " (usage: objects [--scene NAME_OR_YAML ...] [--seeds N])");
     }
     if (scenes.empty()) scenes = {"office", "tower"};
     std::printf("%-10s %6s %-8s %8s %8s %8s %8s %11s\n", "scene", "seed", "assoc", "found", "true", "count err", "ARI",

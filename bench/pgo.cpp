@@ -28,7 +28,6 @@ namespace {
 
 using namespace strata;
 
-
 struct Arguments {
   std::string data = bench::dataDirectory();
   std::string only;
@@ -101,8 +100,8 @@ void runPeer(const PoseGraph<PoseT>& g, const Arguments& args, Row* row) {
 
 void printHeader() {
   std::printf("%-28s %6s %6s %-7s %16s %16s %10s %14s %4s %7s %7s %7s | %14s %4s %7s %6s\n", "dataset", "poses",
-              "edges", "object", "final cost", "certified f*", "rel gap", "chi2", "it", "init s", "solve s",
-              "total s", "peer chi2", "it", "peer s", "ratio");
+              "edges", "object", "final cost", "certified f*", "rel gap", "chi2", "it", "init s", "solve s", "total s",
+              "peer chi2", "it", "peer s", "ratio");
 }
 
 void printRow(const Row& r) {
@@ -129,8 +128,10 @@ int main(int argc, char** argv) {
     if (!std::ifstream(manifest)) return bench::missingData("pgo", manifest);
     const auto datasets = testing::readPoseGraphManifest(manifest);
     const bool tty = ::isatty(STDERR_FILENO);
-    std::printf("bench/pgo: Strata (chordal initialization) vs certified optima, and chi2 vs the Ceres-example "
-                "autodiff peer from the same initialization. Times: best of %d.\n", args.repeat);
+    std::printf(
+        "bench/pgo: Strata (chordal initialization) vs certified optima, and chi2 vs the Ceres-example "
+        "autodiff peer from the same initialization. Times: best of %d.\n",
+        args.repeat);
     printHeader();
     int done = 0, failures = 0;
     for (const testing::ManifestEntry& d : datasets) {

@@ -22,7 +22,9 @@ void writeLogXPlot(const std::string& path, const std::string& title, const std:
   }
   x_lo = std::pow(10, std::floor(std::log10(x_lo)));
   x_hi = std::pow(10, std::ceil(std::log10(x_hi)));
-  auto px = [&](double x) { return L + (std::log10(x) - std::log10(x_lo)) / (std::log10(x_hi) - std::log10(x_lo)) * (W - L - R); };
+  auto px = [&](double x) {
+    return L + (std::log10(x) - std::log10(x_lo)) / (std::log10(x_hi) - std::log10(x_lo)) * (W - L - R);
+  };
   auto py = [&](double y) { return T + (y_max - std::clamp(y, y_min, y_max)) / (y_max - y_min) * (H - T - B); };
   cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, W, H);
   cairo_t* cr = cairo_create(surface);
@@ -55,7 +57,8 @@ void writeLogXPlot(const std::string& path, const std::string& title, const std:
     cairo_move_to(cr, L - 45, py(y) + 4);
     cairo_show_text(cr, label);
   }
-  const double colours[][3] = {{0.85, 0.1, 0.1}, {0.1, 0.3, 0.9}, {0.1, 0.6, 0.2}, {0.6, 0.3, 0.7}, {0.9, 0.5, 0.1}, {0.3, 0.3, 0.3}};
+  const double colours[][3] = {{0.85, 0.1, 0.1}, {0.1, 0.3, 0.9}, {0.1, 0.6, 0.2},
+                               {0.6, 0.3, 0.7},  {0.9, 0.5, 0.1}, {0.3, 0.3, 0.3}};
   for (std::size_t s = 0; s < series.size(); ++s) {
     const double* c = colours[s % 6];
     cairo_set_source_rgb(cr, c[0], c[1], c[2]);

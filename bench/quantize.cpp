@@ -15,17 +15,17 @@
 
 #include <algorithm>
 #include <chrono>
-#include <filesystem>
-#include <map>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 
-#include "strata/core/errors.h"
 #include "ann_peers.h"
 #include "bench_data.h"
 #include "plot.h"
+#include "strata/core/errors.h"
 #include "strata/place/batched_search.h"
 #include "strata/place/image_features.h"
 #include "strata/place/quantizer.h"
@@ -67,8 +67,10 @@ Arguments parseArguments(int argc, char** argv) {
     else if (arg == "--big-words") a.big_words = std::stoi(value());
     else if (arg == "--visp") a.visp = value();
     else if (arg == "--queries") a.queries = std::stoi(value());
-    else throw InvalidArgument("unknown argument " + arg + " (expected --data, --k, --repeat, --part, --words, --iterations, "
-                               "--plots, --big-words, --visp, --queries)");
+    else
+      throw InvalidArgument("unknown argument " + arg +
+                            " (expected --data, --k, --repeat, --part, --words, --iterations, "
+                            "--plots, --big-words, --visp, --queries)");
   }
   return a;
 }
@@ -78,7 +80,8 @@ struct Measured {
 };
 
 // Best-of-repeat time over all queries; accuracy against the ground truth's first neighbour.
-Measured measure(const Quantizer& q, const Descriptors& queries, const std::vector<std::vector<int>>& truth, int repeat) {
+Measured measure(const Quantizer& q, const Descriptors& queries, const std::vector<std::vector<int>>& truth,
+                 int repeat) {
   Measured m;
   double best = 1e300;
   for (int r = 0; r < repeat; ++r) {
@@ -114,21 +117,21 @@ void partA(const Arguments& args, const std::string& dir) {
   const KnnGraph directed = buildKnnGraphExact(words, args.k);
   const KnnGraph graph = withReverseEdges(words, directed, 2 * args.k);
   const double build = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("bench/quantize: ANN_SIFT10K, %ld words x %ld dims, %ld queries; exact %d-NN graph with reverse edges (degree <= %d) built in %.2f s\n",
-              static_cast<long>(words.rows()), static_cast<long>(words.cols()), static_cast<long>(queries.rows()),
-              args.k, 2 * args.k, build);
+  std::printf(
+      "bench/quantize: ANN_SIFT10K, %ld words x %ld dims, %ld queries; exact %d-NN graph with reverse edges (degree <= "
+      "%d) built in %.2f s\n",
+      static_cast<long>(words.rows()), static_cast<long>(words.cols()), static_cast<long>(queries.rows()), args.k,
+      2 * args.k, build);
   const LinearScanQuantizer linear(words);
   const Measured base = measure(linear, queries, truth, args.repeat);
   std::printf(kHeader, "method", "accuracy", "dist/query", "fewer x", "queries/s");
-  std::printf(kRow, "linear scan", base.accuracy, base.computations, 1.0,
-              base.queries_per_second);
+  std::printf(kRow, "linear scan", base.accuracy, base.computations, 1.0, base.queries_per_second);
   auto row = [&](const KnnGraph& g, const GnnsOptions& o, const char* label) {
     const GnnsQuantizer gnns(words, g, o);
     const Measured m = measure(gnns, queries, truth, args.repeat);
     char name[64];
     std::snprintf(name, sizeof name, "%s R=%d E=%d K=%d", label, o.restarts, o.expansions, o.pool);
-    std::printf(kRow, name, m.accuracy, m.computations,
-                base.computations / m.computations, m.queries_per_second);
+    std::printf(kRow, name, m.accuracy, m.computations, base.computations / m.computations, m.queries_per_second);
   };
   // Plain GNNS (K = 1): restarts buy accuracy.
   for (int expansions : {10, 20}) {
@@ -184,7 +187,8 @@ std::vector<std::string> imagesUnder(const std::string& dir) {
   std::vector<std::string> out;
   for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
     const std::string ext = e.path().extension().string();
-    if (e.is_regular_file() && (ext == ".png" || ext == ".jpg" || ext == ".pgm" || ext == ".ppm")) out.push_back(e.path().string());
+    if (e.is_regular_file() && (ext == ".png" || ext == ".jpg" || ext == ".pgm" || ext == ".ppm"))
+      out.push_back(e.path().string());
   }
   std::sort(out.begin(), out.end());
   return out;
@@ -211,8 +215,9 @@ SequenceResult runSequence(const GnnsQuantizer& q, const std::vector<const Image
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t f = 0; f < frames.size(); ++f) {
     const Descriptors& d = frames[f]->descriptors;
-    const RatioMatches previous = sequential && f > 0 ? ratioMatches(d, frames[f - 1]->descriptors)
-                                                      : RatioMatches{std::vector<int>(d.rows(), -1), std::vector<int>(d.rows(), -1)};
+    const RatioMatches previous = sequential && f > 0
+                                      ? ratioMatches(d, frames[f - 1]->descriptors)
+                                      : RatioMatches{std::vector<int>(d.rows(), -1), std::vector<int>(d.rows(), -1)};
     const std::vector<int>& match = previous.match;
     std::vector<int> words(d.rows());
     for (Eigen::Index i = 0; i < d.rows(); ++i) {
@@ -260,9 +265,10 @@ void partC(const Arguments& args, const Vocabulary& vocabulary, const std::vecto
   for (std::size_t f = 1; f < frames.size(); ++f) {
     for (int m : matchByRatio(frames[f]->descriptors, frames[f - 1]->descriptors)) matched[f].push_back(m >= 0);
   }
-  std::printf("\nbench/quantize (c): the dlib video, %zu frames in order (a fifth of them held out of the training);\n"
-              "features matched to the previous frame (ratio 0.8) start SGNNS from that feature's word\n",
-              frames.size());
+  std::printf(
+      "\nbench/quantize (c): the dlib video, %zu frames in order (a fifth of them held out of the training);\n"
+      "features matched to the previous frame (ratio 0.8) start SGNNS from that feature's word\n",
+      frames.size());
   std::printf("%-30s %9s %12s %12s %9s %14s %14s\n", "method", "accuracy", "dist/query", "features/s", "matched",
               "matched: acc", "matched: dist");
   // hnswlib on the same frames, one feature at a time (it has no use for the previous frame).
@@ -298,7 +304,8 @@ void partC(const Arguments& args, const Vocabulary& vocabulary, const std::vecto
   g.steps = 1000;
   for (int pool : {1, 2, 4, 8, 12, 16, 24, 32, 48, 64}) {
     g.pool = pool;
-    const SequenceResult r = runSequence(GnnsQuantizer(vocabulary.words, vocabulary.graph, g), frames, truth, matched, Seeding::None);
+    const SequenceResult r =
+        runSequence(GnnsQuantizer(vocabulary.words, vocabulary.graph, g), frames, truth, matched, Seeding::None);
     gnns_curve.emplace_back(r.accuracy, r.computations);
     row("GNNS R=1 K=" + std::to_string(pool), r);
   }
@@ -321,7 +328,8 @@ void partC(const Arguments& args, const Vocabulary& vocabulary, const std::vecto
           g.pool = pool;
           g.seeded_pool = seeded_pool;
           g.weak_seed_pool = weak_pool;
-          const SequenceResult r = runSequence(GnnsQuantizer(vocabulary.words, vocabulary.graph, g), frames, truth, matched, seeding);
+          const SequenceResult r =
+              runSequence(GnnsQuantizer(vocabulary.words, vocabulary.graph, g), frames, truth, matched, seeding);
           std::string name = "SGNNS K=" + std::to_string(pool) + " seeded K=" + std::to_string(seeded_pool);
           if (seeding == Seeding::Nearest) name += " weak K=" + std::to_string(weak_pool);
           row(name, r);
@@ -336,12 +344,16 @@ void partC(const Arguments& args, const Vocabulary& vocabulary, const std::vecto
     }
   }
   if (best_ratio > 0) {
-    std::printf("SGNNS at >= 99%% accuracy: %.2fx fewer distance computations per feature than GNNS at the same accuracy "
-                "(%s; GNNS interpolated between its measured pools)\n", best_ratio, best_name.c_str());
+    std::printf(
+        "SGNNS at >= 99%% accuracy: %.2fx fewer distance computations per feature than GNNS at the same accuracy "
+        "(%s; GNNS interpolated between its measured pools)\n",
+        best_ratio, best_name.c_str());
   }
   if (hnsw99 > 0 && sgnns99 > 0) {
-    std::printf("at >= 99%% accuracy SGNNS (with its previous-frame matching) is %.2fx as fast as hnswlib (%.0f against %.0f "
-                "features/s)\n", sgnns99 / hnsw99, sgnns99, hnsw99);
+    std::printf(
+        "at >= 99%% accuracy SGNNS (with its previous-frame matching) is %.2fx as fast as hnswlib (%.0f against %.0f "
+        "features/s)\n",
+        sgnns99 / hnsw99, sgnns99, hnsw99);
   }
 }
 
@@ -401,7 +413,8 @@ void partB(const Arguments& args) {
   std::map<std::string, bench::Series> by_computations, by_speed;
   std::vector<std::string> order;
   auto report = [&](const std::string& series, const std::string& row, const Measured& m) {
-    std::printf(kRow, row.c_str(), m.accuracy, m.computations, base.computations / m.computations, m.queries_per_second);
+    std::printf(kRow, row.c_str(), m.accuracy, m.computations, base.computations / m.computations,
+                m.queries_per_second);
     if (!by_computations.count(series)) order.push_back(series);
     by_computations[series].name = by_speed[series].name = series;
     by_computations[series].points.emplace_back(m.computations, m.accuracy);
@@ -444,7 +457,9 @@ void partB(const Arguments& args) {
   const double gnns99 = std::max(fastestAt99("GNNS R=1"), fastestAt99("GNNS R=2"));
   for (const std::string peer : {"exact, batched GEMM", "FLANN k-means tree", "FLANN 4 kd-trees", "hnswlib HNSW"}) {
     const double q = fastestAt99(peer);
-    if (q > 0 && gnns99 > 0) std::printf("at >= 99%% accuracy GNNS is %.2fx as fast as %s (%.0f against %.0f queries/s)\n", gnns99 / q, peer.c_str(), gnns99, q);
+    if (q > 0 && gnns99 > 0)
+      std::printf("at >= 99%% accuracy GNNS is %.2fx as fast as %s (%.0f against %.0f queries/s)\n", gnns99 / q,
+                  peer.c_str(), gnns99, q);
   }
   std::vector<bench::Series> computations, speed{by_speed["exact, batched GEMM"]};
   for (const std::string& name : order) {
@@ -493,8 +508,9 @@ void partD() {
   const std::string path = (std::filesystem::temp_directory_path() / "strata_bench_vocabulary_100k.bin").string();
   saveVocabulary(v, path);
   const double best = loadSeconds(path, words);
-  std::printf("\nbench/quantize (d): loading a 100,000-word vocabulary (%.0f MB, graph degree %d): %.1f ms (best of 5)\n",
-              std::filesystem::file_size(path) / 1e6, degree, 1e3 * best);
+  std::printf(
+      "\nbench/quantize (d): loading a 100,000-word vocabulary (%.0f MB, graph degree %d): %.1f ms (best of 5)\n",
+      std::filesystem::file_size(path) / 1e6, degree, 1e3 * best);
   std::filesystem::remove(path);
 }
 
@@ -509,9 +525,11 @@ void partE(const Arguments& args) {
   const HeldOutSplit split = siftWithHeldOut(images);
   const Descriptors& train = split.train;
   const Descriptors& all_queries = split.held_out;
-  std::printf("\nbench/quantize (e): SIFT of %zu real images (%s) in %.1f s: %ld training, %ld held-out descriptors\n",
-              images.size(), visp ? "../shared/data/vision and visp-images-data" : "../shared/data/vision only: visp-images-data not found",
-              seconds(start), static_cast<long>(train.rows()), static_cast<long>(all_queries.rows()));
+  std::printf(
+      "\nbench/quantize (e): SIFT of %zu real images (%s) in %.1f s: %ld training, %ld held-out descriptors\n",
+      images.size(),
+      visp ? "../shared/data/vision and visp-images-data" : "../shared/data/vision only: visp-images-data not found",
+      seconds(start), static_cast<long>(train.rows()), static_cast<long>(all_queries.rows()));
   KMeansOptions o;
   o.words = args.big_words;
   o.iterations = args.iterations;
@@ -520,12 +538,15 @@ void partE(const Arguments& args) {
   const bool tty = ::isatty(STDERR_FILENO);
   start = std::chrono::steady_clock::now();
   o.progress = [&](int it, int total, std::size_t changed) {
-    if (tty) std::fprintf(stderr, "\r  approximate k-means iteration %d/%d, %zu assignments changed, %.0f s   ", it, total, changed, seconds(start));
+    if (tty)
+      std::fprintf(stderr, "\r  approximate k-means iteration %d/%d, %zu assignments changed, %.0f s   ", it, total,
+                   changed, seconds(start));
   };
   const Vocabulary vocabulary = trainVocabulary(train, o);
   if (tty) std::fprintf(stderr, "\r%78s\r", "");
-  std::printf("vocabulary: %ld words by approximate k-means (%d iterations, GNNS assignment) and the word graph in %.1f s\n",
-              static_cast<long>(vocabulary.words.rows()), args.iterations, seconds(start));
+  std::printf(
+      "vocabulary: %ld words by approximate k-means (%d iterations, GNNS assignment) and the word graph in %.1f s\n",
+      static_cast<long>(vocabulary.words.rows()), args.iterations, seconds(start));
   const std::string path = (std::filesystem::temp_directory_path() / "strata_bench_vocabulary_big.bin").string();
   saveVocabulary(vocabulary, path);
   std::printf("loading it (%.0f MB): %.1f ms (best of 5)\n", std::filesystem::file_size(path) / 1e6,
@@ -556,7 +577,8 @@ void partE(const Arguments& args) {
       if (m.accuracy >= 0.99) best_fewer = std::max(best_fewer, base.computations / m.computations);
     }
   }
-  if (best_fewer > 0) std::printf("GNNS at >= 99%% accuracy: %.1fx fewer distance computations than linear scan\n", best_fewer);
+  if (best_fewer > 0)
+    std::printf("GNNS at >= 99%% accuracy: %.1fx fewer distance computations than linear scan\n", best_fewer);
   else std::printf("GNNS did not reach 99%% accuracy on this grid\n");
 }
 

@@ -51,7 +51,8 @@ int main(int argc, char** argv) {
     const sim::Dataset data = sim::simulate(test).dataset;
     Descriptors all(static_cast<Eigen::Index>(train_data.features.size()), sim::kDescriptorSize);
     for (std::size_t i = 0; i < train_data.features.size(); ++i) {
-      for (int j = 0; j < sim::kDescriptorSize; ++j) all(static_cast<Eigen::Index>(i), j) = train_data.features[i].descriptor[j];
+      for (int j = 0; j < sim::kDescriptorSize; ++j)
+        all(static_cast<Eigen::Index>(i), j) = train_data.features[i].descriptor[j];
     }
     KMeansOptions o;
     o.words = words;
@@ -101,19 +102,23 @@ int main(int argc, char** argv) {
     std::printf("  BoW + essential matrix: %zu loops, %zu correct; precision %.3f, recall %.3f (%zu of %zu queries)\n",
                 s.detected, s.correct, s.precision, s.recall, s.queries_found, s.queries_with_revisit);
     const sim::LoopScore m = sim::scoreLoops(metric_loops, data.truth->revisits);
-    std::printf("  + PnP on triangulated points: %zu loops, %zu correct; precision %.3f, recall %.3f (%zu of %zu queries)\n",
-                m.detected, m.correct, m.precision, m.recall, m.queries_found, m.queries_with_revisit);
+    std::printf(
+        "  + PnP on triangulated points: %zu loops, %zu correct; precision %.3f, recall %.3f (%zu of %zu queries)\n",
+        m.detected, m.correct, m.precision, m.recall, m.queries_found, m.queries_with_revisit);
     if (!translation_errors.empty()) {
       auto median = [](std::vector<double> v) {
         std::sort(v.begin(), v.end());
         return v[v.size() / 2];
       };
       std::size_t within = 0;
-      for (std::size_t i = 0; i < translation_errors.size(); ++i) within += translation_errors[i] <= 0.05 && rotation_errors[i] <= 1.0;
-      std::printf("  PnP pose error: median %.3f m, %.2f deg; within 5 cm and 1 deg: %zu of %zu\n", median(translation_errors),
-                  median(rotation_errors), within, translation_errors.size());
-      std::printf("  verified loops the ground truth does not list as revisits: %zu, of which %zu have a pose within 10 cm "
-                  "and 1 deg (real re-observations its rule leaves out)\n", not_revisits, accurate_not_revisits);
+      for (std::size_t i = 0; i < translation_errors.size(); ++i)
+        within += translation_errors[i] <= 0.05 && rotation_errors[i] <= 1.0;
+      std::printf("  PnP pose error: median %.3f m, %.2f deg; within 5 cm and 1 deg: %zu of %zu\n",
+                  median(translation_errors), median(rotation_errors), within, translation_errors.size());
+      std::printf(
+          "  verified loops the ground truth does not list as revisits: %zu, of which %zu have a pose within 10 cm "
+          "and 1 deg (real re-observations its rule leaves out)\n",
+          not_revisits, accurate_not_revisits);
     }
     return 0;
   } catch (const strata::Error& e) {

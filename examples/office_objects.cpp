@@ -27,8 +27,8 @@ int main() {
     if (map.get<ObjectNode>(object).class_name != "chair") continue;
     const Vector3 at = map.position(object);
     const std::optional<Key> room = map.roomAt(at);
-    std::printf("nearest chair to (%.1f, %.1f, %.1f): %s at (%.2f, %.2f, %.2f), %.1f m away, in %s\n", here.x(), here.y(),
-                here.z(), object.toString().c_str(), at.x(), at.y(), at.z(), (at - here).norm(),
+    std::printf("nearest chair to (%.1f, %.1f, %.1f): %s at (%.2f, %.2f, %.2f), %.1f m away, in %s\n", here.x(),
+                here.y(), here.z(), object.toString().c_str(), at.x(), at.y(), at.z(), (at - here).norm(),
                 room ? room->toString().c_str() : "no room");
     return 0;
   }

@@ -14,9 +14,6 @@ std::string formatLocation(const std::string& path, std::size_t line, const std:
 }  // namespace
 
 ParseError::ParseError(std::string path, std::size_t line, std::string message)
-    : Error(formatLocation(path, line, message)),
-      path_(std::move(path)),
-      line_(line),
-      message_(std::move(message)) {}
+    : Error(formatLocation(path, line, message)), path_(std::move(path)), line_(line), message_(std::move(message)) {}
 
 }  // namespace strata

@@ -11,10 +11,14 @@ namespace {
 
 bool isLayerCharacter(char c) {
   switch (c) {
-    case 'x': case 'l': case 'p': case 'o': case 'r': case 'f': case 'b':
-      return true;
-    default:
-      return false;
+    case 'x':
+    case 'l':
+    case 'p':
+    case 'o':
+    case 'r':
+    case 'f':
+    case 'b': return true;
+    default: return false;
   }
 }
 

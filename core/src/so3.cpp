@@ -58,9 +58,7 @@ SO3 SO3::operator*(const SO3& other) const {
   return SO3(q.normalized(), Unchecked{});
 }
 
-bool SO3::isApprox(const SO3& other, double tolerance) const {
-  return (inverse() * other).log().norm() <= tolerance;
-}
+bool SO3::isApprox(const SO3& other, double tolerance) const { return (inverse() * other).log().norm() <= tolerance; }
 
 Matrix3 SO3::hat(const Vector3& v) {
   Matrix3 m;

@@ -14,8 +14,8 @@ std::vector<std::vector<std::size_t>> detectionsByKeyframe(const sim::Dataset& d
   std::vector<std::vector<std::size_t>> out(d.odometry.size());
   for (std::size_t i = 0; i < d.detections.size(); ++i) {
     if (d.detections[i].keyframe >= out.size()) {
-      throw InvalidArgument("detection " + std::to_string(i) + " names keyframe " + std::to_string(d.detections[i].keyframe) +
-                            " of " + std::to_string(out.size()));
+      throw InvalidArgument("detection " + std::to_string(i) + " names keyframe " +
+                            std::to_string(d.detections[i].keyframe) + " of " + std::to_string(out.size()));
     }
     out[d.detections[i].keyframe].push_back(i);
   }
@@ -39,7 +39,8 @@ DatasetAdapter::DatasetAdapter(const sim::Dataset& dataset, const MapperOptions&
     throw InvalidArgument("dynamic probabilities from the ground truth: the dataset has none");
   }
   if (options_.objects.association != ObjectAssociation::None) {
-    for (const auto& in_keyframe : detections_) detection_order_.insert(detection_order_.end(), in_keyframe.begin(), in_keyframe.end());
+    for (const auto& in_keyframe : detections_)
+      detection_order_.insert(detection_order_.end(), in_keyframe.begin(), in_keyframe.end());
   }
 }
 
@@ -96,7 +97,8 @@ std::vector<ImageFeatures> cameraFrames(const sim::Dataset& d) {
     for (std::size_t i = 0; i < by_frame[k].size(); ++i) {
       const sim::FeatureObservation& f = *by_frame[k][i];
       frames[k].keypoints.emplace_back(f.u, f.v);
-      for (int j = 0; j < sim::kDescriptorSize; ++j) frames[k].descriptors(static_cast<Eigen::Index>(i), j) = f.descriptor[j];
+      for (int j = 0; j < sim::kDescriptorSize; ++j)
+        frames[k].descriptors(static_cast<Eigen::Index>(i), j) = f.descriptor[j];
     }
   }
   return frames;

@@ -20,14 +20,16 @@ MatchedCount matched(std::size_t found, std::size_t truth, const sim::MatchScore
 MatchedCount planeScores(const std::vector<MapPlane>& planes, const sim::GroundTruth& g, bool walls) {
   std::vector<sim::PlaneCandidate> estimates, truth;
   for (const MapPlane& p : planes) {
-    if (p.kind == (walls ? PlaneKind::Wall : PlaneKind::Horizontal)) estimates.push_back({p.plane, p.extent_min.z(), p.extent_max.z()});
+    if (p.kind == (walls ? PlaneKind::Wall : PlaneKind::Horizontal))
+      estimates.push_back({p.plane, p.extent_min.z(), p.extent_max.z()});
   }
   // Inside the floor's height (walls and slabs of the floors above and below must not match it).
   constexpr double kInside = 0.2;  // [m]
   for (const auto& p : g.planes) {
     if ((p.kind == "wall") != walls) continue;
     const auto& f = g.floors[p.floor];
-    truth.push_back({Plane3(p.normal, p.d), f.elevation + (walls ? kInside : -kInside), f.ceiling - (walls ? kInside : -kInside)});
+    truth.push_back(
+        {Plane3(p.normal, p.d), f.elevation + (walls ? kInside : -kInside), f.ceiling - (walls ? kInside : -kInside)});
   }
   // Wall faces: the map's face the sensor and the ground truth's face into their rooms, so each face is matched
   // on its own side. (The ground truth's floors and ceilings carry no facing.)
@@ -45,7 +47,8 @@ std::vector<sim::RoomCandidate> mapRooms(const MapperRun& run) {
     if (node.kind == RoomKind::Stairwell) continue;  // scored with the gt stairs, not the rooms
     double z = 0;
     for (const auto& [a, b] : node.walls.pairs) {
-      z += (scene.get<PlaneNode>(a).extent.min().z() + scene.get<PlaneNode>(b).extent.min().z()) / (2 * node.walls.pairs.size());
+      z += (scene.get<PlaneNode>(a).extent.min().z() + scene.get<PlaneNode>(b).extent.min().z()) /
+           (2 * node.walls.pairs.size());
     }
     const std::optional<Key> floor = scene.floorOf(room);
     if (floor && floor->index() < run.floors.size() && std::isfinite(run.floors[floor->index()].elevation)) {
@@ -96,8 +99,11 @@ LoopScores loopScores(const MapperRun& run, const sim::Dataset& d) {
     rotation.push_back(rad2deg(error.rotation().log().norm()));
     within += translation.back() <= kLoopTranslationTolerance && rotation.back() <= kLoopRotationToleranceDeg;
   }
-  const sim::LoopScore s = sim::scoreLoops(pairs, d.truth->revisits, sim::seeTheSamePlace(d, kSamePlaceMinSharedPoints));
-  const auto largest = [](const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); };
+  const sim::LoopScore s =
+      sim::scoreLoops(pairs, d.truth->revisits, sim::seeTheSamePlace(d, kSamePlaceMinSharedPoints));
+  const auto largest = [](const std::vector<double>& v) {
+    return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
+  };
   LoopScores out;
   out.found = s.detected;
   out.truth = s.queries_with_revisit;
@@ -114,7 +120,8 @@ LoopScores loopScores(const MapperRun& run, const sim::Dataset& d) {
 
 // Per true room, the classes of its objects seen often enough, against those of the objects under the map's room
 // at that place.
-void roomObjectScores(const MapperRun& run, const sim::Dataset& d, const std::map<int, int>& true_counts, ObjectScores* out) {
+void roomObjectScores(const MapperRun& run, const sim::Dataset& d, const std::map<int, int>& true_counts,
+                      ObjectScores* out) {
   const sim::GroundTruth& g = *d.truth;
   constexpr double kSensorHeightAboveFloor = 1.0;  // [m] where the room is looked up, as a robot's sensor would be
   for (const auto& room : g.rooms) {
@@ -186,7 +193,8 @@ MapperScores scoreMapperRun(const MapperRun& run, const sim::Dataset& d) {
   s.keyframes = run.poses.size();
   s.map_planes = run.planes.size();
   s.floors_found = run.floors.size();
-  for (Key r : run.scene.nodes(Layer::Room)) s.stairwells_found += run.scene.get<RoomNode>(r).kind == RoomKind::Stairwell;
+  for (Key r : run.scene.nodes(Layer::Room))
+    s.stairwells_found += run.scene.get<RoomNode>(r).kind == RoomKind::Stairwell;
   s.rooms_found = run.scene.nodes(Layer::Room).size() - s.stairwells_found;
   s.doors = run.scene.doors().size();
   s.keyframe_ms_median = percentile(run.keyframe_ms, 0.5);

@@ -29,8 +29,8 @@ bool FactorCostFunction::Evaluate(double const* const* parameters, double* resid
   double* tangent[kMaxVariables] = {};
   for (std::size_t i = 0; i < n; ++i) {
     if (!jacobians[i]) continue;
-    tangent[i] = ambientSize(types[i]) == tangentSize(types[i]) ? jacobians[i]
-                                                                 : scratch.data() + i * rows * kMaxTangentSize;
+    tangent[i] =
+        ambientSize(types[i]) == tangentSize(types[i]) ? jacobians[i] : scratch.data() + i * rows * kMaxTangentSize;
   }
   if (!factor_->evaluate(parameters, residuals, tangent)) return false;
   for (std::size_t i = 0; i < n; ++i) {
@@ -60,7 +60,8 @@ bool LiftedManifold::PlusJacobian(const double*, double* jacobian) const {
 bool LiftedManifold::RightMultiplyByPlusJacobian(const double*, int num_rows, const double* ambient_matrix,
                                                  double* tangent_matrix) const {
   const int a = AmbientSize(), t = TangentSize();
-  for (int r = 0; r < num_rows; ++r) std::copy(ambient_matrix + a * r, ambient_matrix + a * r + t, tangent_matrix + t * r);
+  for (int r = 0; r < num_rows; ++r)
+    std::copy(ambient_matrix + a * r, ambient_matrix + a * r + t, tangent_matrix + t * r);
   return true;
 }
 
@@ -91,12 +92,9 @@ ceres::Manifold* manifoldFor(VariableType type) {
 
 ceres::LossFunction* makeLoss(const RobustLoss& loss) {
   switch (loss.kind) {
-    case RobustLoss::Kind::Huber:
-      return new ceres::HuberLoss(loss.scale);
-    case RobustLoss::Kind::Cauchy:
-      return new ceres::CauchyLoss(loss.scale);
-    case RobustLoss::Kind::None:
-      break;
+    case RobustLoss::Kind::Huber: return new ceres::HuberLoss(loss.scale);
+    case RobustLoss::Kind::Cauchy: return new ceres::CauchyLoss(loss.scale);
+    case RobustLoss::Kind::None: break;
   }
   return nullptr;
 }

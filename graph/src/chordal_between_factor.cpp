@@ -45,14 +45,26 @@ bool ChordalBetweenFactorSE2::evaluate(const double* const* values, double* resi
   const double dr = 0.5 * sqrt_8kappa_ * std::cos(half);
   // d/dpsi of (lx, ly) is (ly, -lx).
   if (double* J = jacobians[0]) {  // 3 x 3, row-major
-    J[0] = -sqrt_tau_ * c; J[1] = -sqrt_tau_ * s; J[2] = sqrt_tau_ * ly;
-    J[3] = sqrt_tau_ * s;  J[4] = -sqrt_tau_ * c; J[5] = -sqrt_tau_ * lx;
-    J[6] = 0;              J[7] = 0;              J[8] = -dr;
+    J[0] = -sqrt_tau_ * c;
+    J[1] = -sqrt_tau_ * s;
+    J[2] = sqrt_tau_ * ly;
+    J[3] = sqrt_tau_ * s;
+    J[4] = -sqrt_tau_ * c;
+    J[5] = -sqrt_tau_ * lx;
+    J[6] = 0;
+    J[7] = 0;
+    J[8] = -dr;
   }
   if (double* J = jacobians[1]) {
-    J[0] = sqrt_tau_ * c;  J[1] = sqrt_tau_ * s; J[2] = 0;
-    J[3] = -sqrt_tau_ * s; J[4] = sqrt_tau_ * c; J[5] = 0;
-    J[6] = 0;              J[7] = 0;             J[8] = dr;
+    J[0] = sqrt_tau_ * c;
+    J[1] = sqrt_tau_ * s;
+    J[2] = 0;
+    J[3] = -sqrt_tau_ * s;
+    J[4] = sqrt_tau_ * c;
+    J[5] = 0;
+    J[6] = 0;
+    J[7] = 0;
+    J[8] = dr;
   }
   return true;
 }

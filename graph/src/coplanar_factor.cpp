@@ -9,9 +9,12 @@
 namespace strata {
 
 CoplanarFactor::CoplanarFactor(Key a, Key b, double normal_sigma, double distance_sigma)
-    : Factor({a, b}, {VariableType::Plane3, VariableType::Plane3}), normal_sigma_(normal_sigma), distance_sigma_(distance_sigma) {
+    : Factor({a, b}, {VariableType::Plane3, VariableType::Plane3}),
+      normal_sigma_(normal_sigma),
+      distance_sigma_(distance_sigma) {
   for (double s : {normal_sigma, distance_sigma}) {
-    if (!(s > 0) || !std::isfinite(s)) throw InvalidArgument("coplanar sigma must be positive, got " + std::to_string(s));
+    if (!(s > 0) || !std::isfinite(s))
+      throw InvalidArgument("coplanar sigma must be positive, got " + std::to_string(s));
   }
   if (a == b) throw InvalidArgument("a plane is trivially coplanar with itself: " + a.toString());
 }

@@ -81,7 +81,9 @@ const FactorGraph::Variable& FactorGraph::variableOfType(Key key, VariableType t
 
 VariableType FactorGraph::type(Key key) const { return variable(key).type; }
 
-Pose2 FactorGraph::pose2(Key key) const { return pose2FromParameters(variableOfType(key, VariableType::Pose2).x.data()); }
+Pose2 FactorGraph::pose2(Key key) const {
+  return pose2FromParameters(variableOfType(key, VariableType::Pose2).x.data());
+}
 
 SE3 FactorGraph::pose3(Key key) const { return pose3FromParameters(variableOfType(key, VariableType::Pose3).x.data()); }
 
@@ -193,10 +195,8 @@ double applyLoss(const RobustLoss& loss, double squared_norm) {
   switch (loss.kind) {
     case RobustLoss::Kind::Huber:
       return squared_norm <= s2 ? squared_norm : 2.0 * loss.scale * std::sqrt(squared_norm) - s2;
-    case RobustLoss::Kind::Cauchy:
-      return s2 * std::log1p(squared_norm / s2);
-    case RobustLoss::Kind::None:
-      break;
+    case RobustLoss::Kind::Cauchy: return s2 * std::log1p(squared_norm / s2);
+    case RobustLoss::Kind::None: break;
   }
   return squared_norm;
 }

@@ -9,7 +9,8 @@ namespace strata {
 
 FloorRoomFactor::FloorRoomFactor(Key floor, Key room, double sigma)
     : Factor({floor, room}, {VariableType::Scalar, VariableType::Point3}), sigma_(sigma) {
-  if (!(sigma > 0) || !std::isfinite(sigma)) throw InvalidArgument("room height sigma must be positive, got " + std::to_string(sigma));
+  if (!(sigma > 0) || !std::isfinite(sigma))
+    throw InvalidArgument("room height sigma must be positive, got " + std::to_string(sigma));
 }
 
 bool FloorRoomFactor::evaluate(const double* const* values, double* residuals, double** jacobians) const {

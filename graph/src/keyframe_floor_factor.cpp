@@ -11,7 +11,8 @@ namespace strata {
 
 KeyframeFloorFactor::KeyframeFloorFactor(Key pose, Key floor, double sigma)
     : Factor({pose, floor}, {VariableType::Pose3, VariableType::Scalar}), sigma_(sigma) {
-  if (!(sigma > 0) || !std::isfinite(sigma)) throw InvalidArgument("floor sigma must be positive, got " + std::to_string(sigma));
+  if (!(sigma > 0) || !std::isfinite(sigma))
+    throw InvalidArgument("floor sigma must be positive, got " + std::to_string(sigma));
   inverse_sigma_ = 1.0 / sigma;
 }
 

@@ -129,8 +129,7 @@ struct Optimizer::Impl {
   std::unordered_map<FactorId, Residual> residual_of;
 };
 
-Optimizer::Optimizer(FactorGraph& graph, OptimizerOptions options)
-    : impl_(std::make_unique<Impl>(graph, options)) {}
+Optimizer::Optimizer(FactorGraph& graph, OptimizerOptions options) : impl_(std::make_unique<Impl>(graph, options)) {}
 
 Optimizer::~Optimizer() = default;
 
@@ -186,8 +185,8 @@ std::optional<MatrixX> Optimizer::marginalCovariance(Key key) {
 std::string OptimizationSummary::toString() const {
   std::ostringstream os;
   os.precision(10);
-  os << "iterations " << iterations << ", cost " << initial_cost << " -> " << final_cost << ", " << seconds
-     << " s, " << termination << " (" << message << ")";
+  os << "iterations " << iterations << ", cost " << initial_cost << " -> " << final_cost << ", " << seconds << " s, "
+     << termination << " (" << message << ")";
   return os.str();
 }
 

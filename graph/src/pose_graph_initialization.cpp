@@ -185,7 +185,8 @@ PoseEstimates<PoseT> chordalInitialization(const PoseGraph<PoseT>& graph, const 
   const auto anchor_rotation = E::rotation(anchor_pose);
   auto relaxed = relaxedRotations(graph, weights, index, anchor_rotation);
   std::vector<typename E::Rotation> rotations(relaxed.size());
-  for (std::size_t i = 0; i < relaxed.size(); ++i) rotations[i] = E::rotation(E::make(relaxed[i], E::Translation::Zero()));
+  for (std::size_t i = 0; i < relaxed.size(); ++i)
+    rotations[i] = E::rotation(E::make(relaxed[i], E::Translation::Zero()));
   const MatrixX t = linearTranslations(graph, weights, index, rotations, anchor_rotation, E::translation(anchor_pose));
   for (const auto& [id, i] : index) {
     if (i >= 0) out[id] = E::make(rotations[i], t.row(i).transpose());
@@ -223,8 +224,8 @@ PoseEstimates<PoseT> odometryInitialization(const PoseGraph<PoseT>& graph, std::
 
 template PoseEstimates<Pose2> chordalInitialization(const PoseGraph2D&, const std::vector<SeSyncWeights>&,
                                                     std::uint64_t, const Pose2&);
-template PoseEstimates<SE3> chordalInitialization(const PoseGraph3D&, const std::vector<SeSyncWeights>&,
-                                                  std::uint64_t, const SE3&);
+template PoseEstimates<SE3> chordalInitialization(const PoseGraph3D&, const std::vector<SeSyncWeights>&, std::uint64_t,
+                                                  const SE3&);
 template PoseEstimates<Pose2> odometryInitialization(const PoseGraph2D&, std::uint64_t, const Pose2&);
 template PoseEstimates<SE3> odometryInitialization(const PoseGraph3D&, std::uint64_t, const SE3&);
 

@@ -124,14 +124,12 @@ PoseEstimates<PoseT> initialPoses(const PoseGraph<PoseT>& graph, Initialization 
     case Initialization::Chordal:
       poses = chordalInitialization(graph, edgeWeights(graph, objective), anchor, anchor_pose);
       break;
-    case Initialization::Odometry:
-      poses = odometryInitialization(graph, anchor, anchor_pose);
-      break;
+    case Initialization::Odometry: poses = odometryInitialization(graph, anchor, anchor_pose); break;
     case Initialization::File:
       for (std::uint64_t id : graph.poseIds()) {
         if (!graph.poses.count(id)) {
-          throw InvalidArgument("initialization from the file needs an estimate of every pose; pose " + std::to_string(id) +
-                                " has none");
+          throw InvalidArgument("initialization from the file needs an estimate of every pose; pose " +
+                                std::to_string(id) + " has none");
         }
       }
       return graph.poses;
@@ -189,12 +187,12 @@ PoseGraphResult<PoseT> optimizePoseGraph(const PoseGraph<PoseT>& graph, const Po
   return result;
 }
 
-#define STRATA_INSTANTIATE(PoseT)                                                                           \
-  template std::uint64_t anchorPose(const PoseGraph<PoseT>&);                                               \
-  template std::vector<SeSyncWeights> edgeWeights(const PoseGraph<PoseT>&, Objective);                      \
-  template PoseEstimates<PoseT> initialPoses(const PoseGraph<PoseT>&, Initialization, Objective);           \
-  template FactorGraph buildFactorGraph(const PoseGraph<PoseT>&, Objective, const PoseEstimates<PoseT>&);   \
-  template double evaluateObjective(const PoseGraph<PoseT>&, Objective, const PoseEstimates<PoseT>&);       \
+#define STRATA_INSTANTIATE(PoseT)                                                                         \
+  template std::uint64_t anchorPose(const PoseGraph<PoseT>&);                                             \
+  template std::vector<SeSyncWeights> edgeWeights(const PoseGraph<PoseT>&, Objective);                    \
+  template PoseEstimates<PoseT> initialPoses(const PoseGraph<PoseT>&, Initialization, Objective);         \
+  template FactorGraph buildFactorGraph(const PoseGraph<PoseT>&, Objective, const PoseEstimates<PoseT>&); \
+  template double evaluateObjective(const PoseGraph<PoseT>&, Objective, const PoseEstimates<PoseT>&);     \
   template PoseGraphResult<PoseT> optimizePoseGraph(const PoseGraph<PoseT>&, const PoseGraphOptions&);
 STRATA_INSTANTIATE(Pose2)
 STRATA_INSTANTIATE(SE3)

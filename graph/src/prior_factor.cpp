@@ -6,7 +6,10 @@
 namespace strata {
 
 PriorFactorSE2::PriorFactorSE2(Key key, const Pose2& prior, const Matrix3& information)
-    : Factor({key}, {VariableType::Pose2}), prior_(prior), information_(information), sqrt_information_(sqrtInformation(information)) {}
+    : Factor({key}, {VariableType::Pose2}),
+      prior_(prior),
+      information_(information),
+      sqrt_information_(sqrtInformation(information)) {}
 
 bool PriorFactorSE2::evaluate(const double* const* values, double* residuals, double** jacobians) const {
   const double* x = values[0];

@@ -14,7 +14,8 @@ ReprojectionFactor::ReprojectionFactor(Key pose, Key landmark, const Vector2& me
       camera_(camera),
       T_body_camera_(T_body_camera),
       sigma_(sigma) {
-  if (!(sigma > 0)) throw InvalidArgument("ReprojectionFactor: sigma must be positive (got " + std::to_string(sigma) + ")");
+  if (!(sigma > 0))
+    throw InvalidArgument("ReprojectionFactor: sigma must be positive (got " + std::to_string(sigma) + ")");
   const SE3 T_cb = T_body_camera.inverse();
   R_cb_ = T_cb.rotation().matrix();
   t_cb_ = T_cb.translation();
@@ -22,7 +23,8 @@ ReprojectionFactor::ReprojectionFactor(Key pose, Key landmark, const Vector2& me
 }
 
 void ReprojectionFactor::setWeight(double weight) {
-  if (!(weight > 0)) throw InvalidArgument("ReprojectionFactor: weight must be positive (got " + std::to_string(weight) + ")");
+  if (!(weight > 0))
+    throw InvalidArgument("ReprojectionFactor: weight must be positive (got " + std::to_string(weight) + ")");
   weight_ = weight;
   scale_ = std::sqrt(weight) / sigma_;
 }

@@ -62,7 +62,8 @@ bool polygonsShareEdge(const std::vector<Vector2>& a, const std::vector<Vector2>
     for (std::size_t j = 0; j < b.size(); ++j) {
       const Vector2 q0 = b[j], q1 = b[(j + 1) % b.size()];
       const double q_length = (q1 - q0).norm();
-      if (q_length < kMinEdgeLength || (q1 - q0).dot(u) / q_length > -std::cos(deg2rad(kAntiparallelToleranceDeg))) continue;
+      if (q_length < kMinEdgeLength || (q1 - q0).dot(u) / q_length > -std::cos(deg2rad(kAntiparallelToleranceDeg)))
+        continue;
       if (std::abs(normal.dot(q0 - p0)) > gap || std::abs(normal.dot(q1 - p0)) > gap) continue;
       const double lo = std::max(0.0, std::min(u.dot(q0 - p0), u.dot(q1 - p0)));
       const double hi = std::min(length, std::max(u.dot(q0 - p0), u.dot(q1 - p0)));

@@ -17,7 +17,8 @@ std::vector<Key> roomKeys(Key room, const std::vector<std::pair<Key, Key>>& pair
   std::set<Key> seen;
   for (const auto& [a, b] : pairs) {
     for (Key k : {a, b}) {
-      if (!seen.insert(k).second) throw InvalidArgument("room " + room.toString() + " uses wall " + k.toString() + " twice");
+      if (!seen.insert(k).second)
+        throw InvalidArgument("room " + room.toString() + " uses wall " + k.toString() + " twice");
       keys.push_back(k);
     }
   }
@@ -49,8 +50,8 @@ RoomPlanesFactor::RoomPlanesFactor(Key room, const std::vector<std::pair<Key, Ke
   checkSigma(parallel_sigma, "parallel");
 }
 
-RoomPlanesFactor::RoomPlanesFactor(Key room, const std::pair<Key, Key>& walls, double centre_sigma, double parallel_sigma,
-                                   double along, double along_sigma)
+RoomPlanesFactor::RoomPlanesFactor(Key room, const std::pair<Key, Key>& walls, double centre_sigma,
+                                   double parallel_sigma, double along, double along_sigma)
     : RoomPlanesFactor(room, {walls}, centre_sigma, parallel_sigma) {
   checkSigma(along_sigma, "along");
   if (!std::isfinite(along)) throw InvalidArgument("corridor " + room.toString() + ": along position is not finite");
@@ -102,7 +103,8 @@ bool RoomPlanesFactor::evaluate(const double* const* values, double* residuals, 
     const Vector3 u = M * pa.normal();
     residuals[row] = (u.dot(c) - along_) / along_sigma_;
     if (jacobians && jacobians[0]) RowJacobian(jacobians[0], m, 3).row(row) = u.transpose() / along_sigma_;
-    if (jacobians && jacobians[1]) RowJacobian(jacobians[1], m, 3).block<1, 2>(row, 0) = c.transpose() * M * pa.tangentBasis() / along_sigma_;
+    if (jacobians && jacobians[1])
+      RowJacobian(jacobians[1], m, 3).block<1, 2>(row, 0) = c.transpose() * M * pa.tangentBasis() / along_sigma_;
   }
   return true;
 }

@@ -92,7 +92,8 @@ std::string describe(const SceneNode& node) {
 
 void SceneGraph::addNode(Key key, NodeAttributes attributes, std::optional<Key> parent) {
   if (hasNode(key)) throw InvalidArgument("scene node " + name(key) + " already exists");
-  if (parent && !hasNode(*parent)) throw InvalidArgument("parent " + name(*parent) + " of " + name(key) + " does not exist");
+  if (parent && !hasNode(*parent))
+    throw InvalidArgument("parent " + name(*parent) + " of " + name(key) + " does not exist");
   checkAttributes(key, attributes);
   SceneNode n;
   n.key = key;
@@ -217,7 +218,8 @@ std::vector<Key> SceneGraph::objectsIn(Key room, const std::string& class_name) 
 namespace {
 
 // The corners of the strip between a corridor's walls a and b from along_min to along_max.
-std::optional<std::vector<Vector2>> corridorCorners(const Line2& a, const Line2& b, const RoomWalls& walls, std::string* why) {
+std::optional<std::vector<Vector2>> corridorCorners(const Line2& a, const Line2& b, const RoomWalls& walls,
+                                                    std::string* why) {
   const Vector2 u(-a.n.y(), a.n.x());
   std::vector<Vector2> corners;
   for (const Line2& l : {a, b}) {
@@ -326,12 +328,9 @@ AlignedBox3 SceneGraph::boundingBox(Key key) const {
         box.extend(boundingBox(c));
       }
       return box;
-    case Layer::Plane:
-      return get<PlaneNode>(key).extent;
-    case Layer::Object:
-      return get<ObjectNode>(key).box;
-    case Layer::Landmark:
-      break;
+    case Layer::Plane: return get<PlaneNode>(key).extent;
+    case Layer::Object: return get<ObjectNode>(key).box;
+    case Layer::Landmark: break;
   }
   return box;
 }
@@ -373,7 +372,8 @@ std::vector<std::optional<Key>> SceneGraph::roomsAt(const std::vector<Vector3>& 
     std::optional<Key> found;
     for (const Candidate& c : rooms) {
       if (p.z() < c.box.min().z() || p.z() > c.box.max().z()) continue;
-      if (p.x() < c.box.min().x() || p.x() > c.box.max().x() || p.y() < c.box.min().y() || p.y() > c.box.max().y()) continue;
+      if (p.x() < c.box.min().x() || p.x() > c.box.max().x() || p.y() < c.box.min().y() || p.y() > c.box.max().y())
+        continue;
       if (detail::polygonContains(c.polygon, p.head<2>())) {
         found = c.key;
         break;

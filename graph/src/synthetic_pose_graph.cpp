@@ -23,8 +23,7 @@ SE3 spherePose(const SphereOptions& o, int ring, int step) {
 }  // namespace
 
 SyntheticPoseGraph makeSpherePoseGraph(const SphereOptions& o) {
-  if (o.rings < 2 || o.poses_per_ring < 3 || !(o.radius > 0) || !(o.translation_sigma > 0) ||
-      !(o.rotation_sigma > 0)) {
+  if (o.rings < 2 || o.poses_per_ring < 3 || !(o.radius > 0) || !(o.translation_sigma > 0) || !(o.rotation_sigma > 0)) {
     throw InvalidArgument("sphere needs >= 2 rings, >= 3 poses per ring and positive radius and noise");
   }
   Rng rng(o.seed);

@@ -15,10 +15,10 @@
 #include <tuple>
 #include <utility>
 
+#include "strata/core/atomic_file.h"
 #include "strata/core/errors.h"
 #include "strata/core/key.h"
 #include "strata/graph/information.h"
-#include "strata/core/atomic_file.h"
 
 namespace strata {
 namespace {
@@ -97,7 +97,8 @@ const std::vector<double>& Parser::numbers(const std::vector<std::string>& field
     char* end = nullptr;
     errno = 0;
     const double v = std::strtod(s.c_str(), &end);
-    if (end == s.c_str() || *end != '\0') fail(tag_ + ": field " + std::to_string(k + 1) + " '" + s + "' is not a number");
+    if (end == s.c_str() || *end != '\0')
+      fail(tag_ + ": field " + std::to_string(k + 1) + " '" + s + "' is not a number");
     if (!std::isfinite(v)) fail(tag_ + ": field " + std::to_string(k + 1) + " '" + s + "' is NaN or infinite");
     numbers_[k] = v;
   }

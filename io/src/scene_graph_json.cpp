@@ -17,8 +17,8 @@
 #include "strata/graph/keyframe_floor_factor.h"
 #include "strata/graph/pose_object_factor.h"
 #include "strata/graph/pose_plane_factor.h"
-#include "strata/graph/reprojection_factor.h"
 #include "strata/graph/prior_factor.h"
+#include "strata/graph/reprojection_factor.h"
 #include "strata/graph/room_planes_factor.h"
 
 namespace strata {
@@ -65,7 +65,8 @@ struct Where {
 std::vector<double> numbers(const Json& j, const char* field, std::size_t n, const Where& where) {
   if (!j.contains(field)) where.fail(std::string("missing field '") + field + "'");
   const Json& v = j.at(field);
-  if (!v.is_array() || v.size() != n) where.fail(std::string("field '") + field + "' needs " + std::to_string(n) + " numbers");
+  if (!v.is_array() || v.size() != n)
+    where.fail(std::string("field '") + field + "' needs " + std::to_string(n) + " numbers");
   std::vector<double> out;
   for (const Json& e : v) {
     if (!e.is_number()) where.fail(std::string("field '") + field + "' holds a non-number");
@@ -89,8 +90,12 @@ Eigen::Matrix<double, N, N> squareMatrix(const Json& j, const char* field, const
   return m;
 }
 
-SE3 se3(const Json& j, const char* field, const Where& where) { return pose3FromParameters(numbers(j, field, 7, where).data()); }
-Pose2 pose2(const Json& j, const char* field, const Where& where) { return pose2FromParameters(numbers(j, field, 3, where).data()); }
+SE3 se3(const Json& j, const char* field, const Where& where) {
+  return pose3FromParameters(numbers(j, field, 7, where).data());
+}
+Pose2 pose2(const Json& j, const char* field, const Where& where) {
+  return pose2FromParameters(numbers(j, field, 3, where).data());
+}
 
 struct FactorCodec {
   const char* name;
@@ -123,7 +128,8 @@ const std::vector<FactorCodec>& codecs() {
           },
           [](const std::vector<Key>& k, const Json& j, const Where& w) -> std::shared_ptr<Factor> {
             needKeys(k, 2, w);
-            return std::make_shared<BetweenFactorSE2>(k[0], k[1], pose2(j, "measured", w), squareMatrix<3>(j, "information", w));
+            return std::make_shared<BetweenFactorSE2>(k[0], k[1], pose2(j, "measured", w),
+                                                      squareMatrix<3>(j, "information", w));
           }),
       codec<BetweenFactorSE3>(
           "BetweenFactorSE3",
@@ -133,7 +139,8 @@ const std::vector<FactorCodec>& codecs() {
           },
           [](const std::vector<Key>& k, const Json& j, const Where& w) -> std::shared_ptr<Factor> {
             needKeys(k, 2, w);
-            return std::make_shared<BetweenFactorSE3>(k[0], k[1], se3(j, "measured", w), squareMatrix<6>(j, "information", w));
+            return std::make_shared<BetweenFactorSE3>(k[0], k[1], se3(j, "measured", w),
+                                                      squareMatrix<6>(j, "information", w));
           }),
       codec<ChordalBetweenFactorSE2>(
           "ChordalBetweenFactorSE2",
@@ -199,7 +206,8 @@ const std::vector<FactorCodec>& codecs() {
           [](const std::vector<Key>& k, const Json& j, const Where& w) -> std::shared_ptr<Factor> {
             needKeys(k, 2, w);
             const std::vector<double> z = numbers(j, "measured", 3, w);
-            return std::make_shared<PoseObjectFactor>(k[0], k[1], Vector3(z[0], z[1], z[2]), squareMatrix<3>(j, "information", w));
+            return std::make_shared<PoseObjectFactor>(k[0], k[1], Vector3(z[0], z[1], z[2]),
+                                                      squareMatrix<3>(j, "information", w));
           }),
       codec<ReprojectionFactor>(
           "ReprojectionFactor",
@@ -214,8 +222,9 @@ const std::vector<FactorCodec>& codecs() {
           [](const std::vector<Key>& k, const Json& j, const Where& w) -> std::shared_ptr<Factor> {
             needKeys(k, 2, w);
             const std::vector<double> z = numbers(j, "measured", 2, w), c = numbers(j, "camera", 4, w);
-            return std::make_shared<ReprojectionFactor>(k[0], k[1], Vector2(z[0], z[1]), PinholeCamera{c[0], c[1], c[2], c[3]},
-                                                        se3(j, "T_body_camera", w), number(j, "sigma", w), number(j, "weight", w));
+            return std::make_shared<ReprojectionFactor>(
+                k[0], k[1], Vector2(z[0], z[1]), PinholeCamera{c[0], c[1], c[2], c[3]}, se3(j, "T_body_camera", w),
+                number(j, "sigma", w), number(j, "weight", w));
           }),
       codec<KeyframeFloorFactor>(
           "KeyframeFloorFactor", [](const KeyframeFloorFactor& f, Json& j) { j["sigma"] = f.sigma(); },
@@ -253,7 +262,8 @@ const std::vector<FactorCodec>& codecs() {
           },
           [](const std::vector<Key>& k, const Json& j, const Where& w) -> std::shared_ptr<Factor> {
             needKeys(k, 2, w);
-            return std::make_shared<CoplanarFactor>(k[0], k[1], number(j, "normal_sigma", w), number(j, "distance_sigma", w));
+            return std::make_shared<CoplanarFactor>(k[0], k[1], number(j, "normal_sigma", w),
+                                                    number(j, "distance_sigma", w));
           }),
       codec<FloorRoomFactor>(
           "FloorRoomFactor", [](const FloorRoomFactor& f, Json& j) { j["sigma"] = f.sigma(); },
@@ -282,7 +292,8 @@ Json factorJson(const Factor& f) {
     j["type"] = c.name;
     j["keys"] = keysJson(f.keys());
     j.update(fields);
-    if (f.loss().kind != RobustLoss::Kind::None) j["loss"] = {{"kind", lossName(f.loss().kind)}, {"scale", f.loss().scale}};
+    if (f.loss().kind != RobustLoss::Kind::None)
+      j["loss"] = {{"kind", lossName(f.loss().kind)}, {"scale", f.loss().scale}};
     return j;
   }
   throw InvalidArgument("cannot save a factor on " + f.keys().front().toString() + ": its type has no JSON form");
@@ -406,7 +417,8 @@ class Reader {
 
   // Calls f on each entry of a section; InvalidArgument from the graph becomes a ParseError at the entry's line.
   void forEach(const char* section, const std::function<void(const Json&, const Where&)>& f) {
-    if (!doc_.contains(section) || !doc_[section].is_array()) Where{source_, 1}.fail(std::string("missing array '") + section + "'");
+    if (!doc_.contains(section) || !doc_[section].is_array())
+      Where{source_, 1}.fail(std::string("missing array '") + section + "'");
     const auto& lines = lines_[section];
     for (std::size_t i = 0; i < doc_[section].size(); ++i) {
       const Where where{source_, i < lines.size() ? lines[i] : 0};
@@ -442,7 +454,8 @@ class Reader {
   static void readVariable(FactorGraph& g, const Json& j, const Where& w) {
     const Key k = key(j, "key", w);
     const std::string type = string(j, "type", w);
-    for (VariableType t : {VariableType::Pose2, VariableType::Pose3, VariableType::Plane3, VariableType::Scalar, VariableType::Point3}) {
+    for (VariableType t :
+         {VariableType::Pose2, VariableType::Pose3, VariableType::Plane3, VariableType::Scalar, VariableType::Point3}) {
       if (type != toString(t)) continue;
       const std::vector<double> x = numbers(j, "value", static_cast<std::size_t>(ambientSize(t)), w);
       switch (t) {
@@ -519,15 +532,15 @@ class Reader {
   static NodeAttributes attributes(Key k, const Json& j, const Where& w) {
     switch (k.layer()) {
       case Layer::Plane:
-        return PlaneNode{kindNamed(string(j, "kind", w), {PlaneKind::Wall, PlaneKind::Horizontal, PlaneKind::Other}, "plane", w),
-                         box(j, "extent", w)};
+        return PlaneNode{
+            kindNamed(string(j, "kind", w), {PlaneKind::Wall, PlaneKind::Horizontal, PlaneKind::Other}, "plane", w),
+            box(j, "extent", w)};
       case Layer::Room:
-        return RoomNode{kindNamed(string(j, "kind", w), {RoomKind::Room, RoomKind::Corridor, RoomKind::Stairwell}, "room", w),
-                        walls(j, w)};
-      case Layer::Object:
-        return ObjectNode{string(j, "class", w), box(j, "box", w)};
-      default:
-        return defaultAttributes(k.layer());
+        return RoomNode{
+            kindNamed(string(j, "kind", w), {RoomKind::Room, RoomKind::Corridor, RoomKind::Stairwell}, "room", w),
+            walls(j, w)};
+      case Layer::Object: return ObjectNode{string(j, "class", w), box(j, "box", w)};
+      default: return defaultAttributes(k.layer());
     }
   }
 
@@ -537,13 +550,13 @@ class Reader {
     switch (k.layer()) {
       case Layer::Plane:
         if (label == "plane") return PlaneNode{PlaneKind::Other, box(j, "box", w)};
-        return PlaneNode{kindNamed(label, {PlaneKind::Wall, PlaneKind::Horizontal, PlaneKind::Other}, "plane", w), box(j, "box", w)};
+        return PlaneNode{kindNamed(label, {PlaneKind::Wall, PlaneKind::Horizontal, PlaneKind::Other}, "plane", w),
+                         box(j, "box", w)};
       case Layer::Room:
-        return RoomNode{kindNamed(label, {RoomKind::Room, RoomKind::Corridor, RoomKind::Stairwell}, "room", w), walls(j, w)};
-      case Layer::Object:
-        return ObjectNode{label, box(j, "box", w)};
-      default:
-        return defaultAttributes(k.layer());
+        return RoomNode{kindNamed(label, {RoomKind::Room, RoomKind::Corridor, RoomKind::Stairwell}, "room", w),
+                        walls(j, w)};
+      case Layer::Object: return ObjectNode{label, box(j, "box", w)};
+      default: return defaultAttributes(k.layer());
     }
   }
 
@@ -573,11 +586,13 @@ std::string sceneGraphToJson(const SceneGraph& scene) {
     variables.push_back(j);
   }
   for (const auto& [id, f] : g.factors()) factors.push_back(factorJson(*f));
-  for (Layer layer : {Layer::Building, Layer::Floor, Layer::Room, Layer::Plane, Layer::Object, Layer::Landmark, Layer::Pose}) {
+  for (Layer layer :
+       {Layer::Building, Layer::Floor, Layer::Room, Layer::Plane, Layer::Object, Layer::Landmark, Layer::Pose}) {
     for (Key k : scene.nodes(layer)) nodes.push_back(nodeJson(scene.node(k)));
   }
   for (const Door& d : scene.doors()) {
-    doors.push_back({{"a", d.a.toString()}, {"b", d.b.toString()}, {"position", {d.position.x(), d.position.y(), d.position.z()}}});
+    doors.push_back(
+        {{"a", d.a.toString()}, {"b", d.b.toString()}, {"position", {d.position.x(), d.position.y(), d.position.z()}}});
   }
   std::ostringstream out;
   out << "{\n  \"format\": \"" << kFormat << "\",\n  \"version\": " << kSceneGraphJsonVersion << ",\n";

@@ -7,7 +7,8 @@
 
 namespace strata {
 
-LandmarkLayer::LandmarkLayer(const LandmarkLayerOptions& options, FactorGraph& graph) : options_(options), graph_(graph) {}
+LandmarkLayer::LandmarkLayer(const LandmarkLayerOptions& options, FactorGraph& graph)
+    : options_(options), graph_(graph) {}
 
 void LandmarkLayer::addKeyframe(std::size_t k, const LoopCloser* closer) {
   seen_.emplace_back();
@@ -46,10 +47,12 @@ void LandmarkLayer::triangulate(const LoopCloser& closer, int track, double weig
     poses.push_back(graph_.pose3(X(static_cast<std::size_t>(o.keyframe))) * closer.bodyToCamera());
     pixels.push_back(closer.frame(o.keyframe).keypoints.at(static_cast<std::size_t>(o.feature)));
   }
-  const std::optional<TriangulatedPoint> point = triangulatePoint(poses, pixels, closer.camera(), options_.triangulation);
+  const std::optional<TriangulatedPoint> point =
+      triangulatePoint(poses, pixels, closer.camera(), options_.triangulation);
   if (!point || static_cast<int>(point->inliers.size()) < options_.min_views) return;
   graph_.addPoint3(L(static_cast<std::uint64_t>(track)), point->position);
-  for (int i : point->inliers) observe(closer, track, static_cast<std::size_t>(views[i].keyframe), views[i].feature, weight);
+  for (int i : point->inliers)
+    observe(closer, track, static_cast<std::size_t>(views[i].keyframe), views[i].feature, weight);
 }
 
 // A view is added when the landmark projects into it near the feature (a track can jump to another point; a view

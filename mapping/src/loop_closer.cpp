@@ -19,8 +19,9 @@ float largestDescriptorDistance(const std::vector<std::pair<int, int>>& matches,
                                 const Descriptors& point_descriptors) {
   float largest = 0;
   for (const auto& [feature, point] : matches) {
-    largest = std::max(largest, squaredDistance(query.descriptors.row(feature).data(), point_descriptors.row(point).data(),
-                                                static_cast<int>(point_descriptors.cols())));
+    largest =
+        std::max(largest, squaredDistance(query.descriptors.row(feature).data(), point_descriptors.row(point).data(),
+                                          static_cast<int>(point_descriptors.cols())));
   }
   return largest;
 }
@@ -68,10 +69,11 @@ std::optional<MapLoop> LoopCloser::addKeyframe(const ImageFeatures& features, st
   return std::nullopt;
 }
 
-std::optional<MapLoop> LoopCloser::verify(int match, int query, const std::function<SE3(int)>& body_pose, int first_moving) {
+std::optional<MapLoop> LoopCloser::verify(int match, int query, const std::function<SE3(int)>& body_pose,
+                                          int first_moving) {
   const int w = 2 * options_.window;
-  if (auto loop = locate(match, query, std::max(0, match - w), std::min(query - 1, match + w), options_.window, body_pose,
-                         first_moving)) {
+  if (auto loop = locate(match, query, std::max(0, match - w), std::min(query - 1, match + w), options_.window,
+                         body_pose, first_moving)) {
     return loop;
   }
   // The other way round: the candidate placed against the landmarks the query sees, triangulated with the
@@ -121,12 +123,14 @@ void LoopCloser::triangulateNeighbourhood(const std::set<int>& tracks, int match
   }
   descriptors->resize(static_cast<Eigen::Index>(described.size()), detector_.frame(match).descriptors.cols());
   for (std::size_t r = 0; r < described.size(); ++r) {
-    descriptors->row(static_cast<Eigen::Index>(r)) = detector_.frame(described[r].keyframe).descriptors.row(described[r].feature);
+    descriptors->row(static_cast<Eigen::Index>(r)) =
+        detector_.frame(described[r].keyframe).descriptors.row(described[r].feature);
   }
 }
 
 std::optional<TriangulatedPoint> LoopCloser::triangulateTrack(int track, int first, int last, int first_moving,
-                                                              const std::vector<SE3>& poses, const std::vector<Vector2>& pixels) {
+                                                              const std::vector<SE3>& poses,
+                                                              const std::vector<Vector2>& pixels) {
   const bool settled = last < first_moving;
   const auto key = std::make_tuple(track, first, last);
   if (settled) {
@@ -169,16 +173,18 @@ std::optional<MapLoop> LoopCloser::locate(int match, int query, int first, int l
   const ImageFeatures& query_frame = detector_.frame(query);
   const auto v = locateQuery(points, descriptors, query_frame, camera_, options_.verification);
   if (!v) return std::nullopt;
-  for (const auto& [feature, landmark] : v->inlier_matches) problem.query_views.emplace_back(landmark, query_frame.keypoints[feature]);
+  for (const auto& [feature, landmark] : v->inlier_matches)
+    problem.query_views.emplace_back(landmark, query_frame.keypoints[feature]);
   if (options_.match_by_projection) {
-    for (const auto& [feature, landmark] : matchByProjection(points, descriptors, query_frame, camera_, v->T_candidate_query,
-                                                               v->inlier_matches, options_.projection_radius,
-                                                               largestDescriptorDistance(v->inlier_matches, query_frame, descriptors))) {
+    for (const auto& [feature, landmark] : matchByProjection(
+             points, descriptors, query_frame, camera_, v->T_candidate_query, v->inlier_matches,
+             options_.projection_radius, largestDescriptorDistance(v->inlier_matches, query_frame, descriptors))) {
       problem.query_views.emplace_back(landmark, query_frame.keypoints[feature]);
     }
   }
   if (landmarksSharedWithAnchor(problem) < options_.min_shared_landmarks) return std::nullopt;
-  problem.query = problem.neighbourhood[problem.anchor] * T_body_camera_ * v->T_candidate_query * T_body_camera_.inverse();
+  problem.query =
+      problem.neighbourhood[problem.anchor] * T_body_camera_ * v->T_candidate_query * T_body_camera_.inverse();
   const auto refined = detail::refineLoop(problem);
   if (!refined || refined->rms_reprojection > options_.verification.max_reprojection) return std::nullopt;
   const Matrix6& covariance = refined->covariance;

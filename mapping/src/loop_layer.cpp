@@ -11,8 +11,9 @@ LoopLayer::LoopLayer(const LoopLayerOptions& options, FactorGraph& graph) : opti
 
 LoopLayer::~LoopLayer() = default;
 
-std::optional<MapLoop> LoopLayer::detect(std::size_t k, const KeyframeInput& input, const std::vector<PlaneObservation>& observed,
-                                         int first_moving, const std::vector<double>& dynamic_probability) {
+std::optional<MapLoop> LoopLayer::detect(std::size_t k, const KeyframeInput& input,
+                                         const std::vector<PlaneObservation>& observed, int first_moving,
+                                         const std::vector<double>& dynamic_probability) {
   if (!options_.vocabulary) return std::nullopt;
   if (!input.camera) {
     if (closer_) throw InvalidArgument("Mapper: a keyframe without camera features after keyframes with them");
@@ -28,9 +29,9 @@ std::optional<MapLoop> LoopLayer::detect(std::size_t k, const KeyframeInput& inp
     if (detail::secondLargestSide(obs.extent_min, obs.extent_max) < options_.closer.plane_min_extent) continue;
     planes.push_back({obs.plane.transformedBy(input.T_body_lidar), obs.information});
   }
-  return closer_->addKeyframe(input.camera->features, std::move(planes),
-                              [this](int i) { return graph_.pose3(X(static_cast<std::size_t>(i))); }, first_moving,
-                              dynamic_probability);
+  return closer_->addKeyframe(
+      input.camera->features, std::move(planes), [this](int i) { return graph_.pose3(X(static_cast<std::size_t>(i))); },
+      first_moving, dynamic_probability);
 }
 
 void LoopLayer::add(const MapLoop& loop) {

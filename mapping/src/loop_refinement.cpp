@@ -21,7 +21,9 @@ constexpr double kLossScale = 2.0;
 constexpr int kIterations = 15;
 
 // A reprojection factor's error in pixels at the graph's values (infinite behind the camera).
-double pixelError(const FactorGraph& graph, const ReprojectionFactor& f) { return f.pixels(factorSquaredError(graph, f)); }
+double pixelError(const FactorGraph& graph, const ReprojectionFactor& f) {
+  return f.pixels(factorSquaredError(graph, f));
+}
 
 // The Gauss-Newton Hessian of a bundle-adjustment graph over its free variables: poses (6 dof) and points (any
 // 3-dof variable: landmarks, planes), each indexed in the order the factors first name it.
@@ -69,7 +71,8 @@ void addFactor(const FactorGraph& graph, const Factor& factor, BundleHessian* h)
   std::vector<MatrixX> J(keys.size());
   for (std::size_t i = 0; i < keys.size(); ++i) {
     const int n = tangentSize(graph.type(keys[i]));
-    J[i] = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(jacobians[i].data(), d, n);
+    J[i] = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(jacobians[i].data(),
+                                                                                                    d, n);
   }
   for (std::size_t a = 0; a < keys.size(); ++a) {
     const bool a_pose = h->pose_index.count(keys[a]) > 0, a_point = h->point_index.count(keys[a]) > 0;
@@ -77,7 +80,8 @@ void addFactor(const FactorGraph& graph, const Factor& factor, BundleHessian* h)
       const bool b_pose = h->pose_index.count(keys[b]) > 0;
       const MatrixX block = weight * J[a].transpose() * J[b];
       if (a_pose && b_pose) h->H_pp.block(6 * h->pose_index[keys[a]], 6 * h->pose_index[keys[b]], 6, 6) += block;
-      if (a_point && b_pose) h->H_pl[h->point_index[keys[a]]].block(6 * h->pose_index[keys[b]], 0, 6, 3) += block.transpose();
+      if (a_point && b_pose)
+        h->H_pl[h->point_index[keys[a]]].block(6 * h->pose_index[keys[b]], 0, 6, 3) += block.transpose();
       if (a_point && keys[b] == keys[a]) h->H_ll[h->point_index[keys[a]]] += block;
     }
   }
@@ -253,7 +257,8 @@ std::optional<RefinedLoop> refineLoop(const LoopProblem& p) {
   if (optimizer.optimize().termination == "FAILURE") return std::nullopt;
   // Views the solution does not explain (a track that joined two points, a wrong match) are dropped, and the
   // problem solved again without them.
-  const bool outliers = b.drop([&](const ReprojectionFactor& f) { return pixelError(b.graph, f) > p.max_reprojection; });
+  const bool outliers =
+      b.drop([&](const ReprojectionFactor& f) { return pixelError(b.graph, f) > p.max_reprojection; });
   if (outliers && optimizer.optimize().termination == "FAILURE") return std::nullopt;
   const std::optional<int> shared_planes = addSharedPlanes(p, query_key, &b.graph, &optimizer);
   if (!shared_planes) return std::nullopt;

@@ -17,8 +17,8 @@
 namespace strata::detail {
 
 struct LocalLandmark {
-  Vector3 position = Vector3::Zero();            // world
-  std::vector<std::pair<int, Vector2>> views;    // (index into the neighbourhood's poses, pixel)
+  Vector3 position = Vector3::Zero();          // world
+  std::vector<std::pair<int, Vector2>> views;  // (index into the neighbourhood's poses, pixel)
   double weight = 1;  // of each of its views, the query's too: less when the point may be on a moving thing
 };
 
@@ -27,12 +27,12 @@ struct LoopProblem {
   int anchor = 0;
   std::vector<LocalLandmark> landmarks;
   std::vector<std::pair<int, Vector2>> query_views;  // (landmark, pixel) of the PnP inliers
-  SE3 query;  // body pose from PnP, in the candidate side's world frame
+  SE3 query;                                         // body pose from PnP, in the candidate side's world frame
   PinholeCamera camera;
   SE3 T_body_camera;
   double pixel_sigma = 1.0;
-  double max_reprojection = 2.0;  // [px] views farther off after the first solve are dropped
-  int min_query_views = 15;       // the query's own views that must remain
+  double max_reprojection = 2.0;              // [px] views farther off after the first solve are dropped
+  int min_query_views = 15;                   // the query's own views that must remain
   double neighbour_translation_sigma = 0.02;  // [m] how far the mapper's relative poses may be off
   double neighbour_rotation_sigma = 0.01;     // [rad]
   std::vector<PlaneMeasurement> anchor_planes, query_planes;
@@ -44,8 +44,8 @@ struct LoopProblem {
 };
 
 struct RefinedLoop {
-  SE3 T_anchor_query;   // bodies
-  Matrix6 covariance;  // of a right perturbation of the query body pose, [translation, rotation]
+  SE3 T_anchor_query;           // bodies
+  Matrix6 covariance;           // of a right perturbation of the query body pose, [translation, rotation]
   double rms_reprojection = 0;  // [px] of the query side's views
   int shared_planes = 0;        // planes both keyframes saw, in the final solution
 };

@@ -83,7 +83,8 @@ std::vector<PlaneObservation> Mapper::planesInScan(const KeyframeInput& input) c
   std::vector<PlaneObservation> observed;
   if (options_.layers == MapperLayers::Odometry && !options_.loops.vocabulary) return observed;
   for (PlaneObservation& obs : extractPlanes(input.scan, options_.planes.extraction)) {
-    if (detail::secondLargestSide(obs.extent_min, obs.extent_max) >= options_.planes.min_extent && !obs.sample.empty()) {
+    if (detail::secondLargestSide(obs.extent_min, obs.extent_max) >= options_.planes.min_extent &&
+        !obs.sample.empty()) {
       observed.push_back(std::move(obs));
     }
   }

@@ -53,7 +53,9 @@ class Check {
   explicit Check(const char* group) : group_(group) {}
   const Check& positive(const char* name, double v) const { return require(v > 0, name, v, "> 0"); }
   const Check& nonNegative(const char* name, double v) const { return require(v >= 0, name, v, ">= 0"); }
-  const Check& atLeast(const char* name, double v, double lo) const { return require(v >= lo, name, v, ">= " + text(lo)); }
+  const Check& atLeast(const char* name, double v, double lo) const {
+    return require(v >= lo, name, v, ">= " + text(lo));
+  }
   // lo < v <= hi
   const Check& within(const char* name, double v, double lo, double hi) const {
     return require(v > lo && v <= hi, name, v, "in (" + text(lo) + ", " + text(hi) + "]");
@@ -66,7 +68,9 @@ class Check {
     return out.str();
   }
   const Check& require(bool ok, const char* name, double v, const std::string& what) const {
-    if (!ok) throw InvalidArgument(std::string("MapperOptions: ") + group_ + name + " must be " + what + " (got " + text(v) + ")");
+    if (!ok)
+      throw InvalidArgument(std::string("MapperOptions: ") + group_ + name + " must be " + what + " (got " + text(v) +
+                            ")");
     return *this;
   }
   const char* group_;

@@ -51,7 +51,8 @@ void ObjectLayer::addKeyframe(std::size_t k, const std::vector<ObjectMeasurement
     d.keyframe = k;
     d.measurement = m;
     const auto most_likely = static_cast<std::size_t>(mostLikelyClass(m.probabilities));
-    if (!isDynamicClass(options_, most_likely)) d.object = associator_->add(inWorld(k, graph_.pose3(X(k)), m));  // may throw
+    if (!isDynamicClass(options_, most_likely))
+      d.object = associator_->add(inWorld(k, graph_.pose3(X(k)), m));  // may throw
     detections_.push_back(d);
     detections_in_[k].push_back(detections_.size() - 1);
     if (d.object < 0) continue;
@@ -68,7 +69,8 @@ void ObjectLayer::attach(std::size_t i) {
     graph_.addPoint3(key, worldDetection(i).position);
     variables_.insert(d.object);
   }
-  auto factor = std::make_shared<PoseObjectFactor>(X(d.keyframe), key, d.measurement.position, d.measurement.covariance.inverse());
+  auto factor = std::make_shared<PoseObjectFactor>(X(d.keyframe), key, d.measurement.position,
+                                                   d.measurement.covariance.inverse());
   if (options_.loss_scale > 0) factor->setLoss(RobustLoss::huber(options_.loss_scale));
   d.factor = graph_.add(factor);
 }
@@ -156,8 +158,10 @@ void ObjectLayer::place() {
     // Outside every room: under the floor the robot was on when it saw the object.
     const Key parent = scene_.roomAt(at).value_or(floors_.home(floors_.floorOf(o.first_keyframe)));
     const auto label = static_cast<std::size_t>(o.label);
-    const std::string class_name = label < options_.class_names.size() ? options_.class_names[label] : "class" + std::to_string(label);
-    scene_.addNode(o.key, ObjectNode{class_name, AlignedBox3(o.position - 0.5 * o.size, o.position + 0.5 * o.size)}, parent);
+    const std::string class_name =
+        label < options_.class_names.size() ? options_.class_names[label] : "class" + std::to_string(label);
+    scene_.addNode(o.key, ObjectNode{class_name, AlignedBox3(o.position - 0.5 * o.size, o.position + 0.5 * o.size)},
+                   parent);
   }
 }
 

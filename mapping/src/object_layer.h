@@ -39,8 +39,8 @@ class ObjectLayer {
   struct MapDetection {
     std::size_t keyframe = 0;
     ObjectMeasurement measurement;
-    int object = -1;     // the associator's id; -1 for a dynamic detection
-    FactorId factor{};   // its PoseObjectFactor
+    int object = -1;    // the associator's id; -1 for a dynamic detection
+    FactorId factor{};  // its PoseObjectFactor
   };
 
   ObjectDetection worldDetection(std::size_t detection) const;

@@ -35,7 +35,8 @@ std::vector<Vector3> largestRunAlong(std::vector<Vector3> points, const Vector2&
     }
     begin = i;
   }
-  return {points.begin() + static_cast<std::ptrdiff_t>(best_begin), points.begin() + static_cast<std::ptrdiff_t>(best_end)};
+  return {points.begin() + static_cast<std::ptrdiff_t>(best_begin),
+          points.begin() + static_cast<std::ptrdiff_t>(best_end)};
 }
 
 // The interval a vertical plane's patch covers along a horizontal direction u (from its extent box).
@@ -121,7 +122,8 @@ void PlaneLayer::addKeyframe(std::size_t k, const SE3& T_body_lidar, const std::
   }
 }
 
-void PlaneLayer::worldExtent(const PlaneObservation& obs, const SE3& T_wl, const Vector3& up, Vector3* lo, Vector3* hi) const {
+void PlaneLayer::worldExtent(const PlaneObservation& obs, const SE3& T_wl, const Vector3& up, Vector3* lo,
+                             Vector3* hi) const {
   boundingBox(T_wl, obs.sample, lo, hi);
   if (!(std::abs(obs.plane.normal().dot(up)) < options_.wall_max_up_component)) return;
   // A wall's patch can run on along the floor (its lidar rings inside the band, joined at the wall's foot): its
@@ -142,7 +144,8 @@ void PlaneLayer::worldExtent(const PlaneObservation& obs, const SE3& T_wl, const
   hi->head<2>() = mid_hi.head<2>();
 }
 
-int PlaneLayer::addPlane(const PlaneObservation& obs, const SE3& T_wl, const Vector3& lo, const Vector3& hi, int floor) {
+int PlaneLayer::addPlane(const PlaneObservation& obs, const SE3& T_wl, const Vector3& lo, const Vector3& hi,
+                         int floor) {
   MapPlane p;
   p.key = P(planes_.size());
   graph_.addPlane3(p.key, obs.plane.transformedBy(T_wl));
@@ -158,7 +161,8 @@ int PlaneLayer::addPlane(const PlaneObservation& obs, const SE3& T_wl, const Vec
 }
 
 void PlaneLayer::observe(std::size_t k, int plane, const Plane3& measured, const Matrix3& information) {
-  auto factor = std::make_shared<PosePlaneFactor>(X(k), planes_[static_cast<std::size_t>(plane)].key, measured, information);
+  auto factor =
+      std::make_shared<PosePlaneFactor>(X(k), planes_[static_cast<std::size_t>(plane)].key, measured, information);
   // A wrong association must not drag the trajectory: beyond loss_scale sigmas the factor counts linearly.
   if (options_.loss_scale > 0) factor->setLoss(RobustLoss::huber(options_.loss_scale));
   observations_[graph_.add(factor)] = factor;
@@ -169,7 +173,8 @@ void PlaneLayer::setNodeExtent(const MapPlane& p) {
   scene_.setAttributes(p.key, PlaneNode{scene_.get<PlaneNode>(p.key).kind, AlignedBox3(p.extent_min, p.extent_max)});
 }
 
-int PlaneLayer::associate(const PlaneObservation& obs, const SE3& T_lw, int floor, const Vector3& lo, const Vector3& hi) const {
+int PlaneLayer::associate(const PlaneObservation& obs, const SE3& T_lw, int floor, const Vector3& lo,
+                          const Vector3& hi) const {
   const double cos_gate = std::cos(deg2rad(options_.angle_gate_deg));
   // Innovation covariance: the measurement's, plus what the prediction may be off by (the pose since the plane was
   // last seen, the plane's own estimate), in the residual's coordinates [tilt (2), offset].
@@ -251,7 +256,8 @@ void PlaneLayer::mergeDuplicates(const std::function<void(Key gone)>& before_mer
     for (std::size_t b = a + 1; b < planes_.size(); ++b) {
       if (merged_[b] || planes_[b].floor != planes_[a].floor) continue;
       const Plane3 pb = graph_.plane3(planes_[b].key);
-      if (pa.normal().dot(pb.normal()) < cos_gate || std::abs(pa.distance() - pb.distance()) > options_.merge_distance) {
+      if (pa.normal().dot(pb.normal()) < cos_gate ||
+          std::abs(pa.distance() - pb.distance()) > options_.merge_distance) {
         continue;
       }
       const double margin = options_.extent_margin;
@@ -301,7 +307,8 @@ void PlaneLayer::merge(int from, int into) {
 void PlaneLayer::tieAcrossFloors(const std::vector<MapPlane>& planes) {
   const double cos_gate = std::cos(deg2rad(options_.tie_angle_deg));
   for (const MapPlane& p : planes) {
-    if (tied_[p.key.index()] || p.kind != PlaneKind::Wall || p.floor <= 0 || p.observations < options_.tie_min_observations) {
+    if (tied_[p.key.index()] || p.kind != PlaneKind::Wall || p.floor <= 0 ||
+        p.observations < options_.tie_min_observations) {
       continue;
     }
     const Vector2 u = Vector2(-p.plane.normal().y(), p.plane.normal().x()).normalized();
@@ -322,7 +329,8 @@ void PlaneLayer::tieAcrossFloors(const std::vector<MapPlane>& planes) {
       }
     }
     if (!best) continue;
-    auto tie = std::make_shared<CoplanarFactor>(best->key, p.key, options_.tie_normal_sigma, options_.tie_distance_sigma);
+    auto tie =
+        std::make_shared<CoplanarFactor>(best->key, p.key, options_.tie_normal_sigma, options_.tie_distance_sigma);
     tie->setLoss(RobustLoss::huber(options_.tie_loss_scale));
     ties_.emplace(graph_.add(tie), p.key);
     tied_[p.key.index()] = true;

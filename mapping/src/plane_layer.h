@@ -58,9 +58,9 @@ class PlaneLayer {
   SceneGraph& scene_;
   FactorGraph& graph_;
   const FloorLayer& floors_;
-  std::vector<MapPlane> planes_;  // extents, counts and kinds; the planes' values live in the graph
-  std::vector<bool> merged_;      // merged into another (its variable and node are gone)
-  std::vector<bool> tied_;        // already tied to a wall of a lower floor
+  std::vector<MapPlane> planes_;        // extents, counts and kinds; the planes' values live in the graph
+  std::vector<bool> merged_;            // merged into another (its variable and node are gone)
+  std::vector<bool> tied_;              // already tied to a wall of a lower floor
   std::vector<std::vector<int>> seen_;  // per keyframe, the map planes it observes
   std::unordered_map<FactorId, std::shared_ptr<const PosePlaneFactor>> observations_;
   std::unordered_map<FactorId, Key> ties_;  // CoplanarFactor -> its upper plane

@@ -49,7 +49,8 @@ bool facing(const Wall& a, const Wall& b, double cos_parallel, double* gap) {
 
 // Whether a path of the floor crosses wall k's line between positions lo and hi along direction `across` (both
 // measured as across . p): the robot walked through there, so the wall does not close that stretch.
-bool walkedThrough(const Wall& k, const Vector2& across, double lo, double hi, const std::vector<RobotPath>& paths, int floor) {
+bool walkedThrough(const Wall& k, const Vector2& across, double lo, double hi, const std::vector<RobotPath>& paths,
+                   int floor) {
   for (const RobotPath& path : paths) {
     if (path.floor != floor) continue;
     for (std::size_t i = 1; i < path.points.size(); ++i) {
@@ -84,7 +85,8 @@ std::vector<Wall> wallsOf(const std::vector<MapPlane>& planes, int floor) {
     const MapPlane& p = planes[i];
     if (p.kind != PlaneKind::Wall || p.floor != floor) continue;
     const Vector2 n = p.plane.normal().head<2>().normalized();
-    walls.push_back({static_cast<int>(i), n, p.plane.distance() / p.plane.normal().head<2>().norm(), p.extent_min, p.extent_max});
+    walls.push_back(
+        {static_cast<int>(i), n, p.plane.distance() / p.plane.normal().head<2>().norm(), p.extent_min, p.extent_max});
   }
   return walls;
 }
@@ -201,7 +203,8 @@ std::optional<DetectedRoom> roomOn(const FloorWalls& f, const Pair& p, const Pai
   }
   for (const Wall& k : f.walls) {
     if (k.index == a.index || k.index == b.index || k.index == c.index || k.index == d.index) continue;
-    if (cutsRoom(f, k, a, b, p.gap, footprint[0], footprint[3]) || cutsRoom(f, k, c, d, q.gap, footprint[0], footprint[1])) {
+    if (cutsRoom(f, k, a, b, p.gap, footprint[0], footprint[3]) ||
+        cutsRoom(f, k, c, d, q.gap, footprint[0], footprint[1])) {
       return std::nullopt;
     }
   }
@@ -242,8 +245,8 @@ std::vector<DetectedRoom> detectRooms(const std::vector<MapPlane>& planes, const
   int max_floor = -1;
   for (const MapPlane& p : planes) max_floor = std::max(max_floor, p.floor);
   for (int floor = -1; floor <= max_floor; ++floor) {
-    const FloorWalls f{floor, wallsOf(planes, floor), o, paths, std::cos(deg2rad(o.parallel_deg)),
-                       std::sin(deg2rad(o.parallel_deg))};
+    const FloorWalls f{
+        floor, wallsOf(planes, floor), o, paths, std::cos(deg2rad(o.parallel_deg)), std::sin(deg2rad(o.parallel_deg))};
     detectOnFloor(f, &rooms);
   }
   return rooms;

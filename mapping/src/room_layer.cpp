@@ -12,7 +12,8 @@ namespace {
 
 std::vector<std::pair<Key, Key>> wallPairs(const DetectedRoom& d, const std::vector<MapPlane>& planes) {
   std::vector<std::pair<Key, Key>> pairs;
-  for (std::size_t i = 0; i + 1 < d.walls.size(); i += 2) pairs.emplace_back(planes[d.walls[i]].key, planes[d.walls[i + 1]].key);
+  for (std::size_t i = 0; i + 1 < d.walls.size(); i += 2)
+    pairs.emplace_back(planes[d.walls[i]].key, planes[d.walls[i + 1]].key);
   return pairs;
 }
 
@@ -72,7 +73,8 @@ void RoomLayer::detect(const std::vector<MapPlane>& planes, std::size_t keyframe
       kept[static_cast<std::size_t>(same - rooms_.begin())] = true;
       key = same->key;
     } else {
-      const double height = d.floor >= 0 ? floors_.travelHeight(d.floor) : planeOf(planes, pairs[0].first).sensor_height;
+      const double height =
+          d.floor >= 0 ? floors_.travelHeight(d.floor) : planeOf(planes, pairs[0].first).sensor_height;
       key = add(pairs, d.floor, d.corridor, 0.5 * (room_walls.along_min + room_walls.along_max), height);
       graph_.setPoint3(key, Vector3(d.center.x(), d.center.y(), graph_.point3(key).z()));
       kept.push_back(true);
@@ -107,7 +109,8 @@ void RoomLayer::adoptPlanes(const std::vector<MapPlane>& planes) {
   }
 }
 
-Key RoomLayer::add(const std::vector<std::pair<Key, Key>>& pairs, int floor, bool corridor, double along, double height) {
+Key RoomLayer::add(const std::vector<std::pair<Key, Key>>& pairs, int floor, bool corridor, double along,
+                   double height) {
   MapRoom r;
   r.key = R(next_room_++);
   r.floor = floor;
@@ -115,10 +118,10 @@ Key RoomLayer::add(const std::vector<std::pair<Key, Key>>& pairs, int floor, boo
   graph_.addPoint3(r.key, Vector3(0, 0, height));
   scene_.addNode(r.key, RoomNode{corridor ? RoomKind::Corridor : RoomKind::Room, {}}, floors_.home(floor));
   // A corridor's centre is held loosely along it, where it was detected (its walls say nothing about that).
-  auto planes_factor = corridor ? std::make_shared<RoomPlanesFactor>(r.key, pairs[0], options_.centre_sigma,
-                                                                     options_.parallel_sigma, along,
-                                                                     options_.corridor_along_sigma)
-                                : std::make_shared<RoomPlanesFactor>(r.key, pairs, options_.centre_sigma, options_.parallel_sigma);
+  auto planes_factor =
+      corridor ? std::make_shared<RoomPlanesFactor>(r.key, pairs[0], options_.centre_sigma, options_.parallel_sigma,
+                                                    along, options_.corridor_along_sigma)
+               : std::make_shared<RoomPlanesFactor>(r.key, pairs, options_.centre_sigma, options_.parallel_sigma);
   if (options_.loss_scale > 0) planes_factor->setLoss(RobustLoss::huber(options_.loss_scale));
   r.planes_factor = graph_.add(planes_factor);
   if (floor >= 0) r.floor_factor = graph_.emplace<FloorRoomFactor>(floors_.key(floor), r.key, options_.height_sigma);
@@ -168,7 +171,8 @@ void RoomLayer::classifyStairwells(const std::vector<Vector3>& positions) {
     double lowest = 1e300, highest = -1e300;
     for (std::size_t k = 0; k < positions.size(); ++k) {
       const Vector3& p = positions[k];
-      if (floors_.floorOf(k) >= 0 || std::abs(p.z() - h) > separation || !detail::insideConvex(footprint, p.head<2>())) {
+      if (floors_.floorOf(k) >= 0 || std::abs(p.z() - h) > separation ||
+          !detail::insideConvex(footprint, p.head<2>())) {
         continue;
       }
       lowest = std::min(lowest, p.z());

@@ -80,7 +80,8 @@ std::vector<int> matchByRatio(const Descriptors& queries, const Descriptors& tra
   return ratioMatches(queries, train, ratio, kind).match;
 }
 
-std::vector<std::pair<int, int>> mutualMatches(const Descriptors& a, const Descriptors& b, float ratio, DescriptorKind kind) {
+std::vector<std::pair<int, int>> mutualMatches(const Descriptors& a, const Descriptors& b, float ratio,
+                                               DescriptorKind kind) {
   const std::vector<int> ab = matchByRatio(a, b, ratio, kind), ba = matchByRatio(b, a, ratio, kind);
   std::vector<std::pair<int, int>> out;
   for (std::size_t i = 0; i < ab.size(); ++i) {

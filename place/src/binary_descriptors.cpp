@@ -17,9 +17,7 @@ Descriptors unpackBits(const std::uint8_t* bytes, Eigen::Index rows, int bytes_p
   return bits;
 }
 
-bool isBitVectorSet(const Descriptors& values) {
-  return (values.array() == 0.0f || values.array() == 1.0f).all();
-}
+bool isBitVectorSet(const Descriptors& values) { return (values.array() == 0.0f || values.array() == 1.0f).all(); }
 
 std::vector<std::uint8_t> packBits(const Descriptors& bits) {
   if (bits.cols() % 8 != 0) {
@@ -30,7 +28,8 @@ std::vector<std::uint8_t> packBits(const Descriptors& bits) {
   std::vector<std::uint8_t> out(static_cast<std::size_t>(bits.rows() * bytes_per_row), 0);
   for (Eigen::Index r = 0; r < bits.rows(); ++r) {
     for (Eigen::Index c = 0; c < bits.cols(); ++c) {
-      if (bits(r, c) != 0.0f) out[static_cast<std::size_t>(r * bytes_per_row + c / 8)] |= static_cast<std::uint8_t>(1u << (c % 8));
+      if (bits(r, c) != 0.0f)
+        out[static_cast<std::size_t>(r * bytes_per_row + c / 8)] |= static_cast<std::uint8_t>(1u << (c % 8));
     }
   }
   return out;

@@ -53,7 +53,8 @@ std::vector<float> inverseDocumentFrequency(const std::vector<std::vector<int>>&
     std::sort(unique.begin(), unique.end());
     unique.erase(std::unique(unique.begin(), unique.end()), unique.end());
     for (int w : unique) {
-      if (w < 0 || w >= vocabulary_size) throw InvalidArgument("idf: word " + std::to_string(w) + " is outside the vocabulary");
+      if (w < 0 || w >= vocabulary_size)
+        throw InvalidArgument("idf: word " + std::to_string(w) + " is outside the vocabulary");
       ++containing[w];
     }
   }
@@ -91,7 +92,8 @@ std::vector<BowMatch> BowDatabase::query(const BowVector& v, std::size_t max_res
 
 std::vector<float> inverseDocumentFrequency(const Vocabulary& vocabulary, const std::vector<ImageFeatures>& images) {
   std::vector<std::vector<int>> image_words;
-  for (const ImageFeatures& f : images) image_words.push_back(nearestWordsBatched(f.descriptors, vocabulary.words).word);
+  for (const ImageFeatures& f : images)
+    image_words.push_back(nearestWordsBatched(f.descriptors, vocabulary.words).word);
   return inverseDocumentFrequency(image_words, static_cast<int>(vocabulary.words.rows()));
 }
 

@@ -22,16 +22,21 @@ void readVecs(const std::string& path, Add add) {
     in.read(reinterpret_cast<char*>(&d), sizeof d);
     if (in.gcount() == 0) break;
     ++record;
-    if (in.gcount() != sizeof d) throw ParseError(path, 0, "record " + std::to_string(record) + ": truncated dimension");
-    if (d <= 0 || d > (1 << 20)) throw ParseError(path, 0, "record " + std::to_string(record) + ": dimension " + std::to_string(d) + " is not valid");
+    if (in.gcount() != sizeof d)
+      throw ParseError(path, 0, "record " + std::to_string(record) + ": truncated dimension");
+    if (d <= 0 || d > (1 << 20))
+      throw ParseError(path, 0,
+                       "record " + std::to_string(record) + ": dimension " + std::to_string(d) + " is not valid");
     if (first >= 0 && d != first) {
-      throw ParseError(path, 0, "record " + std::to_string(record) + ": dimension " + std::to_string(d) +
-                                    " differs from the first record's " + std::to_string(first));
+      throw ParseError(path, 0,
+                       "record " + std::to_string(record) + ": dimension " + std::to_string(d) +
+                           " differs from the first record's " + std::to_string(first));
     }
     first = d;
     buffer.resize(4 * static_cast<std::size_t>(d));
     in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-    if (static_cast<std::size_t>(in.gcount()) != buffer.size()) throw ParseError(path, 0, "record " + std::to_string(record) + ": truncated");
+    if (static_cast<std::size_t>(in.gcount()) != buffer.size())
+      throw ParseError(path, 0, "record " + std::to_string(record) + ": truncated");
     add(buffer.data(), d);
   }
   if (record == 0) throw ParseError(path, 0, "no records");

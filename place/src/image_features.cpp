@@ -42,7 +42,8 @@ ImageFeatures extractOrb(const std::string& image_path, int max_features) {
   const cv::Mat image = readGray(image_path);
   std::vector<cv::KeyPoint> keypoints;
   cv::Mat descriptors;
-  cv::ORB::create(max_features > 0 ? max_features : 1000)->detectAndCompute(image, cv::noArray(), keypoints, descriptors);
+  cv::ORB::create(max_features > 0 ? max_features : 1000)
+      ->detectAndCompute(image, cv::noArray(), keypoints, descriptors);
   ImageFeatures out = withKeypoints(image, keypoints);
   out.kind = DescriptorKind::Binary;
   if (descriptors.empty()) {

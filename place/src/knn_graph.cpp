@@ -11,7 +11,8 @@ namespace strata {
 
 KnnGraph buildKnnGraphExact(const Descriptors& points, int k, int threads) {
   const int n = static_cast<int>(points.rows()), dim = static_cast<int>(points.cols());
-  if (k <= 0 || k >= n) throw InvalidArgument("k-NN graph: k must be in 1.." + std::to_string(n - 1) + ", got " + std::to_string(k));
+  if (k <= 0 || k >= n)
+    throw InvalidArgument("k-NN graph: k must be in 1.." + std::to_string(n - 1) + ", got " + std::to_string(k));
   KnnGraph g;
   g.k = k;
   g.neighbours.assign(static_cast<std::size_t>(n) * k, -1);
@@ -65,7 +66,8 @@ struct NeighbourList {
 
 KnnGraph buildKnnGraphApproximate(const Descriptors& points, int k, std::uint64_t seed, int rounds, double delta) {
   const int n = static_cast<int>(points.rows()), dim = static_cast<int>(points.cols());
-  if (k <= 0 || k >= n) throw InvalidArgument("k-NN graph: k must be in 1.." + std::to_string(n - 1) + ", got " + std::to_string(k));
+  if (k <= 0 || k >= n)
+    throw InvalidArgument("k-NN graph: k must be in 1.." + std::to_string(n - 1) + ", got " + std::to_string(k));
   auto distance = [&](int a, int b) { return squaredDistance(points.row(a).data(), points.row(b).data(), dim); };
   std::vector<NeighbourList> lists(n);
   std::uint64_t state = seed;  // successive SplitMix64 words

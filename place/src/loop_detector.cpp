@@ -40,7 +40,8 @@ int LoopDetector::firstCovisible(const std::vector<int>& origins) const {
 FrameLookup LoopDetector::lookUp(const ImageFeatures& frame) {
   if (frame.kind != vocabulary_.kind) {
     throw InvalidArgument(std::string("loop detector: ") + (frame.kind == DescriptorKind::Binary ? "binary" : "float") +
-                          " descriptors for a " + (vocabulary_.kind == DescriptorKind::Binary ? "binary" : "float") + " vocabulary");
+                          " descriptors for a " + (vocabulary_.kind == DescriptorKind::Binary ? "binary" : "float") +
+                          " vocabulary");
   }
   if (frame.descriptors.rows() > 0 && frame.descriptors.cols() != vocabulary_.words.cols()) {
     throw InvalidArgument("loop detector: descriptors of " + std::to_string(frame.descriptors.cols()) +
@@ -50,9 +51,10 @@ FrameLookup LoopDetector::lookUp(const ImageFeatures& frame) {
   FrameLookup out;
   out.frame = static_cast<int>(database_.size());
   // Each feature's nearest feature and ratio-test match in the previous frame: its SGNNS seed and its track.
-  const RatioMatches previous = frames_.empty()
-                                    ? RatioMatches{std::vector<int>(frame.descriptors.rows(), -1), std::vector<int>(frame.descriptors.rows(), -1)}
-                                    : ratioMatches(frame.descriptors, frames_.back().descriptors, options_.verification.ratio, frame.kind);
+  const RatioMatches previous =
+      frames_.empty()
+          ? RatioMatches{std::vector<int>(frame.descriptors.rows(), -1), std::vector<int>(frame.descriptors.rows(), -1)}
+          : ratioMatches(frame.descriptors, frames_.back().descriptors, options_.verification.ratio, frame.kind);
   out.previous_match = previous.match;
   const std::vector<int>& match = out.previous_match;
   const std::vector<int> words = quantize(frame, previous);
@@ -63,7 +65,9 @@ FrameLookup LoopDetector::lookUp(const ImageFeatures& frame) {
     if (match[i] >= 0) origins[i] = previous_origins_[match[i]];
   }
   const long matched = std::count_if(match.begin(), match.end(), [](int m) { return m >= 0; });
-  const double smaller = frames_.empty() ? 0.0 : static_cast<double>(std::min(frame.descriptors.rows(), frames_.back().descriptors.rows()));
+  const double smaller =
+      frames_.empty() ? 0.0
+                      : static_cast<double>(std::min(frame.descriptors.rows(), frames_.back().descriptors.rows()));
   if (frames_.empty() || smaller == 0 || matched < options_.continuity * smaller) sweep_start_ = id;
   const int before = std::min({id - std::max(1, options_.exclude_recent), firstCovisible(origins), sweep_start_});
   for (const BowMatch& m : database_.query(v, options_.candidates, before)) {

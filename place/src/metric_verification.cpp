@@ -49,7 +49,8 @@ std::optional<MetricVerification> locateQuery(const std::vector<Vector3>& points
   std::vector<cv::Point3f> object;
   std::vector<cv::Point2f> image;
   if (points.empty() || query.keypoints.empty()) return std::nullopt;
-  const std::vector<std::pair<int, int>> matches = mutualMatches(query.descriptors, point_descriptors, o.ratio, query.kind);
+  const std::vector<std::pair<int, int>> matches =
+      mutualMatches(query.descriptors, point_descriptors, o.ratio, query.kind);
   for (const auto& [q, c] : matches) {
     const Vector3& p = points[c];
     object.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
@@ -59,8 +60,8 @@ std::optional<MetricVerification> locateQuery(const std::vector<Vector3>& points
   const cv::Mat K = (cv::Mat_<double>(3, 3) << camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);
   cv::Mat rvec, tvec;
   std::vector<int> inliers;
-  if (!cv::solvePnPRansac(object, image, K, cv::noArray(), rvec, tvec, false, o.ransac_iterations, static_cast<float>(o.max_reprojection),
-                          0.999, inliers, cv::SOLVEPNP_EPNP)) {
+  if (!cv::solvePnPRansac(object, image, K, cv::noArray(), rvec, tvec, false, o.ransac_iterations,
+                          static_cast<float>(o.max_reprojection), 0.999, inliers, cv::SOLVEPNP_EPNP)) {
     return std::nullopt;
   }
   if (static_cast<int>(inliers.size()) < o.min_inliers ||
@@ -91,9 +92,9 @@ std::optional<MetricVerification> locateQuery(const std::vector<Vector3>& points
   return v;
 }
 
-std::vector<std::pair<int, int>> matchByProjection(const std::vector<Vector3>& points, const Descriptors& point_descriptors,
-                                                   const ImageFeatures& query, const PinholeCamera& camera,
-                                                   const SE3& T_candidate_query,
+std::vector<std::pair<int, int>> matchByProjection(const std::vector<Vector3>& points,
+                                                   const Descriptors& point_descriptors, const ImageFeatures& query,
+                                                   const PinholeCamera& camera, const SE3& T_candidate_query,
                                                    const std::vector<std::pair<int, int>>& matched, double radius,
                                                    float max_squared_distance) {
   const std::size_t features = query.keypoints.size();
@@ -129,7 +130,8 @@ std::vector<std::pair<int, int>> matchByProjection(const std::vector<Vector3>& p
   std::vector<std::pair<int, int>> out;
   for (std::size_t p = 0; p < points.size(); ++p) {
     const int f = best_feature[p];
-    if (f >= 0 && best_point[static_cast<std::size_t>(f)] == static_cast<int>(p) && point_best[p] <= max_squared_distance) {
+    if (f >= 0 && best_point[static_cast<std::size_t>(f)] == static_cast<int>(p) &&
+        point_best[p] <= max_squared_distance) {
       out.emplace_back(f, static_cast<int>(p));
     }
   }
@@ -153,7 +155,8 @@ std::optional<MetricVerification> verifyMetric(const ImageFeatures& candidate, c
     rows.push_back(i);
   }
   Descriptors descriptors(static_cast<Eigen::Index>(rows.size()), candidate.descriptors.cols());
-  for (std::size_t r = 0; r < rows.size(); ++r) descriptors.row(static_cast<Eigen::Index>(r)) = candidate.descriptors.row(rows[r]);
+  for (std::size_t r = 0; r < rows.size(); ++r)
+    descriptors.row(static_cast<Eigen::Index>(r)) = candidate.descriptors.row(rows[r]);
   return locateQuery(points, descriptors, query, camera, o);
 }
 

@@ -28,8 +28,8 @@ std::optional<Vector3> linearTriangulation(const std::vector<SE3>& T_cw, const s
 }
 
 // Gauss-Newton on the pixel errors of the given views.
-Vector3 refine(Vector3 X, const std::vector<SE3>& T_cw, const std::vector<Vector2>& pixels, const std::vector<int>& views,
-               const PinholeCamera& camera) {
+Vector3 refine(Vector3 X, const std::vector<SE3>& T_cw, const std::vector<Vector2>& pixels,
+               const std::vector<int>& views, const PinholeCamera& camera) {
   for (int iteration = 0; iteration < 5; ++iteration) {
     Matrix3 H = Matrix3::Zero();
     Vector3 g = Vector3::Zero();
@@ -51,8 +51,9 @@ Vector3 refine(Vector3 X, const std::vector<SE3>& T_cw, const std::vector<Vector
 
 }  // namespace
 
-std::optional<TriangulatedPoint> triangulatePoint(const std::vector<SE3>& T_world_camera, const std::vector<Vector2>& pixels,
-                                                  const PinholeCamera& camera, const TriangulationOptions& o) {
+std::optional<TriangulatedPoint> triangulatePoint(const std::vector<SE3>& T_world_camera,
+                                                  const std::vector<Vector2>& pixels, const PinholeCamera& camera,
+                                                  const TriangulationOptions& o) {
   if (T_world_camera.size() != pixels.size() || pixels.size() < 2) return std::nullopt;
   std::vector<SE3> T_cw;
   std::vector<Vector3> rays;

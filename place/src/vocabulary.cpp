@@ -38,7 +38,8 @@ Descriptors seedCentres(const Descriptors& x, int k, Rng& rng, int workers) {
   for (int c = 0; c < k; ++c) {
     centres.row(c) = x.row(chosen);
     parallelFor(n, workers, [&](int begin, int end) {
-      for (int i = begin; i < end; ++i) nearest[i] = std::min(nearest[i], squaredDistance(x.row(i).data(), centres.row(c).data(), dim));
+      for (int i = begin; i < end; ++i)
+        nearest[i] = std::min(nearest[i], squaredDistance(x.row(i).data(), centres.row(c).data(), dim));
     });
     double total = 0;
     for (float d : nearest) total += d;
@@ -87,8 +88,9 @@ std::vector<int> seedShares(const std::vector<int>& sizes, const std::vector<dou
       given += whole;
       remainders.emplace_back(exact - whole, g);
     }
-    std::sort(remainders.begin(), remainders.end(),
-              [](const auto& a, const auto& b) { return a.first != b.first ? a.first > b.first : a.second < b.second; });
+    std::sort(remainders.begin(), remainders.end(), [](const auto& a, const auto& b) {
+      return a.first != b.first ? a.first > b.first : a.second < b.second;
+    });
     for (const auto& [r, g] : remainders) {
       if (given >= left) break;
       if (share[g] < sizes[g]) {
@@ -151,7 +153,8 @@ BatchedNearest nearestByGraph(const Descriptors& x, const Descriptors& centres, 
   BatchedNearest out{std::vector<int>(n), std::vector<float>(n)};
   parallelFor(n, workers, [&](int begin, int end) {
     for (int i = begin; i < end; ++i) {
-      const Quantized q = search.quantize(x.row(i).data(), {previous[i], o.seed * 1000003ULL + static_cast<std::uint64_t>(i)});
+      const Quantized q =
+          search.quantize(x.row(i).data(), {previous[i], o.seed * 1000003ULL + static_cast<std::uint64_t>(i)});
       out.word[i] = q.word;
       out.squared_distance[i] = q.squared_distance;
     }
@@ -164,10 +167,12 @@ BatchedNearest nearestByGraph(const Descriptors& x, const Descriptors& centres, 
 Vocabulary trainVocabulary(const Descriptors& x, const KMeansOptions& o) {
   const int n = static_cast<int>(x.rows()), dim = static_cast<int>(x.cols()), k = o.words;
   if (k < 2 || n < k) {
-    throw InvalidArgument("k-means: " + std::to_string(k) + " words need at least as many descriptors, got " + std::to_string(n));
+    throw InvalidArgument("k-means: " + std::to_string(k) + " words need at least as many descriptors, got " +
+                          std::to_string(n));
   }
   const bool binary = o.kind == DescriptorKind::Binary;
-  if (binary && !isBitVectorSet(x)) throw InvalidArgument("k-majority: the training descriptors are not bit vectors (0/1 values)");
+  if (binary && !isBitVectorSet(x))
+    throw InvalidArgument("k-majority: the training descriptors are not bit vectors (0/1 values)");
   const int workers = workerCount(o.threads);
   const bool by_graph = k >= o.graph_assignment_from;
   Rng rng(o.seed);
@@ -176,8 +181,8 @@ Vocabulary trainVocabulary(const Descriptors& x, const KMeansOptions& o) {
   std::vector<int> assignment(n, -1);
   std::vector<float> distance(n, 0);
   for (int it = 0; it < o.iterations; ++it) {
-    const BatchedNearest nearest = by_graph ? nearestByGraph(x, v.words, assignment, o, workers)
-                                            : nearestWordsBatched(x, v.words, workers);
+    const BatchedNearest nearest =
+        by_graph ? nearestByGraph(x, v.words, assignment, o, workers) : nearestWordsBatched(x, v.words, workers);
     std::size_t changed = 0;
     for (int i = 0; i < n; ++i) {
       changed += assignment[i] != nearest.word[i];

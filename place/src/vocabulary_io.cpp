@@ -58,7 +58,8 @@ class Cursor {
 }  // namespace
 
 void saveVocabulary(const Vocabulary& v, const std::string& path) {
-  const std::uint32_t words = static_cast<std::uint32_t>(v.words.rows()), dim = static_cast<std::uint32_t>(v.words.cols());
+  const std::uint32_t words = static_cast<std::uint32_t>(v.words.rows()),
+                      dim = static_cast<std::uint32_t>(v.words.cols());
   if (v.idf.size() != words || v.graph.nodes() != static_cast<int>(words)) {
     throw InvalidArgument("saveVocabulary: idf and graph must have one entry per word");
   }
@@ -95,21 +96,26 @@ Vocabulary loadVocabulary(const std::string& path) {
   if (std::memcmp(magic, kMagic, sizeof magic) != 0) throw ParseError(path, 0, "not a Strata vocabulary (bad magic)");
   const auto version = c.get<std::uint32_t>("header");
   if (version < 1 || version > kVocabularyFormatVersion) {
-    throw ParseError(path, 0, "vocabulary format version " + std::to_string(version) + " is not supported (this build reads up to " +
-                                  std::to_string(kVocabularyFormatVersion) + ")");
+    throw ParseError(path, 0,
+                     "vocabulary format version " + std::to_string(version) +
+                         " is not supported (this build reads up to " + std::to_string(kVocabularyFormatVersion) + ")");
   }
-  const auto words = c.get<std::uint32_t>("header"), dim = c.get<std::uint32_t>("header"), k = c.get<std::uint32_t>("header");
+  const auto words = c.get<std::uint32_t>("header"), dim = c.get<std::uint32_t>("header"),
+             k = c.get<std::uint32_t>("header");
   const auto edges = c.get<std::uint64_t>("header");
   const auto kind = version >= 2 ? c.get<std::uint32_t>("header") : 0u;
-  if (kind > 1) throw ParseError(path, 0, "descriptor kind " + std::to_string(kind) + " is not known (0 float, 1 binary)");
+  if (kind > 1)
+    throw ParseError(path, 0, "descriptor kind " + std::to_string(kind) + " is not known (0 float, 1 binary)");
   const bool binary = kind == 1;
-  if (binary && dim % 8 != 0) throw ParseError(path, 0, "binary words of " + std::to_string(dim) + " bits are not whole bytes");
+  if (binary && dim % 8 != 0)
+    throw ParseError(path, 0, "binary words of " + std::to_string(dim) + " bits are not whole bytes");
   const std::size_t word_bytes = binary ? 1ull * words * (dim / 8) : 4ull * words * dim;
   const std::size_t expected = c.position() + word_bytes + 4ull * words + 4ull * (words + 1ull) + 4ull * edges + 8;
   if (words == 0 || dim == 0 || expected != data.size()) {
-    throw ParseError(path, 0, "sizes in the header (" + std::to_string(words) + " words of " + std::to_string(dim) +
-                                  " dimensions, " + std::to_string(edges) + " edges) disagree with the file's " +
-                                  std::to_string(data.size()) + " bytes (truncated or corrupted)");
+    throw ParseError(path, 0,
+                     "sizes in the header (" + std::to_string(words) + " words of " + std::to_string(dim) +
+                         " dimensions, " + std::to_string(edges) + " edges) disagree with the file's " +
+                         std::to_string(data.size()) + " bytes (truncated or corrupted)");
   }
   if (checksum(data.data(), data.size() - 8) != [&] {
         std::uint64_t stored;
@@ -139,10 +145,12 @@ Vocabulary loadVocabulary(const std::string& path) {
     throw ParseError(path, 0, "graph offsets do not span the neighbour list");
   }
   for (std::uint32_t i = 0; i < words; ++i) {
-    if (v.graph.offsets[i] > v.graph.offsets[i + 1]) throw ParseError(path, 0, "graph offsets decrease at word " + std::to_string(i));
+    if (v.graph.offsets[i] > v.graph.offsets[i + 1])
+      throw ParseError(path, 0, "graph offsets decrease at word " + std::to_string(i));
   }
   for (int j : v.graph.neighbours) {
-    if (j < 0 || static_cast<std::uint32_t>(j) >= words) throw ParseError(path, 0, "graph neighbour " + std::to_string(j) + " is out of range");
+    if (j < 0 || static_cast<std::uint32_t>(j) >= words)
+      throw ParseError(path, 0, "graph neighbour " + std::to_string(j) + " is out of range");
   }
   return v;
 }

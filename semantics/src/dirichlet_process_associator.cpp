@@ -27,7 +27,8 @@ int DirichletProcessAssociator::add(const ObjectDetection& detection) {
 int DirichletProcessAssociator::choose(int i, bool most_probable) {
   const int keyframe = clusters_->detection(i).keyframe;
   std::vector<int> ids{-1};
-  std::vector<double> log_p{std::log(options_.alpha) + clusters_->newObjectLogLikelihood(i, options_.new_object_spread)};
+  std::vector<double> log_p{std::log(options_.alpha) +
+                            clusters_->newObjectLogLikelihood(i, options_.new_object_spread)};
   for (int id : clusters_->objectsNear(i, options_.candidate_radius)) {
     if (clusters_->seenIn(id, keyframe)) continue;
     const detail::ObjectClusters::Fit fit = clusters_->fit(i, id);
@@ -46,7 +47,8 @@ int DirichletProcessAssociator::choose(int i, bool most_probable) {
   return ids.back();
 }
 
-std::vector<int> DirichletProcessAssociator::refine(const std::vector<ObjectDetection>& detections, bool every_keyframe) {
+std::vector<int> DirichletProcessAssociator::refine(const std::vector<ObjectDetection>& detections,
+                                                    bool every_keyframe) {
   clusters_->update(detections);
   int newest = std::numeric_limits<int>::min();
   for (const ObjectDetection& d : detections) newest = std::max(newest, d.keyframe);

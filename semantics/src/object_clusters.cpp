@@ -32,7 +32,8 @@ Gaussian gaussian(const Vector3& residual, const Matrix3& covariance) {
 }  // namespace
 
 ObjectClusters::ObjectClusters(int classes, double class_prior) : classes_(classes), class_prior_(class_prior) {
-  if (classes < 1 || !(class_prior > 0)) throw InvalidArgument("ObjectClusters: need at least one class and a positive prior");
+  if (classes < 1 || !(class_prior > 0))
+    throw InvalidArgument("ObjectClusters: need at least one class and a positive prior");
 }
 
 int ObjectClusters::append(const ObjectDetection& detection) {
@@ -66,8 +67,8 @@ void ObjectClusters::update(const std::vector<ObjectDetection>& values) {
 
 void ObjectClusters::store(int i, const ObjectDetection& value) {
   if (static_cast<int>(value.probabilities.size()) != classes_) {
-    throw InvalidArgument("object detection: " + std::to_string(value.probabilities.size()) + " class probabilities, expected " +
-                          std::to_string(classes_));
+    throw InvalidArgument("object detection: " + std::to_string(value.probabilities.size()) +
+                          " class probabilities, expected " + std::to_string(classes_));
   }
   const Eigen::LLT<Matrix3> llt(value.covariance);
   if (llt.info() != Eigen::Success || !value.position.allFinite()) {
@@ -86,7 +87,8 @@ int ObjectClusters::assign(int i, int id) {
   const Matrix3& info = detection_information_[static_cast<std::size_t>(i)];
   o.information += info;
   o.information_position += info * d.position;
-  for (int c = 0; c < classes_; ++c) o.counts[static_cast<std::size_t>(c)] += d.probabilities[static_cast<std::size_t>(c)];
+  for (int c = 0; c < classes_; ++c)
+    o.counts[static_cast<std::size_t>(c)] += d.probabilities[static_cast<std::size_t>(c)];
   o.members.push_back(i);
   o.keyframes.insert(d.keyframe);
   o.stale = true;
@@ -105,7 +107,8 @@ void ObjectClusters::unassign(int i) {
     const Matrix3& info = detection_information_[static_cast<std::size_t>(i)];
     o.information -= info;
     o.information_position -= info * d.position;
-    for (int c = 0; c < classes_; ++c) o.counts[static_cast<std::size_t>(c)] -= d.probabilities[static_cast<std::size_t>(c)];
+    for (int c = 0; c < classes_; ++c)
+      o.counts[static_cast<std::size_t>(c)] -= d.probabilities[static_cast<std::size_t>(c)];
     o.members.erase(std::find(o.members.begin(), o.members.end(), i));
     o.keyframes.erase(o.keyframes.find(d.keyframe));
     o.stale = true;
@@ -145,7 +148,8 @@ ObjectBelief ObjectClusters::belief(int id) const {
   b.id = id;
   b.covariance = o.covariance;
   b.position = o.position;
-  for (std::size_t c = 0; c < static_cast<std::size_t>(classes_); ++c) b.class_probabilities.push_back(classProbability(o, c));
+  for (std::size_t c = 0; c < static_cast<std::size_t>(classes_); ++c)
+    b.class_probabilities.push_back(classProbability(o, c));
   b.detections = o.members;
   return b;
 }
@@ -158,14 +162,16 @@ ObjectClusters::Fit ObjectClusters::fit(int i, int id) const {
   const Object& o = fused(id);
   const ObjectDetection& d = detection(i);
   double agreement = 0;
-  for (std::size_t c = 0; c < static_cast<std::size_t>(classes_); ++c) agreement += d.probabilities[c] * classProbability(o, c);
+  for (std::size_t c = 0; c < static_cast<std::size_t>(classes_); ++c)
+    agreement += d.probabilities[c] * classProbability(o, c);
   const Gaussian position = gaussian(d.position - o.position, o.covariance + d.covariance);
   return {position.mahalanobis2, position.log_density + std::log(classes_ * agreement)};
 }
 
 double ObjectClusters::newObjectLogLikelihood(int i, double new_object_spread) const {
   const ObjectDetection& d = detection(i);
-  return gaussian(Vector3::Zero(), d.covariance + new_object_spread * new_object_spread * Matrix3::Identity()).log_density;
+  return gaussian(Vector3::Zero(), d.covariance + new_object_spread * new_object_spread * Matrix3::Identity())
+      .log_density;
 }
 
 std::vector<int> ObjectClusters::objectsNear(int i, double radius) const {

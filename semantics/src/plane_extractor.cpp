@@ -51,7 +51,8 @@ PlaneObservation fit(const Cloud& cloud, const std::vector<int>& inliers, const 
   const double tilt_info = effective * spread * spread / (sigma * sigma), d_info = effective / (sigma * sigma);
   obs.information = Vector3(tilt_info, tilt_info, d_info).asDiagonal();
   const std::size_t stride = std::max<std::size_t>(1, inliers.size() / std::max(1, o.max_sample));
-  for (std::size_t i = 0; i < inliers.size(); i += stride) obs.sample.push_back(cloud[inliers[i]].getVector3fMap().cast<double>());
+  for (std::size_t i = 0; i < inliers.size(); i += stride)
+    obs.sample.push_back(cloud[inliers[i]].getVector3fMap().cast<double>());
   return obs;
 }
 
@@ -67,7 +68,8 @@ std::vector<int> largestPatch(const Cloud& cloud, const std::vector<int>& inlier
   auto key = [](std::int64_t i, std::int64_t j) { return (i << 32) ^ (j & 0xffffffff); };
   for (int index : inliers) {
     const Eigen::Vector2d uv = B.transpose() * cloud[index].getVector3fMap().cast<double>();
-    cells[key(static_cast<std::int64_t>(std::floor(uv.x() / cell)), static_cast<std::int64_t>(std::floor(uv.y() / cell)))]
+    cells[key(static_cast<std::int64_t>(std::floor(uv.x() / cell)),
+              static_cast<std::int64_t>(std::floor(uv.y() / cell)))]
         .push_back(index);
   }
   // Breadth-first over occupied cells; the component with the most points wins.
@@ -163,7 +165,8 @@ std::vector<PlaneObservation> extractPlanes(const std::vector<Eigen::Vector3f>& 
     if (static_cast<int>(inliers->indices.size()) < o.min_inliers) break;
     if (coefficients.values.size() < 4) break;
     const Vector3 normal(coefficients.values[0], coefficients.values[1], coefficients.values[2]);
-    const std::vector<int> patch = normal.norm() > 0 ? largestPatch(*cloud, inliers->indices, normal, o) : std::vector<int>{};
+    const std::vector<int> patch =
+        normal.norm() > 0 ? largestPatch(*cloud, inliers->indices, normal, o) : std::vector<int>{};
     if (static_cast<int>(patch.size()) >= o.min_inliers) {
       PlaneObservation obs = fit(*cloud, patch, o);
       if (obs.inliers > 0) out.push_back(obs);

@@ -16,7 +16,8 @@ floors:
 trajectory: {revisits: 2}
 )";
 
-const char* kOffice = R"(# office: two floors of eight rooms each along a corridor, stairs between them, yawed 20 degrees.
+const char* kOffice =
+    R"(# office: two floors of eight rooms each along a corridor, stairs between them, yawed 20 degrees.
 name: office
 seed: 7
 building: {yaw_deg: 20}

@@ -130,8 +130,8 @@ std::string tum(const std::vector<double>& stamps, const std::vector<SE3>& poses
   for (std::size_t i = 0; i < poses.size(); ++i) {
     const Vector3& t = poses[i].translation();
     const Quaternion& q = poses[i].rotation().quaternion();
-    std::snprintf(line, sizeof line, "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", stamps[i], t.x(), t.y(), t.z(),
-                  q.x(), q.y(), q.z(), q.w());
+    std::snprintf(line, sizeof line, "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", stamps[i], t.x(), t.y(),
+                  t.z(), q.x(), q.y(), q.z(), q.w());
     out += line;
   }
   return out;
@@ -183,14 +183,16 @@ Scan readScan(const std::string& path) {
   const std::size_t at = header.find("element vertex ");
   if (at == std::string::npos) throw ParseError(path, 0, "PLY header has no 'element vertex'");
   const std::size_t count = std::stoull(header.substr(at + 15));
-  const char* layout = "property float x\nproperty float y\nproperty float z\nproperty uchar label\nproperty int instance\n";
+  const char* layout =
+      "property float x\nproperty float y\nproperty float z\nproperty uchar label\nproperty int instance\n";
   if (header.find(layout) == std::string::npos) {
     throw ParseError(path, 0, "PLY properties must be float x, y, z, uchar label, int instance");
   }
   const std::size_t body = end + 11, record = 3 * sizeof(float) + 1 + sizeof(std::int32_t);
   if (data.size() != body + count * record) {
-    throw ParseError(path, 0, "PLY body has " + std::to_string(data.size() - body) + " bytes, expected " +
-                                  std::to_string(count * record) + " for " + std::to_string(count) + " points");
+    throw ParseError(path, 0,
+                     "PLY body has " + std::to_string(data.size() - body) + " bytes, expected " +
+                         std::to_string(count * record) + " for " + std::to_string(count) + " points");
   }
   Scan s;
   s.points.resize(count);
@@ -243,11 +245,13 @@ std::vector<FeatureObservation> readFeatures(const std::string& path, std::size_
   std::memcpy(&version, data.data() + 8, 4);
   std::memcpy(&size, data.data() + 12, 4);
   std::memcpy(&count, data.data() + 16, 8);
-  if (version != kFeatureVersion) throw ParseError(path, 0, "unsupported feature file version " + std::to_string(version));
+  if (version != kFeatureVersion)
+    throw ParseError(path, 0, "unsupported feature file version " + std::to_string(version));
   if (size != kDescriptorSize) throw ParseError(path, 0, "descriptor size " + std::to_string(size) + ", expected 128");
   if (data.size() != header + count * record) {
-    throw ParseError(path, 0, "file holds " + std::to_string(data.size() - header) + " bytes of records, expected " +
-                                  std::to_string(count * record) + " for " + std::to_string(count) + " features");
+    throw ParseError(path, 0,
+                     "file holds " + std::to_string(data.size() - header) + " bytes of records, expected " +
+                         std::to_string(count * record) + " for " + std::to_string(count) + " features");
   }
   std::vector<FeatureObservation> out(count);
   const char* p = data.data() + header;
@@ -261,8 +265,9 @@ std::vector<FeatureObservation> readFeatures(const std::string& path, std::size_
     std::memcpy(&f.semantic_probability, p + 24, 4);
     std::memcpy(f.descriptor.data(), p + 28, kDescriptorSize * 4);
     if (f.keyframe >= keyframes) {
-      throw ParseError(path, 0, "feature " + std::to_string(i) + " refers to keyframe " + std::to_string(f.keyframe) +
-                                    " of " + std::to_string(keyframes));
+      throw ParseError(path, 0,
+                       "feature " + std::to_string(i) + " refers to keyframe " + std::to_string(f.keyframe) + " of " +
+                           std::to_string(keyframes));
     }
   }
   return out;
@@ -319,7 +324,8 @@ json infoJson(const Dataset& d) {
                          {"min_rotation", i.odometry_min_rotation_noise}};
   j["lidar_noise"] = i.lidar_noise;
   j["pixel_noise"] = i.pixel_noise;
-  j["detection_noise"] = {{"position_per_metre", i.detection_position_noise}, {"size_relative", i.detection_size_noise}};
+  j["detection_noise"] = {{"position_per_metre", i.detection_position_noise},
+                          {"size_relative", i.detection_size_noise}};
   j["keyframes"] = d.timestamps.size();
   return j;
 }
@@ -359,28 +365,51 @@ json truthJson(const GroundTruth& g) {
   j["building_yaw"] = g.building_yaw;
   j["keyframe_floor"] = g.keyframe_floor;
   j["keyframe_room"] = g.keyframe_room;
-  for (const auto& f : g.floors) j["floors"].push_back({{"index", f.index}, {"elevation", f.elevation}, {"height", f.height}, {"ceiling", f.ceiling}});
+  for (const auto& f : g.floors)
+    j["floors"].push_back(
+        {{"index", f.index}, {"elevation", f.elevation}, {"height", f.height}, {"ceiling", f.ceiling}});
   for (const auto& r : g.rooms) {
     json fp = json::array();
     for (const Vector2& p : r.footprint) fp.push_back({p.x(), p.y()});
-    j["rooms"].push_back({{"id", r.id}, {"floor", r.floor}, {"name", r.name}, {"type", r.type}, {"footprint", fp},
-                          {"center", vec(r.center)}, {"walls", r.walls}});
+    j["rooms"].push_back({{"id", r.id},
+                          {"floor", r.floor},
+                          {"name", r.name},
+                          {"type", r.type},
+                          {"footprint", fp},
+                          {"center", vec(r.center)},
+                          {"walls", r.walls}});
   }
   for (const auto& p : g.planes) {
-    j["planes"].push_back({{"id", p.id}, {"floor", p.floor}, {"kind", p.kind}, {"normal", vec(p.normal)}, {"d", p.d}, {"rooms", p.rooms}});
+    j["planes"].push_back({{"id", p.id},
+                           {"floor", p.floor},
+                           {"kind", p.kind},
+                           {"normal", vec(p.normal)},
+                           {"d", p.d},
+                           {"rooms", p.rooms}});
   }
   for (const auto& o : g.objects) {
-    j["objects"].push_back({{"id", o.id}, {"label", o.label}, {"room", o.room}, {"floor", o.floor}, {"center", vec(o.center)},
-                            {"size", vec(o.size)}, {"yaw", o.yaw}});
+    j["objects"].push_back({{"id", o.id},
+                            {"label", o.label},
+                            {"room", o.room},
+                            {"floor", o.floor},
+                            {"center", vec(o.center)},
+                            {"size", vec(o.size)},
+                            {"yaw", o.yaw}});
   }
   for (const auto& d : g.doors) {
-    j["doors"].push_back({{"floor", d.floor}, {"rooms", {d.room_a, d.room_b}}, {"center", vec(d.center)}, {"width", d.width}});
+    j["doors"].push_back(
+        {{"floor", d.floor}, {"rooms", {d.room_a, d.room_b}}, {"center", vec(d.center)}, {"width", d.width}});
   }
   j["people"] = json::array();
   for (const auto& p : g.people) {
     json path = json::array();
     for (const Vector2& q : p.path) path.push_back({q.x(), q.y()});
-    j["people"].push_back({{"id", p.id}, {"floor", p.floor}, {"path", path}, {"speed", p.speed}, {"phase", p.phase}, {"size", vec(p.size)}});
+    j["people"].push_back({{"id", p.id},
+                           {"floor", p.floor},
+                           {"path", path},
+                           {"speed", p.speed},
+                           {"phase", p.phase},
+                           {"size", vec(p.size)}});
   }
   for (const char* key : {"floors", "rooms", "planes", "objects", "doors"}) {
     if (!j.contains(key)) j[key] = json::array();
@@ -397,7 +426,8 @@ GroundTruth readTruth(const std::string& dir) {
   g.keyframe_floor = r.get<std::vector<int>>(j, "keyframe_floor");
   g.keyframe_room = r.get<std::vector<int>>(j, "keyframe_room");
   for (const json& f : r.at(j, "floors")) {
-    g.floors.push_back({r.get<int>(f, "index"), r.get<double>(f, "elevation"), r.get<double>(f, "height"), r.get<double>(f, "ceiling")});
+    g.floors.push_back({r.get<int>(f, "index"), r.get<double>(f, "elevation"), r.get<double>(f, "height"),
+                        r.get<double>(f, "ceiling")});
   }
   for (const json& x : r.at(j, "rooms")) {
     GroundTruth::Room room;
@@ -411,8 +441,8 @@ GroundTruth readTruth(const std::string& dir) {
     g.rooms.push_back(room);
   }
   for (const json& x : r.at(j, "planes")) {
-    g.planes.push_back({r.get<int>(x, "id"), r.get<int>(x, "floor"), r.get<std::string>(x, "kind"), r.vector3(x, "normal"),
-                        r.get<double>(x, "d"), r.get<std::vector<int>>(x, "rooms")});
+    g.planes.push_back({r.get<int>(x, "id"), r.get<int>(x, "floor"), r.get<std::string>(x, "kind"),
+                        r.vector3(x, "normal"), r.get<double>(x, "d"), r.get<std::vector<int>>(x, "rooms")});
   }
   for (const json& x : r.at(j, "objects")) {
     g.objects.push_back({r.get<int>(x, "id"), r.get<int>(x, "label"), r.get<int>(x, "room"), r.get<int>(x, "floor"),
@@ -435,7 +465,8 @@ GroundTruth readTruth(const std::string& dir) {
   }
   // Landmarks: one JSON object per line.
   forEachJsonLine(dir + "/landmarks.jsonl", [&](const JsonReader& lr, const json& x) {
-    g.landmarks.push_back({lr.get<std::int64_t>(x, "id"), lr.vector3(x, "position"), lr.get<std::int32_t>(x, "person")});
+    g.landmarks.push_back(
+        {lr.get<std::int64_t>(x, "id"), lr.vector3(x, "position"), lr.get<std::int32_t>(x, "person")});
   });
   std::vector<double> stamps;
   std::string line;
@@ -498,8 +529,9 @@ Dataset readDataset(const std::string& directory) {
   d.info = readInfo(directory + "/dataset.json", &keyframes);
   readTum(directory + "/odometry.tum", &d.timestamps, &d.odometry);
   if (d.odometry.size() != keyframes) {
-    throw ParseError(directory + "/odometry.tum", 0, "has " + std::to_string(d.odometry.size()) + " poses, dataset.json says " +
-                                                         std::to_string(keyframes) + " keyframes");
+    throw ParseError(directory + "/odometry.tum", 0,
+                     "has " + std::to_string(d.odometry.size()) + " poses, dataset.json says " +
+                         std::to_string(keyframes) + " keyframes");
   }
   char name[64];
   for (std::size_t k = 0; k < keyframes; ++k) {

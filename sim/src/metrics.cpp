@@ -78,7 +78,8 @@ SE3 umeyamaAlignment(const std::vector<Vector3>& estimate, const std::vector<Vec
   return SE3(SO3::fromMatrix(R), mr - R * me);
 }
 
-ErrorStatistics absoluteTrajectoryError(const std::vector<SE3>& estimate, const std::vector<SE3>& reference, bool align) {
+ErrorStatistics absoluteTrajectoryError(const std::vector<SE3>& estimate, const std::vector<SE3>& reference,
+                                        bool align) {
   if (estimate.size() != reference.size() || estimate.empty()) {
     throw InvalidArgument("ATE needs two trajectories of the same, non-zero length");
   }
@@ -159,7 +160,8 @@ double intersectionArea(const std::vector<Vector2>& polygon, const std::vector<V
   return out.size() >= 3 ? polygonArea(out) : 0.0;
 }
 
-MatchScore matchRooms(const std::vector<RoomCandidate>& estimates, const std::vector<RoomCandidate>& truth, double min_iou) {
+MatchScore matchRooms(const std::vector<RoomCandidate>& estimates, const std::vector<RoomCandidate>& truth,
+                      double min_iou) {
   std::vector<std::tuple<double, int, int>> candidates;
   for (std::size_t e = 0; e < estimates.size(); ++e) {
     for (std::size_t t = 0; t < truth.size(); ++t) {

@@ -226,7 +226,8 @@ void placePeople(World& world, const PeopleSpec& spec, Rng& rng) {
     p.floor = r.floor;
     // Walk the room's long axis, off its centre line so that the robot passes them.
     const bool along_x = r.rect.width() >= r.rect.depth();
-    const double offset = (rng.uniform() < 0.5 ? -1 : 1) * std::min(0.6, 0.25 * std::min(r.rect.width(), r.rect.depth()));
+    const double offset =
+        (rng.uniform() < 0.5 ? -1 : 1) * std::min(0.6, 0.25 * std::min(r.rect.width(), r.rect.depth()));
     const Vector2 c(0.5 * (r.rect.min_x + r.rect.max_x), 0.5 * (r.rect.min_y + r.rect.max_y));
     const double half = 0.5 * (along_x ? r.rect.width() : r.rect.depth()) - 1.0;
     const Vector2 axis = along_x ? Vector2(1, 0) : Vector2(0, 1), side = along_x ? Vector2(0, 1) : Vector2(1, 0);

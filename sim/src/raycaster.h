@@ -9,8 +9,8 @@ namespace strata::sim::detail {
 
 struct Hit {
   double distance = 0;
-  int box = -1;   // index into the boxes given to the Raycaster (or -1 - i for the i-th extra box)
-  int axis = 0;   // face hit: its normal is sign * e_axis
+  int box = -1;  // index into the boxes given to the Raycaster (or -1 - i for the i-th extra box)
+  int axis = 0;  // face hit: its normal is sign * e_axis
   int sign = 1;
 };
 
@@ -34,7 +34,7 @@ class Raycaster {
 };
 
 // Slab test: entry distance of the ray into the box (and the face), or false.
-bool intersect(const Box& b, const Vector3& origin, const Vector3& inv_direction, double max_distance, double min_distance,
-               double* t_hit, int* axis, int* sign);
+bool intersect(const Box& b, const Vector3& origin, const Vector3& inv_direction, double max_distance,
+               double min_distance, double* t_hit, int* axis, int* sign);
 
 }  // namespace strata::sim::detail

@@ -25,8 +25,8 @@ Colour classColour(int label) {
 Colour roomColour(const Room& r) {
   if (r.type == RoomType::Corridor) return {0.90, 0.90, 0.90};
   if (r.type == RoomType::Stairs) return {0.98, 0.93, 0.70};
-  static const Colour pastel[] = {{0.86, 0.93, 0.98}, {0.90, 0.97, 0.88}, {0.99, 0.91, 0.88}, {0.95, 0.90, 0.98},
-                                  {0.99, 0.97, 0.86}, {0.88, 0.96, 0.95}};
+  static const Colour pastel[] = {{0.86, 0.93, 0.98}, {0.90, 0.97, 0.88}, {0.99, 0.91, 0.88},
+                                  {0.95, 0.90, 0.98}, {0.99, 0.97, 0.86}, {0.88, 0.96, 0.95}};
   return pastel[r.id % 6];
 }
 
@@ -205,8 +205,8 @@ class FloorPlan {
     for (const Object& o : w_.objects) objects += o.floor == floor_;
     for (const Room& r : w_.rooms) rooms += r.floor == floor_ && r.type == RoomType::Room;
     char line[256];
-    std::snprintf(line, sizeof line, "%s - floor %d (elevation %.2f m): %d rooms, %d objects, %d keyframes", w_.name.c_str(),
-                  floor_, w_.floors[floor_].elevation, rooms, objects, keyframes);
+    std::snprintf(line, sizeof line, "%s - floor %d (elevation %.2f m): %d rooms, %d objects, %d keyframes",
+                  w_.name.c_str(), floor_, w_.floors[floor_].elevation, rooms, objects, keyframes);
     cairo_select_font_face(cr_, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
     cairo_set_source_rgb(cr_, 0, 0, 0);
     text(kMargin, 30, line, 18, false);

@@ -2,9 +2,9 @@
 // the file, line and key path.
 #include <cmath>
 #include <fstream>
-#include <type_traits>
 #include <set>
 #include <sstream>
+#include <type_traits>
 
 #include <yaml-cpp/yaml.h>
 
@@ -166,8 +166,8 @@ class Reader {
 
   void building(const YAML::Node& node, BuildingSpec* b) const {
     const std::string path = "building";
-    requireKeys(node, path, {"yaw_deg", "origin", "wall_thickness", "slab_thickness", "door_height", "door_width",
-                             "stairs"});
+    requireKeys(node, path,
+                {"yaw_deg", "origin", "wall_thickness", "slab_thickness", "door_height", "door_width", "stairs"});
     read(node, path, "yaw_deg", &b->yaw_deg);
     readArray(node, path, "origin", &b->origin);
     read(node, path, "wall_thickness", &b->wall_thickness, "positive");
@@ -198,8 +198,9 @@ class Reader {
     }
     if (const YAML::Node n = node["camera"]) {
       const std::string p = "sensors.camera";
-      requireKeys(n, p, {"width", "height", "fx", "fy", "cx", "cy", "max_range", "pixel_noise", "point_density",
-                         "max_features", "words", "descriptor_spread", "descriptor_noise"});
+      requireKeys(n, p,
+                  {"width", "height", "fx", "fy", "cx", "cy", "max_range", "pixel_noise", "point_density",
+                   "max_features", "words", "descriptor_spread", "descriptor_noise"});
       CameraSpec& c = s->camera;
       read(n, p, "width", &c.width, "positive");
       read(n, p, "height", &c.height, "positive");
@@ -217,8 +218,9 @@ class Reader {
     }
     if (const YAML::Node n = node["detector"]) {
       const std::string p = "sensors.detector";
-      requireKeys(n, p, {"detection_probability", "confusion_probability", "false_positives_per_frame",
-                         "position_noise", "size_noise", "max_range"});
+      requireKeys(n, p,
+                  {"detection_probability", "confusion_probability", "false_positives_per_frame", "position_noise",
+                   "size_noise", "max_range"});
       DetectorSpec& d = s->detector;
       read(n, p, "detection_probability", &d.detection_probability, "probability");
       read(n, p, "confusion_probability", &d.confusion_probability, "probability");
@@ -236,7 +238,8 @@ class Reader {
     read(root, "", "seed", &s.seed);
     if (root["building"]) building(root["building"], &s.building);
     const YAML::Node floors = root["floors"];
-    if (!floors || !floors.IsSequence() || floors.size() == 0) fail(root, "floors", "needs a list of at least one floor");
+    if (!floors || !floors.IsSequence() || floors.size() == 0)
+      fail(root, "floors", "needs a list of at least one floor");
     for (std::size_t i = 0; i < floors.size(); ++i) {
       s.floors.push_back(floor(floors[i], "floors[" + std::to_string(i) + "]", s.building.default_door_width));
     }
@@ -251,8 +254,8 @@ class Reader {
     }
     if (const YAML::Node n = root["trajectory"]) {
       const std::string p = "trajectory";
-      requireKeys(n, p, {"keyframe_distance", "keyframe_angle_deg", "speed", "angular_speed_deg", "sensor_height",
-                         "revisits"});
+      requireKeys(
+          n, p, {"keyframe_distance", "keyframe_angle_deg", "speed", "angular_speed_deg", "sensor_height", "revisits"});
       TrajectorySpec& t = s.trajectory;
       read(n, p, "keyframe_distance", &t.keyframe_distance, "positive");
       read(n, p, "keyframe_angle_deg", &t.keyframe_angle_deg, "positive");

@@ -122,7 +122,8 @@ class Simulator {
     const Descriptor& proto = prototypes_[word];
     const double spread = scene_.sensors.camera.descriptor_spread;
     for (int i = 0; i < kDescriptorSize; ++i) {
-      l.descriptor[i] = static_cast<float>(std::max(0.0, proto[i] + spread * rng.normal() / std::sqrt(kDescriptorSize)));
+      l.descriptor[i] =
+          static_cast<float>(std::max(0.0, proto[i] + spread * rng.normal() / std::sqrt(kDescriptorSize)));
     }
     normalize(l.descriptor);
     landmarks_.push_back(l);
@@ -182,10 +183,14 @@ class Simulator {
         return false;
       };
       const Vector3 up(0, 0, dz);
-      scatter({q.min_x + h, q.min_y + h, z0}, {0, q.depth() - 2 * h, 0}, up, Vector3::UnitX(), r.floor, density, rng, inDoor);
-      scatter({q.max_x - h, q.min_y + h, z0}, {0, q.depth() - 2 * h, 0}, up, -Vector3::UnitX(), r.floor, density, rng, inDoor);
-      scatter({q.min_x + h, q.min_y + h, z0}, {q.width() - 2 * h, 0, 0}, up, Vector3::UnitY(), r.floor, density, rng, inDoor);
-      scatter({q.min_x + h, q.max_y - h, z0}, {q.width() - 2 * h, 0, 0}, up, -Vector3::UnitY(), r.floor, density, rng, inDoor);
+      scatter({q.min_x + h, q.min_y + h, z0}, {0, q.depth() - 2 * h, 0}, up, Vector3::UnitX(), r.floor, density, rng,
+              inDoor);
+      scatter({q.max_x - h, q.min_y + h, z0}, {0, q.depth() - 2 * h, 0}, up, -Vector3::UnitX(), r.floor, density, rng,
+              inDoor);
+      scatter({q.min_x + h, q.min_y + h, z0}, {q.width() - 2 * h, 0, 0}, up, Vector3::UnitY(), r.floor, density, rng,
+              inDoor);
+      scatter({q.min_x + h, q.max_y - h, z0}, {q.width() - 2 * h, 0, 0}, up, -Vector3::UnitY(), r.floor, density, rng,
+              inDoor);
     }
     auto none = [](const Vector3&) { return false; };
     for (const Object& o : w_.objects) boxLandmarks(o.box, o.floor, 2 * density, rng, none, -1);
@@ -201,10 +206,13 @@ class Simulator {
   void boxLandmarks(const Box& b, int floor, double density, Rng& rng, Skip skip, int person) {
     const Vector3 s = b.size();
     scatter(b.min, {0, s.y(), 0}, {0, 0, s.z()}, -Vector3::UnitX(), floor, density, rng, skip, person);
-    scatter({b.max.x(), b.min.y(), b.min.z()}, {0, s.y(), 0}, {0, 0, s.z()}, Vector3::UnitX(), floor, density, rng, skip, person);
+    scatter({b.max.x(), b.min.y(), b.min.z()}, {0, s.y(), 0}, {0, 0, s.z()}, Vector3::UnitX(), floor, density, rng,
+            skip, person);
     scatter(b.min, {s.x(), 0, 0}, {0, 0, s.z()}, -Vector3::UnitY(), floor, density, rng, skip, person);
-    scatter({b.min.x(), b.max.y(), b.min.z()}, {s.x(), 0, 0}, {0, 0, s.z()}, Vector3::UnitY(), floor, density, rng, skip, person);
-    scatter({b.min.x(), b.min.y(), b.max.z()}, {s.x(), 0, 0}, {0, s.y(), 0}, Vector3::UnitZ(), floor, density, rng, skip, person);
+    scatter({b.min.x(), b.max.y(), b.min.z()}, {s.x(), 0, 0}, {0, 0, s.z()}, Vector3::UnitY(), floor, density, rng,
+            skip, person);
+    scatter({b.min.x(), b.min.y(), b.max.z()}, {s.x(), 0, 0}, {0, s.y(), 0}, Vector3::UnitZ(), floor, density, rng,
+            skip, person);
   }
 
   // ---------------------------------------------------------------- sensors
@@ -224,11 +232,12 @@ class Simulator {
     const Vector3 o = kf.pose.translation();
     const int azimuths = static_cast<int>(std::lround(360.0 / spec.horizontal_step_deg));
     for (int b = 0; b < spec.beams; ++b) {
-      const double elevation = spec.beams == 1 ? 0.0
-                                               : deg2rad((-0.5 + static_cast<double>(b) / (spec.beams - 1)) * spec.vertical_fov_deg);
+      const double elevation =
+          spec.beams == 1 ? 0.0 : deg2rad((-0.5 + static_cast<double>(b) / (spec.beams - 1)) * spec.vertical_fov_deg);
       for (int a = 0; a < azimuths; ++a) {
         const double azimuth = deg2rad(a * spec.horizontal_step_deg);
-        const Vector3 local(std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth), std::sin(elevation));
+        const Vector3 local(std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth),
+                            std::sin(elevation));
         Hit hit;
         if (!raycaster_.cast(o, R * local, spec.max_range, &hit, people)) continue;
         const double range = hit.distance + spec.noise * rng.normal();
@@ -260,7 +269,9 @@ class Simulator {
     PointLabel l = PointLabel::Wall;
     if (plane >= 0) {
       const SurfaceKind kind = w_.planes[plane].kind;
-      l = kind == SurfaceKind::Floor ? PointLabel::Floor : kind == SurfaceKind::Ceiling ? PointLabel::Ceiling : PointLabel::Wall;
+      l = kind == SurfaceKind::Floor     ? PointLabel::Floor
+          : kind == SurfaceKind::Ceiling ? PointLabel::Ceiling
+                                         : PointLabel::Wall;
     } else if (hit.axis == 2) {
       l = hit.sign > 0 ? PointLabel::Floor : PointLabel::Ceiling;
     }
@@ -414,7 +425,8 @@ class Simulator {
       Detection d;
       d.keyframe = static_cast<std::uint32_t>(k);
       d.probabilities = classProbabilities(label, rng);
-      d.position = Vector3((rng.uniform(0, c.width) - c.cx) * z / c.fx, (rng.uniform(0, c.height) - c.cy) * z / c.fy, z);
+      d.position =
+          Vector3((rng.uniform(0, c.width) - c.cx) * z / c.fx, (rng.uniform(0, c.height) - c.cy) * z / c.fy, z);
       d.size = Vector3(0.5, 0.5, 0.5) * rng.uniform(0.5, 2.0);
       detections_[k].push_back(d);
     }
@@ -454,8 +466,10 @@ class Simulator {
         if ((poses[i].translation() - poses[j].translation()).norm() > kRevisitMaxDistance) continue;
         if (poses[i].rotation().between(poses[j].rotation()).log().norm() > max_angle) continue;
         std::vector<std::int64_t> common;
-        std::set_intersection(seen[i].begin(), seen[i].end(), seen[j].begin(), seen[j].end(), std::back_inserter(common));
-        if (static_cast<int>(common.size()) >= kRevisitMinSharedPoints) out.emplace_back(static_cast<int>(i), static_cast<int>(j));
+        std::set_intersection(seen[i].begin(), seen[i].end(), seen[j].begin(), seen[j].end(),
+                              std::back_inserter(common));
+        if (static_cast<int>(common.size()) >= kRevisitMinSharedPoints)
+          out.emplace_back(static_cast<int>(i), static_cast<int>(j));
       }
     }
     return out;
@@ -499,7 +513,8 @@ GroundTruth Simulator::truth(const std::vector<SE3>& poses) const {
     out.name = r.name;
     out.type = toString(r.type);
     const Rect& q = r.rect;
-    out.footprint = {world2(q.min_x, q.min_y), world2(q.max_x, q.min_y), world2(q.max_x, q.max_y), world2(q.min_x, q.max_y)};
+    out.footprint = {world2(q.min_x, q.min_y), world2(q.max_x, q.min_y), world2(q.max_x, q.max_y),
+                     world2(q.min_x, q.max_y)};
     const FloorInfo& f = w_.floors[r.floor];
     out.center = T * Vector3(0.5 * (q.min_x + q.max_x), 0.5 * (q.min_y + q.max_y), 0.5 * (f.elevation + f.ceiling_z));
     out.walls = r.walls;
@@ -516,7 +531,8 @@ GroundTruth Simulator::truth(const std::vector<SE3>& poses) const {
     g.objects.push_back({o.id, o.label, o.room, o.floor, T * o.box.center(), size, wrapAngle(yaw + o.yaw)});
   }
   for (const Door& d : w_.doors) {
-    g.doors.push_back({d.floor, d.room_a, d.room_b, T * Vector3(d.center.x(), d.center.y(), w_.floors[d.floor].elevation), d.width});
+    g.doors.push_back(
+        {d.floor, d.room_a, d.room_b, T * Vector3(d.center.x(), d.center.y(), w_.floors[d.floor].elevation), d.width});
   }
   for (const Person& p : w_.people) {
     GroundTruth::Person out;

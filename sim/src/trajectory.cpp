@@ -15,7 +15,8 @@ constexpr double kDoorApproach = 0.8;  // waypoints this far inside a room from 
 Vector2 centre(const Rect& r) { return Vector2(0.5 * (r.min_x + r.max_x), 0.5 * (r.min_y + r.max_y)); }
 
 bool inside(const Rect& r, const Vector2& p, double margin = 0) {
-  return p.x() >= r.min_x + margin && p.x() <= r.max_x - margin && p.y() >= r.min_y + margin && p.y() <= r.max_y - margin;
+  return p.x() >= r.min_x + margin && p.x() <= r.max_x - margin && p.y() >= r.min_y + margin &&
+         p.y() <= r.max_y - margin;
 }
 
 class RoutePlanner {
@@ -189,7 +190,8 @@ std::vector<Waypoint> planRoute(const World& world, const TrajectorySpec& spec, 
   return RoutePlanner(world, spec, rng).plan();
 }
 
-std::vector<Keyframe> sampleKeyframes(const World& world, const std::vector<Waypoint>& route, const TrajectorySpec& spec) {
+std::vector<Keyframe> sampleKeyframes(const World& world, const std::vector<Waypoint>& route,
+                                      const TrajectorySpec& spec) {
   std::vector<Keyframe> out;
   if (route.empty()) return out;
   const double max_turn = deg2rad(spec.keyframe_angle_deg), omega = deg2rad(spec.angular_speed_deg);

@@ -30,8 +30,8 @@ bool interiorsOverlap(const Rect& a, const Rect& b) {
 // The wall two rooms share: a segment on a common boundary line, or none.
 struct SharedWall {
   bool exists = false;
-  bool along_x = true;     // the wall runs along x (at y = coordinate)
-  double coordinate = 0;   // y (along_x) or x of the wall line
+  bool along_x = true;    // the wall runs along x (at y = coordinate)
+  double coordinate = 0;  // y (along_x) or x of the wall line
   double begin = 0, end = 0;
   double length() const { return end - begin; }
 };
@@ -66,8 +66,8 @@ SharedWall sharedWall(const Rect& a, const Rect& b) {
 std::vector<double> partition(double length, int n, double lo, double hi, Rng& rng, const std::string& where) {
   if (n == 0) return {};
   if (n * lo > length + kEps || n * hi < length - kEps) {
-    throw InvalidArgument(where + ": " + std::to_string(n) + " rooms " + std::to_string(lo) + "-" +
-                          std::to_string(hi) + " m wide cannot fill " + std::to_string(length) + " m");
+    throw InvalidArgument(where + ": " + std::to_string(n) + " rooms " + std::to_string(lo) + "-" + std::to_string(hi) +
+                          " m wide cannot fill " + std::to_string(length) + " m");
   }
   for (int attempt = 0; attempt < 1000; ++attempt) {
     std::vector<double> w(n);
@@ -174,7 +174,8 @@ void addWalls(World& w, int floor, const std::vector<int>& room_ids) {
     std::sort(intervals.begin(), intervals.end());
     std::vector<std::pair<double, double>> merged;
     for (const auto& iv : intervals) {
-      if (!merged.empty() && iv.first <= merged.back().second + kEps) merged.back().second = std::max(merged.back().second, iv.second);
+      if (!merged.empty() && iv.first <= merged.back().second + kEps)
+        merged.back().second = std::max(merged.back().second, iv.second);
       else merged.push_back(iv);
     }
     std::vector<std::pair<double, double>> gaps;
@@ -272,7 +273,8 @@ void validateRooms(const std::vector<RoomSpec>& rooms, int floor) {
   const std::string where = "floors[" + std::to_string(floor) + "].rooms";
   for (std::size_t i = 0; i < rooms.size(); ++i) {
     for (std::size_t j = i + 1; j < rooms.size(); ++j) {
-      if (rooms[i].name == rooms[j].name) throw InvalidArgument(where + ": two rooms are named '" + rooms[i].name + "'");
+      if (rooms[i].name == rooms[j].name)
+        throw InvalidArgument(where + ": two rooms are named '" + rooms[i].name + "'");
       if (interiorsOverlap(rooms[i].rect, rooms[j].rect)) {
         throw InvalidArgument(where + ": room '" + rooms[i].name + "' " + describe(rooms[i].rect) + " overlaps room '" +
                               rooms[j].name + "' " + describe(rooms[j].rect));
@@ -330,8 +332,10 @@ void addPlanes(World& w) {
   };
   const double h = w.wall_thickness / 2;
   for (Room& r : w.rooms) {
-    r.walls = {plane(r.floor, SurfaceKind::Wall, 0, +1, r.rect.min_x + h), plane(r.floor, SurfaceKind::Wall, 0, -1, r.rect.max_x - h),
-               plane(r.floor, SurfaceKind::Wall, 1, +1, r.rect.min_y + h), plane(r.floor, SurfaceKind::Wall, 1, -1, r.rect.max_y - h)};
+    r.walls = {plane(r.floor, SurfaceKind::Wall, 0, +1, r.rect.min_x + h),
+               plane(r.floor, SurfaceKind::Wall, 0, -1, r.rect.max_x - h),
+               plane(r.floor, SurfaceKind::Wall, 1, +1, r.rect.min_y + h),
+               plane(r.floor, SurfaceKind::Wall, 1, -1, r.rect.max_y - h)};
     for (int id : r.walls) w.planes[id].rooms.push_back(r.id);
   }
   for (const FloorInfo& f : w.floors) {
@@ -428,15 +432,17 @@ World buildWorld(const SceneDescription& scene, Rng& rng) {
       layout.rooms = f.rooms;
       layout.doors = f.doors;
       if (multi) {
-        if (!b.stairs) throw InvalidArgument("building.stairs: a building of several floors with explicit rooms needs a stairwell");
+        if (!b.stairs)
+          throw InvalidArgument("building.stairs: a building of several floors with explicit rooms needs a stairwell");
         layout.rooms.push_back({"f" + std::to_string(k) + ".stairs", RoomType::Stairs, *b.stairs});
       }
     }
     validateRooms(layout.rooms, k);
     if (multi) {
       const Rect& s = layout.rooms.back().rect;
-      if (stairs_rect && (std::abs(s.min_x - stairs_rect->min_x) > kEps || std::abs(s.max_x - stairs_rect->max_x) > kEps ||
-                          std::abs(s.min_y - stairs_rect->min_y) > kEps)) {
+      if (stairs_rect &&
+          (std::abs(s.min_x - stairs_rect->min_x) > kEps || std::abs(s.max_x - stairs_rect->max_x) > kEps ||
+           std::abs(s.min_y - stairs_rect->min_y) > kEps)) {
         throw InvalidArgument("floors[" + std::to_string(k) + "]: the stairwell must stand on the one below it");
       }
       if (s.width() < stair_length - kEps || s.depth() < 2 * kStairLaneWidth + b.wall_thickness) {

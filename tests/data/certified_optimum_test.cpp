@@ -6,9 +6,9 @@
 // objective.)
 #include <gtest/gtest.h>
 
+#include "pose_graph_manifest.h"
 #include "strata/graph/pose_graph_optimizer.h"
 #include "strata/io/g2o.h"
-#include "pose_graph_manifest.h"
 #include "test_data.h"
 
 namespace strata {

@@ -1,4 +1,5 @@
-// SIFT and ORB through OpenCV on a real image (the DBoW2 demo's Bicocca frames), and clear errors for unreadable images.
+// SIFT and ORB through OpenCV on a real image (the DBoW2 demo's Bicocca frames), and clear errors for unreadable
+// images.
 #include <filesystem>
 #include <fstream>
 

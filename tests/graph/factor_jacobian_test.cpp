@@ -2,18 +2,18 @@
 #include <gtest/gtest.h>
 
 #include "factor_testing.h"
+#include "strata/core/errors.h"
 #include "strata/core/random.h"
 #include "strata/graph/between_factor.h"
 #include "strata/graph/chordal_between_factor.h"
 #include "strata/graph/coplanar_factor.h"
 #include "strata/graph/floor_room_factor.h"
 #include "strata/graph/keyframe_floor_factor.h"
-#include "strata/graph/room_planes_factor.h"
 #include "strata/graph/pose_object_factor.h"
 #include "strata/graph/pose_plane_factor.h"
 #include "strata/graph/prior_factor.h"
 #include "strata/graph/reprojection_factor.h"
-#include "strata/core/errors.h"
+#include "strata/graph/room_planes_factor.h"
 
 namespace strata {
 namespace {
@@ -156,7 +156,8 @@ TEST(RoomPlanesFactor, JacobiansMatchNumericalDifferentiation) {
 TEST(FloorRoomFactor, JacobiansMatchNumericalDifferentiation) {
   Rng rng(20);
   const FloorRoomFactor f(F(0), R(0), 0.07);
-  EXPECT_LT(testing::jacobianError(f, {{rng.normal(0, 2)}, {rng.normal(0, 3), rng.normal(0, 3), rng.normal(0, 3)}}), 1e-6);
+  EXPECT_LT(testing::jacobianError(f, {{rng.normal(0, 2)}, {rng.normal(0, 3), rng.normal(0, 3), rng.normal(0, 3)}}),
+            1e-6);
 }
 
 }  // namespace strata
@@ -185,7 +186,8 @@ TEST(PoseObjectFactor, JacobiansMatchNumericalDifferentiation) {
     const Vector3 object = rng.normal3(4.0);
     Matrix3 A;
     for (int i = 0; i < 9; ++i) A.data()[i] = rng.normal();
-    const PoseObjectFactor f(X(0), O(0), pose.inverse() * object + rng.normal3(0.3), A * A.transpose() + Matrix3::Identity());
+    const PoseObjectFactor f(X(0), O(0), pose.inverse() * object + rng.normal3(0.3),
+                             A * A.transpose() + Matrix3::Identity());
     EXPECT_LT(testing::jacobianError(f, {testing::parametersOf(pose), {object.x(), object.y(), object.z()}}), 1e-6);
   }
 }
@@ -200,8 +202,8 @@ TEST(ReprojectionFactor, JacobiansMatchNumericalDifferentiation) {
     // A point in front of the camera, anywhere in its view.
     const Vector3 in_camera(rng.uniform(-2, 2), rng.uniform(-1.5, 1.5), rng.uniform(2, 8));
     const Vector3 point = pose * T_body_camera * in_camera;
-    const ReprojectionFactor f(X(0), L(0), camera.project(in_camera) + Vector2(rng.normal(0, 3), rng.normal(0, 3)), camera, T_body_camera,
-                               rng.uniform(0.5, 2), rng.uniform(0.1, 1));
+    const ReprojectionFactor f(X(0), L(0), camera.project(in_camera) + Vector2(rng.normal(0, 3), rng.normal(0, 3)),
+                               camera, T_body_camera, rng.uniform(0.5, 2), rng.uniform(0.1, 1));
     EXPECT_LT(testing::jacobianError(f, {testing::parametersOf(pose), {point.x(), point.y(), point.z()}}), 1e-6);
   }
 }
@@ -220,10 +222,13 @@ TEST(ReprojectionFactor, KnownResidualsAndBehindTheCamera) {
   EXPECT_NEAR(r(1), -3, 1e-9);
   EXPECT_NEAR(off.pixels(r.squaredNorm()), 3, 1e-9);
   const ReprojectionFactor loose(X(0), L(0), Vector2(370, 243), camera, SE3(), 1.5, 1.0);  // residual -2: still 3 px
-  EXPECT_NEAR(loose.pixels(testing::residualAt(loose, {testing::parametersOf(pose), {point.x(), point.y(), point.z()}}).squaredNorm()),
-              3, 1e-9);
+  EXPECT_NEAR(
+      loose.pixels(
+          testing::residualAt(loose, {testing::parametersOf(pose), {point.x(), point.y(), point.z()}}).squaredNorm()),
+      3, 1e-9);
   const Vector3 behind = pose * Vector3(0, 0, -2);
-  const std::vector<double> pose_parameters = testing::parametersOf(pose), behind_point{behind.x(), behind.y(), behind.z()};
+  const std::vector<double> pose_parameters = testing::parametersOf(pose),
+                            behind_point{behind.x(), behind.y(), behind.z()};
   const double* values[] = {pose_parameters.data(), behind_point.data()};
   double residuals[2];
   EXPECT_FALSE(exact.evaluate(values, residuals, nullptr));

@@ -192,7 +192,9 @@ TEST(RoomPlanesFactor, ZeroAtTheCentreOfAParallelRoomAndKnownOffsets) {
   EXPECT_NEAR(r[4], -10, 1e-12);
   EXPECT_LT(r.segment<3>(1).norm() + r.segment<3>(5).norm(), 1e-12);
   // The far wall tilted by 0.01 rad about z: the parallel part is |n_a + n_b| / sigma = 2 sin(0.005) / 0.01.
-  values = {{3, 2, 0}, planeParameters(Vector3::UnitX(), -1), planeParameters(Vector3(-std::cos(0.01), std::sin(0.01), 0), 5)};
+  values = {{3, 2, 0},
+            planeParameters(Vector3::UnitX(), -1),
+            planeParameters(Vector3(-std::cos(0.01), std::sin(0.01), 0), 5)};
   const RoomPlanesFactor corridor(R(1), {{P(0), P(1)}}, 0.1, 0.01);
   EXPECT_NEAR(residualAt(corridor, values).segment<3>(1).norm(), 2 * std::sin(0.005) / 0.01, 1e-9);
   // Held along the corridor: u = (-n_y, n_x) of (1, 0, 0) is (0, 1); the centre at y = 2 against along = 1.5.

@@ -5,8 +5,8 @@
 #include "strata/graph/factor_graph.h"
 #include "strata/graph/optimizer.h"
 
-#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
 
 namespace strata {
 

@@ -53,7 +53,8 @@ TEST(PoseGraphOptimizer, SeSyncFromChordalMatchesOptimumFromTruth) {
   EXPECT_NEAR(from_chordal.sesync_cost, from_truth.sesync_cost, 1e-8 * from_truth.sesync_cost);
   EXPECT_NEAR(evaluateObjective(s.graph, Objective::SeSync, from_chordal.poses), from_chordal.sesync_cost,
               1e-9 * from_chordal.sesync_cost);
-  EXPECT_NEAR(evaluateObjective(s.graph, Objective::Chi2, from_chordal.poses), from_chordal.chi2, 1e-9 * from_chordal.chi2);
+  EXPECT_NEAR(evaluateObjective(s.graph, Objective::Chi2, from_chordal.poses), from_chordal.chi2,
+              1e-9 * from_chordal.chi2);
 }
 
 TEST(PoseGraphOptimizer, Chi2FromChordalIsNoWorseThanFromOdometry) {

@@ -38,8 +38,8 @@ TEST_F(SceneGraphQueries, TypedAttributesWithFindAndGet) {
   EXPECT_EQ(g.get<RoomNode>(R(0)).walls.pairs.size(), 2u);
   EXPECT_EQ(g.get<PlaneNode>(P(0)).kind, PlaneKind::Wall);
   EXPECT_EQ(g.get<ObjectNode>(O(1)).class_name, "table");
-  EXPECT_EQ(g.find<RoomNode>(R(9)), nullptr);   // no such node
-  EXPECT_EQ(g.find<RoomNode>(P(0)), nullptr);   // not a room
+  EXPECT_EQ(g.find<RoomNode>(R(9)), nullptr);  // no such node
+  EXPECT_EQ(g.find<RoomNode>(P(0)), nullptr);  // not a room
   EXPECT_EQ(g.findNode(R(9)), nullptr);
   EXPECT_EQ(g.findNode(R(0))->parent, F(0));
   EXPECT_THROW(g.get<RoomNode>(P(0)), InvalidArgument);
@@ -63,7 +63,7 @@ TEST_F(SceneGraphQueries, RoomAtAPoint) {
   EXPECT_EQ(g.roomAt(Vector3(2, 2, 1)), R(0));
   EXPECT_EQ(g.roomAt(Vector3(6, 2, 1)), R(1));
   EXPECT_EQ(g.roomAt(Vector3(4, 5, 1)), R(2));
-  EXPECT_EQ(g.roomAt(Vector3(2, 2, 4.5)), R(3));     // the room above r0
+  EXPECT_EQ(g.roomAt(Vector3(2, 2, 4.5)), R(3));          // the room above r0
   EXPECT_EQ(g.roomAt(Vector3(4.1, 2, 1)), std::nullopt);  // inside the wall between r0 and r1
   EXPECT_EQ(g.roomAt(Vector3(20, 0, 1)), std::nullopt);
   EXPECT_EQ(g.roomAt(Vector3(6, 2, 4.5)), std::nullopt);  // above r1, where floor 1 has no room
@@ -94,7 +94,7 @@ TEST_F(SceneGraphQueries, NearestNodesOfALayer) {
 TEST_F(SceneGraphQueries, AdjacentRoomsThroughDoorsAndSharedWalls) {
   EXPECT_EQ(g.adjacentRooms(R(0)), (Keys{R(1), R(2)}));  // a wall 0.2 m thick, a door
   EXPECT_EQ(g.adjacentRooms(R(2)), (Keys{R(0), R(1)}));
-  EXPECT_EQ(g.adjacentRooms(R(3)), Keys{});  // over r0, on another floor
+  EXPECT_EQ(g.adjacentRooms(R(3)), Keys{});             // over r0, on another floor
   EXPECT_EQ(g.adjacentRooms(R(0), 0.1), (Keys{R(2)}));  // the wall is thicker than the allowed gap
 }
 
@@ -145,12 +145,12 @@ TEST_F(SceneGraphQueries, DegenerateRoomsAreRejectedWithAReason) {
   } catch (const InvalidArgument& e) {
     EXPECT_NE(std::string(e.what()).find("parallel"), std::string::npos) << e.what();
   }
-  EXPECT_FALSE(g.findFootprint(R(9)));  // the same answer, without an exception
+  EXPECT_FALSE(g.findFootprint(R(9)));            // the same answer, without an exception
   EXPECT_EQ(g.roomAt(Vector3(2, 2, 1.2)), R(0));  // a room without a footprint holds no point
   EXPECT_THROW(g.setRoomWalls(R(9), {{{P(0), P(999)}}, 0, 1}), InvalidArgument);  // not a plane of the graph
   EXPECT_THROW(g.setRoomWalls(R(9), {{{P(0), P(1)}}, 1, 1}), InvalidArgument);    // empty corridor
-  EXPECT_THROW(g.setParent(B(0), F(0)), InvalidArgument);                           // a cycle
-  EXPECT_THROW(g.removeNode(R(0)), InvalidArgument);                                // has children
+  EXPECT_THROW(g.setParent(B(0), F(0)), InvalidArgument);                         // a cycle
+  EXPECT_THROW(g.removeNode(R(0)), InvalidArgument);                              // has children
   EXPECT_THROW(g.addDoor({R(0), R(0), Vector3::Zero()}), InvalidArgument);
 }
 

@@ -113,8 +113,8 @@ TEST(G2oReader, WarnsAboutInformationThatIsNotPositiveDefinite) {
 
 TEST(G2oWriter, RoundTripsExactly) {
   for (const std::string& text : {std::string(kSmall3D), std::string("VERTEX_SE2 0 0.1 0.2 3.0\nVERTEX_SE2 4 1 2 -1\n"
-                                                                    "FIX 4\nEDGE_SE2 0 4 0.3 -1e-7 0.123456789 "
-                                                                    "44.6 -7.9 0 376.5 0 9745.7\n")}) {
+                                                                     "FIX 4\nEDGE_SE2 0 4 0.3 -1e-7 0.123456789 "
+                                                                     "44.6 -7.9 0 376.5 0 9745.7\n")}) {
     const PoseGraphFile a = parse(text);
     std::ostringstream out;
     std::visit([&](const auto& g) { writeG2o(out, g); }, a.graph);
@@ -143,8 +143,6 @@ TEST(G2oReader, AcceptsWindowsLineEndingsAndTabs) {
   EXPECT_EQ(std::get<PoseGraph2D>(f.graph).edges.size(), 1u);
 }
 
-TEST(G2oReader, MissingFileIsAnIoError) {
-  EXPECT_THROW(readPoseGraph("/nonexistent/dir/graph.g2o"), IoError);
-}
+TEST(G2oReader, MissingFileIsAnIoError) { EXPECT_THROW(readPoseGraph("/nonexistent/dir/graph.g2o"), IoError); }
 
 }  // namespace strata

@@ -17,8 +17,8 @@
 #include "strata/graph/keyframe_floor_factor.h"
 #include "strata/graph/pose_object_factor.h"
 #include "strata/graph/pose_plane_factor.h"
-#include "strata/graph/reprojection_factor.h"
 #include "strata/graph/prior_factor.h"
+#include "strata/graph/reprojection_factor.h"
 #include "strata/io/scene_graph_dot.h"
 
 namespace strata {
@@ -38,7 +38,8 @@ SceneGraph everyKindOfFactor() {
   f.emplace<BetweenFactorSE3>(X(0), X(1), z, info6);
   f.emplace<ChordalBetweenFactorSE3>(X(0), X(1), z, 1.0 / 3, 7.0 / 11);
   f.emplace<PriorFactorSE3>(X(1), z, info6);
-  auto plane = std::make_shared<PosePlaneFactor>(X(1), P(0), Plane3(rng.normal3(1.0), 2.0 / 3), Matrix3::Identity() * 400);
+  auto plane =
+      std::make_shared<PosePlaneFactor>(X(1), P(0), Plane3(rng.normal3(1.0), 2.0 / 3), Matrix3::Identity() * 400);
   plane->setLoss(RobustLoss::huber(2.0 / 3));
   f.add(plane);
   auto floor = std::make_shared<KeyframeFloorFactor>(X(1), F(0), 0.03);
@@ -55,8 +56,8 @@ SceneGraph everyKindOfFactor() {
   f.emplace<PoseObjectFactor>(X(1), O(4), Vector3(2.0 / 3, 1, -0.7), Matrix3::Identity() * 44.4);
   const SE3 T_body_camera(SO3::exp(Vector3(0.1, -0.2, 0.3)), Vector3(0.2, 0, 0.5));
   f.addPoint3(L(9), f.pose3(X(1)) * T_body_camera * Vector3(0.3, 1.0 / 7, 4.2));  // in front of the camera
-  auto view = std::make_shared<ReprojectionFactor>(X(1), L(9), Vector2(320.25, 1.0 / 3), PinholeCamera{520, 510, 319.5, 239.5},
-                                                   T_body_camera, 0.7, 0.36);
+  auto view = std::make_shared<ReprojectionFactor>(X(1), L(9), Vector2(320.25, 1.0 / 3),
+                                                   PinholeCamera{520, 510, 319.5, 239.5}, T_body_camera, 0.7, 0.36);
   view->setLoss(RobustLoss::huber(2.0));
   f.add(view);
   return g;
@@ -107,14 +108,16 @@ TEST(SceneGraphJson, MalformedFilesNameTheLineAndTheProblem) {
   std::size_t first_factor_line = 0, n = 0;
   while (std::getline(lines, line)) {
     ++n;
-    if (first_factor_line == 0 && line.find("\"type\":\"RoomPlanesFactor\"") != std::string::npos) first_factor_line = n;
+    if (first_factor_line == 0 && line.find("\"type\":\"RoomPlanesFactor\"") != std::string::npos)
+      first_factor_line = n;
   }
   ASSERT_GT(first_factor_line, 0u);
   const std::string at_factor = "scene.json:" + std::to_string(first_factor_line) + ": ";
 
   EXPECT_NE(errorOf(good.substr(0, good.size() / 2)).find("scene.json:"), std::string::npos);  // truncated
   EXPECT_NE(errorOf("[1, 2]").find("not a strata-scene-graph file"), std::string::npos);
-  EXPECT_NE(errorOf(replaceFirst(good, "\"version\": 2", "\"version\": 3")).find("version 3 is not supported"), std::string::npos);
+  EXPECT_NE(errorOf(replaceFirst(good, "\"version\": 2", "\"version\": 3")).find("version 3 is not supported"),
+            std::string::npos);
   std::string e = errorOf(replaceFirst(good, "\"type\":\"RoomPlanesFactor\"", "\"type\":\"WormholeFactor\""));
   EXPECT_NE(e.find(at_factor + "unknown factor type 'WormholeFactor'"), std::string::npos) << e;
   e = errorOf(replaceFirst(good, "\"centre_sigma\":", "\"centre_sigmx\":"));

@@ -36,8 +36,8 @@ namespace strata {
 
 TEST(FeatureTracks, ContinuesAcrossAKeyframeThatMissedThePoint) {
   FeatureTracks tracks;
-  tracks.addKeyframe({-1, -1});      // tracks 0, 1
-  tracks.addKeyframe({1});           // track 1 continues; track 0 missed
+  tracks.addKeyframe({-1, -1});         // tracks 0, 1
+  tracks.addKeyframe({1});              // track 1 continues; track 0 missed
   tracks.addKeyframe({-1, 0}, {0, 1});  // feature 0: track 0 across the gap; feature 1 continues track 1 directly
   EXPECT_EQ(tracks.tracksIn(2), (std::vector<int>{0, 1}));
   EXPECT_EQ(tracks.observations(0).size(), 2u);
@@ -57,10 +57,10 @@ TEST(FeatureTracks, EachViewsDynamicEvidenceAddsUp) {
   tracks.addKeyframe({0, 1});                    // no semantic evidence at all
   EXPECT_DOUBLE_EQ(tracks.dynamicProbability(0), 0.2);
   EXPECT_DOUBLE_EQ(tracks.dynamicProbability(1), 0.5);
-  tracks.addKeyframe({0, 1}, {}, {0.0, 0.5});    // seen on the person again: 1 - 0.5 * 0.5
+  tracks.addKeyframe({0, 1}, {}, {0.0, 0.5});  // seen on the person again: 1 - 0.5 * 0.5
   EXPECT_DOUBLE_EQ(tracks.dynamicProbability(1), 0.75);
   EXPECT_DOUBLE_EQ(tracks.dynamicProbability(0), 0.2);
-  tracks.addKeyframe({-1}, {}, {1.5});           // out of range: clamped
+  tracks.addKeyframe({-1}, {}, {1.5});  // out of range: clamped
   EXPECT_DOUBLE_EQ(tracks.dynamicProbability(2), 1.0);
 }
 

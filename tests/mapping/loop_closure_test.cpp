@@ -16,7 +16,8 @@ TEST(LoopClosure, ClosesTheSmallBuildingsRevisitsWithAccuratePoses) {
   MapperOptions options;
   options.layers = MapperLayers::Odometry;
   const eval::MapperRun without = eval::runMapper(d, options);
-  options.loops.vocabulary = std::make_shared<const Vocabulary>(eval::vocabularyFromDataset(sim::simulate(other).dataset, 1000));
+  options.loops.vocabulary =
+      std::make_shared<const Vocabulary>(eval::vocabularyFromDataset(sim::simulate(other).dataset, 1000));
   const eval::MapperRun with = eval::runMapper(d, options);
   const eval::TruthScores s = *eval::scoreMapperRun(with, d).truth;
   const eval::LoopScores& loops = *s.loops;
@@ -38,4 +39,3 @@ TEST(LoopClosure, ClosesTheSmallBuildingsRevisitsWithAccuratePoses) {
 }
 
 }  // namespace strata
-

@@ -26,7 +26,8 @@ LoopProblem threeKeyframes(Rng& rng, double spacing, const SE3& query_truth, int
   LoopProblem p;
   p.camera = PinholeCamera{};
   p.pixel_sigma = 0.5;
-  for (int i = 0; i < 3; ++i) p.neighbourhood.emplace_back(SO3::exp(Vector3(0, 0.02 * i, 0)), Vector3(spacing * i, 0, 0));
+  for (int i = 0; i < 3; ++i)
+    p.neighbourhood.emplace_back(SO3::exp(Vector3(0, 0.02 * i, 0)), Vector3(spacing * i, 0, 0));
   p.anchor = 1;
   const auto pixel = [&](const SE3& pose, const Vector3& X) -> Vector2 {  // not an Eigen expression of temporaries
     return p.camera.project(pose.inverse() * X) + Vector2(rng.normal(0, 0.5), rng.normal(0, 0.5));
@@ -56,9 +57,8 @@ PlaneMeasurement measure(const Plane3& world, const SE3& T_world_body, Rng& rng,
 TEST(LoopRefinement, RecoversTheQueryAndItsCovariance) {
   Rng rng(3);
   const SE3 query_truth(SO3::exp(Vector3(0.01, -0.1, 0.02)), Vector3(0.3, 0.1, 0.5));
-  LoopProblem p = threeKeyframes(rng, 0.6, query_truth, 80, [](Rng& r) {
-    return Vector3(r.uniform(-3, 4), r.uniform(-2, 2), r.uniform(4, 8));
-  });
+  LoopProblem p = threeKeyframes(rng, 0.6, query_truth, 80,
+                                 [](Rng& r) { return Vector3(r.uniform(-3, 4), r.uniform(-2, 2), r.uniform(4, 8)); });
   const auto refined = refineLoop(p);
   ASSERT_TRUE(refined);
   const SE3 truth = p.neighbourhood[p.anchor].between(query_truth);
@@ -75,14 +75,16 @@ TEST(LoopRefinement, RecoversTheQueryAndItsCovariance) {
   Matrix6 prior = Matrix6::Zero();
   prior.diagonal() << Vector3::Constant(1 / (p.neighbour_translation_sigma * p.neighbour_translation_sigma)),
       Vector3::Constant(4 / (p.neighbour_rotation_sigma * p.neighbour_rotation_sigma));
-  for (int i = 0; i < 2; ++i) graph.emplace<BetweenFactorSE3>(X(i), X(i + 1), p.neighbourhood[i].between(p.neighbourhood[i + 1]), prior);
+  for (int i = 0; i < 2; ++i)
+    graph.emplace<BetweenFactorSE3>(X(i), X(i + 1), p.neighbourhood[i].between(p.neighbourhood[i + 1]), prior);
   for (std::size_t l = 0; l < p.landmarks.size(); ++l) {
     graph.addPoint3(L(l), p.landmarks[l].position);
     for (const auto& [v, pixel] : p.landmarks[l].views) {
       graph.emplace<ReprojectionFactor>(X(v), L(l), pixel, p.camera, p.T_body_camera, p.pixel_sigma);
     }
   }
-  for (const auto& [l, pixel] : p.query_views) graph.emplace<ReprojectionFactor>(X(3), L(l), pixel, p.camera, p.T_body_camera, p.pixel_sigma);
+  for (const auto& [l, pixel] : p.query_views)
+    graph.emplace<ReprojectionFactor>(X(3), L(l), pixel, p.camera, p.T_body_camera, p.pixel_sigma);
   Optimizer optimizer(graph);
   optimizer.optimize();
   const auto ceres = optimizer.marginalCovariance(X(3));
@@ -93,9 +95,8 @@ TEST(LoopRefinement, RecoversTheQueryAndItsCovariance) {
 TEST(LoopRefinement, AWeightedDownPersonDoesNotDragTheQuery) {
   Rng rng(7);
   const SE3 query_truth(SO3::exp(Vector3(0.01, -0.1, 0.02)), Vector3(0.3, 0.1, 0.5));
-  LoopProblem p = threeKeyframes(rng, 0.6, query_truth, 80, [](Rng& r) {
-    return Vector3(r.uniform(-3, 4), r.uniform(-2, 2), r.uniform(4, 8));
-  });
+  LoopProblem p = threeKeyframes(rng, 0.6, query_truth, 80,
+                                 [](Rng& r) { return Vector3(r.uniform(-3, 4), r.uniform(-2, 2), r.uniform(4, 8)); });
   // A person of 40 points, who stood still for the neighbourhood and stepped 1.5 cm aside before the query:
   // under 2 px, within every gate.
   const Vector3 step(0.015, 0, 0);
@@ -104,7 +105,8 @@ TEST(LoopRefinement, AWeightedDownPersonDoesNotDragTheQuery) {
     LocalLandmark person;
     person.position = X;
     for (int v = 0; v < 3; ++v) person.views.emplace_back(v, p.camera.project(p.neighbourhood[v].inverse() * X));
-    p.query_views.emplace_back(static_cast<int>(p.landmarks.size()), p.camera.project(query_truth.inverse() * (X + step)));
+    p.query_views.emplace_back(static_cast<int>(p.landmarks.size()),
+                               p.camera.project(query_truth.inverse() * (X + step)));
     p.landmarks.push_back(person);
   }
   const SE3 truth = p.neighbourhood[p.anchor].between(query_truth);
@@ -156,7 +158,9 @@ TEST(LoopRefinement, SharedPlanesPinDownANarrowView) {
   EXPECT_LT(error.translation().norm(), 0.01);         // 5 mm, 0.3 degrees
   EXPECT_LT(error.rotation().log().norm(), 0.25 * visual_error.rotation().log().norm());
   // Much better known than from the camera alone.
-  const auto traces = [](const Matrix6& c) { return Vector2(c.topLeftCorner<3, 3>().trace(), c.bottomRightCorner<3, 3>().trace()); };
+  const auto traces = [](const Matrix6& c) {
+    return Vector2(c.topLeftCorner<3, 3>().trace(), c.bottomRightCorner<3, 3>().trace());
+  };
   EXPECT_LT(traces(joint->covariance).x(), 0.1 * traces(visual->covariance).x());
   EXPECT_LT(traces(joint->covariance).y(), 0.1 * traces(visual->covariance).y());
 

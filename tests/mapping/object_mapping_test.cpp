@@ -3,8 +3,8 @@
 // scored against the ground truth.
 #include <gtest/gtest.h>
 
-#include "strata/eval/mapper_scores.h"
 #include "strata/core/errors.h"
+#include "strata/eval/mapper_scores.h"
 #include "strata/sim/simulator.h"
 
 namespace strata {

@@ -20,8 +20,10 @@ MapPlane wall(const Vector3& normal, const Vector3& at, const Vector3& lo, const
 
 // The four walls of the box [x0, x1] x [y0, y1], facing inwards.
 std::vector<MapPlane> box(double x0, double y0, double x1, double y1) {
-  return {wall({1, 0, 0}, {x0, 0, 0}, {x0, y0, 0}, {x0, y1, 2.7}), wall({-1, 0, 0}, {x1, 0, 0}, {x1, y0, 0}, {x1, y1, 2.7}),
-          wall({0, 1, 0}, {0, y0, 0}, {x0, y0, 0}, {x1, y0, 2.7}), wall({0, -1, 0}, {0, y1, 0}, {x0, y1, 0}, {x1, y1, 2.7})};
+  return {wall({1, 0, 0}, {x0, 0, 0}, {x0, y0, 0}, {x0, y1, 2.7}),
+          wall({-1, 0, 0}, {x1, 0, 0}, {x1, y0, 0}, {x1, y1, 2.7}),
+          wall({0, 1, 0}, {0, y0, 0}, {x0, y0, 0}, {x1, y0, 2.7}),
+          wall({0, -1, 0}, {0, y1, 0}, {x0, y1, 0}, {x1, y1, 2.7})};
 }
 
 }  // namespace

@@ -54,7 +54,8 @@ TEST(MappedSceneGraph, EveryRoomIsFoundAndAnswersWhereAPointIs) {
     const std::optional<Key> mapped = mapRoomOf(g, room);
     ASSERT_TRUE(mapped) << room.name;
     EXPECT_EQ(g.floorOf(*mapped), F(0));
-    EXPECT_EQ(g.get<RoomNode>(*mapped).kind, room.type == "corridor" ? RoomKind::Corridor : RoomKind::Room) << room.name;
+    EXPECT_EQ(g.get<RoomNode>(*mapped).kind, room.type == "corridor" ? RoomKind::Corridor : RoomKind::Room)
+        << room.name;
     // The gt centre at sensor height is in that room; its area is the gt's to within the walls' thickness.
     const Vector3 centre(room.center.x(), room.center.y(), g.position(*mapped).z());
     EXPECT_EQ(g.roomAt(centre), mapped) << room.name;

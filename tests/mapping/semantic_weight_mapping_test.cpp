@@ -27,8 +27,8 @@ ViewWeights viewWeights(const FactorGraph& graph, const sim::Dataset& d) {
   for (const auto& [id, factor] : graph.factors()) {
     const auto* r = dynamic_cast<const ReprojectionFactor*>(factor.get());
     if (!r) continue;
-    const auto it = feature_landmark.find({r->keys()[0].index(), static_cast<float>(r->measured().x()),
-                                           static_cast<float>(r->measured().y())});
+    const auto it = feature_landmark.find(
+        {r->keys()[0].index(), static_cast<float>(r->measured().x()), static_cast<float>(r->measured().y())});
     if (it == feature_landmark.end()) continue;
     if (on_person.at(it->second)) {
       w.on_people += r->weight();
@@ -54,7 +54,8 @@ TEST(SemanticWeights, PeoplesFeaturesCountLittleAndStaticOnesFully) {
   MapperOptions options;
   options.layers = MapperLayers::Odometry;
   options.objects.association = ObjectAssociation::None;
-  options.loops.vocabulary = std::make_shared<const Vocabulary>(eval::vocabularyFromDataset(sim::simulate(other).dataset, 1000));
+  options.loops.vocabulary =
+      std::make_shared<const Vocabulary>(eval::vocabularyFromDataset(sim::simulate(other).dataset, 1000));
   const eval::MapperRun weighted = eval::runMapper(d, options);
   options.semantic_weights = false;
   const eval::MapperRun unweighted = eval::runMapper(d, options);

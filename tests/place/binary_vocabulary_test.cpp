@@ -76,7 +76,8 @@ TEST(BinaryDescriptors, PackAndUnpackAreInverseAndDistancesAreHamming) {
   Rng rng(3);
   const Descriptors x = randomBits(20, 256, rng);
   EXPECT_EQ(unpackBits(packBits(x).data(), 20, 32), x);
-  for (int i = 1; i < 20; ++i) EXPECT_EQ(squaredDistance(x.row(0).data(), x.row(i).data(), 256), static_cast<float>(hamming(x, 0, x, i)));
+  for (int i = 1; i < 20; ++i)
+    EXPECT_EQ(squaredDistance(x.row(0).data(), x.row(i).data(), 256), static_cast<float>(hamming(x, 0, x, i)));
   const BatchedNearest nearest = nearestWordsBatched(x.bottomRows(5), x.topRows(15), 1);
   for (int i = 0; i < 5; ++i) {
     int best = 1 << 30;
@@ -117,12 +118,13 @@ TEST(KMajority, RecoversTheCentresOfNoisyBitClustersExactly) {
   KMeansOptions floats = o;
   floats.kind = DescriptorKind::Float;
   EXPECT_FALSE(isBitVectorSet(trainVocabulary(x, floats).words));  // means are fractions: why k-majority exists
-  EXPECT_THROW(trainVocabulary(Descriptors::Constant(10, 8, 0.5f), [] {
-                 KMeansOptions b;
-                 b.words = 2;
-                 b.kind = DescriptorKind::Binary;
-                 return b;
-               }()),
+  EXPECT_THROW(trainVocabulary(Descriptors::Constant(10, 8, 0.5f),
+                               [] {
+                                 KMeansOptions b;
+                                 b.words = 2;
+                                 b.kind = DescriptorKind::Binary;
+                                 return b;
+                               }()),
                InvalidArgument);
 }
 

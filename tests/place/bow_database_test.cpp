@@ -28,21 +28,21 @@ TEST(BowScore, IdenticalDisjointAndHalfShared) {
 
 TEST(InverseDocumentFrequency, RareWordsWeighMore) {
   const std::vector<float> idf = inverseDocumentFrequency({{0, 1}, {0, 0}, {0, 2}}, 4);
-  EXPECT_FLOAT_EQ(idf[0], 0.0f);                 // in every image
-  EXPECT_FLOAT_EQ(idf[1], std::log(3.0f));       // in one of three
-  EXPECT_FLOAT_EQ(idf[3], std::log(3.0f));       // never seen: as rare as can be
+  EXPECT_FLOAT_EQ(idf[0], 0.0f);            // in every image
+  EXPECT_FLOAT_EQ(idf[1], std::log(3.0f));  // in one of three
+  EXPECT_FLOAT_EQ(idf[3], std::log(3.0f));  // never seen: as rare as can be
   EXPECT_THROW(inverseDocumentFrequency({{5}}, 4), InvalidArgument);
 }
 
 TEST(BowDatabase, RanksByScoreAndLeavesOutRecentImages) {
   BowDatabase db;
-  db.add({{1, 1.0f}});                 // 0
-  db.add({{1, 0.5f}, {2, 0.5f}});      // 1
-  db.add({{3, 1.0f}});                 // 2: shares nothing with the query
-  db.add({{1, 0.5f}, {2, 0.5f}});      // 3: the same as 1
+  db.add({{1, 1.0f}});             // 0
+  db.add({{1, 0.5f}, {2, 0.5f}});  // 1
+  db.add({{3, 1.0f}});             // 2: shares nothing with the query
+  db.add({{1, 0.5f}, {2, 0.5f}});  // 3: the same as 1
   const BowVector query{{1, 0.5f}, {2, 0.5f}};
   const std::vector<BowMatch> all = db.query(query, 10, 4);
-  ASSERT_EQ(all.size(), 3u);  // image 2 shares no word
+  ASSERT_EQ(all.size(), 3u);   // image 2 shares no word
   EXPECT_EQ(all[0].image, 1);  // a tie with 3: the lower id first
   EXPECT_DOUBLE_EQ(all[0].score, 1.0);
   EXPECT_EQ(all[1].image, 3);
@@ -80,7 +80,8 @@ TEST(ImageFolder, ListsImagesOnlyInNaturalOrder) {
   std::filesystem::create_directories(dir);
   for (const char* name : {"10.png", "2.PNG", "1.jpg", "notes.txt", "3.pgm"}) std::ofstream(dir / name) << "x";
   std::vector<std::string> names;
-  for (const std::string& path : imagesInNaturalOrder(dir.string())) names.push_back(std::filesystem::path(path).filename().string());
+  for (const std::string& path : imagesInNaturalOrder(dir.string()))
+    names.push_back(std::filesystem::path(path).filename().string());
   EXPECT_EQ(names, (std::vector<std::string>{"1.jpg", "2.PNG", "3.pgm", "10.png"}));
   EXPECT_THROW(imagesInNaturalOrder((dir / "missing").string()), IoError);
 }

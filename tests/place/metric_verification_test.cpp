@@ -19,13 +19,15 @@ ImageFeatures view(const std::vector<Vector3>& world, const Descriptors& descrip
   for (std::size_t i = 0; i < world.size(); ++i) {
     const Vector3 p = T_camera_world * world[i];
     if (p.z() < 0.5) continue;
-    const Vector2 u(c.fx * p.x() / p.z() + c.cx + rng.normal(0, pixel_noise), c.fy * p.y() / p.z() + c.cy + rng.normal(0, pixel_noise));
+    const Vector2 u(c.fx * p.x() / p.z() + c.cx + rng.normal(0, pixel_noise),
+                    c.fy * p.y() / p.z() + c.cy + rng.normal(0, pixel_noise));
     if (u.x() < 0 || u.x() >= 640 || u.y() < 0 || u.y() >= 480) continue;
     f.keypoints.push_back(u);
     seen.push_back(static_cast<int>(i));
   }
   f.descriptors.resize(static_cast<Eigen::Index>(seen.size()), descriptors.cols());
-  for (std::size_t k = 0; k < seen.size(); ++k) f.descriptors.row(static_cast<Eigen::Index>(k)) = descriptors.row(seen[k]);
+  for (std::size_t k = 0; k < seen.size(); ++k)
+    f.descriptors.row(static_cast<Eigen::Index>(k)) = descriptors.row(seen[k]);
   return f;
 }
 
@@ -93,7 +95,9 @@ TEST(MatchByProjection, MatchesByPositionAndDescriptor) {
   const auto found = matchByProjection(points, point_descriptors, query, camera, T_candidate_query, matched, 4.0, 4.0f);
   EXPECT_EQ(found, (std::vector<std::pair<int, int>>{{1, 1}, {2, 2}}));  // point 3's feature is 40 apart: no match
   // A query camera placed 1 m to the side projects everything elsewhere: nothing within the radius.
-  EXPECT_TRUE(matchByProjection(points, point_descriptors, query, camera, SE3(SO3(), Vector3(1.2, 0, 0)), matched, 4.0, 4.0f).empty());
+  EXPECT_TRUE(
+      matchByProjection(points, point_descriptors, query, camera, SE3(SO3(), Vector3(1.2, 0, 0)), matched, 4.0, 4.0f)
+          .empty());
 }
 
 }  // namespace strata

@@ -125,7 +125,8 @@ TEST(Gnns, DescendsToTheExactWordOnAChain) {
   const GnnsQuantizer gnns(line, g, o);
   const LinearScanQuantizer linear(line);
   for (float x = -5; x < 300; x += 3.7f) {
-    for (std::uint64_t seed = 0; seed < 5; ++seed) EXPECT_EQ(gnns.quantize(&x, {-1, seed}).word, linear.quantize(&x).word) << x;
+    for (std::uint64_t seed = 0; seed < 5; ++seed)
+      EXPECT_EQ(gnns.quantize(&x, {-1, seed}).word, linear.quantize(&x).word) << x;
   }
 }
 
@@ -220,9 +221,11 @@ TEST(Fvecs, ReadsRecordsAndRejectsMalformedFiles) {
   ASSERT_EQ(d.cols(), 2);
   EXPECT_EQ(d(0, 0), 1.5f);
   EXPECT_EQ(d(1, 1), 4.0f);
-  EXPECT_NE(parseErrorOf(writeBytes("strata_trunc.fvecs", {2, asInt(1), asInt(2), 2, asInt(3)})).find("record 2: truncated"),
+  EXPECT_NE(
+      parseErrorOf(writeBytes("strata_trunc.fvecs", {2, asInt(1), asInt(2), 2, asInt(3)})).find("record 2: truncated"),
+      std::string::npos);
+  EXPECT_NE(parseErrorOf(writeBytes("strata_dim.fvecs", {2, asInt(1), asInt(2), 3, 0, 0, 0})).find("differs"),
             std::string::npos);
-  EXPECT_NE(parseErrorOf(writeBytes("strata_dim.fvecs", {2, asInt(1), asInt(2), 3, 0, 0, 0})).find("differs"), std::string::npos);
   EXPECT_NE(parseErrorOf(writeBytes("strata_neg.fvecs", {-4})).find("not valid"), std::string::npos);
   EXPECT_NE(parseErrorOf(writeBytes("strata_empty.fvecs", {})).find("no records"), std::string::npos);
   EXPECT_THROW(readFvecs("/nonexistent/strata.fvecs"), IoError);

@@ -122,7 +122,8 @@ TEST(VocabularyFile, RoundTripsAndRejectsDamagedFiles) {
     std::ofstream(path(name), std::ios::binary) << content;
     return path(name);
   };
-  EXPECT_NE(loadError(write("strata_trunc.bin", bytes.substr(0, bytes.size() / 2))).find("truncated"), std::string::npos);
+  EXPECT_NE(loadError(write("strata_trunc.bin", bytes.substr(0, bytes.size() / 2))).find("truncated"),
+            std::string::npos);
   EXPECT_NE(loadError(write("strata_short.bin", bytes.substr(0, 10))).find("truncated"), std::string::npos);
   std::string flipped = bytes;
   flipped[100] ^= 0x40;

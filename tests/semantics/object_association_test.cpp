@@ -165,7 +165,13 @@ TEST(ObjectAssociation, RejectsMalformedDetections) {
   d.covariance = -Matrix3::Identity();
   EXPECT_THROW(associator.add(d), InvalidArgument);
   EXPECT_TRUE(associator.objects().empty());  // nothing half-added
-  EXPECT_THROW(DirichletProcessAssociator(kClasses, [] { DirichletProcessOptions o; o.alpha = 0; return o; }()), InvalidArgument);
+  EXPECT_THROW(DirichletProcessAssociator(kClasses,
+                                          [] {
+                                            DirichletProcessOptions o;
+                                            o.alpha = 0;
+                                            return o;
+                                          }()),
+               InvalidArgument);
 }
 
 }  // namespace strata
@@ -175,9 +181,9 @@ namespace strata {
 TEST(SemanticWeight, StaticCountsFullyAndAPersonAlmostNot) {
   EXPECT_DOUBLE_EQ(semanticWeight(0.0), 1.0);
   EXPECT_DOUBLE_EQ(semanticWeight(0.5), 0.25);
-  EXPECT_DOUBLE_EQ(semanticWeight(1.0), 0.01);       // the floor: never nothing at all
+  EXPECT_DOUBLE_EQ(semanticWeight(1.0), 0.01);  // the floor: never nothing at all
   EXPECT_DOUBLE_EQ(semanticWeight(0.99, 0.05), 0.05);
-  EXPECT_DOUBLE_EQ(semanticWeight(-0.2), 1.0);       // probabilities outside [0, 1] are clamped
+  EXPECT_DOUBLE_EQ(semanticWeight(-0.2), 1.0);  // probabilities outside [0, 1] are clamped
   EXPECT_DOUBLE_EQ(semanticWeight(1.7), 0.01);
   EXPECT_GT(semanticWeight(0.3), semanticWeight(0.6));
 }

@@ -11,8 +11,8 @@ namespace strata {
 namespace {
 
 // Points on a rectangle: origin + s * a + t * b for s, t in [0, 1], with Gaussian noise along n.
-void addPatch(std::vector<Eigen::Vector3f>* points, const Vector3& origin, const Vector3& a, const Vector3& b, int count,
-              double noise, Rng& rng) {
+void addPatch(std::vector<Eigen::Vector3f>* points, const Vector3& origin, const Vector3& a, const Vector3& b,
+              int count, double noise, Rng& rng) {
   const Vector3 n = a.cross(b).normalized();
   for (int i = 0; i < count; ++i) {
     const Vector3 p = origin + rng.uniform() * a + rng.uniform() * b + noise * rng.normal() * n;
@@ -25,8 +25,8 @@ void addPatch(std::vector<Eigen::Vector3f>* points, const Vector3& origin, const
 TEST(PlaneExtractor, FindsAWallAndTheFloorFacingTheSensor) {
   Rng rng(1);
   std::vector<Eigen::Vector3f> points;
-  addPatch(&points, {2, -3, -1.2}, {0, 6, 0}, {0, 0, 2.7}, 3000, 0.01, rng);    // wall x = 2
-  addPatch(&points, {-3, -3, -1.2}, {5, 0, 0}, {0, 6, 0}, 3000, 0.01, rng);     // floor z = -1.2
+  addPatch(&points, {2, -3, -1.2}, {0, 6, 0}, {0, 0, 2.7}, 3000, 0.01, rng);  // wall x = 2
+  addPatch(&points, {-3, -3, -1.2}, {5, 0, 0}, {0, 6, 0}, 3000, 0.01, rng);   // floor z = -1.2
   const auto planes = extractPlanes(points);
   ASSERT_EQ(planes.size(), 2u);
   bool wall = false, floor = false;
@@ -66,7 +66,8 @@ TEST(PlaneExtractor, NoPlaneInTooFewPointsOrInAStrip) {
   // A 3 cm wide strip along a line: within any plane's band through it, but not a surface.
   Rng rng(3);
   std::vector<Eigen::Vector3f> strip;
-  for (int i = 0; i < 2000; ++i) strip.push_back(Vector3(rng.uniform(-4, 4), 2 + rng.uniform(0, 0.03), -1.2).cast<float>());
+  for (int i = 0; i < 2000; ++i)
+    strip.push_back(Vector3(rng.uniform(-4, 4), 2 + rng.uniform(0, 0.03), -1.2).cast<float>());
   EXPECT_TRUE(extractPlanes(strip).empty());
 }
 

@@ -42,8 +42,9 @@ TEST(Metrics, AlignmentRemovesARigidOffset) {
   EXPECT_GT(absoluteTrajectoryError(moved, truth, false).rmse, 1.0);
   // RPE is blind to a global offset.
   EXPECT_NEAR(relativePoseError(moved, truth).rmse, 0, 1e-9);
-  const SE3 T = umeyamaAlignment({moved[0].translation(), moved[7].translation(), moved[20].translation(), moved[40].translation()},
-                                 {truth[0].translation(), truth[7].translation(), truth[20].translation(), truth[40].translation()});
+  const SE3 T = umeyamaAlignment(
+      {moved[0].translation(), moved[7].translation(), moved[20].translation(), moved[40].translation()},
+      {truth[0].translation(), truth[7].translation(), truth[20].translation(), truth[40].translation()});
   EXPECT_TRUE((T * offset).isApprox(SE3(), 1e-9));
 }
 
@@ -74,11 +75,12 @@ TEST(Metrics, AdjustedRandIndexOfKnownLabelings) {
 }
 
 TEST(Metrics, PlanesMatchWithinAngleAndOffsetWhateverTheSign) {
-  const std::vector<PlaneCandidate> truth{{Plane3(Vector3::UnitX(), -2)}, {Plane3(Vector3::UnitY(), 3)}, {Plane3(Vector3::UnitZ(), 0)}};
+  const std::vector<PlaneCandidate> truth{
+      {Plane3(Vector3::UnitX(), -2)}, {Plane3(Vector3::UnitY(), 3)}, {Plane3(Vector3::UnitZ(), 0)}};
   const std::vector<PlaneCandidate> estimates{
-      {Plane3(-Vector3::UnitX(), 2.05)},                     // the first, opposite sign, 5 cm off
-      {Plane3(Vector3(0, 1, 0.05), 3.0)},                    // the second, 2.9 degrees off
-      {Plane3(Vector3::UnitY(), -1)},                        // nothing
+      {Plane3(-Vector3::UnitX(), 2.05)},   // the first, opposite sign, 5 cm off
+      {Plane3(Vector3(0, 1, 0.05), 3.0)},  // the second, 2.9 degrees off
+      {Plane3(Vector3::UnitY(), -1)},      // nothing
   };
   const MatchScore s = matchPlanes(estimates, truth);
   EXPECT_EQ(s.true_positives, 2u);
@@ -148,7 +150,8 @@ TEST(Metrics, SeeTheSamePlaceCountsSharedStaticLandmarks) {
   Dataset d;
   d.odometry.resize(3);
   d.truth.emplace();
-  d.truth->landmarks = {{1, Vector3::Zero(), -1}, {2, Vector3::Zero(), -1}, {3, Vector3::Zero(), 0}};  // 3 is on a person
+  d.truth->landmarks = {
+      {1, Vector3::Zero(), -1}, {2, Vector3::Zero(), -1}, {3, Vector3::Zero(), 0}};  // 3 is on a person
   auto see = [&](std::uint32_t k, std::int64_t l) {
     FeatureObservation f;
     f.keyframe = k;

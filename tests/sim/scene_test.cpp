@@ -55,7 +55,8 @@ TEST(Scene, ExplicitRoomsAndDoorsBuild) {
 TEST(Scene, UnknownKeysAreNamed) {
   const std::string e = errorOf("name: x\nfloors:\n  - height: 3\n    romos: []\n");
   EXPECT_NE(e.find("bad.yaml:4: floors[0].romos: unknown key"), std::string::npos) << e;
-  EXPECT_NE(errorOf("name: x\ncolour: red\nfloors: [{height: 3, generate: {}}]\n").find("colour: unknown key"), std::string::npos);
+  EXPECT_NE(errorOf("name: x\ncolour: red\nfloors: [{height: 3, generate: {}}]\n").find("colour: unknown key"),
+            std::string::npos);
 }
 
 TEST(Scene, NegativeSizesAreNamed) {
@@ -66,7 +67,8 @@ floors:
       - {name: A, min: [0, 0], size: [4, -3]}
 )");
   EXPECT_NE(e.find("floors[0].rooms[0].size: must be positive"), std::string::npos) << e;
-  EXPECT_NE(errorOf("floors: [{height: -3, generate: {}}]\n").find("floors[0].height: must be positive"), std::string::npos);
+  EXPECT_NE(errorOf("floors: [{height: -3, generate: {}}]\n").find("floors[0].height: must be positive"),
+            std::string::npos);
 }
 
 TEST(Scene, OverlappingRoomsAreNamed) {
@@ -85,7 +87,8 @@ TEST(Scene, DoorWiderThanItsWallIsNamed) {
   std::string yaml = kTwoRooms;
   yaml.replace(yaml.find("width: 0.9"), 10, "width: 3.5");
   const std::string e = errorOf(yaml);
-  EXPECT_NE(e.find("floors[0].doors[0].width: 3.5 m is wider than the wall between 'A' and 'B'"), std::string::npos) << e;
+  EXPECT_NE(e.find("floors[0].doors[0].width: 3.5 m is wider than the wall between 'A' and 'B'"), std::string::npos)
+      << e;
 }
 
 TEST(Scene, DoorsNeedTwoRoomsThatShareAWall) {
@@ -97,15 +100,19 @@ floors:
       - {name: B, min: [6, 0], size: [3, 3]}
     doors:
       - {rooms: [A, B]}
-)").find("share no wall"), std::string::npos);
+)")
+                .find("share no wall"),
+            std::string::npos);
   std::string yaml = kTwoRooms;
   yaml.replace(yaml.find("[A, B]"), 6, "[A, Q]");
   EXPECT_NE(errorOf(yaml).find("no room named 'Q'"), std::string::npos);
 }
 
 TEST(Scene, WrongTypesAndBadYamlAreNamed) {
-  EXPECT_NE(errorOf("seed: many\nfloors: [{height: 3, generate: {}}]\n").find("seed: 'many' is not a valid"), std::string::npos);
-  EXPECT_NE(errorOf("floors: [{height: 3, generate: {rooms: [1]}}]\n").find("expected a list of 2 values"), std::string::npos);
+  EXPECT_NE(errorOf("seed: many\nfloors: [{height: 3, generate: {}}]\n").find("seed: 'many' is not a valid"),
+            std::string::npos);
+  EXPECT_NE(errorOf("floors: [{height: 3, generate: {rooms: [1]}}]\n").find("expected a list of 2 values"),
+            std::string::npos);
   EXPECT_NE(errorOf("floors: [\n").find("not valid YAML"), std::string::npos);
   EXPECT_NE(errorOf("name: x\n").find("floors: needs a list"), std::string::npos);
 }

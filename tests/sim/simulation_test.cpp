@@ -113,8 +113,7 @@ TEST(Simulation, NoiselessScanPointsLieOnTheirSurfaces) {
           ++checked;
           break;
         }
-        default:
-          break;
+        default: break;
       }
     }
   }

@@ -3,8 +3,8 @@
 
 #include <vector>
 
-#include <Eigen/Core>
 #include <gtest/gtest.h>
+#include <Eigen/Core>
 
 #include "strata/graph/factor.h"
 

@@ -76,7 +76,8 @@ class HandMadeScene {
   }
 
   void addObject(int i, const std::string& class_name, const Vector3& centre, Key room) {
-    g.addNode(O(i), ObjectNode{class_name, AlignedBox3(centre - Vector3::Constant(0.3), centre + Vector3::Constant(0.3))},
+    g.addNode(O(i),
+              ObjectNode{class_name, AlignedBox3(centre - Vector3::Constant(0.3), centre + Vector3::Constant(0.3))},
               room);
   }
 

@@ -46,7 +46,8 @@ inline void expectSameNode(const SceneNode& na, const SceneNode& nb) {
     const RoomNode& rb = *nb.find<RoomNode>();
     EXPECT_EQ(ra->kind, rb.kind) << k;
     EXPECT_EQ(ra->walls.pairs, rb.walls.pairs) << k;
-    EXPECT_TRUE(sameBits(&ra->walls.along_min, &rb.walls.along_min, 1) && sameBits(&ra->walls.along_max, &rb.walls.along_max, 1))
+    EXPECT_TRUE(sameBits(&ra->walls.along_min, &rb.walls.along_min, 1) &&
+                sameBits(&ra->walls.along_max, &rb.walls.along_max, 1))
         << k;
   }
 }
@@ -71,7 +72,8 @@ inline void expectSameSceneGraph(const SceneGraph& a, const SceneGraph& b) {
     EXPECT_TRUE(sameBits(ra.data(), rb.data(), static_cast<int>(ra.size()))) << "factor " << i;
   }
   ASSERT_EQ(a.nodeCount(), b.nodeCount());
-  for (Layer layer : {Layer::Building, Layer::Floor, Layer::Room, Layer::Plane, Layer::Object, Layer::Landmark, Layer::Pose}) {
+  for (Layer layer :
+       {Layer::Building, Layer::Floor, Layer::Room, Layer::Plane, Layer::Object, Layer::Landmark, Layer::Pose}) {
     ASSERT_EQ(a.nodes(layer), b.nodes(layer));
     for (Key k : a.nodes(layer)) {
       expectSameNode(a.node(k), b.node(k));

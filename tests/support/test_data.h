@@ -2,9 +2,9 @@
 // file that is missing fails under CI (CI=true) and is skipped with a message elsewhere.
 #pragma once
 
+#include <sys/stat.h>
 #include <cstdlib>
 #include <string>
-#include <sys/stat.h>
 
 #include <gtest/gtest.h>
 
@@ -31,9 +31,9 @@ inline bool runningInCi() {
 }  // namespace strata::testing
 
 // Sets `var` to the path of data file `relative`, or fails (CI) / skips (elsewhere) the test.
-#define STRATA_REQUIRE_DATA_FILE(var, relative)                                                        \
-  const std::string var = ::strata::testing::dataDirectory() + "/" + (relative);                      \
-  if (!::strata::testing::fileExists(var)) {                                                          \
-    if (::strata::testing::runningInCi()) FAIL() << "missing data file " << var << " (CI=true)";       \
+#define STRATA_REQUIRE_DATA_FILE(var, relative)                                                         \
+  const std::string var = ::strata::testing::dataDirectory() + "/" + (relative);                        \
+  if (!::strata::testing::fileExists(var)) {                                                            \
+    if (::strata::testing::runningInCi()) FAIL() << "missing data file " << var << " (CI=true)";        \
     GTEST_SKIP() << "data file " << var << " not found; set STRATA_DATA_DIR to the shared data folder"; \
   }

@@ -40,8 +40,8 @@ class DatasetAdapter {
   MapperOptions options_;
   std::vector<std::vector<std::size_t>> detections_;  // per keyframe, dataset indices
   std::vector<std::size_t> detection_order_;
-  std::vector<ImageFeatures> frames_;           // with a vocabulary
-  std::vector<std::vector<double>> dynamic_;   // per keyframe and feature
+  std::vector<ImageFeatures> frames_;         // with a vocabulary
+  std::vector<std::vector<double>> dynamic_;  // per keyframe and feature
 };
 
 // The odometry information between two keyframes from the dataset's noise model (g2o's error: the rotation part is

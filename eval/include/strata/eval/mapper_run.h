@@ -16,7 +16,7 @@ struct MapperRun {
   std::vector<MapFloor> floors;
   SceneGraph scene;  // the map as the mapper left it
   std::vector<MapLoop> loops;
-  bool loops_enabled = false;  // a vocabulary was given
+  bool loops_enabled = false;          // a vocabulary was given
   std::vector<MapObject> objects;      // confirmed
   std::vector<int> detection_objects;  // per dataset detection: its object's index (-1: dynamic or not given)
   bool objects_enabled = false;

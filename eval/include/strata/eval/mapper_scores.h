@@ -26,7 +26,7 @@ struct LoopScores {
   double precision = 0, recall = 0;
   double translation_error_median = 0, translation_error_max = 0;  // [m]
   double rotation_error_median = 0, rotation_error_max = 0;        // [deg]
-  double within_5cm_1deg = 1;  // share of the loops
+  double within_5cm_1deg = 1;                                      // share of the loops
 };
 
 // Objects: the true objects are those with at least min_object_detections detections; the ARI is over the
@@ -43,11 +43,11 @@ struct ObjectScores {
 
 struct TruthScores {
   double ate_rmse = 0, ate_rmse_odometry = 0, rpe_trans = 0;  // [m]
-  MatchedCount walls;       // wall planes against the true walls (each face its own)
-  MatchedCount horizontal;  // floors and ceilings
-  MatchedCount rooms;       // rooms and corridors (footprint IoU >= 0.5 on the same level); stairwells apart
+  MatchedCount walls;                                         // wall planes against the true walls (each face its own)
+  MatchedCount horizontal;                                    // floors and ceilings
+  MatchedCount rooms;  // rooms and corridors (footprint IoU >= 0.5 on the same level); stairwells apart
   std::size_t stairwells_truth = 0;
-  MatchedCount floors;      // by elevation within 0.5 m
+  MatchedCount floors;                  // by elevation within 0.5 m
   std::optional<LoopScores> loops;      // with loop closure
   std::optional<ObjectScores> objects;  // with the object layer
 };

@@ -26,12 +26,9 @@ struct RobustLoss {
   double weight(double squared_norm) const {
     const double s2 = scale * scale;
     switch (kind) {
-      case Kind::Huber:
-        return squared_norm <= s2 ? 1.0 : scale / std::sqrt(squared_norm);
-      case Kind::Cauchy:
-        return 1.0 / (1.0 + squared_norm / s2);
-      case Kind::None:
-        break;
+      case Kind::Huber: return squared_norm <= s2 ? 1.0 : scale / std::sqrt(squared_norm);
+      case Kind::Cauchy: return 1.0 / (1.0 + squared_norm / s2);
+      case Kind::None: break;
     }
     return 1.0;
   }

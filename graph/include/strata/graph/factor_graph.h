@@ -79,9 +79,9 @@ class FactorGraph {
   struct Change {
     enum class Kind { RemoveFactor, ReplaceFactor, RemoveVariable };
     Kind kind = Kind::RemoveFactor;
-    FactorId factor{};               // RemoveFactor, ReplaceFactor
-    Key key = Key(Layer::Pose, 0);   // RemoveVariable
-    double* parameters = nullptr;    // RemoveVariable: its storage, no longer valid
+    FactorId factor{};              // RemoveFactor, ReplaceFactor
+    Key key = Key(Layer::Pose, 0);  // RemoveVariable
+    double* parameters = nullptr;   // RemoveVariable: its storage, no longer valid
   };
   const std::vector<Change>& changes() const { return changes_; }
 

@@ -31,7 +31,7 @@ struct OptimizerOptions {
   // cautious; from a good initialization (chordal, for pose graphs) a large radius starts near Gauss-Newton
   // and saves the iterations LM would spend opening up the damping on the graph's flat modes.
   double initial_trust_region_radius = 1e4;
-  int num_threads = 0;  // 0: one per hardware thread
+  int num_threads = 0;   // 0: one per hardware thread
   bool verbose = false;  // Ceres' per-iteration log and full report on stdout
   // Called after every iteration (for progress displays); must not change the graph.
   std::function<void(const IterationProgress&)> progress;

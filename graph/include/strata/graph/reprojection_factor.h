@@ -18,8 +18,8 @@ namespace strata {
 class ReprojectionFactor final : public Factor {
  public:
   // Throws InvalidArgument unless sigma > 0 and weight > 0.
-  ReprojectionFactor(Key pose, Key landmark, const Vector2& measured, const PinholeCamera& camera, const SE3& T_body_camera,
-                     double sigma = 1.0, double weight = 1.0);
+  ReprojectionFactor(Key pose, Key landmark, const Vector2& measured, const PinholeCamera& camera,
+                     const SE3& T_body_camera, double sigma = 1.0, double weight = 1.0);
   int residualDimension() const override { return 2; }
   bool evaluate(const double* const* values, double* residuals, double** jacobians) const override;
   const Vector2& measured() const { return measured_; }

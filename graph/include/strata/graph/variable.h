@@ -15,8 +15,8 @@
 #include <array>
 #include <string>
 
-#include "strata/core/pose2.h"
 #include "strata/core/plane3.h"
+#include "strata/core/pose2.h"
 #include "strata/core/se3.h"
 
 namespace strata {

@@ -1,7 +1,7 @@
 // Feature tracks over a keyframe sequence: a feature matched to one of the previous keyframe continues that
 // feature's track; one matched only to a feature of the keyframe before (whose track the previous keyframe did
-// not continue: the point was missed once) continues that track; any other starts a new one. A track is one landmark seen from consecutive keyframes; its
-// observations triangulate it with the keyframes' current poses.
+// not continue: the point was missed once) continues that track; any other starts a new one. A track is one landmark
+// seen from consecutive keyframes; its observations triangulate it with the keyframes' current poses.
 #pragma once
 
 #include <vector>
@@ -33,9 +33,9 @@ class FeatureTracks {
   double dynamicProbability(int track) const { return dynamic_.at(track); }
 
  private:
-  std::vector<std::vector<int>> track_of_;           // per keyframe, per feature
-  std::vector<std::vector<Observation>> tracks_;     // in keyframe order
-  std::vector<double> dynamic_;                      // per track
+  std::vector<std::vector<int>> track_of_;        // per keyframe, per feature
+  std::vector<std::vector<Observation>> tracks_;  // in keyframe order
+  std::vector<double> dynamic_;                   // per track
 };
 
 }  // namespace strata

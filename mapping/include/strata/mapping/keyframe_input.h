@@ -29,9 +29,9 @@ struct ObjectMeasurement {
 };
 
 struct KeyframeInput {
-  SE3 odometry;  // T_{k-1}^-1 T_k as measured (ignored for the first keyframe)
+  SE3 odometry;                                        // T_{k-1}^-1 T_k as measured (ignored for the first keyframe)
   Matrix6 odometry_information = Matrix6::Identity();  // order [translation, rotation], for g2o's error
-  std::vector<Eigen::Vector3f> scan;  // lidar frame
+  std::vector<Eigen::Vector3f> scan;                   // lidar frame
   SE3 T_body_lidar;
   std::optional<CameraInput> camera;       // for loop closure and landmarks
   std::vector<ObjectMeasurement> objects;  // detections, for the object layer

@@ -12,9 +12,9 @@
 
 #include <functional>
 #include <map>
+#include <optional>
 #include <set>
 #include <tuple>
-#include <optional>
 #include <vector>
 
 #include "strata/core/pinhole_camera.h"
@@ -78,7 +78,7 @@ struct LoopClosureOptions {
 // A verified loop: keyframe `query` seen from keyframe `match`'s place.
 struct MapLoop {
   int match = -1, query = -1;
-  SE3 T_match_query;   // body frames
+  SE3 T_match_query;  // body frames
   // Of a right perturbation T_match_query Exp([rho; phi]) (betweenInformationFromTangent gives the factor's).
   Matrix6 information;
   double score = 0;
@@ -94,12 +94,12 @@ class LoopCloser {
   LoopCloser(const Vocabulary& vocabulary, const PinholeCamera& camera, const SE3& T_body_camera,
              LoopClosureOptions options = {});
 
-  // The next keyframe's features and the planes of its scan (none without a lidar); body_pose(i) is keyframe i's current estimate (for every keyframe so far,
-  // this one included), and keyframes before first_moving keep their poses until posesChanged() (their
-  // landmarks are triangulated once). dynamic_probability (per feature, optional) is how likely each feature
-  // lies on something that moves: a landmark is weighed in the bundle adjustment by semanticWeight of its track's
-  // dynamic probability, and one more likely moving than not (above max_dynamic_probability) is not used at all.
-  // Returns the loop it closes, if one is verified.
+  // The next keyframe's features and the planes of its scan (none without a lidar); body_pose(i) is keyframe i's
+  // current estimate (for every keyframe so far, this one included), and keyframes before first_moving keep their poses
+  // until posesChanged() (their landmarks are triangulated once). dynamic_probability (per feature, optional) is how
+  // likely each feature lies on something that moves: a landmark is weighed in the bundle adjustment by semanticWeight
+  // of its track's dynamic probability, and one more likely moving than not (above max_dynamic_probability) is not used
+  // at all. Returns the loop it closes, if one is verified.
   std::optional<MapLoop> addKeyframe(const ImageFeatures& features, std::vector<PlaneMeasurement> planes,
                                      const std::function<SE3(int)>& body_pose, int first_moving = 0,
                                      const std::vector<double>& dynamic_probability = {});

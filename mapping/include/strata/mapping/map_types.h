@@ -17,8 +17,8 @@ struct MapPlane {
   Plane3 plane{Vector3::UnitZ(), 0};
   Vector3 extent_min = Vector3::Zero(), extent_max = Vector3::Zero();  // of its observed patches, world frame
   int observations = 0;
-  int floor = -1;  // the floor it was seen from (Full layers), -1 when floors are not tracked
-  double sensor_height = 0;  // the sensor's height when the plane was first seen (world z)
+  int floor = -1;                     // the floor it was seen from (Full layers), -1 when floors are not tracked
+  double sensor_height = 0;           // the sensor's height when the plane was first seen (world z)
   PlaneKind kind = PlaneKind::Other;  // as last classified (PlaneLayerOptions)
 };
 

@@ -71,9 +71,9 @@ struct PlaneLayerOptions {
   // in line with the floor below after the stairs.
   int tie_min_observations = 10;
   double tie_angle_deg = 3;
-  double tie_distance_gate = 0.35;  // [m]
-  double tie_min_overlap = 2.0;     // [m]
-  double tie_normal_sigma = 0.01;   // [rad]
+  double tie_distance_gate = 0.35;   // [m]
+  double tie_min_overlap = 2.0;      // [m]
+  double tie_normal_sigma = 0.01;    // [rad]
   double tie_distance_sigma = 0.05;  // [m]
   double tie_loss_scale = 2.0;
   // Duplicates (Full layers): two planes of one floor facing the same way within merge_angle_deg, merge_distance

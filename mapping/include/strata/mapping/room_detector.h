@@ -10,18 +10,18 @@
 namespace strata {
 
 struct RoomDetectorOptions {
-  double min_width = 1.5;          // [m] between opposite walls
-  double max_width = 40;           // [m]
-  double parallel_deg = 5;         // opposite walls within this of antiparallel; pairs within it of perpendicular
-  double overlap_margin = 0.3;     // [m] a wall must span the room's side to within this
-  double corridor_ratio = 3.0;     // a pair facing each other over this many times its gap is a corridor
+  double min_width = 1.5;       // [m] between opposite walls
+  double max_width = 40;        // [m]
+  double parallel_deg = 5;      // opposite walls within this of antiparallel; pairs within it of perpendicular
+  double overlap_margin = 0.3;  // [m] a wall must span the room's side to within this
+  double corridor_ratio = 3.0;  // a pair facing each other over this many times its gap is a corridor
 };
 
 struct DetectedRoom {
   int floor = -1;
-  bool corridor = false;             // two walls (a corridor), else four (a room)
-  std::vector<int> walls;            // indices into the planes given: the pair along one axis, then the other
-  std::vector<Vector2> footprint;    // counter-clockwise, world x-y
+  bool corridor = false;           // two walls (a corridor), else four (a room)
+  std::vector<int> walls;          // indices into the planes given: the pair along one axis, then the other
+  std::vector<Vector2> footprint;  // counter-clockwise, world x-y
   Vector2 center = Vector2::Zero();
   double width = 0, depth = 0;
 };

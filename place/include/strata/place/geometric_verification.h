@@ -9,11 +9,11 @@
 namespace strata {
 
 struct VerificationOptions {
-  float ratio = 0.8f;       // Lowe's ratio test
-  int min_matches = 20;     // before RANSAC
-  int min_inliers = 25;     // of the essential matrix
+  float ratio = 0.8f;    // Lowe's ratio test
+  int min_matches = 20;  // before RANSAC
+  int min_inliers = 25;  // of the essential matrix
   double pixel_threshold = 1.5;
-  double focal = 0;         // [px]; 0: the image's larger side
+  double focal = 0;  // [px]; 0: the image's larger side
 };
 
 struct Verification {

@@ -10,8 +10,8 @@
 namespace strata {
 
 struct KnnGraph {
-  int k = 0;                     // neighbours per node as built (a symmetrized graph has up to max_degree)
-  std::vector<int> offsets{0};   // node i's neighbours are neighbours[offsets[i] .. offsets[i + 1]), nearest first
+  int k = 0;                    // neighbours per node as built (a symmetrized graph has up to max_degree)
+  std::vector<int> offsets{0};  // node i's neighbours are neighbours[offsets[i] .. offsets[i + 1]), nearest first
   std::vector<int> neighbours;
 
   int nodes() const { return static_cast<int>(offsets.size()) - 1; }

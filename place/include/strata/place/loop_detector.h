@@ -24,14 +24,14 @@
 namespace strata {
 
 struct LoopDetectorOptions {
-  int exclude_recent = 1;        // the last frames are never loop candidates, whatever the tracks say
-  int covisible_tracks = 10;     // see above
-  double continuity = 0.3;       // see above
-  std::size_t candidates = 5;    // best BoW matches checked geometrically
-  double min_score = 0.0;        // BoW score below which a candidate is not checked
-  int consistency = 1;           // frames in a row that must close a loop to the same place (1: none required)
-  int consistency_window = 3;    // frames apart their matches may be and still agree
-  bool weak_seeds = true;        // features without a ratio-test match start SGNNS from their nearest one's word
+  int exclude_recent = 1;      // the last frames are never loop candidates, whatever the tracks say
+  int covisible_tracks = 10;   // see above
+  double continuity = 0.3;     // see above
+  std::size_t candidates = 5;  // best BoW matches checked geometrically
+  double min_score = 0.0;      // BoW score below which a candidate is not checked
+  int consistency = 1;         // frames in a row that must close a loop to the same place (1: none required)
+  int consistency_window = 3;  // frames apart their matches may be and still agree
+  bool weak_seeds = true;      // features without a ratio-test match start SGNNS from their nearest one's word
   GnnsOptions quantizer = [] {
     GnnsOptions g;
     g.pool = 32;
@@ -45,7 +45,7 @@ struct LoopDetectorOptions {
 // A frame just added, with what the caller needs to verify its candidates itself (a mapper's metric check).
 struct FrameLookup {
   int frame = -1;
-  std::vector<int> previous_match;  // per feature, its ratio-test match in the previous frame or -1
+  std::vector<int> previous_match;   // per feature, its ratio-test match in the previous frame or -1
   std::vector<BowMatch> candidates;  // best first, older than the covisible frames, not verified
 };
 
@@ -79,8 +79,8 @@ class LoopDetector {
   BowDatabase database_;
   std::vector<ImageFeatures> frames_;
   std::vector<int> previous_words_;
-  std::vector<int> previous_origins_;  // per feature of the previous frame: the frame its track started in
-  int sweep_start_ = 0;                // the first frame of the current continuous sweep
+  std::vector<int> previous_origins_;   // per feature of the previous frame: the frame its track started in
+  int sweep_start_ = 0;                 // the first frame of the current continuous sweep
   std::optional<LoopClosure> pending_;  // the last frame's verified loop, for consistency
   int agreeing_ = 0;
 };

@@ -35,7 +35,7 @@ struct MetricVerification {
   // PnP Hessian on the inliers over the pixel variance (the larger of pixel_sigma and the inliers' RMS error).
   Matrix6 information = Matrix6::Identity();
   int points = 0, inliers = 0;
-  double rms_reprojection = 0;  // [px] over the inliers
+  double rms_reprojection = 0;                      // [px] over the inliers
   std::vector<std::pair<int, int>> inlier_matches;  // (query feature, point)
 };
 
@@ -49,9 +49,9 @@ std::optional<MetricVerification> locateQuery(const std::vector<Vector3>& points
 // match when each is the other's nearest by descriptor among those within the radius and their squared
 // descriptor distance is at most `max_squared_distance`. The position settles what the ratio test could not
 // (repeated texture makes many true matches ambiguous by descriptor alone). Returns (query feature, point) pairs.
-std::vector<std::pair<int, int>> matchByProjection(const std::vector<Vector3>& points, const Descriptors& point_descriptors,
-                                                   const ImageFeatures& query, const PinholeCamera& camera,
-                                                   const SE3& T_candidate_query,
+std::vector<std::pair<int, int>> matchByProjection(const std::vector<Vector3>& points,
+                                                   const Descriptors& point_descriptors, const ImageFeatures& query,
+                                                   const PinholeCamera& camera, const SE3& T_candidate_query,
                                                    const std::vector<std::pair<int, int>>& matched, double radius,
                                                    float max_squared_distance);
 
@@ -59,6 +59,7 @@ std::vector<std::pair<int, int>> matchByProjection(const std::vector<Vector3>& p
 // points or inliers support a pose.
 std::optional<MetricVerification> verifyMetric(const ImageFeatures& candidate, const ImageFeatures& next,
                                                const SE3& T_candidate_next, const ImageFeatures& query,
-                                               const PinholeCamera& camera, const MetricVerificationOptions& options = {});
+                                               const PinholeCamera& camera,
+                                               const MetricVerificationOptions& options = {});
 
 }  // namespace strata

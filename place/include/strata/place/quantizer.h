@@ -47,14 +47,14 @@ class LinearScanQuantizer final : public Quantizer {
 };
 
 struct GnnsOptions {
-  int restarts = 4;          // R
-  int steps = 30;            // T: greedy steps per restart (a descent also stops at a local minimum)
-  int expansions = 10;       // E: graph neighbours examined per step (at most a node's degree)
-  int seeded_restarts = 1;   // R when a start word is given (SGNNS)
+  int restarts = 4;         // R
+  int steps = 30;           // T: greedy steps per restart (a descent also stops at a local minimum)
+  int expansions = 10;      // E: graph neighbours examined per step (at most a node's degree)
+  int seeded_restarts = 1;  // R when a start word is given (SGNNS)
   // K: the descent keeps the `pool` nearest words seen and steps from the nearest one not yet expanded, stopping
   // when all of them are; 1 is plain GNNS (step to the nearest neighbour while it improves).
   int pool = 1;
-  int seeded_pool = 0;  // K for a descent from a start word (0: pool); a good start needs a smaller pool
+  int seeded_pool = 0;     // K for a descent from a start word (0: pool); a good start needs a smaller pool
   int weak_seed_pool = 0;  // K for a descent from a weak start (0: pool)
 };
 

@@ -25,7 +25,8 @@ struct TriangulatedPoint {
 
 // `T_world_camera[i]` sees the point at `pixels[i]`. Nothing when fewer than two views agree or the parallax is too
 // small.
-std::optional<TriangulatedPoint> triangulatePoint(const std::vector<SE3>& T_world_camera, const std::vector<Vector2>& pixels,
-                                                  const PinholeCamera& camera, const TriangulationOptions& options = {});
+std::optional<TriangulatedPoint> triangulatePoint(const std::vector<SE3>& T_world_camera,
+                                                  const std::vector<Vector2>& pixels, const PinholeCamera& camera,
+                                                  const TriangulationOptions& options = {});
 
 }  // namespace strata

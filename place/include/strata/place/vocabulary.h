@@ -25,8 +25,8 @@ struct KMeansOptions {
   DescriptorKind kind = DescriptorKind::Float;
   int iterations = 10;  // Lloyd iterations after k-means++ seeding (stops early when no assignment changes)
   std::uint64_t seed = 1;
-  int threads = 0;      // 0: all hardware threads
-  int graph_k = 20;     // the words' k-NN graph (with reverse edges, diversified, degree <= 2 k)
+  int threads = 0;                // 0: all hardware threads
+  int graph_k = 20;               // the words' k-NN graph (with reverse edges, diversified, degree <= 2 k)
   int exact_graph_up_to = 20000;  // words; larger vocabularies get their graph by NN-descent
   // From this many words on, approximate k-means (Philbin et al., CVPR 2007, there with kd-trees): two-level
   // k-means++ seeding (sqrt(k) groups, k-means++ inside each: n sqrt(k) distances instead of n k), and each

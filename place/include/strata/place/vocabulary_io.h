@@ -17,8 +17,8 @@ constexpr int kVocabularyFormatVersion = 2;
 
 void saveVocabulary(const Vocabulary& vocabulary, const std::string& path);  // atomic; throws IoError
 // Throws IoError when the file cannot be read and ParseError naming the file and the problem: another format, a
-// newer version, an unknown descriptor kind, a size that disagrees with the file's length (truncated), a checksum that does not match
-// (corrupted), graph offsets or neighbours out of range.
+// newer version, an unknown descriptor kind, a size that disagrees with the file's length (truncated), a checksum that
+// does not match (corrupted), graph offsets or neighbours out of range.
 Vocabulary loadVocabulary(const std::string& path);
 
 }  // namespace strata

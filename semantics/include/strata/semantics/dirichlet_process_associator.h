@@ -26,13 +26,13 @@ class ObjectClusters;
 }
 
 struct DirichletProcessOptions {
-  double alpha = 1.0;               // concentration: the prior weight of a new object against one detection
-  double new_object_spread = 2.0;   // [m]
+  double alpha = 1.0;              // concentration: the prior weight of a new object against one detection
+  double new_object_spread = 2.0;  // [m]
   // Dirichlet pseudo-count per class of a new object's class belief: small, so that a few detections decide what
   // an object is (a count of 1 per class would outweigh the first eight detections).
   double class_prior = 0.1;
-  int window_keyframes = 60;        // refine() revisits the detections of this many recent keyframes
-  int sampling_sweeps = 3;          // Gibbs sweeps with draws, then one that takes the most probable choice
+  int window_keyframes = 60;  // refine() revisits the detections of this many recent keyframes
+  int sampling_sweeps = 3;    // Gibbs sweeps with draws, then one that takes the most probable choice
   // Objects farther than candidate_radius [m], or than candidate_chi2 in squared Mahalanobis distance, are not
   // considered at all (their probability is nil next to a new object's).
   double candidate_radius = 3.0;

@@ -13,7 +13,7 @@ class ObjectClusters;
 }
 
 struct NearestNeighbourOptions {
-  double gate_chi2 = 11.34;      // 3 degrees of freedom, 99%
+  double gate_chi2 = 11.34;       // 3 degrees of freedom, 99%
   double candidate_radius = 3.0;  // [m] objects farther are not considered
 };
 

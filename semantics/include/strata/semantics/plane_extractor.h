@@ -16,11 +16,11 @@ struct PlaneExtractorOptions {
   int ransac_iterations = 100;
   // Planes are measured no better than this, whatever the fit says: scan points on a wall are not independent
   // (surface roughness, calibration), so the information saturates.
-  double min_sigma = 0.02;        // [m]
+  double min_sigma = 0.02;  // [m]
   int max_effective_points = 100;
   int max_sample = 120;
-  double min_patch_width = 0.5;     // [m] narrower (along its second axis) connected patches are not planes
-  double cluster_tolerance = 0.8;   // [m] gaps that still connect a patch (lidar rings on a floor are ~0.7 m apart)
+  double min_patch_width = 0.5;    // [m] narrower (along its second axis) connected patches are not planes
+  double cluster_tolerance = 0.8;  // [m] gaps that still connect a patch (lidar rings on a floor are ~0.7 m apart)
 };
 
 struct PlaneObservation {
@@ -39,7 +39,8 @@ struct PlaneExtractionReport {
 };
 
 // Never throws on bad points: NaN and infinite ones are dropped and counted in the report.
-std::vector<PlaneObservation> extractPlanes(const std::vector<Eigen::Vector3f>& points, const PlaneExtractorOptions& options = {},
+std::vector<PlaneObservation> extractPlanes(const std::vector<Eigen::Vector3f>& points,
+                                            const PlaneExtractorOptions& options = {},
                                             PlaneExtractionReport* report = nullptr);
 
 }  // namespace strata

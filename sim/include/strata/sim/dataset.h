@@ -35,7 +35,15 @@ struct DatasetInfo {
   double detection_position_noise = 0, detection_size_noise = 0;
 };
 
-enum class PointLabel : std::uint8_t { Unknown = 0, Wall = 1, Floor = 2, Ceiling = 3, Object = 4, Person = 5, Stairs = 6 };
+enum class PointLabel : std::uint8_t {
+  Unknown = 0,
+  Wall = 1,
+  Floor = 2,
+  Ceiling = 3,
+  Object = 4,
+  Person = 5,
+  Stairs = 6
+};
 
 // One lidar sweep, points in the lidar frame. `instance` is the gt plane id (walls, floors, ceilings), object id
 // or person id; -1 where there is none or no ground truth.
@@ -50,8 +58,8 @@ using Descriptor = std::array<float, kDescriptorSize>;
 
 struct FeatureObservation {
   std::uint32_t keyframe = 0;
-  std::int64_t landmark = -1;  // gt point id, -1 when unknown
-  float u = 0, v = 0;          // pixel, with noise
+  std::int64_t landmark = -1;        // gt point id, -1 when unknown
+  float u = 0, v = 0;                // pixel, with noise
   std::int32_t semantic_class = -1;  // class of the detection box it falls in (-1: none)
   float semantic_probability = 0;    // that box's confidence, falling off from the box centre
   Descriptor descriptor{};
@@ -59,7 +67,7 @@ struct FeatureObservation {
 
 struct Detection {
   std::uint32_t keyframe = 0;
-  std::vector<double> probabilities;  // over DatasetInfo::class_names
+  std::vector<double> probabilities;   // over DatasetInfo::class_names
   Vector3 position = Vector3::Zero();  // box centre in the camera frame
   Vector3 size = Vector3::Zero();
   std::int32_t object = -1;  // gt object id (-1: none)
@@ -74,14 +82,14 @@ struct GroundTruth {
   };
   struct Room {
     int id = 0, floor = 0;
-    std::string name, type;  // type: room, corridor, stairs
+    std::string name, type;          // type: room, corridor, stairs
     std::vector<Vector2> footprint;  // wall centre lines, counter-clockwise, world x-y
     Vector3 center = Vector3::Zero();
     std::vector<int> walls;  // plane ids
   };
   struct Plane {
     int id = 0, floor = 0;
-    std::string kind;  // wall, floor, ceiling
+    std::string kind;                   // wall, floor, ceiling
     Vector3 normal = Vector3::UnitZ();  // into the free space it bounds
     double d = 0;                       // n . x + d = 0
     std::vector<int> rooms;

@@ -22,7 +22,8 @@ SE3 umeyamaAlignment(const std::vector<Vector3>& estimate, const std::vector<Vec
 
 // ATE as evo's APE on the translation part: positions aligned by umeyamaAlignment (when align), then
 // |p_ref - T p_est|. Throws InvalidArgument when the lengths differ or are zero.
-ErrorStatistics absoluteTrajectoryError(const std::vector<SE3>& estimate, const std::vector<SE3>& reference, bool align = true);
+ErrorStatistics absoluteTrajectoryError(const std::vector<SE3>& estimate, const std::vector<SE3>& reference,
+                                        bool align = true);
 
 // RPE as evo's RPE on the translation part: E_i = (Q_i^-1 Q_{i+delta})^-1 (P_i^-1 P_{i+delta}), error |trans(E_i)|
 // (Q reference, P estimate); no alignment is needed.
@@ -54,7 +55,8 @@ struct RoomCandidate {
   std::vector<Vector2> footprint;
   double elevation = 0;
 };
-MatchScore matchRooms(const std::vector<RoomCandidate>& estimates, const std::vector<RoomCandidate>& truth, double min_iou = 0.5);
+MatchScore matchRooms(const std::vector<RoomCandidate>& estimates, const std::vector<RoomCandidate>& truth,
+                      double min_iou = 0.5);
 
 // Floors: matched by elevation within tolerance, one-to-one, greedy by increasing difference.
 MatchScore matchFloors(const std::vector<double>& estimates, const std::vector<double>& truth, double tolerance = 0.5);

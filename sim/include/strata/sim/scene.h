@@ -37,9 +37,9 @@ struct LayoutSpec {
   double length = 30;
   double corridor_width = 2.2;
   std::array<double, 2> depth{5.0, 5.0};  // rooms below / above the corridor
-  std::array<int, 2> rooms{4, 4};          // rooms below / above (the stairwell comes in addition)
+  std::array<int, 2> rooms{4, 4};         // rooms below / above (the stairwell comes in addition)
   std::array<double, 2> room_width{3.0, 8.0};
-  double inner_door_probability = 0.3;     // neighbouring rooms also share a door
+  double inner_door_probability = 0.3;  // neighbouring rooms also share a door
 };
 
 struct FloorSpec {
@@ -78,9 +78,9 @@ struct TrajectorySpec {
 };
 
 struct OdometrySpec {
-  double translation_noise = 0.02;      // sigma per axis, per metre travelled (plus the floor below)
-  double rotation_noise_deg = 0.3;      // sigma per axis, per metre travelled
-  double min_translation_noise = 0.002; // sigma per keyframe even when standing still
+  double translation_noise = 0.02;       // sigma per axis, per metre travelled (plus the floor below)
+  double rotation_noise_deg = 0.3;       // sigma per axis, per metre travelled
+  double min_translation_noise = 0.002;  // sigma per keyframe even when standing still
   double min_rotation_noise_deg = 0.1;
 };
 
@@ -96,10 +96,10 @@ struct CameraSpec {
   int width = 640, height = 480;
   double fx = 500, fy = 500, cx = 319.5, cy = 239.5;
   double max_range = 10;
-  double pixel_noise = 0.5;       // sigma [px]
-  double point_density = 5.0;     // textured points per m^2 of wall (twice that on objects)
-  int max_features = 150;         // per keyframe, nearest first
-  int words = 2000;               // appearance clusters the descriptors are drawn around
+  double pixel_noise = 0.5;         // sigma [px]
+  double point_density = 5.0;       // textured points per m^2 of wall (twice that on objects)
+  int max_features = 150;           // per keyframe, nearest first
+  int words = 2000;                 // appearance clusters the descriptors are drawn around
   double descriptor_spread = 0.25;  // within-cluster spread of a point's descriptor (relative)
   double descriptor_noise = 0.05;   // view-to-view change of a descriptor (relative)
 };

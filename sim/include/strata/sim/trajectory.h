@@ -21,13 +21,14 @@ struct Waypoint {
 
 struct Keyframe {
   double time = 0;
-  SE3 pose;       // T_building_body: x forward, y left, z up, level
+  SE3 pose;  // T_building_body: x forward, y left, z up, level
   int floor = 0;
   int room = -1;  // room containing the keyframe (the lower floor's stairwell on the stairs)
 };
 
 std::vector<Waypoint> planRoute(const World& world, const TrajectorySpec& spec, Rng& rng);
-std::vector<Keyframe> sampleKeyframes(const World& world, const std::vector<Waypoint>& route, const TrajectorySpec& spec);
+std::vector<Keyframe> sampleKeyframes(const World& world, const std::vector<Waypoint>& route,
+                                      const TrajectorySpec& spec);
 
 // Room containing a building-frame point on a floor, -1 if none.
 int roomAt(const World& world, int floor, const Vector2& p);

@@ -43,8 +43,8 @@ struct Room {
   std::string name;
   RoomType type = RoomType::Room;
   int floor = 0;
-  Rect rect;                  // wall centre lines
-  std::vector<int> walls;     // gt plane ids of the faces looking into the room: -x, +x, -y, +y
+  Rect rect;               // wall centre lines
+  std::vector<int> walls;  // gt plane ids of the faces looking into the room: -x, +x, -y, +y
 };
 
 struct Door {
@@ -61,7 +61,7 @@ struct PlaneInfo {
   int floor = 0;
   SurfaceKind kind = SurfaceKind::Wall;
   Plane3 plane{Vector3::UnitX(), 0};  // normal points into the free space it bounds
-  std::vector<int> rooms;              // rooms whose boundary it is
+  std::vector<int> rooms;             // rooms whose boundary it is
 };
 
 struct Object {
@@ -69,8 +69,8 @@ struct Object {
   int label = 0;  // class index
   int room = 0;
   int floor = 0;
-  Box box;        // building frame
-  double yaw = 0; // building frame, multiple of pi/2 (objects stand parallel to walls)
+  Box box;         // building frame
+  double yaw = 0;  // building frame, multiple of pi/2 (objects stand parallel to walls)
 };
 
 // A walker going back and forth along a polyline on one floor at constant speed.
@@ -94,7 +94,7 @@ struct FloorInfo {
 // One flight of stairs from `floor` to floor + 1, in its lane of the stairwell.
 struct StairFlight {
   int floor = 0;
-  int stairwell = 0;  // room id on the lower floor
+  int stairwell = 0;                                       // room id on the lower floor
   Vector2 start = Vector2::Zero(), end = Vector2::Zero();  // lane centre line, bottom to top
   double width = 1.2;
 };
@@ -112,7 +112,7 @@ struct World {
   std::vector<Object> objects;
   std::vector<Person> people;
   std::vector<StairFlight> flights;
-  std::vector<Solid> solids;  // walls, slabs, stairs, objects (people move: see Person::boxAt)
+  std::vector<Solid> solids;       // walls, slabs, stairs, objects (people move: see Person::boxAt)
   int stairwell(int floor) const;  // room id of the stairwell on a floor, -1 if none
 
   // Rooms adjacent through doors, as (door index) lists per room.
