@@ -17,7 +17,7 @@ endfunction()
 
 strata_add_test(core_tests unit
   SOURCES core/key_test.cpp core/so3_test.cpp core/se3_test.cpp core/pose2_test.cpp core/plane3_test.cpp
-          core/random_test.cpp core/atomic_file_test.cpp
+          core/random_test.cpp core/atomic_file_test.cpp core/enum_names_test.cpp
   LIBS strata::core)
 strata_add_test(graph_tests unit
   SOURCES graph/factor_jacobian_test.cpp graph/factor_residual_test.cpp graph/information_test.cpp

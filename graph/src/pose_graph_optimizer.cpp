@@ -5,6 +5,7 @@
 #include <limits>
 #include <type_traits>
 
+#include "strata/core/enum_names.h"
 #include "strata/core/errors.h"
 #include "strata/graph/between_factor.h"
 #include "strata/graph/chordal_between_factor.h"
@@ -55,28 +56,26 @@ bool positive(const SeSyncWeights& w) { return w.kappa > 0 && w.tau > 0 && std::
 
 }  // namespace
 
-const char* toString(Objective objective) { return objective == Objective::SeSync ? "sesync" : "chi2"; }
+namespace {
 
-const char* toString(Initialization initialization) {
-  switch (initialization) {
-    case Initialization::Odometry: return "odometry";
-    case Initialization::File: return "file";
-    case Initialization::Chordal: break;
-  }
-  return "chordal";
-}
+constexpr NameTable<Objective, 2> kObjectiveNames{{{Objective::Chi2, "chi2"}, {Objective::SeSync, "sesync"}}};
+constexpr NameTable<Initialization, 3> kInitializationNames{
+    {{Initialization::Chordal, "chordal"}, {Initialization::Odometry, "odometry"}, {Initialization::File, "file"}}};
+
+}  // namespace
+
+const char* toString(Objective objective) { return nameOf(kObjectiveNames, objective); }
+
+const char* toString(Initialization initialization) { return nameOf(kInitializationNames, initialization); }
 
 Objective parseObjective(const std::string& name) {
-  if (name == "chi2") return Objective::Chi2;
-  if (name == "sesync") return Objective::SeSync;
-  throw InvalidArgument("unknown objective '" + name + "' (expected chi2 or sesync)");
+  if (const auto objective = valueNamed(kObjectiveNames, name)) return *objective;
+  throw InvalidArgument("unknown objective '" + name + "' (expected " + namesOf(kObjectiveNames) + ")");
 }
 
 Initialization parseInitialization(const std::string& name) {
-  if (name == "chordal") return Initialization::Chordal;
-  if (name == "odometry") return Initialization::Odometry;
-  if (name == "file") return Initialization::File;
-  throw InvalidArgument("unknown initialization '" + name + "' (expected chordal, odometry or file)");
+  if (const auto initialization = valueNamed(kInitializationNames, name)) return *initialization;
+  throw InvalidArgument("unknown initialization '" + name + "' (expected " + namesOf(kInitializationNames) + ")");
 }
 
 OptimizerOptions poseGraphOptimizerOptions() {

@@ -8,6 +8,7 @@
 
 #include "room_footprint.h"
 #include "strata/core/angles.h"
+#include "strata/core/enum_names.h"
 #include "strata/core/errors.h"
 
 namespace strata {
@@ -42,23 +43,19 @@ std::optional<Vector2> intersect(const Line2& a, const Line2& b) {
 
 }  // namespace
 
-const char* toString(PlaneKind kind) {
-  switch (kind) {
-    case PlaneKind::Wall: return "wall";
-    case PlaneKind::Horizontal: return "horizontal";
-    case PlaneKind::Other: break;
-  }
-  return "other";
-}
+namespace {
 
-const char* toString(RoomKind kind) {
-  switch (kind) {
-    case RoomKind::Room: return "room";
-    case RoomKind::Corridor: return "corridor";
-    case RoomKind::Stairwell: break;
-  }
-  return "stairwell";
-}
+constexpr NameTable<PlaneKind, 3> kPlaneKindNames{
+    {{PlaneKind::Wall, "wall"}, {PlaneKind::Horizontal, "horizontal"}, {PlaneKind::Other, "other"}}};
+constexpr NameTable<RoomKind, 3> kRoomKindNames{
+    {{RoomKind::Room, "room"}, {RoomKind::Corridor, "corridor"}, {RoomKind::Stairwell, "stairwell"}}};
+
+}  // namespace
+
+const char* toString(PlaneKind kind) { return nameOf(kPlaneKindNames, kind); }
+std::optional<PlaneKind> planeKindNamed(const std::string& name) { return valueNamed(kPlaneKindNames, name); }
+const char* toString(RoomKind kind) { return nameOf(kRoomKindNames, kind); }
+std::optional<RoomKind> roomKindNamed(const std::string& name) { return valueNamed(kRoomKindNames, name); }
 
 NodeAttributes defaultAttributes(Layer layer) {
   switch (layer) {

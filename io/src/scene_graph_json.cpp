@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <fstream>
 #include <functional>
-#include <initializer_list>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "strata/core/atomic_file.h"
+#include "strata/core/enum_names.h"
 #include "strata/core/errors.h"
 #include "strata/graph/between_factor.h"
 #include "strata/graph/chordal_between_factor.h"
@@ -26,6 +26,11 @@ namespace {
 
 using Json = nlohmann::json;
 constexpr const char* kFormat = "strata-scene-graph";
+// Version 1's plane labels: "plane" for a plane not classified yet.
+constexpr NameTable<PlaneKind, 4> kVersion1PlaneLabels{{{PlaneKind::Wall, "wall"},
+                                                        {PlaneKind::Horizontal, "horizontal"},
+                                                        {PlaneKind::Other, "other"},
+                                                        {PlaneKind::Other, "plane"}}};
 
 // ---------- values ----------
 
@@ -275,14 +280,9 @@ const std::vector<FactorCodec>& codecs() {
   return all;
 }
 
-const char* lossName(RobustLoss::Kind kind) {
-  switch (kind) {
-    case RobustLoss::Kind::Huber: return "huber";
-    case RobustLoss::Kind::Cauchy: return "cauchy";
-    case RobustLoss::Kind::None: break;
-  }
-  return "none";
-}
+// Robust losses in the file ("none" is never written: the loss is left out).
+constexpr NameTable<RobustLoss::Kind, 3> kLossNames{
+    {{RobustLoss::Kind::None, "none"}, {RobustLoss::Kind::Huber, "huber"}, {RobustLoss::Kind::Cauchy, "cauchy"}}};
 
 Json factorJson(const Factor& f) {
   Json j;
@@ -293,7 +293,7 @@ Json factorJson(const Factor& f) {
     j["keys"] = keysJson(f.keys());
     j.update(fields);
     if (f.loss().kind != RobustLoss::Kind::None)
-      j["loss"] = {{"kind", lossName(f.loss().kind)}, {"scale", f.loss().scale}};
+      j["loss"] = {{"kind", nameOf(kLossNames, f.loss().kind)}, {"scale", f.loss().scale}};
     return j;
   }
   throw InvalidArgument("cannot save a factor on " + f.keys().front().toString() + ": its type has no JSON form");
@@ -479,9 +479,9 @@ class Reader {
       if (j.contains("loss")) {
         const std::string kind = string(j["loss"], "kind", w);
         const double scale = number(j["loss"], "scale", w);
-        if (kind == "huber") f->setLoss(RobustLoss::huber(scale));
-        else if (kind == "cauchy") f->setLoss(RobustLoss::cauchy(scale));
-        else w.fail("unknown robust loss '" + kind + "'");
+        const std::optional<RobustLoss::Kind> loss = valueNamed(kLossNames, kind);
+        if (!loss || *loss == RobustLoss::Kind::None) w.fail("unknown robust loss '" + kind + "'");
+        f->setLoss({*loss, scale});
       }
       g.add(f);
       return;
@@ -520,25 +520,23 @@ class Reader {
     return out;
   }
 
-  template <class Kind>
-  static Kind kindNamed(const std::string& name, std::initializer_list<Kind> kinds, const char* what, const Where& w) {
-    for (Kind k : kinds) {
-      if (name == toString(k)) return k;
-    }
-    w.fail(std::string("unknown ") + what + " kind '" + name + "'");
+  static PlaneKind planeKind(const std::string& name, const Where& w) {
+    const std::optional<PlaneKind> kind = planeKindNamed(name);
+    if (!kind) w.fail("unknown plane kind '" + name + "'");
+    return *kind;
+  }
+
+  static RoomKind roomKind(const std::string& name, const Where& w) {
+    const std::optional<RoomKind> kind = roomKindNamed(name);
+    if (!kind) w.fail("unknown room kind '" + name + "'");
+    return *kind;
   }
 
   // Version 2: the attributes of the key's layer.
   static NodeAttributes attributes(Key k, const Json& j, const Where& w) {
     switch (k.layer()) {
-      case Layer::Plane:
-        return PlaneNode{
-            kindNamed(string(j, "kind", w), {PlaneKind::Wall, PlaneKind::Horizontal, PlaneKind::Other}, "plane", w),
-            box(j, "extent", w)};
-      case Layer::Room:
-        return RoomNode{
-            kindNamed(string(j, "kind", w), {RoomKind::Room, RoomKind::Corridor, RoomKind::Stairwell}, "room", w),
-            walls(j, w)};
+      case Layer::Plane: return PlaneNode{planeKind(string(j, "kind", w), w), box(j, "extent", w)};
+      case Layer::Room: return RoomNode{roomKind(string(j, "kind", w), w), walls(j, w)};
       case Layer::Object: return ObjectNode{string(j, "class", w), box(j, "box", w)};
       default: return defaultAttributes(k.layer());
     }
@@ -548,13 +546,12 @@ class Reader {
   static NodeAttributes attributesV1(Key k, const Json& j, const Where& w) {
     const std::string label = string(j, "label", w);
     switch (k.layer()) {
-      case Layer::Plane:
-        if (label == "plane") return PlaneNode{PlaneKind::Other, box(j, "box", w)};
-        return PlaneNode{kindNamed(label, {PlaneKind::Wall, PlaneKind::Horizontal, PlaneKind::Other}, "plane", w),
-                         box(j, "box", w)};
-      case Layer::Room:
-        return RoomNode{kindNamed(label, {RoomKind::Room, RoomKind::Corridor, RoomKind::Stairwell}, "room", w),
-                        walls(j, w)};
+      case Layer::Plane: {
+        const std::optional<PlaneKind> kind = valueNamed(kVersion1PlaneLabels, label);
+        if (!kind) w.fail("unknown plane kind '" + label + "'");
+        return PlaneNode{*kind, box(j, "box", w)};
+      }
+      case Layer::Room: return RoomNode{roomKind(label, w), walls(j, w)};
       case Layer::Object: return ObjectNode{label, box(j, "box", w)};
       default: return defaultAttributes(k.layer());
     }

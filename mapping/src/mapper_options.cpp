@@ -4,40 +4,33 @@
 #include <cmath>
 #include <sstream>
 
+#include "strata/core/enum_names.h"
 #include "strata/core/errors.h"
 
 namespace strata {
 
-const char* toString(MapperLayers layers) {
-  switch (layers) {
-    case MapperLayers::Odometry: return "odometry";
-    case MapperLayers::Planes: return "planes";
-    case MapperLayers::Full: break;
-  }
-  return "full";
-}
+namespace {
+
+constexpr NameTable<MapperLayers, 3> kLayerNames{
+    {{MapperLayers::Odometry, "odometry"}, {MapperLayers::Planes, "planes"}, {MapperLayers::Full, "full"}}};
+constexpr NameTable<ObjectAssociation, 3> kAssociationNames{{{ObjectAssociation::DirichletProcess, "dp"},
+                                                             {ObjectAssociation::NearestNeighbour, "nearest"},
+                                                             {ObjectAssociation::None, "none"}}};
+
+}  // namespace
+
+const char* toString(MapperLayers layers) { return nameOf(kLayerNames, layers); }
 
 MapperLayers parseMapperLayers(const std::string& name) {
-  if (name == "odometry") return MapperLayers::Odometry;
-  if (name == "planes") return MapperLayers::Planes;
-  if (name == "full") return MapperLayers::Full;
-  throw InvalidArgument("unknown layers '" + name + "' (expected odometry, planes or full)");
+  if (const auto layers = valueNamed(kLayerNames, name)) return *layers;
+  throw InvalidArgument("unknown layers '" + name + "' (expected " + namesOf(kLayerNames) + ")");
 }
 
-const char* toString(ObjectAssociation association) {
-  switch (association) {
-    case ObjectAssociation::None: return "none";
-    case ObjectAssociation::DirichletProcess: return "dp";
-    case ObjectAssociation::NearestNeighbour: break;
-  }
-  return "nearest";
-}
+const char* toString(ObjectAssociation association) { return nameOf(kAssociationNames, association); }
 
 ObjectAssociation parseObjectAssociation(const std::string& name) {
-  if (name == "none") return ObjectAssociation::None;
-  if (name == "dp") return ObjectAssociation::DirichletProcess;
-  if (name == "nearest") return ObjectAssociation::NearestNeighbour;
-  throw InvalidArgument("unknown association '" + name + "' (expected dp, nearest or none)");
+  if (const auto association = valueNamed(kAssociationNames, name)) return *association;
+  throw InvalidArgument("unknown association '" + name + "' (expected " + namesOf(kAssociationNames) + ")");
 }
 
 bool isDynamicClass(const ObjectLayerOptions& o, std::size_t label) {

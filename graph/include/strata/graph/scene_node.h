@@ -22,11 +22,13 @@ inline Key B(std::uint64_t i) { return Key(Layer::Building, i); }
 // classified yet.
 enum class PlaneKind { Wall, Horizontal, Other };
 const char* toString(PlaneKind kind);  // "wall", "horizontal", "other"
+std::optional<PlaneKind> planeKindNamed(const std::string& name);
 
 // A room proper (four walls), a corridor (two facing walls), or a stairwell (a room or corridor the robot climbed
 // in).
 enum class RoomKind { Room, Corridor, Stairwell };
 const char* toString(RoomKind kind);  // "room", "corridor", "stairwell"
+std::optional<RoomKind> roomKindNamed(const std::string& name);
 
 // How a room's footprint follows its walls: the rectangle cut out by two pairs of opposite walls, or for a corridor
 // (one pair) the strip between them from `along_min` to `along_max` along the first wall's direction
