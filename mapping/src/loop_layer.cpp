@@ -11,16 +11,10 @@ LoopLayer::LoopLayer(const LoopLayerOptions& options, FactorGraph& graph) : opti
 
 LoopLayer::~LoopLayer() = default;
 
-std::optional<MapLoop> LoopLayer::detect(std::size_t k, const KeyframeInput& input,
-                                         const std::vector<PlaneObservation>& observed, int first_moving,
-                                         const std::vector<double>& dynamic_probability) {
-  if (!options_.vocabulary) return std::nullopt;
-  if (!input.camera) {
-    if (closer_) throw InvalidArgument("Mapper: a keyframe without camera features after keyframes with them");
-    return std::nullopt;
-  }
+std::optional<MapLoop> LoopLayer::detect(const KeyframeInput& input, const std::vector<PlaneObservation>& observed,
+                                         int first_moving, const std::vector<double>& dynamic_probability) {
+  if (!options_.vocabulary || !input.camera) return std::nullopt;
   if (!closer_) {
-    if (k > 0) throw InvalidArgument("Mapper: camera features must come with every keyframe from the first on");
     closer_ = std::make_unique<LoopCloser>(*options_.vocabulary, input.camera->camera, input.camera->T_body_camera,
                                            options_.closer);
   }
@@ -32,6 +26,15 @@ std::optional<MapLoop> LoopLayer::detect(std::size_t k, const KeyframeInput& inp
   return closer_->addKeyframe(
       input.camera->features, std::move(planes), [this](int i) { return graph_.pose3(X(static_cast<std::size_t>(i))); },
       first_moving, dynamic_probability);
+}
+
+void LoopLayer::check(std::size_t k, const KeyframeInput& input) const {
+  if (!options_.vocabulary) return;
+  if (!input.camera && closer_)
+    throw InvalidArgument("Mapper: a keyframe without camera features after keyframes with them");
+  if (input.camera && !closer_ && k > 0) {
+    throw InvalidArgument("Mapper: camera features must come with every keyframe from the first on");
+  }
 }
 
 void LoopLayer::add(const MapLoop& loop) {

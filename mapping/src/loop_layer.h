@@ -18,12 +18,13 @@ class LoopLayer {
   LoopLayer(const LoopLayerOptions& options, FactorGraph& graph);
   ~LoopLayer();
 
-  // Keyframe k to the closer (with a vocabulary; its camera features must come with every keyframe from the
-  // first on, else InvalidArgument): the loop it closes, if one is verified. Keyframes before first_moving keep
-  // their poses until posesChanged(); dynamic_probability is the features' evidence of moving (may be empty).
-  std::optional<MapLoop> detect(std::size_t k, const KeyframeInput& input,
-                                const std::vector<PlaneObservation>& observed, int first_moving,
-                                const std::vector<double>& dynamic_probability);
+  // Throws InvalidArgument when keyframe k cannot go to the closer: with a vocabulary, camera features must come
+  // with every keyframe from the first on.
+  void check(std::size_t k, const KeyframeInput& input) const;
+  // The next keyframe (checked) to the closer: the loop it closes, if one is verified. Keyframes before first_moving
+  // keep their poses until posesChanged(); dynamic_probability is the features' evidence of moving (may be empty).
+  std::optional<MapLoop> detect(const KeyframeInput& input, const std::vector<PlaneObservation>& observed,
+                                int first_moving, const std::vector<double>& dynamic_probability);
   void add(const MapLoop& loop);
   // Every pose may have moved (a global optimization).
   void posesChanged();

@@ -42,6 +42,9 @@ Mapper::~Mapper() = default;
 // The data flow of one keyframe, layer by layer; each layer keeps its own record of the keyframe.
 KeyframeReport Mapper::addKeyframe(const KeyframeInput& input) {
   const Clock::time_point start = Clock::now();
+  // A keyframe the layers cannot take is refused before any of them changes: the map stays as it was.
+  objects_->check(input.objects);
+  loops_->check(keyframes_, input);
   KeyframeReport report;
   const std::size_t k = addPose(input);
   const int floor = floors_->addKeyframe(k);
@@ -55,7 +58,7 @@ KeyframeReport Mapper::addKeyframe(const KeyframeInput& input) {
   const bool evidence = options_.semantic_weights && input.camera;
   const int first_moving = std::max(0, static_cast<int>(k) + 1 - options_.local_window - 1);
   const std::optional<MapLoop> loop =
-      loops_->detect(k, input, observed, first_moving, evidence ? input.camera->dynamic_probability : kNoEvidence);
+      loops_->detect(input, observed, first_moving, evidence ? input.camera->dynamic_probability : kNoEvidence);
   landmarks_->addKeyframe(k, loops_->closer());
   if (loop) loops_->add(*loop);
   report.loop_closed = loop.has_value();

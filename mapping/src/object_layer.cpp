@@ -1,6 +1,9 @@
 #include "object_layer.h"
 
 #include <algorithm>
+#include <string>
+
+#include <Eigen/Cholesky>
 
 #include "strata/core/errors.h"
 #include "strata/graph/pose_object_factor.h"
@@ -34,13 +37,29 @@ ObjectDetection ObjectLayer::worldDetection(std::size_t i) const {
   return inWorld(d.keyframe, graph_.pose3(X(d.keyframe)), d.measurement);
 }
 
+void ObjectLayer::check(const std::vector<ObjectMeasurement>& detections) const {
+  if (options_.association == ObjectAssociation::None || detections.empty()) return;
+  const std::size_t classes = associator_ ? classes_ : detections.front().probabilities.size();
+  for (const ObjectMeasurement& m : detections) {
+    if (m.probabilities.empty()) throw InvalidArgument("Mapper: an object detection without class probabilities");
+    if (m.probabilities.size() != classes) {
+      throw InvalidArgument("Mapper: an object detection with " + std::to_string(m.probabilities.size()) +
+                            " class probabilities, expected " + std::to_string(classes));
+    }
+    if (!m.position.allFinite() || Eigen::LLT<Matrix3>(m.covariance).info() != Eigen::Success) {
+      throw InvalidArgument(
+          "Mapper: an object detection whose position is not finite or covariance not positive definite");
+    }
+  }
+}
+
 void ObjectLayer::addKeyframe(std::size_t k, const std::vector<ObjectMeasurement>& detections) {
   detections_in_.emplace_back();
   if (options_.association == ObjectAssociation::None) return;
   for (const ObjectMeasurement& m : detections) {
-    if (m.probabilities.empty()) throw InvalidArgument("Mapper: an object detection without class probabilities");
     if (!associator_) {
-      const int classes = static_cast<int>(m.probabilities.size());
+      classes_ = m.probabilities.size();
+      const int classes = static_cast<int>(classes_);
       if (options_.association == ObjectAssociation::DirichletProcess) {
         associator_ = std::make_unique<DirichletProcessAssociator>(classes, options_.dirichlet_process);
       } else {
@@ -51,8 +70,7 @@ void ObjectLayer::addKeyframe(std::size_t k, const std::vector<ObjectMeasurement
     d.keyframe = k;
     d.measurement = m;
     const auto most_likely = static_cast<std::size_t>(mostLikelyClass(m.probabilities));
-    if (!isDynamicClass(options_, most_likely))
-      d.object = associator_->add(inWorld(k, graph_.pose3(X(k)), m));  // may throw
+    if (!isDynamicClass(options_, most_likely)) d.object = associator_->add(inWorld(k, graph_.pose3(X(k)), m));
     detections_.push_back(d);
     detections_in_[k].push_back(detections_.size() - 1);
     if (d.object < 0) continue;

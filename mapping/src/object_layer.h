@@ -21,8 +21,11 @@ class ObjectLayer {
   ObjectLayer(const ObjectLayerOptions& options, SceneGraph& scene, const FloorLayer& floors);
   ~ObjectLayer();
 
-  // Keyframe k's detections (body frame) to the associator and the graph; every refine_interval keyframes the
-  // associator revises the recent ones. Throws InvalidArgument for a detection without class probabilities.
+  // Throws InvalidArgument for a detection without class probabilities, with another number of classes than the
+  // first detections had, with a position that is not finite or a covariance that is not positive definite.
+  void check(const std::vector<ObjectMeasurement>& detections) const;
+  // Keyframe k's detections (body frame, checked) to the associator and the graph; every refine_interval
+  // keyframes the associator revises the recent ones.
   void addKeyframe(std::size_t k, const std::vector<ObjectMeasurement>& detections);
   // The objects that keyframes first .. last detect move; the others are held.
   void setActive(std::size_t first, std::size_t last);
@@ -52,6 +55,7 @@ class ObjectLayer {
   FactorGraph& graph_;
   const FloorLayer& floors_;
   std::unique_ptr<ObjectAssociator> associator_;  // made at the first detection
+  std::size_t classes_ = 0;                       // the first detection's number of classes
   std::vector<MapDetection> detections_;
   std::vector<std::size_t> associated_;                  // detections_ indices in the associator's order
   std::vector<std::vector<std::size_t>> detections_in_;  // per keyframe

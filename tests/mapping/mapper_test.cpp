@@ -8,6 +8,7 @@
 #include "sim_mapping.h"
 #include "strata/core/angles.h"
 #include "strata/core/errors.h"
+#include "strata/place/vocabulary.h"
 #include "strata/sim/metrics.h"
 #include "strata/sim/simulator.h"
 
@@ -72,6 +73,43 @@ TEST(Mapper, SurvivesDegenerateScans) {
   EXPECT_EQ(mapper.keyframes(), 2u);
   EXPECT_TRUE(mapper.planes().empty());
   EXPECT_TRUE(mapper.pose(1).isApprox(SE3(SO3(), Vector3(0.5, 0, 0)), 1e-9));
+}
+
+// A keyframe the mapper cannot take is refused with a reason before any layer changes: the map goes on as if it
+// had never been given.
+TEST(Mapper, RefusesABadKeyframeAndKeepsTheMap) {
+  Mapper mapper;
+  KeyframeInput in;
+  in.objects.push_back({Vector3(1, 0, 0), Matrix3::Identity() * 0.01, Vector3::Ones(), {}});
+  EXPECT_THROW(mapper.addKeyframe(in), InvalidArgument);  // no class probabilities
+  EXPECT_EQ(mapper.keyframes(), 0u);
+  in.objects.front().probabilities = {0.9, 0.1};
+  mapper.addKeyframe(in);
+  in.objects.front().probabilities = {0.8, 0.1, 0.1};
+  EXPECT_THROW(mapper.addKeyframe(in), InvalidArgument);  // three classes after two
+  in.objects.front().probabilities = {0.8, 0.2};
+  in.objects.front().position.x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(mapper.addKeyframe(in), InvalidArgument);
+  EXPECT_EQ(mapper.keyframes(), 1u);
+  EXPECT_EQ(mapper.scene().nodes(Layer::Pose).size(), 1u);
+  in.objects.front().position.x() = 1;
+  in.odometry = SE3(SO3(), Vector3(0.5, 0, 0));
+  mapper.addKeyframe(in);
+  EXPECT_EQ(mapper.detectionObjects().size(), 2u);
+
+  // With loop closure, camera features come with every keyframe from the first on.
+  MapperOptions with_loops;
+  Descriptors words = Descriptors::Random(40, 8);
+  KMeansOptions k;
+  k.words = 4;
+  k.graph_k = 2;
+  with_loops.loops.vocabulary = std::make_shared<const Vocabulary>(trainVocabulary(words, k));
+  Mapper looped(with_loops);
+  looped.addKeyframe(KeyframeInput{});
+  KeyframeInput with_camera;
+  with_camera.camera = CameraInput{};
+  EXPECT_THROW(looped.addKeyframe(with_camera), InvalidArgument);  // late
+  EXPECT_EQ(looped.keyframes(), 1u);
 }
 
 TEST(Mapper, SameInputSameMap) {

@@ -34,6 +34,9 @@ class Mapper {
   Mapper(const Mapper&) = delete;
   Mapper& operator=(const Mapper&) = delete;
 
+  // Throws InvalidArgument, leaving the map as it was, for a keyframe the mapper cannot take: with loop closure,
+  // camera features missing or arriving late; an object detection without class probabilities, with another
+  // number of classes than the first, or with a position that is not finite.
   KeyframeReport addKeyframe(const KeyframeInput& input);
   // Revises the rooms and objects over the whole map, optimizes every variable together (when the map holds more
   // than the odometry chain: planes, loops or landmarks), and places keyframes and objects in their rooms. May be
