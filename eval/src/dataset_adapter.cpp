@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <optional>
 #include <string>
 
 #include "strata/core/errors.h"
@@ -22,6 +23,49 @@ std::vector<std::vector<std::size_t>> detectionsByKeyframe(const sim::Dataset& d
   return out;
 }
 
+// The dataset's camera features per keyframe, in the dataset's order (features of keyframes it does not have are
+// left out).
+std::vector<std::vector<const sim::FeatureObservation*>> featuresByKeyframe(const sim::Dataset& d) {
+  std::vector<std::vector<const sim::FeatureObservation*>> out(d.odometry.size());
+  for (const sim::FeatureObservation& f : d.features) {
+    if (f.keyframe < out.size()) out[f.keyframe].push_back(&f);
+  }
+  return out;
+}
+
+ImageFeatures imageFeatures(const std::vector<const sim::FeatureObservation*>& features, const sim::DatasetInfo& info) {
+  ImageFeatures frame;
+  frame.width = info.camera.width;
+  frame.height = info.camera.height;
+  frame.descriptors.resize(static_cast<Eigen::Index>(features.size()), sim::kDescriptorSize);
+  for (std::size_t i = 0; i < features.size(); ++i) {
+    const sim::FeatureObservation& f = *features[i];
+    frame.keypoints.emplace_back(f.u, f.v);
+    for (int j = 0; j < sim::kDescriptorSize; ++j) frame.descriptors(static_cast<Eigen::Index>(i), j) = f.descriptor[j];
+  }
+  return frame;
+}
+
+// Per ground-truth landmark, whether it lies on a person.
+std::map<std::int64_t, bool> landmarksOnPeople(const sim::Dataset& d) {
+  if (!d.truth) throw InvalidArgument("dynamic probabilities from the ground truth: the dataset has none");
+  std::map<std::int64_t, bool> on_person;
+  for (const sim::GroundTruth::Landmark& l : d.truth->landmarks) on_person[l.id] = l.person >= 0;
+  return on_person;
+}
+
+// One feature's probability of lying on something dynamic: the ground truth's (on_person given), else the
+// detector's confidence in the dynamic box it falls in.
+double dynamicProbability(const sim::FeatureObservation& f, const ObjectLayerOptions& objects,
+                          const std::map<std::int64_t, bool>* on_person) {
+  if (on_person) {
+    const auto it = on_person->find(f.landmark);
+    return it != on_person->end() && it->second ? 1.0 : 0.0;
+  }
+  const bool dynamic = f.semantic_class >= 0 && isDynamicClass(objects, static_cast<std::size_t>(f.semantic_class));
+  return dynamic ? f.semantic_probability : 0.0;
+}
+
 }  // namespace
 
 DatasetAdapter::DatasetAdapter(const sim::Dataset& dataset, const MapperOptions& options, DynamicEvidence evidence)
@@ -32,15 +76,13 @@ DatasetAdapter::DatasetAdapter(const sim::Dataset& dataset, const MapperOptions&
     options_.loops.closer.verification.pixel_sigma = options_.landmarks.pixel_sigma = dataset.info.pixel_noise;
   }
   options_.objects.class_names = dataset.info.class_names;
-  if (options_.loops.vocabulary) {
-    frames_ = cameraFrames(dataset);
-    dynamic_ = dynamicProbabilities(dataset, options_.objects, evidence);
-  } else if (evidence == DynamicEvidence::GroundTruth && !dataset.truth) {
-    throw InvalidArgument("dynamic probabilities from the ground truth: the dataset has none");
-  }
+  if (evidence == DynamicEvidence::GroundTruth) on_person_ = landmarksOnPeople(dataset);
+  // Each keyframe's features are copied out of the dataset when it is asked for: the mapper keeps its own.
+  if (options_.loops.vocabulary) features_ = featuresByKeyframe(dataset);
   if (options_.objects.association != ObjectAssociation::None) {
-    for (const auto& in_keyframe : detections_)
+    for (const auto& in_keyframe : detections_) {
       detection_order_.insert(detection_order_.end(), in_keyframe.begin(), in_keyframe.end());
+    }
   }
 }
 
@@ -53,9 +95,14 @@ KeyframeInput DatasetAdapter::keyframe(std::size_t k) const {
   }
   in.scan = d.scans.at(k).points;
   in.T_body_lidar = d.info.T_body_lidar;
-  if (!frames_.empty()) {
+  if (!features_.empty()) {
     const sim::PinholeIntrinsics& c = d.info.camera;
-    in.camera = CameraInput{frames_[k], PinholeCamera{c.fx, c.fy, c.cx, c.cy}, d.info.T_body_camera, dynamic_[k]};
+    std::vector<double> dynamic;
+    for (const sim::FeatureObservation* f : features_[k]) {
+      dynamic.push_back(dynamicProbability(*f, options_.objects, on_person_ ? &*on_person_ : nullptr));
+    }
+    in.camera = CameraInput{imageFeatures(features_[k], d.info), PinholeCamera{c.fx, c.fy, c.cx, c.cy},
+                            d.info.T_body_camera, std::move(dynamic)};
   }
   if (options_.objects.association != ObjectAssociation::None) {
     for (std::size_t i : detections_[k]) in.objects.push_back(objectMeasurement(d.info, d.detections[i]));
@@ -85,42 +132,21 @@ ObjectMeasurement objectMeasurement(const sim::DatasetInfo& info, const sim::Det
 }
 
 std::vector<ImageFeatures> cameraFrames(const sim::Dataset& d) {
-  std::vector<ImageFeatures> frames(d.odometry.size());
-  std::vector<std::vector<const sim::FeatureObservation*>> by_frame(d.odometry.size());
-  for (const sim::FeatureObservation& f : d.features) {
-    if (f.keyframe < by_frame.size()) by_frame[f.keyframe].push_back(&f);
-  }
-  for (std::size_t k = 0; k < frames.size(); ++k) {
-    frames[k].width = d.info.camera.width;
-    frames[k].height = d.info.camera.height;
-    frames[k].descriptors.resize(static_cast<Eigen::Index>(by_frame[k].size()), sim::kDescriptorSize);
-    for (std::size_t i = 0; i < by_frame[k].size(); ++i) {
-      const sim::FeatureObservation& f = *by_frame[k][i];
-      frames[k].keypoints.emplace_back(f.u, f.v);
-      for (int j = 0; j < sim::kDescriptorSize; ++j)
-        frames[k].descriptors(static_cast<Eigen::Index>(i), j) = f.descriptor[j];
-    }
-  }
+  std::vector<ImageFeatures> frames;
+  for (const auto& features : featuresByKeyframe(d)) frames.push_back(imageFeatures(features, d.info));
   return frames;
 }
 
 std::vector<std::vector<double>> dynamicProbabilities(const sim::Dataset& d, const ObjectLayerOptions& objects,
                                                       DynamicEvidence evidence) {
-  std::map<std::int64_t, bool> on_person;
-  if (evidence == DynamicEvidence::GroundTruth) {
-    if (!d.truth) throw InvalidArgument("dynamic probabilities from the ground truth: the dataset has none");
-    for (const sim::GroundTruth::Landmark& l : d.truth->landmarks) on_person[l.id] = l.person >= 0;
-  }
-  std::vector<std::vector<double>> out(d.odometry.size());
-  for (const sim::FeatureObservation& f : d.features) {
-    if (f.keyframe >= out.size()) continue;
-    if (evidence == DynamicEvidence::GroundTruth) {
-      const auto it = on_person.find(f.landmark);
-      out[f.keyframe].push_back(it != on_person.end() && it->second ? 1.0 : 0.0);
-      continue;
+  std::optional<std::map<std::int64_t, bool>> on_person;
+  if (evidence == DynamicEvidence::GroundTruth) on_person = landmarksOnPeople(d);
+  std::vector<std::vector<double>> out;
+  for (const auto& features : featuresByKeyframe(d)) {
+    out.emplace_back();
+    for (const sim::FeatureObservation* f : features) {
+      out.back().push_back(dynamicProbability(*f, objects, on_person ? &*on_person : nullptr));
     }
-    const bool dynamic = f.semantic_class >= 0 && isDynamicClass(objects, static_cast<std::size_t>(f.semantic_class));
-    out[f.keyframe].push_back(dynamic ? f.semantic_probability : 0.0);
   }
   return out;
 }

@@ -4,6 +4,9 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <map>
+#include <optional>
 #include <vector>
 
 #include "strata/mapping/keyframe_input.h"
@@ -40,8 +43,8 @@ class DatasetAdapter {
   MapperOptions options_;
   std::vector<std::vector<std::size_t>> detections_;  // per keyframe, dataset indices
   std::vector<std::size_t> detection_order_;
-  std::vector<ImageFeatures> frames_;         // with a vocabulary
-  std::vector<std::vector<double>> dynamic_;  // per keyframe and feature
+  std::vector<std::vector<const sim::FeatureObservation*>> features_;  // per keyframe, with a vocabulary
+  std::optional<std::map<std::int64_t, bool>> on_person_;  // per ground-truth landmark, for GroundTruth evidence
 };
 
 // The odometry information between two keyframes from the dataset's noise model (g2o's error: the rotation part is
