@@ -25,33 +25,42 @@ double pixelError(const FactorGraph& graph, const ReprojectionFactor& f) {
   return f.pixels(factorSquaredError(graph, f));
 }
 
-// The Gauss-Newton Hessian of a bundle-adjustment graph over its free variables: poses (6 dof) and points (any
-// 3-dof variable: landmarks, planes), each indexed in the order the factors first name it.
-struct BundleHessian {
-  std::map<Key, int> pose_index, point_index;
-  MatrixX H_pp;
-  std::vector<Matrix3> H_ll;
-  std::vector<MatrixX> H_pl;
+// The free variables of a bundle-adjustment graph: poses (6 dof) and points (any 3-dof variable: landmarks,
+// planes), each indexed in the order the factors first name it.
+struct FreeVariables {
+  std::map<Key, int> poses, points;
 };
 
-BundleHessian indexFreeVariables(const FactorGraph& graph) {
-  BundleHessian h;
+FreeVariables freeVariables(const FactorGraph& graph) {
+  FreeVariables v;
   for (const auto& [id, factor] : graph.factors()) {
     for (Key k : factor->keys()) {
       if (graph.isConstant(k)) continue;
-      auto& index = graph.type(k) == VariableType::Pose3 ? h.pose_index : h.point_index;
+      auto& index = graph.type(k) == VariableType::Pose3 ? v.poses : v.points;
       if (!index.count(k)) {
         const int next = static_cast<int>(index.size());
         index[k] = next;
       }
     }
   }
-  const int P = 6 * static_cast<int>(h.pose_index.size());
-  h.H_pp = MatrixX::Zero(P, P);
-  h.H_ll.assign(h.point_index.size(), Matrix3::Zero());
-  h.H_pl.assign(h.point_index.size(), MatrixX::Zero(P, 3));
-  return h;
+  return v;
 }
+
+// The Gauss-Newton Hessian over the free variables, in blocks: poses with poses, points with poses, each point
+// with itself.
+struct BundleHessian {
+  explicit BundleHessian(FreeVariables v)
+      : pose_index(std::move(v.poses)),
+        point_index(std::move(v.points)),
+        H_pp(MatrixX::Zero(6 * static_cast<int>(pose_index.size()), 6 * static_cast<int>(pose_index.size()))),
+        H_ll(point_index.size(), Matrix3::Zero()),
+        H_pl(point_index.size(), MatrixX::Zero(6 * static_cast<int>(pose_index.size()), 3)) {}
+
+  std::map<Key, int> pose_index, point_index;
+  MatrixX H_pp;
+  std::vector<Matrix3> H_ll;
+  std::vector<MatrixX> H_pl;
+};
 
 // One factor's weight * J^T J into the Hessian's blocks (robust losses as iteratively reweighted least squares).
 void addFactor(const FactorGraph& graph, const Factor& factor, BundleHessian* h) {
@@ -91,8 +100,9 @@ void addFactor(const FactorGraph& graph, const Factor& factor, BundleHessian* h)
 // their Schur complement, constant poses left out. Computed here rather than by Ceres' covariance so that it is
 // bit-for-bit deterministic (SuiteSparse's QR is multithreaded) and cheap for a few poses.
 std::optional<Matrix6> queryCovariance(const FactorGraph& graph, Key query) {
-  BundleHessian h = indexFreeVariables(graph);
-  if (!h.pose_index.count(query)) return std::nullopt;
+  FreeVariables free = freeVariables(graph);
+  if (!free.poses.count(query)) return std::nullopt;
+  BundleHessian h(std::move(free));
   for (const auto& [id, factor] : graph.factors()) addFactor(graph, *factor, &h);
   MatrixX S = h.H_pp;
   for (std::size_t l = 0; l < h.H_ll.size(); ++l) {
@@ -102,7 +112,8 @@ std::optional<Matrix6> queryCovariance(const FactorGraph& graph, Key query) {
   }
   const Eigen::LDLT<MatrixX> ldlt(S);
   if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return std::nullopt;
-  const MatrixX covariance = ldlt.solve(MatrixX::Identity(S.rows(), S.cols()));
+  const auto P = static_cast<int>(S.rows());
+  const MatrixX covariance = ldlt.solve(MatrixX::Identity(P, P));
   const int q = 6 * h.pose_index[query];
   return Matrix6(covariance.block(q, q, 6, 6));
 }
