@@ -5,6 +5,8 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET GLOBAL cairo)
 strata_add_library(sim SOURCES
   src/scene_yaml.cpp
   src/builtin_scenes.cpp
+  src/room_shape.cpp
+  src/floor_plans.cpp
   src/world.cpp
   src/trajectory.cpp
   src/objects.cpp

@@ -375,6 +375,7 @@ json truthJson(const GroundTruth& g) {
                           {"floor", r.floor},
                           {"name", r.name},
                           {"type", r.type},
+                          {"use", r.use},
                           {"footprint", fp},
                           {"center", vec(r.center)},
                           {"walls", r.walls}});
@@ -435,6 +436,7 @@ GroundTruth readTruth(const std::string& dir) {
     room.floor = r.get<int>(x, "floor");
     room.name = r.get<std::string>(x, "name");
     room.type = r.get<std::string>(x, "type");
+    if (x.contains("use")) room.use = r.get<std::string>(x, "use");  // optional: datasets written before it lack it
     for (const json& p : r.at(x, "footprint")) room.footprint.push_back(r.vector2(p));
     room.center = r.vector3(x, "center");
     room.walls = r.get<std::vector<int>>(x, "walls");

@@ -1,5 +1,9 @@
 #include "strata/sim/metrics.h"
 
+#include <boost/geometry.hpp>
+#include <boost/geometry/geometries/point_xy.hpp>
+#include <boost/geometry/geometries/polygon.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -135,29 +139,23 @@ double polygonArea(const std::vector<Vector2>& p) {
   return 0.5 * std::abs(a);
 }
 
-double intersectionArea(const std::vector<Vector2>& polygon, const std::vector<Vector2>& convex) {
-  // Clip `polygon` by each edge of `convex`, oriented counter-clockwise.
-  std::vector<Vector2> clip = convex;
-  double orientation = 0;
-  for (std::size_t i = 0; i < clip.size(); ++i) {
-    const Vector2 &u = clip[i], &v = clip[(i + 1) % clip.size()];
-    orientation += u.x() * v.y() - v.x() * u.y();
-  }
-  if (orientation < 0) std::reverse(clip.begin(), clip.end());
-  std::vector<Vector2> out = polygon;
-  for (std::size_t i = 0; i < clip.size() && !out.empty(); ++i) {
-    const Vector2 a = clip[i], b = clip[(i + 1) % clip.size()];
-    auto side = [&](const Vector2& p) { return (b - a).x() * (p - a).y() - (b - a).y() * (p - a).x(); };
-    std::vector<Vector2> next;
-    for (std::size_t j = 0; j < out.size(); ++j) {
-      const Vector2 p = out[j], q = out[(j + 1) % out.size()];
-      const double sp = side(p), sq = side(q);
-      if (sp >= 0) next.push_back(p);
-      if ((sp >= 0) != (sq >= 0)) next.push_back(p + (q - p) * (sp / (sp - sq)));
-    }
-    out = next;
-  }
-  return out.size() >= 3 ? polygonArea(out) : 0.0;
+double intersectionArea(const std::vector<Vector2>& a, const std::vector<Vector2>& b) {
+  namespace bg = boost::geometry;
+  using Point = bg::model::d2::point_xy<double>;
+  using Polygon = bg::model::polygon<Point>;  // clockwise, closed: bg::correct() makes it so
+  auto convert = [](const std::vector<Vector2>& corners) {
+    Polygon p;
+    for (const Vector2& c : corners) bg::append(p.outer(), Point(c.x(), c.y()));
+    bg::correct(p);
+    return p;
+  };
+  const Polygon pa = convert(a), pb = convert(b);
+  if (pa.outer().size() < 4 || pb.outer().size() < 4 || !bg::is_valid(pa) || !bg::is_valid(pb)) return 0.0;
+  std::vector<Polygon> pieces;
+  bg::intersection(pa, pb, pieces);
+  double area = 0;
+  for (const Polygon& p : pieces) area += bg::area(p);
+  return area;
 }
 
 MatchScore matchRooms(const std::vector<RoomCandidate>& estimates, const std::vector<RoomCandidate>& truth,

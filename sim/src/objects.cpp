@@ -16,6 +16,10 @@ Vector3 nominalSize(int label) {
 
 enum Class { kChair, kTable, kSofa, kBed, kMonitor, kPlant, kCabinet };
 
+constexpr double kClosetArea = 4.0;          // [m^2] a room smaller is a closet
+constexpr double kHallArea = 60.0;           // [m^2] a room larger is an open hall
+constexpr double kHallAreaPerIsland = 30.0;  // [m^2] of hall per furniture island (at density 1)
+
 double segmentToRect(const Vector2& a, const Vector2& b, const Rect& r) {
   // Sampling the segment is exact enough at the clearances used here (0.1 m steps).
   const int n = std::max(1, static_cast<int>((b - a).norm() / 0.1));
@@ -39,14 +43,30 @@ class Furnisher {
     }
   }
 
-  void furnish(const Room& room, double density) {
+  // Furnishes a room by a use drawn for it (by its size for halls and closets), and records the use.
+  void furnish(Room& room, double density) {
     const int extra = static_cast<int>(std::lround(density * 2));
     if (room.type == RoomType::Corridor) {
       for (int i = 0; i < extra; ++i) place(room, i % 2 ? kCabinet : kPlant, true);
       return;
     }
-    if (room.type != RoomType::Room || density <= 0) return;
-    switch (rng_.index(4)) {
+    if (room.type != RoomType::Room) return;
+    const double floor_area = area(room.parts);
+    if (floor_area < kClosetArea) {
+      room.use = RoomUse::Storage;
+      if (density > 0) furnishCloset(room, extra);
+      return;
+    }
+    if (floor_area > kHallArea) {
+      room.use = RoomUse::Lounge;
+      if (density > 0) furnishHall(room, density, extra);
+      return;
+    }
+    if (density <= 0) return;
+    static constexpr RoomUse kUses[] = {RoomUse::Office, RoomUse::Meeting, RoomUse::Lounge, RoomUse::Bedroom};
+    const std::size_t use = rng_.index(4);
+    room.use = kUses[use];
+    switch (use) {
       case 0: {  // office
         const int desk = place(room, kTable, true);
         if (desk >= 0) {
@@ -84,6 +104,39 @@ class Furnisher {
     Vector2 a, b;
   };
 
+  // A closet: a cabinet or two against its walls.
+  void furnishCloset(const Room& room, int extra) {
+    place(room, kCabinet, true);
+    if (extra > 1) place(room, rng_.uniform() < 0.5 ? kCabinet : kPlant, true);
+  }
+
+  // An open hall: sofas and plants along its walls, islands in it (a table with chairs, or a sofa facing a table),
+  // one per kHallAreaPerIsland.
+  void furnishHall(const Room& room, double density, int extra) {
+    for (int i = 0; i < extra; ++i) place(room, i % 2 ? kPlant : kSofa, true);
+    const int islands = std::max(1, static_cast<int>(std::lround(density * area(room.parts) / kHallAreaPerIsland)));
+    for (int i = 0; i < islands; ++i) {
+      const int table = place(room, kTable, false);
+      if (table < 0) continue;
+      if (rng_.uniform() < 0.5) around(table, 3 + static_cast<int>(rng_.index(4)));
+      else beside(table, kSofa);
+    }
+  }
+
+  // An object of this class beside a table's long side.
+  void beside(int table_id, int label) {
+    const Object table = w_.objects[table_id];
+    const Box& b = table.box;
+    Vector3 s = nominalSize(label);
+    const bool long_x = b.size().x() >= b.size().y();
+    if (!long_x) std::swap(s.x(), s.y());
+    const double gap = 0.4, side = rng_.uniform() < 0.5 ? -1 : 1;
+    const Vector2 c = b.center().head<2>() + side * (long_x ? Vector2(0, 0.5 * (b.size().y() + s.y()) + gap)
+                                                            : Vector2(0.5 * (b.size().x() + s.x()) + gap, 0));
+    const Rect r{c.x() - s.x() / 2, c.y() - s.y() / 2, c.x() + s.x() / 2, c.y() + s.y() / 2};
+    tryAdd(w_.rooms[table.room], label, r, s.z(), long_x ? 0 : 1);
+  }
+
   // Places an object of this class in a free spot of the room (against a wall when `wall`); its id, or -1.
   int place(const Room& room, int label, bool wall) {
     for (int attempt = 0; attempt < 80; ++attempt) {
@@ -91,7 +144,8 @@ class Furnisher {
       const int quarter = static_cast<int>(rng_.index(4));
       if (quarter % 2) std::swap(size.x(), size.y());
       const double t = w_.wall_thickness / 2 + 0.05;
-      const Rect free{room.rect.min_x + t, room.rect.min_y + t, room.rect.max_x - t, room.rect.max_y - t};
+      const Rect& part = room.parts.size() == 1 ? room.parts.front() : room.parts[rng_.index(room.parts.size())];
+      const Rect free{part.min_x + t, part.min_y + t, part.max_x - t, part.max_y - t};
       if (free.width() < size.x() || free.depth() < size.y()) return -1;
       double x = rng_.uniform(free.min_x, free.max_x - size.x()), y = rng_.uniform(free.min_y, free.max_y - size.y());
       if (wall) {
@@ -156,10 +210,10 @@ class Furnisher {
 
   int tryAdd(const Room& room, int label, const Rect& r, double height, int quarter) {
     const double t = w_.wall_thickness / 2;
-    if (r.min_x < room.rect.min_x + t || r.max_x > room.rect.max_x - t || r.min_y < room.rect.min_y + t ||
-        r.max_y > room.rect.max_y - t) {
-      return -1;
-    }
+    const bool inside = std::any_of(room.parts.begin(), room.parts.end(), [&](const Rect& p) {
+      return r.min_x >= p.min_x + t && r.max_x <= p.max_x - t && r.min_y >= p.min_y + t && r.max_y <= p.max_y - t;
+    });
+    if (!inside) return -1;
     for (const Object& o : w_.objects) {
       if (o.floor != room.floor) continue;
       const Rect q{o.box.min.x(), o.box.min.y(), o.box.max.x(), o.box.max.y()};
@@ -205,7 +259,7 @@ class Furnisher {
 
 void placeObjects(World& world, const std::vector<Waypoint>& route, const ObjectSpec& spec, Rng& rng) {
   Furnisher furnisher(world, route, rng);
-  for (const Room& room : world.rooms) furnisher.furnish(room, spec.density);
+  for (Room& room : world.rooms) furnisher.furnish(room, spec.density);
 }
 
 void placePeople(World& world, const PeopleSpec& spec, Rng& rng) {
@@ -224,12 +278,14 @@ void placePeople(World& world, const PeopleSpec& spec, Rng& rng) {
     Person p;
     p.id = i;
     p.floor = r.floor;
-    // Walk the room's long axis, off its centre line so that the robot passes them.
-    const bool along_x = r.rect.width() >= r.rect.depth();
-    const double offset =
-        (rng.uniform() < 0.5 ? -1 : 1) * std::min(0.6, 0.25 * std::min(r.rect.width(), r.rect.depth()));
-    const Vector2 c(0.5 * (r.rect.min_x + r.rect.max_x), 0.5 * (r.rect.min_y + r.rect.max_y));
-    const double half = 0.5 * (along_x ? r.rect.width() : r.rect.depth()) - 1.0;
+    // Walk the long axis of the room's largest part, off its centre line so that the robot passes them.
+    const Rect& q = *std::max_element(r.parts.begin(), r.parts.end(), [](const Rect& a, const Rect& b) {
+      return a.width() * a.depth() < b.width() * b.depth();
+    });
+    const bool along_x = q.width() >= q.depth();
+    const double offset = (rng.uniform() < 0.5 ? -1 : 1) * std::min(0.6, 0.25 * std::min(q.width(), q.depth()));
+    const Vector2 c(0.5 * (q.min_x + q.max_x), 0.5 * (q.min_y + q.max_y));
+    const double half = 0.5 * (along_x ? q.width() : q.depth()) - 1.0;
     const Vector2 axis = along_x ? Vector2(1, 0) : Vector2(0, 1), side = along_x ? Vector2(0, 1) : Vector2(1, 0);
     p.path = {c - half * axis + offset * side, c + half * axis + offset * side};
     p.speed = spec.speed * rng.uniform(0.8, 1.2);

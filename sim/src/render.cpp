@@ -36,8 +36,9 @@ class FloorPlan {
     min_ = Vector2(1e300, 1e300);
     max_ = -min_;
     for (const Room& r : w_.rooms) {
-      min_ = min_.cwiseMin(Vector2(r.rect.min_x, r.rect.min_y));
-      max_ = max_.cwiseMax(Vector2(r.rect.max_x, r.rect.max_y));
+      const Rect b = r.bounds();
+      min_ = min_.cwiseMin(Vector2(b.min_x, b.min_y));
+      max_ = max_.cwiseMax(Vector2(b.max_x, b.max_y));
     }
     scale_ = std::min(1600.0 / (max_.x() - min_.x()), 1000.0 / (max_.y() - min_.y()));
     width_ = static_cast<int>((max_.x() - min_.x()) * scale_) + 2 * kMargin;
@@ -81,7 +82,7 @@ class FloorPlan {
     for (const Room& r : w_.rooms) {
       if (r.floor != floor_) continue;
       colour(roomColour(r));
-      rect(r.rect.min_x, r.rect.min_y, r.rect.max_x, r.rect.max_y);
+      for (const Rect& q : r.parts) rect(q.min_x, q.min_y, q.max_x, q.max_y);
       cairo_fill(cr_);
     }
   }
@@ -193,9 +194,11 @@ class FloorPlan {
     cairo_set_source_rgb(cr_, 0.2, 0.2, 0.2);
     for (const Room& r : w_.rooms) {
       if (r.floor != floor_) continue;
-      const double cx = 0.5 * (r.rect.min_x + r.rect.max_x);
-      const double y = r.type == RoomType::Corridor ? r.rect.min_y + 0.25 : r.rect.max_y - 0.6;
-      text(px(cx), py(y), r.name, 13, true);
+      const Rect& q = r.parts.front();
+      const double cx = 0.5 * (q.min_x + q.max_x);
+      const double y = r.type == RoomType::Corridor ? q.min_y + 0.25 : q.max_y - 0.6;
+      text(px(cx), py(y), r.name + (r.type == RoomType::Room ? std::string(" (") + toString(r.use) + ")" : ""), 13,
+           true);
     }
   }
 

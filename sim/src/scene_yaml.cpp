@@ -8,11 +8,21 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "strata/core/enum_names.h"
 #include "strata/core/errors.h"
+#include "strata/sim/room_shape.h"
 #include "strata/sim/scene.h"
 
 namespace strata::sim {
 namespace {
+
+constexpr NameTable<LayoutStyle, 6> kLayoutStyles{{{LayoutStyle::Corridor, "corridor"},
+                                                   {LayoutStyle::Suites, "suites"},
+                                                   {LayoutStyle::Enfilade, "enfilade"},
+                                                   {LayoutStyle::Hall, "hall"},
+                                                   {LayoutStyle::Turning, "turning"},
+                                                   {LayoutStyle::Mixed, "mixed"}}};
+constexpr std::size_t kMaxPolygonCorners = 64;  // a room's outline; more is not a room
 
 class Reader {
  public:
@@ -100,9 +110,35 @@ class Reader {
     return {min[0], min[1], min[0] + size[0], min[1] + size[1]};
   }
 
+  // A rectilinear polygon [[x, y], ...], cut into rectangles.
+  std::vector<Rect> polygon(const YAML::Node& node, const std::string& path) const {
+    const YAML::Node corners = node["polygon"];
+    const std::string p = join(path, "polygon");
+    if (!corners.IsSequence() || corners.size() < 4 || corners.size() > kMaxPolygonCorners) {
+      fail(corners, p, "expected a list of 4 to " + std::to_string(kMaxPolygonCorners) + " corners [x, y]");
+    }
+    std::vector<Vector2> polygon;
+    for (std::size_t i = 0; i < corners.size(); ++i) {
+      const std::string c = p + "[" + std::to_string(i) + "]";
+      if (!corners[i].IsSequence() || corners[i].size() != 2) fail(corners[i], c, "expected a corner [x, y]");
+      polygon.emplace_back(scalar<double>(corners[i][0], c + "[0]"), scalar<double>(corners[i][1], c + "[1]"));
+      check(corners[i], c, polygon.back().x() + polygon.back().y(), "");
+    }
+    try {
+      return rectanglesOf(polygon, p);
+    } catch (const InvalidArgument& e) {
+      fail(corners, p, std::string(e.what()).substr(p.size() + 2));
+    }
+  }
+
   RoomSpec room(const YAML::Node& node, const std::string& path) const {
     RoomSpec r;
-    r.rect = rect(node, path, {"name", "type"});
+    if (node["polygon"]) {
+      requireKeys(node, path, {"name", "type", "polygon"});
+      r.parts = polygon(node, path);
+    } else {
+      r.parts = {rect(node, path, {"name", "type"})};
+    }
     if (!node["name"]) fail(node, path, "needs 'name'");
     read(node, path, "name", &r.name);
     std::string type = "room";
@@ -128,14 +164,23 @@ class Reader {
   }
 
   LayoutSpec layout(const YAML::Node& node, const std::string& path) const {
-    requireKeys(node, path, {"length", "corridor_width", "depth", "rooms", "room_width", "inner_doors"});
+    requireKeys(node, path,
+                {"style", "length", "corridor_width", "depth", "rooms", "room_width", "inner_doors", "closets"});
     LayoutSpec l;
+    if (node["style"]) {
+      const std::string name = scalar<std::string>(node["style"], join(path, "style"));
+      const std::optional<LayoutStyle> style = valueNamed(kLayoutStyles, name);
+      if (!style)
+        fail(node["style"], join(path, "style"), "'" + name + "' is not a style (" + namesOf(kLayoutStyles) + ")");
+      l.style = *style;
+    }
     read(node, path, "length", &l.length, "positive");
     read(node, path, "corridor_width", &l.corridor_width, "positive");
     readArray(node, path, "depth", &l.depth, "positive");
     readArray(node, path, "rooms", &l.rooms, "nonnegative");
     readArray(node, path, "room_width", &l.room_width, "positive");
     read(node, path, "inner_doors", &l.inner_door_probability, "probability");
+    read(node, path, "closets", &l.closet_probability, "probability");
     if (l.room_width[0] > l.room_width[1]) fail(node["room_width"], join(path, "room_width"), "min exceeds max");
     return l;
   }
@@ -273,6 +318,8 @@ class Reader {
 };
 
 }  // namespace
+
+const char* toString(LayoutStyle style) { return nameOf(kLayoutStyles, style); }
 
 const char* toString(RoomType type) {
   switch (type) {

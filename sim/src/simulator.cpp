@@ -172,7 +172,6 @@ class Simulator {
     for (const Room& r : w_.rooms) {
       const FloorInfo& f = w_.floors[r.floor];
       const double z0 = f.elevation, dz = f.ceiling_z - f.elevation;
-      const Rect& q = r.rect;
       auto inDoor = [&](const Vector3& p) {
         for (const Door& d : w_.doors) {
           if (d.floor != r.floor || p.z() > z0 + w_.door_height) continue;
@@ -183,14 +182,14 @@ class Simulator {
         return false;
       };
       const Vector3 up(0, 0, dz);
-      scatter({q.min_x + h, q.min_y + h, z0}, {0, q.depth() - 2 * h, 0}, up, Vector3::UnitX(), r.floor, density, rng,
-              inDoor);
-      scatter({q.max_x - h, q.min_y + h, z0}, {0, q.depth() - 2 * h, 0}, up, -Vector3::UnitX(), r.floor, density, rng,
-              inDoor);
-      scatter({q.min_x + h, q.min_y + h, z0}, {q.width() - 2 * h, 0, 0}, up, Vector3::UnitY(), r.floor, density, rng,
-              inDoor);
-      scatter({q.min_x + h, q.max_y - h, z0}, {q.width() - 2 * h, 0, 0}, up, -Vector3::UnitY(), r.floor, density, rng,
-              inDoor);
+      for (const BoundaryEdge& e : r.boundary) {  // each face, its ends drawn in by half a wall
+        const double c = e.coordinate + e.inward * h, length = e.length() - 2 * h;
+        if (e.along_x) {
+          scatter({e.begin + h, c, z0}, {length, 0, 0}, up, e.inward * Vector3::UnitY(), r.floor, density, rng, inDoor);
+        } else {
+          scatter({c, e.begin + h, z0}, {0, length, 0}, up, e.inward * Vector3::UnitX(), r.floor, density, rng, inDoor);
+        }
+      }
     }
     auto none = [](const Vector3&) { return false; };
     for (const Object& o : w_.objects) boxLandmarks(o.box, o.floor, 2 * density, rng, none, -1);
@@ -512,11 +511,11 @@ GroundTruth Simulator::truth(const std::vector<SE3>& poses) const {
     out.floor = r.floor;
     out.name = r.name;
     out.type = toString(r.type);
-    const Rect& q = r.rect;
-    out.footprint = {world2(q.min_x, q.min_y), world2(q.max_x, q.min_y), world2(q.max_x, q.max_y),
-                     world2(q.min_x, q.max_y)};
+    out.use = toString(r.use);
+    for (const Vector2& corner : outline(r.parts)) out.footprint.push_back(world2(corner.x(), corner.y()));
     const FloorInfo& f = w_.floors[r.floor];
-    out.center = T * Vector3(0.5 * (q.min_x + q.max_x), 0.5 * (q.min_y + q.max_y), 0.5 * (f.elevation + f.ceiling_z));
+    const Vector2 c = centroid(r.parts);
+    out.center = T * Vector3(c.x(), c.y(), 0.5 * (f.elevation + f.ceiling_z));
     out.walls = r.walls;
     g.rooms.push_back(out);
   }

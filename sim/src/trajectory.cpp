@@ -14,11 +14,6 @@ constexpr double kDoorApproach = 0.8;  // waypoints this far inside a room from 
 
 Vector2 centre(const Rect& r) { return Vector2(0.5 * (r.min_x + r.max_x), 0.5 * (r.min_y + r.max_y)); }
 
-bool inside(const Rect& r, const Vector2& p, double margin = 0) {
-  return p.x() >= r.min_x + margin && p.x() <= r.max_x - margin && p.y() >= r.min_y + margin &&
-         p.y() <= r.max_y - margin;
-}
-
 class RoutePlanner {
  public:
   RoutePlanner(const World& w, const TrajectorySpec& spec, Rng& rng)
@@ -27,7 +22,7 @@ class RoutePlanner {
   std::vector<Waypoint> plan() {
     const int floors = static_cast<int>(w_.floors.size());
     int room = startRoom(0);
-    go(point(0, centre(w_.rooms[room].rect)), 0);
+    go(point(0, centre(w_.rooms[room].parts.front())), 0);
     for (int k = 0; k < floors; ++k) {
       visit(room);
       for (int r = 0; r < spec_.revisits; ++r) {
@@ -65,32 +60,62 @@ class RoutePlanner {
   Vector2 approach(const Door& d, int room) const {
     const Vector2 normal = d.wall_along_x ? Vector2(0, 1) : Vector2(1, 0);
     const Vector2 a = d.center + kDoorApproach * normal, b = d.center - kDoorApproach * normal;
-    return inside(w_.rooms[room].rect, a) ? a : b;
+    return contains(w_.rooms[room].parts, a) ? a : b;
   }
 
   int other(const Door& d, int room) const { return d.room_a == room ? d.room_b : d.room_a; }
 
+  // Within a room to p: straight when both lie in one part of it, else through the middles of the sides its parts
+  // share (each part is convex, so every leg stays inside the room).
+  void walkTo(int room, const Vector2& p) {
+    const Room& r = w_.rooms[room];
+    const int from = route_.empty() ? -1 : partAt(r.parts, route_.back().position.head<2>());
+    const int to = partAt(r.parts, p);
+    if (r.parts.size() > 1 && from >= 0 && to >= 0 && from != to) {
+      std::vector<int> via(r.parts.size(), -1);
+      std::deque<int> queue{from};
+      via[from] = from;
+      while (!queue.empty() && via[to] < 0) {
+        const int i = queue.front();
+        queue.pop_front();
+        for (std::size_t j = 0; j < r.parts.size(); ++j) {
+          if (via[j] < 0 && sharedSide(r.parts[i], r.parts[j]).exists) via[j] = i, queue.push_back(static_cast<int>(j));
+        }
+      }
+      std::vector<Vector2> legs;
+      for (int j = to; j != from; j = via[j]) {
+        const SharedSide s = sharedSide(r.parts[via[j]], r.parts[j]);
+        const double m = 0.5 * (s.begin + s.end);
+        legs.push_back(s.along_x ? Vector2(m, s.coordinate) : Vector2(s.coordinate, m));
+      }
+      for (auto it = legs.rbegin(); it != legs.rend(); ++it) go(point(r.floor, *it), r.floor);
+    }
+    go(point(r.floor, p), r.floor);
+  }
+
   void pass(int door, int from) {
     const Door& d = w_.doors[door];
-    go(point(d.floor, approach(d, from)), d.floor);
+    walkTo(from, approach(d, from));
     go(point(d.floor, d.center), d.floor);
     go(point(d.floor, approach(d, other(d, from))), d.floor);
   }
 
-  // Into the room's middle and once around it.
+  // Into the middle of each of the room's parts and once around it.
   void tour(int room) {
     const Room& r = w_.rooms[room];
     if (r.type != RoomType::Room) return;
-    const Vector2 c = centre(r.rect);
-    const double radius = std::max(0.4, 0.5 * std::min(r.rect.width(), r.rect.depth()) - 1.3);
-    go(point(r.floor, c), r.floor);
-    const double start = rng_.uniform(0, 2 * M_PI);
-    const double direction = rng_.uniform() < 0.5 ? 1.0 : -1.0;
-    for (int i = 0; i <= 8; ++i) {
-      const double a = start + direction * 2 * M_PI * i / 8;
-      go(point(r.floor, c + radius * Vector2(std::cos(a), std::sin(a))), r.floor);
+    for (const Rect& part : r.parts) {
+      const Vector2 c = centre(part);
+      const double radius = std::max(0.4, 0.5 * std::min(part.width(), part.depth()) - 1.3);
+      walkTo(room, c);
+      const double start = rng_.uniform(0, 2 * M_PI);
+      const double direction = rng_.uniform() < 0.5 ? 1.0 : -1.0;
+      for (int i = 0; i <= 8; ++i) {
+        const double a = start + direction * 2 * M_PI * i / 8;
+        go(point(r.floor, c + radius * Vector2(std::cos(a), std::sin(a))), r.floor);
+      }
+      go(point(r.floor, c), r.floor);
     }
-    go(point(r.floor, c), r.floor);
   }
 
   std::vector<int> sortedDoors(int room) const {
@@ -181,7 +206,7 @@ int floorAt(const World& w, double foot_z) {
 
 int roomAt(const World& world, int floor, const Vector2& p) {
   for (const Room& r : world.rooms) {
-    if (r.floor == floor && inside(r.rect, p)) return r.id;
+    if (r.floor == floor && contains(r.parts, p)) return r.id;
   }
   return -1;
 }

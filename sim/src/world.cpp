@@ -5,8 +5,10 @@
 #include <map>
 #include <sstream>
 
+#include "floor_plans.h"
 #include "strata/core/angles.h"
 #include "strata/core/errors.h"
+#include "strata/sim/room_shape.h"
 
 namespace strata::sim {
 namespace {
@@ -27,106 +29,9 @@ bool interiorsOverlap(const Rect& a, const Rect& b) {
          std::min(a.max_y, b.max_y) - std::max(a.min_y, b.min_y) > kEps;
 }
 
-// The wall two rooms share: a segment on a common boundary line, or none.
-struct SharedWall {
-  bool exists = false;
-  bool along_x = true;    // the wall runs along x (at y = coordinate)
-  double coordinate = 0;  // y (along_x) or x of the wall line
-  double begin = 0, end = 0;
-  double length() const { return end - begin; }
-};
-
-SharedWall sharedWall(const Rect& a, const Rect& b) {
-  SharedWall w;
-  auto overlap = [&](double a0, double a1, double b0, double b1) {
-    w.begin = std::max(a0, b0);
-    w.end = std::min(a1, b1);
-    return w.end - w.begin > kEps;
-  };
-  for (const auto& [ya, yb] : {std::pair{a.max_y, b.min_y}, std::pair{a.min_y, b.max_y}}) {
-    if (std::abs(ya - yb) < kEps && overlap(a.min_x, a.max_x, b.min_x, b.max_x)) {
-      w.exists = true;
-      w.along_x = true;
-      w.coordinate = ya;
-      return w;
-    }
-  }
-  for (const auto& [xa, xb] : {std::pair{a.max_x, b.min_x}, std::pair{a.min_x, b.max_x}}) {
-    if (std::abs(xa - xb) < kEps && overlap(a.min_y, a.max_y, b.min_y, b.max_y)) {
-      w.exists = true;
-      w.along_x = false;
-      w.coordinate = xa;
-      return w;
-    }
-  }
-  return w;
-}
-
-// Widths of n rooms filling `length`, each within [lo, hi].
-std::vector<double> partition(double length, int n, double lo, double hi, Rng& rng, const std::string& where) {
-  if (n == 0) return {};
-  if (n * lo > length + kEps || n * hi < length - kEps) {
-    throw InvalidArgument(where + ": " + std::to_string(n) + " rooms " + std::to_string(lo) + "-" + std::to_string(hi) +
-                          " m wide cannot fill " + std::to_string(length) + " m");
-  }
-  for (int attempt = 0; attempt < 1000; ++attempt) {
-    std::vector<double> w(n);
-    double sum = 0;
-    for (double& x : w) sum += (x = rng.uniform(lo, hi));
-    bool ok = true;
-    for (double& x : w) {
-      x *= length / sum;
-      ok = ok && x >= lo - kEps && x <= hi + kEps;
-    }
-    if (ok) return w;
-  }
-  std::vector<double> even(n, length / n);  // the bounds admit it (checked above)
-  return even;
-}
-
-struct FloorLayout {
-  std::vector<RoomSpec> rooms;
-  std::vector<DoorSpec> doors;
-};
-
 double stairwellLength(double floor_height) {
   const int steps = static_cast<int>(std::ceil(floor_height / kStepRise));
   return 2 * kStairLanding + steps * 0.28;
-}
-
-FloorLayout generateFloor(const LayoutSpec& l, int floor, bool with_stairs, double stair_length, double wall,
-                          double door_width, Rng& rng) {
-  FloorLayout out;
-  const std::string prefix = "f" + std::to_string(floor) + ".";
-  const std::string where = "floors[" + std::to_string(floor) + "].generate";
-  const double y0 = l.depth[0], y1 = l.depth[0] + l.corridor_width, y2 = y1 + l.depth[1];
-  out.rooms.push_back({prefix + "corridor", RoomType::Corridor, {0, y0, l.length, y1}});
-  int number = 1;
-  for (int side = 0; side < 2; ++side) {
-    const double usable = l.length - (side == 1 && with_stairs ? stair_length : 0.0);
-    if (usable <= 0) throw InvalidArgument(where + ": the building is too short for its stairwell");
-    const auto widths = partition(usable, l.rooms[side], l.room_width[0], l.room_width[1], rng, where);
-    double x = 0;
-    std::string previous;
-    for (double w : widths) {
-      const Rect r = side == 0 ? Rect{x, 0, x + w, y0} : Rect{x, y1, x + w, y2};
-      const std::string name = prefix + "r" + std::to_string(number++);
-      out.rooms.push_back({name, RoomType::Room, r});
-      const double margin = door_width / 2 + wall + 0.2;
-      if (w < 2 * margin) throw InvalidArgument(where + ": room " + name + " is too narrow for a door");
-      out.doors.push_back({name, prefix + "corridor", rng.uniform(margin, w - margin), door_width});
-      const double depth = side == 0 ? y0 : l.depth[1];
-      if (!previous.empty() && rng.uniform() < l.inner_door_probability && depth > 2 * margin) {
-        out.doors.push_back({previous, name, rng.uniform(margin, depth - margin), door_width});
-      }
-      previous = name;
-      x += w;
-    }
-  }
-  if (with_stairs) {
-    out.rooms.push_back({prefix + "stairs", RoomType::Stairs, {l.length - stair_length, y1, l.length, y2}});
-  }
-  return out;
 }
 
 // Adds the stairwell's door on a floor: at the near (west) end on even floors, the far end on odd ones, into the
@@ -137,7 +42,7 @@ void addStairDoor(const Rect& stairs, int floor, double door_width, std::vector<
   const double end_x = floor % 2 == 0 ? stairs.min_x + kStairLanding / 2 : stairs.max_x - kStairLanding / 2;
   for (const RoomSpec& r : rooms) {
     if (r.type == RoomType::Stairs) continue;
-    const SharedWall w = sharedWall(stairs, r.rect);
+    const SharedSide w = sharedSide({stairs}, r.parts);
     if (w.exists && w.along_x && end_x - door_width / 2 >= w.begin && end_x + door_width / 2 <= w.end) {
       doors.push_back({r.name, stair_name, end_x - w.begin, door_width});
       return;
@@ -161,11 +66,7 @@ void addWalls(World& w, int floor, const std::vector<int>& room_ids) {
     line.second.push_back({a, b});
   };
   for (int id : room_ids) {
-    const Rect& r = w.rooms[id].rect;
-    add(true, r.min_y, r.min_x, r.max_x);
-    add(true, r.max_y, r.min_x, r.max_x);
-    add(false, r.min_x, r.min_y, r.max_y);
-    add(false, r.max_x, r.min_y, r.max_y);
+    for (const BoundaryEdge& e : w.rooms[id].boundary) add(e.along_x, e.coordinate, e.begin, e.end);
   }
   for (auto& [k, line] : lines) {
     const bool along_x = k.first;
@@ -243,7 +144,7 @@ void addSlab(World& w, int floor, const Rect& footprint, double z_top, const std
 
 // Flight k climbs from floor k to k + 1 in lane k % 2 of the stairwell: even flights go east, odd ones west.
 void addStairs(World& w, int floor, int stairwell) {
-  const Rect& r = w.rooms[stairwell].rect;
+  const Rect& r = w.rooms[stairwell].parts.front();
   const FloorInfo& f = w.floors[floor];
   const double t = w.wall_thickness;
   const int lane = floor % 2;
@@ -272,13 +173,43 @@ void addStairs(World& w, int floor, int stairwell) {
 void validateRooms(const std::vector<RoomSpec>& rooms, int floor) {
   const std::string where = "floors[" + std::to_string(floor) + "].rooms";
   for (std::size_t i = 0; i < rooms.size(); ++i) {
+    outline(rooms[i].parts, where + ": room '" + rooms[i].name + "'");
     for (std::size_t j = i + 1; j < rooms.size(); ++j) {
       if (rooms[i].name == rooms[j].name)
         throw InvalidArgument(where + ": two rooms are named '" + rooms[i].name + "'");
-      if (interiorsOverlap(rooms[i].rect, rooms[j].rect)) {
-        throw InvalidArgument(where + ": room '" + rooms[i].name + "' " + describe(rooms[i].rect) + " overlaps room '" +
-                              rooms[j].name + "' " + describe(rooms[j].rect));
+      for (const Rect& a : rooms[i].parts) {
+        for (const Rect& b : rooms[j].parts) {
+          if (!interiorsOverlap(a, b)) continue;
+          throw InvalidArgument(where + ": room '" + rooms[i].name + "' " + describe(a) + " overlaps room '" +
+                                rooms[j].name + "' " + describe(b));
+        }
       }
+    }
+  }
+}
+
+// Every room of a floor can be reached through doors from every other (the route visits them all).
+void checkReachable(const World& w, int floor) {
+  std::vector<int> rooms;
+  for (const Room& r : w.rooms) {
+    if (r.floor == floor) rooms.push_back(r.id);
+  }
+  const std::vector<std::vector<int>> doors = w.doorsOfRoom();
+  std::vector<bool> reached(w.rooms.size(), false);
+  std::vector<int> stack{rooms.front()};
+  reached[rooms.front()] = true;
+  while (!stack.empty()) {
+    const int room = stack.back();
+    stack.pop_back();
+    for (int d : doors[room]) {
+      const int next = w.doors[d].room_a == room ? w.doors[d].room_b : w.doors[d].room_a;
+      if (!reached[next]) stack.push_back(next), reached[next] = true;
+    }
+  }
+  for (int r : rooms) {
+    if (!reached[r]) {
+      throw InvalidArgument("floors[" + std::to_string(floor) + "]: room '" + w.rooms[r].name +
+                            "' cannot be reached through any door from '" + w.rooms[rooms.front()].name + "'");
     }
   }
 }
@@ -289,7 +220,7 @@ Door makeDoor(const DoorSpec& d, const std::map<std::string, int>& ids, const Wo
     if (!ids.count(name)) throw InvalidArgument(where + ".rooms: no room named '" + name + "' on this floor");
   }
   const int a = ids.at(d.room_a), b = ids.at(d.room_b);
-  const SharedWall s = sharedWall(w.rooms[a].rect, w.rooms[b].rect);
+  const SharedSide s = sharedSide(w.rooms[a].parts, w.rooms[b].parts);
   if (!s.exists) throw InvalidArgument(where + ": rooms '" + d.room_a + "' and '" + d.room_b + "' share no wall");
   const double usable = s.length() - 2 * w.wall_thickness;
   if (d.width > usable) {
@@ -332,10 +263,10 @@ void addPlanes(World& w) {
   };
   const double h = w.wall_thickness / 2;
   for (Room& r : w.rooms) {
-    r.walls = {plane(r.floor, SurfaceKind::Wall, 0, +1, r.rect.min_x + h),
-               plane(r.floor, SurfaceKind::Wall, 0, -1, r.rect.max_x - h),
-               plane(r.floor, SurfaceKind::Wall, 1, +1, r.rect.min_y + h),
-               plane(r.floor, SurfaceKind::Wall, 1, -1, r.rect.max_y - h)};
+    r.walls.clear();
+    for (const BoundaryEdge& e : r.boundary) {
+      r.walls.push_back(plane(r.floor, SurfaceKind::Wall, e.along_x ? 1 : 0, e.inward, e.coordinate + e.inward * h));
+    }
     for (int id : r.walls) w.planes[id].rooms.push_back(r.id);
   }
   for (const FloorInfo& f : w.floors) {
@@ -361,6 +292,19 @@ const char* toString(SurfaceKind kind) {
     case SurfaceKind::Wall: break;
   }
   return "wall";
+}
+
+const char* toString(RoomUse use) {
+  switch (use) {
+    case RoomUse::Meeting: return "meeting";
+    case RoomUse::Lounge: return "lounge";
+    case RoomUse::Bedroom: return "bedroom";
+    case RoomUse::Storage: return "storage";
+    case RoomUse::Corridor: return "corridor";
+    case RoomUse::Stairwell: return "stairwell";
+    case RoomUse::Office: break;
+  }
+  return "office";
 }
 
 Box Person::boxAt(double t, double floor_z) const {
@@ -427,19 +371,19 @@ World buildWorld(const SceneDescription& scene, Rng& rng) {
     const FloorSpec& f = scene.floors[k];
     FloorLayout layout;
     if (f.generate) {
-      layout = generateFloor(*f.generate, k, multi, stair_length, b.wall_thickness, b.default_door_width, rng);
+      layout = generateFloor(*f.generate, {k, multi, stair_length, b.wall_thickness, b.default_door_width}, rng);
     } else {
       layout.rooms = f.rooms;
       layout.doors = f.doors;
       if (multi) {
         if (!b.stairs)
           throw InvalidArgument("building.stairs: a building of several floors with explicit rooms needs a stairwell");
-        layout.rooms.push_back({"f" + std::to_string(k) + ".stairs", RoomType::Stairs, *b.stairs});
+        layout.rooms.push_back({"f" + std::to_string(k) + ".stairs", RoomType::Stairs, {*b.stairs}});
       }
     }
     validateRooms(layout.rooms, k);
     if (multi) {
-      const Rect& s = layout.rooms.back().rect;
+      const Rect& s = layout.rooms.back().parts.front();
       if (stairs_rect &&
           (std::abs(s.min_x - stairs_rect->min_x) > kEps || std::abs(s.max_x - stairs_rect->max_x) > kEps ||
            std::abs(s.min_y - stairs_rect->min_y) > kEps)) {
@@ -460,15 +404,17 @@ World buildWorld(const SceneDescription& scene, Rng& rng) {
       r.id = static_cast<int>(w.rooms.size());
       r.name = spec.name;
       r.type = spec.type;
+      if (r.type != RoomType::Room) r.use = r.type == RoomType::Corridor ? RoomUse::Corridor : RoomUse::Stairwell;
       r.floor = k;
-      r.rect = spec.rect;
+      r.parts = spec.parts;
+      r.boundary = boundaryEdges(r.parts);
       ids[r.name] = r.id;
       floor_rooms.push_back(r.id);
       w.rooms.push_back(r);
-      footprint = {std::min(footprint.min_x, r.rect.min_x), std::min(footprint.min_y, r.rect.min_y),
-                   std::max(footprint.max_x, r.rect.max_x), std::max(footprint.max_y, r.rect.max_y)};
+      footprint = bounds({footprint, bounds(r.parts)});
     }
     for (std::size_t i = 0; i < layout.doors.size(); ++i) w.doors.push_back(makeDoor(layout.doors[i], ids, w, k, i));
+    checkReachable(w, k);
     addWalls(w, k, floor_rooms);
   }
   const double t = b.wall_thickness;

@@ -83,7 +83,8 @@ struct GroundTruth {
   struct Room {
     int id = 0, floor = 0;
     std::string name, type;          // type: room, corridor, stairs
-    std::vector<Vector2> footprint;  // wall centre lines, counter-clockwise, world x-y
+    std::string use;                 // office, meeting, lounge, bedroom, storage, corridor, stairwell; "" if unknown
+    std::vector<Vector2> footprint;  // wall centre lines, counter-clockwise, world x-y (any simple polygon)
     Vector3 center = Vector3::Zero();
     std::vector<int> walls;  // plane ids
   };

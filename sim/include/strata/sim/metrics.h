@@ -50,7 +50,7 @@ MatchScore matchPlanes(const std::vector<PlaneCandidate>& estimates, const std::
 
 // Rooms: an estimate matches a truth room on the same level (|elevation difference| <= 1 m) when the
 // intersection over union of their footprints is at least min_iou; one-to-one, greedy by decreasing IoU.
-// Truth footprints must be convex (rectangles here); estimates may be any simple polygon.
+// Footprints may be any simple polygons (an invalid one, crossing itself, overlaps nothing).
 struct RoomCandidate {
   std::vector<Vector2> footprint;
   double elevation = 0;
@@ -61,9 +61,9 @@ MatchScore matchRooms(const std::vector<RoomCandidate>& estimates, const std::ve
 // Floors: matched by elevation within tolerance, one-to-one, greedy by increasing difference.
 MatchScore matchFloors(const std::vector<double>& estimates, const std::vector<double>& truth, double tolerance = 0.5);
 
-// Polygon area and the area of its intersection with a convex polygon (Sutherland-Hodgman).
+// Polygon area and the area two simple polygons (either orientation) have in common (Boost.Geometry).
 double polygonArea(const std::vector<Vector2>& polygon);
-double intersectionArea(const std::vector<Vector2>& polygon, const std::vector<Vector2>& convex);
+double intersectionArea(const std::vector<Vector2>& a, const std::vector<Vector2>& b);
 
 // Loop closures: a detected pair (query, match) is correct when it is a true revisit pair (either order), or, when
 // `same_place` is given, when same_place(i, j) holds (a re-observation the strict revisit rule leaves out).

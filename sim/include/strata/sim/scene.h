@@ -20,10 +20,11 @@ struct Rect {
   double depth() const { return max_y - min_y; }
 };
 
+// A room's footprint is one rectangle or a union of them (an L, U or T shape; see room_shape.h).
 struct RoomSpec {
   std::string name;
   RoomType type = RoomType::Room;
-  Rect rect;
+  std::vector<Rect> parts;
 };
 
 struct DoorSpec {
@@ -32,14 +33,29 @@ struct DoorSpec {
   double width = 0.9;
 };
 
-// A double-loaded corridor: rooms below and above a corridor running along x.
+// How a generated floor is laid out (docs/scene_format.md draws each). Every style fills the same rectangle,
+// length x (depth[0] + corridor_width + depth[1]), so that floors of different styles stack, and leaves the
+// stairwell's place (above the corridor band, at the east end) to it.
+enum class LayoutStyle {
+  Corridor,  // rooms below and above a corridor along x, each with a door to it
+  Suites,    // the same corridor, but rooms come in suites of 2-3 and only the first opens onto the corridor
+  Enfilade,  // no corridor: two rows of rooms, each opening into the next, the rows joined at both ends
+  Hall,     // an open hall (furniture islands in it) over the corridor band and the upper row, rooms below open onto it
+  Turning,  // an L- or T-shaped corridor: along x, then turning along y through the upper row (and the lower one)
+  Mixed,    // one of the above per floor, drawn with the seed
+};
+const char* toString(LayoutStyle style);
+
+// A generated floor: rooms below and above a corridor running along x (in the Corridor style; see LayoutStyle).
 struct LayoutSpec {
+  LayoutStyle style = LayoutStyle::Corridor;
   double length = 30;
   double corridor_width = 2.2;
   std::array<double, 2> depth{5.0, 5.0};  // rooms below / above the corridor
   std::array<int, 2> rooms{4, 4};         // rooms below / above (the stairwell comes in addition)
   std::array<double, 2> room_width{3.0, 8.0};
   double inner_door_probability = 0.3;  // neighbouring rooms also share a door
+  double closet_probability = 0;        // a room gives a corner (L) or the middle of its back wall (U) to a closet
 };
 
 struct FloorSpec {

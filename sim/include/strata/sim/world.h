@@ -8,6 +8,7 @@
 #include "strata/core/plane3.h"
 #include "strata/core/random.h"
 #include "strata/core/se3.h"
+#include "strata/sim/room_shape.h"
 #include "strata/sim/scene.h"
 
 namespace strata::sim {
@@ -38,13 +39,20 @@ struct Solid {
   int owner = -1;
 };
 
+// What a room is used for: the simulator furnishes it accordingly, and the ground truth records it.
+enum class RoomUse { Office, Meeting, Lounge, Bedroom, Storage, Corridor, Stairwell };
+const char* toString(RoomUse use);
+
 struct Room {
   int id = 0;
   std::string name;
   RoomType type = RoomType::Room;
+  RoomUse use = RoomUse::Office;  // set when the room is furnished (corridors and stairwells from their type)
   int floor = 0;
-  Rect rect;               // wall centre lines
-  std::vector<int> walls;  // gt plane ids of the faces looking into the room: -x, +x, -y, +y
+  std::vector<Rect> parts;             // wall centre lines; one rectangle or an L, U, T union (room_shape.h)
+  std::vector<BoundaryEdge> boundary;  // of the parts' union, in boundaryEdges() order
+  std::vector<int> walls;              // gt plane ids of the faces looking into the room, one per boundary edge
+  Rect bounds() const { return sim::bounds(parts); }
 };
 
 struct Door {
