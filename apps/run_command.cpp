@@ -137,8 +137,10 @@ void printTruth(const eval::TruthScores& t, std::size_t floors_found, const std:
               t.walls.truth, t.walls.precision, t.walls.recall, t.walls.f1);
   std::printf("  floors and ceilings: %zu found, %zu true, F1 %.3f; floors (by elevation): %zu of %zu, F1 %.3f\n",
               t.horizontal.found, t.horizontal.truth, t.horizontal.f1, floors_found, t.floors.truth, t.floors.f1);
-  std::printf("  rooms (and corridors): %zu found, %zu true, precision %.3f, recall %.3f, F1 %.3f\n", t.rooms.found,
-              t.rooms.truth, t.rooms.precision, t.rooms.recall, t.rooms.f1);
+  std::printf(
+      "  rooms (and corridors): %zu found, %zu true, precision %.3f, recall %.3f, F1 %.3f; footprint IoU median "
+      "%.3f\n",
+      t.rooms.found, t.rooms.truth, t.rooms.precision, t.rooms.recall, t.rooms.f1, t.room_iou_median);
   if (t.loops) {
     const eval::LoopScores& l = *t.loops;
     std::printf(
@@ -151,8 +153,9 @@ void printTruth(const eval::TruthScores& t, std::size_t floors_found, const std:
     const eval::ObjectScores& o = *t.objects;
     std::printf(
         "  objects (%s): %zu found, %zu true, count error %.3f, ARI %.3f over %zu detections; rooms with the "
-        "right objects %zu of %zu\n",
-        association.c_str(), o.found, o.truth, o.count_error, o.ari, o.detections, o.rooms_correct, o.rooms_truth);
+        "right objects %zu of %zu; objects in the right room %zu of %zu in found rooms\n",
+        association.c_str(), o.found, o.truth, o.count_error, o.ari, o.detections, o.rooms_correct, o.rooms_truth,
+        o.in_right_room, o.in_found_rooms);
   }
 }
 

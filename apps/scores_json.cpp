@@ -34,6 +34,8 @@ void addObjects(nlohmann::json& j, const eval::ObjectScores& o) {
   j["object_detections"] = o.detections;
   j["object_rooms_true"] = o.rooms_truth;
   j["object_rooms_correct"] = o.rooms_correct;
+  j["objects_in_found_rooms"] = o.in_found_rooms;
+  j["objects_in_right_room"] = o.in_right_room;
 }
 
 }  // namespace
@@ -60,6 +62,7 @@ nlohmann::json toJson(const eval::MapperScores& s) {
   addMatched(j, "planes", t.walls, true);
   addMatched(j, "horizontal", t.horizontal, true);
   addMatched(j, "rooms", t.rooms, false);
+  j["room_iou_median"] = t.room_iou_median;
   j["stairwells_true"] = t.stairwells_truth;
   addMatched(j, "floors", t.floors, false);
   if (t.loops) addLoops(j, *t.loops);

@@ -25,6 +25,17 @@ endfunction()
 strata_add_mapper_bench(mapper)
 strata_add_mapper_bench(objects)
 
+# bench/rooms: the room layer over generated buildings; its smoke test maps one tiny building without loops.
+add_executable(bench_rooms rooms.cpp plot.cpp)
+set_target_properties(bench_rooms PROPERTIES OUTPUT_NAME rooms)
+target_link_libraries(bench_rooms PRIVATE strata::eval PkgConfig::CAIRO)
+strata_warnings(bench_rooms)
+if(STRATA_BUILD_TESTS)
+  add_test(NAME bench.rooms_smoke COMMAND bench_rooms --buildings 1 --tiny --noise 1 --loops off
+                                          --png ${CMAKE_CURRENT_BINARY_DIR}/rooms_smoke.png)
+  set_tests_properties(bench.rooms_smoke PROPERTIES LABELS unit)
+endif()
+
 add_executable(quantize quantize.cpp ann_peers.cpp plot.cpp)
 target_link_libraries(quantize PRIVATE strata::place)
 # The peers: FLANN (C++ headers; only its core and LZ4, no HDF5 I/O) and hnswlib (header-only).

@@ -95,4 +95,59 @@ void writeLogXPlot(const std::string& path, const std::string& title, const std:
   if (status != CAIRO_STATUS_SUCCESS) throw IoError(path + ": cannot write PNG: " + cairo_status_to_string(status));
 }
 
+void writeStripPlot(const std::string& path, const std::string& title, const std::vector<StripGroup>& groups,
+                    double y_min, double y_max) {
+  constexpr int L = 70, R = 20, T = 50, B = 70, kColumn = 120;
+  const int W = L + R + kColumn * static_cast<int>(std::max<std::size_t>(groups.size(), 1)), H = 520;
+  auto py = [&](double y) { return T + (y_max - std::clamp(y, y_min, y_max)) / (y_max - y_min) * (H - T - B); };
+  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, W, H);
+  cairo_t* cr = cairo_create(surface);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, 12);
+  cairo_set_line_width(cr, 1);
+  for (int i = 0; i <= 10; ++i) {
+    const double y = y_min + (y_max - y_min) * i / 10;
+    cairo_set_source_rgb(cr, 0.85, 0.85, 0.85);
+    cairo_move_to(cr, L, py(y));
+    cairo_line_to(cr, W - R, py(y));
+    cairo_stroke(cr);
+    char label[32];
+    std::snprintf(label, sizeof label, "%.3g", y);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_move_to(cr, L - 40, py(y) + 4);
+    cairo_show_text(cr, label);
+  }
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    const double x0 = L + kColumn * (g + 0.5);
+    double mean = 0;
+    for (std::size_t i = 0; i < groups[g].values.size(); ++i) {
+      const double y = groups[g].values[i];
+      mean += y / static_cast<double>(groups[g].values.size());
+      const double jitter = ((i * 37) % 41) / 40.0 - 0.5;  // deterministic spread, so dots do not hide each other
+      cairo_set_source_rgba(cr, 0.1, 0.3, 0.9, 0.6);
+      cairo_arc(cr, x0 + 0.6 * kColumn * jitter, py(y), 3.5, 0, 2 * M_PI);
+      cairo_fill(cr);
+    }
+    cairo_set_source_rgb(cr, 0.85, 0.1, 0.1);
+    cairo_set_line_width(cr, 3);
+    cairo_move_to(cr, x0 - 0.4 * kColumn, py(mean));
+    cairo_line_to(cr, x0 + 0.4 * kColumn, py(mean));
+    cairo_stroke(cr);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_text_extents_t e;
+    cairo_text_extents(cr, groups[g].name.c_str(), &e);
+    cairo_move_to(cr, x0 - e.width / 2, H - B + 20);
+    cairo_show_text(cr, groups[g].name.c_str());
+  }
+  cairo_set_font_size(cr, 15);
+  cairo_move_to(cr, L, 30);
+  cairo_show_text(cr, (title + "  (dots: buildings, bar: mean)").c_str());
+  cairo_destroy(cr);
+  const cairo_status_t status = cairo_surface_write_to_png(surface, path.c_str());
+  cairo_surface_destroy(surface);
+  if (status != CAIRO_STATUS_SUCCESS) throw IoError(path + ": cannot write PNG: " + cairo_status_to_string(status));
+}
+
 }  // namespace strata::bench

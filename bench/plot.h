@@ -16,4 +16,12 @@ struct Series {
 void writeLogXPlot(const std::string& path, const std::string& title, const std::string& x_label,
                    const std::string& y_label, const std::vector<Series>& series, double y_min, double y_max);
 
+// One column of values per group (each value a dot, jittered sideways; the mean a bar): a distribution at a glance.
+struct StripGroup {
+  std::string name;
+  std::vector<double> values;
+};
+void writeStripPlot(const std::string& path, const std::string& title, const std::vector<StripGroup>& groups,
+                    double y_min, double y_max);
+
 }  // namespace strata::bench

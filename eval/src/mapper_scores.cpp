@@ -37,14 +37,19 @@ MatchedCount planeScores(const std::vector<MapPlane>& planes, const sim::GroundT
   return matched(estimates.size(), truth.size(), sim::matchPlanes(estimates, truth, kMaxAngleDeg, kMaxOffset, walls));
 }
 
-// The map's rooms: footprint and level, the elevation of the floor they are on (else the mean bottom of their
-// walls' patches).
-std::vector<sim::RoomCandidate> mapRooms(const MapperRun& run) {
+// The map's rooms (not stairwells, which are scored with the gt stairs): keys, footprints and levels, the elevation
+// of the floor they are on (else the mean bottom of their walls' patches).
+struct MapRooms {
+  std::vector<Key> keys;
+  std::vector<sim::RoomCandidate> candidates;
+};
+
+MapRooms mapRooms(const MapperRun& run) {
   const SceneGraph& scene = run.scene;
-  std::vector<sim::RoomCandidate> out;
+  MapRooms out;
   for (Key room : scene.nodes(Layer::Room)) {
     const RoomNode& node = scene.get<RoomNode>(room);
-    if (node.kind == RoomKind::Stairwell) continue;  // scored with the gt stairs, not the rooms
+    if (node.kind == RoomKind::Stairwell) continue;
     double z = 0;
     for (const auto& [a, b] : node.walls.pairs) {
       z += (scene.get<PlaneNode>(a).extent.min().z() + scene.get<PlaneNode>(b).extent.min().z()) /
@@ -54,13 +59,28 @@ std::vector<sim::RoomCandidate> mapRooms(const MapperRun& run) {
     if (floor && floor->index() < run.floors.size() && std::isfinite(run.floors[floor->index()].elevation)) {
       z = run.floors[floor->index()].elevation;
     }
-    out.push_back({scene.footprint(room), z});
+    out.keys.push_back(room);
+    out.candidates.push_back({scene.footprint(room), z});
   }
   return out;
 }
 
-MatchedCount roomScores(const MapperRun& run, const sim::GroundTruth& g, std::size_t* stairwells) {
+// Rooms matched one to one (sim::matchRooms), and the map room each matched true room became.
+struct RoomMatches {
+  MatchedCount count;
+  std::map<int, Key> map_room_of;  // true room id -> map room
+  std::vector<double> iou;         // of each matched pair
+};
+
+double iouOf(const std::vector<Vector2>& a, const std::vector<Vector2>& b) {
+  const double inter = sim::intersectionArea(a, b);
+  const double uni = sim::polygonArea(a) + sim::polygonArea(b) - inter;
+  return uni > 0 ? inter / uni : 0.0;
+}
+
+RoomMatches roomScores(const MapperRun& run, const sim::GroundTruth& g, std::size_t* stairwells) {
   std::vector<sim::RoomCandidate> truth;
+  std::vector<int> truth_ids;
   *stairwells = 0;
   for (const auto& r : g.rooms) {
     if (r.type == "stairs") {
@@ -68,9 +88,54 @@ MatchedCount roomScores(const MapperRun& run, const sim::GroundTruth& g, std::si
       continue;
     }
     truth.push_back({r.footprint, g.floors[r.floor].elevation});
+    truth_ids.push_back(r.id);
   }
-  const std::vector<sim::RoomCandidate> estimates = mapRooms(run);
-  return matched(estimates.size(), truth.size(), sim::matchRooms(estimates, truth));
+  const MapRooms estimates = mapRooms(run);
+  const sim::MatchScore score = sim::matchRooms(estimates.candidates, truth);
+  RoomMatches out;
+  out.count = matched(estimates.candidates.size(), truth.size(), score);
+  for (const auto& [e, t] : score.matches) {
+    out.map_room_of.emplace(truth_ids[t], estimates.keys[e]);
+    out.iou.push_back(iouOf(estimates.candidates[e].footprint, truth[t].footprint));
+  }
+  return out;
+}
+
+// A point well inside a simple polygon (of an L or U room the centroid may lie outside): of a grid over its box,
+// the inside point farthest from its edges.
+Vector2 interiorPoint(const std::vector<Vector2>& polygon) {
+  Vector2 lo = polygon.front(), hi = polygon.front();
+  for (const Vector2& p : polygon) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  auto inside = [&](const Vector2& q) {
+    bool in = false;
+    for (std::size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
+      const Vector2 &a = polygon[i], &b = polygon[j];
+      if ((a.y() > q.y()) != (b.y() > q.y()) && q.x() < a.x() + (q.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y()))
+        in = !in;
+    }
+    return in;
+  };
+  auto clearance = [&](const Vector2& q) {
+    double best = 1e300;
+    for (std::size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
+      const Vector2 d = polygon[i] - polygon[j];
+      const double t = std::clamp((q - polygon[j]).dot(d) / std::max(d.squaredNorm(), 1e-12), 0.0, 1.0);
+      best = std::min(best, (q - polygon[j] - t * d).norm());
+    }
+    return best;
+  };
+  constexpr int kGrid = 24;
+  Vector2 best = 0.5 * (lo + hi);
+  double best_clearance = -1;
+  for (int i = 0; i < kGrid; ++i) {
+    for (int j = 0; j < kGrid; ++j) {
+      const Vector2 q = lo + Vector2((i + 0.5) / kGrid * (hi - lo).x(), (j + 0.5) / kGrid * (hi - lo).y());
+      if (!inside(q)) continue;
+      const double c = clearance(q);
+      if (c > best_clearance) best = q, best_clearance = c;
+    }
+  }
+  return best;
 }
 
 MatchedCount floorScores(const MapperRun& run, const sim::GroundTruth& g) {
@@ -135,7 +200,8 @@ void roomObjectScores(const MapperRun& run, const sim::Dataset& d, const std::ma
     if (expected.empty()) continue;
     ++out->rooms_truth;
     const double elevation = g.floors[static_cast<std::size_t>(room.floor)].elevation;
-    const Vector3 inside(room.center.x(), room.center.y(), elevation + kSensorHeightAboveFloor);
+    const Vector2 xy = interiorPoint(room.footprint);
+    const Vector3 inside(xy.x(), xy.y(), elevation + kSensorHeightAboveFloor);
     if (const std::optional<Key> mapped = run.scene.roomAt(inside)) {
       for (Key o : run.scene.objectsIn(*mapped)) found.insert(run.scene.get<ObjectNode>(o).class_name);
     }
@@ -143,7 +209,33 @@ void roomObjectScores(const MapperRun& run, const sim::Dataset& d, const std::ma
   }
 }
 
-ObjectScores objectScores(const MapperRun& run, const sim::Dataset& d) {
+// Per true object seen often enough whose true room the map found: whether the map object most of its detections
+// went to hangs under that map room.
+void objectRoomScores(const MapperRun& run, const sim::Dataset& d, const std::map<int, int>& true_counts,
+                      const std::map<int, Key>& map_room_of, ObjectScores* out) {
+  std::map<int, std::map<int, int>> votes;  // true object -> map object -> detections
+  for (std::size_t i = 0; i < d.detections.size(); ++i) {
+    const sim::Detection& det = d.detections[i];
+    if (det.object >= 0 && det.person < 0 && run.detection_objects[i] >= 0)
+      ++votes[det.object][run.detection_objects[i]];
+  }
+  for (const auto& o : d.truth->objects) {
+    const auto seen = true_counts.find(o.id);
+    const auto room = map_room_of.find(o.room);
+    if (seen == true_counts.end() || seen->second < run.min_object_detections || room == map_room_of.end()) continue;
+    ++out->in_found_rooms;
+    const auto v = votes.find(o.id);
+    if (v == votes.end()) continue;
+    const int map_object = std::max_element(v->second.begin(), v->second.end(), [](const auto& a, const auto& b) {
+                             return a.second < b.second;
+                           })->first;
+    const SceneNode* node = run.scene.findNode(run.objects[static_cast<std::size_t>(map_object)].key);
+    const std::optional<Key> parent = node ? node->parent : std::nullopt;
+    out->in_right_room += parent && *parent == room->second;
+  }
+}
+
+ObjectScores objectScores(const MapperRun& run, const sim::Dataset& d, const std::map<int, Key>& map_room_of) {
   std::vector<int> truth, predicted;
   std::map<int, int> true_counts;
   int next_singleton = -2;
@@ -161,6 +253,7 @@ ObjectScores objectScores(const MapperRun& run, const sim::Dataset& d) {
   out.ari = truth.empty() ? 1.0 : sim::adjustedRandIndex(truth, predicted);
   out.detections = truth.size();
   roomObjectScores(run, d, true_counts, &out);
+  objectRoomScores(run, d, true_counts, map_room_of, &out);
   return out;
 }
 
@@ -172,10 +265,12 @@ TruthScores truthScores(const MapperRun& run, const sim::Dataset& d) {
   t.rpe_trans = sim::relativePoseError(run.poses, g.poses).rmse;
   t.walls = planeScores(run.planes, g, true);
   t.horizontal = planeScores(run.planes, g, false);
-  t.rooms = roomScores(run, g, &t.stairwells_truth);
+  const RoomMatches rooms = roomScores(run, g, &t.stairwells_truth);
+  t.rooms = rooms.count;
+  t.room_iou_median = percentile(rooms.iou, 0.5);
   t.floors = floorScores(run, g);
   if (!run.loops.empty() || run.loops_enabled) t.loops = loopScores(run, d);
-  if (run.objects_enabled) t.objects = objectScores(run, d);
+  if (run.objects_enabled) t.objects = objectScores(run, d, rooms.map_room_of);
   return t;
 }
 

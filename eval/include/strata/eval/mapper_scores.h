@@ -39,6 +39,9 @@ struct ObjectScores {
   double ari = 1;
   std::size_t detections = 0;
   std::size_t rooms_truth = 0, rooms_correct = 0;
+  // True objects seen often enough whose true room the map found, and of those, the ones whose map object (the one
+  // most of their detections went to) the map puts in that room.
+  std::size_t in_found_rooms = 0, in_right_room = 0;
 };
 
 struct TruthScores {
@@ -46,6 +49,7 @@ struct TruthScores {
   MatchedCount walls;                                         // wall planes against the true walls (each face its own)
   MatchedCount horizontal;                                    // floors and ceilings
   MatchedCount rooms;  // rooms and corridors (footprint IoU >= 0.5 on the same level); stairwells apart
+  double room_iou_median = 0;  // footprint IoU of the matched rooms (0 when none matched)
   std::size_t stairwells_truth = 0;
   MatchedCount floors;                  // by elevation within 0.5 m
   std::optional<LoopScores> loops;      // with loop closure
