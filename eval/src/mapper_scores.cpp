@@ -229,7 +229,7 @@ void objectRoomScores(const MapperRun& run, const sim::Dataset& d, const std::ma
     const int map_object = std::max_element(v->second.begin(), v->second.end(), [](const auto& a, const auto& b) {
                              return a.second < b.second;
                            })->first;
-    const SceneNode* node = run.scene.findNode(run.objects[static_cast<std::size_t>(map_object)].key);
+    const SceneNode* node = run.scene.findNode(O(static_cast<std::uint64_t>(map_object)));  // detectionObjects()
     const std::optional<Key> parent = node ? node->parent : std::nullopt;
     out->in_right_room += parent && *parent == room->second;
   }
