@@ -46,20 +46,20 @@ FreeVariables freeVariables(const FactorGraph& graph) {
   return v;
 }
 
-// The Gauss-Newton Hessian over the free variables, in blocks: poses with poses, points with poses, each point
-// with itself.
+// The Gauss-Newton Hessian over the free variables, in blocks: poses with poses, points with poses (point l's
+// column block is H_pl.middleCols(3 l, 3): one allocation for all points), each point with itself.
 struct BundleHessian {
   explicit BundleHessian(FreeVariables v)
       : pose_index(std::move(v.poses)),
         point_index(std::move(v.points)),
         H_pp(MatrixX::Zero(6 * static_cast<int>(pose_index.size()), 6 * static_cast<int>(pose_index.size()))),
         H_ll(point_index.size(), Matrix3::Zero()),
-        H_pl(point_index.size(), MatrixX::Zero(6 * static_cast<int>(pose_index.size()), 3)) {}
+        H_pl(MatrixX::Zero(6 * static_cast<int>(pose_index.size()), 3 * static_cast<int>(point_index.size()))) {}
 
   std::map<Key, int> pose_index, point_index;
   MatrixX H_pp;
   std::vector<Matrix3> H_ll;
-  std::vector<MatrixX> H_pl;
+  MatrixX H_pl;
 };
 
 // One factor's weight * J^T J into the Hessian's blocks (robust losses as iteratively reweighted least squares).
@@ -90,7 +90,7 @@ void addFactor(const FactorGraph& graph, const Factor& factor, BundleHessian* h)
       const MatrixX block = weight * J[a].transpose() * J[b];
       if (a_pose && b_pose) h->H_pp.block(6 * h->pose_index[keys[a]], 6 * h->pose_index[keys[b]], 6, 6) += block;
       if (a_point && b_pose)
-        h->H_pl[h->point_index[keys[a]]].block(6 * h->pose_index[keys[b]], 0, 6, 3) += block.transpose();
+        h->H_pl.block(6 * h->pose_index[keys[b]], 3 * h->point_index[keys[a]], 6, 3) += block.transpose();
       if (a_point && keys[b] == keys[a]) h->H_ll[h->point_index[keys[a]]] += block;
     }
   }
@@ -108,7 +108,8 @@ std::optional<Matrix6> queryCovariance(const FactorGraph& graph, Key query) {
   for (std::size_t l = 0; l < h.H_ll.size(); ++l) {
     const Eigen::LDLT<Matrix3> ldlt(h.H_ll[l]);
     if (ldlt.info() != Eigen::Success || !(h.H_ll[l].determinant() > 0)) continue;  // an unobserved landmark
-    S -= h.H_pl[l] * ldlt.solve(h.H_pl[l].transpose());
+    const auto B = h.H_pl.middleCols(3 * static_cast<Eigen::Index>(l), 3);
+    S -= B * ldlt.solve(B.transpose());
   }
   const Eigen::LDLT<MatrixX> ldlt(S);
   if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return std::nullopt;
