@@ -8,7 +8,12 @@ strata_add_library(mapping SOURCES
   src/loop_layer.cpp
   src/landmark_layer.cpp
   src/room_detector.cpp
+  src/free_space.cpp
   src/feature_tracks.cpp
   src/loop_closer.cpp
   src/loop_refinement.cpp)
 target_link_libraries(strata_mapping PUBLIC strata::semantics strata::graph strata::place)
+# OpenCV's image processing (distance transform, contours) for the free-space rooms, in that .cpp only.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+target_link_libraries(strata_mapping PRIVATE ${OpenCV_LIBS})
+target_include_directories(strata_mapping SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

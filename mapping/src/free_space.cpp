@@ -1,0 +1,254 @@
+#include "strata/mapping/free_space.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <queue>
+
+#include <opencv2/imgproc.hpp>
+
+#include "strata/core/errors.h"
+
+namespace strata {
+namespace {
+
+constexpr int kMaxGridCells = 4000 * 4000;  // a floor larger than 400 x 400 m at 0.1 m is refused, not allocated
+constexpr int kMinObstacleHits = 2;          // scan endpoints in a cell before it is an obstacle
+
+// The grid over all the scans' reach: world (x, y) -> (column, row).
+struct Grid {
+  Vector2 origin = Vector2::Zero();  // world x-y of cell (0, 0)'s corner
+  double cell = 0.1;
+  int cols = 0, rows = 0;
+  cv::Point at(const Vector2& p) const {
+    return {static_cast<int>(std::floor((p.x() - origin.x()) / cell)),
+            static_cast<int>(std::floor((p.y() - origin.y()) / cell))};
+  }
+  Vector2 centre(int col, int row) const { return origin + cell * Vector2(col + 0.5, row + 0.5); }
+};
+
+// Each scan's free polygon (one vertex per azimuth bin) in the world.
+std::vector<std::vector<Vector2>> scanPolygons(const std::vector<SE3>& poses, const std::vector<FreeSpaceScan>& scans,
+                                               std::vector<std::vector<Vector2>>* obstacles) {
+  std::vector<std::vector<Vector2>> polygons;
+  for (std::size_t k = 0; k < scans.size(); ++k) {
+    const FreeSpaceScan& s = scans[k];
+    const int bins = static_cast<int>(s.range.size());
+    std::vector<Vector2> polygon, hits;
+    const Vector3 o3 = poses[k] * Vector3(s.origin.x(), s.origin.y(), 0);
+    const Vector2 o = o3.head<2>();
+    for (int b = 0; b < bins; ++b) {
+      const double a = -M_PI + (b + 0.5) * 2 * M_PI / bins;
+      const Vector3 dir = poses[k].rotation() * Vector3(std::cos(a), std::sin(a), 0);
+      const Vector2 d = dir.head<2>().normalized();
+      polygon.push_back(o + std::abs(s.range[static_cast<std::size_t>(b)]) * d);
+      if (s.range[static_cast<std::size_t>(b)] > 0) hits.push_back(polygon.back());
+    }
+    polygons.push_back(polygon);
+    obstacles->push_back(hits);
+  }
+  return polygons;
+}
+
+Grid gridOver(const std::vector<std::vector<Vector2>>& polygons, double cell) {
+  Vector2 lo(1e300, 1e300), hi(-1e300, -1e300);
+  for (const auto& polygon : polygons) {
+    for (const Vector2& p : polygon) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  }
+  Grid g;
+  g.cell = cell;
+  g.origin = lo - Vector2(2 * cell, 2 * cell);
+  g.cols = static_cast<int>(std::ceil((hi.x() - g.origin.x()) / cell)) + 2;
+  g.rows = static_cast<int>(std::ceil((hi.y() - g.origin.y()) / cell)) + 2;
+  if (!(g.cols > 0 && g.rows > 0) || static_cast<double>(g.cols) * g.rows > kMaxGridCells) {
+    throw InvalidArgument("segmentFreeSpace: the scans span more than a floor can (" + std::to_string(g.cols) + " x " +
+                          std::to_string(g.rows) + " cells)");
+  }
+  return g;
+}
+
+// Free cells (seen free by min_free_hits scans, not an obstacle, not under a wall), as a 0/255 mask.
+cv::Mat freeMask(const Grid& g, const std::vector<std::vector<Vector2>>& polygons,
+                 const std::vector<std::vector<Vector2>>& obstacles, const std::vector<WallSegment>& walls,
+                 const FreeSpaceOptions& o) {
+  cv::Mat free_count(g.rows, g.cols, CV_16U, cv::Scalar(0)), hit_count(g.rows, g.cols, CV_16U, cv::Scalar(0));
+  cv::Mat one(g.rows, g.cols, CV_8U);
+  for (std::size_t k = 0; k < polygons.size(); ++k) {
+    std::vector<cv::Point> pts;
+    for (const Vector2& p : polygons[k]) pts.push_back(g.at(p));
+    one.setTo(0);
+    cv::fillPoly(one, std::vector<std::vector<cv::Point>>{pts}, cv::Scalar(1));
+    cv::add(free_count, one, free_count, cv::noArray(), CV_16U);
+    for (const Vector2& h : obstacles[k]) {
+      const cv::Point c = g.at(h);
+      if (c.x >= 0 && c.y >= 0 && c.x < g.cols && c.y < g.rows) ++hit_count.at<std::uint16_t>(c);
+    }
+  }
+  cv::Mat mask = free_count >= o.min_free_hits;
+  mask.setTo(0, hit_count >= kMinObstacleHits);
+  const int thickness = std::max(1, static_cast<int>(std::lround(2 * o.wall_half_width / g.cell)) + 1);
+  for (const WallSegment& w : walls) cv::line(mask, g.at(w.a), g.at(w.b), cv::Scalar(0), thickness, cv::LINE_8);
+  return mask;
+}
+
+// Labels the free cells (4-connected components), cutting a component at passages narrower than a door: cells whose
+// distance to the nearest non-free cell exceeds door_width / 2 form cores; each component with two or more large
+// cores is shared among them by a flood from the cores (nearest first).
+cv::Mat labelRegions(const cv::Mat& mask, const Grid& g, const FreeSpaceOptions& o, cv::Mat* distance) {
+  cv::distanceTransform(mask, *distance, cv::DIST_L2, cv::DIST_MASK_5);
+  *distance *= static_cast<float>(g.cell);
+  cv::Mat cores = *distance > 0.5 * o.door_width, core_labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(cores, core_labels, stats, centroids, 8, CV_32S);
+  const int min_core_cells = std::max(1, static_cast<int>(0.05 * o.min_area / (g.cell * g.cell)));
+  cv::Mat labels(mask.size(), CV_32S, cv::Scalar(0));
+  std::queue<cv::Point> frontier;
+  for (int r = 0; r < mask.rows; ++r) {
+    for (int c = 0; c < mask.cols; ++c) {
+      const int l = core_labels.at<int>(r, c);
+      if (l > 0 && stats.at<int>(l, cv::CC_STAT_AREA) >= min_core_cells) {
+        labels.at<int>(r, c) = l;
+        frontier.push({c, r});
+      }
+    }
+  }
+  // Grow the cores over the free cells, breadth first (a door's cells go to the side that reaches them first).
+  const cv::Point steps[] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+  while (!frontier.empty()) {
+    const cv::Point p = frontier.front();
+    frontier.pop();
+    for (const cv::Point& s : steps) {
+      const cv::Point q = p + s;
+      if (q.x < 0 || q.y < 0 || q.x >= mask.cols || q.y >= mask.rows) continue;
+      if (!mask.at<std::uint8_t>(q) || labels.at<int>(q) != 0) continue;
+      labels.at<int>(q) = labels.at<int>(p);
+      frontier.push(q);
+    }
+  }
+  // Free cells no core reached (narrow places: closets full of furniture, passages) keep their own components.
+  cv::Mat rest = mask & (labels == 0), rest_labels;
+  const int m = cv::connectedComponents(rest, rest_labels, 4, CV_32S);
+  for (int r = 0; r < mask.rows; ++r) {
+    for (int c = 0; c < mask.cols; ++c) {
+      if (rest_labels.at<int>(r, c) > 0) labels.at<int>(r, c) = n + rest_labels.at<int>(r, c);
+    }
+  }
+  (void)m;
+  return labels;
+}
+
+// Two neighbouring labels whose common boundary is longer than a door are one room (a wide opening within it).
+void mergeWideOpenings(cv::Mat& labels, const Grid& g, const FreeSpaceOptions& o) {
+  std::map<std::pair<int, int>, int> contact;  // label pair -> boundary cells
+  for (int r = 0; r + 1 < labels.rows; ++r) {
+    for (int c = 0; c + 1 < labels.cols; ++c) {
+      const int a = labels.at<int>(r, c);
+      for (const int b : {labels.at<int>(r, c + 1), labels.at<int>(r + 1, c)}) {
+        if (a > 0 && b > 0 && a != b) ++contact[{std::min(a, b), std::max(a, b)}];
+      }
+    }
+  }
+  std::map<int, int> parent;
+  std::function<int(int)> find = [&](int x) {
+    auto it = parent.find(x);
+    if (it == parent.end() || it->second == x) return x;
+    return it->second = find(it->second);
+  };
+  const int door_cells = static_cast<int>(std::ceil(o.door_width / g.cell));
+  for (const auto& [pair, cells] : contact) {
+    if (cells > door_cells) parent[find(pair.second)] = find(pair.first);
+  }
+  if (parent.empty()) return;
+  labels.forEach<int>([&](int& l, const int*) {
+    if (l > 0) l = find(l);
+  });
+}
+
+// The outline through the cells just outside the region where they are walls or obstacles (so the outline runs
+// along the walls' faces, not half a cell inside them).
+std::vector<Vector2> outlineOf(const cv::Mat& labels, int label, const Grid& g, double tolerance) {
+  const cv::Mat region = labels == label;
+  cv::Mat grown;
+  cv::dilate(region, grown, cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(3, 3)));
+  grown &= region | (labels <= 0);
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(grown, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  if (contours.empty()) return {};
+  const auto largest = std::max_element(contours.begin(), contours.end(), [](const auto& a, const auto& b) {
+    return cv::contourArea(a) < cv::contourArea(b);
+  });
+  std::vector<cv::Point> simple;
+  cv::approxPolyDP(*largest, simple, tolerance / g.cell, true);
+  std::vector<Vector2> out;
+  for (const cv::Point& p : simple) out.push_back(g.centre(p.x, p.y));
+  double signed_area = 0;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const Vector2 &a = out[i], &b = out[(i + 1) % out.size()];
+    signed_area += a.x() * b.y() - b.x() * a.y();
+  }
+  if (signed_area < 0) std::reverse(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace
+
+FreeSpaceScan summarizeScan(const std::vector<Eigen::Vector3f>& scan, const SE3& T_body_lidar, double floor_below,
+                            const FreeSpaceOptions& o) {
+  FreeSpaceScan s;
+  const Vector3 origin = T_body_lidar.translation();
+  s.origin = origin.head<2>();
+  const int bins = o.azimuth_bins;
+  std::vector<float> free(static_cast<std::size_t>(bins), 0.f), blocked(static_cast<std::size_t>(bins), 0.f);
+  for (const Eigen::Vector3f& p : scan) {
+    if (!p.allFinite()) continue;
+    const Vector3 q = T_body_lidar * p.cast<double>();
+    const Vector2 v = q.head<2>() - s.origin;
+    const double r = std::min(v.norm(), o.max_range);
+    if (r <= 0) continue;
+    const double height = q.z() - origin.z() + floor_below;
+    const int b = std::clamp(static_cast<int>((std::atan2(v.y(), v.x()) + M_PI) / (2 * M_PI) * bins), 0, bins - 1);
+    auto& slot = height >= o.band_low && height <= o.band_high ? blocked : free;
+    const std::size_t i = static_cast<std::size_t>(b);
+    if (&slot == &blocked) slot[i] = slot[i] > 0 ? std::min(slot[i], static_cast<float>(r)) : static_cast<float>(r);
+    else slot[i] = std::max(slot[i], static_cast<float>(r));
+  }
+  s.range.resize(static_cast<std::size_t>(bins));
+  // Positive: free up to an obstacle; negative: free as far as seen, nothing in the way.
+  for (std::size_t i = 0; i < s.range.size(); ++i) s.range[i] = blocked[i] > 0 ? blocked[i] : -free[i];
+  return s;
+}
+
+std::vector<FreeSpaceRegion> segmentFreeSpace(const std::vector<SE3>& poses, const std::vector<FreeSpaceScan>& scans,
+                                              const std::vector<WallSegment>& walls, const FreeSpaceOptions& o) {
+  if (poses.size() != scans.size()) throw InvalidArgument("segmentFreeSpace: one pose per scan");
+  if (scans.empty()) return {};
+  std::vector<std::vector<Vector2>> obstacles;
+  const std::vector<std::vector<Vector2>> polygons = scanPolygons(poses, scans, &obstacles);
+  const Grid g = gridOver(polygons, o.cell);
+  const cv::Mat mask = freeMask(g, polygons, obstacles, walls, o);
+  cv::Mat distance;
+  cv::Mat labels = labelRegions(mask, g, o, &distance);
+  mergeWideOpenings(labels, g, o);
+  std::map<int, FreeSpaceRegion> regions;
+  std::map<int, float> deepest;
+  for (int r = 0; r < labels.rows; ++r) {
+    for (int c = 0; c < labels.cols; ++c) {
+      const int l = labels.at<int>(r, c);
+      if (l <= 0) continue;
+      FreeSpaceRegion& region = regions[l];
+      region.area += g.cell * g.cell;
+      if (distance.at<float>(r, c) > deepest[l]) deepest[l] = distance.at<float>(r, c), region.inside = g.centre(c, r);
+    }
+  }
+  std::vector<FreeSpaceRegion> out;
+  for (auto& [label, region] : regions) {
+    if (region.area < o.min_area) continue;
+    region.outline = outlineOf(labels, label, g, o.outline_tolerance);
+    if (region.outline.size() >= 3) out.push_back(region);
+  }
+  std::stable_sort(out.begin(), out.end(), [](const FreeSpaceRegion& a, const FreeSpaceRegion& b) {
+    return a.area > b.area;
+  });
+  return out;
+}
+
+}  // namespace strata

@@ -1,0 +1,124 @@
+// Rooms from free space on hand-made floors: scans ray cast in 2-D against wall segments (and an island), then
+// segmented: an L-shaped room is one region of its shape, two rooms joined by a door are two (whether or not the
+// wall between them is in the map), an open hall with an island in it is one.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "strata/core/errors.h"
+#include "strata/mapping/free_space.h"
+#include "strata/sim/metrics.h"
+
+namespace strata {
+namespace {
+
+using Segments = std::vector<WallSegment>;
+
+// The range along a ray from o in direction d to the first segment, or max_range.
+double cast(const Vector2& o, const Vector2& d, const Segments& segments, double max_range) {
+  double best = max_range;
+  for (const WallSegment& s : segments) {
+    const Vector2 e = s.b - s.a;
+    const double den = d.x() * e.y() - d.y() * e.x();
+    if (std::abs(den) < 1e-12) continue;
+    const Vector2 w = s.a - o;
+    const double t = (w.x() * e.y() - w.y() * e.x()) / den, u = (w.x() * d.y() - w.y() * d.x()) / den;
+    if (t > 1e-9 && u >= 0 && u <= 1) best = std::min(best, t);
+  }
+  return best;
+}
+
+// A scan from each position (the body yawed by 0.3 rad), bins as FreeSpaceOptions has them.
+void scanFrom(const std::vector<Vector2>& positions, const Segments& obstacles, std::vector<SE3>* poses,
+              std::vector<FreeSpaceScan>* scans, const FreeSpaceOptions& o = {}) {
+  for (const Vector2& p : positions) {
+    const SE3 pose(SO3::exp(Vector3(0, 0, 0.3)), Vector3(p.x(), p.y(), 1.2));
+    FreeSpaceScan s;
+    for (int b = 0; b < o.azimuth_bins; ++b) {
+      const double a = -M_PI + (b + 0.5) * 2 * M_PI / o.azimuth_bins + 0.3;
+      const double r = cast(p, Vector2(std::cos(a), std::sin(a)), obstacles, o.max_range);
+      s.range.push_back(static_cast<float>(r < o.max_range ? r : -r));
+    }
+    poses->push_back(pose);
+    scans->push_back(s);
+  }
+}
+
+// The closed outline of a polygon as segments.
+Segments ring(const std::vector<Vector2>& corners) {
+  Segments out;
+  for (std::size_t i = 0; i < corners.size(); ++i) out.push_back({corners[i], corners[(i + 1) % corners.size()]});
+  return out;
+}
+
+double iou(const std::vector<Vector2>& a, const std::vector<Vector2>& b) {
+  const double inter = sim::intersectionArea(a, b);
+  return inter / (sim::polygonArea(a) + sim::polygonArea(b) - inter);
+}
+
+}  // namespace
+
+TEST(FreeSpace, AnLShapedRoomIsOneRegionOfItsShape) {
+  const std::vector<Vector2> l{{0, 0}, {8, 0}, {8, 4}, {4, 4}, {4, 8}, {0, 8}};
+  std::vector<SE3> poses;
+  std::vector<FreeSpaceScan> scans;
+  scanFrom({{2, 2}, {6, 2}, {2, 6}}, ring(l), &poses, &scans);
+  const auto regions = segmentFreeSpace(poses, scans, ring(l));
+  ASSERT_EQ(regions.size(), 1u);
+  EXPECT_GT(iou(regions[0].outline, l), 0.93);
+  EXPECT_NEAR(regions[0].area, 48, 48 * 0.1);
+  EXPECT_LE(regions[0].outline.size(), 8u);
+}
+
+TEST(FreeSpace, TwoRoomsJoinedByADoorAreTwoRegionsWithOrWithoutTheirWallInTheMap) {
+  // Two 5 x 4 rooms side by side; the wall between them at x = 5 has a 0.9 m door at y in [1.5, 2.4].
+  const Segments outer = ring({{0, 0}, {10, 0}, {10, 4}, {0, 4}});
+  Segments obstacles = outer;
+  obstacles.push_back({{5, 0}, {5, 1.5}});
+  obstacles.push_back({{5, 2.4}, {5, 4}});
+  std::vector<SE3> poses;
+  std::vector<FreeSpaceScan> scans;
+  scanFrom({{2.5, 2}, {7.5, 2}, {4.5, 2}}, obstacles, &poses, &scans);
+  for (const bool wall_mapped : {false, true}) {
+    SCOPED_TRACE(wall_mapped ? "wall in the map" : "wall not in the map");
+    Segments walls = outer;
+    if (wall_mapped) walls.push_back({{5, 0}, {5, 4}});  // a plane's extent spans its doors
+    const auto regions = segmentFreeSpace(poses, scans, walls);
+    ASSERT_EQ(regions.size(), 2u);
+    for (const FreeSpaceRegion& r : regions) {
+      const bool west = r.inside.x() < 5;
+      const std::vector<Vector2> truth = west ? std::vector<Vector2>{{0, 0}, {5, 0}, {5, 4}, {0, 4}}
+                                              : std::vector<Vector2>{{5, 0}, {10, 0}, {10, 4}, {5, 4}};
+      EXPECT_GT(iou(r.outline, truth), 0.92) << (west ? "west" : "east");
+    }
+  }
+}
+
+TEST(FreeSpace, AnOpenHallWithAnIslandIsOneRegion) {
+  const Segments hall = ring({{0, 0}, {12, 0}, {12, 8}, {0, 8}});
+  Segments obstacles = hall;
+  const Segments island = ring({{5, 3.5}, {7, 3.5}, {7, 4.5}, {5, 4.5}});
+  obstacles.insert(obstacles.end(), island.begin(), island.end());
+  std::vector<SE3> poses;
+  std::vector<FreeSpaceScan> scans;
+  scanFrom({{2, 2}, {10, 2}, {10, 6}, {2, 6}, {6, 1.5}}, obstacles, &poses, &scans);
+  const auto regions = segmentFreeSpace(poses, scans, hall);
+  ASSERT_EQ(regions.size(), 1u);
+  EXPECT_GT(iou(regions[0].outline, {{0, 0}, {12, 0}, {12, 8}, {0, 8}}), 0.95);
+}
+
+TEST(FreeSpace, ScansAreSummarizedByTheirBand) {
+  // A wall point at 1 m above the floor 3 m ahead blocks its bin; a floor point 4 m to the left only frees it.
+  const std::vector<Eigen::Vector3f> scan{{3, 0, -0.2f}, {0, 4, -1.2f}};
+  const FreeSpaceScan s = summarizeScan(scan, SE3(), 1.2);
+  ASSERT_EQ(s.range.size(), 180u);
+  const int ahead = 90, left = 135;
+  EXPECT_NEAR(s.range[ahead], 3, 1e-6);
+  EXPECT_NEAR(s.range[left], -4, 1e-6);
+  int seen = 0;
+  for (float r : s.range) seen += r != 0;
+  EXPECT_EQ(seen, 2);
+  EXPECT_THROW(segmentFreeSpace({SE3()}, {}, {}), InvalidArgument);
+}
+
+}  // namespace strata
