@@ -9,6 +9,7 @@ strata_add_library(graph SOURCES
   src/reprojection_factor.cpp
   src/keyframe_floor_factor.cpp
   src/room_planes_factor.cpp
+  src/room_walls_factor.cpp
   src/floor_room_factor.cpp
   src/coplanar_factor.cpp
   src/scene_graph.cpp

@@ -14,6 +14,7 @@
 #include "strata/graph/prior_factor.h"
 #include "strata/graph/reprojection_factor.h"
 #include "strata/graph/room_planes_factor.h"
+#include "strata/graph/room_walls_factor.h"
 
 namespace strata {
 namespace {
@@ -150,6 +151,25 @@ TEST(RoomPlanesFactor, JacobiansMatchNumericalDifferentiation) {
       const RoomPlanesFactor corridor(R(0), walls[0], 0.1, 0.02, rng.normal(0, 3), rng.uniform(0.2, 2));
       EXPECT_LT(testing::jacobianError(corridor, values), 1e-5);
     }
+  }
+}
+
+TEST(RoomWallsFactor, JacobiansMatchNumericalDifferentiation) {
+  Rng rng(23);
+  for (int k = 0; k < 10; ++k) {
+    const int n = 1 + k % 6;
+    std::vector<Key> walls;
+    std::vector<double> offsets;
+    testing::Parameters values = {{rng.normal(0, 5), rng.normal(0, 5), rng.normal(0, 2)}};
+    for (int i = 0; i < n; ++i) {
+      walls.push_back(P(i));
+      offsets.push_back(rng.normal(0, 3));
+      std::vector<double> x(4);
+      toParameters(Plane3(rng.normal3(1.0), rng.normal(0, 4)), x.data());
+      values.push_back(x);
+    }
+    const RoomWallsFactor f(R(0), walls, offsets, rng.uniform(0.02, 0.3));
+    EXPECT_LT(testing::jacobianError(f, values), 1e-5);
   }
 }
 

@@ -14,6 +14,7 @@
 #include "strata/graph/pose_plane_factor.h"
 #include "strata/graph/prior_factor.h"
 #include "strata/graph/room_planes_factor.h"
+#include "strata/graph/room_walls_factor.h"
 
 namespace strata {
 namespace {
@@ -203,6 +204,30 @@ TEST(RoomPlanesFactor, ZeroAtTheCentreOfAParallelRoomAndKnownOffsets) {
   ASSERT_EQ(held.residualDimension(), 5);
   EXPECT_NEAR(residualAt(held, values)[4], 2, 1e-12);
   EXPECT_THROW(RoomPlanesFactor(R(1), {P(0), P(1)}, 0.1, 0.01, 1.5, 0), InvalidArgument);
+}
+
+TEST(RoomWallsFactor, ZeroWhereTheCentreKeepsItsOffsetsAndKnownOtherwise) {
+  // An L room's three walls: x = 0 (facing +x), y = 0 (facing +y), x = 8 (facing -x); the centre at (3, 2) keeps
+  // 3, 2 and 5 m from them.
+  const RoomWallsFactor f(R(0), {P(0), P(1), P(2)}, {3, 2, 5}, 0.1);
+  ASSERT_EQ(f.residualDimension(), 3);
+  testing::Parameters values = {{3, 2, 1.2}, planeParameters(Vector3::UnitX(), 0), planeParameters(Vector3::UnitY(), 0),
+                                planeParameters(-Vector3::UnitX(), 8)};
+  EXPECT_LT(residualAt(f, values).norm(), 1e-12);
+  values[0] = {3.5, 1.5, 9};  // 0.5 m east: +5 from the west wall, -5 from the east one; 0.5 m south: -5
+  const Eigen::VectorXd r = residualAt(f, values);
+  EXPECT_NEAR(r[0], 5, 1e-12);
+  EXPECT_NEAR(r[1], -5, 1e-12);
+  EXPECT_NEAR(r[2], -5, 1e-12);
+  EXPECT_EQ(f.walls(), (std::vector<Key>{P(0), P(1), P(2)}));
+}
+
+TEST(RoomWallsFactor, RejectsBadWallSetsOffsetsAndSigmas) {
+  EXPECT_THROW(RoomWallsFactor(R(0), {}, {}, 0.1), InvalidArgument);
+  EXPECT_THROW(RoomWallsFactor(R(0), {P(0), P(0)}, {1, 1}, 0.1), InvalidArgument);
+  EXPECT_THROW(RoomWallsFactor(R(0), {P(0)}, {1, 2}, 0.1), InvalidArgument);
+  EXPECT_THROW(RoomWallsFactor(R(0), {P(0)}, {NAN}, 0.1), InvalidArgument);
+  EXPECT_THROW(RoomWallsFactor(R(0), {P(0)}, {1}, 0), InvalidArgument);
 }
 
 TEST(RoomPlanesFactor, RejectsBadWallSetsAndSigmas) {
