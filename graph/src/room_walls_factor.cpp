@@ -13,7 +13,8 @@ std::vector<Key> roomKeys(Key room, const std::vector<Key>& walls) {
   if (walls.empty()) throw InvalidArgument("room " + room.toString() + " needs at least one wall");
   std::set<Key> seen;
   for (Key w : walls) {
-    if (!seen.insert(w).second) throw InvalidArgument("room " + room.toString() + " uses wall " + w.toString() + " twice");
+    if (!seen.insert(w).second)
+      throw InvalidArgument("room " + room.toString() + " uses wall " + w.toString() + " twice");
   }
   std::vector<Key> keys{room};
   keys.insert(keys.end(), walls.begin(), walls.end());

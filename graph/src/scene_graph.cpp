@@ -169,12 +169,19 @@ void SceneGraph::checkAttributes(Key key, const NodeAttributes& attributes) cons
       throw InvalidArgument("corridor " + name(key) + " needs along_max > along_min");
     }
   }
+  if (const RoomNode* room = std::get_if<RoomNode>(&attributes); room && !room->outline.empty()) {
+    if (room->outline.size() < 3) throw InvalidArgument("room " + name(key) + ": an outline needs 3 corners or more");
+    for (const Vector2& c : room->outline) {
+      if (!c.allFinite()) throw InvalidArgument("room " + name(key) + ": an outline corner is not finite");
+    }
+  }
 }
 
 void SceneGraph::setRoomWalls(Key room, const RoomWalls& walls) {
   RoomNode r = get<RoomNode>(room);
   if (walls.pairs.empty()) throw InvalidArgument("room " + name(room) + " needs one or two wall pairs");
   r.walls = walls;
+  r.outline.clear();
   setAttributes(room, r);
 }
 
@@ -254,9 +261,19 @@ std::optional<std::vector<Vector2>> roomCorners(const Line2& a0, const Line2& b0
 
 std::optional<std::vector<Vector2>> SceneGraph::footprintOrWhy(Key room, std::string* why) const {
   const RoomNode* r = find<RoomNode>(room);
-  if (!r || r->walls.pairs.empty()) {
-    *why = "is not a room with walls";
+  if (!r || (r->walls.pairs.empty() && r->outline.empty())) {
+    *why = "is not a room with walls or an outline";
     return std::nullopt;
+  }
+  if (r->walls.pairs.empty()) {  // any shape, carried by its centre
+    if (!graph_.contains(room)) {
+      *why = "has an outline but no centre";
+      return std::nullopt;
+    }
+    const Vector2 centre = graph_.point3(room).head<2>();
+    std::vector<Vector2> corners;
+    for (const Vector2& c : r->outline) corners.push_back(centre + c);
+    return detail::counterClockwiseSimplePolygon(corners, why);
   }
   std::vector<Line2> lines;
   for (const auto& [a, b] : r->walls.pairs) {
@@ -283,7 +300,9 @@ std::optional<std::vector<Vector2>> SceneGraph::findFootprint(Key room) const {
 
 std::vector<Vector2> SceneGraph::footprint(Key room) const {
   const RoomNode* r = find<RoomNode>(room);
-  if (!r || r->walls.pairs.empty()) throw InvalidArgument(name(room) + " is not a room with walls");
+  if (!r || (r->walls.pairs.empty() && r->outline.empty())) {
+    throw InvalidArgument(name(room) + " is not a room with walls or an outline");
+  }
   std::string why;
   std::optional<std::vector<Vector2>> polygon = footprintOrWhy(room, &why);
   if (!polygon) throw InvalidArgument(describe(node(room)) + " " + name(room) + ": " + why);
@@ -301,15 +320,22 @@ AlignedBox3 SceneGraph::boundingBox(Key key) const {
       return box;
     case Layer::Room: {
       const RoomNode& room = get<RoomNode>(key);
-      if (room.walls.pairs.empty()) return box;
-      double z_lo = std::numeric_limits<double>::infinity(), z_hi = -z_lo;
-      for (const auto& [a, b] : room.walls.pairs) {
-        for (Key w : {a, b}) {
-          const PlaneNode* wall = find<PlaneNode>(w);
-          if (!wall || wall->extent.isEmpty()) continue;
-          z_lo = std::min(z_lo, wall->extent.min().z());
-          z_hi = std::max(z_hi, wall->extent.max().z());
+      if (room.walls.pairs.empty() && room.outline.empty()) return box;
+      // The height range of its walls: the pairs, or for a room of any shape the walls under it.
+      std::vector<Key> walls;
+      for (const auto& [a, b] : room.walls.pairs) walls.insert(walls.end(), {a, b});
+      if (walls.empty()) {
+        for (Key c : n.children) {
+          const PlaneNode* plane = find<PlaneNode>(c);
+          if (plane && plane->kind == PlaneKind::Wall) walls.push_back(c);
         }
+      }
+      double z_lo = std::numeric_limits<double>::infinity(), z_hi = -z_lo;
+      for (Key w : walls) {
+        const PlaneNode* wall = find<PlaneNode>(w);
+        if (!wall || wall->extent.isEmpty()) continue;
+        z_lo = std::min(z_lo, wall->extent.min().z());
+        z_hi = std::max(z_hi, wall->extent.max().z());
       }
       if (z_lo > z_hi && graph_.contains(key)) z_lo = z_hi = graph_.point3(key).z();
       for (const Vector2& c : footprint(key)) {

@@ -20,12 +20,14 @@
 #include "strata/graph/prior_factor.h"
 #include "strata/graph/reprojection_factor.h"
 #include "strata/graph/room_planes_factor.h"
+#include "strata/graph/room_walls_factor.h"
 
 namespace strata {
 namespace {
 
 using Json = nlohmann::json;
 constexpr const char* kFormat = "strata-scene-graph";
+constexpr std::size_t kMaxOutlineCorners = 4096;  // a room outline with more is not a room
 // Version 1's plane labels: "plane" for a plane not classified yet.
 constexpr NameTable<PlaneKind, 4> kVersion1PlaneLabels{{{PlaneKind::Wall, "wall"},
                                                         {PlaneKind::Horizontal, "horizontal"},
@@ -259,6 +261,17 @@ const std::vector<FactorCodec>& codecs() {
             }
             return std::make_shared<RoomPlanesFactor>(k[0], pairs, centre, parallel);
           }),
+      codec<RoomWallsFactor>(
+          "RoomWallsFactor",
+          [](const RoomWallsFactor& f, Json& j) {
+            j["offsets"] = f.offsets();
+            j["sigma"] = f.sigma();
+          },
+          [](const std::vector<Key>& k, const Json& j, const Where& w) -> std::shared_ptr<Factor> {
+            if (k.size() < 2) w.fail("a room-walls factor needs a room and at least one wall");
+            return std::make_shared<RoomWallsFactor>(k[0], std::vector<Key>(k.begin() + 1, k.end()),
+                                                     numbers(j, "offsets", k.size() - 1, w), number(j, "sigma", w));
+          }),
       codec<CoplanarFactor>(
           "CoplanarFactor",
           [](const CoplanarFactor& f, Json& j) {
@@ -317,6 +330,11 @@ Json nodeJson(const SceneNode& n) {
       Json pairs = Json::array();
       for (const auto& [a, b] : room->walls.pairs) pairs.push_back({a.toString(), b.toString()});
       j["walls"] = {{"pairs", pairs}, {"along", {room->walls.along_min, room->walls.along_max}}};
+    }
+    if (!room->outline.empty()) {
+      Json outline = Json::array();
+      for (const Vector2& c : room->outline) outline.push_back({c.x(), c.y()});
+      j["outline"] = outline;
     }
   } else if (const ObjectNode* object = n.find<ObjectNode>()) {
     j["class"] = object->class_name;
@@ -520,6 +538,23 @@ class Reader {
     return out;
   }
 
+  // A room's outline: [[x, y], ...] relative to its centre.
+  static std::vector<Vector2> outline(const Json& j, const Where& w) {
+    std::vector<Vector2> out;
+    if (!j.contains("outline")) return out;
+    const Json& corners = j["outline"];
+    if (!corners.is_array() || corners.size() < 3 || corners.size() > kMaxOutlineCorners) {
+      w.fail("a room outline is a list of 3 to " + std::to_string(kMaxOutlineCorners) + " corners");
+    }
+    for (const Json& c : corners) {
+      if (!c.is_array() || c.size() != 2 || !c[0].is_number() || !c[1].is_number())
+        w.fail("an outline corner is [x, y]");
+      out.emplace_back(c[0].get<double>(), c[1].get<double>());
+      if (!out.back().allFinite()) w.fail("an outline corner is not finite");
+    }
+    return out;
+  }
+
   static PlaneKind planeKind(const std::string& name, const Where& w) {
     const std::optional<PlaneKind> kind = planeKindNamed(name);
     if (!kind) w.fail("unknown plane kind '" + name + "'");
@@ -536,7 +571,7 @@ class Reader {
   static NodeAttributes attributes(Key k, const Json& j, const Where& w) {
     switch (k.layer()) {
       case Layer::Plane: return PlaneNode{planeKind(string(j, "kind", w), w), box(j, "extent", w)};
-      case Layer::Room: return RoomNode{roomKind(string(j, "kind", w), w), walls(j, w)};
+      case Layer::Room: return RoomNode{roomKind(string(j, "kind", w), w), walls(j, w), outline(j, w)};
       case Layer::Object: return ObjectNode{string(j, "class", w), box(j, "box", w)};
       default: return defaultAttributes(k.layer());
     }
@@ -551,7 +586,7 @@ class Reader {
         if (!kind) w.fail("unknown plane kind '" + label + "'");
         return PlaneNode{*kind, box(j, "box", w)};
       }
-      case Layer::Room: return RoomNode{roomKind(label, w), walls(j, w)};
+      case Layer::Room: return RoomNode{roomKind(label, w), walls(j, w), {}};
       case Layer::Object: return ObjectNode{label, box(j, "box", w)};
       default: return defaultAttributes(k.layer());
     }

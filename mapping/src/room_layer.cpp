@@ -116,7 +116,7 @@ Key RoomLayer::add(const std::vector<std::pair<Key, Key>>& pairs, int floor, boo
   r.floor = floor;
   r.walls = sortedWalls(pairs);
   graph_.addPoint3(r.key, Vector3(0, 0, height));
-  scene_.addNode(r.key, RoomNode{corridor ? RoomKind::Corridor : RoomKind::Room, {}}, floors_.home(floor));
+  scene_.addNode(r.key, RoomNode{corridor ? RoomKind::Corridor : RoomKind::Room, {}, {}}, floors_.home(floor));
   // A corridor's centre is held loosely along it, where it was detected (its walls say nothing about that).
   auto planes_factor =
       corridor ? std::make_shared<RoomPlanesFactor>(r.key, pairs[0], options_.centre_sigma, options_.parallel_sigma,

@@ -20,13 +20,13 @@ class SceneGraphQueries : public ::testing::Test {
 }  // namespace
 
 TEST_F(SceneGraphQueries, NodesParentAndChildren) {
-  EXPECT_EQ(g.nodes(Layer::Room), (Keys{R(0), R(1), R(2), R(3)}));
+  EXPECT_EQ(g.nodes(Layer::Room), (Keys{R(0), R(1), R(2), R(3), R(4)}));
   EXPECT_EQ(g.nodes(Layer::Floor), (Keys{F(0), F(1)}));
-  EXPECT_EQ(g.nodes(Layer::Plane).size(), 14u);
+  EXPECT_EQ(g.nodes(Layer::Plane).size(), 17u);
   EXPECT_EQ(g.parent(R(1)), F(0));
   EXPECT_EQ(g.parent(F(1)), B(0));
   EXPECT_EQ(g.parent(B(0)), std::nullopt);
-  EXPECT_EQ(g.children(F(0)), (Keys{R(0), R(1), R(2)}));
+  EXPECT_EQ(g.children(F(0)), (Keys{R(0), R(1), R(2), R(4)}));
   EXPECT_EQ(g.children(B(0)), (Keys{F(0), F(1)}));
   EXPECT_EQ(g.children(R(0)), (Keys{P(0), P(1), P(2), P(3), X(0), O(0), O(1)}));
   EXPECT_THROW(g.parent(R(9)), InvalidArgument);
@@ -50,7 +50,7 @@ TEST_F(SceneGraphQueries, TypedAttributesWithFindAndGet) {
   // Attributes of another layer are refused, on adding and on setting.
   EXPECT_THROW(g.addNode(R(7), PlaneNode{}), InvalidArgument);
   EXPECT_THROW(g.setAttributes(P(0), RoomNode{}), InvalidArgument);
-  g.setAttributes(R(0), RoomNode{RoomKind::Stairwell, g.get<RoomNode>(R(0)).walls});
+  g.setAttributes(R(0), RoomNode{RoomKind::Stairwell, g.get<RoomNode>(R(0)).walls, {}});
   EXPECT_EQ(g.get<RoomNode>(R(0)).kind, RoomKind::Stairwell);
   EXPECT_NEAR(g.area(R(0)), 16, 1e-12);
   g.addNode(R(7), F(0));  // a room of default attributes: no walls, no footprint, no point in it
@@ -92,10 +92,10 @@ TEST_F(SceneGraphQueries, NearestNodesOfALayer) {
 }
 
 TEST_F(SceneGraphQueries, AdjacentRoomsThroughDoorsAndSharedWalls) {
-  EXPECT_EQ(g.adjacentRooms(R(0)), (Keys{R(1), R(2)}));  // a wall 0.2 m thick, a door
-  EXPECT_EQ(g.adjacentRooms(R(2)), (Keys{R(0), R(1)}));
-  EXPECT_EQ(g.adjacentRooms(R(3)), Keys{});             // over r0, on another floor
-  EXPECT_EQ(g.adjacentRooms(R(0), 0.1), (Keys{R(2)}));  // the wall is thicker than the allowed gap
+  EXPECT_EQ(g.adjacentRooms(R(0)), (Keys{R(1), R(2)}));        // a wall 0.2 m thick, a door
+  EXPECT_EQ(g.adjacentRooms(R(2)), (Keys{R(0), R(1), R(4)}));  // r4 across the wall at x = 8
+  EXPECT_EQ(g.adjacentRooms(R(3)), Keys{});                    // over r0, on another floor
+  EXPECT_EQ(g.adjacentRooms(R(0), 0.1), (Keys{R(2)}));         // the wall is thicker than the allowed gap
 }
 
 TEST_F(SceneGraphQueries, PathStepsThroughDoors) {
@@ -119,10 +119,28 @@ TEST_F(SceneGraphQueries, FootprintAreaAndBoundingBox) {
   const AlignedBox3 room = g.boundingBox(R(3));
   EXPECT_TRUE(room.min().isApprox(Vector3(0, 0, 3.2)) && room.max().isApprox(Vector3(4, 4, 6.2)));
   const AlignedBox3 floor = g.boundingBox(F(0));
-  EXPECT_TRUE(floor.min().isApprox(Vector3(0, 0, 0)) && floor.max().isApprox(Vector3(8, 6, 3)));
+  EXPECT_TRUE(floor.min().isApprox(Vector3(0, 0, 0)) && floor.max().isApprox(Vector3(14, 6, 3)));
   EXPECT_TRUE(g.boundingBox(X(1)).min().isApprox(Vector3(5, 5, 1.2)));
   EXPECT_TRUE(g.boundingBox(O(0)).center().isApprox(Vector3(1, 1, 0.5)));
   EXPECT_THROW(g.footprint(F(0)), InvalidArgument);
+}
+
+// r4 is an L (an outline about its centre): every query takes it as it is, not its bounding rectangle.
+TEST_F(SceneGraphQueries, PolygonRoomsAnswerEveryQuery) {
+  const std::vector<Vector2> fp = g.footprint(R(4));
+  ASSERT_EQ(fp.size(), 6u);
+  EXPECT_NEAR(g.area(R(4)), 5.8 * 6 - 3 * 3, 1e-9);
+  EXPECT_EQ(g.roomAt(Vector3(12, 1.5, 1)), R(4));
+  EXPECT_EQ(g.roomAt(Vector3(9, 5, 1)), R(4));
+  EXPECT_EQ(g.roomAt(Vector3(12.5, 4.5, 1)), std::nullopt);  // in the notch of the L
+  EXPECT_EQ(g.adjacentRooms(R(4)), (Keys{R(1), R(2)}));      // along its west wall
+  EXPECT_EQ(g.path(R(0), R(4)), (Keys{R(0), R(2), R(1), R(4)}));
+  const AlignedBox3 box = g.boundingBox(R(4));
+  EXPECT_TRUE(box.min().head<2>().isApprox(Vector2(8.2, 0)) && box.max().head<2>().isApprox(Vector2(14, 6)));
+  // The outline moves with the optimized centre.
+  g.graph().setPoint3(R(4), Vector3(11.5, 2.5, 1.2));
+  EXPECT_EQ(g.roomAt(Vector3(8.5, 1, 1)), std::nullopt);
+  EXPECT_EQ(g.roomAt(Vector3(14.5, 1, 1)), R(4));
 }
 
 TEST_F(SceneGraphQueries, FootprintFollowsTheOptimizedWalls) {

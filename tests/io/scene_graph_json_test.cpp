@@ -147,6 +147,12 @@ TEST(SceneGraphJson, MalformedFilesNameTheLineAndTheProblem) {
   EXPECT_NE(e.find("'extent' needs 6 numbers"), std::string::npos) << e;
   e = errorOf(replaceFirst(good, "\"pairs\":[[\"p0\"", "\"pairs\":[[\"x0\""));
   EXPECT_NE(e.find("wall x0 of room"), std::string::npos) << e;
+  e = errorOf(replaceFirst(good, "\"outline\":[[", "\"outline\":[[\"a\","));
+  EXPECT_NE(e.find("an outline corner is [x, y]"), std::string::npos) << e;
+  e = errorOf(replaceFirst(good, "\"outline\":[", "\"outline\":7,\"was\":["));
+  EXPECT_NE(e.find("a room outline is a list of 3 to"), std::string::npos) << e;
+  e = errorOf(replaceFirst(good, "\"offsets\":[", "\"offsets\":[1.0,"));
+  EXPECT_NE(e.find("'offsets' needs 3 numbers"), std::string::npos) << e;
 }
 
 // Version 1 said what a node is in a free-text label; it reads into the same typed attributes ("plane": a plane

@@ -11,6 +11,7 @@
 #include <Eigen/Geometry>
 
 #include "strata/core/key.h"
+#include "strata/core/types.h"
 
 namespace strata {
 
@@ -45,6 +46,9 @@ struct FloorNode {};
 struct RoomNode {
   RoomKind kind = RoomKind::Room;
   RoomWalls walls;  // empty until set: then the footprint follows the walls' current values
+  // A room of any other shape (found from free space): its footprint's corners relative to its centre (x-y),
+  // counter-clockwise, so that the footprint moves with the centre. Used when `walls` is empty.
+  std::vector<Vector2> outline;
 };
 struct PlaneNode {
   PlaneKind kind = PlaneKind::Other;
