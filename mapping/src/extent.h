@@ -2,6 +2,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <utility>
 #include <vector>
 
@@ -45,6 +46,46 @@ inline bool insideConvex(const std::vector<Vector2>& polygon, const Vector2& p) 
     if (e.x() * q.y() - e.y() * q.x() < 0) return false;
   }
   return true;
+}
+
+// Whether p lies in the simple polygon (either orientation; crossing number, boundary points either way).
+inline bool insidePolygon(const std::vector<Vector2>& polygon, const Vector2& p) {
+  bool inside = false;
+  for (std::size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
+    const Vector2 &a = polygon[i], &b = polygon[j];
+    if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y())) {
+      inside = !inside;
+    }
+  }
+  return inside;
+}
+
+inline double polygonArea(const std::vector<Vector2>& polygon) {
+  double area2 = 0;
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    const Vector2 &u = polygon[i], &v = polygon[(i + 1) % polygon.size()];
+    area2 += u.x() * v.y() - v.x() * u.y();
+  }
+  return 0.5 * std::abs(area2);
+}
+
+// The area of a simple polygon (any shape) inside a convex counter-clockwise one: the polygon clipped by each of
+// the convex one's edges in turn (Sutherland-Hodgman; exact in area for a non-convex subject).
+inline double areaInsideConvex(const std::vector<Vector2>& polygon, const std::vector<Vector2>& convex) {
+  std::vector<Vector2> out = polygon;
+  for (std::size_t i = 0; i < convex.size() && !out.empty(); ++i) {
+    const Vector2 a = convex[i], b = convex[(i + 1) % convex.size()];
+    auto side = [&](const Vector2& p) { return (b - a).x() * (p - a).y() - (b - a).y() * (p - a).x(); };
+    std::vector<Vector2> next;
+    for (std::size_t j = 0; j < out.size(); ++j) {
+      const Vector2 p = out[j], q = out[(j + 1) % out.size()];
+      const double sp = side(p), sq = side(q);
+      if (sp >= 0) next.push_back(p);
+      if ((sp >= 0) != (sq >= 0)) next.push_back(p + (q - p) * (sp / (sp - sq)));
+    }
+    out = next;
+  }
+  return out.size() >= 3 ? polygonArea(out) : 0.0;
 }
 
 }  // namespace strata::detail

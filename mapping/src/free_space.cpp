@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <queue>
 
@@ -13,7 +14,7 @@ namespace strata {
 namespace {
 
 constexpr int kMaxGridCells = 4000 * 4000;  // a floor larger than 400 x 400 m at 0.1 m is refused, not allocated
-constexpr int kMinObstacleHits = 2;          // scan endpoints in a cell before it is an obstacle
+constexpr int kMinObstacleHits = 2;         // scan endpoints in a cell before it is an obstacle
 
 // The grid over all the scans' reach: world (x, y) -> (column, row).
 struct Grid {
@@ -29,7 +30,7 @@ struct Grid {
 
 // Each scan's free polygon (one vertex per azimuth bin) in the world.
 std::vector<std::vector<Vector2>> scanPolygons(const std::vector<SE3>& poses, const std::vector<FreeSpaceScan>& scans,
-                                               std::vector<std::vector<Vector2>>* obstacles) {
+                                               double cell, std::vector<std::vector<Vector2>>* obstacles) {
   std::vector<std::vector<Vector2>> polygons;
   for (std::size_t k = 0; k < scans.size(); ++k) {
     const FreeSpaceScan& s = scans[k];
@@ -41,8 +42,11 @@ std::vector<std::vector<Vector2>> scanPolygons(const std::vector<SE3>& poses, co
       const double a = -M_PI + (b + 0.5) * 2 * M_PI / bins;
       const Vector3 dir = poses[k].rotation() * Vector3(std::cos(a), std::sin(a), 0);
       const Vector2 d = dir.head<2>().normalized();
-      polygon.push_back(o + std::abs(s.range[static_cast<std::size_t>(b)]) * d);
-      if (s.range[static_cast<std::size_t>(b)] > 0) hits.push_back(polygon.back());
+      const float r = s.range[static_cast<std::size_t>(b)];
+      // A ray that ended at an obstacle is free until a cell short of it, so that the fills of two rooms never meet
+      // inside the wall between them (they meet only where the rays passed: doors).
+      polygon.push_back(o + std::max(0.0, std::abs(r) - (r > 0 ? cell : 0.0)) * d);
+      if (r > 0) hits.push_back(o + r * d);
     }
     polygons.push_back(polygon);
     obstacles->push_back(hits);
@@ -136,14 +140,20 @@ cv::Mat labelRegions(const cv::Mat& mask, const Grid& g, const FreeSpaceOptions&
   return labels;
 }
 
-// Two neighbouring labels whose common boundary is longer than a door are one room (a wide opening within it).
+// Two neighbouring labels whose common boundary spans more than a door (the diagonal of the box around the cells
+// where they touch, so that a ragged boundary across a door still measures the door) are one room: a wide opening
+// within it.
 void mergeWideOpenings(cv::Mat& labels, const Grid& g, const FreeSpaceOptions& o) {
-  std::map<std::pair<int, int>, int> contact;  // label pair -> boundary cells
+  std::map<std::pair<int, int>, cv::Rect> contact;  // label pair -> box of the cells where they touch
   for (int r = 0; r + 1 < labels.rows; ++r) {
     for (int c = 0; c + 1 < labels.cols; ++c) {
       const int a = labels.at<int>(r, c);
       for (const int b : {labels.at<int>(r, c + 1), labels.at<int>(r + 1, c)}) {
-        if (a > 0 && b > 0 && a != b) ++contact[{std::min(a, b), std::max(a, b)}];
+        if (a <= 0 || b <= 0 || a == b) continue;
+        const auto key = std::make_pair(std::min(a, b), std::max(a, b));
+        const auto it = contact.find(key);
+        if (it == contact.end()) contact.emplace(key, cv::Rect(c, r, 1, 1));
+        else it->second |= cv::Rect(c, r, 1, 1);
       }
     }
   }
@@ -153,9 +163,8 @@ void mergeWideOpenings(cv::Mat& labels, const Grid& g, const FreeSpaceOptions& o
     if (it == parent.end() || it->second == x) return x;
     return it->second = find(it->second);
   };
-  const int door_cells = static_cast<int>(std::ceil(o.door_width / g.cell));
-  for (const auto& [pair, cells] : contact) {
-    if (cells > door_cells) parent[find(pair.second)] = find(pair.first);
+  for (const auto& [pair, box] : contact) {
+    if (std::hypot(box.width, box.height) * g.cell > o.door_width) parent[find(pair.second)] = find(pair.first);
   }
   if (parent.empty()) return;
   labels.forEach<int>([&](int& l, const int*) {
@@ -189,12 +198,30 @@ std::vector<Vector2> outlineOf(const cv::Mat& labels, int label, const Grid& g, 
   return out;
 }
 
+// The lidar's height above the floor, from the scan's lowest points (the floor, which downward beams hit far and
+// wide); 0 when the scan has no point below the lidar.
+double estimatedFloorBelow(const std::vector<Eigen::Vector3f>& scan, const SE3& T_body_lidar) {
+  constexpr double kLowestShare = 0.02;
+  const double z0 = T_body_lidar.translation().z();
+  std::vector<double> depth;
+  for (const Eigen::Vector3f& p : scan) {
+    if (!p.allFinite()) continue;
+    const double d = z0 - (T_body_lidar * p.cast<double>()).z();
+    if (d > 0) depth.push_back(d);
+  }
+  if (depth.empty()) return 0;
+  const std::size_t rank = std::min(depth.size() - 1, static_cast<std::size_t>((1 - kLowestShare) * depth.size()));
+  std::nth_element(depth.begin(), depth.begin() + static_cast<std::ptrdiff_t>(rank), depth.end());
+  return depth[rank];
+}
+
 }  // namespace
 
 FreeSpaceScan summarizeScan(const std::vector<Eigen::Vector3f>& scan, const SE3& T_body_lidar, double floor_below,
                             const FreeSpaceOptions& o) {
   FreeSpaceScan s;
   const Vector3 origin = T_body_lidar.translation();
+  if (!(floor_below > 0)) floor_below = estimatedFloorBelow(scan, T_body_lidar);
   s.origin = origin.head<2>();
   const int bins = o.azimuth_bins;
   std::vector<float> free(static_cast<std::size_t>(bins), 0.f), blocked(static_cast<std::size_t>(bins), 0.f);
@@ -222,7 +249,7 @@ std::vector<FreeSpaceRegion> segmentFreeSpace(const std::vector<SE3>& poses, con
   if (poses.size() != scans.size()) throw InvalidArgument("segmentFreeSpace: one pose per scan");
   if (scans.empty()) return {};
   std::vector<std::vector<Vector2>> obstacles;
-  const std::vector<std::vector<Vector2>> polygons = scanPolygons(poses, scans, &obstacles);
+  const std::vector<std::vector<Vector2>> polygons = scanPolygons(poses, scans, o.cell, &obstacles);
   const Grid g = gridOver(polygons, o.cell);
   const cv::Mat mask = freeMask(g, polygons, obstacles, walls, o);
   cv::Mat distance;
@@ -245,9 +272,8 @@ std::vector<FreeSpaceRegion> segmentFreeSpace(const std::vector<SE3>& poses, con
     region.outline = outlineOf(labels, label, g, o.outline_tolerance);
     if (region.outline.size() >= 3) out.push_back(region);
   }
-  std::stable_sort(out.begin(), out.end(), [](const FreeSpaceRegion& a, const FreeSpaceRegion& b) {
-    return a.area > b.area;
-  });
+  std::stable_sort(out.begin(), out.end(),
+                   [](const FreeSpaceRegion& a, const FreeSpaceRegion& b) { return a.area > b.area; });
   return out;
 }
 

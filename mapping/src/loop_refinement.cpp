@@ -109,7 +109,7 @@ std::optional<Matrix6> queryCovariance(const FactorGraph& graph, Key query) {
     const Eigen::LDLT<Matrix3> ldlt(h.H_ll[l]);
     if (ldlt.info() != Eigen::Success || !(h.H_ll[l].determinant() > 0)) continue;  // an unobserved landmark
     const auto B = h.H_pl.middleCols(3 * static_cast<Eigen::Index>(l), 3);
-    S -= B * ldlt.solve(B.transpose());
+    S.noalias() -= B * ldlt.solve(B.transpose());  // straight into S: no 6P x 6P temporary per point
   }
   const Eigen::LDLT<MatrixX> ldlt(S);
   if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return std::nullopt;

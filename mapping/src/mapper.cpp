@@ -51,6 +51,7 @@ KeyframeReport Mapper::addKeyframe(const KeyframeInput& input) {
   scene_.addNode(X(k), floors_->home(floor));
   const std::vector<PlaneObservation> observed = planesInScan(input);
   planes_->addKeyframe(k, input.T_body_lidar, observed, &report);
+  if (options_.layers == MapperLayers::Full) rooms_->addKeyframe(k, input.scan, input.T_body_lidar);
   if (revisionDue(k)) revise();
   objects_->addKeyframe(k, input.objects);
   const Clock::time_point loop_start = Clock::now();

@@ -140,7 +140,22 @@ void validateRooms(const RoomLayerOptions& o) {
       .positive("height_sigma", o.height_sigma)
       .nonNegative("door_max_gap", o.door_max_gap)
       .nonNegative("door_merge_distance", o.door_merge_distance)
-      .positive("stairwell_min_climb", o.stairwell_min_climb);
+      .positive("stairwell_min_climb", o.stairwell_min_climb)
+      .within("region_match_iou", o.region_match_iou, 0, 1)
+      .within("contradiction_share", o.contradiction_share, 0, 1)
+      .positive("wall_snap_distance", o.wall_snap_distance)
+      .within("wall_snap_deg", o.wall_snap_deg, 0, 45);
+  const FreeSpaceOptions& f = o.free_space;
+  Check("rooms.free_space.")
+      .atLeast("azimuth_bins", f.azimuth_bins, 8)
+      .atLeast("band_high", f.band_high, f.band_low)
+      .positive("max_range", f.max_range)
+      .atLeast("cell", f.cell, 0.01)
+      .nonNegative("wall_half_width", f.wall_half_width)
+      .positive("door_width", f.door_width)
+      .nonNegative("min_area", f.min_area)
+      .nonNegative("outline_tolerance", f.outline_tolerance)
+      .atLeast("min_free_hits", f.min_free_hits, 1);
 }
 
 void validateObjects(const ObjectLayerOptions& o) {

@@ -4,8 +4,10 @@
 #include <cmath>
 
 #include "extent.h"
+#include "strata/core/angles.h"
 #include "strata/graph/floor_room_factor.h"
 #include "strata/graph/room_planes_factor.h"
+#include "strata/graph/room_walls_factor.h"
 
 namespace strata {
 namespace {
@@ -41,6 +43,12 @@ RoomWalls roomWalls(const DetectedRoom& d, const std::vector<std::pair<Key, Key>
   return w;
 }
 
+double iouWithConvex(const std::vector<Vector2>& polygon, const std::vector<Vector2>& convex) {
+  const double inter = detail::areaInsideConvex(polygon, convex);
+  const double uni = detail::polygonArea(polygon) + detail::polygonArea(convex) - inter;
+  return uni > 0 ? inter / uni : 0.0;
+}
+
 const MapPlane& planeOf(const std::vector<MapPlane>& planes, Key key) {
   return *std::find_if(planes.begin(), planes.end(), [&](const MapPlane& p) { return p.key == key; });
 }
@@ -61,35 +69,193 @@ std::vector<RobotPath> RoomLayer::paths(std::size_t keyframes) const {
   return out;
 }
 
+void RoomLayer::addKeyframe(std::size_t k, const std::vector<Eigen::Vector3f>& scan, const SE3& T_body_lidar) {
+  if (scans_.size() <= k) scans_.resize(k + 1);
+  if (options_.free_space_rooms) scans_[k] = summarizeScan(scan, T_body_lidar, 0, options_.free_space);
+}
+
 void RoomLayer::detect(const std::vector<MapPlane>& planes, std::size_t keyframes) {
+  std::vector<DetectedRoom> detected = detectRooms(planes, options_.detection, paths(keyframes));
+  Regions regions;
+  if (options_.free_space_rooms) regions = freeSpaceRegions(planes, keyframes);
+  dropContradicted(&detected, regions);
   std::vector<bool> kept(rooms_.size(), false);
-  for (const DetectedRoom& d : detectRooms(planes, options_.detection, paths(keyframes))) {
-    const auto pairs = wallPairs(d, planes);
-    const std::vector<Key> walls = sortedWalls(pairs);
-    const auto same = std::find_if(rooms_.begin(), rooms_.end(), [&](const MapRoom& r) { return r.walls == walls; });
-    const RoomWalls room_walls = roomWalls(d, pairs, graph_.plane3(pairs[0].first));
-    Key key = R(0);
-    if (same != rooms_.end()) {
-      kept[static_cast<std::size_t>(same - rooms_.begin())] = true;
-      key = same->key;
-    } else {
-      const double height =
-          d.floor >= 0 ? floors_.travelHeight(d.floor) : planeOf(planes, pairs[0].first).sensor_height;
-      key = add(pairs, d.floor, d.corridor, 0.5 * (room_walls.along_min + room_walls.along_max), height);
-      graph_.setPoint3(key, Vector3(d.center.x(), d.center.y(), graph_.point3(key).z()));
-      kept.push_back(true);
-    }
-    // A rectangle (or strip) the walls really cut out, or the room goes below.
-    const bool has_extent = room_walls.pairs.size() > 1 || room_walls.along_max > room_walls.along_min;
-    if (has_extent) scene_.setRoomWalls(key, room_walls);
-    if (!has_extent || !scene_.findFootprint(key)) {
-      const auto room = std::find_if(rooms_.begin(), rooms_.end(), [&](const MapRoom& r) { return r.key == key; });
-      kept[static_cast<std::size_t>(room - rooms_.begin())] = false;
+  for (const DetectedRoom& d : detected) keepWallPairRoom(d, planes, &kept);
+  for (const auto& [floor, list] : regions) {
+    for (const FreeSpaceRegion& region : list) {
+      const bool matched = std::any_of(detected.begin(), detected.end(), [&](const DetectedRoom& d) {
+        return d.floor == floor && iouWithConvex(region.outline, d.footprint) >= options_.region_match_iou;
+      });
+      if (!matched) keepRegionRoom(floor, region, planes, &kept);
     }
   }
   for (std::size_t i = rooms_.size(); i-- > 0;) {
     if (!kept[i]) drop(i);
   }
+}
+
+void RoomLayer::keepWallPairRoom(const DetectedRoom& d, const std::vector<MapPlane>& planes, std::vector<bool>* kept) {
+  const auto pairs = wallPairs(d, planes);
+  const std::vector<Key> walls = sortedWalls(pairs);
+  const auto same =
+      std::find_if(rooms_.begin(), rooms_.end(), [&](const MapRoom& r) { return !r.any_shape && r.walls == walls; });
+  const RoomWalls room_walls = roomWalls(d, pairs, graph_.plane3(pairs[0].first));
+  Key key = R(0);
+  if (same != rooms_.end()) {
+    (*kept)[static_cast<std::size_t>(same - rooms_.begin())] = true;
+    key = same->key;
+  } else {
+    const double height = d.floor >= 0 ? floors_.travelHeight(d.floor) : planeOf(planes, pairs[0].first).sensor_height;
+    key = add(pairs, d.floor, d.corridor, 0.5 * (room_walls.along_min + room_walls.along_max), height);
+    graph_.setPoint3(key, Vector3(d.center.x(), d.center.y(), graph_.point3(key).z()));
+    kept->push_back(true);
+  }
+  // A rectangle (or strip) the walls really cut out, or the room goes below.
+  const bool has_extent = room_walls.pairs.size() > 1 || room_walls.along_max > room_walls.along_min;
+  if (has_extent) scene_.setRoomWalls(key, room_walls);
+  if (!has_extent || !scene_.findFootprint(key)) {
+    const auto room = std::find_if(rooms_.begin(), rooms_.end(), [&](const MapRoom& r) { return r.key == key; });
+    (*kept)[static_cast<std::size_t>(room - rooms_.begin())] = false;
+  }
+}
+
+RoomLayer::Regions RoomLayer::freeSpaceRegions(const std::vector<MapPlane>& planes, std::size_t keyframes) const {
+  std::map<int, std::pair<std::vector<SE3>, std::vector<FreeSpaceScan>>> seen;  // by floor
+  for (std::size_t k = 0; k < std::min(keyframes, scans_.size()); ++k) {
+    const int floor = floors_.floorOf(k);
+    if (floor < 0 || scans_[k].range.empty()) continue;
+    seen[floor].first.push_back(graph_.pose3(X(k)));
+    seen[floor].second.push_back(scans_[k]);
+  }
+  Regions out;
+  for (const auto& [floor, views] : seen) {
+    std::vector<WallSegment> walls;
+    for (const MapPlane& p : planes) {
+      if (p.kind != PlaneKind::Wall || p.floor != floor) continue;
+      const Vector2 n = p.plane.normal().head<2>();
+      if (n.norm() < 0.5) continue;
+      const Vector2 u = Vector2(-n.y(), n.x()).normalized();
+      const Vector2 on_line = -p.plane.distance() * n / n.squaredNorm();
+      const auto [lo, hi] = detail::spanAlong(p.extent_min, p.extent_max, u);
+      walls.push_back({on_line + (lo - u.dot(on_line)) * u, on_line + (hi - u.dot(on_line)) * u});
+    }
+    out[floor] = segmentFreeSpace(views.first, views.second, walls, options_.free_space);
+  }
+  return out;
+}
+
+// A wall-pair room is no room when the free space says otherwise: it spans two regions or more (each with
+// contradiction_share of its own area inside the room), or it lies mostly inside one region it does not match
+// (a part of an L or of an open hall).
+void RoomLayer::dropContradicted(std::vector<DetectedRoom>* detected, const Regions& regions) const {
+  constexpr double kMinRegionArea = 2.0;  // [m^2] smaller regions (a closet's corner) contradict nothing
+  const auto contradicted = [&](const DetectedRoom& d) {
+    const auto on_floor = regions.find(d.floor);
+    if (on_floor == regions.end()) return false;
+    const double area = detail::polygonArea(d.footprint);
+    int spanned = 0;
+    for (const FreeSpaceRegion& r : on_floor->second) {
+      if (r.area < kMinRegionArea) continue;
+      const double inside = detail::areaInsideConvex(r.outline, d.footprint);
+      spanned += inside >= options_.contradiction_share * detail::polygonArea(r.outline);
+      if (inside >= options_.contradiction_share * area &&
+          iouWithConvex(r.outline, d.footprint) < options_.region_match_iou) {
+        return true;
+      }
+    }
+    return spanned >= 2;
+  };
+  detected->erase(std::remove_if(detected->begin(), detected->end(), contradicted), detected->end());
+}
+
+std::vector<Key> RoomLayer::boundingWalls(int floor, const FreeSpaceRegion& region,
+                                          const std::vector<MapPlane>& planes) const {
+  constexpr double kMinEdge = 0.5, kMinOverlap = 0.3;  // [m]
+  constexpr std::size_t kMaxWalls = 7;                 // a factor joins at most 8 variables: the centre and 7 walls
+  const double max_sin = std::sin(deg2rad(options_.wall_snap_deg));
+  std::map<Key, double> along;  // wall -> length of outline it runs along
+  const std::vector<Vector2>& o = region.outline;
+  for (std::size_t i = 0; i < o.size(); ++i) {
+    const Vector2 a = o[i], b = o[(i + 1) % o.size()];
+    if ((b - a).norm() < kMinEdge) continue;
+    const Vector2 e = (b - a).normalized(), mid = 0.5 * (a + b);
+    for (const MapPlane& p : planes) {
+      if (p.kind != PlaneKind::Wall || p.floor != floor) continue;
+      const Vector2 n = p.plane.normal().head<2>();
+      if (n.norm() < 0.5 || std::abs(n.normalized().dot(e)) > max_sin) continue;
+      const auto dist = [&](const Vector2& q) {
+        return p.plane.signedDistance(Vector3(q.x(), q.y(), p.sensor_height));
+      };
+      if (std::abs(dist(mid)) > options_.wall_snap_distance || dist(region.inside) <= 0) continue;
+      const auto [lo, hi] = detail::spanAlong(p.extent_min, p.extent_max, e);
+      const double overlap = std::min(hi, std::max(e.dot(a), e.dot(b))) - std::max(lo, std::min(e.dot(a), e.dot(b)));
+      if (overlap >= kMinOverlap) along[p.key] += overlap;
+    }
+  }
+  std::vector<std::pair<double, Key>> ranked;
+  for (const auto& [key, length] : along) ranked.emplace_back(-length, key);
+  std::sort(ranked.begin(), ranked.end());
+  std::vector<Key> walls;
+  for (std::size_t i = 0; i < std::min(kMaxWalls, ranked.size()); ++i) walls.push_back(ranked[i].second);
+  std::sort(walls.begin(), walls.end());
+  return walls;
+}
+
+// A RoomWallsFactor holding the room's centre where it is from each wall.
+FactorId RoomLayer::tieToWalls(Key room, const std::vector<Key>& walls) {
+  std::vector<double> offsets;
+  for (Key w : walls) offsets.push_back(graph_.plane3(w).signedDistance(graph_.point3(room)));
+  auto factor = std::make_shared<RoomWallsFactor>(room, walls, offsets, options_.centre_sigma);
+  if (options_.loss_scale > 0) factor->setLoss(RobustLoss::huber(options_.loss_scale));
+  return graph_.add(factor);
+}
+
+void RoomLayer::keepRegionRoom(int floor, const FreeSpaceRegion& region, const std::vector<MapPlane>& planes,
+                               std::vector<bool>* kept) {
+  const std::vector<Key> walls = boundingWalls(floor, region, planes);
+  const double min_sin = std::sin(deg2rad(30.0));
+  bool crossing = false;  // two walls not parallel: they fix the centre in x-y
+  for (Key a : walls) {
+    for (Key b : walls) {
+      const Vector3 na = graph_.plane3(a).normal(), nb = graph_.plane3(b).normal();
+      crossing = crossing || std::abs(na.x() * nb.y() - na.y() * nb.x()) > min_sin;
+    }
+  }
+  if (!crossing) return;
+  // The same room as before when each holds the other's inside point.
+  const auto same = std::find_if(rooms_.begin(), rooms_.end(), [&](const MapRoom& r) {
+    if (!r.any_shape || r.floor != floor || (*kept)[static_cast<std::size_t>(&r - rooms_.data())]) return false;
+    const std::optional<std::vector<Vector2>> fp = scene_.findFootprint(r.key);
+    return fp && detail::insidePolygon(*fp, region.inside) &&
+           detail::insidePolygon(region.outline, graph_.point3(r.key).head<2>());
+  });
+  Key key = R(0);
+  if (same != rooms_.end()) {
+    (*kept)[static_cast<std::size_t>(same - rooms_.begin())] = true;
+    key = same->key;
+    if (same->walls != walls) {
+      graph_.remove(same->planes_factor);
+      same->walls = walls;
+      same->planes_factor = tieToWalls(key, walls);
+    }
+  } else {
+    MapRoom r;
+    r.key = key = R(next_room_++);
+    r.floor = floor;
+    r.walls = walls;
+    r.any_shape = true;
+    graph_.addPoint3(key, Vector3(region.inside.x(), region.inside.y(), floors_.travelHeight(floor)));
+    scene_.addNode(key, RoomNode{RoomKind::Room, {}, {}}, floors_.home(floor));
+    r.planes_factor = tieToWalls(key, walls);
+    r.floor_factor = graph_.emplace<FloorRoomFactor>(floors_.key(floor), key, options_.height_sigma);
+    rooms_.push_back(r);
+    kept->push_back(true);
+  }
+  RoomNode node = scene_.get<RoomNode>(key);
+  node.outline.clear();
+  const Vector2 centre = graph_.point3(key).head<2>();
+  for (const Vector2& c : region.outline) node.outline.push_back(c - centre);
+  scene_.setAttributes(key, node);
 }
 
 void RoomLayer::dropRoomsOn(Key wall) {
@@ -172,7 +338,7 @@ void RoomLayer::classifyStairwells(const std::vector<Vector3>& positions) {
     for (std::size_t k = 0; k < positions.size(); ++k) {
       const Vector3& p = positions[k];
       if (floors_.floorOf(k) >= 0 || std::abs(p.z() - h) > separation ||
-          !detail::insideConvex(footprint, p.head<2>())) {
+          !detail::insidePolygon(footprint, p.head<2>())) {
         continue;
       }
       lowest = std::min(lowest, p.z());
@@ -182,7 +348,7 @@ void RoomLayer::classifyStairwells(const std::vector<Vector3>& positions) {
     if (highest - lowest >= options_.stairwell_min_climb * separation) {
       room.kind = RoomKind::Stairwell;
     } else if (room.kind == RoomKind::Stairwell) {
-      room.kind = room.walls.pairs.size() == 1 ? RoomKind::Corridor : RoomKind::Room;
+      room.kind = room.walls.pairs.size() == 1 ? RoomKind::Corridor : RoomKind::Room;  // any shape: a room
     }
     scene_.setAttributes(r.key, room);
   }

@@ -3,11 +3,13 @@
 // stairwells, each keyframe in the room it is in, and the doors the robot walked through.
 #pragma once
 
+#include <map>
 #include <optional>
 #include <vector>
 
 #include "floor_layer.h"
 #include "strata/graph/scene_graph.h"
+#include "strata/mapping/free_space.h"
 #include "strata/mapping/map_types.h"
 #include "strata/mapping/mapper_options.h"
 #include "strata/mapping/room_detector.h"
@@ -17,6 +19,9 @@ namespace strata {
 class RoomLayer {
  public:
   RoomLayer(const RoomLayerOptions& options, SceneGraph& scene, const FloorLayer& floors);
+
+  // Keyframe k's scan, summarized for the free-space rooms (one record per keyframe).
+  void addKeyframe(std::size_t k, const std::vector<Eigen::Vector3f>& scan, const SE3& T_body_lidar);
 
   // Rooms detected on the planes (as classified) along the robot's path over its first `keyframes` keyframes:
   // the same walls keep their room, new ones get one, rooms not found again (or whose walls cut out no polygon)
@@ -39,12 +44,24 @@ class RoomLayer {
   struct MapRoom {
     Key key = R(0);
     int floor = -1;
-    std::vector<Key> walls;  // sorted, for matching re-detections
-    FactorId planes_factor{};
+    std::vector<Key> walls;    // sorted, for matching re-detections
+    FactorId planes_factor{};  // RoomPlanesFactor, or RoomWallsFactor for a room of any shape
     std::optional<FactorId> floor_factor;
+    bool any_shape = false;  // found from free space: an outline, not wall pairs
   };
+  using Regions = std::map<int, std::vector<FreeSpaceRegion>>;  // by floor
 
   std::vector<RobotPath> paths(std::size_t keyframes) const;
+  void keepWallPairRoom(const DetectedRoom& d, const std::vector<MapPlane>& planes, std::vector<bool>* kept);
+  // The free space of each floor, cut into regions.
+  Regions freeSpaceRegions(const std::vector<MapPlane>& planes, std::size_t keyframes) const;
+  // Wall-pair rooms that span two regions or more are no rooms.
+  void dropContradicted(std::vector<DetectedRoom>* detected, const Regions& regions) const;
+  // A region no wall-pair room matches becomes (or stays) a room of its shape.
+  void keepRegionRoom(int floor, const FreeSpaceRegion& region, const std::vector<MapPlane>& planes,
+                      std::vector<bool>* kept);
+  std::vector<Key> boundingWalls(int floor, const FreeSpaceRegion& region, const std::vector<MapPlane>& planes) const;
+  FactorId tieToWalls(Key room, const std::vector<Key>& walls);
   // A new room on its walls (a corridor's centre held at `along`, see RoomPlanesFactor).
   Key add(const std::vector<std::pair<Key, Key>>& pairs, int floor, bool corridor, double along, double height);
   void drop(std::size_t index);
@@ -57,6 +74,7 @@ class RoomLayer {
   const FloorLayer& floors_;
   std::vector<MapRoom> rooms_;
   std::size_t next_room_ = 0;
+  std::vector<FreeSpaceScan> scans_;  // per keyframe
 };
 
 }  // namespace strata

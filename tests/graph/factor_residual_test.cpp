@@ -211,7 +211,9 @@ TEST(RoomWallsFactor, ZeroWhereTheCentreKeepsItsOffsetsAndKnownOtherwise) {
   // 3, 2 and 5 m from them.
   const RoomWallsFactor f(R(0), {P(0), P(1), P(2)}, {3, 2, 5}, 0.1);
   ASSERT_EQ(f.residualDimension(), 3);
-  testing::Parameters values = {{3, 2, 1.2}, planeParameters(Vector3::UnitX(), 0), planeParameters(Vector3::UnitY(), 0),
+  testing::Parameters values = {{3, 2, 1.2},
+                                planeParameters(Vector3::UnitX(), 0),
+                                planeParameters(Vector3::UnitY(), 0),
                                 planeParameters(-Vector3::UnitX(), 8)};
   EXPECT_LT(residualAt(f, values).norm(), 1e-12);
   values[0] = {3.5, 1.5, 9};  // 0.5 m east: +5 from the west wall, -5 from the east one; 0.5 m south: -5
@@ -228,6 +230,9 @@ TEST(RoomWallsFactor, RejectsBadWallSetsOffsetsAndSigmas) {
   EXPECT_THROW(RoomWallsFactor(R(0), {P(0)}, {1, 2}, 0.1), InvalidArgument);
   EXPECT_THROW(RoomWallsFactor(R(0), {P(0)}, {NAN}, 0.1), InvalidArgument);
   EXPECT_THROW(RoomWallsFactor(R(0), {P(0)}, {1}, 0), InvalidArgument);
+  EXPECT_THROW(
+      RoomWallsFactor(R(0), {P(0), P(1), P(2), P(3), P(4), P(5), P(6), P(7)}, std::vector<double>(8, 1.0), 0.1),
+      InvalidArgument);
 }
 
 TEST(RoomPlanesFactor, RejectsBadWallSetsAndSigmas) {

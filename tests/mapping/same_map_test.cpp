@@ -47,7 +47,10 @@ void expectSameAttributes(const SceneNode& saved, const SceneNode& mapped) {
 TEST(SameMap, SmallIsMappedAsBeforeTheLayers) {
   const SceneGraph saved = loadSceneGraph(testing::fixturePath("small_map_v1.json"));
   const sim::Dataset d = sim::simulate(sim::sceneByNameOrPath("small")).dataset;
-  const eval::MapperRun run = eval::runMapper(d, MapperOptions{});
+  // The rooms of any shape came after the layers (and change the map by design); the rest must not have moved.
+  MapperOptions options;
+  options.rooms.free_space_rooms = false;
+  const eval::MapperRun run = eval::runMapper(d, options);
   const SceneGraph& mapped = run.scene;
   ASSERT_EQ(saved.graph().keys(), mapped.graph().keys());
   for (Key k : saved.graph().keys()) {

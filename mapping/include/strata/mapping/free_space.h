@@ -13,16 +13,16 @@
 namespace strata {
 
 struct FreeSpaceOptions {
-  int azimuth_bins = 180;     // of a scan's summary (2 degrees each)
-  double band_low = 0.3;      // [m] above the floor: scan points between band_low and band_high are obstacles
-  double band_high = 1.95;    // [m] (below door height, so that lintels do not close the doors)
-  double max_range = 15;      // [m] free space is not trusted farther (sparse rays)
-  double cell = 0.1;          // [m] grid resolution
-  double wall_half_width = 0;  // [m] a wall segment is drawn this thick on either side of its line (0: one cell)
-  double door_width = 1.2;    // [m] passages narrower than this between two large regions are cut
-  double min_area = 1.5;      // [m^2] smaller regions are no rooms (corners behind furniture, scan noise)
+  int azimuth_bins = 180;           // of a scan's summary (2 degrees each)
+  double band_low = 0.3;            // [m] above the floor: scan points between band_low and band_high are obstacles
+  double band_high = 1.95;          // [m] (below door height, so that lintels do not close the doors)
+  double max_range = 15;            // [m] free space is not trusted farther (sparse rays)
+  double cell = 0.1;                // [m] grid resolution
+  double wall_half_width = 0;       // [m] a wall segment is drawn this thick on either side of its line (0: one cell)
+  double door_width = 1.0;          // [m] passages narrower than this between two large regions are cut
+  double min_area = 1.5;            // [m^2] smaller regions are no rooms (corners behind furniture, scan noise)
   double outline_tolerance = 0.12;  // [m] of the polygon simplification (Douglas-Peucker)
-  int min_free_hits = 1;      // rays through a cell before it counts as free
+  int min_free_hits = 1;            // rays through a cell before it counts as free
 };
 
 // One keyframe's scan, summarized: per azimuth bin (around the lidar, in the body frame's x-y plane), how far the
@@ -32,7 +32,8 @@ struct FreeSpaceScan {
   std::vector<float> range;          // [m] per bin, 0 when nothing was seen
 };
 
-// `scan` in the lidar frame; `floor_below` the floor's height below the lidar [m] (the band is measured from it).
+// `scan` in the lidar frame; `floor_below` the floor's height below the lidar [m] (the band is measured from it);
+// 0 or less: estimated from the scan (the depth below the lidar of its lowest 2% of points, the floor's).
 FreeSpaceScan summarizeScan(const std::vector<Eigen::Vector3f>& scan, const SE3& T_body_lidar, double floor_below,
                             const FreeSpaceOptions& options = {});
 
@@ -42,8 +43,8 @@ struct WallSegment {
 };
 
 struct FreeSpaceRegion {
-  std::vector<Vector2> outline;  // counter-clockwise, world x-y, of the free cells' boundary
-  double area = 0;               // [m^2] of its free cells
+  std::vector<Vector2> outline;      // counter-clockwise, world x-y, of the free cells' boundary
+  double area = 0;                   // [m^2] of its free cells
   Vector2 inside = Vector2::Zero();  // the free cell farthest from the region's edge
 };
 

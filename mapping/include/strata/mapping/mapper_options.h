@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "strata/mapping/free_space.h"
 #include "strata/mapping/loop_closer.h"
 #include "strata/mapping/room_detector.h"
 #include "strata/place/triangulation.h"
@@ -115,6 +116,17 @@ struct RoomLayerOptions {
   // A room in which the robot climbed over stairwell_min_climb of the floor separation (on the stairs, within the
   // floor separation of the room's height) is a stairwell.
   double stairwell_min_climb = 0.5;
+  // Rooms of any shape from the free space the scans swept on each floor (free_space.h). A region that a wall-pair
+  // room matches (footprint IoU >= region_match_iou) stays that room; a wall-pair room that spans two regions or
+  // more (each covering contradiction_share of its own area inside it) is not a room; every other region becomes
+  // a room with its outline, tied to the walls along its edges (within wall_snap_distance and wall_snap_deg,
+  // facing into it) by a RoomWallsFactor of sigma centre_sigma; it needs two walls that are not parallel.
+  bool free_space_rooms = true;
+  FreeSpaceOptions free_space;
+  double region_match_iou = 0.6;
+  double contradiction_share = 0.5;
+  double wall_snap_distance = 0.3;  // [m]
+  double wall_snap_deg = 10;
 };
 
 // Objects (any layers, with detections in the keyframes): each detection whose most likely class is not dynamic
