@@ -153,9 +153,10 @@ void printTruth(const eval::TruthScores& t, std::size_t floors_found, const std:
     const eval::ObjectScores& o = *t.objects;
     std::printf(
         "  objects (%s): %zu found, %zu true, count error %.3f, ARI %.3f over %zu detections; rooms with the "
-        "right objects %zu of %zu; objects in the right room %zu of %zu in found rooms\n",
+        "right objects %zu of %zu; objects in the right room %zu of %zu in found rooms; room use right for %zu of "
+        "%zu rooms with two objects or more\n",
         association.c_str(), o.found, o.truth, o.count_error, o.ari, o.detections, o.rooms_correct, o.rooms_truth,
-        o.in_right_room, o.in_found_rooms);
+        o.in_right_room, o.in_found_rooms, o.use_correct, o.use_rooms);
   }
 }
 

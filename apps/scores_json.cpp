@@ -36,6 +36,8 @@ void addObjects(nlohmann::json& j, const eval::ObjectScores& o) {
   j["object_rooms_correct"] = o.rooms_correct;
   j["objects_in_found_rooms"] = o.in_found_rooms;
   j["objects_in_right_room"] = o.in_right_room;
+  j["room_use_rooms"] = o.use_rooms;
+  j["room_use_correct"] = o.use_correct;
 }
 
 }  // namespace

@@ -99,7 +99,7 @@ struct Row {
   std::string name;
   int noise = 1;
   std::size_t keyframes = 0, floors = 0;
-  double walls_f1 = 0, rooms_f1 = 0, iou = 0, ate = 0, ate_ratio = 0, objects_in_room = 1;
+  double walls_f1 = 0, rooms_f1 = 0, iou = 0, ate = 0, ate_ratio = 0, objects_in_room = 1, use = 1;
   std::size_t rooms_true = 0, rooms_found = 0;
 };
 
@@ -122,13 +122,16 @@ Row measure(const sim::SceneDescription& scene, int noise, const MapperOptions& 
   if (t.objects && t.objects->in_found_rooms > 0) {
     r.objects_in_room = static_cast<double>(t.objects->in_right_room) / static_cast<double>(t.objects->in_found_rooms);
   }
+  if (t.objects && t.objects->use_rooms > 0) {
+    r.use = static_cast<double>(t.objects->use_correct) / static_cast<double>(t.objects->use_rooms);
+  }
   return r;
 }
 
 void printRow(const Row& r) {
-  std::printf("%-12s %5d %6zu %9zu %8.3f %8.3f %7zu/%-3zu %8.3f %9.4f %8.3f %10.3f\n", r.name.c_str(), r.noise,
+  std::printf("%-12s %5d %6zu %9zu %8.3f %8.3f %7zu/%-3zu %8.3f %9.4f %8.3f %10.3f %8.3f\n", r.name.c_str(), r.noise,
               r.floors, r.keyframes, r.walls_f1, r.rooms_f1, r.rooms_found, r.rooms_true, r.iou, r.ate, r.ate_ratio,
-              r.objects_in_room);
+              r.objects_in_room, r.use);
   std::fflush(stdout);
 }
 
@@ -142,7 +145,8 @@ void printSummary(const std::vector<Row>& rows, int noise) {
   const Figure figures[] = {
       {"walls F1", &Row::walls_f1, false},     {"rooms F1", &Row::rooms_f1, false},
       {"room IoU median", &Row::iou, false},   {"ATE [m]", &Row::ate, true},
-      {"ATE/odometry", &Row::ate_ratio, true}, {"objects in right room", &Row::objects_in_room, false}};
+      {"ATE/odometry", &Row::ate_ratio, true}, {"objects in right room", &Row::objects_in_room, false},
+      {"room use right", &Row::use, false}};
   std::vector<const Row*> set;
   for (const Row& r : rows) {
     if (r.noise == noise) set.push_back(&r);
@@ -174,8 +178,8 @@ int main(int argc, char** argv) {
     if (args.loops) options.loops.vocabulary = std::make_shared<const Vocabulary>(eval::simulatedVocabulary());
     std::vector<sim::SceneDescription> scenes;
     for (int i = 0; i < args.buildings; ++i) scenes.push_back(generatedBuilding(i, args.seed, args.tiny));
-    std::printf("%-12s %5s %6s %9s %8s %8s %11s %8s %9s %8s %10s\n", "building", "noise", "floors", "keyframes",
-                "wall F1", "room F1", "found/true", "IoU med", "ATE [m]", "ATE/odo", "obj/room");
+    std::printf("%-12s %5s %6s %9s %8s %8s %11s %8s %9s %8s %10s %8s\n", "building", "noise", "floors", "keyframes",
+                "wall F1", "room F1", "found/true", "IoU med", "ATE [m]", "ATE/odo", "obj/room", "use");
     std::vector<Row> generated, builtin;
     for (int noise : args.noise) {
       for (const sim::SceneDescription& scene : scenes) {
@@ -193,14 +197,15 @@ int main(int argc, char** argv) {
     std::vector<bench::StripGroup> groups;
     for (int noise : args.noise) {
       bench::StripGroup rooms{"rooms F1 x" + std::to_string(noise), {}}, iou{"IoU x" + std::to_string(noise), {}},
-          objects{"obj in room x" + std::to_string(noise), {}};
+          objects{"obj in room x" + std::to_string(noise), {}}, use{"use x" + std::to_string(noise), {}};
       for (const Row& r : generated) {
         if (r.noise != noise) continue;
         rooms.values.push_back(r.rooms_f1);
         iou.values.push_back(r.iou);
         objects.values.push_back(r.objects_in_room);
+        use.values.push_back(r.use);
       }
-      groups.insert(groups.end(), {rooms, iou, objects});
+      groups.insert(groups.end(), {rooms, iou, objects, use});
     }
     if (!generated.empty()) {
       bench::writeStripPlot(args.png, "bench/rooms: " + std::to_string(scenes.size()) + " generated buildings", groups,

@@ -9,6 +9,7 @@ strata_add_library(mapping SOURCES
   src/landmark_layer.cpp
   src/room_detector.cpp
   src/free_space.cpp
+  src/room_use.cpp
   src/feature_tracks.cpp
   src/loop_closer.cpp
   src/loop_refinement.cpp)

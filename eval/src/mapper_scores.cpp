@@ -7,6 +7,7 @@
 #include <string>
 
 #include "strata/core/angles.h"
+#include "strata/mapping/room_use.h"
 #include "strata/sim/metrics.h"
 
 namespace strata::eval {
@@ -235,6 +236,28 @@ void objectRoomScores(const MapperRun& run, const sim::Dataset& d, const std::ma
   }
 }
 
+// Per true room holding two true objects or more (seen often enough): whether its map room's likeliest use is its
+// use (a room the map did not find has no use right).
+void roomUseScores(const MapperRun& run, const sim::Dataset& d, const std::map<int, int>& true_counts,
+                   const std::map<int, Key>& map_room_of, ObjectScores* out) {
+  constexpr int kMinObjects = 2;
+  std::map<int, int> objects_in;  // true room -> its objects seen often enough
+  for (const auto& o : d.truth->objects) {
+    const auto seen = true_counts.find(o.id);
+    if (seen != true_counts.end() && seen->second >= run.min_object_detections) ++objects_in[o.room];
+  }
+  for (const auto& room : d.truth->rooms) {
+    const auto n = objects_in.find(room.id);
+    const std::optional<RoomUse> truth = roomUseNamed(room.use);
+    if (n == objects_in.end() || n->second < kMinObjects || !truth) continue;
+    ++out->use_rooms;
+    const auto mapped = map_room_of.find(room.id);
+    if (mapped == map_room_of.end()) continue;
+    const RoomNode& node = run.scene.get<RoomNode>(mapped->second);
+    out->use_correct += likeliestUse(node.use) == *truth;
+  }
+}
+
 ObjectScores objectScores(const MapperRun& run, const sim::Dataset& d, const std::map<int, Key>& map_room_of) {
   std::vector<int> truth, predicted;
   std::map<int, int> true_counts;
@@ -254,6 +277,7 @@ ObjectScores objectScores(const MapperRun& run, const sim::Dataset& d, const std
   out.detections = truth.size();
   roomObjectScores(run, d, true_counts, &out);
   objectRoomScores(run, d, true_counts, map_room_of, &out);
+  roomUseScores(run, d, true_counts, map_room_of, &out);
   return out;
 }
 

@@ -49,12 +49,21 @@ constexpr NameTable<PlaneKind, 3> kPlaneKindNames{
     {{PlaneKind::Wall, "wall"}, {PlaneKind::Horizontal, "horizontal"}, {PlaneKind::Other, "other"}}};
 constexpr NameTable<RoomKind, 3> kRoomKindNames{
     {{RoomKind::Room, "room"}, {RoomKind::Corridor, "corridor"}, {RoomKind::Stairwell, "stairwell"}}};
+constexpr NameTable<RoomUse, kRoomUses> kRoomUseNames{{{RoomUse::Office, "office"},
+                                                       {RoomUse::Meeting, "meeting"},
+                                                       {RoomUse::Lounge, "lounge"},
+                                                       {RoomUse::Bedroom, "bedroom"},
+                                                       {RoomUse::Storage, "storage"},
+                                                       {RoomUse::Corridor, "corridor"},
+                                                       {RoomUse::Stairwell, "stairwell"}}};
 
 }  // namespace
 
 const char* toString(PlaneKind kind) { return nameOf(kPlaneKindNames, kind); }
 std::optional<PlaneKind> planeKindNamed(const std::string& name) { return valueNamed(kPlaneKindNames, name); }
 const char* toString(RoomKind kind) { return nameOf(kRoomKindNames, kind); }
+const char* toString(RoomUse use) { return nameOf(kRoomUseNames, use); }
+std::optional<RoomUse> roomUseNamed(const std::string& name) { return valueNamed(kRoomUseNames, name); }
 std::optional<RoomKind> roomKindNamed(const std::string& name) { return valueNamed(kRoomKindNames, name); }
 
 NodeAttributes defaultAttributes(Layer layer) {

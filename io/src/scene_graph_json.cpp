@@ -331,6 +331,11 @@ Json nodeJson(const SceneNode& n) {
       for (const auto& [a, b] : room->walls.pairs) pairs.push_back({a.toString(), b.toString()});
       j["walls"] = {{"pairs", pairs}, {"along", {room->walls.along_min, room->walls.along_max}}};
     }
+    if (std::any_of(room->use.begin(), room->use.end(), [](double p) { return p > 0; })) {
+      Json use = Json::object();
+      for (std::size_t u = 0; u < kRoomUses; ++u) use[toString(static_cast<RoomUse>(u))] = room->use[u];
+      j["use"] = use;
+    }
     if (!room->outline.empty()) {
       Json outline = Json::array();
       for (const Vector2& c : room->outline) outline.push_back({c.x(), c.y()});
@@ -555,6 +560,21 @@ class Reader {
     return out;
   }
 
+  // A room's use probabilities: {"office": p, ...}, every use named once at most.
+  static RoomUseProbabilities use(const Json& j, const Where& w) {
+    RoomUseProbabilities out{};
+    if (!j.contains("use")) return out;
+    if (!j["use"].is_object()) w.fail("a room's use is an object of probabilities by use");
+    for (const auto& [name, p] : j["use"].items()) {
+      const std::optional<RoomUse> u = roomUseNamed(name);
+      if (!u) w.fail("unknown room use '" + name + "'");
+      if (!p.is_number() || !(p.get<double>() >= 0 && p.get<double>() <= 1))
+        w.fail("a room use probability is in [0, 1]");
+      out[static_cast<std::size_t>(*u)] = p.get<double>();
+    }
+    return out;
+  }
+
   static PlaneKind planeKind(const std::string& name, const Where& w) {
     const std::optional<PlaneKind> kind = planeKindNamed(name);
     if (!kind) w.fail("unknown plane kind '" + name + "'");
@@ -571,7 +591,7 @@ class Reader {
   static NodeAttributes attributes(Key k, const Json& j, const Where& w) {
     switch (k.layer()) {
       case Layer::Plane: return PlaneNode{planeKind(string(j, "kind", w), w), box(j, "extent", w)};
-      case Layer::Room: return RoomNode{roomKind(string(j, "kind", w), w), walls(j, w), outline(j, w)};
+      case Layer::Room: return RoomNode{roomKind(string(j, "kind", w), w), walls(j, w), outline(j, w), use(j, w)};
       case Layer::Object: return ObjectNode{string(j, "class", w), box(j, "box", w)};
       default: return defaultAttributes(k.layer());
     }
@@ -586,7 +606,7 @@ class Reader {
         if (!kind) w.fail("unknown plane kind '" + label + "'");
         return PlaneNode{*kind, box(j, "box", w)};
       }
-      case Layer::Room: return RoomNode{roomKind(label, w), walls(j, w), {}};
+      case Layer::Room: return RoomNode{roomKind(label, w), walls(j, w), {}, {}};
       case Layer::Object: return ObjectNode{label, box(j, "box", w)};
       default: return defaultAttributes(k.layer());
     }

@@ -95,6 +95,52 @@ cv::Mat freeMask(const Grid& g, const std::vector<std::vector<Vector2>>& polygon
   return mask;
 }
 
+// The map's walls as a mask (one cell thicker than drawn on either side, for the hits on their faces).
+cv::Mat wallMask(const Grid& g, const std::vector<WallSegment>& walls, const FreeSpaceOptions& o) {
+  cv::Mat structure(g.rows, g.cols, CV_8U, cv::Scalar(0));
+  const int thickness = std::max(1, static_cast<int>(std::lround(2 * o.wall_half_width / g.cell)) + 1) + 2;
+  for (const WallSegment& w : walls) cv::line(structure, g.at(w.a), g.at(w.b), cv::Scalar(255), thickness, cv::LINE_8);
+  return structure;
+}
+
+// Furniture and the floor it hides: each patch of cells that are neither free nor wall, no larger than
+// max_clutter_area and touching one region only, is that region's (so a room's outline runs along its walls, not
+// around the cabinet against one).
+void absorbClutter(cv::Mat& labels, const cv::Mat& free, const cv::Mat& structure, const Grid& g,
+                   const FreeSpaceOptions& o) {
+  cv::Mat clutter = (free == 0) & (structure == 0), patches;
+  const int n = cv::connectedComponents(clutter, patches, 4, CV_32S);
+  std::vector<int> owner(static_cast<std::size_t>(n), 0), cells(static_cast<std::size_t>(n), 0);
+  const cv::Point steps[] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+  for (int r = 0; r < labels.rows; ++r) {
+    for (int c = 0; c < labels.cols; ++c) {
+      const int p = patches.at<int>(r, c);
+      if (p <= 0) continue;
+      ++cells[static_cast<std::size_t>(p)];
+      for (const cv::Point& s : steps) {
+        const cv::Point q(c + s.x, r + s.y);
+        if (q.x < 0 || q.y < 0 || q.x >= labels.cols || q.y >= labels.rows) {
+          owner[static_cast<std::size_t>(p)] = -1;  // reaches the grid's edge: outside
+          continue;
+        }
+        const int l = labels.at<int>(q);
+        int& o_p = owner[static_cast<std::size_t>(p)];
+        if (l > 0 && o_p == 0) o_p = l;
+        else if (l > 0 && o_p != l) o_p = -1;
+      }
+    }
+  }
+  const double max_cells = o.max_clutter_area / (g.cell * g.cell);
+  for (int r = 0; r < labels.rows; ++r) {
+    for (int c = 0; c < labels.cols; ++c) {
+      const int p = patches.at<int>(r, c);
+      if (p > 0 && owner[static_cast<std::size_t>(p)] > 0 && cells[static_cast<std::size_t>(p)] <= max_cells) {
+        labels.at<int>(r, c) = owner[static_cast<std::size_t>(p)];
+      }
+    }
+  }
+}
+
 // Labels the free cells (4-connected components), cutting a component at passages narrower than a door: cells whose
 // distance to the nearest non-free cell exceeds door_width / 2 form cores; each component with two or more large
 // cores is shared among them by a flood from the cores (nearest first).
@@ -255,6 +301,7 @@ std::vector<FreeSpaceRegion> segmentFreeSpace(const std::vector<SE3>& poses, con
   cv::Mat distance;
   cv::Mat labels = labelRegions(mask, g, o, &distance);
   mergeWideOpenings(labels, g, o);
+  absorbClutter(labels, mask, wallMask(g, walls, o), g, o);
   std::map<int, FreeSpaceRegion> regions;
   std::map<int, float> deepest;
   for (int r = 0; r < labels.rows; ++r) {
@@ -263,7 +310,11 @@ std::vector<FreeSpaceRegion> segmentFreeSpace(const std::vector<SE3>& poses, con
       if (l <= 0) continue;
       FreeSpaceRegion& region = regions[l];
       region.area += g.cell * g.cell;
-      if (distance.at<float>(r, c) > deepest[l]) deepest[l] = distance.at<float>(r, c), region.inside = g.centre(c, r);
+      if (distance.at<float>(r, c) > deepest[l]) {
+        deepest[l] = distance.at<float>(r, c);
+        region.inside = g.centre(c, r);
+        region.clearance = deepest[l];
+      }
     }
   }
   std::vector<FreeSpaceRegion> out;

@@ -147,6 +147,7 @@ OptimizationSummary Mapper::optimizeGlobal() {
   planes_->classify();
   rooms_->placeKeyframes(keyframes_);
   objects_->place();
+  if (options_.layers == MapperLayers::Full) rooms_->inferUses();
   loops_->posesChanged();
   return summary;
 }

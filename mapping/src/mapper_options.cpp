@@ -144,7 +144,10 @@ void validateRooms(const RoomLayerOptions& o) {
       .within("region_match_iou", o.region_match_iou, 0, 1)
       .within("contradiction_share", o.contradiction_share, 0, 1)
       .positive("wall_snap_distance", o.wall_snap_distance)
-      .within("wall_snap_deg", o.wall_snap_deg, 0, 45);
+      .within("wall_snap_deg", o.wall_snap_deg, 0, 45)
+      .positive("max_corridor_width", o.max_corridor_width)
+      .nonNegative("use.storage_max_area", o.use.storage_max_area)
+      .positive("use.unknown_class_likelihood", o.use.unknown_class_likelihood);
   const FreeSpaceOptions& f = o.free_space;
   Check("rooms.free_space.")
       .atLeast("azimuth_bins", f.azimuth_bins, 8)
@@ -154,6 +157,7 @@ void validateRooms(const RoomLayerOptions& o) {
       .nonNegative("wall_half_width", f.wall_half_width)
       .positive("door_width", f.door_width)
       .nonNegative("min_area", f.min_area)
+      .nonNegative("max_clutter_area", f.max_clutter_area)
       .nonNegative("outline_tolerance", f.outline_tolerance)
       .atLeast("min_free_hits", f.min_free_hits, 1);
 }

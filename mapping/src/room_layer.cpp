@@ -8,6 +8,7 @@
 #include "strata/graph/floor_room_factor.h"
 #include "strata/graph/room_planes_factor.h"
 #include "strata/graph/room_walls_factor.h"
+#include "strata/mapping/room_use.h"
 
 namespace strata {
 namespace {
@@ -244,8 +245,14 @@ void RoomLayer::keepRegionRoom(int floor, const FreeSpaceRegion& region, const s
     r.floor = floor;
     r.walls = walls;
     r.any_shape = true;
+    // Long and narrow (no wider than a corridor, corridor_ratio times as long as wide): a corridor.
+    const double width = 2 * region.clearance;
+    r.corridor =
+        width <= options_.max_corridor_width && region.area >= options_.detection.corridor_ratio * width * width;
     graph_.addPoint3(key, Vector3(region.inside.x(), region.inside.y(), floors_.travelHeight(floor)));
-    scene_.addNode(key, RoomNode{RoomKind::Room, {}, {}}, floors_.home(floor));
+    RoomNode node;
+    node.kind = r.corridor ? RoomKind::Corridor : RoomKind::Room;
+    scene_.addNode(key, node, floors_.home(floor));
     r.planes_factor = tieToWalls(key, walls);
     r.floor_factor = graph_.emplace<FloorRoomFactor>(floors_.key(floor), key, options_.height_sigma);
     rooms_.push_back(r);
@@ -281,8 +288,9 @@ Key RoomLayer::add(const std::vector<std::pair<Key, Key>>& pairs, int floor, boo
   r.key = R(next_room_++);
   r.floor = floor;
   r.walls = sortedWalls(pairs);
+  r.corridor = corridor;
   graph_.addPoint3(r.key, Vector3(0, 0, height));
-  scene_.addNode(r.key, RoomNode{corridor ? RoomKind::Corridor : RoomKind::Room, {}, {}}, floors_.home(floor));
+  scene_.addNode(r.key, RoomNode{corridor ? RoomKind::Corridor : RoomKind::Room, {}, {}, {}}, floors_.home(floor));
   // A corridor's centre is held loosely along it, where it was detected (its walls say nothing about that).
   auto planes_factor =
       corridor ? std::make_shared<RoomPlanesFactor>(r.key, pairs[0], options_.centre_sigma, options_.parallel_sigma,
@@ -348,8 +356,19 @@ void RoomLayer::classifyStairwells(const std::vector<Vector3>& positions) {
     if (highest - lowest >= options_.stairwell_min_climb * separation) {
       room.kind = RoomKind::Stairwell;
     } else if (room.kind == RoomKind::Stairwell) {
-      room.kind = room.walls.pairs.size() == 1 ? RoomKind::Corridor : RoomKind::Room;  // any shape: a room
+      room.kind = r.corridor ? RoomKind::Corridor : RoomKind::Room;
     }
+    scene_.setAttributes(r.key, room);
+  }
+}
+
+void RoomLayer::inferUses() {
+  for (const MapRoom& r : rooms_) {
+    RoomNode room = scene_.get<RoomNode>(r.key);
+    std::vector<std::string> classes;
+    for (Key o : scene_.objectsIn(r.key)) classes.push_back(scene_.get<ObjectNode>(o).class_name);
+    const std::optional<std::vector<Vector2>> fp = scene_.findFootprint(r.key);
+    room.use = inferRoomUse(room.kind, fp ? detail::polygonArea(*fp) : 0.0, classes, options_.use);
     scene_.setAttributes(r.key, room);
   }
 }

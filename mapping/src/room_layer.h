@@ -39,6 +39,8 @@ class RoomLayer {
   // After a global optimization: rooms whose walls no longer cut out a polygon go; stairwells are told from rooms;
   // keyframes go under the rooms that contain them; doors where the robot changed rooms.
   void placeKeyframes(std::size_t keyframes);
+  // Once the objects are placed: each room's use from the objects under it (room_use.h).
+  void inferUses();
 
  private:
   struct MapRoom {
@@ -48,6 +50,7 @@ class RoomLayer {
     FactorId planes_factor{};  // RoomPlanesFactor, or RoomWallsFactor for a room of any shape
     std::optional<FactorId> floor_factor;
     bool any_shape = false;  // found from free space: an outline, not wall pairs
+    bool corridor = false;   // its kind when it is not found to be a stairwell
   };
   using Regions = std::map<int, std::vector<FreeSpaceRegion>>;  // by floor
 

@@ -151,6 +151,8 @@ TEST(SceneGraphJson, MalformedFilesNameTheLineAndTheProblem) {
   EXPECT_NE(e.find("an outline corner is [x, y]"), std::string::npos) << e;
   e = errorOf(replaceFirst(good, "\"outline\":[", "\"outline\":7,\"was\":["));
   EXPECT_NE(e.find("a room outline is a list of 3 to"), std::string::npos) << e;
+  e = errorOf(replaceFirst(good, "\"use\":{\"", "\"use\":{\"ballroom\":0.5,\""));
+  EXPECT_NE(e.find("unknown room use 'ballroom'"), std::string::npos) << e;
   e = errorOf(replaceFirst(good, "\"offsets\":[", "\"offsets\":[1.0,"));
   EXPECT_NE(e.find("'offsets' needs 3 numbers"), std::string::npos) << e;
 }

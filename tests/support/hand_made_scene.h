@@ -59,6 +59,7 @@ class HandMadeScene {
     for (const Vector2& c : corners) outline.push_back(c - centre.head<2>());
     RoomNode node;
     node.outline = outline;
+    node.use = {0.1, 0.7, 0.05, 0.05, 0.1, 0, 0};
     g.addNode(R(4), node, F(0));
     const Key west = addWall(Vector3::UnitX(), -8.2, {8.2, 0, 0}, {8.2, 6, 3}, R(4));
     const Key south = addWall(Vector3::UnitY(), 0, {8.2, 0, 0}, {14, 0, 3}, R(4));
@@ -70,7 +71,7 @@ class HandMadeScene {
 
   void addRoom(Key room, Key floor, double x0, double x1, double y0, double y1, double z0, double z1) {
     g.graph().addPoint3(room, Vector3((x0 + x1) / 2, (y0 + y1) / 2, g.graph().scalar(floor)));
-    g.addNode(room, RoomNode{RoomKind::Room, {}, {}}, floor);
+    g.addNode(room, RoomNode{RoomKind::Room, {}, {}, {}}, floor);
     const Key w0 = addWall(Vector3::UnitX(), -x0, Vector3(x0, y0, z0), Vector3(x0, y1, z1), room);
     const Key w1 = addWall(-Vector3::UnitX(), x1, Vector3(x1, y0, z0), Vector3(x1, y1, z1), room);
     const Key w2 = addWall(Vector3::UnitY(), -y0, Vector3(x0, y0, z0), Vector3(x1, y0, z1), room);
@@ -83,7 +84,7 @@ class HandMadeScene {
   // A corridor along x between the walls y = y0 and y = y1, from x0 to x1.
   void addCorridor(Key room, Key floor, double y0, double y1, double x0, double x1, double z0, double z1) {
     g.graph().addPoint3(room, Vector3((x0 + x1) / 2, (y0 + y1) / 2, g.graph().scalar(floor)));
-    g.addNode(room, RoomNode{RoomKind::Corridor, {}, {}}, floor);
+    g.addNode(room, RoomNode{RoomKind::Corridor, {}, {}, {}}, floor);
     const Key w0 = addWall(Vector3::UnitY(), -y0, Vector3(x0, y0, z0), Vector3(x1, y0, z1), room);
     const Key w1 = addWall(-Vector3::UnitY(), y1, Vector3(x0, y1, z0), Vector3(x1, y1, z1), room);
     // u = (-n_y, n_x) of the first wall's normal (0, 1) is (-1, 0): u . p runs from -x1 to -x0.

@@ -42,13 +42,16 @@ struct ObjectScores {
   // True objects seen often enough whose true room the map found, and of those, the ones whose map object (the one
   // most of their detections went to) the map puts in that room.
   std::size_t in_found_rooms = 0, in_right_room = 0;
+  // True rooms holding two such objects or more (with a known use), and those whose map room's likeliest use is
+  // theirs (RoomNode::use).
+  std::size_t use_rooms = 0, use_correct = 0;
 };
 
 struct TruthScores {
   double ate_rmse = 0, ate_rmse_odometry = 0, rpe_trans = 0;  // [m]
   MatchedCount walls;                                         // wall planes against the true walls (each face its own)
   MatchedCount horizontal;                                    // floors and ceilings
-  MatchedCount rooms;  // rooms and corridors (footprint IoU >= 0.5 on the same level); stairwells apart
+  MatchedCount rooms;          // rooms and corridors (footprint IoU >= 0.5 on the same level); stairwells apart
   double room_iou_median = 0;  // footprint IoU of the matched rooms (0 when none matched)
   std::size_t stairwells_truth = 0;
   MatchedCount floors;                  // by elevation within 0.5 m

@@ -2,6 +2,7 @@
 // kind and walls, a plane's kind and observed extent, an object's class and box).
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <utility>
@@ -31,6 +32,14 @@ enum class RoomKind { Room, Corridor, Stairwell };
 const char* toString(RoomKind kind);  // "room", "corridor", "stairwell"
 std::optional<RoomKind> roomKindNamed(const std::string& name);
 
+// What a room is used for: inferred from the objects in it and its kind (mapping/room_use.h).
+enum class RoomUse { Office, Meeting, Lounge, Bedroom, Storage, Corridor, Stairwell };
+constexpr std::size_t kRoomUses = 7;
+const char* toString(RoomUse use);  // "office", "meeting", "lounge", "bedroom", "storage", "corridor", "stairwell"
+std::optional<RoomUse> roomUseNamed(const std::string& name);
+// A probability per use, in RoomUse order; all zero when not inferred.
+using RoomUseProbabilities = std::array<double, kRoomUses>;
+
 // How a room's footprint follows its walls: the rectangle cut out by two pairs of opposite walls, or for a corridor
 // (one pair) the strip between them from `along_min` to `along_max` along the first wall's direction
 // u = (-n_y, n_x) of its normal n, measured as u . p.
@@ -49,6 +58,7 @@ struct RoomNode {
   // A room of any other shape (found from free space): its footprint's corners relative to its centre (x-y),
   // counter-clockwise, so that the footprint moves with the centre. Used when `walls` is empty.
   std::vector<Vector2> outline;
+  RoomUseProbabilities use{};
 };
 struct PlaneNode {
   PlaneKind kind = PlaneKind::Other;

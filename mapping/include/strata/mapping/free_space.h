@@ -21,6 +21,7 @@ struct FreeSpaceOptions {
   double wall_half_width = 0;       // [m] a wall segment is drawn this thick on either side of its line (0: one cell)
   double door_width = 1.0;          // [m] passages narrower than this between two large regions are cut
   double min_area = 1.5;            // [m^2] smaller regions are no rooms (corners behind furniture, scan noise)
+  double max_clutter_area = 4;      // [m^2] furniture (and the floor it hides) up to this size joins the room around it
   double outline_tolerance = 0.12;  // [m] of the polygon simplification (Douglas-Peucker)
   int min_free_hits = 1;            // rays through a cell before it counts as free
 };
@@ -46,6 +47,7 @@ struct FreeSpaceRegion {
   std::vector<Vector2> outline;      // counter-clockwise, world x-y, of the free cells' boundary
   double area = 0;                   // [m^2] of its free cells
   Vector2 inside = Vector2::Zero();  // the free cell farthest from the region's edge
+  double clearance = 0;              // [m] its distance from the edge (half the widest inscribed circle)
 };
 
 // The regions of one floor, largest first. `poses` are T_world_body of the keyframes whose `scans` these are.

@@ -9,6 +9,7 @@
 #include "strata/mapping/free_space.h"
 #include "strata/mapping/loop_closer.h"
 #include "strata/mapping/room_detector.h"
+#include "strata/mapping/room_use.h"
 #include "strata/place/triangulation.h"
 #include "strata/place/vocabulary.h"
 #include "strata/semantics/dirichlet_process_associator.h"
@@ -127,6 +128,8 @@ struct RoomLayerOptions {
   double contradiction_share = 0.5;
   double wall_snap_distance = 0.3;  // [m]
   double wall_snap_deg = 10;
+  double max_corridor_width = 2.6;  // [m] a room of any shape no wider than this and long is a corridor
+  RoomUseOptions use;
 };
 
 // Objects (any layers, with detections in the keyframes): each detection whose most likely class is not dynamic
