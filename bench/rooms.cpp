@@ -4,6 +4,7 @@
 // then per noise level the mean, the 10th percentile and the worst, and a PNG of the distributions.
 //
 //   rooms [--buildings N] [--seed S] [--noise 1,2] [--builtin] [--loops on|off] [--tiny] [--png PATH]
+//         [--write-scenes DIR]   (each generated building's scene YAML, to run it alone with `strata run`)
 //
 // Noise x2: twice the odometry noise, 1 px pixel noise, and a poorer detector (detection probability 0.8, 20%
 // confusion, twice the false positives and position noise).
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "plot.h"
+#include "strata/core/atomic_file.h"
 #include "strata/core/errors.h"
 #include "strata/core/random.h"
 #include "strata/eval/mapper_scores.h"
@@ -31,6 +33,7 @@ struct Arguments {
   std::vector<int> noise{1, 2};
   bool builtin = false, loops = true, tiny = false;
   std::string png = "rooms.png";
+  std::string scenes_dir;  // when set, each generated building's scene YAML is written there
 };
 
 Arguments parse(int argc, char** argv) {
@@ -48,18 +51,19 @@ Arguments parse(int argc, char** argv) {
     else if (arg == "--loops" && has_value) a.loops = std::string(argv[++i]) != "off";
     else if (arg == "--tiny") a.tiny = true;
     else if (arg == "--png" && has_value) a.png = argv[++i];
+    else if (arg == "--write-scenes" && has_value) a.scenes_dir = argv[++i];
     else {
       throw InvalidArgument("unknown argument " + arg +
                             " (usage: rooms [--buildings N] [--seed S] [--noise 1,2] [--builtin] [--loops on|off] "
-                            "[--tiny] [--png PATH])");
+                            "[--tiny] [--png PATH] [--write-scenes DIR])");
     }
   }
   if (a.buildings < 0 || a.noise.empty()) throw InvalidArgument("rooms: need --buildings >= 0 and a noise level");
   return a;
 }
 
-// Building `index` of the set: the style cycles, the rest is drawn from the seed.
-sim::SceneDescription generatedBuilding(int index, std::uint64_t seed, bool tiny) {
+// Building `index` of the set as scene YAML: the style cycles, the rest is drawn from the seed.
+std::string generatedBuildingYaml(int index, std::uint64_t seed, bool tiny) {
   static const char* kStyles[] = {"corridor", "suites", "enfilade", "hall", "turning", "mixed"};
   Rng rng(seed * 7919 + static_cast<std::uint64_t>(index));
   const std::string style = kStyles[index % 6];
@@ -76,7 +80,7 @@ sim::SceneDescription generatedBuilding(int index, std::uint64_t seed, bool tiny
          << ", " << per_row << "], room_width: [3.2, 9], inner_doors: 0.3, closets: 0.3}\n";
   }
   yaml << "trajectory: {revisits: " << (tiny ? 1 : 2) << "}\n";
-  return sim::parseScene(yaml.str(), style + std::to_string(index) + ".yaml");
+  return yaml.str();
 }
 
 sim::SceneDescription withNoise(sim::SceneDescription s, int level) {
@@ -177,7 +181,13 @@ int main(int argc, char** argv) {
     MapperOptions options;
     if (args.loops) options.loops.vocabulary = std::make_shared<const Vocabulary>(eval::simulatedVocabulary());
     std::vector<sim::SceneDescription> scenes;
-    for (int i = 0; i < args.buildings; ++i) scenes.push_back(generatedBuilding(i, args.seed, args.tiny));
+    for (int i = 0; i < args.buildings; ++i) {
+      const std::string yaml = generatedBuildingYaml(i, args.seed, args.tiny);
+      scenes.push_back(sim::parseScene(yaml, "building " + std::to_string(i)));
+      if (!args.scenes_dir.empty()) {
+        writeFileAtomically(args.scenes_dir + "/" + scenes.back().name + ".yaml", [&](std::ostream& out) { out << yaml; });
+      }
+    }
     std::printf("%-12s %5s %6s %9s %8s %8s %11s %8s %9s %8s %10s %8s\n", "building", "noise", "floors", "keyframes",
                 "wall F1", "room F1", "found/true", "IoU med", "ATE [m]", "ATE/odo", "obj/room", "use");
     std::vector<Row> generated, builtin;

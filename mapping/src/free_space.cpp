@@ -222,8 +222,13 @@ void mergeWideOpenings(cv::Mat& labels, const Grid& g, const FreeSpaceOptions& o
 // along the walls' faces, not half a cell inside them).
 std::vector<Vector2> outlineOf(const cv::Mat& labels, int label, const Grid& g, double tolerance) {
   const cv::Mat region = labels == label;
+  // Notches narrower than kNotch (furniture against a wall whose patch the walls did not close off) are filled
+  // first, then the outline steps one cell out onto the walls.
+  constexpr double kNotch = 0.8;  // [m]
+  const int k = 2 * static_cast<int>(std::lround(0.5 * kNotch / g.cell)) + 1;
   cv::Mat grown;
-  cv::dilate(region, grown, cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(3, 3)));
+  cv::morphologyEx(region, grown, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(k, k)));
+  cv::dilate(grown, grown, cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(3, 3)));
   grown &= region | (labels <= 0);
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(grown, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);

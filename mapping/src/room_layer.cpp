@@ -84,8 +84,13 @@ void RoomLayer::detect(const std::vector<MapPlane>& planes, std::size_t keyframe
   for (const DetectedRoom& d : detected) keepWallPairRoom(d, planes, &kept);
   for (const auto& [floor, list] : regions) {
     for (const FreeSpaceRegion& region : list) {
+      // A region a wall-pair room matches is that room; one that lies partly inside a wall-pair room is a piece
+      // of it (seen through its door, or cut off by furniture), not a room of its own.
+      constexpr double kPieceShare = 0.3;
       const bool matched = std::any_of(detected.begin(), detected.end(), [&](const DetectedRoom& d) {
-        return d.floor == floor && iouWithConvex(region.outline, d.footprint) >= options_.region_match_iou;
+        return d.floor == floor &&
+               (iouWithConvex(region.outline, d.footprint) >= options_.region_match_iou ||
+                detail::areaInsideConvex(region.outline, d.footprint) >= kPieceShare * region.area);
       });
       if (!matched) keepRegionRoom(floor, region, planes, &kept);
     }
