@@ -9,6 +9,26 @@
 #include "strata/core/errors.h"
 
 namespace strata::bench {
+namespace {
+
+// Tenths of [y_min, y_max] as grey lines from x0 to x1, labelled at label_x.
+template <class ToPixel>
+void drawYGrid(cairo_t* cr, double y_min, double y_max, double x0, double x1, double label_x, const ToPixel& py) {
+  for (int i = 0; i <= 10; ++i) {
+    const double y = y_min + (y_max - y_min) * i / 10;
+    cairo_set_source_rgb(cr, 0.85, 0.85, 0.85);
+    cairo_move_to(cr, x0, py(y));
+    cairo_line_to(cr, x1, py(y));
+    cairo_stroke(cr);
+    char label[32];
+    std::snprintf(label, sizeof label, "%.3g", y);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_move_to(cr, label_x, py(y) + 4);
+    cairo_show_text(cr, label);
+  }
+}
+
+}  // namespace
 
 void writeLogXPlot(const std::string& path, const std::string& title, const std::string& x_label,
                    const std::string& y_label, const std::vector<Series>& series, double y_min, double y_max) {
@@ -45,18 +65,7 @@ void writeLogXPlot(const std::string& path, const std::string& title, const std:
     cairo_move_to(cr, px(x) - 10, H - B + 18);
     cairo_show_text(cr, label);
   }
-  for (int i = 0; i <= 10; ++i) {
-    const double y = y_min + (y_max - y_min) * i / 10;
-    cairo_set_source_rgb(cr, 0.85, 0.85, 0.85);
-    cairo_move_to(cr, L, py(y));
-    cairo_line_to(cr, W - R, py(y));
-    cairo_stroke(cr);
-    char label[32];
-    std::snprintf(label, sizeof label, "%.3g", y);
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    cairo_move_to(cr, L - 45, py(y) + 4);
-    cairo_show_text(cr, label);
-  }
+  drawYGrid(cr, y_min, y_max, L, W - R, L - 45, py);
   const double colours[][3] = {{0.85, 0.1, 0.1}, {0.1, 0.3, 0.9}, {0.1, 0.6, 0.2},
                                {0.6, 0.3, 0.7},  {0.9, 0.5, 0.1}, {0.3, 0.3, 0.3}};
   for (std::size_t s = 0; s < series.size(); ++s) {
@@ -107,18 +116,7 @@ void writeStripPlot(const std::string& path, const std::string& title, const std
   cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
   cairo_set_font_size(cr, 12);
   cairo_set_line_width(cr, 1);
-  for (int i = 0; i <= 10; ++i) {
-    const double y = y_min + (y_max - y_min) * i / 10;
-    cairo_set_source_rgb(cr, 0.85, 0.85, 0.85);
-    cairo_move_to(cr, L, py(y));
-    cairo_line_to(cr, W - R, py(y));
-    cairo_stroke(cr);
-    char label[32];
-    std::snprintf(label, sizeof label, "%.3g", y);
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    cairo_move_to(cr, L - 40, py(y) + 4);
-    cairo_show_text(cr, label);
-  }
+  drawYGrid(cr, y_min, y_max, L, W - R, L - 40, py);
   for (std::size_t g = 0; g < groups.size(); ++g) {
     const double x0 = L + kColumn * (g + 0.5);
     double mean = 0;

@@ -180,6 +180,11 @@ void SceneGraph::checkAttributes(Key key, const NodeAttributes& attributes) cons
   }
   if (const RoomNode* room = std::get_if<RoomNode>(&attributes); room && !room->outline.empty()) {
     if (room->outline.size() < 3) throw InvalidArgument("room " + name(key) + ": an outline needs 3 corners or more");
+    for (Key k : room->outline_walls) {
+      if (!graph_.contains(k) || graph_.type(k) != VariableType::Plane3) {
+        throw InvalidArgument("wall " + name(k) + " of room " + name(key) + " is not a plane of the graph");
+      }
+    }
     for (const Vector2& c : room->outline) {
       if (!c.allFinite()) throw InvalidArgument("room " + name(key) + ": an outline corner is not finite");
     }
@@ -330,15 +335,10 @@ AlignedBox3 SceneGraph::boundingBox(Key key) const {
     case Layer::Room: {
       const RoomNode& room = get<RoomNode>(key);
       if (room.walls.pairs.empty() && room.outline.empty()) return box;
-      // The height range of its walls: the pairs, or for a room of any shape the walls under it.
+      // The height range of its walls: the pairs, or for a room of any shape the walls along its outline.
       std::vector<Key> walls;
       for (const auto& [a, b] : room.walls.pairs) walls.insert(walls.end(), {a, b});
-      if (walls.empty()) {
-        for (Key c : n.children) {
-          const PlaneNode* plane = find<PlaneNode>(c);
-          if (plane && plane->kind == PlaneKind::Wall) walls.push_back(c);
-        }
-      }
+      walls.insert(walls.end(), room.outline_walls.begin(), room.outline_walls.end());
       double z_lo = std::numeric_limits<double>::infinity(), z_hi = -z_lo;
       for (Key w : walls) {
         const PlaneNode* wall = find<PlaneNode>(w);

@@ -340,6 +340,7 @@ Json nodeJson(const SceneNode& n) {
       Json outline = Json::array();
       for (const Vector2& c : room->outline) outline.push_back({c.x(), c.y()});
       j["outline"] = outline;
+      if (!room->outline_walls.empty()) j["outline_walls"] = keysJson(room->outline_walls);
     }
   } else if (const ObjectNode* object = n.find<ObjectNode>()) {
     j["class"] = object->class_name;
@@ -560,6 +561,20 @@ class Reader {
     return out;
   }
 
+  // The walls along a room's outline: a list of plane keys.
+  static std::vector<Key> outlineWalls(const Json& j, const Where& w) {
+    std::vector<Key> out;
+    if (!j.contains("outline_walls")) return out;
+    if (!j["outline_walls"].is_array() || j["outline_walls"].size() > kMaxOutlineCorners) {
+      w.fail("a room's outline walls are a list of plane keys");
+    }
+    for (const Json& k : j["outline_walls"]) {
+      if (!k.is_string()) w.fail("an outline wall is a plane key");
+      out.push_back(Key::parse(k.get<std::string>()));
+    }
+    return out;
+  }
+
   // A room's use probabilities: {"office": p, ...}, every use named once at most.
   static RoomUseProbabilities use(const Json& j, const Where& w) {
     RoomUseProbabilities out{};
@@ -591,7 +606,8 @@ class Reader {
   static NodeAttributes attributes(Key k, const Json& j, const Where& w) {
     switch (k.layer()) {
       case Layer::Plane: return PlaneNode{planeKind(string(j, "kind", w), w), box(j, "extent", w)};
-      case Layer::Room: return RoomNode{roomKind(string(j, "kind", w), w), walls(j, w), outline(j, w), use(j, w)};
+      case Layer::Room:
+        return RoomNode{roomKind(string(j, "kind", w), w), walls(j, w), outline(j, w), outlineWalls(j, w), use(j, w)};
       case Layer::Object: return ObjectNode{string(j, "class", w), box(j, "box", w)};
       default: return defaultAttributes(k.layer());
     }
@@ -606,7 +622,7 @@ class Reader {
         if (!kind) w.fail("unknown plane kind '" + label + "'");
         return PlaneNode{*kind, box(j, "box", w)};
       }
-      case Layer::Room: return RoomNode{roomKind(label, w), walls(j, w), {}, {}};
+      case Layer::Room: return RoomNode{roomKind(label, w), walls(j, w), {}, {}, {}};
       case Layer::Object: return ObjectNode{label, box(j, "box", w)};
       default: return defaultAttributes(k.layer());
     }

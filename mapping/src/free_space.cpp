@@ -8,6 +8,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "extent.h"
 #include "strata/core/errors.h"
 
 namespace strata {
@@ -218,6 +219,38 @@ void mergeWideOpenings(cv::Mat& labels, const Grid& g, const FreeSpaceOptions& o
   });
 }
 
+// A region smaller than a room (a strip behind a table, a corner cut off by furniture) is the neighbour's it touches
+// most (when it touches one).
+void mergeSmallRegions(cv::Mat& labels, const Grid& g, const FreeSpaceOptions& o) {
+  std::map<int, int> cells;
+  std::map<std::pair<int, int>, int> contact;  // (small, other) -> cells where they touch
+  for (int r = 0; r < labels.rows; ++r) {
+    for (int c = 0; c < labels.cols; ++c) {
+      const int a = labels.at<int>(r, c);
+      if (a > 0) ++cells[a];
+      if (r + 1 >= labels.rows || c + 1 >= labels.cols || a <= 0) continue;
+      for (const int b : {labels.at<int>(r, c + 1), labels.at<int>(r + 1, c)}) {
+        if (b > 0 && b != a) ++contact[{a, b}], ++contact[{b, a}];
+      }
+    }
+  }
+  const double min_cells = o.min_area / (g.cell * g.cell);
+  std::map<int, int> into;
+  for (const auto& [label, n] : cells) {
+    if (n >= min_cells) continue;
+    int best = 0, most = 0;
+    for (const auto& [pair, k] : contact) {
+      if (pair.first == label && k > most && cells[pair.second] >= min_cells) best = pair.second, most = k;
+    }
+    if (best > 0) into[label] = best;
+  }
+  if (into.empty()) return;
+  labels.forEach<int>([&](int& l, const int*) {
+    const auto it = into.find(l);
+    if (it != into.end()) l = it->second;
+  });
+}
+
 // The outline through the cells just outside the region where they are walls or obstacles (so the outline runs
 // along the walls' faces, not half a cell inside them).
 std::vector<Vector2> outlineOf(const cv::Mat& labels, int label, const Grid& g, double tolerance) {
@@ -240,13 +273,7 @@ std::vector<Vector2> outlineOf(const cv::Mat& labels, int label, const Grid& g, 
   cv::approxPolyDP(*largest, simple, tolerance / g.cell, true);
   std::vector<Vector2> out;
   for (const cv::Point& p : simple) out.push_back(g.centre(p.x, p.y));
-  double signed_area = 0;
-  for (std::size_t i = 0; i < out.size(); ++i) {
-    const Vector2 &a = out[i], &b = out[(i + 1) % out.size()];
-    signed_area += a.x() * b.y() - b.x() * a.y();
-  }
-  if (signed_area < 0) std::reverse(out.begin(), out.end());
-  return out;
+  return detail::counterClockwise(out);
 }
 
 // The lidar's height above the floor, from the scan's lowest points (the floor, which downward beams hit far and
@@ -306,6 +333,7 @@ std::vector<FreeSpaceRegion> segmentFreeSpace(const std::vector<SE3>& poses, con
   cv::Mat distance;
   cv::Mat labels = labelRegions(mask, g, o, &distance);
   mergeWideOpenings(labels, g, o);
+  mergeSmallRegions(labels, g, o);
   absorbClutter(labels, mask, wallMask(g, walls, o), g, o);
   std::map<int, FreeSpaceRegion> regions;
   std::map<int, float> deepest;

@@ -88,9 +88,8 @@ void RoomLayer::detect(const std::vector<MapPlane>& planes, std::size_t keyframe
       // of it (seen through its door, or cut off by furniture), not a room of its own.
       constexpr double kPieceShare = 0.3;
       const bool matched = std::any_of(detected.begin(), detected.end(), [&](const DetectedRoom& d) {
-        return d.floor == floor &&
-               (iouWithConvex(region.outline, d.footprint) >= options_.region_match_iou ||
-                detail::areaInsideConvex(region.outline, d.footprint) >= kPieceShare * region.area);
+        return d.floor == floor && (iouWithConvex(region.outline, d.footprint) >= options_.region_match_iou ||
+                                    detail::areaInsideConvex(region.outline, d.footprint) >= kPieceShare * region.area);
       });
       if (!matched) keepRegionRoom(floor, region, planes, &kept);
     }
@@ -264,6 +263,7 @@ void RoomLayer::keepRegionRoom(int floor, const FreeSpaceRegion& region, const s
     kept->push_back(true);
   }
   RoomNode node = scene_.get<RoomNode>(key);
+  node.outline_walls = walls;
   node.outline.clear();
   const Vector2 centre = graph_.point3(key).head<2>();
   for (const Vector2& c : region.outline) node.outline.push_back(c - centre);
@@ -295,7 +295,7 @@ Key RoomLayer::add(const std::vector<std::pair<Key, Key>>& pairs, int floor, boo
   r.walls = sortedWalls(pairs);
   r.corridor = corridor;
   graph_.addPoint3(r.key, Vector3(0, 0, height));
-  scene_.addNode(r.key, RoomNode{corridor ? RoomKind::Corridor : RoomKind::Room, {}, {}, {}}, floors_.home(floor));
+  scene_.addNode(r.key, RoomNode{corridor ? RoomKind::Corridor : RoomKind::Room, {}, {}, {}, {}}, floors_.home(floor));
   // A corridor's centre is held loosely along it, where it was detected (its walls say nothing about that).
   auto planes_factor =
       corridor ? std::make_shared<RoomPlanesFactor>(r.key, pairs[0], options_.centre_sigma, options_.parallel_sigma,

@@ -50,7 +50,7 @@ TEST_F(SceneGraphQueries, TypedAttributesWithFindAndGet) {
   // Attributes of another layer are refused, on adding and on setting.
   EXPECT_THROW(g.addNode(R(7), PlaneNode{}), InvalidArgument);
   EXPECT_THROW(g.setAttributes(P(0), RoomNode{}), InvalidArgument);
-  g.setAttributes(R(0), RoomNode{RoomKind::Stairwell, g.get<RoomNode>(R(0)).walls, {}, {}});
+  g.setAttributes(R(0), RoomNode{RoomKind::Stairwell, g.get<RoomNode>(R(0)).walls, {}, {}, {}});
   EXPECT_EQ(g.get<RoomNode>(R(0)).kind, RoomKind::Stairwell);
   EXPECT_NEAR(g.area(R(0)), 16, 1e-12);
   g.addNode(R(7), F(0));  // a room of default attributes: no walls, no footprint, no point in it

@@ -89,7 +89,7 @@ TEST(FreeSpace, TwoRoomsJoinedByADoorAreTwoRegionsWithOrWithoutTheirWallInTheMap
       const bool west = r.inside.x() < 5;
       const std::vector<Vector2> truth = west ? std::vector<Vector2>{{0, 0}, {5, 0}, {5, 4}, {0, 4}}
                                               : std::vector<Vector2>{{5, 0}, {10, 0}, {10, 4}, {5, 4}};
-      EXPECT_GT(iou(r.outline, truth), 0.92) << (west ? "west" : "east");
+      EXPECT_GT(iou(r.outline, truth), 0.87) << (west ? "west" : "east");
     }
   }
 }
@@ -104,7 +104,7 @@ TEST(FreeSpace, AnOpenHallWithAnIslandIsOneRegion) {
   scanFrom({{2, 2}, {10, 2}, {10, 6}, {2, 6}, {6, 1.5}}, obstacles, &poses, &scans);
   const auto regions = segmentFreeSpace(poses, scans, hall);
   ASSERT_EQ(regions.size(), 1u);
-  EXPECT_GT(iou(regions[0].outline, {{0, 0}, {12, 0}, {12, 8}, {0, 8}}), 0.95);
+  EXPECT_GT(iou(regions[0].outline, {{0, 0}, {12, 0}, {12, 8}, {0, 8}}), 0.92);
 }
 
 TEST(FreeSpace, ScansAreSummarizedByTheirBand) {

@@ -66,12 +66,14 @@ class HandMadeScene {
     const Key east = addWall(-Vector3::UnitX(), 14, {14, 0, 0}, {14, 3, 3}, R(4));
     g.graph().emplace<RoomWallsFactor>(R(4), std::vector<Key>{west, south, east}, std::vector<double>{2.3, 2.5, 3.5},
                                        0.1);
+    node.outline_walls = {west, south, east};
+    g.setAttributes(R(4), node);
     g.graph().emplace<FloorRoomFactor>(F(0), R(4), 0.05);
   }
 
   void addRoom(Key room, Key floor, double x0, double x1, double y0, double y1, double z0, double z1) {
     g.graph().addPoint3(room, Vector3((x0 + x1) / 2, (y0 + y1) / 2, g.graph().scalar(floor)));
-    g.addNode(room, RoomNode{RoomKind::Room, {}, {}, {}}, floor);
+    g.addNode(room, RoomNode{RoomKind::Room, {}, {}, {}, {}}, floor);
     const Key w0 = addWall(Vector3::UnitX(), -x0, Vector3(x0, y0, z0), Vector3(x0, y1, z1), room);
     const Key w1 = addWall(-Vector3::UnitX(), x1, Vector3(x1, y0, z0), Vector3(x1, y1, z1), room);
     const Key w2 = addWall(Vector3::UnitY(), -y0, Vector3(x0, y0, z0), Vector3(x1, y0, z1), room);
@@ -84,7 +86,7 @@ class HandMadeScene {
   // A corridor along x between the walls y = y0 and y = y1, from x0 to x1.
   void addCorridor(Key room, Key floor, double y0, double y1, double x0, double x1, double z0, double z1) {
     g.graph().addPoint3(room, Vector3((x0 + x1) / 2, (y0 + y1) / 2, g.graph().scalar(floor)));
-    g.addNode(room, RoomNode{RoomKind::Corridor, {}, {}, {}}, floor);
+    g.addNode(room, RoomNode{RoomKind::Corridor, {}, {}, {}, {}}, floor);
     const Key w0 = addWall(Vector3::UnitY(), -y0, Vector3(x0, y0, z0), Vector3(x1, y0, z1), room);
     const Key w1 = addWall(-Vector3::UnitY(), y1, Vector3(x0, y1, z0), Vector3(x1, y1, z1), room);
     // u = (-n_y, n_x) of the first wall's normal (0, 1) is (-1, 0): u . p runs from -x1 to -x0.

@@ -50,6 +50,7 @@ inline void expectSameNode(const SceneNode& na, const SceneNode& nb) {
                 sameBits(&ra->walls.along_max, &rb.walls.along_max, 1))
         << k;
     EXPECT_TRUE(sameBits(ra->use.data(), rb.use.data(), static_cast<int>(kRoomUses))) << k;
+    EXPECT_EQ(ra->outline_walls, rb.outline_walls) << k;
     ASSERT_EQ(ra->outline.size(), rb.outline.size()) << k;
     for (std::size_t i = 0; i < ra->outline.size(); ++i) {
       EXPECT_TRUE(sameBits(ra->outline[i].data(), rb.outline[i].data(), 2)) << k << " outline corner " << i;

@@ -58,6 +58,7 @@ struct RoomNode {
   // A room of any other shape (found from free space): its footprint's corners relative to its centre (x-y),
   // counter-clockwise, so that the footprint moves with the centre. Used when `walls` is empty.
   std::vector<Vector2> outline;
+  std::vector<Key> outline_walls;  // the walls along the outline: its height range (plane variables of the graph)
   RoomUseProbabilities use{};
 };
 struct PlaneNode {

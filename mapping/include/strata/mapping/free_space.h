@@ -21,7 +21,7 @@ struct FreeSpaceOptions {
   double wall_half_width = 0;       // [m] a wall segment is drawn this thick on either side of its line (0: one cell)
   double door_width = 1.0;          // [m] passages narrower than this between two large regions are cut
   double min_area = 1.5;            // [m^2] smaller regions are no rooms (corners behind furniture, scan noise)
-  double max_clutter_area = 4;      // [m^2] furniture (and the floor it hides) up to this size joins the room around it
+  double max_clutter_area = 10;     // [m^2] furniture (and the floor it hides) up to this size joins the room around it
   double outline_tolerance = 0.12;  // [m] of the polygon simplification (Douglas-Peucker)
   int min_free_hits = 1;            // rays through a cell before it counts as free
 };
