@@ -11,6 +11,24 @@
 namespace strata::bench {
 namespace {
 
+// A white canvas on the surface, sans-serif 12 pt.
+cairo_t* blankCanvas(cairo_surface_t* surface) {
+  cairo_t* cr = cairo_create(surface);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, 12);
+  return cr;
+}
+
+// Writes the surface as PNG and frees both; throws IoError when the file cannot be written.
+void writePng(cairo_surface_t* surface, cairo_t* cr, const std::string& path) {
+  cairo_destroy(cr);
+  const cairo_status_t status = cairo_surface_write_to_png(surface, path.c_str());
+  cairo_surface_destroy(surface);
+  if (status != CAIRO_STATUS_SUCCESS) throw IoError(path + ": cannot write PNG: " + cairo_status_to_string(status));
+}
+
 // Tenths of [y_min, y_max] as grey lines from x0 to x1, labelled at label_x.
 template <class ToPixel>
 void drawYGrid(cairo_t* cr, double y_min, double y_max, double x0, double x1, double label_x, const ToPixel& py) {
@@ -47,11 +65,7 @@ void writeLogXPlot(const std::string& path, const std::string& title, const std:
   };
   auto py = [&](double y) { return T + (y_max - std::clamp(y, y_min, y_max)) / (y_max - y_min) * (H - T - B); };
   cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, W, H);
-  cairo_t* cr = cairo_create(surface);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, 12);
+  cairo_t* cr = blankCanvas(surface);
   // Grid: decades on x, tenths on y.
   cairo_set_line_width(cr, 1);
   for (double x = x_lo; x <= x_hi * 1.0001; x *= 10) {
@@ -98,10 +112,7 @@ void writeLogXPlot(const std::string& path, const std::string& title, const std:
   cairo_show_text(cr, x_label.c_str());
   cairo_move_to(cr, 10, T - 10);
   cairo_show_text(cr, y_label.c_str());
-  cairo_destroy(cr);
-  const cairo_status_t status = cairo_surface_write_to_png(surface, path.c_str());
-  cairo_surface_destroy(surface);
-  if (status != CAIRO_STATUS_SUCCESS) throw IoError(path + ": cannot write PNG: " + cairo_status_to_string(status));
+  writePng(surface, cr, path);
 }
 
 void writeStripPlot(const std::string& path, const std::string& title, const std::vector<StripGroup>& groups,
@@ -110,11 +121,7 @@ void writeStripPlot(const std::string& path, const std::string& title, const std
   const int W = L + R + kColumn * static_cast<int>(std::max<std::size_t>(groups.size(), 1)), H = 520;
   auto py = [&](double y) { return T + (y_max - std::clamp(y, y_min, y_max)) / (y_max - y_min) * (H - T - B); };
   cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, W, H);
-  cairo_t* cr = cairo_create(surface);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, 12);
+  cairo_t* cr = blankCanvas(surface);
   cairo_set_line_width(cr, 1);
   drawYGrid(cr, y_min, y_max, L, W - R, L - 40, py);
   for (std::size_t g = 0; g < groups.size(); ++g) {
@@ -142,10 +149,7 @@ void writeStripPlot(const std::string& path, const std::string& title, const std
   cairo_set_font_size(cr, 15);
   cairo_move_to(cr, L, 30);
   cairo_show_text(cr, (title + "  (dots: buildings, bar: mean)").c_str());
-  cairo_destroy(cr);
-  const cairo_status_t status = cairo_surface_write_to_png(surface, path.c_str());
-  cairo_surface_destroy(surface);
-  if (status != CAIRO_STATUS_SUCCESS) throw IoError(path + ": cannot write PNG: " + cairo_status_to_string(status));
+  writePng(surface, cr, path);
 }
 
 }  // namespace strata::bench
