@@ -28,24 +28,20 @@ inline double secondLargestSide(const Vector3& lo, const Vector3& hi) {
   return s[1];
 }
 
-// The polygon in counter-clockwise order (reversed when it is clockwise).
-inline std::vector<Vector2> counterClockwise(std::vector<Vector2> polygon) {
+// Twice the polygon's signed area (positive when counter-clockwise).
+inline double twiceSignedArea(const std::vector<Vector2>& polygon) {
   double area2 = 0;
   for (std::size_t i = 0; i < polygon.size(); ++i) {
     const Vector2 &u = polygon[i], &v = polygon[(i + 1) % polygon.size()];
     area2 += u.x() * v.y() - v.x() * u.y();
   }
-  if (area2 < 0) std::reverse(polygon.begin(), polygon.end());
-  return polygon;
+  return area2;
 }
 
-// Whether p lies in the convex counter-clockwise polygon (or on its boundary).
-inline bool insideConvex(const std::vector<Vector2>& polygon, const Vector2& p) {
-  for (std::size_t i = 0; i < polygon.size(); ++i) {
-    const Vector2 e = polygon[(i + 1) % polygon.size()] - polygon[i], q = p - polygon[i];
-    if (e.x() * q.y() - e.y() * q.x() < 0) return false;
-  }
-  return true;
+// The polygon in counter-clockwise order (reversed when it is clockwise).
+inline std::vector<Vector2> counterClockwise(std::vector<Vector2> polygon) {
+  if (twiceSignedArea(polygon) < 0) std::reverse(polygon.begin(), polygon.end());
+  return polygon;
 }
 
 // Whether p lies in the simple polygon (either orientation; crossing number, boundary points either way).
@@ -60,14 +56,7 @@ inline bool insidePolygon(const std::vector<Vector2>& polygon, const Vector2& p)
   return inside;
 }
 
-inline double polygonArea(const std::vector<Vector2>& polygon) {
-  double area2 = 0;
-  for (std::size_t i = 0; i < polygon.size(); ++i) {
-    const Vector2 &u = polygon[i], &v = polygon[(i + 1) % polygon.size()];
-    area2 += u.x() * v.y() - v.x() * u.y();
-  }
-  return 0.5 * std::abs(area2);
-}
+inline double polygonArea(const std::vector<Vector2>& polygon) { return 0.5 * std::abs(twiceSignedArea(polygon)); }
 
 // The area of a simple polygon (any shape) inside a convex counter-clockwise one: the polygon clipped by each of
 // the convex one's edges in turn (Sutherland-Hodgman; exact in area for a non-convex subject).

@@ -72,6 +72,11 @@ Grid gridOver(const std::vector<std::vector<Vector2>>& polygons, double cell) {
   return g;
 }
 
+// How many cells thick a wall segment is drawn.
+int wallCells(const Grid& g, const FreeSpaceOptions& o) {
+  return std::max(1, static_cast<int>(std::lround(2 * o.wall_half_width / g.cell)) + 1);
+}
+
 // Free cells (seen free by min_free_hits scans, not an obstacle, not under a wall), as a 0/255 mask.
 cv::Mat freeMask(const Grid& g, const std::vector<std::vector<Vector2>>& polygons,
                  const std::vector<std::vector<Vector2>>& obstacles, const std::vector<WallSegment>& walls,
@@ -91,16 +96,18 @@ cv::Mat freeMask(const Grid& g, const std::vector<std::vector<Vector2>>& polygon
   }
   cv::Mat mask = free_count >= o.min_free_hits;
   mask.setTo(0, hit_count >= kMinObstacleHits);
-  const int thickness = std::max(1, static_cast<int>(std::lround(2 * o.wall_half_width / g.cell)) + 1);
-  for (const WallSegment& w : walls) cv::line(mask, g.at(w.a), g.at(w.b), cv::Scalar(0), thickness, cv::LINE_8);
+  for (const WallSegment& w : walls) {
+    cv::line(mask, g.at(w.a), g.at(w.b), cv::Scalar(0), wallCells(g, o), cv::LINE_8);
+  }
   return mask;
 }
 
 // The map's walls as a mask (one cell thicker than drawn on either side, for the hits on their faces).
 cv::Mat wallMask(const Grid& g, const std::vector<WallSegment>& walls, const FreeSpaceOptions& o) {
   cv::Mat structure(g.rows, g.cols, CV_8U, cv::Scalar(0));
-  const int thickness = std::max(1, static_cast<int>(std::lround(2 * o.wall_half_width / g.cell)) + 1) + 2;
-  for (const WallSegment& w : walls) cv::line(structure, g.at(w.a), g.at(w.b), cv::Scalar(255), thickness, cv::LINE_8);
+  for (const WallSegment& w : walls) {
+    cv::line(structure, g.at(w.a), g.at(w.b), cv::Scalar(255), wallCells(g, o) + 2, cv::LINE_8);
+  }
   return structure;
 }
 
