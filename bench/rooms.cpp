@@ -3,7 +3,7 @@
 // rooms' median footprint IoU, ATE and ATE/odometry, objects in the right room (of those whose room was found);
 // then per noise level the mean, the 10th percentile and the worst, and a PNG of the distributions.
 //
-//   rooms [--buildings N] [--seed S] [--noise 1,2] [--builtin] [--loops on|off] [--tiny] [--png PATH]
+//   rooms [--buildings N] [--first I] [--seed S] [--noise 1,2] [--builtin] [--loops on|off] [--tiny] [--png PATH]
 //         [--write-scenes DIR]   (each generated building's scene YAML, to run it alone with `strata run`)
 //
 // Noise x2: twice the odometry noise, 1 px pixel noise, and a poorer detector (detection probability 0.8, 20%
@@ -29,6 +29,7 @@ using namespace strata;
 
 struct Arguments {
   int buildings = 40;
+  int first = 0;  // index of the first generated building (to run a set in parts)
   std::uint64_t seed = 1;
   std::vector<int> noise{1, 2};
   bool builtin = false, loops = true, tiny = false;
@@ -42,6 +43,7 @@ Arguments parse(int argc, char** argv) {
     const std::string arg = argv[i];
     const bool has_value = i + 1 < argc;
     if (arg == "--buildings" && has_value) a.buildings = std::stoi(argv[++i]);
+    else if (arg == "--first" && has_value) a.first = std::stoi(argv[++i]);
     else if (arg == "--seed" && has_value) a.seed = std::stoull(argv[++i]);
     else if (arg == "--noise" && has_value) {
       a.noise.clear();
@@ -53,12 +55,14 @@ Arguments parse(int argc, char** argv) {
     else if (arg == "--png" && has_value) a.png = argv[++i];
     else if (arg == "--write-scenes" && has_value) a.scenes_dir = argv[++i];
     else {
-      throw InvalidArgument("unknown argument " + arg +
-                            " (usage: rooms [--buildings N] [--seed S] [--noise 1,2] [--builtin] [--loops on|off] "
-                            "[--tiny] [--png PATH] [--write-scenes DIR])");
+      throw InvalidArgument(
+          "unknown argument " + arg +
+          " (usage: rooms [--buildings N] [--first I] [--seed S] [--noise 1,2] [--builtin] [--loops on|off] "
+          "[--tiny] [--png PATH] [--write-scenes DIR])");
     }
   }
-  if (a.buildings < 0 || a.noise.empty()) throw InvalidArgument("rooms: need --buildings >= 0 and a noise level");
+  if (a.buildings < 0 || a.first < 0 || a.noise.empty())
+    throw InvalidArgument("rooms: need --buildings >= 0, --first >= 0 and a noise level");
   return a;
 }
 
@@ -181,11 +185,12 @@ int main(int argc, char** argv) {
     MapperOptions options;
     if (args.loops) options.loops.vocabulary = std::make_shared<const Vocabulary>(eval::simulatedVocabulary());
     std::vector<sim::SceneDescription> scenes;
-    for (int i = 0; i < args.buildings; ++i) {
+    for (int i = args.first; i < args.first + args.buildings; ++i) {
       const std::string yaml = generatedBuildingYaml(i, args.seed, args.tiny);
       scenes.push_back(sim::parseScene(yaml, "building " + std::to_string(i)));
       if (!args.scenes_dir.empty()) {
-        writeFileAtomically(args.scenes_dir + "/" + scenes.back().name + ".yaml", [&](std::ostream& out) { out << yaml; });
+        writeFileAtomically(args.scenes_dir + "/" + scenes.back().name + ".yaml",
+                            [&](std::ostream& out) { out << yaml; });
       }
     }
     std::printf("%-12s %5s %6s %9s %8s %8s %11s %8s %9s %8s %10s %8s\n", "building", "noise", "floors", "keyframes",

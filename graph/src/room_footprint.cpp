@@ -1,6 +1,9 @@
 #include "room_footprint.h"
 
 #include <algorithm>
+#include <limits>
+
+#include <algorithm>
 #include <cmath>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -51,6 +54,16 @@ double polygonArea(const std::vector<Vector2>& polygon) { return std::abs(CGAL::
 
 bool polygonContains(const std::vector<Vector2>& polygon, const Vector2& p) {
   return toCgal(polygon).bounded_side(Kernel::Point_2(p.x(), p.y())) != CGAL::ON_UNBOUNDED_SIDE;
+}
+
+double distanceToBoundary(const std::vector<Vector2>& polygon, const Vector2& p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    const Vector2 a = polygon[i], ab = polygon[(i + 1) % polygon.size()] - a;
+    const double t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    best = std::min(best, (a + t * ab - p).norm());
+  }
+  return best;
 }
 
 bool polygonsShareEdge(const std::vector<Vector2>& a, const std::vector<Vector2>& b, double gap, double min_shared) {

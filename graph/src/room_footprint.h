@@ -15,6 +15,8 @@ std::optional<std::vector<Vector2>> counterClockwiseSimplePolygon(std::vector<Ve
 double polygonArea(const std::vector<Vector2>& polygon);
 // Inside or on the boundary.
 bool polygonContains(const std::vector<Vector2>& polygon, const Vector2& p);
+// The distance from p to the polygon's boundary.
+double distanceToBoundary(const std::vector<Vector2>& polygon, const Vector2& p);
 // Some edge of a and some edge of b are antiparallel (within 10 degrees), at most `gap` apart, and overlap along
 // their direction by at least `min_shared`.
 bool polygonsShareEdge(const std::vector<Vector2>& a, const std::vector<Vector2>& b, double gap, double min_shared);

@@ -380,9 +380,11 @@ Vector3 SceneGraph::position(Key key) const {
   return box.center();
 }
 
-std::optional<Key> SceneGraph::roomAt(const Vector3& p) const { return roomsAt({p}).front(); }
+std::optional<Key> SceneGraph::roomAt(const Vector3& p, double tolerance) const {
+  return roomsAt({p}, tolerance).front();
+}
 
-std::vector<std::optional<Key>> SceneGraph::roomsAt(const std::vector<Vector3>& points) const {
+std::vector<std::optional<Key>> SceneGraph::roomsAt(const std::vector<Vector3>& points, double tolerance) const {
   struct Candidate {
     Key key;
     std::vector<Vector2> polygon;
@@ -398,18 +400,21 @@ std::vector<std::optional<Key>> SceneGraph::roomsAt(const std::vector<Vector3>& 
   }
   // Smallest first, so the first room that contains a point is the answer.
   std::stable_sort(rooms.begin(), rooms.end(), [](const Candidate& x, const Candidate& y) { return x.area < y.area; });
+  const Vector3 margin(tolerance, tolerance, 0);
   std::vector<std::optional<Key>> out;
   out.reserve(points.size());
   for (const Vector3& p : points) {
     std::optional<Key> found;
+    double nearest = tolerance;
     for (const Candidate& c : rooms) {
-      if (p.z() < c.box.min().z() || p.z() > c.box.max().z()) continue;
-      if (p.x() < c.box.min().x() || p.x() > c.box.max().x() || p.y() < c.box.min().y() || p.y() > c.box.max().y())
-        continue;
+      if (!AlignedBox3(c.box.min() - margin, c.box.max() + margin).contains(p)) continue;
       if (detail::polygonContains(c.polygon, p.head<2>())) {
         found = c.key;
         break;
       }
+      if (tolerance <= 0) continue;
+      const double d = detail::distanceToBoundary(c.polygon, p.head<2>());
+      if (d <= nearest) found = c.key, nearest = d;
     }
     out.push_back(found);
   }

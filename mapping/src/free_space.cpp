@@ -77,10 +77,9 @@ int wallCells(const Grid& g, const FreeSpaceOptions& o) {
   return std::max(1, static_cast<int>(std::lround(2 * o.wall_half_width / g.cell)) + 1);
 }
 
-// Free cells (seen free by min_free_hits scans, not an obstacle, not under a wall), as a 0/255 mask.
-cv::Mat freeMask(const Grid& g, const std::vector<std::vector<Vector2>>& polygons,
-                 const std::vector<std::vector<Vector2>>& obstacles, const std::vector<WallSegment>& walls,
-                 const FreeSpaceOptions& o) {
+// Cells seen free by min_free_hits scans and not an obstacle, as a 0/255 mask (the walls not yet drawn).
+cv::Mat seenFree(const Grid& g, const std::vector<std::vector<Vector2>>& polygons,
+                 const std::vector<std::vector<Vector2>>& obstacles, const FreeSpaceOptions& o) {
   cv::Mat free_count(g.rows, g.cols, CV_16U, cv::Scalar(0)), hit_count(g.rows, g.cols, CV_16U, cv::Scalar(0));
   cv::Mat one(g.rows, g.cols, CV_8U);
   for (std::size_t k = 0; k < polygons.size(); ++k) {
@@ -96,27 +95,52 @@ cv::Mat freeMask(const Grid& g, const std::vector<std::vector<Vector2>>& polygon
   }
   cv::Mat mask = free_count >= o.min_free_hits;
   mask.setTo(0, hit_count >= kMinObstacleHits);
-  for (const WallSegment& w : walls) {
-    cv::line(mask, g.at(w.a), g.at(w.b), cv::Scalar(0), wallCells(g, o), cv::LINE_8);
-  }
   return mask;
 }
 
-// The map's walls as a mask (one cell thicker than drawn on either side, for the hits on their faces).
-cv::Mat wallMask(const Grid& g, const std::vector<WallSegment>& walls, const FreeSpaceOptions& o) {
-  cv::Mat structure(g.rows, g.cols, CV_8U, cv::Scalar(0));
+// The pieces of the walls to draw, in grid cells: each wall's segment without the stretches the scans saw through
+// for longer than max_door_width (a plane's extent spans all its patches, so the wall of a row of rooms continues
+// across the corridor between two rows; a door's stretch is shorter and stays drawn, closing the door).
+std::vector<std::pair<cv::Point, cv::Point>> wallPieces(const Grid& g, const cv::Mat& free,
+                                                        const std::vector<WallSegment>& walls,
+                                                        const FreeSpaceOptions& o) {
+  const int max_run = static_cast<int>(std::ceil(o.max_door_width / g.cell));
+  std::vector<std::pair<cv::Point, cv::Point>> pieces;
   for (const WallSegment& w : walls) {
-    cv::line(structure, g.at(w.a), g.at(w.b), cv::Scalar(255), wallCells(g, o) + 2, cv::LINE_8);
+    std::vector<cv::Point> cells;
+    for (cv::LineIterator it(free, g.at(w.a), g.at(w.b), 8); cells.size() < static_cast<std::size_t>(it.count); ++it)
+      cells.push_back(it.pos());
+    std::size_t start = 0;  // of the piece being drawn
+    for (std::size_t i = 0; i < cells.size();) {
+      if (!free.at<std::uint8_t>(cells[i])) {
+        ++i;
+        continue;
+      }
+      std::size_t end = i;
+      while (end < cells.size() && free.at<std::uint8_t>(cells[end])) ++end;
+      if (end - i > static_cast<std::size_t>(max_run)) {
+        if (i > start) pieces.emplace_back(cells[start], cells[i - 1]);
+        start = end;
+      }
+      i = end;
+    }
+    if (start < cells.size()) pieces.emplace_back(cells[start], cells.back());
   }
-  return structure;
+  return pieces;
 }
 
-// Furniture and the floor it hides: each patch of cells that are neither free nor wall, no larger than
-// max_clutter_area and touching one region only, is that region's (so a room's outline runs along its walls, not
-// around the cabinet against one).
-void absorbClutter(cv::Mat& labels, const cv::Mat& free, const cv::Mat& structure, const Grid& g,
-                   const FreeSpaceOptions& o) {
-  cv::Mat clutter = (free == 0) & (structure == 0), patches;
+// `pieces` drawn into a mask, `extra` cells thicker than a wall on either side.
+void drawWalls(cv::Mat& mask, const std::vector<std::pair<cv::Point, cv::Point>>& pieces, const Grid& g,
+               const FreeSpaceOptions& o, int extra, std::uint8_t value) {
+  for (const auto& [a, b] : pieces) cv::line(mask, a, b, cv::Scalar(value), wallCells(g, o) + 2 * extra, cv::LINE_8);
+}
+
+// Furniture and the floor it hides: each patch of cells in no region and not wall (obstacles, floor never seen,
+// and the specks of floor seen between a table's legs, too small to be regions), no larger than max_clutter_area
+// and touching one region only, is that region's (so a room's outline runs along its walls, not around the
+// cabinet against one).
+void absorbClutter(cv::Mat& labels, const cv::Mat& structure, const Grid& g, const FreeSpaceOptions& o) {
+  cv::Mat clutter = (labels <= 0) & (structure == 0), patches;
   const int n = cv::connectedComponents(clutter, patches, 4, CV_32S);
   std::vector<int> owner(static_cast<std::size_t>(n), 0), cells(static_cast<std::size_t>(n), 0);
   const cv::Point steps[] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
@@ -227,7 +251,7 @@ void mergeWideOpenings(cv::Mat& labels, const Grid& g, const FreeSpaceOptions& o
 }
 
 // A region smaller than a room (a strip behind a table, a corner cut off by furniture) is the neighbour's it touches
-// most (when it touches one).
+// most; one that touches no larger region is no region.
 void mergeSmallRegions(cv::Mat& labels, const Grid& g, const FreeSpaceOptions& o) {
   std::map<int, int> cells;
   std::map<std::pair<int, int>, int> contact;  // (small, other) -> cells where they touch
@@ -249,7 +273,7 @@ void mergeSmallRegions(cv::Mat& labels, const Grid& g, const FreeSpaceOptions& o
     for (const auto& [pair, k] : contact) {
       if (pair.first == label && k > most && cells[pair.second] >= min_cells) best = pair.second, most = k;
     }
-    if (best > 0) into[label] = best;
+    into[label] = best;  // 0 when it touches no room: then it is no region, but clutter
   }
   if (into.empty()) return;
   labels.forEach<int>([&](int& l, const int*) {
@@ -336,12 +360,17 @@ std::vector<FreeSpaceRegion> segmentFreeSpace(const std::vector<SE3>& poses, con
   std::vector<std::vector<Vector2>> obstacles;
   const std::vector<std::vector<Vector2>> polygons = scanPolygons(poses, scans, o.cell, &obstacles);
   const Grid g = gridOver(polygons, o.cell);
-  const cv::Mat mask = freeMask(g, polygons, obstacles, walls, o);
+  cv::Mat mask = seenFree(g, polygons, obstacles, o);
+  const auto pieces = wallPieces(g, mask, walls, o);
+  drawWalls(mask, pieces, g, o, 0, 0);
+  // The walls one cell thicker on either side, for the hits on their faces.
+  cv::Mat structure(g.rows, g.cols, CV_8U, cv::Scalar(0));
+  drawWalls(structure, pieces, g, o, 1, 255);
   cv::Mat distance;
   cv::Mat labels = labelRegions(mask, g, o, &distance);
   mergeWideOpenings(labels, g, o);
   mergeSmallRegions(labels, g, o);
-  absorbClutter(labels, mask, wallMask(g, walls, o), g, o);
+  absorbClutter(labels, structure, g, o);
   std::map<int, FreeSpaceRegion> regions;
   std::map<int, float> deepest;
   for (int r = 0; r < labels.rows; ++r) {

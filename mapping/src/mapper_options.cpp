@@ -156,6 +156,7 @@ void validateRooms(const RoomLayerOptions& o) {
       .atLeast("cell", f.cell, 0.01)
       .nonNegative("wall_half_width", f.wall_half_width)
       .positive("door_width", f.door_width)
+      .atLeast("max_door_width", f.max_door_width, f.door_width)
       .nonNegative("min_area", f.min_area)
       .nonNegative("max_clutter_area", f.max_clutter_area)
       .nonNegative("outline_tolerance", f.outline_tolerance)
@@ -166,7 +167,8 @@ void validateObjects(const ObjectLayerOptions& o) {
   Check("objects.")
       .nonNegative("refine_interval", o.refine_interval)
       .atLeast("min_detections", o.min_detections, 1)
-      .nonNegative("loss_scale", o.loss_scale);
+      .nonNegative("loss_scale", o.loss_scale)
+      .nonNegative("room_tolerance", o.room_tolerance);
 }
 
 void validateLandmarks(const LandmarkLayerOptions& o) {

@@ -174,7 +174,8 @@ void ObjectLayer::place() {
     // walls as the lidar saw them, which need not reach down to a chair's seat.
     const Vector3 at(o.position.x(), o.position.y(), graph_.pose3(X(o.first_keyframe)).translation().z());
     // Outside every room: under the floor the robot was on when it saw the object.
-    const Key parent = scene_.roomAt(at).value_or(floors_.home(floors_.floorOf(o.first_keyframe)));
+    const Key parent =
+        scene_.roomAt(at, options_.room_tolerance).value_or(floors_.home(floors_.floorOf(o.first_keyframe)));
     const auto label = static_cast<std::size_t>(o.label);
     const std::string class_name =
         label < options_.class_names.size() ? options_.class_names[label] : "class" + std::to_string(label);

@@ -150,8 +150,8 @@ RoomLayer::Regions RoomLayer::freeSpaceRegions(const std::vector<MapPlane>& plan
 }
 
 // A wall-pair room is no room when the free space says otherwise: it spans two regions or more (each with
-// contradiction_share of its own area inside the room), or it lies mostly inside one region it does not match
-// (a part of an L or of an open hall).
+// contradiction_share of its own area inside the room), or it lies mostly inside one region that it does not match
+// (a part of an L or of an open hall) or that reaches out of it by a room's area (free_space.min_area).
 void RoomLayer::dropContradicted(std::vector<DetectedRoom>* detected, const Regions& regions) const {
   constexpr double kMinRegionArea = 2.0;  // [m^2] smaller regions (a closet's corner) contradict nothing
   const auto contradicted = [&](const DetectedRoom& d) {
@@ -163,8 +163,11 @@ void RoomLayer::dropContradicted(std::vector<DetectedRoom>* detected, const Regi
       if (r.area < kMinRegionArea) continue;
       const double inside = detail::areaInsideConvex(r.outline, d.footprint);
       spanned += inside >= options_.contradiction_share * detail::polygonArea(r.outline);
+      // Mostly inside the region, and the region is another room or reaches out of this one by a room's area
+      // (across a wall the walls' pairing took for the room's, a shelf's face or a wall with a wide opening).
       if (inside >= options_.contradiction_share * area &&
-          iouWithConvex(r.outline, d.footprint) < options_.region_match_iou) {
+          (iouWithConvex(r.outline, d.footprint) < options_.region_match_iou ||
+           detail::polygonArea(r.outline) - inside >= options_.free_space.min_area)) {
         return true;
       }
     }

@@ -67,6 +67,15 @@ TEST_F(SceneGraphQueries, RoomAtAPoint) {
   EXPECT_EQ(g.roomAt(Vector3(4.1, 2, 1)), std::nullopt);  // inside the wall between r0 and r1
   EXPECT_EQ(g.roomAt(Vector3(20, 0, 1)), std::nullopt);
   EXPECT_EQ(g.roomAt(Vector3(6, 2, 4.5)), std::nullopt);  // above r1, where floor 1 has no room
+  // With a tolerance, a point in no room goes to the nearest footprint within it; a point inside one stays there.
+  EXPECT_EQ(g.roomAt(Vector3(4.05, 2, 1), 0.3), R(0));
+  EXPECT_EQ(g.roomAt(Vector3(4.15, 2, 1), 0.3), R(1));
+  EXPECT_EQ(g.roomAt(Vector3(4.1, 2, 1), 0.01), std::nullopt);
+  EXPECT_EQ(g.roomAt(Vector3(3.95, 2, 1), 0.3), R(0));
+  EXPECT_EQ(g.roomAt(Vector3(2, -0.2, 1), 0.3), R(0));
+  EXPECT_EQ(g.roomAt(Vector3(2, -0.4, 1), 0.3), std::nullopt);
+  EXPECT_EQ(g.roomsAt({Vector3(4.05, 2, 1), Vector3(20, 0, 1)}, 0.3),
+            (std::vector<std::optional<Key>>{R(0), std::nullopt}));
 }
 
 TEST_F(SceneGraphQueries, FloorOfAnyNode) {

@@ -94,6 +94,28 @@ TEST(FreeSpace, TwoRoomsJoinedByADoorAreTwoRegionsWithOrWithoutTheirWallInTheMap
   }
 }
 
+TEST(FreeSpace, AWallOfTheMapThatContinuesAcrossACorridorDoesNotCutIt) {
+  // A 12 x 2 corridor at y in [4, 6] between two rows of rooms; the rooms' walls at x = 6 on both sides are one plane
+  // in the map, whose extent spans the corridor: the scans see through it there for 2 m, more than a door.
+  const std::vector<Vector2> corridor{{0, 4}, {12, 4}, {12, 6}, {0, 6}};
+  std::vector<SE3> poses;
+  std::vector<FreeSpaceScan> scans;
+  scanFrom({{1, 5}, {4, 5}, {8, 5}, {11, 5}}, ring(corridor), &poses, &scans);
+  Segments walls = ring(corridor);
+  walls.push_back({{6, 0}, {6, 10}});
+  const auto regions = segmentFreeSpace(poses, scans, walls);
+  ASSERT_EQ(regions.size(), 1u);
+  // As good as without the crossing wall (a cell's margin on either side of 2 m costs about 10%).
+  const auto uncut = segmentFreeSpace(poses, scans, ring(corridor));
+  ASSERT_EQ(uncut.size(), 1u);
+  EXPECT_GT(iou(regions[0].outline, corridor), 0.85);
+  EXPECT_NEAR(iou(regions[0].outline, corridor), iou(uncut[0].outline, corridor), 0.01);
+  // With doors no wider than max_door_width, the same wall closes the passage: two regions.
+  FreeSpaceOptions narrow;
+  narrow.max_door_width = 2.5;
+  EXPECT_EQ(segmentFreeSpace(poses, scans, walls, narrow).size(), 2u);
+}
+
 TEST(FreeSpace, AnOpenHallWithAnIslandIsOneRegion) {
   const Segments hall = ring({{0, 0}, {12, 0}, {12, 8}, {0, 8}});
   Segments obstacles = hall;

@@ -73,10 +73,11 @@ class SceneGraph {
   std::optional<Key> parent(Key key) const;
   std::vector<Key> children(Key key) const;
   // The room whose footprint contains p's x-y and whose height range (floor to ceiling) contains p's z; with
-  // several (overlapping detections), the smallest.
-  std::optional<Key> roomAt(const Vector3& p) const;
+  // several (overlapping detections), the smallest. With a tolerance, a point in no footprint but within
+  // `tolerance` [m] of some (an object against a wall, its centre on the wall's face) is in the nearest.
+  std::optional<Key> roomAt(const Vector3& p, double tolerance = 0) const;
   // roomAt for many points at once (each footprint computed once).
-  std::vector<std::optional<Key>> roomsAt(const std::vector<Vector3>& points) const;
+  std::vector<std::optional<Key>> roomsAt(const std::vector<Vector3>& points, double tolerance = 0) const;
   // The floor above key in the hierarchy (key itself for a floor).
   std::optional<Key> floorOf(Key key) const;
   // Objects under a room, all of them or those of one class.

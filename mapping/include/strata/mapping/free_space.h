@@ -20,6 +20,7 @@ struct FreeSpaceOptions {
   double cell = 0.1;                // [m] grid resolution
   double wall_half_width = 0;       // [m] a wall segment is drawn this thick on either side of its line (0: one cell)
   double door_width = 1.0;          // [m] passages narrower than this between two large regions are cut
+  double max_door_width = 1.5;      // [m] a wall is not drawn where the scans saw through it for longer (no door)
   double min_area = 1.5;            // [m^2] smaller regions are no rooms (corners behind furniture, scan noise)
   double max_clutter_area = 10;     // [m^2] furniture (and the floor it hides) up to this size joins the room around it
   double outline_tolerance = 0.12;  // [m] of the polygon simplification (Douglas-Peucker)

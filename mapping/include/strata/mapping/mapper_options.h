@@ -146,6 +146,9 @@ struct ObjectLayerOptions {
   int refine_interval = 10;
   int min_detections = 3;
   double loss_scale = 3.0;
+  // [m] an object whose centre is in no room but this close to one is in it: things against a wall have their
+  // centres about on the wall's face, where a room's outline runs
+  double room_tolerance = 0.3;
 };
 
 // Whether class_names[label] is one of dynamic_classes (a label without a name is not).
