@@ -110,14 +110,20 @@ std::vector<std::pair<cv::Point, cv::Point>> wallPieces(const Grid& g, const cv:
     std::vector<cv::Point> cells;
     for (cv::LineIterator it(free, g.at(w.a), g.at(w.b), 8); cells.size() < static_cast<std::size_t>(it.count); ++it)
       cells.push_back(it.pos());
+    const auto is_free = [&](std::size_t i) { return i < cells.size() && free.at<std::uint8_t>(cells[i]) != 0; };
     std::size_t start = 0;  // of the piece being drawn
     for (std::size_t i = 0; i < cells.size();) {
-      if (!free.at<std::uint8_t>(cells[i])) {
+      if (!is_free(i)) {
         ++i;
         continue;
       }
+      // A stretch seen through, across specks (a person, a stray hit) of up to kSpeck cells.
+      constexpr std::size_t kSpeck = 2;
       std::size_t end = i;
-      while (end < cells.size() && free.at<std::uint8_t>(cells[end])) ++end;
+      for (std::size_t gap = 0; end < cells.size() && gap <= kSpeck;) {
+        if (is_free(end + gap)) end += gap + 1, gap = 0;
+        else ++gap;
+      }
       if (end - i > static_cast<std::size_t>(max_run)) {
         if (i > start) pieces.emplace_back(cells[start], cells[i - 1]);
         start = end;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "extent.h"
 #include "strata/core/angles.h"
@@ -79,6 +80,7 @@ void RoomLayer::detect(const std::vector<MapPlane>& planes, std::size_t keyframe
   std::vector<DetectedRoom> detected = detectRooms(planes, options_.detection, paths(keyframes));
   Regions regions;
   if (options_.free_space_rooms) regions = freeSpaceRegions(planes, keyframes);
+  dropDuplicates(&detected, planes);
   dropContradicted(&detected, regions);
   std::vector<bool> kept(rooms_.size(), false);
   for (const DetectedRoom& d : detected) keepWallPairRoom(d, planes, &kept);
@@ -147,6 +149,31 @@ RoomLayer::Regions RoomLayer::freeSpaceRegions(const std::vector<MapPlane>& plan
     out[floor] = segmentFreeSpace(views.first, views.second, walls, options_.free_space);
   }
   return out;
+}
+
+// Two wall-pair detections in one place (a wall mapped as two planes a few centimetres apart pairs with the
+// facing wall twice) are one room: the one the map has already, else the first. One place, one room: footprints
+// overlapping by region_match_iou or more.
+void RoomLayer::dropDuplicates(std::vector<DetectedRoom>* detected, const std::vector<MapPlane>& planes) const {
+  const auto known = [&](const DetectedRoom& d) {
+    const std::vector<Key> walls = sortedWalls(wallPairs(d, planes));
+    return std::any_of(rooms_.begin(), rooms_.end(),
+                       [&](const MapRoom& r) { return !r.any_shape && r.walls == walls; });
+  };
+  std::vector<bool> duplicate(detected->size(), false);
+  for (std::size_t i = 0; i < detected->size(); ++i) {
+    for (std::size_t j = i + 1; j < detected->size() && !duplicate[i]; ++j) {
+      const DetectedRoom &a = (*detected)[i], &b = (*detected)[j];
+      if (duplicate[j] || a.floor != b.floor || iouWithConvex(a.footprint, b.footprint) < options_.region_match_iou)
+        continue;
+      duplicate[known(b) && !known(a) ? i : j] = true;
+    }
+  }
+  std::vector<DetectedRoom> kept;
+  for (std::size_t i = 0; i < detected->size(); ++i) {
+    if (!duplicate[i]) kept.push_back(std::move((*detected)[i]));
+  }
+  *detected = std::move(kept);
 }
 
 // A wall-pair room is no room when the free space says otherwise: it spans two regions or more (each with
@@ -343,25 +370,34 @@ void RoomLayer::placeKeyframes(std::size_t keyframes) {
   placeInRooms(positions);
 }
 
-// A room in which the robot climbed (on the stairs next to its floor) is a stairwell; a corridor where the stairs
-// only begin is not.
+// The height from a floor to the nearest other one (what a flight of stairs from it climbs); floor_separation with
+// one floor.
+double RoomLayer::storeyHeight(int floor) const {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t f = 0; floor >= 0 && f < floors_.count(); ++f) {
+    if (static_cast<int>(f) != floor)
+      best = std::min(best, std::abs(floors_.travelHeight(static_cast<int>(f)) - floors_.travelHeight(floor)));
+  }
+  return std::isfinite(best) ? best : floors_.options().floor_separation;
+}
+
+// A room in which the robot climbed stairwell_min_climb of a storey (on the stairs next to its floor) is a
+// stairwell; a corridor where the stairs only begin is not.
 void RoomLayer::classifyStairwells(const std::vector<Vector3>& positions) {
-  const double separation = floors_.options().floor_separation;
   for (const MapRoom& r : rooms_) {
     const std::vector<Vector2> footprint = scene_.footprint(r.key);
-    const double h = graph_.point3(r.key).z();
+    const double h = graph_.point3(r.key).z(), storey = storeyHeight(r.floor);
     double lowest = 1e300, highest = -1e300;
     for (std::size_t k = 0; k < positions.size(); ++k) {
       const Vector3& p = positions[k];
-      if (floors_.floorOf(k) >= 0 || std::abs(p.z() - h) > separation ||
-          !detail::insidePolygon(footprint, p.head<2>())) {
+      if (floors_.floorOf(k) >= 0 || std::abs(p.z() - h) > storey || !detail::insidePolygon(footprint, p.head<2>())) {
         continue;
       }
       lowest = std::min(lowest, p.z());
       highest = std::max(highest, p.z());
     }
     RoomNode room = scene_.get<RoomNode>(r.key);
-    if (highest - lowest >= options_.stairwell_min_climb * separation) {
+    if (highest - lowest >= options_.stairwell_min_climb * storey) {
       room.kind = RoomKind::Stairwell;
     } else if (room.kind == RoomKind::Stairwell) {
       room.kind = r.corridor ? RoomKind::Corridor : RoomKind::Room;

@@ -60,6 +60,7 @@ class RoomLayer {
   Regions freeSpaceRegions(const std::vector<MapPlane>& planes, std::size_t keyframes) const;
   // Wall-pair rooms that span two regions or more are no rooms.
   void dropContradicted(std::vector<DetectedRoom>* detected, const Regions& regions) const;
+  void dropDuplicates(std::vector<DetectedRoom>* detected, const std::vector<MapPlane>& planes) const;
   // A region no wall-pair room matches becomes (or stays) a room of its shape.
   void keepRegionRoom(int floor, const FreeSpaceRegion& region, const std::vector<MapPlane>& planes,
                       std::vector<bool>* kept);
@@ -68,6 +69,7 @@ class RoomLayer {
   // A new room on its walls (a corridor's centre held at `along`, see RoomPlanesFactor).
   Key add(const std::vector<std::pair<Key, Key>>& pairs, int floor, bool corridor, double along, double height);
   void drop(std::size_t index);
+  double storeyHeight(int floor) const;
   void classifyStairwells(const std::vector<Vector3>& positions);
   void placeInRooms(const std::vector<Vector3>& positions);
 

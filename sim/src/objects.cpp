@@ -63,12 +63,41 @@ class Furnisher {
       return;
     }
     if (density <= 0) return;
+    // The use drawn first, then the others in a drawn order, until one whose defining furniture fits (clear of
+    // the route and the doors): a room's furniture says what it is, as it would in a real building.
     static constexpr RoomUse kUses[] = {RoomUse::Office, RoomUse::Meeting, RoomUse::Lounge, RoomUse::Bedroom};
-    const std::size_t use = rng_.index(4);
-    room.use = kUses[use];
+    std::vector<std::size_t> order{rng_.index(4)};
+    for (int attempt = 0; attempt < kAttemptsPerUse * 4; ++attempt) {
+      if (attempt > 0 && attempt % kAttemptsPerUse == 0) order.push_back(nextUse(order));
+      const std::size_t use = order.back();
+      if (furnishAs(room, use, extra)) {
+        room.use = kUses[use];
+        return;
+      }
+    }
+  }
+
+ private:
+  static constexpr int kAttemptsPerUse = 4;
+
+  // A use not tried yet, drawn.
+  std::size_t nextUse(const std::vector<std::size_t>& tried) {
+    std::vector<std::size_t> left;
+    for (std::size_t u = 0; u < 4; ++u) {
+      if (std::find(tried.begin(), tried.end(), u) == tried.end()) left.push_back(u);
+    }
+    return left.empty() ? tried.back() : left[rng_.index(left.size())];
+  }
+
+  // Furnishes the room for one use; when its defining furniture (an office's desk, a meeting room's table with two
+  // chairs or more, a lounge's sofa, a bedroom's bed) does not fit, takes back what it placed and says so.
+  bool furnishAs(Room& room, std::size_t use, int extra) {
+    const std::size_t objects = w_.objects.size(), solids = w_.solids.size();
+    bool defined = false;
     switch (use) {
       case 0: {  // office
         const int desk = place(room, kTable, true);
+        defined = desk >= 0;
         if (desk >= 0) {
           onTop(desk, kMonitor);
           around(desk, 1 + static_cast<int>(rng_.index(2)));
@@ -79,26 +108,30 @@ class Furnisher {
       }
       case 1: {  // meeting room
         const int table = place(room, kTable, false);
-        if (table >= 0) around(table, 4 + static_cast<int>(rng_.index(3)));
+        if (table >= 0) defined = around(table, 4 + static_cast<int>(rng_.index(3))) >= 2;
         for (int i = 0; i < extra - 1; ++i) place(room, kPlant, true);
         break;
       }
       case 2: {  // lounge
-        place(room, kSofa, true);
+        defined = place(room, kSofa, true) >= 0;
         place(room, kTable, false);
         for (int i = 0; i < extra; ++i) place(room, i % 2 ? kCabinet : kPlant, true);
         break;
       }
       default: {  // bedroom
-        place(room, kBed, true);
+        defined = place(room, kBed, true) >= 0;
         place(room, kCabinet, true);
         place(room, kChair, true);
         break;
       }
     }
+    if (!defined) {
+      w_.objects.resize(objects);
+      w_.solids.resize(solids);
+    }
+    return defined;
   }
 
- private:
   struct Segment {
     int floor;
     Vector2 a, b;
@@ -162,7 +195,8 @@ class Furnisher {
     return -1;
   }
 
-  void around(int table_id, int chairs) {
+  // Up to `chairs` chairs around a table; how many fitted.
+  int around(int table_id, int chairs) {
     const Object table = w_.objects[table_id];  // a copy: adding chairs grows the vector
     const Room& room = w_.rooms[table.room];
     const Box& b = table.box;
@@ -186,11 +220,13 @@ class Furnisher {
     const Vector2 half = (long_x ? Vector2(b.size().x() / 2, 0) : Vector2(0, b.size().y() / 2));
     seats.push_back(c - half - (long_x ? Vector2(gap + s.x() / 2, 0) : Vector2(0, gap + s.y() / 2)));
     seats.push_back(c + half + (long_x ? Vector2(gap + s.x() / 2, 0) : Vector2(0, gap + s.y() / 2)));
+    int placed = 0;
     for (std::size_t i = 0; i < seats.size() && chairs > 0; ++i) {
       const Vector2& p = seats[i];
       const Rect r{p.x() - s.x() / 2, p.y() - s.y() / 2, p.x() + s.x() / 2, p.y() + s.y() / 2};
-      if (tryAdd(room, kChair, r, s.z(), static_cast<int>(i % 4)) >= 0) --chairs;
+      if (tryAdd(room, kChair, r, s.z(), static_cast<int>(i % 4)) >= 0) --chairs, ++placed;
     }
+    return placed;
   }
 
   void onTop(int table_id, int label) {

@@ -3,6 +3,8 @@
 // (suites behind other rooms, no corridor in an enfilade, an open hall, a corridor that turns); closets are small.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <deque>
 
 #include "strata/core/errors.h"
@@ -85,6 +87,35 @@ TEST(FloorPlans, EveryStyleTilesItsFloorAndTheRouteVisitsEveryRoomThroughDoors) 
         if (a.floor != b.floor || a.floor != 0) continue;
         EXPECT_FALSE(throughWall(w, 0, a.pose.translation().head<2>(), b.pose.translation().head<2>(), z))
             << "keyframes " << i - 1 << "-" << i;
+      }
+    }
+  }
+}
+
+TEST(FloorPlans, ARoomsFurnitureSaysItsUse) {
+  // Labels as DatasetInfo::class_names has them: chair, table, sofa, bed, monitor, plant, cabinet.
+  enum { kChair, kTable, kSofa, kBed };
+  for (const char* style : kStyles) {
+    for (std::uint64_t seed : {1, 2, 3}) {
+      SCOPED_TRACE(std::string(style) + " seed " + std::to_string(seed));
+      const Plan p = plan(scene(style, seed));
+      std::vector<std::array<int, 4>> count(p.world.rooms.size(), {0, 0, 0, 0});
+      for (const Object& o : p.world.objects) {
+        if (o.label <= kBed) ++count[static_cast<std::size_t>(o.room)][static_cast<std::size_t>(o.label)];
+      }
+      for (const Room& r : p.world.rooms) {
+        const auto& c = count[static_cast<std::size_t>(r.id)];
+        if (r.type != RoomType::Room || area(r.parts) < 4.0 || area(r.parts) > 60.0) continue;
+        const bool empty = std::all_of(p.world.objects.begin(), p.world.objects.end(),
+                                       [&](const Object& o) { return o.room != r.id; });
+        if (empty) continue;  // nothing fitted at all
+        switch (r.use) {
+          case RoomUse::Office: EXPECT_GE(c[kTable], 1) << r.name; break;
+          case RoomUse::Meeting: EXPECT_TRUE(c[kTable] >= 1 && c[kChair] >= 2) << r.name; break;
+          case RoomUse::Lounge: EXPECT_GE(c[kSofa], 1) << r.name; break;
+          case RoomUse::Bedroom: EXPECT_GE(c[kBed], 1) << r.name; break;
+          default: ADD_FAILURE() << r.name << " of use " << toString(r.use);
+        }
       }
     }
   }
