@@ -104,7 +104,6 @@ cv::Mat seenFree(const Grid& g, const std::vector<std::vector<Vector2>>& polygon
 std::vector<std::pair<cv::Point, cv::Point>> wallPieces(const Grid& g, const cv::Mat& free,
                                                         const std::vector<WallSegment>& walls,
                                                         const FreeSpaceOptions& o) {
-  const int max_run = static_cast<int>(std::ceil(o.max_door_width / g.cell));
   std::vector<std::pair<cv::Point, cv::Point>> pieces;
   for (const WallSegment& w : walls) {
     std::vector<cv::Point> cells;
@@ -124,7 +123,8 @@ std::vector<std::pair<cv::Point, cv::Point>> wallPieces(const Grid& g, const cv:
         if (is_free(end + gap)) end += gap + 1, gap = 0;
         else ++gap;
       }
-      if (end - i > static_cast<std::size_t>(max_run)) {
+      const cv::Point span = cells[end - 1] - cells[i];  // a diagonal line's cells are farther apart than a cell
+      if ((std::hypot(span.x, span.y) + 1) * g.cell > o.max_door_width) {
         if (i > start) pieces.emplace_back(cells[start], cells[i - 1]);
         start = end;
       }

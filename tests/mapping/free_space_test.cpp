@@ -95,25 +95,35 @@ TEST(FreeSpace, TwoRoomsJoinedByADoorAreTwoRegionsWithOrWithoutTheirWallInTheMap
 }
 
 TEST(FreeSpace, AWallOfTheMapThatContinuesAcrossACorridorDoesNotCutIt) {
-  // A 12 x 2 corridor at y in [4, 6] between two rows of rooms; the rooms' walls at x = 6 on both sides are one plane
-  // in the map, whose extent spans the corridor: the scans see through it there for 2 m, more than a door.
-  const std::vector<Vector2> corridor{{0, 4}, {12, 4}, {12, 6}, {0, 6}};
-  std::vector<SE3> poses;
-  std::vector<FreeSpaceScan> scans;
-  scanFrom({{1, 5}, {4, 5}, {8, 5}, {11, 5}}, ring(corridor), &poses, &scans);
-  Segments walls = ring(corridor);
-  walls.push_back({{6, 0}, {6, 10}});
-  const auto regions = segmentFreeSpace(poses, scans, walls);
-  ASSERT_EQ(regions.size(), 1u);
-  // As good as without the crossing wall (a cell's margin on either side of 2 m costs about 10%).
-  const auto uncut = segmentFreeSpace(poses, scans, ring(corridor));
-  ASSERT_EQ(uncut.size(), 1u);
-  EXPECT_GT(iou(regions[0].outline, corridor), 0.85);
-  EXPECT_NEAR(iou(regions[0].outline, corridor), iou(uncut[0].outline, corridor), 0.01);
-  // With doors no wider than max_door_width, the same wall closes the passage: two regions.
-  FreeSpaceOptions narrow;
-  narrow.max_door_width = 2.5;
-  EXPECT_EQ(segmentFreeSpace(poses, scans, walls, narrow).size(), 2u);
+  // A 12 x 1.8 corridor between two rows of rooms; the rooms' walls at x = 6 on both sides are one plane in the map,
+  // whose extent spans the corridor: the scans see through it there for 1.6 m (cells a cell short of the corridor's
+  // walls), more than a door. Also turned by 55 degrees, where the wall's cells on the grid lie farther apart.
+  for (const double turn : {0.0, 0.96}) {
+    SCOPED_TRACE("turned by " + std::to_string(turn) + " rad");
+    const Eigen::Rotation2Dd rotation(turn);
+    const auto turned = [&](std::vector<Vector2> points) {
+      for (Vector2& p : points) p = rotation * p;
+      return points;
+    };
+    const std::vector<Vector2> corridor = turned({{0, 4}, {12, 4}, {12, 5.8}, {0, 5.8}});
+    std::vector<SE3> poses;
+    std::vector<FreeSpaceScan> scans;
+    scanFrom(turned({{1, 4.9}, {4, 4.9}, {8, 4.9}, {11, 4.9}}), ring(corridor), &poses, &scans);
+    Segments walls = ring(corridor);
+    const std::vector<Vector2> crossing = turned({{6, 0}, {6, 10}});
+    walls.push_back({crossing[0], crossing[1]});
+    const auto regions = segmentFreeSpace(poses, scans, walls);
+    ASSERT_EQ(regions.size(), 1u);
+    // As good as without the crossing wall (a cell's margin on either side of 1.8 m costs about 10%).
+    const auto uncut = segmentFreeSpace(poses, scans, ring(corridor));
+    ASSERT_EQ(uncut.size(), 1u);
+    EXPECT_GT(iou(regions[0].outline, corridor), 0.8);
+    EXPECT_NEAR(iou(regions[0].outline, corridor), iou(uncut[0].outline, corridor), 0.01);
+    // With doors up to 2 m wide, the same wall closes the passage: two regions.
+    FreeSpaceOptions wide_doors;
+    wide_doors.max_door_width = 2.0;
+    EXPECT_EQ(segmentFreeSpace(poses, scans, walls, wide_doors).size(), 2u);
+  }
 }
 
 TEST(FreeSpace, AnOpenHallWithAnIslandIsOneRegion) {
