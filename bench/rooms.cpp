@@ -1,10 +1,12 @@
 // bench/rooms: the room layer over a distribution of generated buildings (every floor-plan style, several seeds,
 // 1-3 floors), plus the built-in scenes, at sensor noise x1 and x2: per building walls F1, rooms F1, the matched
-// rooms' median footprint IoU, ATE and ATE/odometry, objects in the right room (of those whose room was found);
-// then per noise level the mean, the 10th percentile and the worst, and a PNG of the distributions.
+// rooms' median footprint IoU (and its bound: the true rooms' floors inside their walls, since the ground truth's
+// footprints run on the walls' centre lines), ATE and ATE/odometry, objects in the right room (of those whose room was
+// found); then per noise level the mean, the 10th percentile and the worst, and a PNG of the distributions.
 //
 //   rooms [--buildings N] [--first I] [--seed S] [--noise 1,2] [--builtin] [--loops on|off] [--tiny] [--png PATH]
 //         [--write-scenes DIR]   (each generated building's scene YAML, to run it alone with `strata run`)
+//         [--bound-only]         (only each generated building's IoU bound, from its plan: nothing simulated)
 //
 // Noise x2: twice the odometry noise, 1 px pixel noise, and a poorer detector (detection probability 0.8, 20%
 // confusion, twice the false positives and position noise).
@@ -21,7 +23,10 @@
 #include "strata/core/random.h"
 #include "strata/eval/mapper_scores.h"
 #include "strata/eval/vocabularies.h"
+#include "strata/sim/metrics.h"
+#include "strata/sim/room_shape.h"
 #include "strata/sim/simulator.h"
+#include "strata/sim/world.h"
 
 namespace {
 
@@ -33,6 +38,7 @@ struct Arguments {
   std::uint64_t seed = 1;
   std::vector<int> noise{1, 2};
   bool builtin = false, loops = true, tiny = false;
+  bool bound_only = false;  // print each generated building's IoU bound, map nothing
   std::string png = "rooms.png";
   std::string scenes_dir;  // when set, each generated building's scene YAML is written there
 };
@@ -52,13 +58,14 @@ Arguments parse(int argc, char** argv) {
     } else if (arg == "--builtin") a.builtin = true;
     else if (arg == "--loops" && has_value) a.loops = std::string(argv[++i]) != "off";
     else if (arg == "--tiny") a.tiny = true;
+    else if (arg == "--bound-only") a.bound_only = true;
     else if (arg == "--png" && has_value) a.png = argv[++i];
     else if (arg == "--write-scenes" && has_value) a.scenes_dir = argv[++i];
     else {
       throw InvalidArgument(
           "unknown argument " + arg +
           " (usage: rooms [--buildings N] [--first I] [--seed S] [--noise 1,2] [--builtin] [--loops on|off] "
-          "[--tiny] [--png PATH] [--write-scenes DIR])");
+          "[--tiny] [--png PATH] [--write-scenes DIR] [--bound-only])");
     }
   }
   if (a.buildings < 0 || a.first < 0 || a.noise.empty())
@@ -107,9 +114,39 @@ struct Row {
   std::string name;
   int noise = 1;
   std::size_t keyframes = 0, floors = 0;
-  double walls_f1 = 0, rooms_f1 = 0, iou = 0, ate = 0, ate_ratio = 0, objects_in_room = 1, use = 1;
+  double walls_f1 = 0, rooms_f1 = 0, iou = 0, iou_bound = 0, ate = 0, ate_ratio = 0, objects_in_room = 1, use = 1;
   std::size_t rooms_true = 0, rooms_found = 0;
 };
+
+// The most a map bounded by the walls' faces can reach: the median over true rooms (not stairs) of the IoU of a
+// room's floor (its footprint on the walls' centre lines, shrunk by half a wall) with that footprint.
+double iouBound(const std::vector<std::vector<Vector2>>& footprints, double wall_thickness) {
+  std::vector<double> iou;
+  for (const std::vector<Vector2>& footprint : footprints) {
+    const double area = sim::polygonArea(footprint);
+    if (area > 0) iou.push_back(sim::insetArea(footprint, wall_thickness / 2) / area);
+  }
+  return iou.empty() ? 0.0 : eval::percentile(iou, 0.5);
+}
+
+double iouBound(const sim::GroundTruth& g, double wall_thickness) {
+  std::vector<std::vector<Vector2>> footprints;
+  for (const auto& room : g.rooms) {
+    if (room.type != "stairs") footprints.push_back(room.footprint);
+  }
+  return iouBound(footprints, wall_thickness);
+}
+
+// The bound from the building alone, as the simulator builds it (its seed's first draws), without simulating.
+double iouBound(const sim::SceneDescription& scene) {
+  Rng rng(scene.seed);
+  const sim::World world = sim::buildWorld(scene, rng);
+  std::vector<std::vector<Vector2>> footprints;
+  for (const sim::Room& room : world.rooms) {
+    if (room.type != sim::RoomType::Stairs) footprints.push_back(sim::outline(room.parts));
+  }
+  return iouBound(footprints, scene.building.wall_thickness);
+}
 
 Row measure(const sim::SceneDescription& scene, int noise, const MapperOptions& options) {
   const sim::Dataset d = sim::simulate(withNoise(scene, noise)).dataset;
@@ -125,6 +162,7 @@ Row measure(const sim::SceneDescription& scene, int noise, const MapperOptions& 
   r.rooms_true = t.rooms.truth;
   r.rooms_found = t.rooms.found;
   r.iou = t.room_iou_median;
+  r.iou_bound = iouBound(*d.truth, scene.building.wall_thickness);
   r.ate = t.ate_rmse;
   r.ate_ratio = t.ate_rmse / t.ate_rmse_odometry;
   if (t.objects && t.objects->in_found_rooms > 0) {
@@ -137,9 +175,9 @@ Row measure(const sim::SceneDescription& scene, int noise, const MapperOptions& 
 }
 
 void printRow(const Row& r) {
-  std::printf("%-12s %5d %6zu %9zu %8.3f %8.3f %7zu/%-3zu %8.3f %9.4f %8.3f %10.3f %8.3f\n", r.name.c_str(), r.noise,
-              r.floors, r.keyframes, r.walls_f1, r.rooms_f1, r.rooms_found, r.rooms_true, r.iou, r.ate, r.ate_ratio,
-              r.objects_in_room, r.use);
+  std::printf("%-12s %5d %6zu %9zu %8.3f %8.3f %7zu/%-3zu %8.3f %9.3f %9.4f %8.3f %10.3f %8.3f\n", r.name.c_str(),
+              r.noise, r.floors, r.keyframes, r.walls_f1, r.rooms_f1, r.rooms_found, r.rooms_true, r.iou, r.iou_bound,
+              r.ate, r.ate_ratio, r.objects_in_room, r.use);
   std::fflush(stdout);
 }
 
@@ -150,11 +188,14 @@ void printSummary(const std::vector<Row>& rows, int noise) {
     double Row::*value;
     bool larger_is_worse;
   };
-  const Figure figures[] = {
-      {"walls F1", &Row::walls_f1, false},     {"rooms F1", &Row::rooms_f1, false},
-      {"room IoU median", &Row::iou, false},   {"ATE [m]", &Row::ate, true},
-      {"ATE/odometry", &Row::ate_ratio, true}, {"objects in right room", &Row::objects_in_room, false},
-      {"room use right", &Row::use, false}};
+  const Figure figures[] = {{"walls F1", &Row::walls_f1, false},
+                            {"rooms F1", &Row::rooms_f1, false},
+                            {"room IoU median", &Row::iou, false},
+                            {"IoU bound (faces)", &Row::iou_bound, false},
+                            {"ATE [m]", &Row::ate, true},
+                            {"ATE/odometry", &Row::ate_ratio, true},
+                            {"objects in right room", &Row::objects_in_room, false},
+                            {"room use right", &Row::use, false}};
   std::vector<const Row*> set;
   for (const Row& r : rows) {
     if (r.noise == noise) set.push_back(&r);
@@ -193,8 +234,20 @@ int main(int argc, char** argv) {
                             [&](std::ostream& out) { out << yaml; });
       }
     }
-    std::printf("%-12s %5s %6s %9s %8s %8s %11s %8s %9s %8s %10s %8s\n", "building", "noise", "floors", "keyframes",
-                "wall F1", "room F1", "found/true", "IoU med", "ATE [m]", "ATE/odo", "obj/room", "use");
+    if (args.bound_only) {
+      double sum = 0, worst = 1;
+      for (const sim::SceneDescription& scene : scenes) {
+        const double bound = iouBound(scene);
+        std::printf("%-12s IoU bound %.3f\n", scene.name.c_str(), bound);
+        sum += bound, worst = std::min(worst, bound);
+      }
+      if (!scenes.empty())
+        std::printf("IoU bound over %zu buildings: mean %.4f   worst %.4f\n", scenes.size(), sum / scenes.size(),
+                    worst);
+      return 0;
+    }
+    std::printf("%-12s %5s %6s %9s %8s %8s %11s %8s %9s %9s %8s %10s %8s\n", "building", "noise", "floors", "keyframes",
+                "wall F1", "room F1", "found/true", "IoU med", "IoU bound", "ATE [m]", "ATE/odo", "obj/room", "use");
     std::vector<Row> generated, builtin;
     for (int noise : args.noise) {
       for (const sim::SceneDescription& scene : scenes) {

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include <Eigen/SVD>
 
@@ -139,23 +140,41 @@ double polygonArea(const std::vector<Vector2>& p) {
   return 0.5 * std::abs(a);
 }
 
+namespace {
+
+namespace bg = boost::geometry;
+using BgPoint = bg::model::d2::point_xy<double>;
+using BgPolygon = bg::model::polygon<BgPoint>;  // clockwise, closed: bg::correct() makes it so
+
+// The polygon in Boost.Geometry's form; nothing when it is not a valid simple polygon.
+std::optional<BgPolygon> toBoost(const std::vector<Vector2>& corners) {
+  BgPolygon p;
+  for (const Vector2& c : corners) bg::append(p.outer(), BgPoint(c.x(), c.y()));
+  bg::correct(p);
+  if (p.outer().size() < 4 || !bg::is_valid(p)) return std::nullopt;
+  return p;
+}
+
+}  // namespace
+
 double intersectionArea(const std::vector<Vector2>& a, const std::vector<Vector2>& b) {
-  namespace bg = boost::geometry;
-  using Point = bg::model::d2::point_xy<double>;
-  using Polygon = bg::model::polygon<Point>;  // clockwise, closed: bg::correct() makes it so
-  auto convert = [](const std::vector<Vector2>& corners) {
-    Polygon p;
-    for (const Vector2& c : corners) bg::append(p.outer(), Point(c.x(), c.y()));
-    bg::correct(p);
-    return p;
-  };
-  const Polygon pa = convert(a), pb = convert(b);
-  if (pa.outer().size() < 4 || pb.outer().size() < 4 || !bg::is_valid(pa) || !bg::is_valid(pb)) return 0.0;
-  std::vector<Polygon> pieces;
-  bg::intersection(pa, pb, pieces);
+  const std::optional<BgPolygon> pa = toBoost(a), pb = toBoost(b);
+  if (!pa || !pb) return 0.0;
+  std::vector<BgPolygon> pieces;
+  bg::intersection(*pa, *pb, pieces);
   double area = 0;
-  for (const Polygon& p : pieces) area += bg::area(p);
+  for (const BgPolygon& p : pieces) area += bg::area(p);
   return area;
+}
+
+double insetArea(const std::vector<Vector2>& polygon, double inset) {
+  const std::optional<BgPolygon> p = toBoost(polygon);
+  if (!p) return 0.0;
+  bg::model::multi_polygon<BgPolygon> inner;
+  bg::buffer(*p, inner, bg::strategy::buffer::distance_symmetric<double>(-inset), bg::strategy::buffer::side_straight(),
+             bg::strategy::buffer::join_miter(), bg::strategy::buffer::end_flat(),
+             bg::strategy::buffer::point_square());
+  return bg::area(inner);
 }
 
 MatchScore matchRooms(const std::vector<RoomCandidate>& estimates, const std::vector<RoomCandidate>& truth,

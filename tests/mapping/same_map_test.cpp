@@ -1,10 +1,12 @@
-// The mapper's map of `small` (no loop closure) against the map the mapper made before it was split into layers,
-// saved then in the scene-graph JSON of version 1 (tests/fixtures/small_map_v1.json, its factors left out for
-// size): node by node and variable by variable, the same map. A change that alters what the mapper builds shows
-// here, and the version-1 reader is checked on a whole real map.
+// The mapper's map of `small` (no loop closure) against a saved one (tests/fixtures/small_map.json, its factors left
+// out for size): node by node and variable by variable, the same map. A change that alters what the mapper builds
+// shows here. The map was saved at 9a695a4, when the simulator's rooms began to be furnished for their use (until
+// then this compared with tests/fixtures/small_map_v1.json, the map the mapper made before it was split into layers,
+// which the version-1 reader still reads here).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 
 #include "strata/eval/mapper_run.h"
 #include "strata/io/scene_graph_json.h"
@@ -36,6 +38,11 @@ void expectSameAttributes(const SceneNode& saved, const SceneNode& mapped) {
     EXPECT_EQ(r->kind, m.kind) << k;
     EXPECT_EQ(r->walls.pairs, m.walls.pairs) << k;
     EXPECT_TRUE(near(r->walls.along_min, m.walls.along_min) && near(r->walls.along_max, m.walls.along_max)) << k;
+    EXPECT_EQ(r->outline_walls, m.outline_walls) << k;
+    ASSERT_EQ(r->outline.size(), m.outline.size()) << k;
+    for (std::size_t i = 0; i < r->outline.size(); ++i) {
+      EXPECT_TRUE(near(r->outline[i].x(), m.outline[i].x()) && near(r->outline[i].y(), m.outline[i].y())) << k;
+    }
   } else if (const ObjectNode* o = saved.find<ObjectNode>()) {
     EXPECT_EQ(o->class_name, mapped.find<ObjectNode>()->class_name) << k;
     EXPECT_TRUE(nearBox(o->box, mapped.find<ObjectNode>()->box)) << k;
@@ -44,14 +51,12 @@ void expectSameAttributes(const SceneNode& saved, const SceneNode& mapped) {
 
 }  // namespace
 
-TEST(SameMap, SmallIsMappedAsBeforeTheLayers) {
-  const SceneGraph saved = loadSceneGraph(testing::fixturePath("small_map_v1.json"));
+TEST(SameMap, SmallIsMappedAsSaved) {
   const sim::Dataset d = sim::simulate(sim::sceneByNameOrPath("small")).dataset;
-  // The rooms of any shape came after the layers (and change the map by design); the rest must not have moved.
-  MapperOptions options;
-  options.rooms.free_space_rooms = false;
-  const eval::MapperRun run = eval::runMapper(d, options);
+  const eval::MapperRun run = eval::runMapper(d, MapperOptions{});
   const SceneGraph& mapped = run.scene;
+  if (const char* path = std::getenv("STRATA_WRITE_FIXTURE")) saveSceneGraph(mapped, path);
+  const SceneGraph saved = loadSceneGraph(testing::fixturePath("small_map.json"));
   ASSERT_EQ(saved.graph().keys(), mapped.graph().keys());
   for (Key k : saved.graph().keys()) {
     ASSERT_EQ(saved.graph().type(k), mapped.graph().type(k)) << k;
@@ -76,6 +81,18 @@ TEST(SameMap, SmallIsMappedAsBeforeTheLayers) {
     EXPECT_EQ(saved.doors()[i].b, mapped.doors()[i].b);
     EXPECT_TRUE(near(saved.doors()[i].position.x(), mapped.doors()[i].position.x()));
   }
+}
+
+TEST(SameMap, TheVersionOneReaderReadsAWholeMap) {
+  const SceneGraph v1 = loadSceneGraph(testing::fixturePath("small_map_v1.json"));
+  EXPECT_EQ(v1.nodes(Layer::Floor), (std::vector<Key>{F(0)}));
+  EXPECT_EQ(v1.nodes(Layer::Room).size(), 5u);  // four rooms and the corridor
+  EXPECT_EQ(v1.get<RoomNode>(R(0)).kind, RoomKind::Corridor);
+  EXPECT_EQ(v1.get<RoomNode>(R(0)).walls.pairs.size(), 1u);
+  EXPECT_EQ(v1.get<RoomNode>(R(1)).walls.pairs.size(), 2u);
+  EXPECT_FALSE(v1.nodes(Layer::Object).empty());
+  EXPECT_EQ(v1.doors().size(), 5u);
+  EXPECT_TRUE(v1.roomAt(v1.position(X(0))));
 }
 
 }  // namespace strata

@@ -1,5 +1,6 @@
 #include "strata/sim/metrics.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -118,6 +119,17 @@ TEST(Metrics, RoomsMatchByFootprintOverlap) {
   const MatchScore s = matchRooms(estimates, truth);
   EXPECT_EQ(s.true_positives, 2u);  // the second estimate overlaps its room by IoU 4/28
   EXPECT_EQ(s.matches, (std::vector<std::pair<int, int>>{{0, 0}, {2, 2}}));
+}
+
+TEST(Metrics, InsetAreaIsTheFloorInsideTheWalls) {
+  EXPECT_NEAR(insetArea(square(0, 0, 4), 0.1), 3.8 * 3.8, 1e-9);
+  // An L of 8 x 8 without its 4 x 4 corner (48 m^2): inset by 0.5, 7 x 3 plus 3 x 4 (33 m^2), either orientation.
+  std::vector<Vector2> l{{0, 0}, {8, 0}, {8, 4}, {4, 4}, {4, 8}, {0, 8}};
+  EXPECT_NEAR(insetArea(l, 0.5), 33, 1e-4);
+  std::reverse(l.begin(), l.end());
+  EXPECT_NEAR(insetArea(l, 0.5), 33, 1e-4);
+  EXPECT_NEAR(insetArea(square(0, 0, 1), 0.6), 0, 1e-12);  // nothing left
+  EXPECT_EQ(insetArea({{0, 0}, {1, 0}}, 0.1), 0);          // no polygon
 }
 
 TEST(Metrics, FloorsMatchByElevation) {

@@ -64,6 +64,8 @@ MatchScore matchFloors(const std::vector<double>& estimates, const std::vector<d
 // Polygon area and the area two simple polygons (either orientation) have in common (Boost.Geometry).
 double polygonArea(const std::vector<Vector2>& polygon);
 double intersectionArea(const std::vector<Vector2>& a, const std::vector<Vector2>& b);
+// The area of the polygon shrunk by `inset` on every side (a room's floor inside walls drawn on its centre lines).
+double insetArea(const std::vector<Vector2>& polygon, double inset);
 
 // Loop closures: a detected pair (query, match) is correct when it is a true revisit pair (either order), or, when
 // `same_place` is given, when same_place(i, j) holds (a re-observation the strict revisit rule leaves out).
