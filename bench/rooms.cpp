@@ -129,15 +129,7 @@ double iouBound(const std::vector<std::vector<Vector2>>& footprints, double wall
   return iou.empty() ? 0.0 : eval::percentile(iou, 0.5);
 }
 
-double iouBound(const sim::GroundTruth& g, double wall_thickness) {
-  std::vector<std::vector<Vector2>> footprints;
-  for (const auto& room : g.rooms) {
-    if (room.type != "stairs") footprints.push_back(room.footprint);
-  }
-  return iouBound(footprints, wall_thickness);
-}
-
-// The bound from the building alone, as the simulator builds it (its seed's first draws), without simulating.
+// The bound from the building's plan, as the simulator builds it (its seed's first draws), without simulating.
 double iouBound(const sim::SceneDescription& scene) {
   Rng rng(scene.seed);
   const sim::World world = sim::buildWorld(scene, rng);
@@ -162,7 +154,7 @@ Row measure(const sim::SceneDescription& scene, int noise, const MapperOptions& 
   r.rooms_true = t.rooms.truth;
   r.rooms_found = t.rooms.found;
   r.iou = t.room_iou_median;
-  r.iou_bound = iouBound(*d.truth, scene.building.wall_thickness);
+  r.iou_bound = iouBound(scene);
   r.ate = t.ate_rmse;
   r.ate_ratio = t.ate_rmse / t.ate_rmse_odometry;
   if (t.objects && t.objects->in_found_rooms > 0) {

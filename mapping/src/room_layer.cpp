@@ -45,10 +45,17 @@ RoomWalls roomWalls(const DetectedRoom& d, const std::vector<std::pair<Key, Key>
   return w;
 }
 
-double iouWithConvex(const std::vector<Vector2>& polygon, const std::vector<Vector2>& convex) {
-  const double inter = detail::areaInsideConvex(polygon, convex);
-  const double uni = detail::polygonArea(polygon) + detail::polygonArea(convex) - inter;
-  return uni > 0 ? inter / uni : 0.0;
+// How much of a polygon lies inside a convex one, and their IoU: one clipping for both.
+struct Overlap {
+  double inside = 0, iou = 0;
+};
+
+Overlap overlapWithConvex(const std::vector<Vector2>& polygon, const std::vector<Vector2>& convex) {
+  Overlap o;
+  o.inside = detail::areaInsideConvex(polygon, convex);
+  const double uni = detail::polygonArea(polygon) + detail::polygonArea(convex) - o.inside;
+  o.iou = uni > 0 ? o.inside / uni : 0.0;
+  return o;
 }
 
 const MapPlane& planeOf(const std::vector<MapPlane>& planes, Key key) {
@@ -90,8 +97,9 @@ void RoomLayer::detect(const std::vector<MapPlane>& planes, std::size_t keyframe
       // of it (seen through its door, or cut off by furniture), not a room of its own.
       constexpr double kPieceShare = 0.3;
       const bool matched = std::any_of(detected.begin(), detected.end(), [&](const DetectedRoom& d) {
-        return d.floor == floor && (iouWithConvex(region.outline, d.footprint) >= options_.region_match_iou ||
-                                    detail::areaInsideConvex(region.outline, d.footprint) >= kPieceShare * region.area);
+        if (d.floor != floor) return false;
+        const Overlap o = overlapWithConvex(region.outline, d.footprint);
+        return o.iou >= options_.region_match_iou || o.inside >= kPieceShare * region.area;
       });
       if (!matched) keepRegionRoom(floor, region, planes, &kept);
     }
@@ -164,7 +172,8 @@ void RoomLayer::dropDuplicates(std::vector<DetectedRoom>* detected, const std::v
   for (std::size_t i = 0; i < detected->size(); ++i) {
     for (std::size_t j = i + 1; j < detected->size() && !duplicate[i]; ++j) {
       const DetectedRoom &a = (*detected)[i], &b = (*detected)[j];
-      if (duplicate[j] || a.floor != b.floor || iouWithConvex(a.footprint, b.footprint) < options_.region_match_iou)
+      if (duplicate[j] || a.floor != b.floor ||
+          overlapWithConvex(a.footprint, b.footprint).iou < options_.region_match_iou)
         continue;
       duplicate[known(b) && !known(a) ? i : j] = true;
     }
@@ -188,12 +197,13 @@ void RoomLayer::dropContradicted(std::vector<DetectedRoom>* detected, const Regi
     int spanned = 0;
     for (const FreeSpaceRegion& r : on_floor->second) {
       if (r.area < kMinRegionArea) continue;
-      const double inside = detail::areaInsideConvex(r.outline, d.footprint);
+      const Overlap o = overlapWithConvex(r.outline, d.footprint);
+      const double inside = o.inside;
       spanned += inside >= options_.contradiction_share * detail::polygonArea(r.outline);
       // Mostly inside the region, and the region is another room or reaches out of this one by a room's area
       // (across a wall the walls' pairing took for the room's, a shelf's face or a wall with a wide opening).
       if (inside >= options_.contradiction_share * area &&
-          (iouWithConvex(r.outline, d.footprint) < options_.region_match_iou ||
+          (o.iou < options_.region_match_iou ||
            detail::polygonArea(r.outline) - inside >= options_.free_space.min_area)) {
         return true;
       }
