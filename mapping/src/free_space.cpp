@@ -182,6 +182,24 @@ void absorbClutter(cv::Mat& labels, const cv::Mat& structure, const Grid& g, con
 // Labels the free cells (4-connected components), cutting a component at passages narrower than a door: cells whose
 // distance to the nearest non-free cell exceeds door_width / 2 form cores; each component with two or more large
 // cores is shared among them by a flood from the cores (nearest first).
+// Each cell's distance [m] to the edge of its own region, furniture absorbed: a room's width is that of its floor,
+// not of the gaps between its tables (a furnished office would otherwise be as narrow as a corridor).
+cv::Mat regionDistance(const cv::Mat& labels, const Grid& g) {
+  cv::Mat inside(labels.rows, labels.cols, CV_8U, cv::Scalar(0));
+  for (int r = 0; r < labels.rows; ++r) {
+    for (int c = 0; c < labels.cols; ++c) {
+      const int l = labels.at<int>(r, c);
+      const bool edge = (r > 0 && labels.at<int>(r - 1, c) != l) || (c > 0 && labels.at<int>(r, c - 1) != l) ||
+                        (r + 1 < labels.rows && labels.at<int>(r + 1, c) != l) ||
+                        (c + 1 < labels.cols && labels.at<int>(r, c + 1) != l);
+      inside.at<std::uint8_t>(r, c) = l > 0 && !edge ? 255 : 0;
+    }
+  }
+  cv::Mat distance;
+  cv::distanceTransform(inside, distance, cv::DIST_L2, cv::DIST_MASK_5);
+  return distance * static_cast<float>(g.cell);
+}
+
 cv::Mat labelRegions(const cv::Mat& mask, const Grid& g, const FreeSpaceOptions& o, cv::Mat* distance) {
   cv::distanceTransform(mask, *distance, cv::DIST_L2, cv::DIST_MASK_5);
   *distance *= static_cast<float>(g.cell);
@@ -377,6 +395,7 @@ std::vector<FreeSpaceRegion> segmentFreeSpace(const std::vector<SE3>& poses, con
   mergeWideOpenings(labels, g, o);
   mergeSmallRegions(labels, g, o);
   absorbClutter(labels, structure, g, o);
+  distance = regionDistance(labels, g);
   std::map<int, FreeSpaceRegion> regions;
   std::map<int, float> deepest;
   for (int r = 0; r < labels.rows; ++r) {

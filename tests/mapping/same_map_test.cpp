@@ -55,6 +55,8 @@ TEST(SameMap, SmallIsMappedAsSaved) {
   const sim::Dataset d = sim::simulate(sim::sceneByNameOrPath("small")).dataset;
   const eval::MapperRun run = eval::runMapper(d, MapperOptions{});
   const SceneGraph& mapped = run.scene;
+  // STRATA_WRITE_FIXTURE=path saves the map; the fixture keeps its "factors" array empty (the test compares the
+  // variables and the nodes; the factors would make it eight times larger).
   if (const char* path = std::getenv("STRATA_WRITE_FIXTURE")) saveSceneGraph(mapped, path);
   const SceneGraph saved = loadSceneGraph(testing::fixturePath("small_map.json"));
   ASSERT_EQ(saved.graph().keys(), mapped.graph().keys());
