@@ -84,7 +84,14 @@ std::string generatedBuildingYaml(int index, std::uint64_t seed, bool tiny) {
   const int per_row = std::max(2, static_cast<int>(length / 6));
   std::ostringstream yaml;
   yaml << "name: " << style << index << "\nseed: " << seed * 1000 + static_cast<std::uint64_t>(index)
-       << "\nbuilding: {yaw_deg: " << rng.uniform(-45, 45) << "}\nfloors:\n";
+       << "\nbuilding: {yaw_deg: " << rng.uniform(-45, 45);
+  // Two buildings in five have a wing turned by 30-60 degrees (either way).
+  if (!tiny && rng.uniform() < 0.4) {
+    const double turn = rng.uniform(30, 60) * (rng.uniform() < 0.5 ? -1 : 1);
+    yaml << ", wing: {angle_deg: " << turn << ", length: " << rng.uniform(9, 18) << ", depth: " << rng.uniform(4, 6)
+         << ", corridor_width: " << rng.uniform(1.8, 2.4) << ", rooms: " << 2 + rng.index(3) << "}";
+  }
+  yaml << "}\nfloors:\n";
   for (int k = 0; k < floors; ++k) {
     yaml << "  - height: 3.0\n    generate: {style: " << style << ", length: " << length
          << ", corridor_width: " << corridor << ", depth: [" << lower << ", " << upper << "], rooms: [" << per_row

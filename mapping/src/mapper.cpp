@@ -147,7 +147,7 @@ OptimizationSummary Mapper::optimizeGlobal() {
   planes_->classify();
   rooms_->placeKeyframes(keyframes_);
   objects_->place();
-  if (options_.layers == MapperLayers::Full) rooms_->inferUses(objects_->objects(), options_.objects.class_names);
+  if (options_.layers == MapperLayers::Full) rooms_->inferUses();
   loops_->posesChanged();
   return summary;
 }

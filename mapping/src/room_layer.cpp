@@ -416,24 +416,13 @@ void RoomLayer::classifyStairwells(const std::vector<Vector3>& positions) {
   }
 }
 
-void RoomLayer::inferUses(const std::vector<MapObject>& objects, const std::vector<std::string>& class_names) {
-  std::map<Key, ClassBelief> beliefs;
-  for (const MapObject& o : objects) {
-    ClassBelief& belief = beliefs[o.key];
-    for (std::size_t c = 0; c < o.class_probabilities.size() && c < class_names.size(); ++c) {
-      belief.emplace_back(class_names[c], o.class_probabilities[c]);
-    }
-  }
+void RoomLayer::inferUses() {
   for (const MapRoom& r : rooms_) {
     RoomNode room = scene_.get<RoomNode>(r.key);
-    std::vector<ClassBelief> in_room;
-    for (Key o : scene_.objectsIn(r.key)) {
-      const auto belief = beliefs.find(o);
-      in_room.push_back(belief != beliefs.end() ? belief->second
-                                                : ClassBelief{{scene_.get<ObjectNode>(o).class_name, 1.0}});
-    }
+    std::vector<std::string> classes;
+    for (Key o : scene_.objectsIn(r.key)) classes.push_back(scene_.get<ObjectNode>(o).class_name);
     const std::optional<std::vector<Vector2>> fp = scene_.findFootprint(r.key);
-    room.use = inferRoomUseFromBeliefs(room.kind, fp ? detail::polygonArea(*fp) : 0.0, in_room, options_.use);
+    room.use = inferRoomUse(room.kind, fp ? detail::polygonArea(*fp) : 0.0, classes, options_.use);
     scene_.setAttributes(r.key, room);
   }
 }

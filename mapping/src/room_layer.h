@@ -5,7 +5,6 @@
 
 #include <map>
 #include <optional>
-#include <string>
 #include <vector>
 
 #include "floor_layer.h"
@@ -40,9 +39,8 @@ class RoomLayer {
   // After a global optimization: rooms whose walls no longer cut out a polygon go; stairwells are told from rooms;
   // keyframes go under the rooms that contain them; doors where the robot changed rooms.
   void placeKeyframes(std::size_t keyframes);
-  // Once the objects are placed: each room's use from the beliefs of the objects under it (room_use.h); an object
-  // not among `objects` counts by its class name.
-  void inferUses(const std::vector<MapObject>& objects, const std::vector<std::string>& class_names);
+  // Once the objects are placed: each room's use from the objects under it (room_use.h).
+  void inferUses();
 
  private:
   struct MapRoom {

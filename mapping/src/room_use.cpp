@@ -23,8 +23,8 @@ const std::map<std::string, std::array<double, kRoomUsesWithObjects>>& classLike
 
 }  // namespace
 
-RoomUseProbabilities inferRoomUseFromBeliefs(RoomKind kind, double area, const std::vector<ClassBelief>& objects,
-                                             const RoomUseOptions& options) {
+RoomUseProbabilities inferRoomUse(RoomKind kind, double area, const std::vector<std::string>& object_classes,
+                                  const RoomUseOptions& options) {
   RoomUseProbabilities p{};
   if (kind == RoomKind::Corridor) {
     p[static_cast<std::size_t>(RoomUse::Corridor)] = 1;
@@ -36,35 +36,17 @@ RoomUseProbabilities inferRoomUseFromBeliefs(RoomKind kind, double area, const s
   }
   std::array<double, kRoomUsesWithObjects> log_p{};
   log_p[static_cast<std::size_t>(RoomUse::Storage)] = std::log(area <= options.storage_max_area ? 3.0 : 0.3);
-  for (const ClassBelief& belief : objects) {
-    // P(seen | use) is proportional to the sum over classes of P(class | seen) P(class | use) / P(class), with
-    // P(class) the table's mean over the uses: a certain class weighs as its row, an unknown one (or the mass the
-    // belief leaves unassigned) the same in every use.
-    std::array<double, kRoomUsesWithObjects> likelihood{};
-    double explained = 0;
-    for (const auto& [name, probability] : belief) {
-      const auto row = classLikelihoods().find(name);
-      if (row == classLikelihoods().end() || !(probability > 0)) continue;
-      explained += probability;
-      double marginal = 0;
-      for (double l : row->second) marginal += l / kRoomUsesWithObjects;
-      for (std::size_t u = 0; u < kRoomUsesWithObjects; ++u) likelihood[u] += probability * row->second[u] / marginal;
+  for (const std::string& c : object_classes) {
+    const auto row = classLikelihoods().find(c);
+    for (std::size_t u = 0; u < kRoomUsesWithObjects; ++u) {
+      log_p[u] += std::log(row == classLikelihoods().end() ? options.unknown_class_likelihood : row->second[u]);
     }
-    const double neutral = std::max(0.0, 1 - explained) * options.unknown_class_likelihood;
-    for (std::size_t u = 0; u < kRoomUsesWithObjects; ++u) log_p[u] += std::log(likelihood[u] + neutral);
   }
   const double top = *std::max_element(log_p.begin(), log_p.end());
   double sum = 0;
   for (std::size_t u = 0; u < kRoomUsesWithObjects; ++u) sum += (p[u] = std::exp(log_p[u] - top));
   for (std::size_t u = 0; u < kRoomUsesWithObjects; ++u) p[u] /= sum;
   return p;
-}
-
-RoomUseProbabilities inferRoomUse(RoomKind kind, double area, const std::vector<std::string>& object_classes,
-                                  const RoomUseOptions& options) {
-  std::vector<ClassBelief> objects;
-  for (const std::string& c : object_classes) objects.push_back({{c, 1.0}});
-  return inferRoomUseFromBeliefs(kind, area, objects, options);
 }
 
 RoomUse likeliestUse(const RoomUseProbabilities& p) {

@@ -238,6 +238,7 @@ class Furnisher {
     o.label = label;
     o.room = table.room;
     o.floor = table.floor;
+    o.frame = table.frame;
     o.box = Box{{c.x() - size.x() / 2, c.y() - size.y() / 2, table.box.max.z()},
                 {c.x() + size.x() / 2, c.y() + size.y() / 2, table.box.max.z() + size.z()}};
     o.yaw = table.yaw;
@@ -250,8 +251,9 @@ class Furnisher {
       return r.min_x >= p.min_x + t && r.max_x <= p.max_x - t && r.min_y >= p.min_y + t && r.max_y <= p.max_y - t;
     });
     if (!inside) return -1;
+    const Frame& frame = w_.frames[room.frame];  // r is in it
     for (const Object& o : w_.objects) {
-      if (o.floor != room.floor) continue;
+      if (o.floor != room.floor || o.frame != room.frame) continue;
       const Rect q{o.box.min.x(), o.box.min.y(), o.box.max.x(), o.box.max.y()};
       if (std::min(r.max_x, q.max_x) - std::max(r.min_x, q.min_x) > -0.1 &&
           std::min(r.max_y, q.max_y) - std::max(r.min_y, q.min_y) > -0.1) {
@@ -259,16 +261,18 @@ class Furnisher {
       }
     }
     for (const Segment& s : segments_) {
-      if (s.floor == room.floor && segmentToRect(s.a, s.b, r) < 0.5) return -1;
+      if (s.floor == room.floor && segmentToRect(frame.fromBuilding(s.a), frame.fromBuilding(s.b), r) < 0.5) return -1;
     }
     for (const Door& d : w_.doors) {
-      if (d.floor == room.floor && segmentToRect(d.center, d.center, r) < 1.0) return -1;
+      const Vector2 c = frame.fromBuilding(w_.frames[d.frame].toBuilding(d.center));
+      if (d.floor == room.floor && segmentToRect(c, c, r) < 1.0) return -1;
     }
     Object o;
     o.id = static_cast<int>(w_.objects.size());
     o.label = label;
     o.room = room.id;
     o.floor = room.floor;
+    o.frame = room.frame;
     const double z = w_.floors[room.floor].elevation;
     o.box = Box{{r.min_x, r.min_y, z}, {r.max_x, r.max_y, z + height}};
     o.yaw = quarter * M_PI / 2;
@@ -282,6 +286,7 @@ class Furnisher {
     s.floor = o.floor;
     s.owner = o.id;
     s.box = o.box;
+    s.frame = o.frame;
     w_.solids.push_back(s);
     return o.id;
   }
@@ -323,7 +328,9 @@ void placePeople(World& world, const PeopleSpec& spec, Rng& rng) {
     const Vector2 c(0.5 * (q.min_x + q.max_x), 0.5 * (q.min_y + q.max_y));
     const double half = 0.5 * (along_x ? q.width() : q.depth()) - 1.0;
     const Vector2 axis = along_x ? Vector2(1, 0) : Vector2(0, 1), side = along_x ? Vector2(0, 1) : Vector2(1, 0);
-    p.path = {c - half * axis + offset * side, c + half * axis + offset * side};
+    const Frame& frame = world.frames[r.frame];
+    p.path = {frame.toBuilding(Vector2(c - half * axis + offset * side)),
+              frame.toBuilding(Vector2(c + half * axis + offset * side))};
     p.speed = spec.speed * rng.uniform(0.8, 1.2);
     p.phase = rng.uniform(0, 4 * half);
     world.people.push_back(p);

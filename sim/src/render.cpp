@@ -37,8 +37,12 @@ class FloorPlan {
     max_ = -min_;
     for (const Room& r : w_.rooms) {
       const Rect b = r.bounds();
-      min_ = min_.cwiseMin(Vector2(b.min_x, b.min_y));
-      max_ = max_.cwiseMax(Vector2(b.max_x, b.max_y));
+      for (const Vector2& corner : {Vector2(b.min_x, b.min_y), Vector2(b.max_x, b.min_y), Vector2(b.min_x, b.max_y),
+                                    Vector2(b.max_x, b.max_y)}) {
+        const Vector2 q = w_.frames[r.frame].toBuilding(corner);
+        min_ = min_.cwiseMin(q);
+        max_ = max_.cwiseMax(q);
+      }
     }
     scale_ = std::min(1600.0 / (max_.x() - min_.x()), 1000.0 / (max_.y() - min_.y()));
     width_ = static_cast<int>((max_.x() - min_.x()) * scale_) + 2 * kMargin;
@@ -75,6 +79,18 @@ class FloorPlan {
   void rect(double x0, double y0, double x1, double y1) {
     cairo_rectangle(cr_, px(x0), py(y1), (x1 - x0) * scale_, (y1 - y0) * scale_);
   }
+  // A rectangle axis-aligned in a frame of the building (a path, to fill or stroke).
+  void rect(int frame, double x0, double y0, double x1, double y1) {
+    const Frame& f = w_.frames[frame];
+    if (frame == 0) return rect(x0, y0, x1, y1);
+    const Vector2 corners[] = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+    for (int i = 0; i < 4; ++i) {
+      const Vector2 q = f.toBuilding(corners[i]);
+      if (i == 0) cairo_move_to(cr_, px(q.x()), py(q.y()));
+      else cairo_line_to(cr_, px(q.x()), py(q.y()));
+    }
+    cairo_close_path(cr_);
+  }
 
   void colour(const Colour& c, double alpha = 1) { cairo_set_source_rgba(cr_, c.r, c.g, c.b, alpha); }
 
@@ -82,7 +98,7 @@ class FloorPlan {
     for (const Room& r : w_.rooms) {
       if (r.floor != floor_) continue;
       colour(roomColour(r));
-      for (const Rect& q : r.parts) rect(q.min_x, q.min_y, q.max_x, q.max_y);
+      for (const Rect& q : r.parts) rect(r.frame, q.min_x, q.min_y, q.max_x, q.max_y);
       cairo_fill(cr_);
     }
   }
@@ -103,7 +119,7 @@ class FloorPlan {
     for (const Solid& s : w_.solids) {
       // Lintels start above the doors; leaving them out shows the openings.
       if (s.kind != SurfaceKind::Wall || s.floor != floor_ || s.box.min.z() > door_level) continue;
-      rect(s.box.min.x(), s.box.min.y(), s.box.max.x(), s.box.max.y());
+      rect(s.frame, s.box.min.x(), s.box.min.y(), s.box.max.x(), s.box.max.y());
       cairo_fill(cr_);
     }
     colour({0.55, 0.35, 0.15});
@@ -111,9 +127,10 @@ class FloorPlan {
     for (const Door& d : w_.doors) {
       if (d.floor != floor_) continue;
       // The door leaf as a quarter circle from one jamb.
-      const Vector2 along = d.wall_along_x ? Vector2(1, 0) : Vector2(0, 1);
-      const Vector2 hinge = d.center - 0.5 * d.width * along;
-      const double start = d.wall_along_x ? 0.0 : M_PI / 2;
+      const Frame& f = w_.frames[d.frame];
+      const Vector2 along = f.rotate(d.wall_along_x ? Vector2(1, 0) : Vector2(0, 1));
+      const Vector2 hinge = f.toBuilding(d.center) - 0.5 * d.width * along;
+      const double start = (d.wall_along_x ? 0.0 : M_PI / 2) + f.yaw;
       cairo_new_sub_path(cr_);
       cairo_arc_negative(cr_, px(hinge.x()), py(hinge.y()), d.width * scale_, -start, -start - M_PI / 2);
       cairo_stroke(cr_);
@@ -126,14 +143,15 @@ class FloorPlan {
     for (const Object& o : w_.objects) {
       if (o.floor != floor_) continue;
       colour(classColour(o.label), 0.8);
-      rect(o.box.min.x(), o.box.min.y(), o.box.max.x(), o.box.max.y());
+      rect(o.frame, o.box.min.x(), o.box.min.y(), o.box.max.x(), o.box.max.y());
       cairo_fill_preserve(cr_);
       cairo_set_source_rgb(cr_, 0, 0, 0);
       cairo_set_line_width(cr_, 0.8);
       cairo_stroke(cr_);
       const std::string letter(1, static_cast<char>(std::toupper(classNames()[o.label][0])));
       cairo_set_source_rgb(cr_, 1, 1, 1);
-      cairo_move_to(cr_, px(o.box.center().x()) - 3, py(o.box.center().y()) + 4);
+      const Vector3 c = w_.frames[o.frame].toBuilding(o.box.center());
+      cairo_move_to(cr_, px(c.x()) - 3, py(c.y()) + 4);
       cairo_show_text(cr_, letter.c_str());
     }
   }
@@ -195,10 +213,10 @@ class FloorPlan {
     for (const Room& r : w_.rooms) {
       if (r.floor != floor_) continue;
       const Rect& q = r.parts.front();
-      const double cx = 0.5 * (q.min_x + q.max_x);
-      const double y = r.type == RoomType::Corridor ? q.min_y + 0.25 : q.max_y - 0.6;
-      text(px(cx), py(y), r.name + (r.type == RoomType::Room ? std::string(" (") + toString(r.use) + ")" : ""), 13,
-           true);
+      const Vector2 at = w_.frames[r.frame].toBuilding(
+          Vector2(0.5 * (q.min_x + q.max_x), r.type == RoomType::Corridor ? q.min_y + 0.25 : q.max_y - 0.6));
+      text(px(at.x()), py(at.y()), r.name + (r.type == RoomType::Room ? std::string(" (") + toString(r.use) + ")" : ""),
+           13, true);
     }
   }
 

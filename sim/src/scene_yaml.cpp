@@ -211,8 +211,9 @@ class Reader {
 
   void building(const YAML::Node& node, BuildingSpec* b) const {
     const std::string path = "building";
-    requireKeys(node, path,
-                {"yaw_deg", "origin", "wall_thickness", "slab_thickness", "door_height", "door_width", "stairs"});
+    requireKeys(
+        node, path,
+        {"yaw_deg", "origin", "wall_thickness", "slab_thickness", "door_height", "door_width", "stairs", "wing"});
     read(node, path, "yaw_deg", &b->yaw_deg);
     readArray(node, path, "origin", &b->origin);
     read(node, path, "wall_thickness", &b->wall_thickness, "positive");
@@ -220,6 +221,24 @@ class Reader {
     read(node, path, "door_height", &b->door_height, "positive");
     read(node, path, "door_width", &b->default_door_width, "positive");
     if (node["stairs"]) b->stairs = rect(node["stairs"], "building.stairs");
+    if (node["wing"]) b->wing = wing(node["wing"], "building.wing");
+  }
+
+  WingSpec wing(const YAML::Node& node, const std::string& path) const {
+    requireKeys(node, path,
+                {"angle_deg", "length", "corridor_width", "depth", "rooms", "passage_width", "inner_doors"});
+    WingSpec w;
+    read(node, path, "angle_deg", &w.angle_deg);
+    if (std::abs(w.angle_deg) < 20 || std::abs(w.angle_deg) > 70) {
+      fail(node["angle_deg"], join(path, "angle_deg"), "must be between 20 and 70 degrees in magnitude");
+    }
+    read(node, path, "length", &w.length, "positive");
+    read(node, path, "corridor_width", &w.corridor_width, "positive");
+    read(node, path, "depth", &w.depth, "positive");
+    read(node, path, "rooms", &w.rooms, "positive");
+    read(node, path, "passage_width", &w.passage_width, "positive");
+    read(node, path, "inner_doors", &w.inner_door_probability, "probability");
+    return w;
   }
 
   void sensors(const YAML::Node& node, SensorSpec* s) const {

@@ -42,7 +42,10 @@ struct Landmark {
 class Simulator {
  public:
   Simulator(const SceneDescription& scene, World world, std::vector<Keyframe> keyframes)
-      : scene_(scene), w_(std::move(world)), keyframes_(std::move(keyframes)), raycaster_(staticBoxes()) {
+      : scene_(scene),
+        w_(std::move(world)),
+        keyframes_(std::move(keyframes)),
+        raycaster_(staticBoxes(), solidFrames(), w_.frames) {
     indexPlanes();
   }
 
@@ -77,15 +80,22 @@ class Simulator {
     for (const Solid& s : w_.solids) boxes.push_back(s.box);
     return boxes;
   }
+  std::vector<int> solidFrames() const {
+    std::vector<int> frames;
+    for (const Solid& s : w_.solids) frames.push_back(s.frame);
+    return frames;
+  }
 
-  // (axis, sign, floor, offset in mm) -> plane id, to label the faces the rays hit.
+  // (frame, axis, sign, floor, offset in mm) -> plane id, to label the faces the rays hit (axis and offset in the
+  // plane's frame, where it is axis-aligned).
   void indexPlanes() {
     for (const PlaneInfo& p : w_.planes) {
+      const Plane3 local = p.plane.transformedBy(w_.frames[p.frame].pose().inverse());
       Eigen::Index axis;
-      p.plane.normal().cwiseAbs().maxCoeff(&axis);
-      const int sign = p.plane.normal()[axis] > 0 ? 1 : -1;
-      const double offset = -p.plane.distance() / p.plane.normal()[axis];
-      plane_index_[{static_cast<int>(axis), sign, p.floor, std::lround(offset * 1000)}] = p.id;
+      local.normal().cwiseAbs().maxCoeff(&axis);
+      const int sign = local.normal()[axis] > 0 ? 1 : -1;
+      const double offset = -local.distance() / local.normal()[axis];
+      plane_index_[{p.frame, static_cast<int>(axis), sign, p.floor, std::lround(offset * 1000)}] = p.id;
     }
   }
 
@@ -96,9 +106,9 @@ class Simulator {
     return -1;
   }
 
-  int planeOf(const Hit& h, const Box& box, const Vector3& point) const {
-    const double c = h.sign > 0 ? box.max[h.axis] : box.min[h.axis];
-    const auto it = plane_index_.find({h.axis, h.sign, floorAtHeight(point.z()), std::lround(c * 1000)});
+  int planeOf(const Hit& h, const Solid& solid, const Vector3& point) const {
+    const double c = h.sign > 0 ? solid.box.max[h.axis] : solid.box.min[h.axis];
+    const auto it = plane_index_.find({solid.frame, h.axis, h.sign, floorAtHeight(point.z()), std::lround(c * 1000)});
     if (it == plane_index_.end()) return -1;
     // A plane's face is only the part of the box face on that plane's floor; walls also face the door jambs.
     return it->second;
@@ -154,15 +164,18 @@ class Simulator {
     for (int r = 0; r < words; ++r) zipf_cdf_[r] = (sum += 1.0 / (r + 10.0));
   }
 
-  // Points on a rectangle of a face: origin, two edge vectors; skipped where `skip` says (door openings).
+  // Points on a rectangle of a face: origin, two edge vectors, in `frame`; skipped where `skip` says (door
+  // openings, tested in the building frame).
   template <class Skip>
   void scatter(const Vector3& origin, const Vector3& e1, const Vector3& e2, const Vector3& normal, int floor,
-               double density, Rng& rng, Skip skip, int person = -1) {
+               double density, Rng& rng, Skip skip, int person = -1, const Frame& frame = Frame{}) {
     const double area = e1.norm() * e2.norm();
     const int count = std::max(person >= 0 ? 3 : 1, static_cast<int>(std::lround(area * density)));
+    const Vector2 n = frame.rotate(Vector2(normal.head<2>()));
+    const Vector3 turned(n.x(), n.y(), normal.z());
     for (int i = 0; i < count; ++i) {
-      const Vector3 p = origin + rng.uniform() * e1 + rng.uniform() * e2;
-      if (!skip(p)) addLandmark(p, normal, floor, person, rng);
+      const Vector3 p = frame.toBuilding(Vector3(origin + rng.uniform() * e1 + rng.uniform() * e2));
+      if (!skip(p)) addLandmark(p, turned, floor, person, rng);
     }
   }
 
@@ -172,27 +185,38 @@ class Simulator {
     for (const Room& r : w_.rooms) {
       const FloorInfo& f = w_.floors[r.floor];
       const double z0 = f.elevation, dz = f.ceiling_z - f.elevation;
-      auto inDoor = [&](const Vector3& p) {
+      auto inDoor = [&](const Vector3& building_p) {
         for (const Door& d : w_.doors) {
-          if (d.floor != r.floor || p.z() > z0 + w_.door_height) continue;
+          if (d.floor != r.floor || (d.lintel && building_p.z() > z0 + w_.door_height)) continue;
+          const Vector2 p = w_.frames[d.frame].fromBuilding(Vector2(building_p.head<2>()));
           const double along = d.wall_along_x ? p.x() - d.center.x() : p.y() - d.center.y();
           const double across = d.wall_along_x ? p.y() - d.center.y() : p.x() - d.center.x();
           if (std::abs(along) < d.width / 2 && std::abs(across) < h + 1e-6) return true;
         }
+        for (const WallOpening& o : w_.openings) {
+          if (o.floor != r.floor || building_p.z() > z0 + w_.door_height) continue;
+          const Vector2 p = w_.frames[o.frame].fromBuilding(Vector2(building_p.head<2>()));
+          const double along = o.wall_along_x ? p.x() - o.center.x() : p.y() - o.center.y();
+          const double across = o.wall_along_x ? p.y() - o.center.y() : p.x() - o.center.x();
+          if (std::abs(along) < o.width / 2 && std::abs(across) < h + 1e-6) return true;
+        }
         return false;
       };
+      const Frame& frame = w_.frames[r.frame];
       const Vector3 up(0, 0, dz);
       for (const BoundaryEdge& e : r.boundary) {  // each face, its ends drawn in by half a wall
         const double c = e.coordinate + e.inward * h, length = e.length() - 2 * h;
         if (e.along_x) {
-          scatter({e.begin + h, c, z0}, {length, 0, 0}, up, e.inward * Vector3::UnitY(), r.floor, density, rng, inDoor);
+          scatter({e.begin + h, c, z0}, {length, 0, 0}, up, e.inward * Vector3::UnitY(), r.floor, density, rng, inDoor,
+                  -1, frame);
         } else {
-          scatter({c, e.begin + h, z0}, {0, length, 0}, up, e.inward * Vector3::UnitX(), r.floor, density, rng, inDoor);
+          scatter({c, e.begin + h, z0}, {0, length, 0}, up, e.inward * Vector3::UnitX(), r.floor, density, rng, inDoor,
+                  -1, frame);
         }
       }
     }
     auto none = [](const Vector3&) { return false; };
-    for (const Object& o : w_.objects) boxLandmarks(o.box, o.floor, 2 * density, rng, none, -1);
+    for (const Object& o : w_.objects) boxLandmarks(o.box, o.floor, 2 * density, rng, none, -1, w_.frames[o.frame]);
     for (const Person& p : w_.people) {
       Box local;
       local.min = -0.5 * p.size;
@@ -202,16 +226,17 @@ class Simulator {
   }
 
   template <class Skip>
-  void boxLandmarks(const Box& b, int floor, double density, Rng& rng, Skip skip, int person) {
+  void boxLandmarks(const Box& b, int floor, double density, Rng& rng, Skip skip, int person,
+                    const Frame& frame = Frame{}) {
     const Vector3 s = b.size();
-    scatter(b.min, {0, s.y(), 0}, {0, 0, s.z()}, -Vector3::UnitX(), floor, density, rng, skip, person);
+    scatter(b.min, {0, s.y(), 0}, {0, 0, s.z()}, -Vector3::UnitX(), floor, density, rng, skip, person, frame);
     scatter({b.max.x(), b.min.y(), b.min.z()}, {0, s.y(), 0}, {0, 0, s.z()}, Vector3::UnitX(), floor, density, rng,
-            skip, person);
-    scatter(b.min, {s.x(), 0, 0}, {0, 0, s.z()}, -Vector3::UnitY(), floor, density, rng, skip, person);
+            skip, person, frame);
+    scatter(b.min, {s.x(), 0, 0}, {0, 0, s.z()}, -Vector3::UnitY(), floor, density, rng, skip, person, frame);
     scatter({b.min.x(), b.max.y(), b.min.z()}, {s.x(), 0, 0}, {0, 0, s.z()}, Vector3::UnitY(), floor, density, rng,
-            skip, person);
+            skip, person, frame);
     scatter({b.min.x(), b.min.y(), b.max.z()}, {s.x(), 0, 0}, {0, s.y(), 0}, Vector3::UnitZ(), floor, density, rng,
-            skip, person);
+            skip, person, frame);
   }
 
   // ---------------------------------------------------------------- sensors
@@ -264,7 +289,7 @@ class Simulator {
       scan->instances.push_back(-1);
       return;
     }
-    const int plane = planeOf(hit, s.box, point);
+    const int plane = planeOf(hit, s, point);
     PointLabel l = PointLabel::Wall;
     if (plane >= 0) {
       const SurfaceKind kind = w_.planes[plane].kind;
@@ -391,29 +416,32 @@ class Simulator {
     const SE3 T_bc = kf.pose * T_body_camera_;
     const SE3 T_cb = T_bc.inverse();
     const Vector3 eye = T_bc.translation();
-    auto consider = [&](const Box& box, int label, int object, int person) {
-      const Vector3 pc = T_cb * box.center();
+    // A box axis-aligned in `frame`, seen from the camera.
+    auto consider = [&](const Box& box, const Frame& frame, int label, int object, int person) {
+      const Vector3 centre = frame.toBuilding(box.center());
+      const Vector3 pc = T_cb * centre;
       if (pc.z() < 0.3 || pc.norm() > spec.max_range) return;
       const double u = c.fx * pc.x() / pc.z() + c.cx, v = c.fy * pc.y() / pc.z() + c.cy;
       if (u < 0 || v < 0 || u > c.width - 1 || v > c.height - 1) return;
-      if (!visibleAlong(eye, box.center(), object, person, people)) return;
+      if (!visibleAlong(eye, centre, object, person, people)) return;
       if (rng.uniform() >= spec.detection_probability) return;
       Detection d;
       d.keyframe = static_cast<std::uint32_t>(k);
       d.probabilities = classProbabilities(label, rng);
       d.position = pc + rng.normal3(spec.position_noise * pc.norm());
-      // Size in the camera frame's axes: the box is axis-aligned in the building frame.
-      const Vector3 s = (T_cb.rotation().matrix().cwiseAbs() * box.size());
+      // Size in the camera frame's axes: the box is axis-aligned in its frame.
+      const Matrix3 R_camera_box = T_cb.rotation().matrix() * frame.pose().rotation().matrix();
+      const Vector3 s = R_camera_box.cwiseAbs() * box.size();
       d.size = s.cwiseProduct(Vector3::Ones() + rng.normal3(spec.size_noise)).cwiseAbs();
       d.object = object;
       d.person = person;
       detections_[k].push_back(d);
     };
     for (const Object& o : w_.objects) {
-      if (o.floor == kf.floor) consider(o.box, o.label, o.id, -1);
+      if (o.floor == kf.floor) consider(o.box, w_.frames[o.frame], o.label, o.id, -1);
     }
     for (const Person& p : w_.people) {
-      if (p.floor == kf.floor) consider(people[p.id], kPersonClass, -1, p.id);
+      if (p.floor == kf.floor) consider(people[p.id], Frame{}, kPersonClass, -1, p.id);
     }
     // False positives: Poisson count, random class and place in view.
     int fp = 0;
@@ -482,7 +510,7 @@ class Simulator {
   std::vector<Keyframe> keyframes_;
   Raycaster raycaster_;
   SE3 T_body_camera_ = bodyToCamera();
-  std::map<std::tuple<int, int, int, long>, int> plane_index_;
+  std::map<std::tuple<int, int, int, int, long>, int> plane_index_;
   std::vector<Descriptor> prototypes_;
   std::vector<double> zipf_cdf_;
   std::vector<Landmark> landmarks_;
@@ -512,9 +540,13 @@ GroundTruth Simulator::truth(const std::vector<SE3>& poses) const {
     out.name = r.name;
     out.type = toString(r.type);
     out.use = toString(r.use);
-    for (const Vector2& corner : outline(r.parts)) out.footprint.push_back(world2(corner.x(), corner.y()));
+    const Frame& frame = w_.frames[r.frame];
+    for (const Vector2& corner : outline(r.parts)) {
+      const Vector2 q = frame.toBuilding(corner);
+      out.footprint.push_back(world2(q.x(), q.y()));
+    }
     const FloorInfo& f = w_.floors[r.floor];
-    const Vector2 c = centroid(r.parts);
+    const Vector2 c = frame.toBuilding(centroid(r.parts));
     out.center = T * Vector3(c.x(), c.y(), 0.5 * (f.elevation + f.ceiling_z));
     out.walls = r.walls;
     g.rooms.push_back(out);
@@ -527,11 +559,13 @@ GroundTruth Simulator::truth(const std::vector<SE3>& poses) const {
     Vector3 size = o.box.size();
     const int quarter = static_cast<int>(std::lround(o.yaw / (M_PI / 2))) % 4;
     if (quarter % 2) std::swap(size.x(), size.y());
-    g.objects.push_back({o.id, o.label, o.room, o.floor, T * o.box.center(), size, wrapAngle(yaw + o.yaw)});
+    const Frame& frame = w_.frames[o.frame];
+    g.objects.push_back({o.id, o.label, o.room, o.floor, T * frame.toBuilding(o.box.center()), size,
+                         wrapAngle(yaw + frame.yaw + o.yaw)});
   }
   for (const Door& d : w_.doors) {
-    g.doors.push_back(
-        {d.floor, d.room_a, d.room_b, T * Vector3(d.center.x(), d.center.y(), w_.floors[d.floor].elevation), d.width});
+    const Vector2 c = w_.frames[d.frame].toBuilding(d.center);
+    g.doors.push_back({d.floor, d.room_a, d.room_b, T * Vector3(c.x(), c.y(), w_.floors[d.floor].elevation), d.width});
   }
   for (const Person& p : w_.people) {
     GroundTruth::Person out;

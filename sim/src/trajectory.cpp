@@ -22,7 +22,7 @@ class RoutePlanner {
   std::vector<Waypoint> plan() {
     const int floors = static_cast<int>(w_.floors.size());
     int room = startRoom(0);
-    go(point(0, centre(w_.rooms[room].parts.front())), 0);
+    go(point(0, inBuilding(room, centre(w_.rooms[room].parts.front()))), 0);
     for (int k = 0; k < floors; ++k) {
       visit(room);
       for (int r = 0; r < spec_.revisits; ++r) {
@@ -47,6 +47,11 @@ class RoutePlanner {
     return 0;
   }
 
+  // Between a room's frame and the building's (the route is in the building's).
+  Vector2 inBuilding(int room, const Vector2& p) const { return w_.frames[w_.rooms[room].frame].toBuilding(p); }
+  Vector2 inRoom(int room, const Vector2& p) const { return w_.frames[w_.rooms[room].frame].fromBuilding(p); }
+  Vector2 centreOf(const Door& d) const { return w_.frames[d.frame].toBuilding(d.center); }
+
   Vector3 point(int floor, const Vector2& xy) const {
     return Vector3(xy.x(), xy.y(), w_.floors[floor].elevation + spec_.sensor_height);
   }
@@ -56,21 +61,21 @@ class RoutePlanner {
     route_.push_back({p, floor});
   }
 
-  // A point kDoorApproach inside `room` in front of the door.
+  // A point kDoorApproach inside `room` in front of the door (building frame).
   Vector2 approach(const Door& d, int room) const {
-    const Vector2 normal = d.wall_along_x ? Vector2(0, 1) : Vector2(1, 0);
-    const Vector2 a = d.center + kDoorApproach * normal, b = d.center - kDoorApproach * normal;
-    return contains(w_.rooms[room].parts, a) ? a : b;
+    const Vector2 normal = w_.frames[d.frame].rotate(d.wall_along_x ? Vector2(0, 1) : Vector2(1, 0));
+    const Vector2 c = centreOf(d), a = c + kDoorApproach * normal, b = c - kDoorApproach * normal;
+    return contains(w_.rooms[room].parts, inRoom(room, a)) ? a : b;
   }
 
   int other(const Door& d, int room) const { return d.room_a == room ? d.room_b : d.room_a; }
 
-  // Within a room to p: straight when both lie in one part of it, else through the middles of the sides its parts
-  // share (each part is convex, so every leg stays inside the room).
+  // Within a room to p (building frame): straight when both lie in one part of it, else through the middles of the
+  // sides its parts share (each part is convex, so every leg stays inside the room).
   void walkTo(int room, const Vector2& p) {
     const Room& r = w_.rooms[room];
-    const int from = route_.empty() ? -1 : partAt(r.parts, route_.back().position.head<2>());
-    const int to = partAt(r.parts, p);
+    const int from = route_.empty() ? -1 : partAt(r.parts, inRoom(room, route_.back().position.head<2>()));
+    const int to = partAt(r.parts, inRoom(room, p));
     if (r.parts.size() > 1 && from >= 0 && to >= 0 && from != to) {
       std::vector<int> via(r.parts.size(), -1);
       std::deque<int> queue{from};
@@ -88,7 +93,7 @@ class RoutePlanner {
         const double m = 0.5 * (s.begin + s.end);
         legs.push_back(s.along_x ? Vector2(m, s.coordinate) : Vector2(s.coordinate, m));
       }
-      for (auto it = legs.rbegin(); it != legs.rend(); ++it) go(point(r.floor, *it), r.floor);
+      for (auto it = legs.rbegin(); it != legs.rend(); ++it) go(point(r.floor, inBuilding(room, *it)), r.floor);
     }
     go(point(r.floor, p), r.floor);
   }
@@ -96,7 +101,7 @@ class RoutePlanner {
   void pass(int door, int from) {
     const Door& d = w_.doors[door];
     walkTo(from, approach(d, from));
-    go(point(d.floor, d.center), d.floor);
+    go(point(d.floor, centreOf(d)), d.floor);
     go(point(d.floor, approach(d, other(d, from))), d.floor);
   }
 
@@ -107,21 +112,21 @@ class RoutePlanner {
     for (const Rect& part : r.parts) {
       const Vector2 c = centre(part);
       const double radius = std::max(0.4, 0.5 * std::min(part.width(), part.depth()) - 1.3);
-      walkTo(room, c);
+      walkTo(room, inBuilding(room, c));
       const double start = rng_.uniform(0, 2 * M_PI);
       const double direction = rng_.uniform() < 0.5 ? 1.0 : -1.0;
       for (int i = 0; i <= 8; ++i) {
         const double a = start + direction * 2 * M_PI * i / 8;
-        go(point(r.floor, c + radius * Vector2(std::cos(a), std::sin(a))), r.floor);
+        go(point(r.floor, inBuilding(room, c + radius * Vector2(std::cos(a), std::sin(a)))), r.floor);
       }
-      go(point(r.floor, c), r.floor);
+      go(point(r.floor, inBuilding(room, c)), r.floor);
     }
   }
 
   std::vector<int> sortedDoors(int room) const {
     std::vector<int> doors = doors_of_[room];
     std::sort(doors.begin(), doors.end(), [&](int a, int b) {
-      const Vector2 &pa = w_.doors[a].center, &pb = w_.doors[b].center;
+      const Vector2 pa = centreOf(w_.doors[a]), pb = centreOf(w_.doors[b]);
       return pa.x() != pb.x() ? pa.x() < pb.x() : pa.y() < pb.y();
     });
     return doors;
@@ -206,7 +211,7 @@ int floorAt(const World& w, double foot_z) {
 
 int roomAt(const World& world, int floor, const Vector2& p) {
   for (const Room& r : world.rooms) {
-    if (r.floor == floor && contains(r.parts, p)) return r.id;
+    if (r.floor == floor && contains(r.parts, world.frames[r.frame].fromBuilding(p))) return r.id;
   }
   return -1;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "floor_plans.h"
@@ -53,8 +54,11 @@ void addStairDoor(const Rect& stairs, int floor, double door_width, std::vector<
                         " end, where the stairs arrive");
 }
 
-// Builds, per wall line, the pieces left after cutting the doors, as solids; and the lintels above doors.
+// Builds, per wall line, the pieces left after cutting the doors, as solids; and the lintels above doors. The rooms
+// are all of one frame; the doors and openings of that frame cut their walls.
 void addWalls(World& w, int floor, const std::vector<int>& room_ids) {
+  if (room_ids.empty()) return;
+  const int frame = w.rooms[room_ids.front()].frame;
   const FloorInfo& f = w.floors[floor];
   const double t = w.wall_thickness;
   // Lines keyed by (along_x, coordinate in mm); values are covered intervals.
@@ -79,14 +83,20 @@ void addWalls(World& w, int floor, const std::vector<int>& room_ids) {
         merged.back().second = std::max(merged.back().second, iv.second);
       else merged.push_back(iv);
     }
-    std::vector<std::pair<double, double>> gaps;
-    for (const Door& d : w.doors) {
-      if (d.floor != floor || d.wall_along_x != along_x) continue;
-      const double dc = along_x ? d.center.y() : d.center.x();
-      if (std::abs(dc - c) > kEps) continue;
-      const double s = along_x ? d.center.x() : d.center.y();
-      gaps.push_back({s - d.width / 2, s + d.width / 2});
-    }
+    struct Gap {
+      double begin, end;
+      bool lintel;
+      bool operator<(const Gap& o) const { return begin < o.begin; }
+    };
+    std::vector<Gap> gaps;
+    auto cut = [&](int f, int gap_floor, bool gap_along_x, const Vector2& centre, double width, bool lintel) {
+      if (f != frame || gap_floor != floor || gap_along_x != along_x) return;
+      if (std::abs((along_x ? centre.y() : centre.x()) - c) > kEps) return;
+      const double s = along_x ? centre.x() : centre.y();
+      gaps.push_back({s - width / 2, s + width / 2, lintel});
+    };
+    for (const Door& d : w.doors) cut(d.frame, d.floor, d.wall_along_x, d.center, d.width, d.lintel);
+    for (const WallOpening& o : w.openings) cut(o.frame, o.floor, o.wall_along_x, o.center, o.width, true);
     std::sort(gaps.begin(), gaps.end());
     // A wall box on this line from s0 to s1 along it, between heights z0 and z1.
     auto piece = [&](double s0, double s1, double z0, double z1) {
@@ -95,16 +105,17 @@ void addWalls(World& w, int floor, const std::vector<int>& room_ids) {
       s.kind = SurfaceKind::Wall;
       s.floor = floor;
       s.box = along_x ? Box{{s0, c - t / 2, z0}, {s1, c + t / 2, z1}} : Box{{c - t / 2, s0, z0}, {c + t / 2, s1, z1}};
+      s.frame = frame;
       w.solids.push_back(s);
     };
     for (const auto& [a, b] : merged) {
       // Pieces of [a, b] outside the gaps; ends that are not door jambs extend by t/2 to close the corners.
       double start = a - t / 2;
-      for (const auto& [g0, g1] : gaps) {
-        if (g1 <= a || g0 >= b) continue;
-        piece(start, g0, f.elevation, f.ceiling_z);
-        piece(g0, g1, f.elevation + w.door_height, f.ceiling_z);  // the lintel
-        start = g1;
+      for (const Gap& g : gaps) {
+        if (g.end <= a || g.begin >= b) continue;
+        piece(start, g.begin, f.elevation, f.ceiling_z);
+        if (g.lintel) piece(g.begin, g.end, f.elevation + w.door_height, f.ceiling_z);
+        start = g.end;
       }
       piece(start, b + t / 2, f.elevation, f.ceiling_z);
     }
@@ -124,7 +135,7 @@ std::vector<Rect> subtract(const Rect& outer, const Rect& hole) {
   return out;
 }
 
-void addSlab(World& w, int floor, const Rect& footprint, double z_top, const std::vector<Rect>& holes) {
+void addSlab(World& w, int floor, const Rect& footprint, double z_top, const std::vector<Rect>& holes, int frame = 0) {
   std::vector<Rect> pieces{footprint};
   for (const Rect& hole : holes) {
     std::vector<Rect> next;
@@ -138,6 +149,7 @@ void addSlab(World& w, int floor, const Rect& footprint, double z_top, const std
     s.kind = SurfaceKind::Floor;
     s.floor = floor;
     s.box = Box{{p.min_x, p.min_y, z_top - w.slab_thickness}, {p.max_x, p.max_y, z_top}};
+    s.frame = frame;
     w.solids.push_back(s);
   }
 }
@@ -243,11 +255,11 @@ Door makeDoor(const DoorSpec& d, const std::map<std::string, int>& ids, const Wo
   return door;
 }
 
-// One gt plane per distinct (floor, orientation, offset); rooms record the planes of their four faces.
+// One gt plane per distinct (frame, floor, orientation, offset); rooms record the planes of their faces.
 void addPlanes(World& w) {
-  std::map<std::tuple<int, int, long>, int> index;  // (floor, axis*2+sign, offset in mm)
-  auto plane = [&](int floor, SurfaceKind kind, int axis, int sign, double offset) {
-    const auto k = std::make_tuple(floor, axis * 2 + (sign > 0), std::lround(offset * 1000));
+  std::map<std::tuple<int, int, int, long>, int> index;  // (frame, floor, axis*2+sign, offset in mm)
+  auto plane = [&](int floor, SurfaceKind kind, int axis, int sign, double offset, int frame = 0) {
+    const auto k = std::make_tuple(frame, floor, axis * 2 + (sign > 0), std::lround(offset * 1000));
     auto it = index.find(k);
     if (it != index.end()) return it->second;
     Vector3 n = Vector3::Zero();
@@ -256,7 +268,8 @@ void addPlanes(World& w) {
     p.id = static_cast<int>(w.planes.size());
     p.floor = floor;
     p.kind = kind;
-    p.plane = Plane3(n, -sign * offset);
+    p.frame = frame;
+    p.plane = Plane3(n, -sign * offset).transformedBy(w.frames[frame].pose());
     w.planes.push_back(p);
     index.emplace(k, p.id);
     return p.id;
@@ -265,7 +278,8 @@ void addPlanes(World& w) {
   for (Room& r : w.rooms) {
     r.walls.clear();
     for (const BoundaryEdge& e : r.boundary) {
-      r.walls.push_back(plane(r.floor, SurfaceKind::Wall, e.along_x ? 1 : 0, e.inward, e.coordinate + e.inward * h));
+      r.walls.push_back(
+          plane(r.floor, SurfaceKind::Wall, e.along_x ? 1 : 0, e.inward, e.coordinate + e.inward * h, r.frame));
     }
     for (int id : r.walls) w.planes[id].rooms.push_back(r.id);
   }
@@ -275,7 +289,230 @@ void addPlanes(World& w) {
   }
 }
 
+// ---------------------------------------------------------------- the wing
+// The wing's plan in its own frame: its corridor along x from 0 to length (y from 0 to the corridor's width), its
+// rooms in one row beside it (above for a positive angle, below for a negative one, so that they swing away from
+// the building), and the passage that continues the corridor from its east end into the building.
+struct WingPlan {
+  Frame frame;
+  double building_x = 0;  // the building's west wall line, which the passage crosses
+  Vector2 door_at;        // where the passage opens into the building's room (wing frame)
+  WallOpening opening;    // the gap in the building's west wall (building frame)
+  Rect passage;           // wing frame
+};
+
+WingPlan planWing(const WingSpec& spec, double west_x, double attach_y, double t) {
+  const double phi = deg2rad(spec.angle_deg), c = std::cos(phi), s = std::abs(std::sin(phi));
+  const double mid = spec.corridor_width / 2, half = spec.passage_width / 2;
+  // The wing's nearer corner stays 0.3 m clear of the building's outer face; the passage runs on past the wall's
+  // inner face, so that no corner of it is left outside.
+  const double gap = std::max(1.0, (s * (mid + t / 2) + t / 2 + 0.3) / c);
+  const double reach = half * s / c + t / (2 * c) + 0.05;
+  WingPlan w;
+  w.building_x = west_x;
+  w.frame.yaw = phi;
+  const Vector2 crossing_wing(spec.length + gap, mid), crossing(west_x, attach_y);
+  w.frame.origin = crossing - w.frame.rotate(crossing_wing);
+  w.passage = {spec.length, mid - half, spec.length + gap + reach, mid + half};
+  w.door_at = Vector2(w.passage.max_x, mid);
+  w.opening.center = crossing;
+  w.opening.wall_along_x = false;
+  w.opening.width = spec.passage_width / c + t * s / c + 0.1;
+  return w;
+}
+
+// The wing's rooms on one floor: the corridor (with the passage as a part of it) and the row of rooms, each with a
+// door to the corridor, neighbours sometimes joined.
+FloorLayout wingLayout(const WingSpec& spec, const WingPlan& plan, int floor, double door_width, Rng& rng) {
+  const std::string prefix = "f" + std::to_string(floor) + ".wing.";
+  FloorLayout out;
+  const double below = spec.angle_deg > 0 ? spec.corridor_width : -spec.depth;
+  out.rooms.push_back(
+      {prefix + "corridor", RoomType::Corridor, {{0, 0, spec.length, spec.corridor_width}, plan.passage}});
+  std::vector<double> widths;
+  double total = 0;
+  for (int i = 0; i < spec.rooms; ++i) total += widths.emplace_back(rng.uniform(0.8, 1.2));
+  double x = 0;
+  const double margin = door_width / 2 + 0.3;
+  for (int i = 0; i < spec.rooms; ++i) {
+    const double w = spec.length * widths[i] / total;
+    const std::string name = prefix + "r" + std::to_string(i);
+    out.rooms.push_back({name, RoomType::Room, {{x, below, x + w, below + spec.depth}}});
+    if (w < 2 * margin) throw InvalidArgument("building.wing: its rooms are too narrow for a door");
+    out.doors.push_back({name, prefix + "corridor", rng.uniform(margin, w - margin), door_width});
+    if (i > 0 && rng.uniform() < spec.inner_door_probability && spec.depth >= 2 * margin) {
+      out.doors.push_back(
+          {prefix + "r" + std::to_string(i - 1), name, rng.uniform(margin, spec.depth - margin), door_width});
+    }
+    x += w;
+  }
+  return out;
+}
+
+// The building's rooms with a west wall on the line x = west_x that holds [lo, hi]: the room whose wall it is.
+int roomWithWestWall(const World& w, const std::vector<int>& rooms, double west_x, double lo, double hi) {
+  for (int id : rooms) {
+    if (w.rooms[id].type == RoomType::Stairs) continue;
+    for (const BoundaryEdge& e : w.rooms[id].boundary) {
+      if (!e.along_x && e.inward > 0 && std::abs(e.coordinate - west_x) < kEps && e.begin <= lo && e.end >= hi) {
+        return id;
+      }
+    }
+  }
+  return -1;
+}
+
+// The wing's walls stop at the building's west wall line: the passage's side walls run into it, not through it.
+void clipWingWalls(World& w, std::size_t first_solid, const WingPlan& plan) {
+  const double c = std::cos(plan.frame.yaw), s = std::sin(plan.frame.yaw);
+  // x in the building = origin.x + c x' - s y' (x', y' in the wing's frame), kept at most building_x.
+  const double limit = plan.building_x - plan.frame.origin.x();
+  std::vector<Solid> kept(w.solids.begin(), w.solids.begin() + static_cast<std::ptrdiff_t>(first_solid));
+  for (std::size_t i = first_solid; i < w.solids.size(); ++i) {
+    Solid solid = w.solids[i];
+    Box& b = solid.box;
+    const Vector3 size = b.size(), centre = b.center();
+    if (size.x() >= size.y()) {  // along x': x_b grows with x' (c > 0)
+      b.max.x() = std::min(b.max.x(), (limit + s * centre.y()) / c);
+      if (b.max.x() - b.min.x() <= kEps) continue;
+    } else if (std::abs(s) > kEps) {  // along y': x_b grows with y' when s < 0
+      const double at = (c * centre.x() - limit) / s;
+      if (s < 0) b.max.y() = std::min(b.max.y(), at);
+      else b.min.y() = std::max(b.min.y(), at);
+      if (b.max.y() - b.min.y() <= kEps) continue;
+    }
+    kept.push_back(solid);
+  }
+  w.solids = kept;
+}
+
+// The wing's frame, from the plans of all floors: it joins the building at the middle of the longest stretch of the
+// west wall that is one room's wall on every floor.
+WingPlan placeWing(const WingSpec& spec, const std::vector<FloorLayout>& layouts, double t) {
+  double west_x = 1e300;
+  for (const FloorLayout& l : layouts) {
+    for (const RoomSpec& r : l.rooms) west_x = std::min(west_x, bounds(r.parts).min_x);
+  }
+  std::vector<std::pair<double, double>> common{{-1e300, 1e300}};
+  for (const FloorLayout& l : layouts) {
+    std::vector<std::pair<double, double>> next;
+    for (const RoomSpec& r : l.rooms) {
+      if (r.type == RoomType::Stairs) continue;
+      for (const BoundaryEdge& e : boundaryEdges(r.parts)) {
+        if (e.along_x || e.inward < 0 || std::abs(e.coordinate - west_x) > kEps) continue;
+        for (const auto& [lo, hi] : common) {
+          if (std::min(hi, e.end) > std::max(lo, e.begin)) next.push_back({std::max(lo, e.begin), std::min(hi, e.end)});
+        }
+      }
+    }
+    common = next;
+  }
+  const auto longest = std::max_element(common.begin(), common.end(), [](const auto& a, const auto& b) {
+    return a.second - a.first < b.second - b.first;
+  });
+  if (longest == common.end()) throw InvalidArgument("building.wing: no floor has a west wall to join it to");
+  WingPlan plan = planWing(spec, west_x, 0.5 * (longest->first + longest->second), t);
+  if (plan.opening.width + 2 * t > longest->second - longest->first) {
+    std::ostringstream os;
+    os << "building.wing: its passage needs " << plan.opening.width + 2 * t
+       << " m of one room's west wall on every floor; the longest stretch is " << longest->second - longest->first
+       << " m (narrow the passage or turn the wing less)";
+    throw InvalidArgument(os.str());
+  }
+  return plan;
+}
+
+// A floor's rooms and their doors into the world, in one frame; returns their ids.
+std::vector<int> addRooms(World& w, int floor, const FloorLayout& layout, int frame) {
+  std::map<std::string, int> ids;
+  std::vector<int> out;
+  for (const RoomSpec& spec : layout.rooms) {
+    Room r;
+    r.id = static_cast<int>(w.rooms.size());
+    r.name = spec.name;
+    r.type = spec.type;
+    if (r.type != RoomType::Room) r.use = r.type == RoomType::Corridor ? RoomUse::Corridor : RoomUse::Stairwell;
+    r.floor = floor;
+    r.frame = frame;
+    r.parts = spec.parts;
+    r.boundary = boundaryEdges(r.parts);
+    ids[r.name] = r.id;
+    out.push_back(r.id);
+    w.rooms.push_back(r);
+  }
+  for (std::size_t i = 0; i < layout.doors.size(); ++i) {
+    Door d = makeDoor(layout.doors[i], ids, w, floor, i);
+    d.frame = frame;
+    w.doors.push_back(d);
+  }
+  return out;
+}
+
+// The wing's rooms on a floor, its walls, and the passage into the building's room at the joint.
+void addWing(World& w, int floor, const WingSpec& spec, const WingPlan& plan, const std::vector<int>& building_rooms,
+             double door_width, Rng& rng) {
+  const double t = w.wall_thickness, half = plan.opening.width / 2;
+  const int joint = roomWithWestWall(w, building_rooms, plan.building_x, plan.opening.center.y() - half - t,
+                                     plan.opening.center.y() + half + t);
+  if (joint < 0) throw InvalidArgument("building.wing: no room on floor " + std::to_string(floor) + " to join it to");
+  const FloorLayout layout = wingLayout(spec, plan, floor, door_width, rng);
+  validateRooms(layout.rooms, floor);
+  const std::vector<int> rooms = addRooms(w, floor, layout, 1);
+  Door passage;
+  passage.floor = floor;
+  passage.room_a = rooms.front();  // the wing's corridor
+  passage.room_b = joint;
+  passage.frame = 1;
+  passage.center = plan.door_at;
+  passage.wall_along_x = false;
+  passage.width = spec.passage_width;
+  passage.lintel = false;
+  w.doors.push_back(passage);
+  WallOpening opening = plan.opening;
+  opening.floor = floor;
+  w.openings.push_back(opening);
+  const std::size_t first = w.solids.size();
+  addWalls(w, floor, rooms);
+  clipWingWalls(w, first, plan);
+}
+
+// The wing's floors and roof: its rooms' block and its passage, in its frame.
+void addWingSlabs(World& w, const WingSpec& spec, const WingPlan& plan) {
+  const double t = w.wall_thickness;
+  const double low = spec.angle_deg > 0 ? 0 : -spec.depth;
+  const double high = spec.angle_deg > 0 ? spec.corridor_width + spec.depth : spec.corridor_width;
+  const Rect block{-t / 2, low - t / 2, spec.length + t / 2, high + t / 2};
+  const Rect passage{plan.passage.min_x, plan.passage.min_y - t / 2, plan.passage.max_x, plan.passage.max_y + t / 2};
+  for (const FloorInfo& f : w.floors) {
+    for (const Rect& r : {block, passage}) addSlab(w, f.index, r, f.elevation, {}, 1);
+  }
+  for (const Rect& r : {block, passage}) {
+    addSlab(w, static_cast<int>(w.floors.size()) - 1, r, w.floors.back().ceiling_z + w.slab_thickness, {}, 1);
+    w.solids.back().kind = SurfaceKind::Ceiling;
+  }
+}
+
 }  // namespace
+
+Vector2 Frame::rotate(const Vector2& v) const {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  return Vector2(c * v.x() - s * v.y(), s * v.x() + c * v.y());
+}
+Vector2 Frame::toBuilding(const Vector2& p) const { return origin + rotate(p); }
+Vector2 Frame::fromBuilding(const Vector2& p) const {
+  const Vector2 d = p - origin;
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  return Vector2(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+}
+Vector3 Frame::toBuilding(const Vector3& p) const {
+  const Vector2 q = toBuilding(Vector2(p.head<2>()));
+  return Vector3(q.x(), q.y(), p.z());
+}
+Vector3 Frame::fromBuilding(const Vector3& p) const {
+  const Vector2 q = fromBuilding(Vector2(p.head<2>()));
+  return Vector3(q.x(), q.y(), p.z());
+}
+SE3 Frame::pose() const { return SE3(SO3::exp(Vector3(0, 0, yaw)), Vector3(origin.x(), origin.y(), 0)); }
 
 const std::vector<std::string>& classNames() {
   static const std::vector<std::string> names{"chair", "table", "sofa", "bed", "monitor", "plant", "cabinet", "person"};
@@ -365,11 +602,11 @@ World buildWorld(const SceneDescription& scene, Rng& rng) {
   }
   const bool multi = floors > 1;
   const double stair_length = stairwellLength(scene.floors.front().height);
-  Rect footprint{1e300, 1e300, -1e300, -1e300};
-  std::optional<Rect> stairs_rect;
+  // Every floor's plan first (the draws in the order they always had), then the wing that must fit them all.
+  std::vector<FloorLayout> layouts;
   for (int k = 0; k < floors; ++k) {
     const FloorSpec& f = scene.floors[k];
-    FloorLayout layout;
+    FloorLayout& layout = layouts.emplace_back();
     if (f.generate) {
       layout = generateFloor(*f.generate, {k, multi, stair_length, b.wall_thickness, b.default_door_width}, rng);
     } else {
@@ -382,6 +619,14 @@ World buildWorld(const SceneDescription& scene, Rng& rng) {
       }
     }
     validateRooms(layout.rooms, k);
+  }
+  std::optional<WingPlan> wing;
+  if (b.wing) wing = placeWing(*b.wing, layouts, b.wall_thickness);
+  if (wing) w.frames.push_back(wing->frame);
+  Rect footprint{1e300, 1e300, -1e300, -1e300};
+  std::optional<Rect> stairs_rect;
+  for (int k = 0; k < floors; ++k) {
+    FloorLayout& layout = layouts[k];
     if (multi) {
       const Rect& s = layout.rooms.back().parts.front();
       if (stairs_rect &&
@@ -397,23 +642,9 @@ World buildWorld(const SceneDescription& scene, Rng& rng) {
       stairs_rect = s;
       addStairDoor(s, k, b.default_door_width, layout.rooms, layout.doors);
     }
-    std::map<std::string, int> ids;
-    std::vector<int> floor_rooms;
-    for (const RoomSpec& spec : layout.rooms) {
-      Room r;
-      r.id = static_cast<int>(w.rooms.size());
-      r.name = spec.name;
-      r.type = spec.type;
-      if (r.type != RoomType::Room) r.use = r.type == RoomType::Corridor ? RoomUse::Corridor : RoomUse::Stairwell;
-      r.floor = k;
-      r.parts = spec.parts;
-      r.boundary = boundaryEdges(r.parts);
-      ids[r.name] = r.id;
-      floor_rooms.push_back(r.id);
-      w.rooms.push_back(r);
-      footprint = bounds({footprint, bounds(r.parts)});
-    }
-    for (std::size_t i = 0; i < layout.doors.size(); ++i) w.doors.push_back(makeDoor(layout.doors[i], ids, w, k, i));
+    const std::vector<int> floor_rooms = addRooms(w, k, layout, 0);
+    for (int id : floor_rooms) footprint = bounds({footprint, bounds(w.rooms[id].parts)});
+    if (wing) addWing(w, k, *b.wing, *wing, floor_rooms, b.default_door_width, rng);
     checkReachable(w, k);
     addWalls(w, k, floor_rooms);
   }
@@ -429,6 +660,7 @@ World buildWorld(const SceneDescription& scene, Rng& rng) {
   }
   addSlab(w, floors - 1, slab, w.floors.back().ceiling_z + b.slab_thickness, {});
   w.solids.back().kind = SurfaceKind::Ceiling;  // the roof
+  if (wing) addWingSlabs(w, *b.wing, *wing);
   for (int k = 0; k + 1 < floors; ++k) addStairs(w, k, w.stairwell(k));
   addPlanes(w);
   return w;

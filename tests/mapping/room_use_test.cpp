@@ -30,20 +30,4 @@ TEST(RoomUse, KindsDecideCorridorsAndStairwellsAndUnknownClassesSayNothing) {
               1e-12);
 }
 
-TEST(RoomUse, AnObjectCountsByItsWholeBelief) {
-  const auto certain = inferRoomUse(RoomKind::Room, 14, {"bed", "cabinet"});
-  EXPECT_EQ(inferRoomUseFromBeliefs(RoomKind::Room, 14, {{{"bed", 1.0}}, {{"cabinet", 1.0}}}), certain);
-  EXPECT_EQ(likeliestUse(certain), RoomUse::Bedroom);
-  // Seen mostly as a sofa, a little as a bed: the room is a lounge, not a bedroom.
-  const auto unsure = inferRoomUseFromBeliefs(RoomKind::Room, 14, {{{"bed", 0.3}, {"sofa", 0.7}}, {{"cabinet", 1.0}}});
-  EXPECT_EQ(likeliestUse(unsure), RoomUse::Lounge);
-  const auto bedroom = static_cast<std::size_t>(RoomUse::Bedroom);
-  EXPECT_LT(unsure[bedroom], certain[bedroom]);
-  EXPECT_GT(unsure[bedroom], inferRoomUse(RoomKind::Room, 14, {"sofa", "cabinet"})[bedroom]);
-  // Mass on no known class (a person, say) is neutral: half a bed weighs less than a bed, more than nothing.
-  const auto half = inferRoomUseFromBeliefs(RoomKind::Room, 14, {{{"bed", 0.5}, {"person", 0.5}}});
-  EXPECT_LT(half[bedroom], inferRoomUse(RoomKind::Room, 14, {"bed"})[bedroom]);
-  EXPECT_GT(half[bedroom], inferRoomUse(RoomKind::Room, 14, std::vector<std::string>{})[bedroom]);
-}
-
 }  // namespace strata

@@ -7,6 +7,7 @@
 #include <array>
 #include <deque>
 
+#include "strata/core/angles.h"
 #include "strata/core/errors.h"
 #include "strata/sim/metrics.h"
 #include "strata/sim/trajectory.h"
@@ -45,7 +46,8 @@ bool throughWall(const World& w, int floor, const Vector2& a, const Vector2& b, 
     const int n = std::max(1, static_cast<int>((b - a).norm() / 0.02));
     for (int i = 0; i <= n; ++i) {
       const Vector2 p = a + (b - a) * (static_cast<double>(i) / n);
-      if (s.box.contains(Vector3(p.x(), p.y(), z), -1e-6)) return true;
+      const Vector2 q = w.frames[s.frame].fromBuilding(p);
+      if (s.box.contains(Vector3(q.x(), q.y(), z), -1e-6)) return true;
     }
   }
   return false;
@@ -90,6 +92,76 @@ TEST(FloorPlans, EveryStyleTilesItsFloorAndTheRouteVisitsEveryRoomThroughDoors) 
       }
     }
   }
+}
+
+// A building with a wing turned by `angle` degrees.
+SceneDescription wingScene(double angle, std::uint64_t seed, int floors = 2) {
+  SceneDescription s = scene(floors > 1 ? "mixed" : "corridor", seed, floors);
+  s.building.wing = WingSpec{};
+  s.building.wing->angle_deg = angle;
+  return s;
+}
+
+TEST(FloorPlans, AWingTurnedAgainstTheBuildingJoinsItThroughAPassage) {
+  for (double angle : {30.0, -45.0, 60.0}) {
+    for (std::uint64_t seed : {1, 2}) {
+      SCOPED_TRACE("angle " + std::to_string(angle) + " seed " + std::to_string(seed));
+      const Plan p = plan(wingScene(angle, seed));
+      const World& w = p.world;
+      ASSERT_EQ(w.frames.size(), 2u);
+      EXPECT_NEAR(w.frames[1].yaw, deg2rad(angle), 1e-12);
+      const WingSpec spec;
+      int wing_rooms = 0;
+      std::vector<bool> visited(w.rooms.size(), false);
+      for (const Keyframe& k : p.keyframes) {
+        if (k.room >= 0) visited[k.room] = true;
+      }
+      for (const Room& r : w.rooms) {
+        EXPECT_TRUE(visited[r.id]) << r.name << " is never visited";
+        if (r.frame != 1) continue;
+        ++wing_rooms;
+        // Its walls' planes stand at the wing's angle to the building's axes.
+        for (int id : r.walls) {
+          const Vector3& n = w.planes[id].plane.normal();
+          EXPECT_NEAR(std::abs(n.x() * n.y()), std::abs(std::sin(deg2rad(angle)) * std::cos(deg2rad(angle))), 1e-9);
+        }
+        // The wing stands outside the building (x < 0), but for the end of the passage.
+        if (r.type == RoomType::Room) {
+          for (const Vector2& corner : outline(r.parts)) EXPECT_LT(w.frames[1].toBuilding(corner).x(), -0.3);
+        }
+      }
+      EXPECT_EQ(wing_rooms, 2 * (spec.rooms + 1));  // rooms and corridor, on each floor
+      const auto passages = std::count_if(w.doors.begin(), w.doors.end(), [](const Door& d) { return !d.lintel; });
+      EXPECT_EQ(passages, 2);
+      EXPECT_EQ(w.openings.size(), 2u);
+      // The route never walks through a wall, in the building or in the wing.
+      const double z = w.floors[0].elevation + 1.2;
+      for (std::size_t i = 1; i < p.keyframes.size(); ++i) {
+        const Keyframe &a = p.keyframes[i - 1], &b = p.keyframes[i];
+        if (a.floor != b.floor || a.floor != 0) continue;
+        EXPECT_FALSE(throughWall(w, 0, a.pose.translation().head<2>(), b.pose.translation().head<2>(), z))
+            << "keyframes " << i - 1 << "-" << i;
+      }
+      // Objects in the wing stand in its frame, inside their rooms.
+      for (const Object& o : w.objects) {
+        if (w.rooms[o.room].frame != 1) continue;
+        EXPECT_EQ(o.frame, 1);
+        EXPECT_TRUE(contains(w.rooms[o.room].parts, o.box.center().head<2>()));
+      }
+    }
+  }
+  SceneDescription narrow = wingScene(60, 1, 1);
+  narrow.building.wing->passage_width = 3.0;
+  Rng rng(1);
+  try {
+    buildWorld(narrow, rng);
+    FAIL() << "a passage wider than the wall it runs into was built";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("building.wing: its passage needs"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(
+      parseScene("building: {wing: {angle_deg: 5}}\nfloors: [{height: 3, generate: {style: corridor}}]", "w.yaml"),
+      ParseError);
 }
 
 TEST(FloorPlans, ARoomsFurnitureSaysItsUse) {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <set>
 
 #include <gtest/gtest.h>
 
@@ -118,6 +119,50 @@ TEST(Simulation, NoiselessScanPointsLieOnTheirSurfaces) {
     }
   }
   EXPECT_GT(checked, 10000u);
+}
+
+TEST(Simulation, InATurnedWingScanPointsDetectionsAndLandmarksLieOnTheirSurfaces) {
+  SceneDescription scene = noiseless(smallScene());
+  scene.building.wing = WingSpec{};
+  scene.building.wing->angle_deg = 40;
+  scene.building.wing->rooms = 2;
+  scene.building.wing->length = 9;
+  const Simulation s = simulate(scene);
+  const GroundTruth& g = *s.dataset.truth;
+  std::set<int> wing_planes;
+  for (const PlaneInfo& p : s.world.planes) {
+    if (p.frame == 1) wing_planes.insert(p.id);
+  }
+  ASSERT_FALSE(wing_planes.empty());
+  std::size_t on_wing = 0, on_objects = 0;
+  for (std::size_t k = 0; k < s.dataset.scans.size(); k += 5) {
+    const Scan& scan = s.dataset.scans[k];
+    const SE3 T = g.poses[k] * s.dataset.info.T_body_lidar;
+    for (std::size_t i = 0; i < scan.points.size(); ++i) {
+      const Vector3 p = T * scan.points[i].cast<double>();
+      const int id = scan.instances[i];
+      if (scan.labels[i] == PointLabel::Wall && id >= 0) {
+        ASSERT_LT(std::abs(g.planes[id].normal.dot(p) + g.planes[id].d), 1e-4) << "plane " << id;
+        on_wing += wing_planes.count(id);
+      } else if (scan.labels[i] == PointLabel::Object && s.world.objects.at(id).frame == 1) {
+        const auto& o = g.objects.at(id);
+        ASSERT_LT(distanceToBoxSurface(p, o.center, o.size, o.yaw), 1e-4) << "object " << id;
+        ++on_objects;
+      }
+    }
+  }
+  EXPECT_GT(on_wing, 1000u);
+  EXPECT_GT(on_objects, 100u);
+  for (const Detection& d : s.dataset.detections) {
+    const Vector3 world = g.poses[d.keyframe] * s.dataset.info.T_body_camera * d.position;
+    EXPECT_LT((world - g.objects.at(d.object).center).norm(), 1e-6);
+  }
+  const PinholeIntrinsics& c = s.dataset.info.camera;
+  for (const FeatureObservation& f : s.dataset.features) {
+    const Vector3 pc =
+        (g.poses[f.keyframe] * s.dataset.info.T_body_camera).inverse() * g.landmarks.at(f.landmark).position;
+    EXPECT_NEAR(f.u, c.fx * pc.x() / pc.z() + c.cx, 1e-3);
+  }
 }
 
 TEST(Simulation, NoiselessProjectionsMatchTheCameraModel) {

@@ -5,7 +5,6 @@
 #pragma once
 
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "strata/graph/scene_node.h"
@@ -14,19 +13,11 @@ namespace strata {
 
 struct RoomUseOptions {
   double storage_max_area = 5.0;  // [m^2] rooms up to this size are more likely storage (prior x3), larger less (x0.3)
-  double unknown_class_likelihood = 1.0;  // P(class | use) / P(class) of a class the table does not know: 1 is neutral
+  double unknown_class_likelihood = 1.0;  // an object of a class the table does not know says nothing
 };
 
-// What the map believes one object is: a probability per class name (summing to at most 1; the rest, and any
-// class the table does not know, says nothing about the room).
-using ClassBelief = std::vector<std::pair<std::string, double>>;
-
-// Probabilities over the uses (RoomUse order), summing to 1. Each object counts by its whole belief, so an object
-// the detector could not tell from a look-alike weighs both. A room of unknown kind, or one with no objects, gets
+// Probabilities over the uses (RoomUse order), summing to 1. A room or one of unknown kind with no objects gets
 // the prior over the five room uses.
-RoomUseProbabilities inferRoomUseFromBeliefs(RoomKind kind, double area, const std::vector<ClassBelief>& objects,
-                                             const RoomUseOptions& options = {});
-// The same for objects whose class is certain.
 RoomUseProbabilities inferRoomUse(RoomKind kind, double area, const std::vector<std::string>& object_classes,
                                   const RoomUseOptions& options = {});
 

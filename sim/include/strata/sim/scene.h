@@ -65,6 +65,19 @@ struct FloorSpec {
   std::vector<DoorSpec> doors;
 };
 
+// A wing turned against the building (`building.wing`, generated floors only): on every floor, a corridor with
+// one row of rooms beside it, in a frame yawed by angle_deg, joined through a narrow passage to the room at the
+// middle of the building's west wall. The wing swings away from the building on its rooms' side.
+struct WingSpec {
+  double angle_deg = 45;  // [deg] its turn against the building's axes; 20 to 70 in magnitude
+  double length = 15;     // [m] along its corridor
+  double corridor_width = 2.0;
+  double depth = 5.0;  // [m] of its rooms
+  int rooms = 3;
+  double passage_width = 0.8;  // [m] of the passage into the building
+  double inner_door_probability = 0.3;
+};
+
 struct BuildingSpec {
   double yaw_deg = 0;
   std::array<double, 3> origin{0, 0, 0};
@@ -73,6 +86,7 @@ struct BuildingSpec {
   double door_height = 2.1;
   double default_door_width = 0.9;
   std::optional<Rect> stairs;  // explicit stairwell footprint (generated layouts place their own)
+  std::optional<WingSpec> wing;
 };
 
 struct ObjectSpec {

@@ -1,5 +1,6 @@
 // World: a building built from a SceneDescription — floors, rooms, walls with doors, stairs, objects, people —
-// in the building frame (axis-aligned), with the transform T_world_building that yaws it into the world.
+// in the building frame, with the transform T_world_building that yaws it into the world. A wing turned against
+// the building has a frame of its own (World::frames): its rooms, walls, doors and furniture are axis-aligned there.
 #pragma once
 
 #include <string>
@@ -17,7 +18,20 @@ namespace strata::sim {
 const std::vector<std::string>& classNames();
 constexpr int kPersonClass = 7;
 
-// An axis-aligned box in the building frame.
+// A part of the building whose walls are axis-aligned: frame 0 is the building's own (the identity); a wing's
+// frame is turned by `yaw` about z, its origin at `origin` in the building frame.
+struct Frame {
+  Vector2 origin = Vector2::Zero();
+  double yaw = 0;
+  Vector2 rotate(const Vector2& v) const;  // a direction of this frame in the building frame
+  Vector2 toBuilding(const Vector2& p) const;
+  Vector2 fromBuilding(const Vector2& p) const;
+  Vector3 toBuilding(const Vector3& p) const;  // z unchanged
+  Vector3 fromBuilding(const Vector3& p) const;
+  SE3 pose() const;  // T_building_frame
+};
+
+// An axis-aligned box in its frame (the building's unless told otherwise).
 struct Box {
   Vector3 min = Vector3::Zero(), max = Vector3::Zero();
   Vector3 center() const { return 0.5 * (min + max); }
@@ -33,10 +47,11 @@ const char* toString(SurfaceKind kind);
 // A solid of the building: what the lidar and camera see. `plane` is the gt plane of the surface it carries
 // (walls, floors, ceilings; -1 for others), `owner` the object, person or room it belongs to.
 struct Solid {
-  Box box;
+  Box box;  // in World::frames[frame]
   SurfaceKind kind = SurfaceKind::Wall;
   int floor = 0;
   int owner = -1;
+  int frame = 0;
 };
 
 // What a room is used for: the simulator furnishes it accordingly, and the ground truth records it.
@@ -49,6 +64,7 @@ struct Room {
   RoomType type = RoomType::Room;
   RoomUse use = RoomUse::Office;  // set when the room is furnished (corridors and stairwells from their type)
   int floor = 0;
+  int frame = 0;                       // parts, boundary, and the room's furniture are in World::frames[frame]
   std::vector<Rect> parts;             // wall centre lines; one rectangle or an L, U, T union (room_shape.h)
   std::vector<BoundaryEdge> boundary;  // of the parts' union, in boundaryEdges() order
   std::vector<int> walls;              // gt plane ids of the faces looking into the room, one per boundary edge
@@ -58,9 +74,21 @@ struct Room {
 struct Door {
   int floor = 0;
   int room_a = 0, room_b = 0;
+  int frame = 0;                     // center and wall_along_x are in World::frames[frame]
   Vector2 center = Vector2::Zero();  // on the wall centre line
   bool wall_along_x = true;          // the wall runs along x (the door is crossed along y)
   double width = 0.9;
+  bool lintel = true;  // false: open to the ceiling (where a wing's passage runs into the building)
+};
+
+// A gap cut in a wall that is not a door of its own: where a wing's passage, a part of the wing's corridor, runs
+// through the building's outer wall into the room its door opens onto.
+struct WallOpening {
+  int floor = 0;
+  int frame = 0;
+  Vector2 center = Vector2::Zero();
+  bool wall_along_x = true;
+  double width = 0;
 };
 
 // A ground-truth plane (infinite), in the building frame; world planes are T_wb applied to it.
@@ -68,8 +96,9 @@ struct PlaneInfo {
   int id = 0;
   int floor = 0;
   SurfaceKind kind = SurfaceKind::Wall;
-  Plane3 plane{Vector3::UnitX(), 0};  // normal points into the free space it bounds
+  Plane3 plane{Vector3::UnitX(), 0};  // building frame; normal points into the free space it bounds
   std::vector<int> rooms;             // rooms whose boundary it is
+  int frame = 0;                      // the frame its normal is axis-aligned in
 };
 
 struct Object {
@@ -77,8 +106,9 @@ struct Object {
   int label = 0;  // class index
   int room = 0;
   int floor = 0;
-  Box box;         // building frame
-  double yaw = 0;  // building frame, multiple of pi/2 (objects stand parallel to walls)
+  int frame = 0;   // its room's
+  Box box;         // in World::frames[frame]
+  double yaw = 0;  // in that frame, multiple of pi/2 (objects stand parallel to walls)
 };
 
 // A walker going back and forth along a polyline on one floor at constant speed.
@@ -115,7 +145,9 @@ struct World {
   double door_height = 2.1;
   std::vector<FloorInfo> floors;
   std::vector<Room> rooms;
+  std::vector<Frame> frames{Frame{}};  // [0]: the building's
   std::vector<Door> doors;
+  std::vector<WallOpening> openings;
   std::vector<PlaneInfo> planes;
   std::vector<Object> objects;
   std::vector<Person> people;
