@@ -38,6 +38,7 @@ void addObjects(nlohmann::json& j, const eval::ObjectScores& o) {
   j["objects_in_right_room"] = o.in_right_room;
   j["room_use_rooms"] = o.use_rooms;
   j["room_use_correct"] = o.use_correct;
+  j["room_use_oracle_correct"] = o.use_oracle_correct;
 }
 
 }  // namespace

@@ -2,7 +2,9 @@
 // 1-3 floors), plus the built-in scenes, at sensor noise x1 and x2: per building walls F1, rooms F1, the matched
 // rooms' median footprint IoU (and its bound: the true rooms' floors inside their walls, since the ground truth's
 // footprints run on the walls' centre lines), ATE and ATE/odometry, objects in the right room (of those whose room was
-// found); then per noise level the mean, the 10th percentile and the worst, and a PNG of the distributions.
+// found), room use right (of rooms holding two objects or more) and its oracle (the use inferred from the true room
+// and its true objects); then per noise level the mean, the 10th percentile and the worst, the shares pooled over
+// all objects and rooms, and a PNG of the distributions. Two generated buildings in five have a turned wing.
 //
 //   rooms [--buildings N] [--first I] [--seed S] [--noise 1,2] [--builtin] [--loops on|off] [--tiny] [--png PATH]
 //         [--write-scenes DIR]   (each generated building's scene YAML, to run it alone with `strata run`)
@@ -122,7 +124,9 @@ struct Row {
   int noise = 1;
   std::size_t keyframes = 0, floors = 0;
   double walls_f1 = 0, rooms_f1 = 0, iou = 0, iou_bound = 0, ate = 0, ate_ratio = 0, objects_in_room = 1, use = 1;
+  double use_oracle = 1;  // room use inferred from the true rooms and their true objects' classes
   std::size_t rooms_true = 0, rooms_found = 0;
+  eval::ObjectScores objects;  // the counts, to pool over buildings
 };
 
 // The most a map bounded by the walls' faces can reach: the median over true rooms (not stairs) of the IoU of a
@@ -169,14 +173,16 @@ Row measure(const sim::SceneDescription& scene, int noise, const MapperOptions& 
   }
   if (t.objects && t.objects->use_rooms > 0) {
     r.use = static_cast<double>(t.objects->use_correct) / static_cast<double>(t.objects->use_rooms);
+    r.use_oracle = static_cast<double>(t.objects->use_oracle_correct) / static_cast<double>(t.objects->use_rooms);
   }
+  if (t.objects) r.objects = *t.objects;
   return r;
 }
 
 void printRow(const Row& r) {
-  std::printf("%-12s %5d %6zu %9zu %8.3f %8.3f %7zu/%-3zu %8.3f %9.3f %9.4f %8.3f %10.3f %8.3f\n", r.name.c_str(),
+  std::printf("%-12s %5d %6zu %9zu %8.3f %8.3f %7zu/%-3zu %8.3f %9.3f %9.4f %8.3f %10.3f %8.3f %8.3f\n", r.name.c_str(),
               r.noise, r.floors, r.keyframes, r.walls_f1, r.rooms_f1, r.rooms_found, r.rooms_true, r.iou, r.iou_bound,
-              r.ate, r.ate_ratio, r.objects_in_room, r.use);
+              r.ate, r.ate_ratio, r.objects_in_room, r.use, r.use_oracle);
   std::fflush(stdout);
 }
 
@@ -194,7 +200,8 @@ void printSummary(const std::vector<Row>& rows, int noise) {
                             {"ATE [m]", &Row::ate, true},
                             {"ATE/odometry", &Row::ate_ratio, true},
                             {"objects in right room", &Row::objects_in_room, false},
-                            {"room use right", &Row::use, false}};
+                            {"room use right", &Row::use, false},
+                            {"room use, oracle", &Row::use_oracle, false}};
   std::vector<const Row*> set;
   for (const Row& r : rows) {
     if (r.noise == noise) set.push_back(&r);
@@ -215,6 +222,22 @@ void printSummary(const std::vector<Row>& rows, int noise) {
     std::printf("  %-22s mean %8.4f   10th percentile %8.4f   worst %8.4f\n", f.name, sign * mean, sign * p10,
                 sign * worst);
   }
+  // The shares over all the set's objects and rooms (each building weighs by its size).
+  eval::ObjectScores all;
+  for (const Row* r : set) {
+    all.in_found_rooms += r->objects.in_found_rooms;
+    all.in_right_room += r->objects.in_right_room;
+    all.use_rooms += r->objects.use_rooms;
+    all.use_correct += r->objects.use_correct;
+    all.use_oracle_correct += r->objects.use_oracle_correct;
+  }
+  auto share = [](std::size_t a, std::size_t b) {
+    return b > 0 ? static_cast<double>(a) / static_cast<double>(b) : 1.0;
+  };
+  std::printf("  pooled: objects in right room %.4f (%zu/%zu), room use right %.4f (%zu/%zu), oracle %.4f\n",
+              share(all.in_right_room, all.in_found_rooms), all.in_right_room, all.in_found_rooms,
+              share(all.use_correct, all.use_rooms), all.use_correct, all.use_rooms,
+              share(all.use_oracle_correct, all.use_rooms));
 }
 
 }  // namespace
@@ -245,8 +268,9 @@ int main(int argc, char** argv) {
                     worst);
       return 0;
     }
-    std::printf("%-12s %5s %6s %9s %8s %8s %11s %8s %9s %9s %8s %10s %8s\n", "building", "noise", "floors", "keyframes",
-                "wall F1", "room F1", "found/true", "IoU med", "IoU bound", "ATE [m]", "ATE/odo", "obj/room", "use");
+    std::printf("%-12s %5s %6s %9s %8s %8s %11s %8s %9s %9s %8s %10s %8s %8s\n", "building", "noise", "floors",
+                "keyframes", "wall F1", "room F1", "found/true", "IoU med", "IoU bound", "ATE [m]", "ATE/odo",
+                "obj/room", "use", "use orc");
     std::vector<Row> generated, builtin;
     for (int noise : args.noise) {
       for (const sim::SceneDescription& scene : scenes) {

@@ -36,6 +36,7 @@ MapperRun runMapper(const sim::Dataset& d, const MapperOptions& options,
   run.objects = mapper.objects();
   run.objects_enabled = options.objects.association != ObjectAssociation::None;
   run.min_object_detections = options.objects.min_detections;
+  run.room_use = options.rooms.use;
   run.detection_objects.assign(d.detections.size(), -1);
   const std::vector<int> assigned = mapper.detectionObjects();
   const std::vector<std::size_t>& order = adapter.detectionOrder();

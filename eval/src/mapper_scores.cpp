@@ -240,17 +240,24 @@ void objectRoomScores(const MapperRun& run, const sim::Dataset& d, const std::ma
 // use (a room the map did not find has no use right).
 void roomUseScores(const MapperRun& run, const sim::Dataset& d, const std::map<int, int>& true_counts,
                    const std::map<int, Key>& map_room_of, ObjectScores* out) {
-  constexpr int kMinObjects = 2;
-  std::map<int, int> objects_in;  // true room -> its objects seen often enough
+  constexpr std::size_t kMinObjects = 2;
+  std::map<int, std::vector<std::string>> objects_in;  // true room -> the classes of its objects seen often enough
   for (const auto& o : d.truth->objects) {
     const auto seen = true_counts.find(o.id);
-    if (seen != true_counts.end() && seen->second >= run.min_object_detections) ++objects_in[o.room];
+    if (seen != true_counts.end() && seen->second >= run.min_object_detections) {
+      objects_in[o.room].push_back(d.info.class_names.at(static_cast<std::size_t>(o.label)));
+    }
   }
   for (const auto& room : d.truth->rooms) {
     const auto n = objects_in.find(room.id);
     const std::optional<RoomUse> truth = roomUseNamed(room.use);
-    if (n == objects_in.end() || n->second < kMinObjects || !truth) continue;
+    if (n == objects_in.end() || n->second.size() < kMinObjects || !truth) continue;
     ++out->use_rooms;
+    const RoomKind kind = room.type == "corridor" ? RoomKind::Corridor
+                          : room.type == "stairs" ? RoomKind::Stairwell
+                                                  : RoomKind::Room;
+    out->use_oracle_correct +=
+        likeliestUse(inferRoomUse(kind, sim::polygonArea(room.footprint), n->second, run.room_use)) == *truth;
     const auto mapped = map_room_of.find(room.id);
     if (mapped == map_room_of.end()) continue;
     const RoomNode& node = run.scene.get<RoomNode>(mapped->second);

@@ -21,6 +21,7 @@ struct MapperRun {
   std::vector<int> detection_objects;  // per dataset detection: its object's index (-1: dynamic or not given)
   bool objects_enabled = false;
   int min_object_detections = 3;
+  RoomUseOptions room_use;  // what the mapper inferred room use with
   std::vector<double> keyframe_ms;
   std::vector<double> loop_ms;  // the part of keyframe_ms spent on loop closure and landmarks
   OptimizationSummary global;

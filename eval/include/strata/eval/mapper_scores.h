@@ -43,8 +43,9 @@ struct ObjectScores {
   // most of their detections went to) the map puts in that room.
   std::size_t in_found_rooms = 0, in_right_room = 0;
   // True rooms holding two such objects or more (with a known use), and those whose map room's likeliest use is
-  // theirs (RoomNode::use).
-  std::size_t use_rooms = 0, use_correct = 0;
+  // theirs (RoomNode::use). The oracle: those whose use inferRoomUse gives from the true room (its type and area)
+  // and the classes of those true objects, the most the inference can do on a perfect map.
+  std::size_t use_rooms = 0, use_correct = 0, use_oracle_correct = 0;
 };
 
 struct TruthScores {
