@@ -108,7 +108,8 @@ class Simulator {
 
   int planeOf(const Hit& h, const Solid& solid, const Vector3& point) const {
     const double c = h.sign > 0 ? solid.box.max[h.axis] : solid.box.min[h.axis];
-    const auto it = plane_index_.find({solid.frame, h.axis, h.sign, floorAtHeight(point.z()), std::lround(c * 1000)});
+    const int frame = h.axis == 2 ? 0 : solid.frame;  // floors and ceilings are level in every frame
+    const auto it = plane_index_.find({frame, h.axis, h.sign, floorAtHeight(point.z()), std::lround(c * 1000)});
     if (it == plane_index_.end()) return -1;
     // A plane's face is only the part of the box face on that plane's floor; walls also face the door jambs.
     return it->second;

@@ -141,9 +141,15 @@ TEST(Simulation, InATurnedWingScanPointsDetectionsAndLandmarksLieOnTheirSurfaces
     for (std::size_t i = 0; i < scan.points.size(); ++i) {
       const Vector3 p = T * scan.points[i].cast<double>();
       const int id = scan.instances[i];
-      if (scan.labels[i] == PointLabel::Wall && id >= 0) {
+      const bool planar = scan.labels[i] == PointLabel::Wall || scan.labels[i] == PointLabel::Floor ||
+                          scan.labels[i] == PointLabel::Ceiling;
+      if (planar && id >= 0) {
         ASSERT_LT(std::abs(g.planes[id].normal.dot(p) + g.planes[id].d), 1e-4) << "plane " << id;
         on_wing += wing_planes.count(id);
+      } else if (planar &&
+                 (std::abs(p.z() - g.floors[0].elevation) < 1e-3 || std::abs(p.z() - g.floors[0].ceiling) < 1e-3)) {
+        // The wing's floors and ceilings carry the floor's planes, as the building's do (lintels' undersides not).
+        ASSERT_GE(id, 0) << "a level point without its plane at " << p.transpose();
       } else if (scan.labels[i] == PointLabel::Object && s.world.objects.at(id).frame == 1) {
         const auto& o = g.objects.at(id);
         ASSERT_LT(distanceToBoxSurface(p, o.center, o.size, o.yaw), 1e-4) << "object " << id;
