@@ -39,6 +39,8 @@ void addObjects(nlohmann::json& j, const eval::ObjectScores& o) {
   j["room_use_rooms"] = o.use_rooms;
   j["room_use_correct"] = o.use_correct;
   j["room_use_oracle_correct"] = o.use_oracle_correct;
+  j["room_use_room_missing"] = o.use_room_missing;
+  j["room_use_called_corridor"] = o.use_called_corridor;
 }
 
 }  // namespace

@@ -230,6 +230,8 @@ void printSummary(const std::vector<Row>& rows, int noise) {
     all.use_rooms += r->objects.use_rooms;
     all.use_correct += r->objects.use_correct;
     all.use_oracle_correct += r->objects.use_oracle_correct;
+    all.use_room_missing += r->objects.use_room_missing;
+    all.use_called_corridor += r->objects.use_called_corridor;
   }
   auto share = [](std::size_t a, std::size_t b) {
     return b > 0 ? static_cast<double>(a) / static_cast<double>(b) : 1.0;
@@ -238,6 +240,9 @@ void printSummary(const std::vector<Row>& rows, int noise) {
               share(all.in_right_room, all.in_found_rooms), all.in_right_room, all.in_found_rooms,
               share(all.use_correct, all.use_rooms), all.use_correct, all.use_rooms,
               share(all.use_oracle_correct, all.use_rooms));
+  std::printf("  room use misses: %zu rooms not found, %zu rooms called corridors, %zu other\n", all.use_room_missing,
+              all.use_called_corridor,
+              all.use_rooms - all.use_correct - all.use_room_missing - all.use_called_corridor);
 }
 
 }  // namespace

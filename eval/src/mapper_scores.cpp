@@ -259,9 +259,13 @@ void roomUseScores(const MapperRun& run, const sim::Dataset& d, const std::map<i
     out->use_oracle_correct +=
         likeliestUse(inferRoomUse(kind, sim::polygonArea(room.footprint), n->second, run.room_use)) == *truth;
     const auto mapped = map_room_of.find(room.id);
-    if (mapped == map_room_of.end()) continue;
+    if (mapped == map_room_of.end()) {
+      ++out->use_room_missing;
+      continue;
+    }
     const RoomNode& node = run.scene.get<RoomNode>(mapped->second);
     out->use_correct += likeliestUse(node.use) == *truth;
+    out->use_called_corridor += kind != RoomKind::Corridor && likeliestUse(node.use) == RoomUse::Corridor;
   }
 }
 

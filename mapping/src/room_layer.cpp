@@ -392,22 +392,40 @@ double RoomLayer::storeyHeight(int floor) const {
 }
 
 // A room in which the robot climbed stairwell_min_climb of a storey (on the stairs next to its floor) is a
-// stairwell; a corridor where the stairs only begin is not.
+// stairwell; a corridor where the stairs only begin is not. The climb is the height gained over one stretch of
+// keyframes on the stairs (consecutive but for kStairGap) inside the room: a keyframe on a floor that odometry noise
+// made look like a step off it stands alone at its floor's height and climbs nothing, whichever floor it is on.
 void RoomLayer::classifyStairwells(const std::vector<Vector3>& positions) {
-  for (const MapRoom& r : rooms_) {
-    const std::vector<Vector2> footprint = scene_.footprint(r.key);
-    const double h = graph_.point3(r.key).z(), storey = storeyHeight(r.floor);
-    double lowest = 1e300, highest = -1e300;
-    for (std::size_t k = 0; k < positions.size(); ++k) {
-      const Vector3& p = positions[k];
-      if (floors_.floorOf(k) >= 0 || std::abs(p.z() - h) > storey || !detail::insidePolygon(footprint, p.head<2>())) {
+  constexpr std::size_t kStairGap = 2;
+  struct Stretch {
+    std::size_t last = 0;
+    double low = 0, high = 0, climb = 0;
+    bool open = false;
+  };
+  std::vector<std::vector<Vector2>> footprints;
+  std::vector<Stretch> stretches(rooms_.size());
+  for (const MapRoom& r : rooms_) footprints.push_back(scene_.footprint(r.key));
+  for (std::size_t k = 0; k < positions.size(); ++k) {
+    if (floors_.floorOf(k) >= 0) continue;
+    const Vector3& p = positions[k];
+    for (std::size_t i = 0; i < rooms_.size(); ++i) {
+      if (std::abs(p.z() - graph_.point3(rooms_[i].key).z()) > storeyHeight(rooms_[i].floor) ||
+          !detail::insidePolygon(footprints[i], p.head<2>())) {
         continue;
       }
-      lowest = std::min(lowest, p.z());
-      highest = std::max(highest, p.z());
+      Stretch& s = stretches[i];
+      if (!s.open || k - s.last > kStairGap) s.low = s.high = p.z();
+      s.low = std::min(s.low, p.z());
+      s.high = std::max(s.high, p.z());
+      s.climb = std::max(s.climb, s.high - s.low);
+      s.last = k;
+      s.open = true;
     }
+  }
+  for (std::size_t i = 0; i < rooms_.size(); ++i) {
+    const MapRoom& r = rooms_[i];
     RoomNode room = scene_.get<RoomNode>(r.key);
-    if (highest - lowest >= options_.stairwell_min_climb * storey) {
+    if (stretches[i].climb >= options_.stairwell_min_climb * storeyHeight(r.floor)) {
       room.kind = RoomKind::Stairwell;
     } else if (room.kind == RoomKind::Stairwell) {
       room.kind = r.corridor ? RoomKind::Corridor : RoomKind::Room;

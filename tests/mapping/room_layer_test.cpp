@@ -1,6 +1,7 @@
 // The room layer on hand-made walls: a wall mapped as two planes a few centimetres apart pairs with the facing wall
 // twice (two detections of one room), and the layer keeps one room for the place, the same one on every detection;
-// a room in which the robot climbed over half a storey is a stairwell, however high the storey.
+// a room in which the robot climbed over half a storey is a stairwell, however high the storey; a corridor crossed on
+// two floors, with a keyframe on each that odometry noise lifted off its floor, is not.
 #include "room_layer.h"
 
 #include <gtest/gtest.h>
@@ -81,6 +82,34 @@ TEST(RoomLayer, ARoomTheRobotClimbsHalfAStoreyInIsAStairwell) {
   ASSERT_EQ(scene.nodes(Layer::Room).size(), 1u);
   rooms.placeKeyframes(path.size());
   EXPECT_EQ(scene.get<RoomNode>(scene.nodes(Layer::Room).front()).kind, RoomKind::Stairwell);
+}
+
+TEST(RoomLayer, KeyframesThatNoiseLiftsOffTheirFloorsDoNotMakeACorridorAStairwell) {
+  SceneGraph scene;
+  scene.addNode(B(0));
+  FactorGraph& g = scene.graph();
+  FloorLayer floors(FloorLayerOptions{}, true, scene);
+  // The corridor [0, 10] x [0, 2] walked at 1.2 m on floor 0 and at 4.3 m on floor 1 (the stairs between them
+  // beyond its east end); on each floor one keyframe 0.1 m higher than its neighbours (more than level_step), so
+  // that it and the next one count as off the floor.
+  std::vector<Vector3> path;
+  for (int i = 0; i <= 10; ++i) path.push_back({0.5 + 0.9 * i, 1, i == 5 ? 1.3 : 1.2});
+  for (int i = 1; i <= 5; ++i) path.push_back({10 + 1.0 * i, 1, 1.2 + 0.62 * i});
+  for (int i = 10; i >= 0; --i) path.push_back({0.5 + 0.9 * i, 1, i == 5 ? 4.4 : 4.3});
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    g.addPose3(X(k), SE3(SO3(), path[k]));
+    scene.addNode(X(k), B(0));
+    floors.addKeyframe(k);
+  }
+  ASSERT_EQ(floors.count(), 2u);
+  ASSERT_LT(floors.floorOf(5), 0) << "the lifted keyframe on floor 0 counts as off it";
+  RoomLayerOptions options;
+  options.free_space_rooms = false;
+  RoomLayer rooms(options, scene, floors);
+  rooms.detect(box(g, 0, 0, 0, 0, 10, 2), path.size());
+  ASSERT_EQ(scene.nodes(Layer::Room).size(), 1u);
+  rooms.placeKeyframes(path.size());
+  EXPECT_NE(scene.get<RoomNode>(scene.nodes(Layer::Room).front()).kind, RoomKind::Stairwell);
 }
 
 }  // namespace strata

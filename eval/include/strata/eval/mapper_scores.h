@@ -46,6 +46,8 @@ struct ObjectScores {
   // theirs (RoomNode::use). The oracle: those whose use inferRoomUse gives from the true room (its type and area)
   // and the classes of those true objects, the most the inference can do on a perfect map.
   std::size_t use_rooms = 0, use_correct = 0, use_oracle_correct = 0;
+  // Where the misses come from: rooms the map did not find, and furnished rooms (not corridors) it calls corridors.
+  std::size_t use_room_missing = 0, use_called_corridor = 0;
 };
 
 struct TruthScores {
