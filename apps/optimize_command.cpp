@@ -9,8 +9,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "strata/core/atomic_file.h"
 #include "strata/core/errors.h"
 #include "strata/graph/pose_graph_optimizer.h"
+#include "strata/graph/robust_pose_graph.h"
 #include "strata/graph/synthetic_pose_graph.h"
 #include "strata/io/g2o.h"
 
@@ -53,6 +55,33 @@ double positionRmse(const PoseEstimates<SE3>& estimate, const PoseEstimates<SE3>
   return std::sqrt(sum / static_cast<double>(truth.size()));
 }
 
+// The suspect and rejected edges (each with its ends and its line in the file); the rejected ones also listed in
+// `path` when given, one "from to line" per line.
+template <class PoseT>
+nlohmann::json robustReport(const PoseGraph<PoseT>& graph, const RobustPoseGraphResult<PoseT>& robust,
+                            const std::string& path) {
+  nlohmann::json j;
+  j["suspect_edges"] = robust.suspect.size();
+  j["rejected_count"] = robust.rejected.size();
+  j["gnc_steps"] = robust.steps;
+  nlohmann::json& rejected = j["rejected"] = nlohmann::json::array();
+  for (std::size_t k : robust.rejected) {
+    const auto& e = graph.edges[k];
+    rejected.push_back({{"from", e.from}, {"to", e.to}, {"line", e.line}});
+  }
+  if (!path.empty()) {
+    writeFileAtomically(path, [&](std::ostream& out) {
+      out << "# edges rejected by strata optimize --robust: from to line\n";
+      for (std::size_t k : robust.rejected) {
+        const auto& e = graph.edges[k];
+        out << e.from << ' ' << e.to << ' ' << e.line << '\n';
+      }
+    });
+    j["rejected_file"] = path;
+  }
+  return j;
+}
+
 template <class PoseT>
 nlohmann::json optimizeAndReport(const PoseGraph<PoseT>& graph, const Input& in, const OptimizeArguments& args,
                                  double load_seconds) {
@@ -67,11 +96,22 @@ nlohmann::json optimizeAndReport(const PoseGraph<PoseT>& graph, const Input& in,
       std::fprintf(stderr, "\r  iteration %d, cost %.10g, %.2f s   ", p.iteration, p.cost, p.seconds);
     };
   }
-  const PoseGraphResult<PoseT> r = optimizePoseGraph(graph, options);
+  RobustPoseGraphResult<PoseT> robust;
+  if (parseRobustMethod(args.robust) == RobustMethod::Gnc) {
+    GncOptions gnc;
+    gnc.all_edges_suspect = args.all_edges_suspect;
+    gnc.inlier_chi2 = args.inlier_chi2;
+    robust = optimizePoseGraphGnc(graph, options, gnc);
+  } else {
+    robust.result = optimizePoseGraph(graph, options);
+  }
+  const PoseGraphResult<PoseT>& r = robust.result;
   if (options.optimizer.progress) std::fprintf(stderr, "\r%60s\r", "");
   if (r.summary.termination == "FAILURE") throw Error("the solver failed: " + r.summary.message);
 
   nlohmann::json j;
+  j["robust"] = args.robust;
+  if (args.robust != "none") j["robust_report"] = robustReport(graph, robust, args.rejected_path);
   j["input"] = in.name;
   j["poses"] = r.poses.size();
   j["edges"] = graph.edges.size();
@@ -124,6 +164,13 @@ void printHuman(const nlohmann::json& j) {
     std::printf("  position RMSE vs ground truth: %.4f m before, %.4f m after\n",
                 j["position_rmse_initial"].get<double>(), j["position_rmse"].get<double>());
   }
+  if (j.contains("robust_report")) {
+    const nlohmann::json& r = j["robust_report"];
+    std::printf("  robust %s: %zu of %zu suspect edges rejected (%d GNC steps)%s\n",
+                j["robust"].get<std::string>().c_str(), r["rejected_count"].get<std::size_t>(),
+                r["suspect_edges"].get<std::size_t>(), r["gnc_steps"].get<int>(),
+                r.contains("rejected_file") ? (", listed in " + r["rejected_file"].get<std::string>()).c_str() : "");
+  }
   if (j.contains("output")) std::printf("  wrote %s\n", j["output"].get<std::string>().c_str());
 }
 
@@ -152,6 +199,15 @@ void addOptimizeCommand(CLI::App& app, OptimizeArguments& args) {
   cmd->add_option("--rotation-noise", args.rotation_noise, "Synthetic sphere: rotation sigma per axis [rad]")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--verbose", args.verbose, "Print Ceres' per-iteration log");
+  cmd->add_option("--robust", args.robust,
+                  "none, or gnc: graduated non-convexity with a truncated least-squares loss over the loop closures "
+                  "(edges between non-consecutive poses), rejecting those the rest of the graph contradicts")
+      ->check(CLI::IsMember({"none", "gnc"}));
+  cmd->add_flag("--all-edges-suspect", args.all_edges_suspect, "GNC: treat the odometry edges as suspect too");
+  cmd->add_option("--inlier-chi2", args.inlier_chi2,
+                  "GNC: an edge whose chi2 exceeds this is an outlier (0: the chi-square 99% quantile)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--rejected", args.rejected_path, "GNC: list the rejected edges here (from to line)");
 }
 
 int runOptimize(const OptimizeArguments& args) {

@@ -4,7 +4,8 @@
 // footprints run on the walls' centre lines), ATE and ATE/odometry, objects in the right room (of those whose room was
 // found), room use right (of rooms holding two objects or more) and its oracle (the use inferred from the true room
 // and its true objects); then per noise level the mean, the 10th percentile and the worst, the shares pooled over
-// all objects and rooms, and a PNG of the distributions. Two generated buildings in five have a turned wing.
+// all objects and rooms, where the room-use misses come from (rooms not found, rooms called corridors, the
+// rest: objects missed, misplaced or misclassified), and a PNG of the distributions. Two generated buildings in five have a turned wing.
 //
 //   rooms [--buildings N] [--first I] [--seed S] [--noise 1,2] [--builtin] [--loops on|off] [--tiny] [--png PATH]
 //         [--write-scenes DIR]   (each generated building's scene YAML, to run it alone with `strata run`)

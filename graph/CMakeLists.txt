@@ -19,6 +19,7 @@ strata_add_library(graph SOURCES
   src/optimizer.cpp
   src/pose_graph_initialization.cpp
   src/pose_graph_optimizer.cpp
+  src/robust_pose_graph.cpp
   src/synthetic_pose_graph.cpp)
 # Debian's Ceres links ATLAS's BLAS directly, which then serves CHOLMOD's supernodal factorization. Linking
 # OpenBLAS first puts its BLAS ahead of ATLAS's in symbol resolution: sparse Cholesky on the 3-D benchmark graphs

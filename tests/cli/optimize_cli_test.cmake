@@ -40,3 +40,25 @@ expect_run(STATUS 1 ARGS optimize ${WORK}/bad.g2o STDERR "bad.g2o:3: EDGE_SE2 ne
 expect_run(STATUS 1 ARGS optimize ${WORK}/missing.g2o STDERR "cannot open")
 file(WRITE ${WORK}/disconnected.g2o "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2 2 3 1 0 0 1 0 0 1 0 1\n")
 expect_run(STATUS 1 ARGS optimize ${WORK}/disconnected.g2o STDERR "not connected")
+
+# --robust gnc: a square of four poses with its true loop and one wrong loop (a pose 2 m and half a turn off): the
+# wrong one is rejected, reported in the JSON and listed in the --rejected file; bad robust options are refused.
+file(WRITE ${WORK}/square.g2o
+  "EDGE_SE2 0 1 1 0 1.5707963 100 0 0 100 0 100\n"
+  "EDGE_SE2 1 2 1 0 1.5707963 100 0 0 100 0 100\n"
+  "EDGE_SE2 2 3 1 0 1.5707963 100 0 0 100 0 100\n"
+  "EDGE_SE2 3 0 1 0 1.5707963 100 0 0 100 0 100\n"
+  "EDGE_SE2 0 2 3 0 0 100 0 0 100 0 100\n")
+expect_run(STATUS 0 ARGS optimize ${WORK}/square.g2o --robust gnc --rejected ${WORK}/rejected.txt --json
+           STDOUT "robust gnc: 1 of 2 suspect edges rejected")
+string(REGEX MATCH "[^\n]+\n?$" json_line "${last_stdout}")
+string(JSON rejected_line GET "${json_line}" robust_report rejected 0 line)
+if(NOT rejected_line EQUAL 5)
+  message(FATAL_ERROR "the wrong loop (line 5) is not the one rejected: ${json_line}")
+endif()
+file(READ ${WORK}/rejected.txt rejected_file)
+if(NOT rejected_file MATCHES "\n0 2 5\n")
+  message(FATAL_ERROR "rejected.txt does not list 0 2 5:\n${rejected_file}")
+endif()
+expect_run(STATUS 2 ARGS optimize ${WORK}/square.g2o --robust huber STDERR "robust")
+expect_run(STATUS 2 ARGS optimize ${WORK}/square.g2o --robust gnc --inlier-chi2 -1 STDERR "inlier-chi2")

@@ -1,0 +1,52 @@
+// Pose-graph optimization that survives wrong loop closures: graduated non-convexity (GNC) with a truncated
+// least-squares loss (Yang, Antonante, Tzoumas, Carlone, RA-L 2020). The suspect edges (the loop closures: edges
+// between poses whose ids are not consecutive; optionally every edge) get weights in [0, 1]. The start is the
+// initialization over the trusted edges alone (the odometry chain; all edges when they do not reach every pose, or
+// the file's poses with --init file); GNC takes its first weights from the residuals there with the loss made
+// convex (mu small) and sharpens it step by step (mu x mu_factor), each step re-solving the weighted problem from
+// the last solution, until every weight is 0 or 1 and stays so. An edge whose chi2 (e^T Omega e at the solution)
+// stays above inlier_chi2 ends with weight 0: rejected, reported, and left out of the final costs.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "strata/graph/pose_graph_optimizer.h"
+
+namespace strata {
+
+enum class RobustMethod { None, Gnc };
+const char* toString(RobustMethod method);
+RobustMethod parseRobustMethod(const std::string& name);  // "none", "gnc"; InvalidArgument otherwise
+
+struct GncOptions {
+  bool all_edges_suspect = false;  // else the odometry (edges between consecutive ids) is trusted
+  // An edge whose chi2 exceeds this is an outlier; 0: the chi-square distribution's 99% quantile for the edge's
+  // degrees of freedom (11.34 in 2-D, 16.81 in 3-D).
+  double inlier_chi2 = 0;
+  double mu_factor = 1.4;   // how much sharper each step makes the loss
+  int max_steps = 1000;     // GNC steps (each one weighted solve) before the weights are rounded
+};
+
+template <class PoseT>
+struct RobustPoseGraphResult {
+  PoseGraphResult<PoseT> result;     // the poses; chi2 and sesync_cost over the kept edges only
+  std::vector<std::size_t> suspect;  // indices into graph.edges
+  std::vector<std::size_t> rejected; // ascending; a subset of suspect
+  int steps = 0;                     // GNC steps taken
+};
+
+// Whether GNC treats the edge as suspect.
+template <class PoseT>
+bool isSuspect(const typename PoseGraph<PoseT>::Edge& edge, const GncOptions& options);
+
+// The pose graph optimized with GNC over its suspect edges.
+template <class PoseT>
+RobustPoseGraphResult<PoseT> optimizePoseGraphGnc(const PoseGraph<PoseT>& graph, const PoseGraphOptions& options,
+                                                  const GncOptions& gnc = {});
+
+// The truncated least-squares weight GNC gives an edge of this chi2 at this mu (Yang et al., eq. 14).
+double gncTlsWeight(double chi2, double mu, double inlier_chi2);
+
+}  // namespace strata
