@@ -114,9 +114,9 @@ struct RoomLayerOptions {
   // doorway); a door within door_merge_distance of one already known between the same rooms is that one.
   int door_max_gap = 6;
   double door_merge_distance = 1.5;  // [m]
-  // A room in which the robot climbed over stairwell_min_climb of a storey (on the stairs, within a storey of the
-  // room's height; a storey: from the room's floor to the nearest other, floors.floor_separation with one floor)
-  // is a stairwell.
+  // A room in which the robot climbed over stairwell_min_climb of a storey (in one stretch of keyframes on the
+  // stairs, within a storey of the room's height; a storey: from the room's floor to the nearest other,
+  // floors.floor_separation with one floor) is a stairwell.
   double stairwell_min_climb = 0.5;
   // Rooms of any shape from the free space the scans swept on each floor (free_space.h). A region that a wall-pair
   // room matches (footprint IoU >= region_match_iou) stays that room; a wall-pair room that spans two regions or
