@@ -21,6 +21,9 @@ constexpr NameTable<RobustMethod, 2> kRobustNames{{{RobustMethod::None, "none"},
 // positive) and contribute nothing measurable.
 constexpr double kRejectedScale = 1e-12;
 
+// Ceres' default convergence tolerances, for the solves between GNC steps.
+constexpr double kStepFunctionTolerance = 1e-6, kStepGradientTolerance = 1e-10, kStepParameterTolerance = 1e-8;
+
 // The chi-square distribution's 99% quantile for k degrees of freedom (Wilson-Hilferty; within 0.3% for k >= 3).
 double chiSquare99(int k) {
   constexpr double kZ99 = 2.3263478740408408;
@@ -186,6 +189,13 @@ RobustPoseGraphResult<PoseT> optimizePoseGraphGnc(const PoseGraph<PoseT>& graph,
     last = optimizer.optimize();
     iterations = last.iterations;
   } else {
+    // The steps between need only a solution good enough for the next weights (Ceres' default tolerances); the
+    // last solve, with the final weights, runs to the caller's tolerances.
+    OptimizerOptions step_options = options.optimizer;
+    step_options.function_tolerance = std::max(step_options.function_tolerance, kStepFunctionTolerance);
+    step_options.gradient_tolerance = std::max(step_options.gradient_tolerance, kStepGradientTolerance);
+    step_options.parameter_tolerance = std::max(step_options.parameter_tolerance, kStepParameterTolerance);
+    optimizer.setOptions(step_options);
     double mu = c2 / (2 * max_r2 - c2);
     for (; out.steps < gnc.max_steps; ++out.steps) {
       std::vector<double> next(r2.size());
@@ -198,12 +208,13 @@ RobustPoseGraphResult<PoseT> optimizePoseGraphGnc(const PoseGraph<PoseT>& graph,
       r2 = solver.chi2();
       mu *= gnc.mu_factor;
     }
-    if (!binary(w)) {  // out of steps: round, and solve once more
+    if (!binary(w)) {  // out of steps: round
       for (double& x : w) x = x >= 0.5 ? 1.0 : 0.0;
       solver.setWeights(w);
-      last = optimizer.optimize();
-      iterations += last.iterations;
     }
+    optimizer.setOptions(options.optimizer);
+    last = optimizer.optimize();
+    iterations += last.iterations;
   }
   out.result.solve_seconds = secondsSince(start);
   out.suspect = solver.suspect();
