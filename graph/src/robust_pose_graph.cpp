@@ -119,7 +119,9 @@ class GncSolver {
 template <class PoseT>
 PoseEstimates<PoseT> trustedInitialPoses(const PoseGraph<PoseT>& graph, const PoseGraphOptions& options,
                                          const GncOptions& gnc) {
-  if (options.initialization == Initialization::File) return initialPoses(graph, options.initialization, options.objective);
+  if (options.initialization == Initialization::File) {
+    return initialPoses(graph, options.initialization, options.objective);
+  }
   PoseGraph<PoseT> trusted = graph;
   trusted.edges.clear();
   for (const auto& e : graph.edges) {
