@@ -5,6 +5,7 @@
 #include <limits>
 #include <type_traits>
 
+#include "pose_graph_detail.h"
 #include "strata/core/enum_names.h"
 #include "strata/core/errors.h"
 #include "strata/graph/between_factor.h"
@@ -21,20 +22,8 @@ double secondsSince(std::chrono::steady_clock::time_point start) {
 void addPose(FactorGraph& g, Key key, const Pose2& p) { g.addPose2(key, p); }
 void addPose(FactorGraph& g, Key key, const SE3& p) { g.addPose3(key, p); }
 
-template <class PoseT>
-PoseT readPose(const FactorGraph& g, Key key) {
-  if constexpr (std::is_same_v<PoseT, SE3>) {
-    return g.pose3(key);
-  } else {
-    return g.pose2(key);
-  }
-}
-
-template <class PoseT>
-typename PoseGraph<PoseT>::Information repairedInformation(const typename PoseGraph<PoseT>::Edge& e) {
-  if (isPositiveDefinite(e.information)) return e.information;
-  return nearestPositiveDefinite(e.information);
-}
+using detail::readPose;
+using detail::repairedInformation;
 
 void addBetween(FactorGraph& g, const PoseGraph2D::Edge& e, Objective objective, const SeSyncWeights& w) {
   if (objective == Objective::SeSync) {

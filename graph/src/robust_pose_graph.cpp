@@ -6,11 +6,11 @@
 #include <memory>
 #include <type_traits>
 
+#include "pose_graph_detail.h"
 #include "strata/core/enum_names.h"
 #include "strata/core/errors.h"
 #include "strata/graph/between_factor.h"
 #include "strata/graph/chordal_between_factor.h"
-#include "strata/graph/information.h"
 
 namespace strata {
 namespace {
@@ -31,12 +31,6 @@ double chiSquare99(int k) {
   return k * std::pow(1 - a + kZ99 * std::sqrt(a), 3);
 }
 
-template <class PoseT>
-typename PoseGraph<PoseT>::Information chi2Information(const typename PoseGraph<PoseT>::Edge& e) {
-  if (isPositiveDefinite(e.information)) return e.information;
-  return nearestPositiveDefinite(e.information);
-}
-
 // The edge's factor in the objective, its weight scaled by `scale`.
 template <class PoseT>
 std::shared_ptr<const Factor> weightedFactor(const typename PoseGraph<PoseT>::Edge& e, Objective objective,
@@ -45,20 +39,11 @@ std::shared_ptr<const Factor> weightedFactor(const typename PoseGraph<PoseT>::Ed
   if constexpr (std::is_same_v<PoseT, SE3>) {
     if (objective == Objective::SeSync)
       return std::make_shared<ChordalBetweenFactorSE3>(a, b, e.measurement, scale * w.kappa, scale * w.tau);
-    return std::make_shared<BetweenFactorSE3>(a, b, e.measurement, Matrix6(scale * chi2Information<PoseT>(e)));
+    return std::make_shared<BetweenFactorSE3>(a, b, e.measurement, Matrix6(scale * detail::repairedInformation<PoseT>(e)));
   } else {
     if (objective == Objective::SeSync)
       return std::make_shared<ChordalBetweenFactorSE2>(a, b, e.measurement, scale * w.kappa, scale * w.tau);
-    return std::make_shared<BetweenFactorSE2>(a, b, e.measurement, Matrix3(scale * chi2Information<PoseT>(e)));
-  }
-}
-
-template <class PoseT>
-PoseT readPose(const FactorGraph& g, Key key) {
-  if constexpr (std::is_same_v<PoseT, SE3>) {
-    return g.pose3(key);
-  } else {
-    return g.pose2(key);
+    return std::make_shared<BetweenFactorSE2>(a, b, e.measurement, Matrix3(scale * detail::repairedInformation<PoseT>(e)));
   }
 }
 
@@ -223,7 +208,7 @@ RobustPoseGraphResult<PoseT> optimizePoseGraphGnc(const PoseGraph<PoseT>& graph,
   for (std::size_t i = 0; i < w.size(); ++i) {
     if (w[i] < 0.5) out.rejected.push_back(out.suspect[i]);
   }
-  for (const auto& [id, pose] : initial) out.result.poses[id] = readPose<PoseT>(solver.graph(), X(id));
+  for (const auto& [id, pose] : initial) out.result.poses[id] = detail::readPose<PoseT>(solver.graph(), X(id));
   PoseGraph<PoseT> kept = graph;
   kept.edges.clear();
   for (std::size_t k = 0, r = 0; k < graph.edges.size(); ++k) {
