@@ -403,14 +403,18 @@ void RoomLayer::classifyStairwells(const std::vector<Vector3>& positions) {
     bool open = false;
   };
   std::vector<std::vector<Vector2>> footprints;
+  std::vector<double> heights, storeys;
+  for (const MapRoom& r : rooms_) {
+    footprints.push_back(scene_.footprint(r.key));
+    heights.push_back(graph_.point3(r.key).z());
+    storeys.push_back(storeyHeight(r.floor));
+  }
   std::vector<Stretch> stretches(rooms_.size());
-  for (const MapRoom& r : rooms_) footprints.push_back(scene_.footprint(r.key));
   for (std::size_t k = 0; k < positions.size(); ++k) {
     if (floors_.floorOf(k) >= 0) continue;
     const Vector3& p = positions[k];
     for (std::size_t i = 0; i < rooms_.size(); ++i) {
-      if (std::abs(p.z() - graph_.point3(rooms_[i].key).z()) > storeyHeight(rooms_[i].floor) ||
-          !detail::insidePolygon(footprints[i], p.head<2>())) {
+      if (std::abs(p.z() - heights[i]) > storeys[i] || !detail::insidePolygon(footprints[i], p.head<2>())) {
         continue;
       }
       Stretch& s = stretches[i];
@@ -425,7 +429,7 @@ void RoomLayer::classifyStairwells(const std::vector<Vector3>& positions) {
   for (std::size_t i = 0; i < rooms_.size(); ++i) {
     const MapRoom& r = rooms_[i];
     RoomNode room = scene_.get<RoomNode>(r.key);
-    if (stretches[i].climb >= options_.stairwell_min_climb * storeyHeight(r.floor)) {
+    if (stretches[i].climb >= options_.stairwell_min_climb * storeys[i]) {
       room.kind = RoomKind::Stairwell;
     } else if (room.kind == RoomKind::Stairwell) {
       room.kind = r.corridor ? RoomKind::Corridor : RoomKind::Room;

@@ -35,6 +35,15 @@ std::vector<MapPlane> box(FactorGraph& graph, int first, int floor, double x0, d
   return walls;
 }
 
+// Keyframes at the path's positions (level, facing +x), each added to the floors as it comes.
+void walk(SceneGraph& scene, FloorLayer& floors, const std::vector<Vector3>& path) {
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    scene.graph().addPose3(X(k), SE3(SO3(), path[k]));
+    scene.addNode(X(k), B(0));
+    floors.addKeyframe(k);
+  }
+}
+
 }  // namespace
 
 TEST(RoomLayer, AWallMappedTwiceMakesOneRoom) {
@@ -69,11 +78,7 @@ TEST(RoomLayer, ARoomTheRobotClimbsHalfAStoreyInIsAStairwell) {
   // floors' minimum separation): four keyframes on the stairs, two of them higher than 1.5 m above floor 0.
   const std::vector<Vector3> path{{1, 1, 1.2},      {1.5, 1, 1.2},  {2, 1, 1.2}, {2.6, 1.5, 1.83}, {3.2, 2, 2.47},
                                   {3.8, 2.5, 3.08}, {4.4, 3, 3.70}, {5, 3, 4.3}, {5.5, 3, 4.3}};
-  for (std::size_t k = 0; k < path.size(); ++k) {
-    g.addPose3(X(k), SE3(SO3(), path[k]));
-    scene.addNode(X(k), B(0));
-    floors.addKeyframe(k);
-  }
+  walk(scene, floors, path);
   ASSERT_EQ(floors.count(), 2u);
   RoomLayerOptions options;
   options.free_space_rooms = false;
@@ -96,11 +101,7 @@ TEST(RoomLayer, KeyframesThatNoiseLiftsOffTheirFloorsDoNotMakeACorridorAStairwel
   for (int i = 0; i <= 10; ++i) path.push_back({0.5 + 0.9 * i, 1, i == 5 ? 1.3 : 1.2});
   for (int i = 1; i <= 5; ++i) path.push_back({10 + 1.0 * i, 1, 1.2 + 0.62 * i});
   for (int i = 10; i >= 0; --i) path.push_back({0.5 + 0.9 * i, 1, i == 5 ? 4.4 : 4.3});
-  for (std::size_t k = 0; k < path.size(); ++k) {
-    g.addPose3(X(k), SE3(SO3(), path[k]));
-    scene.addNode(X(k), B(0));
-    floors.addKeyframe(k);
-  }
+  walk(scene, floors, path);
   ASSERT_EQ(floors.count(), 2u);
   ASSERT_LT(floors.floorOf(5), 0) << "the lifted keyframe on floor 0 counts as off it";
   RoomLayerOptions options;
