@@ -64,6 +64,7 @@ nlohmann::json robustReport(const PoseGraph<PoseT>& graph, const RobustPoseGraph
   j["suspect_edges"] = robust.suspect.size();
   j["rejected_count"] = robust.rejected.size();
   j["gnc_steps"] = robust.steps;
+  j["inlier_chi2"] = robust.threshold;
   nlohmann::json& rejected = j["rejected"] = nlohmann::json::array();
   for (std::size_t k : robust.rejected) {
     const auto& e = graph.edges[k];
@@ -96,15 +97,11 @@ nlohmann::json optimizeAndReport(const PoseGraph<PoseT>& graph, const Input& in,
       std::fprintf(stderr, "\r  iteration %d, cost %.10g, %.2f s   ", p.iteration, p.cost, p.seconds);
     };
   }
-  RobustPoseGraphResult<PoseT> robust;
-  if (parseRobustMethod(args.robust) == RobustMethod::Gnc) {
-    GncOptions gnc;
-    gnc.all_edges_suspect = args.all_edges_suspect;
-    gnc.inlier_chi2 = args.inlier_chi2;
-    robust = optimizePoseGraphGnc(graph, options, gnc);
-  } else {
-    robust.result = optimizePoseGraph(graph, options);
-  }
+  GncOptions gnc;
+  gnc.all_edges_suspect = args.all_edges_suspect;
+  gnc.inlier_chi2 = args.inlier_chi2;
+  const RobustPoseGraphResult<PoseT> robust =
+      optimizeRobustPoseGraph(graph, options, parseRobustMethod(args.robust), gnc);
   const PoseGraphResult<PoseT>& r = robust.result;
   if (options.optimizer.progress) std::fprintf(stderr, "\r%60s\r", "");
   if (r.summary.termination == "FAILURE") throw Error("the solver failed: " + r.summary.message);
@@ -166,9 +163,12 @@ void printHuman(const nlohmann::json& j) {
   }
   if (j.contains("robust_report")) {
     const nlohmann::json& r = j["robust_report"];
-    std::printf("  robust %s: %zu of %zu suspect edges rejected (%d GNC steps)%s\n",
-                j["robust"].get<std::string>().c_str(), r["rejected_count"].get<std::size_t>(),
-                r["suspect_edges"].get<std::size_t>(), r["gnc_steps"].get<int>(),
+    const std::string how = j["robust"] == "gnc" ? " (" + std::to_string(r["gnc_steps"].get<int>()) +
+                                                       " GNC steps, inlier chi2 " +
+                                                       std::to_string(r["inlier_chi2"].get<double>()) + ")"
+                                                 : " (weight below 1/2)";
+    std::printf("  robust %s: %zu of %zu suspect edges rejected%s%s\n", j["robust"].get<std::string>().c_str(),
+                r["rejected_count"].get<std::size_t>(), r["suspect_edges"].get<std::size_t>(), how.c_str(),
                 r.contains("rejected_file") ? (", listed in " + r["rejected_file"].get<std::string>()).c_str() : "");
   }
   if (j.contains("output")) std::printf("  wrote %s\n", j["output"].get<std::string>().c_str());
@@ -200,9 +200,10 @@ void addOptimizeCommand(CLI::App& app, OptimizeArguments& args) {
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--verbose", args.verbose, "Print Ceres' per-iteration log");
   cmd->add_option("--robust", args.robust,
-                  "none, or gnc: graduated non-convexity with a truncated least-squares loss over the loop closures "
-                  "(edges between non-consecutive poses), rejecting those the rest of the graph contradicts")
-      ->check(CLI::IsMember({"none", "gnc"}));
+                  "gnc: graduated non-convexity with a truncated least-squares loss over the loop closures (edges "
+                  "between non-consecutive poses), rejecting those the rest of the graph contradicts; huber, cauchy, "
+                  "dcs (dynamic covariance scaling): that robust loss on them; none")
+      ->check(CLI::IsMember({"none", "huber", "cauchy", "dcs", "gnc"}));
   cmd->add_flag("--all-edges-suspect", args.all_edges_suspect, "GNC: treat the odometry edges as suspect too");
   cmd->add_option("--inlier-chi2", args.inlier_chi2,
                   "GNC: an edge whose chi2 exceeds this is an outlier (0: the chi-square 99% quantile)")

@@ -24,7 +24,7 @@ struct OptimizeArguments {
   double translation_noise = 0.05;
   double rotation_noise = 0.01;
   bool verbose = false;
-  std::string robust = "none";  // none or gnc (graduated non-convexity over the loop closures)
+  std::string robust = "none";  // none, huber, cauchy, dcs or gnc (graduated non-convexity over the loop closures)
   bool all_edges_suspect = false;
   double inlier_chi2 = 0;       // 0: the chi-square 99% quantile
   std::string rejected_path;    // where the rejected edges are listed

@@ -90,10 +90,33 @@ ceres::Manifold* manifoldFor(VariableType type) {
   return nullptr;
 }
 
+// Dynamic covariance scaling as an M-estimator (factor.h): rho' is DCS's weight, so that Ceres' reweighting is
+// DCS's scaling of the information.
+class DcsLoss : public ceres::LossFunction {
+ public:
+  explicit DcsLoss(double scale) : phi_(scale * scale) {}
+  void Evaluate(double s, double rho[3]) const override {
+    if (s <= phi_) {
+      rho[0] = s;
+      rho[1] = 1;
+      rho[2] = 0;
+      return;
+    }
+    const double d = phi_ + s;
+    rho[0] = 3 * phi_ - 4 * phi_ * phi_ / d;
+    rho[1] = 4 * phi_ * phi_ / (d * d);
+    rho[2] = -8 * phi_ * phi_ / (d * d * d);
+  }
+
+ private:
+  double phi_;
+};
+
 ceres::LossFunction* makeLoss(const RobustLoss& loss) {
   switch (loss.kind) {
     case RobustLoss::Kind::Huber: return new ceres::HuberLoss(loss.scale);
     case RobustLoss::Kind::Cauchy: return new ceres::CauchyLoss(loss.scale);
+    case RobustLoss::Kind::Dcs: return new DcsLoss(loss.scale);
     case RobustLoss::Kind::None: break;
   }
   return nullptr;

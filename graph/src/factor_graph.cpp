@@ -196,6 +196,7 @@ double applyLoss(const RobustLoss& loss, double squared_norm) {
     case RobustLoss::Kind::Huber:
       return squared_norm <= s2 ? squared_norm : 2.0 * loss.scale * std::sqrt(squared_norm) - s2;
     case RobustLoss::Kind::Cauchy: return s2 * std::log1p(squared_norm / s2);
+    case RobustLoss::Kind::Dcs: return squared_norm <= s2 ? squared_norm : 3 * s2 - 4 * s2 * s2 / (s2 + squared_norm);
     case RobustLoss::Kind::None: break;
   }
   return squared_norm;

@@ -5,9 +5,9 @@
 #include <string>
 #include <unordered_map>
 
-#include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 
+#include "sparse_cholesky.h"
 #include "strata/core/errors.h"
 
 namespace strata {
@@ -78,9 +78,7 @@ using SparseMatrix = Eigen::SparseMatrix<double>;
 using Triplets = std::vector<Eigen::Triplet<double>>;
 
 MatrixX solveSparse(const SparseMatrix& H, const MatrixX& b) {
-  Eigen::SimplicialLDLT<SparseMatrix> solver(H);
-  if (solver.info() != Eigen::Success) throw InvalidArgument("chordal initialization: singular system");
-  return solver.solve(b);
+  return detail::SparseCholesky(H, "chordal initialization").solve(b);
 }
 
 // Rotations: the rows of each R_i are independent and share one system. For row vector x of R, the edge

@@ -25,19 +25,28 @@ void addPose(FactorGraph& g, Key key, const SE3& p) { g.addPose3(key, p); }
 using detail::readPose;
 using detail::repairedInformation;
 
-void addBetween(FactorGraph& g, const PoseGraph2D::Edge& e, Objective objective, const SeSyncWeights& w) {
+template <class FactorT, class... Args>
+void addWithLoss(FactorGraph& g, const RobustLoss& loss, Args&&... args) {
+  auto factor = std::make_shared<FactorT>(std::forward<Args>(args)...);
+  factor->setLoss(loss);
+  g.add(std::move(factor));
+}
+
+void addBetween(FactorGraph& g, const PoseGraph2D::Edge& e, Objective objective, const SeSyncWeights& w,
+                const RobustLoss& loss) {
   if (objective == Objective::SeSync) {
-    g.emplace<ChordalBetweenFactorSE2>(X(e.from), X(e.to), e.measurement, w.kappa, w.tau);
+    addWithLoss<ChordalBetweenFactorSE2>(g, loss, X(e.from), X(e.to), e.measurement, w.kappa, w.tau);
   } else {
-    g.emplace<BetweenFactorSE2>(X(e.from), X(e.to), e.measurement, repairedInformation<Pose2>(e));
+    addWithLoss<BetweenFactorSE2>(g, loss, X(e.from), X(e.to), e.measurement, repairedInformation<Pose2>(e));
   }
 }
 
-void addBetween(FactorGraph& g, const PoseGraph3D::Edge& e, Objective objective, const SeSyncWeights& w) {
+void addBetween(FactorGraph& g, const PoseGraph3D::Edge& e, Objective objective, const SeSyncWeights& w,
+                const RobustLoss& loss) {
   if (objective == Objective::SeSync) {
-    g.emplace<ChordalBetweenFactorSE3>(X(e.from), X(e.to), e.measurement, w.kappa, w.tau);
+    addWithLoss<ChordalBetweenFactorSE3>(g, loss, X(e.from), X(e.to), e.measurement, w.kappa, w.tau);
   } else {
-    g.emplace<BetweenFactorSE3>(X(e.from), X(e.to), e.measurement, repairedInformation<SE3>(e));
+    addWithLoss<BetweenFactorSE3>(g, loss, X(e.from), X(e.to), e.measurement, repairedInformation<SE3>(e));
   }
 }
 
@@ -131,11 +140,15 @@ PoseEstimates<PoseT> initialPoses(const PoseGraph<PoseT>& graph, Initialization 
 }
 
 template <class PoseT>
-FactorGraph buildFactorGraph(const PoseGraph<PoseT>& graph, Objective objective, const PoseEstimates<PoseT>& poses) {
+FactorGraph buildFactorGraph(const PoseGraph<PoseT>& graph, Objective objective, const PoseEstimates<PoseT>& poses,
+                             const RobustLoss& loop_loss) {
   FactorGraph g;
   for (const auto& [id, pose] : poses) addPose(g, X(id), pose);
   const auto weights = edgeWeights(graph, objective);
-  for (std::size_t k = 0; k < graph.edges.size(); ++k) addBetween(g, graph.edges[k], objective, weights[k]);
+  for (std::size_t k = 0; k < graph.edges.size(); ++k) {
+    const auto& e = graph.edges[k];
+    addBetween(g, e, objective, weights[k], PoseGraph<PoseT>::isLoopClosure(e) ? loop_loss : RobustLoss::none());
+  }
   if (graph.fixed.empty()) {
     g.setConstant(X(anchorPose(graph)));
   } else {
@@ -162,16 +175,20 @@ PoseGraphResult<PoseT> optimizePoseGraph(const PoseGraph<PoseT>& graph, const Po
   result.init_seconds = secondsSince(start);
 
   start = std::chrono::steady_clock::now();
-  FactorGraph g = buildFactorGraph(graph, options.objective, initial);
+  FactorGraph g = buildFactorGraph(graph, options.objective, initial, options.loop_loss);
   Optimizer optimizer(g, options.optimizer);
   result.summary = optimizer.optimize();
   result.solve_seconds = secondsSince(start);
 
   for (const auto& [id, pose] : initial) result.poses[id] = readPose<PoseT>(g, X(id));
-  const Objective other = options.objective == Objective::Chi2 ? Objective::SeSync : Objective::Chi2;
-  const double other_cost = evaluateObjective(graph, other, result.poses);
-  result.chi2 = options.objective == Objective::Chi2 ? result.summary.final_cost : other_cost;
-  result.sesync_cost = options.objective == Objective::SeSync ? result.summary.final_cost : other_cost;
+  // The solve's own cost is one of the two unless a robust loss changed it.
+  const bool plain = options.loop_loss.kind == RobustLoss::Kind::None;
+  auto cost = [&](Objective objective) {
+    return plain && objective == options.objective ? result.summary.final_cost
+                                                   : evaluateObjective(graph, objective, result.poses);
+  };
+  result.chi2 = cost(Objective::Chi2);
+  result.sesync_cost = cost(Objective::SeSync);
   return result;
 }
 
@@ -179,7 +196,8 @@ PoseGraphResult<PoseT> optimizePoseGraph(const PoseGraph<PoseT>& graph, const Po
   template std::uint64_t anchorPose(const PoseGraph<PoseT>&);                                             \
   template std::vector<SeSyncWeights> edgeWeights(const PoseGraph<PoseT>&, Objective);                    \
   template PoseEstimates<PoseT> initialPoses(const PoseGraph<PoseT>&, Initialization, Objective);         \
-  template FactorGraph buildFactorGraph(const PoseGraph<PoseT>&, Objective, const PoseEstimates<PoseT>&); \
+  template FactorGraph buildFactorGraph(const PoseGraph<PoseT>&, Objective, const PoseEstimates<PoseT>&, \
+                                         const RobustLoss&);                                           \
   template double evaluateObjective(const PoseGraph<PoseT>&, Objective, const PoseEstimates<PoseT>&);     \
   template PoseGraphResult<PoseT> optimizePoseGraph(const PoseGraph<PoseT>&, const PoseGraphOptions&);
 STRATA_INSTANTIATE(Pose2)

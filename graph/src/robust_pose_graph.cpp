@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <cstdlib>
+#include <cstdio>
 #include <memory>
 #include <type_traits>
 
@@ -15,11 +18,23 @@
 namespace strata {
 namespace {
 
-constexpr NameTable<RobustMethod, 2> kRobustNames{{{RobustMethod::None, "none"}, {RobustMethod::Gnc, "gnc"}}};
+constexpr NameTable<RobustMethod, 5> kRobustNames{{{RobustMethod::None, "none"},
+                                                   {RobustMethod::Huber, "huber"},
+                                                   {RobustMethod::Cauchy, "cauchy"},
+                                                   {RobustMethod::Dcs, "dcs"},
+                                                   {RobustMethod::Gnc, "gnc"}}};
 
 // A rejected edge keeps a vanishing weight rather than none: the factors stay in place (the SE-Sync weights must be
 // positive) and contribute nothing measurable.
 constexpr double kRejectedScale = 1e-12;
+
+// The outlier fence's width in scaled median absolute deviations: four, not Hampel's usual three, since a loop
+// that GNC rejects loses the fit that kept its residual small (on intel's outlier-free optimum no loop is beyond
+// four, one beyond three).
+constexpr double kFenceMads = 4;
+
+// GNC runs again when the kept loops' fence is below this share of the threshold.
+constexpr double kRecalibrate = 0.5;
 
 // Ceres' default convergence tolerances, for the solves between GNC steps.
 constexpr double kStepFunctionTolerance = 1e-6, kStepGradientTolerance = 1e-10, kStepParameterTolerance = 1e-8;
@@ -29,6 +44,21 @@ double chiSquare99(int k) {
   constexpr double kZ99 = 2.3263478740408408;
   const double a = 2.0 / (9.0 * k);
   return k * std::pow(1 - a + kZ99 * std::sqrt(a), 3);
+}
+
+double median(std::vector<double> x) {
+  std::nth_element(x.begin(), x.begin() + x.size() / 2, x.end());
+  return x[x.size() / 2];
+}
+
+// exp(m + kFenceMads * 1.4826 * MAD) over the logs of the values (m their median); infinite for fewer than 3 values.
+double hampelFence(const std::vector<double>& values) {
+  if (values.size() < 3) return std::numeric_limits<double>::infinity();
+  std::vector<double> logs;
+  for (double v : values) logs.push_back(std::log(std::max(v, 1e-300)));
+  const double m = median(logs);
+  for (double& l : logs) l = std::abs(l - m);
+  return std::exp(m + kFenceMads * 1.4826 * median(logs));
 }
 
 // The edge's factor in the objective, its weight scaled by `scale`.
@@ -47,18 +77,14 @@ std::shared_ptr<const Factor> weightedFactor(const typename PoseGraph<PoseT>::Ed
   }
 }
 
-// GNC's state over one pose graph: the factor graph with the suspect edges' current weights, and each suspect
-// edge's chi2 measured with its unweighted g2o factor.
+// GNC's state over one pose graph: the factor graph with the suspect edges' current weights (an edge of weight 0
+// leaves the problem, so that the rejected edges' random links do not fill in the sparse factorization), and each
+// suspect edge's chi2 measured with its unweighted g2o factor.
 template <class PoseT>
 class GncSolver {
  public:
-  GncSolver(const PoseGraph<PoseT>& graph, const PoseGraphOptions& options, const GncOptions& gnc,
-            const PoseEstimates<PoseT>& initial)
-      : graph_(graph),
-        options_(options),
-        weights_(edgeWeights(graph, options.objective)),
-        g_(buildFactorGraph(graph, options.objective, initial)) {
-    for (const auto& [id, factor] : g_.factors()) ids_.push_back(id);
+  GncSolver(const PoseGraph<PoseT>& graph, const PoseGraphOptions& options, const GncOptions& gnc)
+      : graph_(graph), options_(options), weights_(edgeWeights(graph, options.objective)) {
     for (std::size_t k = 0; k < graph.edges.size(); ++k) {
       const auto& e = graph.edges[k];
       if (!isSuspect<PoseT>(e, gnc)) continue;
@@ -66,6 +92,8 @@ class GncSolver {
       chi2_factors_.push_back(weightedFactor<PoseT>(e, Objective::Chi2, weights_[k], 1.0));
     }
     scale_.assign(suspect_.size(), 1.0);
+    g_ = buildFactorGraph(graph, options.objective, relaxedPoses());
+    for (const auto& [id, factor] : g_.factors()) ids_.push_back(id);
   }
 
   const std::vector<std::size_t>& suspect() const { return suspect_; }
@@ -77,18 +105,63 @@ class GncSolver {
     return out;
   }
 
-  // Gives suspect edge i the weight w (changing only the factors whose weight changed).
+  // Gives suspect edge i the weight w[i], changing only the factors whose weight changed.
   void setWeights(const std::vector<double>& w) {
     for (std::size_t i = 0; i < suspect_.size(); ++i) {
-      const double scale = std::max(w[i], kRejectedScale);
-      if (scale == scale_[i]) continue;
-      scale_[i] = scale;
+      if (w[i] == scale_[i]) continue;
       const std::size_t k = suspect_[i];
-      g_.replace(ids_[k], weightedFactor<PoseT>(graph_.edges[k], options_.objective, weights_[k], scale));
+      if (scale_[i] > 0) g_.remove(ids_[k]);
+      scale_[i] = w[i];
+      if (w[i] > 0) ids_[k] = g_.add(weightedFactor<PoseT>(graph_.edges[k], options_.objective, weights_[k], w[i]));
+    }
+  }
+
+  // Every suspect edge back at weight 1 and the values at the unweighted relaxation's solution: GNC's start.
+  void reset() {
+    setWeights(std::vector<double>(suspect_.size(), 1.0));
+    relaxedSolve();
+  }
+
+  // The graph's values set to the solution of the chordal relaxation (pose_graph_initialization.h) under the
+  // current weights: a global solve, so that the graduation does not depend on where it starts.
+  void relaxedSolve() {
+    for (const auto& [id, pose] : relaxedPoses()) {
+      if constexpr (std::is_same_v<PoseT, SE3>) g_.setPose3(X(id), pose);
+      else g_.setPose2(X(id), pose);
     }
   }
 
  private:
+  PoseEstimates<PoseT> relaxedPoses() const {
+    std::vector<SeSyncWeights> w = weights_;
+    for (std::size_t i = 0; i < suspect_.size(); ++i) {
+      w[suspect_[i]].kappa *= std::max(scale_[i], kRejectedScale);
+      w[suspect_[i]].tau *= std::max(scale_[i], kRejectedScale);
+    }
+    const std::uint64_t anchor = anchorPose(graph_);
+    const auto found = graph_.poses.find(anchor);
+    const PoseT anchor_pose = found != graph_.poses.end() ? found->second : PoseT();
+    // Without the rejected edges when the rest still reaches every pose (a sparser system), else with them at a
+    // vanishing weight.
+    PoseGraph<PoseT> kept = graph_;
+    kept.edges.clear();
+    std::vector<SeSyncWeights> kept_w;
+    for (std::size_t k = 0, i = 0; k < graph_.edges.size(); ++k) {
+      const bool suspect = i < suspect_.size() && suspect_[i] == k;
+      if (!suspect || scale_[i] > 0) {
+        kept.edges.push_back(graph_.edges[k]);
+        kept_w.push_back(w[k]);
+      }
+      if (suspect) ++i;
+    }
+    try {
+      if (kept.poseIds() == graph_.poseIds()) return chordalInitialization(kept, kept_w, anchor, anchor_pose);
+    } catch (const InvalidArgument&) {
+      // not connected without the rejected edges
+    }
+    return chordalInitialization(graph_, w, anchor, anchor_pose);
+  }
+
   const PoseGraph<PoseT>& graph_;
   const PoseGraphOptions& options_;
   std::vector<SeSyncWeights> weights_;
@@ -99,36 +172,64 @@ class GncSolver {
   std::vector<double> scale_;                                // per suspect edge
 };
 
-// The initial poses from the trusted edges alone (the odometry: a chordal initialization over every edge would
-// carry the wrong loops' error into the start), or from every edge when the trusted ones do not reach every pose.
-template <class PoseT>
-PoseEstimates<PoseT> trustedInitialPoses(const PoseGraph<PoseT>& graph, const PoseGraphOptions& options,
-                                         const GncOptions& gnc) {
-  if (options.initialization == Initialization::File) {
-    return initialPoses(graph, options.initialization, options.objective);
-  }
-  PoseGraph<PoseT> trusted = graph;
-  trusted.edges.clear();
-  for (const auto& e : graph.edges) {
-    if (!isSuspect<PoseT>(e, gnc)) trusted.edges.push_back(e);
-  }
-  try {
-    if (!trusted.edges.empty() && trusted.poseIds() == graph.poseIds()) {
-      const PoseEstimates<PoseT> poses = initialPoses(trusted, options.initialization, options.objective);
-      if (poses.size() == graph.poseIds().size()) return poses;
-    }
-  } catch (const InvalidArgument&) {
-    // not connected by the trusted edges: start from all of them
-  }
-  return initialPoses(graph, options.initialization, options.objective);
-}
-
 bool binary(const std::vector<double>& w) {
   return std::all_of(w.begin(), w.end(), [](double x) { return x == 0.0 || x == 1.0; });
 }
 
 double secondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+struct GncRun {
+  std::vector<double> weights;  // per suspect edge, each 0 or 1
+  OptimizationSummary last;     // the final solve
+  int steps = 0, iterations = 0;
+};
+
+// GNC from the solver's current state with inlier threshold c2, ending with a solve at the caller's tolerances.
+template <class PoseT>
+GncRun runGnc(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, const GncOptions& gnc) {
+  GncRun run;
+  const OptimizerOptions final_options = optimizer.options();
+  // The first weights come from the residuals of the unweighted relaxation (every edge at weight 1).
+  std::vector<double> r2 = solver.chi2(), &w = run.weights;
+  w.assign(r2.size(), 1.0);
+  const double max_r2 = r2.empty() ? 0.0 : *std::max_element(r2.begin(), r2.end());
+  if (max_r2 > c2) {
+    // While some weight is strictly between 0 and 1, each step solves the weighted chordal relaxation (global, so
+    // a poor start cannot lead the graduation astray); once all are 0 or 1, each step refines locally
+    // (Levenberg-Marquardt from the last solution, to Ceres' default tolerances), so that an inlier judged on the
+    // relaxation's slightly larger residuals can come back, until the weights no longer change.
+    OptimizerOptions step_options = final_options;
+    step_options.function_tolerance = std::max(step_options.function_tolerance, kStepFunctionTolerance);
+    step_options.gradient_tolerance = std::max(step_options.gradient_tolerance, kStepGradientTolerance);
+    step_options.parameter_tolerance = std::max(step_options.parameter_tolerance, kStepParameterTolerance);
+    optimizer.setOptions(step_options);
+    double mu = c2 / (2 * max_r2 - c2);
+    bool local = false;
+    for (; run.steps < gnc.max_steps; ++run.steps, mu *= gnc.mu_factor) {
+      std::vector<double> next(r2.size());
+      for (std::size_t i = 0; i < r2.size(); ++i) next[i] = gncTlsWeight(r2[i], mu, c2);
+      if (local && next == w) break;
+      w = std::move(next);
+      local = local || binary(w);
+      solver.setWeights(w);
+      if (local) {
+        run.iterations += optimizer.optimize().iterations;
+      } else {
+        solver.relaxedSolve();
+      }
+      r2 = solver.chi2();
+    }
+    if (!binary(w)) {  // out of steps: round
+      for (double& x : w) x = x >= 0.5 ? 1.0 : 0.0;
+      solver.setWeights(w);
+    }
+    optimizer.setOptions(final_options);
+  }
+  run.last = optimizer.optimize();
+  run.iterations += run.last.iterations;
+  return run;
 }
 
 }  // namespace
@@ -148,7 +249,7 @@ double gncTlsWeight(double chi2, double mu, double inlier_chi2) {
 
 template <class PoseT>
 bool isSuspect(const typename PoseGraph<PoseT>::Edge& edge, const GncOptions& options) {
-  return options.all_edges_suspect || (edge.to != edge.from + 1 && edge.from != edge.to + 1);
+  return options.all_edges_suspect || PoseGraph<PoseT>::isLoopClosure(edge);
 }
 
 template <class PoseT>
@@ -158,57 +259,47 @@ RobustPoseGraphResult<PoseT> optimizePoseGraphGnc(const PoseGraph<PoseT>& graph,
     throw InvalidArgument("GNC needs mu_factor > 1, max_steps >= 1 and inlier_chi2 >= 0");
   RobustPoseGraphResult<PoseT> out;
   auto start = std::chrono::steady_clock::now();
-  const PoseEstimates<PoseT> initial = trustedInitialPoses(graph, options, gnc);
+  GncSolver<PoseT> solver(graph, options, gnc);
   out.result.init_seconds = secondsSince(start);
-
   start = std::chrono::steady_clock::now();
-  GncSolver<PoseT> solver(graph, options, gnc, initial);
   Optimizer optimizer(solver.graph(), options.optimizer);
   const double initial_cost = solver.graph().objective();
-  const double c2 = gnc.inlier_chi2 > 0 ? gnc.inlier_chi2 : chiSquare99(PoseTraits<PoseT>::kDof);
-  // The weights start from the residuals at the initial poses (as GTSAM's GncOptimizer does): there the wrong
-  // loops stand out against the trusted odometry, where a first unweighted solve would have spread their error.
-  std::vector<double> r2 = solver.chi2(), w(r2.size(), 1.0);
-  const double max_r2 = r2.empty() ? 0.0 : *std::max_element(r2.begin(), r2.end());
-  OptimizationSummary last;
-  int iterations = 0;
-  if (max_r2 <= c2) {
-    last = optimizer.optimize();
-    iterations = last.iterations;
+  const int dof = PoseTraits<PoseT>::kDof;
+  const double c2 = gnc.inlier_chi2 > 0 ? gnc.inlier_chi2 : chiSquare99(dof);
+  GncRun run = runGnc(solver, optimizer, c2, gnc);
+  if (gnc.inlier_chi2 == 0) {
+    // The files' information matrices are often far more pessimistic than their measurements (the optimum's
+    // chi2 per degree of freedom is 0.02 on intel, 4.5e-5 on parking-garage), and then a wrong loop a few of the
+    // file's sigmas off is taken in. The kept loops' residuals show the real noise: their chi2 values get an
+    // outlier fence in log space (Hampel's: the median plus a few scaled median absolute deviations; scale-free,
+    // and wide enough for the heavy tails real loop closures have), and when that is well below the threshold,
+    // GNC runs again from the start with the fence as the threshold.
+    const std::vector<double> r2 = solver.chi2();
+    std::vector<double> kept;
+    for (std::size_t i = 0; i < r2.size(); ++i) {
+      if (run.weights[i] == 1.0) kept.push_back(r2[i]);
+    }
+    out.threshold = std::min(c2, hampelFence(kept));
+    if (out.threshold < kRecalibrate * c2) {
+      const int steps = run.steps, iterations = run.iterations;
+      solver.reset();
+      run = runGnc(solver, optimizer, out.threshold, gnc);
+      run.steps += steps;
+      run.iterations += iterations;
+    }
   } else {
-    // The steps between need only a solution good enough for the next weights (Ceres' default tolerances); the
-    // last solve, with the final weights, runs to the caller's tolerances.
-    OptimizerOptions step_options = options.optimizer;
-    step_options.function_tolerance = std::max(step_options.function_tolerance, kStepFunctionTolerance);
-    step_options.gradient_tolerance = std::max(step_options.gradient_tolerance, kStepGradientTolerance);
-    step_options.parameter_tolerance = std::max(step_options.parameter_tolerance, kStepParameterTolerance);
-    optimizer.setOptions(step_options);
-    double mu = c2 / (2 * max_r2 - c2);
-    for (; out.steps < gnc.max_steps; ++out.steps) {
-      std::vector<double> next(r2.size());
-      for (std::size_t i = 0; i < r2.size(); ++i) next[i] = gncTlsWeight(r2[i], mu, c2);
-      if (out.steps > 0 && binary(next) && next == w) break;
-      w = std::move(next);
-      solver.setWeights(w);
-      last = optimizer.optimize();
-      iterations += last.iterations;
-      r2 = solver.chi2();
-      mu *= gnc.mu_factor;
-    }
-    if (!binary(w)) {  // out of steps: round
-      for (double& x : w) x = x >= 0.5 ? 1.0 : 0.0;
-      solver.setWeights(w);
-    }
-    optimizer.setOptions(options.optimizer);
-    last = optimizer.optimize();
-    iterations += last.iterations;
+    out.threshold = c2;
   }
+  out.steps = run.steps;
+  const std::vector<double>& w = run.weights;
+  OptimizationSummary last = run.last;
+  const int iterations = run.iterations;
   out.result.solve_seconds = secondsSince(start);
   out.suspect = solver.suspect();
   for (std::size_t i = 0; i < w.size(); ++i) {
     if (w[i] < 0.5) out.rejected.push_back(out.suspect[i]);
   }
-  for (const auto& [id, pose] : initial) out.result.poses[id] = detail::readPose<PoseT>(solver.graph(), X(id));
+  for (std::uint64_t id : graph.poseIds()) out.result.poses[id] = detail::readPose<PoseT>(solver.graph(), X(id));
   PoseGraph<PoseT> kept = graph;
   kept.edges.clear();
   for (std::size_t k = 0, r = 0; k < graph.edges.size(); ++k) {
@@ -227,10 +318,40 @@ RobustPoseGraphResult<PoseT> optimizePoseGraphGnc(const PoseGraph<PoseT>& graph,
   return out;
 }
 
+template <class PoseT>
+RobustPoseGraphResult<PoseT> optimizeRobustPoseGraph(const PoseGraph<PoseT>& graph, const PoseGraphOptions& options,
+                                                     RobustMethod method, const GncOptions& gnc) {
+  if (method == RobustMethod::Gnc) return optimizePoseGraphGnc(graph, options, gnc);
+  RobustPoseGraphResult<PoseT> out;
+  PoseGraphOptions o = options;
+  const double root = std::sqrt(chiSquare99(PoseTraits<PoseT>::kDof));
+  switch (method) {
+    case RobustMethod::Huber: o.loop_loss = RobustLoss::huber(root); break;
+    case RobustMethod::Cauchy: o.loop_loss = RobustLoss::cauchy(root); break;
+    case RobustMethod::Dcs: o.loop_loss = RobustLoss::dcs(1.0); break;
+    case RobustMethod::None:
+    case RobustMethod::Gnc: break;
+  }
+  out.result = optimizePoseGraph(graph, o);
+  if (method == RobustMethod::None) return out;
+  for (std::size_t k = 0; k < graph.edges.size(); ++k) {
+    const auto& e = graph.edges[k];
+    if (!PoseGraph<PoseT>::isLoopClosure(e)) continue;
+    out.suspect.push_back(k);
+    PoseGraph<PoseT> one;
+    one.edges = {e};
+    const PoseEstimates<PoseT> ends{{e.from, out.result.poses.at(e.from)}, {e.to, out.result.poses.at(e.to)}};
+    if (o.loop_loss.weight(evaluateObjective(one, options.objective, ends)) < 0.5) out.rejected.push_back(k);
+  }
+  return out;
+}
+
 #define STRATA_INSTANTIATE(PoseT)                                                             \
   template bool isSuspect<PoseT>(const PoseGraph<PoseT>::Edge&, const GncOptions&);          \
   template RobustPoseGraphResult<PoseT> optimizePoseGraphGnc(const PoseGraph<PoseT>&, const PoseGraphOptions&, \
-                                                             const GncOptions&);
+                                                             const GncOptions&);                    \
+  template RobustPoseGraphResult<PoseT> optimizeRobustPoseGraph(const PoseGraph<PoseT>&, const PoseGraphOptions&, \
+                                                                RobustMethod, const GncOptions&);
 STRATA_INSTANTIATE(Pose2)
 STRATA_INSTANTIATE(SE3)
 #undef STRATA_INSTANTIATE

@@ -60,5 +60,7 @@ file(READ ${WORK}/rejected.txt rejected_file)
 if(NOT rejected_file MATCHES "\n0 2 5\n")
   message(FATAL_ERROR "rejected.txt does not list 0 2 5:\n${rejected_file}")
 endif()
-expect_run(STATUS 2 ARGS optimize ${WORK}/square.g2o --robust huber STDERR "robust")
+# DCS down-weights the same wrong loop; an unknown method is refused.
+expect_run(STATUS 0 ARGS optimize ${WORK}/square.g2o --robust dcs STDOUT "robust dcs: 1 of 2 suspect edges rejected")
+expect_run(STATUS 2 ARGS optimize ${WORK}/square.g2o --robust median STDERR "robust")
 expect_run(STATUS 2 ARGS optimize ${WORK}/square.g2o --robust gnc --inlier-chi2 -1 STDERR "inlier-chi2")

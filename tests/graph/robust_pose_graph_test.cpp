@@ -1,5 +1,5 @@
-// GNC over the loop closures: on graphs with known wrong loops (random pairs with random relative poses) it rejects
-// every one of them, keeps 95% of the true loops or more (a true loop whose chi2 lies near the 99% quantile may go
+// GNC over the loop closures: on graphs with known wrong loops (random pairs with random relative poses, and groups
+// of mutually consistent ones) it rejects every one of them, keeps 95% of the true loops or more (a true loop whose chi2 lies near the 99% quantile may go
 // too: truncated least squares cannot tell it from an outlier), and lands within 1% of the trajectory's radius of
 // the outlier-free optimum, where plain least squares is pulled far off; the truncated least-squares weight at its
 // known values; bad options are refused.
@@ -11,7 +11,8 @@
 #include <gtest/gtest.h>
 
 #include "strata/core/errors.h"
-#include "strata/core/random.h"
+#include "strata/graph/between_factor.h"
+#include "strata/graph/outlier_loops.h"
 #include "strata/graph/synthetic_pose_graph.h"
 
 namespace strata {
@@ -26,26 +27,16 @@ SyntheticPoseGraph sphere() {
   return makeSpherePoseGraph(o);
 }
 
-// Adds `count` wrong loops between random pairs of poses at least 3 apart, each a random relative pose (up to 10 m
-// and any rotation) with the information of the graph's first loop; their indices.
-std::set<std::size_t> addOutlierLoops(PoseGraph3D& g, int count, std::uint64_t seed) {
-  Rng rng(seed);
-  const std::vector<std::uint64_t> ids = g.poseIds();
-  Matrix6 information = g.edges.front().information;
-  for (const auto& e : g.edges) {
-    if (e.to != e.from + 1) information = e.information;
-  }
-  std::set<std::size_t> added;
-  while (static_cast<int>(added.size()) < count) {
-    const std::uint64_t a = ids[rng.index(ids.size())], b = ids[rng.index(ids.size())];
-    if (a + 3 > b) continue;
-    const Vector3 axis = Vector3(rng.normal(), rng.normal(), rng.normal()).normalized();
-    const SE3 wrong(SO3::exp(rng.uniform(0.5, 3.0) * axis),
-                    Vector3(rng.uniform(-10, 10), rng.uniform(-10, 10), rng.uniform(-10, 10)));
-    added.insert(g.edges.size());
-    g.edges.push_back({a, b, wrong, information, 0});
-  }
-  return added;
+// Wrong loops added to the graph (outlier_loops.h) as `fraction` of its loop closures; their indices.
+std::set<std::size_t> corrupt(PoseGraph3D& g, const PoseEstimates<SE3>& reference, double fraction,
+                              std::uint64_t seed, int group_size = 1) {
+  OutlierLoopOptions o;
+  o.fraction = fraction;
+  o.seed = seed;
+  o.group_size = group_size;
+  CorruptedPoseGraph<SE3> c = addOutlierLoops(g, reference, o);
+  g = std::move(c.graph);
+  return {c.outliers.begin(), c.outliers.end()};
 }
 
 // Every outlier rejected, and at most 5% of the other suspect edges (the 99% quantile on a small graph).
@@ -73,10 +64,10 @@ TEST(RobustPoseGraph, GncRejectsRandomWrongLoopsAndReachesTheCleanOptimum) {
   const SyntheticPoseGraph s = sphere();
   PoseGraphOptions options;
   const auto clean = optimizePoseGraph(s.graph, options);
-  std::size_t loops = 0;
-  for (const auto& e : s.graph.edges) loops += e.to != e.from + 1;
+  const std::size_t loops = countLoopClosures(s.graph);
   PoseGraph3D corrupted = s.graph;
-  const std::set<std::size_t> outliers = addOutlierLoops(corrupted, static_cast<int>(loops), 3);  // 50% of loops
+  const std::set<std::size_t> outliers = corrupt(corrupted, clean.poses, 0.7, 3);
+  ASSERT_EQ(countLoopClosures(corrupted), loops + outliers.size());
 
   const auto plain = optimizePoseGraph(corrupted, options);
   EXPECT_GT(positionRmse(plain.poses, clean.poses), 0.5) << "the wrong loops must bend the plain solution";
@@ -91,8 +82,7 @@ TEST(RobustPoseGraph, GncRejectsRandomWrongLoopsAndReachesTheCleanOptimum) {
 
 TEST(RobustPoseGraph, GncOnAGraphWithoutOutliersKeepsItsLoopsAndItsOptimum) {
   const SyntheticPoseGraph s = sphere();
-  std::size_t loops = 0;
-  for (const auto& e : s.graph.edges) loops += e.to != e.from + 1;
+  const std::size_t loops = countLoopClosures(s.graph);
   for (Objective objective : {Objective::Chi2, Objective::SeSync}) {
     PoseGraphOptions options;
     options.objective = objective;
@@ -106,7 +96,7 @@ TEST(RobustPoseGraph, GncOnAGraphWithoutOutliersKeepsItsLoopsAndItsOptimum) {
 TEST(RobustPoseGraph, EveryEdgeSuspectStillFindsTheWrongLoops) {
   const SyntheticPoseGraph s = sphere();
   PoseGraph3D corrupted = s.graph;
-  const std::set<std::size_t> outliers = addOutlierLoops(corrupted, 10, 8);
+  const std::set<std::size_t> outliers = corrupt(corrupted, s.ground_truth, 0.2, 8);
   GncOptions gnc;
   gnc.all_edges_suspect = true;
   PoseGraphOptions options;
@@ -115,6 +105,82 @@ TEST(RobustPoseGraph, EveryEdgeSuspectStillFindsTheWrongLoops) {
   EXPECT_EQ(robust.suspect.size(), corrupted.edges.size());
   expectRejected(robust.rejected, outliers, s.graph.edges.size());
   EXPECT_LT(positionRmse(robust.result.poses, optimizePoseGraph(s.graph, options).poses), kOnePercentOfRadius);
+}
+
+TEST(RobustPoseGraph, GncRejectsAGroupOfMutuallyConsistentWrongLoops) {
+  const SyntheticPoseGraph s = sphere();
+  PoseGraphOptions options;
+  const auto clean = optimizePoseGraph(s.graph, options);
+  PoseGraph3D corrupted = s.graph;
+  const std::set<std::size_t> outliers = corrupt(corrupted, clean.poses, 0.1, 4, 6);
+  const auto robust = optimizePoseGraphGnc(corrupted, options);
+  expectRejected(robust.rejected, outliers, countLoopClosures(s.graph));
+  EXPECT_LT(positionRmse(robust.result.poses, clean.poses), kOnePercentOfRadius);
+}
+
+TEST(RobustPoseGraph, HuberIsBentByManyWrongLoopsWhereGncIsNot) {
+  const SyntheticPoseGraph s = sphere();
+  PoseGraphOptions options;
+  const auto clean = optimizePoseGraph(s.graph, options);
+  PoseGraph3D corrupted = s.graph;
+  corrupt(corrupted, clean.poses, 0.5, 6);
+  for (RobustMethod m : {RobustMethod::Huber, RobustMethod::Cauchy, RobustMethod::Dcs}) {
+    const auto r = optimizeRobustPoseGraph(corrupted, options, m);
+    EXPECT_EQ(r.suspect.size(), countLoopClosures(corrupted)) << toString(m);
+    // (Cauchy and DCS, redescending, may survive this small graph; bench/robust shows where they do not.)
+    if (m == RobustMethod::Huber) EXPECT_GT(positionRmse(r.result.poses, clean.poses), kOnePercentOfRadius);
+  }
+  const auto gnc = optimizeRobustPoseGraph(corrupted, options, RobustMethod::Gnc);
+  EXPECT_LT(positionRmse(gnc.result.poses, clean.poses), kOnePercentOfRadius);
+}
+
+TEST(RobustPoseGraph, OutlierGroupsAgreeWithTheOdometryAndOneAnother) {
+  const SyntheticPoseGraph s = sphere();
+  PoseGraph3D g = s.graph;
+  const std::set<std::size_t> outliers = corrupt(g, s.ground_truth, 0.25, 2, 5);
+  ASSERT_EQ(outliers.size() % 5, 0u);
+  // Within a group (consecutive added edges a+i -> b+i), the cycle a+i -> b+i -> b+i+1 -> a+i+1 -> a+i closes
+  // on the reference poses.
+  std::vector<std::size_t> added(outliers.begin(), outliers.end());
+  for (std::size_t k = 0; k + 1 < added.size(); ++k) {
+    if (k % 5 == 4) continue;
+    const auto &e = g.edges[added[k]], &f = g.edges[added[k + 1]];
+    ASSERT_EQ(f.from, e.from + 1);
+    ASSERT_EQ(f.to, e.to + 1);
+    const auto& x = s.ground_truth;
+    const SE3 cycle = e.measurement * x.at(e.to).between(x.at(f.to)) * f.measurement.inverse() *
+                      x.at(f.from).between(x.at(e.from));
+    EXPECT_LT(cycle.log().norm(), 1e-9);
+    // ... and not with the map: the loop is off its reference value by more than noise.
+    EXPECT_GT(x.at(e.from).between(x.at(e.to)).between(e.measurement).log().norm(), 0.05);
+  }
+  OutlierLoopOptions bad;
+  bad.fraction = 1.0;
+  EXPECT_THROW(addOutlierLoops(g, s.ground_truth, bad), InvalidArgument);
+  bad = OutlierLoopOptions{};
+  bad.group_size = 0;
+  EXPECT_THROW(addOutlierLoops(g, s.ground_truth, bad), InvalidArgument);
+}
+
+TEST(RobustPoseGraph, DcsWeightAndLoss) {
+  const RobustLoss dcs = RobustLoss::dcs(1.0);  // Phi = 1
+  EXPECT_EQ(dcs.weight(0.5), 1.0);
+  EXPECT_NEAR(dcs.weight(3.0), 0.25, 1e-15);  // (2 / (1 + 3))^2
+  // The objective's rho is continuous at Phi and its slope is the weight.
+  FactorGraph g;
+  g.addPose2(X(0), Pose2());
+  g.addPose2(X(1), Pose2(1, 0, 0));
+  auto factor = std::make_shared<BetweenFactorSE2>(X(0), X(1), Pose2(), Matrix3::Identity());
+  factor->setLoss(dcs);
+  g.add(factor);
+  const auto rho = [&](double x) {
+    g.setPose2(X(1), Pose2(x, 0, 0));
+    return g.objective();
+  };
+  EXPECT_NEAR(rho(1.0), 1.0, 1e-12);
+  EXPECT_NEAR(rho(2.0), 3.0 - 4.0 / 5.0, 1e-12);
+  const double h = 1e-6, s = 3.0;  // d rho / d(|r|^2) at |r|^2 = 3
+  EXPECT_NEAR((rho(std::sqrt(s + h)) - rho(std::sqrt(s - h))) / (2 * h), dcs.weight(s), 1e-6);
 }
 
 TEST(RobustPoseGraph, TruncatedLeastSquaresWeight) {
@@ -130,6 +196,7 @@ TEST(RobustPoseGraph, TruncatedLeastSquaresWeight) {
 TEST(RobustPoseGraph, BadOptionsAndNamesAreRefused) {
   EXPECT_EQ(parseRobustMethod("gnc"), RobustMethod::Gnc);
   EXPECT_EQ(parseRobustMethod("none"), RobustMethod::None);
+  EXPECT_EQ(parseRobustMethod("dcs"), RobustMethod::Dcs);
   EXPECT_THROW(parseRobustMethod("GNC!"), InvalidArgument);
   const SyntheticPoseGraph s = sphere();
   GncOptions gnc;

@@ -4,6 +4,7 @@
 // factor's contribution to the objective is |r|^2 (or rho(|r|^2) with a robust loss).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -14,13 +15,16 @@ namespace strata {
 
 // A robust loss applied to the squared whitened residual; None means plain least squares.
 struct RobustLoss {
-  enum class Kind { None, Huber, Cauchy };
+  // Dcs: dynamic covariance scaling (Agarwal et al., ICRA 2013) with Phi = scale^2: the weight
+  // min(1, 2 Phi / (Phi + |r|^2))^2, i.e. rho = |r|^2 up to Phi and 3 Phi - 4 Phi^2 / (Phi + |r|^2) beyond.
+  enum class Kind { None, Huber, Cauchy, Dcs };
   Kind kind = Kind::None;
   double scale = 1.0;  // residual norm at which the loss starts to down-weight
 
   static RobustLoss none() { return {}; }
   static RobustLoss huber(double scale) { return {Kind::Huber, scale}; }
   static RobustLoss cauchy(double scale) { return {Kind::Cauchy, scale}; }
+  static RobustLoss dcs(double scale) { return {Kind::Dcs, scale}; }
 
   // rho'(|r|^2): the weight of a factor's Gauss-Newton terms at this residual (iteratively reweighted least squares).
   double weight(double squared_norm) const {
@@ -28,6 +32,10 @@ struct RobustLoss {
     switch (kind) {
       case Kind::Huber: return squared_norm <= s2 ? 1.0 : scale / std::sqrt(squared_norm);
       case Kind::Cauchy: return 1.0 / (1.0 + squared_norm / s2);
+      case Kind::Dcs: {
+        const double s = std::min(1.0, 2 * s2 / (s2 + squared_norm));
+        return s * s;
+      }
       case Kind::None: break;
     }
     return 1.0;

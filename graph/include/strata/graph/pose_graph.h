@@ -43,6 +43,9 @@ struct PoseGraph {
     std::size_t line = 0;  // source line in the file it came from (0 if none)
   };
 
+  // A loop closure: an edge whose ends are not consecutive ids (the rest is the odometry chain).
+  static bool isLoopClosure(const Edge& e) { return e.to != e.from + 1 && e.from != e.to + 1; }
+
   std::map<std::uint64_t, PoseT> poses;  // initial estimates; empty when the file had no vertices
   std::vector<Edge> edges;
   std::set<std::uint64_t> fixed;

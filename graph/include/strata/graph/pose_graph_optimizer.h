@@ -35,6 +35,7 @@ struct PoseGraphOptions {
   Objective objective = Objective::Chi2;
   Initialization initialization = Initialization::Chordal;
   OptimizerOptions optimizer = poseGraphOptimizerOptions();
+  RobustLoss loop_loss;  // on the loop closures (PoseGraph::isLoopClosure); none: plain least squares
 };
 
 template <class PoseT>
@@ -59,9 +60,11 @@ std::vector<SeSyncWeights> edgeWeights(const PoseGraph<PoseT>& graph, Objective 
 template <class PoseT>
 PoseEstimates<PoseT> initialPoses(const PoseGraph<PoseT>& graph, Initialization initialization, Objective objective);
 
-// The factor graph of an objective over the given poses (keys X(id)), with the gauge poses constant.
+// The factor graph of an objective over the given poses (keys X(id)), with the gauge poses constant and
+// loop_loss on the loop closures.
 template <class PoseT>
-FactorGraph buildFactorGraph(const PoseGraph<PoseT>& graph, Objective objective, const PoseEstimates<PoseT>& poses);
+FactorGraph buildFactorGraph(const PoseGraph<PoseT>& graph, Objective objective, const PoseEstimates<PoseT>& poses,
+                             const RobustLoss& loop_loss = RobustLoss::none());
 
 // The objective's value at the given poses.
 template <class PoseT>

@@ -16,9 +16,10 @@
 
 namespace strata {
 
-enum class RobustMethod { None, Gnc };
+enum class RobustMethod { None, Huber, Cauchy, Dcs, Gnc };
 const char* toString(RobustMethod method);
-RobustMethod parseRobustMethod(const std::string& name);  // "none", "gnc"; InvalidArgument otherwise
+// "none", "huber", "cauchy", "dcs", "gnc"; InvalidArgument otherwise.
+RobustMethod parseRobustMethod(const std::string& name);
 
 struct GncOptions {
   bool all_edges_suspect = false;  // else the odometry (edges between consecutive ids) is trusted
@@ -35,6 +36,9 @@ struct RobustPoseGraphResult {
   std::vector<std::size_t> suspect;  // indices into graph.edges
   std::vector<std::size_t> rejected; // ascending; a subset of suspect
   int steps = 0;                     // GNC steps taken
+  // The inlier threshold in the end: with the automatic one, the chi-square quantile or, when the loops kept by a
+  // first run are far less noisy than the file's information says, their outlier fence (robust_pose_graph.cpp).
+  double threshold = 0;
 };
 
 // Whether GNC treats the edge as suspect.
@@ -45,6 +49,14 @@ bool isSuspect(const typename PoseGraph<PoseT>::Edge& edge, const GncOptions& op
 template <class PoseT>
 RobustPoseGraphResult<PoseT> optimizePoseGraphGnc(const PoseGraph<PoseT>& graph, const PoseGraphOptions& options,
                                                   const GncOptions& gnc = {});
+
+// The pose graph optimized with `method`: None, plain least squares; Huber and Cauchy, that loss on the loop
+// closures, at the chi-square 99% quantile's root; Dcs, dynamic covariance scaling on them with Agarwal et al.'s
+// Phi = 1; Gnc, optimizePoseGraphGnc (`gnc` is read by Gnc alone). For the M-estimators, `suspect` is the loop
+// closures and `rejected` those whose final weight (factor.h's RobustLoss::weight) is below one half.
+template <class PoseT>
+RobustPoseGraphResult<PoseT> optimizeRobustPoseGraph(const PoseGraph<PoseT>& graph, const PoseGraphOptions& options,
+                                                     RobustMethod method, const GncOptions& gnc = {});
 
 // The truncated least-squares weight GNC gives an edge of this chi2 at this mu (Yang et al., eq. 14).
 double gncTlsWeight(double chi2, double mu, double inlier_chi2);

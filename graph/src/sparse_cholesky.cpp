@@ -1,0 +1,24 @@
+#include "sparse_cholesky.h"
+
+#include <string>
+
+#include <Eigen/CholmodSupport>
+
+#include "strata/core/errors.h"
+
+namespace strata::detail {
+
+struct SparseCholesky::Impl {
+  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> llt;
+};
+
+SparseCholesky::SparseCholesky(const Eigen::SparseMatrix<double>& H, const char* what) : impl_(new Impl) {
+  impl_->llt.compute(H);
+  if (impl_->llt.info() != Eigen::Success) throw InvalidArgument(std::string(what) + ": singular system");
+}
+
+SparseCholesky::~SparseCholesky() = default;
+
+MatrixX SparseCholesky::solve(const MatrixX& b) const { return impl_->llt.solve(b); }
+
+}  // namespace strata::detail
