@@ -56,3 +56,16 @@ endif()
 add_executable(sim_loops sim_loops.cpp)
 target_link_libraries(sim_loops PRIVATE strata::eval)
 strata_warnings(sim_loops)
+
+# bench/robust: back ends against wrong loop closures on the shared datasets; the smoke test runs GNC and Huber on
+# intel at one fraction and seed.
+add_executable(bench_robust robust.cpp plot.cpp)
+set_target_properties(bench_robust PROPERTIES OUTPUT_NAME robust)
+target_link_libraries(bench_robust PRIVATE strata::io PkgConfig::CAIRO)
+target_compile_definitions(bench_robust PRIVATE STRATA_DEFAULT_DATA_DIR="${STRATA_DATA_DIR}")
+strata_warnings(bench_robust)
+if(STRATA_BUILD_TESTS)
+  add_test(NAME bench.robust_smoke COMMAND bench_robust --only intel --fractions 0.3 --seeds 1 --kinds random
+                                           --methods huber,gnc --png ${CMAKE_CURRENT_BINARY_DIR}/robust_smoke)
+  set_tests_properties(bench.robust_smoke PROPERTIES LABELS data SKIP_RETURN_CODE 77)
+endif()

@@ -4,8 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <cstdlib>
-#include <cstdio>
 #include <memory>
 #include <type_traits>
 
