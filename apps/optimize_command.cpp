@@ -11,6 +11,7 @@
 
 #include "strata/core/atomic_file.h"
 #include "strata/core/errors.h"
+#include "strata/graph/certificate.h"
 #include "strata/graph/pose_graph_optimizer.h"
 #include "strata/graph/robust_pose_graph.h"
 #include "strata/graph/synthetic_pose_graph.h"
@@ -83,6 +84,23 @@ nlohmann::json robustReport(const PoseGraph<PoseT>& graph, const RobustPoseGraph
   return j;
 }
 
+// SE-Sync's certificate for the solution, over the edges kept.
+template <class PoseT>
+nlohmann::json certificateReport(const PoseGraph<PoseT>& graph, const RobustPoseGraphResult<PoseT>& robust) {
+  PoseGraph<PoseT> kept = graph;
+  kept.edges.clear();
+  for (std::size_t k = 0, r = 0; k < graph.edges.size(); ++k) {
+    if (r < robust.rejected.size() && robust.rejected[r] == k) ++r;
+    else kept.edges.push_back(graph.edges[k]);
+  }
+  const Certificate c = certifySeSync(kept, robust.result.poses);
+  return {{"certified", c.certified},
+          {"converged", c.converged},
+          {"min_eigenvalue", c.min_eigenvalue},
+          {"max_eigenvalue", c.max_eigenvalue},
+          {"seconds", c.seconds}};
+}
+
 template <class PoseT>
 nlohmann::json optimizeAndReport(const PoseGraph<PoseT>& graph, const Input& in, const OptimizeArguments& args,
                                  double load_seconds) {
@@ -126,6 +144,7 @@ nlohmann::json optimizeAndReport(const PoseGraph<PoseT>& graph, const Input& in,
   j["total_seconds"] = r.init_seconds + r.solve_seconds;
   j["converged"] = r.summary.converged;
   j["termination"] = r.summary.termination;
+  if (args.certify) j["certificate"] = certificateReport(graph, robust);
   if constexpr (std::is_same_v<PoseT, SE3>) {
     if (!in.ground_truth.empty()) {
       j["position_rmse_initial"] = positionRmse(graph.poses, in.ground_truth);
@@ -171,6 +190,17 @@ void printHuman(const nlohmann::json& j) {
                 r["rejected_count"].get<std::size_t>(), r["suspect_edges"].get<std::size_t>(), how.c_str(),
                 r.contains("rejected_file") ? (", listed in " + r["rejected_file"].get<std::string>()).c_str() : "");
   }
+  if (j.contains("certificate")) {
+    const nlohmann::json& c = j["certificate"];
+    if (!c["converged"].get<bool>()) {
+      std::printf("  certificate: the eigensolver did not converge; optimality unknown\n");
+    } else {
+      std::printf("  certificate: %s (min eigenvalue %.3g, max %.3g, %.3f s)\n",
+                  c["certified"].get<bool>() ? "certified globally optimal"
+                                             : "NOT certified: the solution may not be the global optimum",
+                  c["min_eigenvalue"].get<double>(), c["max_eigenvalue"].get<double>(), c["seconds"].get<double>());
+    }
+  }
   if (j.contains("output")) std::printf("  wrote %s\n", j["output"].get<std::string>().c_str());
 }
 
@@ -204,6 +234,8 @@ void addOptimizeCommand(CLI::App& app, OptimizeArguments& args) {
                   "between non-consecutive poses), rejecting those the rest of the graph contradicts; huber, cauchy, "
                   "dcs (dynamic covariance scaling): that robust loss on them; none")
       ->check(CLI::IsMember({"none", "huber", "cauchy", "dcs", "gnc"}));
+  cmd->add_flag("--certify", args.certify,
+                "Check global optimality with SE-Sync's certificate (needs --objective sesync)");
   cmd->add_flag("--all-edges-suspect", args.all_edges_suspect, "GNC: treat the odometry edges as suspect too");
   cmd->add_option("--inlier-chi2", args.inlier_chi2,
                   "GNC: an edge whose chi2 exceeds this is an outlier (0: the chi-square 99% quantile)")
@@ -212,6 +244,9 @@ void addOptimizeCommand(CLI::App& app, OptimizeArguments& args) {
 }
 
 int runOptimize(const OptimizeArguments& args) {
+  if (args.certify && args.objective != "sesync") {
+    throw InvalidArgument("--certify certifies a minimum of the sesync objective: add --objective sesync");
+  }
   const auto start = std::chrono::steady_clock::now();
   const Input in = loadInput(args);
   const double load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

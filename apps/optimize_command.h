@@ -26,6 +26,7 @@ struct OptimizeArguments {
   bool verbose = false;
   std::string robust = "none";  // none, huber, cauchy, dcs or gnc (graduated non-convexity over the loop closures)
   bool all_edges_suspect = false;
+  bool certify = false;         // SE-Sync's certificate of the solution
   double inlier_chi2 = 0;       // 0: the chi-square 99% quantile
   std::string rejected_path;    // where the rejected edges are listed
 };

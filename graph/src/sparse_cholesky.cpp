@@ -17,6 +17,15 @@ SparseCholesky::SparseCholesky(const Eigen::SparseMatrix<double>& H, const char*
   if (impl_->llt.info() != Eigen::Success) throw InvalidArgument(std::string(what) + ": singular system");
 }
 
+SparseCholesky::SparseCholesky() : impl_(new Impl) {}
+
+std::unique_ptr<SparseCholesky> SparseCholesky::tryFactor(const Eigen::SparseMatrix<double>& H) {
+  std::unique_ptr<SparseCholesky> f(new SparseCholesky());
+  f->impl_->llt.compute(H);
+  if (f->impl_->llt.info() != Eigen::Success) return nullptr;
+  return f;
+}
+
 SparseCholesky::~SparseCholesky() = default;
 
 MatrixX SparseCholesky::solve(const MatrixX& b) const { return impl_->llt.solve(b); }

@@ -19,10 +19,14 @@ class SparseCholesky {
   SparseCholesky(const SparseCholesky&) = delete;
   SparseCholesky& operator=(const SparseCholesky&) = delete;
 
+  // The factorization of H, or null when H is not (numerically) positive definite.
+  static std::unique_ptr<SparseCholesky> tryFactor(const Eigen::SparseMatrix<double>& H);
+
   MatrixX solve(const MatrixX& b) const;
 
  private:
   struct Impl;
+  SparseCholesky();
   std::unique_ptr<Impl> impl_;
 };
 

@@ -64,3 +64,13 @@ endif()
 expect_run(STATUS 0 ARGS optimize ${WORK}/square.g2o --robust dcs STDOUT "robust dcs: 1 of 2 suspect edges rejected")
 expect_run(STATUS 2 ARGS optimize ${WORK}/square.g2o --robust median STDERR "robust")
 expect_run(STATUS 2 ARGS optimize ${WORK}/square.g2o --robust gnc --inlier-chi2 -1 STDERR "inlier-chi2")
+
+# --certify: the square's optimum under the sesync objective is certified; --certify needs that objective.
+expect_run(STATUS 0 ARGS optimize ${WORK}/square.g2o --objective sesync --certify --json
+           STDOUT "certificate: certified globally optimal")
+string(REGEX MATCH "[^\n]+\n?$" json_line "${last_stdout}")
+string(JSON certified GET "${json_line}" certificate certified)
+if(NOT certified)
+  message(FATAL_ERROR "the square's optimum is not certified in the JSON: ${json_line}")
+endif()
+expect_run(STATUS 1 ARGS optimize ${WORK}/square.g2o --certify STDERR "objective sesync")
