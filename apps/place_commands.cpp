@@ -26,27 +26,6 @@ double since(std::chrono::steady_clock::time_point start) {
 
 }  // namespace
 
-void addPlaceCommands(CLI::App& app, VocabArguments& vocab, LoopsArguments& loops) {
-  CLI::App* v = app.add_subcommand("vocab", "Visual vocabularies");
-  v->require_subcommand(1);
-  CLI::App* train = v->add_subcommand(
-      "train", "Train a vocabulary (k-means over SIFT, k-majority over ORB) from images or folders of images");
-  train->add_option("inputs", vocab.inputs, "Images or folders of images")->required();
-  train->add_option("-o,--output", vocab.output, "Vocabulary file to write")->required();
-  train->add_option("--words", vocab.words, "Number of words")->check(CLI::Range(2, 10000000));
-  train->add_option("--iterations", vocab.iterations, "k-means (Lloyd) iterations")->check(CLI::Range(1, 1000));
-  train->add_option("--descriptor", vocab.descriptor, "Descriptor: sift (float, k-means) or orb (binary, k-majority)")
-      ->check(CLI::IsMember({"sift", "orb"}));
-  train->add_option("--max-features", vocab.max_features, "Features per image at most");
-  train->add_option("--seed", vocab.seed, "k-means++ seed");
-  CLI::App* l = app.add_subcommand("loops", "Detect loop closures over a folder of images taken as a camera sequence");
-  l->add_option("images", loops.images, "Folder of images, in natural name order")->required();
-  l->add_option("--vocab", loops.vocabulary, "Vocabulary file (strata vocab train)")->required();
-  l->add_flag("--json", loops.json, "One JSON object per accepted loop");
-  l->add_option("--exclude-recent", loops.exclude_recent, "The last frames are never loop candidates");
-  l->add_option("--consistency", loops.consistency, "Frames in a row that must close the same loop");
-  l->add_option("--min-inliers", loops.min_inliers, "Geometric inliers (essential matrix) to accept a loop");
-}
 
 int runVocabTrain(const VocabArguments& args) {
   std::vector<std::string> images;

@@ -41,30 +41,6 @@ sim::Dataset loadDataset(const std::string& input) {
 
 }  // namespace
 
-void addRunCommand(CLI::App& app, RunArguments& args) {
-  CLI::App* cmd = app.add_subcommand(
-      "run", "Run the mapper on a scene (small, office, tower, dynamic, SCENE.yaml) or a dataset directory");
-  cmd->add_option("input", args.input, "Built-in scene, scene YAML file or dataset directory")->required();
-  cmd->add_option("-o,--output", args.output, "Directory for the estimated trajectory and map");
-  cmd->add_option("--layers", args.layers, "What the mapper uses: odometry, planes, or full (planes and floors)")
-      ->check(CLI::IsMember({"odometry", "planes", "full"}));
-  cmd->add_option("--loops", args.loops, "Loop closure from the camera features: on or off")
-      ->check(CLI::IsMember({"on", "off"}));
-  cmd->add_option(
-      "--vocab", args.vocabulary,
-      "Vocabulary for loop closure (strata vocab train); default: one trained on another simulated building");
-  cmd->add_option("--association", args.association,
-                  "Object data association: dp (Dirichlet process), nearest (nearest-neighbour gating) or none")
-      ->check(CLI::IsMember({"dp", "nearest", "none"}));
-  cmd->add_option("--semantic-weights", args.semantic_weights,
-                  "Weigh camera observations by how likely they lie on a person: on, off, or truth (the simulator's "
-                  "ground truth as the probabilities, as a perfect segmentation would give them)")
-      ->check(CLI::IsMember({"on", "off", "truth"}));
-  cmd->add_option("--landmarks", args.landmarks,
-                  "Landmarks from the loop closer's feature tracks in the map: on or off")
-      ->check(CLI::IsMember({"on", "off"}));
-  cmd->add_flag("--json", args.json, "Print one JSON summary object as the last line of standard output");
-}
 
 namespace {
 

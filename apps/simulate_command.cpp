@@ -15,16 +15,6 @@
 
 namespace strata::cli {
 
-void addSimulateCommand(CLI::App& app, SimulateArguments& args) {
-  CLI::App* cmd = app.add_subcommand(
-      "simulate", "Generate a synthetic dataset from a scene (small, office, tower, dynamic, or a YAML file)");
-  cmd->add_option("scene", args.scene, "Built-in scene name or scene YAML file")->required();
-  cmd->add_option("-o,--output", args.output, "Dataset directory to write");
-  cmd->add_option("--seed", args.seed, "Override the scene's seed");
-  cmd->add_flag("--render", args.render, "Also write a floor plan PNG per floor into the output directory");
-  cmd->add_flag("--print-scene", args.print_scene, "Print the built-in scene's YAML and exit");
-  cmd->add_flag("--json", args.json, "Print one JSON summary object as the last line of standard output");
-}
 
 int runSimulate(const SimulateArguments& args) {
   using namespace strata::sim;

@@ -1,26 +1,24 @@
-// The `strata` command-line tool.
-#include <iostream>
-
+// The `strata` command-line tool. `optimize` runs here; the subcommands that need the mapping stack run in a
+// module loaded on demand (mapping_commands.h).
 #include <CLI/CLI.hpp>
 
+#include "exit_status.h"
+#include "mapping_commands.h"
 #include "optimize_command.h"
-#include "place_commands.h"
-#include "run_command.h"
-#include "simulate_command.h"
-#include "strata/core/errors.h"
 
 int main(int argc, char** argv) {
+  namespace cli = strata::cli;
   CLI::App app{"Strata: hierarchical scene-graph SLAM"};
   app.require_subcommand(1);
-  strata::cli::OptimizeArguments optimize;
-  strata::cli::addOptimizeCommand(app, optimize);
-  strata::cli::SimulateArguments simulate;
-  strata::cli::addSimulateCommand(app, simulate);
-  strata::cli::RunArguments run;
-  strata::cli::addRunCommand(app, run);
-  strata::cli::VocabArguments vocab;
-  strata::cli::LoopsArguments loops;
-  strata::cli::addPlaceCommands(app, vocab, loops);
+  cli::OptimizeArguments optimize;
+  cli::addOptimizeCommand(app, optimize);
+  cli::SimulateArguments simulate;
+  cli::addSimulateCommand(app, simulate);
+  cli::RunArguments run;
+  cli::addRunCommand(app, run);
+  cli::VocabArguments vocab;
+  cli::LoopsArguments loops;
+  cli::addPlaceCommands(app, vocab, loops);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -28,18 +26,18 @@ int main(int argc, char** argv) {
     const int status = app.exit(e);
     return status == 0 ? 0 : 2;
   }
-  try {
-    if (app.got_subcommand("optimize")) return strata::cli::runOptimize(optimize);
-    if (app.got_subcommand("simulate")) return strata::cli::runSimulate(simulate);
-    if (app.got_subcommand("run")) return strata::cli::runMapper(run);
-    if (app.got_subcommand("vocab")) return strata::cli::runVocabTrain(vocab);
-    if (app.got_subcommand("loops")) return strata::cli::runLoops(loops);
-  } catch (const strata::Error& e) {
-    std::cerr << "strata: " << e.what() << '\n';
-    return 1;
-  } catch (const std::exception& e) {
-    std::cerr << "strata: internal error: " << e.what() << '\n';
-    return 3;
-  }
-  return 0;
+  return cli::exitStatusOf([&] {
+    if (app.got_subcommand("optimize")) return cli::runOptimize(optimize);
+    cli::MappingCommand command;
+    command.simulate = &simulate;
+    command.run = &run;
+    command.vocab = &vocab;
+    command.loops = &loops;
+    if (app.got_subcommand("simulate")) command.kind = cli::MappingCommand::Kind::Simulate;
+    else if (app.got_subcommand("run")) command.kind = cli::MappingCommand::Kind::Run;
+    else if (app.got_subcommand("vocab")) command.kind = cli::MappingCommand::Kind::VocabTrain;
+    else if (app.got_subcommand("loops")) command.kind = cli::MappingCommand::Kind::Loops;
+    else return 0;
+    return cli::runMappingCommand(command);
+  });
 }
