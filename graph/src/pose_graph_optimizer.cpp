@@ -25,31 +25,6 @@ void addPose(FactorGraph& g, Key key, const SE3& p) { g.addPose3(key, p); }
 using detail::readPose;
 using detail::repairedInformation;
 
-template <class FactorT, class... Args>
-void addWithLoss(FactorGraph& g, const RobustLoss& loss, Args&&... args) {
-  auto factor = std::make_shared<FactorT>(std::forward<Args>(args)...);
-  factor->setLoss(loss);
-  g.add(std::move(factor));
-}
-
-void addBetween(FactorGraph& g, const PoseGraph2D::Edge& e, Objective objective, const SeSyncWeights& w,
-                const RobustLoss& loss) {
-  if (objective == Objective::SeSync) {
-    addWithLoss<ChordalBetweenFactorSE2>(g, loss, X(e.from), X(e.to), e.measurement, w.kappa, w.tau);
-  } else {
-    addWithLoss<BetweenFactorSE2>(g, loss, X(e.from), X(e.to), e.measurement, repairedInformation<Pose2>(e));
-  }
-}
-
-void addBetween(FactorGraph& g, const PoseGraph3D::Edge& e, Objective objective, const SeSyncWeights& w,
-                const RobustLoss& loss) {
-  if (objective == Objective::SeSync) {
-    addWithLoss<ChordalBetweenFactorSE3>(g, loss, X(e.from), X(e.to), e.measurement, w.kappa, w.tau);
-  } else {
-    addWithLoss<BetweenFactorSE3>(g, loss, X(e.from), X(e.to), e.measurement, repairedInformation<SE3>(e));
-  }
-}
-
 bool positive(const SeSyncWeights& w) { return w.kappa > 0 && w.tau > 0 && std::isfinite(w.kappa + w.tau); }
 
 }  // namespace
@@ -147,7 +122,8 @@ FactorGraph buildFactorGraph(const PoseGraph<PoseT>& graph, Objective objective,
   const auto weights = edgeWeights(graph, objective);
   for (std::size_t k = 0; k < graph.edges.size(); ++k) {
     const auto& e = graph.edges[k];
-    addBetween(g, e, objective, weights[k], PoseGraph<PoseT>::isLoopClosure(e) ? loop_loss : RobustLoss::none());
+    const RobustLoss loss = PoseGraph<PoseT>::isLoopClosure(e) ? loop_loss : RobustLoss::none();
+    g.add(detail::edgeFactor<PoseT>(e, objective == Objective::SeSync, weights[k], 1.0, loss));
   }
   if (graph.fixed.empty()) {
     g.setConstant(X(anchorPose(graph)));

@@ -63,16 +63,7 @@ double hampelFence(const std::vector<double>& values) {
 template <class PoseT>
 std::shared_ptr<const Factor> weightedFactor(const typename PoseGraph<PoseT>::Edge& e, Objective objective,
                                              const SeSyncWeights& w, double scale) {
-  const Key a = X(e.from), b = X(e.to);
-  if constexpr (std::is_same_v<PoseT, SE3>) {
-    if (objective == Objective::SeSync)
-      return std::make_shared<ChordalBetweenFactorSE3>(a, b, e.measurement, scale * w.kappa, scale * w.tau);
-    return std::make_shared<BetweenFactorSE3>(a, b, e.measurement, Matrix6(scale * detail::repairedInformation<PoseT>(e)));
-  } else {
-    if (objective == Objective::SeSync)
-      return std::make_shared<ChordalBetweenFactorSE2>(a, b, e.measurement, scale * w.kappa, scale * w.tau);
-    return std::make_shared<BetweenFactorSE2>(a, b, e.measurement, Matrix3(scale * detail::repairedInformation<PoseT>(e)));
-  }
+  return detail::edgeFactor<PoseT>(e, objective == Objective::SeSync, w, scale);
 }
 
 // GNC's state over one pose graph: the factor graph with the suspect edges' current weights (an edge of weight 0
