@@ -31,6 +31,11 @@ constexpr double kRejectedScale = 1e-12;
 // four, one beyond three).
 constexpr double kFenceMads = 4;
 
+// Re-admission after GNC (readmit): candidates are rejected edges whose chi2 is below at most this many thresholds;
+// each batch settles in at most kSettleSteps local solves.
+constexpr double kReadmitFactor = 1e4;
+constexpr int kSettleSteps = 10;
+
 // GNC runs again when the kept loops' fence is below this share of the threshold.
 constexpr double kRecalibrate = 0.5;
 
@@ -87,6 +92,7 @@ class GncSolver {
 
   const std::vector<std::size_t>& suspect() const { return suspect_; }
   FactorGraph& graph() { return g_; }
+  const FactorGraph& graph() const { return g_; }
 
   std::vector<double> chi2() const {
     std::vector<double> out;
@@ -113,8 +119,15 @@ class GncSolver {
 
   // The graph's values set to the solution of the chordal relaxation (pose_graph_initialization.h) under the
   // current weights: a global solve, so that the graduation does not depend on where it starts.
-  void relaxedSolve() {
-    for (const auto& [id, pose] : relaxedPoses()) {
+  void relaxedSolve() { setPoses(relaxedPoses()); }
+
+  PoseEstimates<PoseT> poses() const {
+    PoseEstimates<PoseT> out;
+    for (std::uint64_t id : graph_.poseIds()) out[id] = detail::readPose<PoseT>(g_, X(id));
+    return out;
+  }
+  void setPoses(const PoseEstimates<PoseT>& poses) {
+    for (const auto& [id, pose] : poses) {
       if constexpr (std::is_same_v<PoseT, SE3>) g_.setPose3(X(id), pose);
       else g_.setPose2(X(id), pose);
     }
@@ -175,9 +188,59 @@ struct GncRun {
   int steps = 0, iterations = 0;
 };
 
+// The truncated least-squares cost of the current poses (chi2 objective): the trusted edges' chi2 plus, per suspect
+// edge, min(chi2, c2). w says which suspect edges are in the problem.
+template <class PoseT>
+double tlsCost(const GncSolver<PoseT>& solver, double c2, const std::vector<double>& w, const std::vector<double>& r2) {
+  double cost = solver.graph().objective();
+  for (std::size_t i = 0; i < w.size(); ++i) cost += std::min(r2[i], c2) - (w[i] == 1.0 ? r2[i] : 0.0);
+  return cost;
+}
+
+// A local search on the truncated least-squares cost after GNC (chi2 objective). An inlier rejected on the
+// relaxation's residuals cannot come back by itself: out of the problem, its chi2 is its prediction error, not a
+// fitted residual. So the rejected edges whose chi2 is within a factor (10, 100, ... kReadmitFactor) of the
+// threshold come back together; the weights then settle by the threshold alone (a local solve after each change,
+// at most kSettleSteps), and the new set stands only if the cost fell; the first batch that does not lower it (at
+// any of its solves) is dropped and ends the search.
+template <class PoseT>
+void readmit(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, std::vector<double>& w,
+             std::vector<double>& r2, int& iterations) {
+  for (double factor = 10; factor <= kReadmitFactor; factor *= 10) {
+    std::vector<double> trial = w;
+    for (std::size_t i = 0; i < w.size(); ++i) {
+      if (w[i] == 0.0 && r2[i] < factor * c2) trial[i] = 1.0;
+    }
+    if (trial == w) continue;
+    const double before = tlsCost(solver, c2, w, r2);
+    const PoseEstimates<PoseT> saved_poses = solver.poses();
+    const std::vector<double> saved_w = w, saved_r2 = r2;
+    w = std::move(trial);
+    bool lower = true;
+    for (int k = 0; k < kSettleSteps && lower; ++k) {
+      solver.setWeights(w);
+      iterations += optimizer.optimize().iterations;
+      r2 = solver.chi2();
+      lower = tlsCost(solver, c2, w, r2) < before;
+      std::vector<double> next(r2.size());
+      for (std::size_t i = 0; i < r2.size(); ++i) next[i] = r2[i] < c2 ? 1.0 : 0.0;
+      if (next == w) break;
+      w = std::move(next);
+    }
+    solver.setWeights(w);  // the settled weights (the poses are the last solve's)
+    if (!lower || !binary(w)) {  // and larger batches would fare no better
+      w = saved_w;
+      r2 = saved_r2;
+      solver.setWeights(w);
+      solver.setPoses(saved_poses);
+      return;
+    }
+  }
+}
+
 // GNC from the solver's current state with inlier threshold c2, ending with a solve at the caller's tolerances.
 template <class PoseT>
-GncRun runGnc(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, const GncOptions& gnc) {
+GncRun runGnc(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, const GncOptions& gnc, Objective objective) {
   GncRun run;
   const OptimizerOptions final_options = optimizer.options();
   // The first weights come from the residuals of the unweighted relaxation (every edge at weight 1).
@@ -214,6 +277,7 @@ GncRun runGnc(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, const G
       for (double& x : w) x = x >= 0.5 ? 1.0 : 0.0;
       solver.setWeights(w);
     }
+    if (objective == Objective::Chi2) readmit(solver, optimizer, c2, w, r2, run.iterations);
     optimizer.setOptions(final_options);
   }
   run.last = optimizer.optimize();
@@ -255,7 +319,7 @@ RobustPoseGraphResult<PoseT> optimizePoseGraphGnc(const PoseGraph<PoseT>& graph,
   const double initial_cost = solver.graph().objective();
   const int dof = PoseTraits<PoseT>::kDof;
   const double c2 = gnc.inlier_chi2 > 0 ? gnc.inlier_chi2 : chiSquare99(dof);
-  GncRun run = runGnc(solver, optimizer, c2, gnc);
+  GncRun run = runGnc(solver, optimizer, c2, gnc, options.objective);
   if (gnc.inlier_chi2 == 0) {
     // The files' information matrices are often far more pessimistic than their measurements (the optimum's
     // chi2 per degree of freedom is 0.02 on intel, 4.5e-5 on parking-garage), and then a wrong loop a few of the
@@ -272,7 +336,7 @@ RobustPoseGraphResult<PoseT> optimizePoseGraphGnc(const PoseGraph<PoseT>& graph,
     if (out.threshold < kRecalibrate * c2) {
       const int steps = run.steps, iterations = run.iterations;
       solver.reset();
-      run = runGnc(solver, optimizer, out.threshold, gnc);
+      run = runGnc(solver, optimizer, out.threshold, gnc, options.objective);
       run.steps += steps;
       run.iterations += iterations;
     }
