@@ -1,11 +1,13 @@
 // Pose-graph optimization that survives wrong loop closures: graduated non-convexity (GNC) with a truncated
 // least-squares loss (Yang, Antonante, Tzoumas, Carlone, RA-L 2020). The suspect edges (the loop closures: edges
-// between poses whose ids are not consecutive; optionally every edge) get weights in [0, 1]. The start is the
-// initialization over the trusted edges alone (the odometry chain; all edges when they do not reach every pose, or
-// the file's poses with --init file); GNC takes its first weights from the residuals there with the loss made
-// convex (mu small) and sharpens it step by step (mu x mu_factor), each step re-solving the weighted problem from
-// the last solution, until every weight is 0 or 1 and stays so. An edge whose chi2 (e^T Omega e at the solution)
-// stays above inlier_chi2 ends with weight 0: rejected, reported, and left out of the final costs.
+// between poses whose ids are not consecutive; optionally every edge) get weights in [0, 1]. GNC takes its first
+// weights from the residuals of the unweighted chordal relaxation with the loss made convex (mu small) and sharpens
+// it step by step (mu x mu_factor). While weights are fractional each step solves the weighted relaxation (global:
+// no initial guess); once all are 0 or 1, each step refines locally until they stop changing; then a local search
+// on the truncated least-squares cost re-admits rejected edges (chi2 objective). An edge whose chi2 (e^T Omega e
+// at the solution) stays above the threshold ends with weight 0: rejected, reported, and left out of the final
+// costs. With the automatic threshold, a second run uses the kept loops' outlier fence when the file's information
+// is far more pessimistic than the residuals (robust_pose_graph.cpp). --init does not matter to GNC.
 #pragma once
 
 #include <cstddef>
