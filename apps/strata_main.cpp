@@ -5,9 +5,12 @@
 #include "exit_status.h"
 #include "mapping_commands.h"
 #include "optimize_command.h"
+#include "strata/graph/linear_algebra_threads.h"
 
 int main(int argc, char** argv) {
   namespace cli = strata::cli;
+  // One BLAS/OpenMP thread under CHOLMOD: Ceres' own threads do the parallel work (linear_algebra_threads.h).
+  strata::setLinearAlgebraThreads(1);
   CLI::App app{"Strata: hierarchical scene-graph SLAM"};
   app.require_subcommand(1);
   cli::OptimizeArguments optimize;

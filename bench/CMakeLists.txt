@@ -69,3 +69,12 @@ if(STRATA_BUILD_TESTS)
                                            --methods huber,gnc --png ${CMAKE_CURRENT_BINARY_DIR}/robust_smoke)
   set_tests_properties(bench.robust_smoke PROPERTIES LABELS data SKIP_RETURN_CODE 77)
 endif()
+
+# bench/pgo_peers: whole-process `strata optimize` against g2o's command line (built outside the project and
+# given with --g2o); the smoke test only checks that it skips cleanly without g2o.
+add_executable(pgo_peers pgo_peers.cpp plot.cpp)
+target_link_libraries(pgo_peers PRIVATE strata::io nlohmann_json::nlohmann_json PkgConfig::CAIRO)
+target_compile_definitions(pgo_peers PRIVATE STRATA_DEFAULT_DATA_DIR="${STRATA_DATA_DIR}"
+                                             STRATA_CLI_PATH="$<TARGET_FILE:strata>")
+add_dependencies(pgo_peers strata)
+strata_warnings(pgo_peers)

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "arguments.h"
 #include "bench_data.h"
 #include "ceres_autodiff_baseline.h"
 #include "pose_graph_manifest.h"
@@ -37,17 +38,13 @@ struct Arguments {
 
 Arguments parseArguments(int argc, char** argv) {
   Arguments a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw InvalidArgument(arg + " needs a value");
-      return argv[++i];
-    };
-    if (arg == "--data") a.data = value();
-    else if (arg == "--only") a.only = value();
-    else if (arg == "--repeat") a.repeat = std::max(1, std::stoi(value()));
-    else if (arg == "--threads") a.threads = std::stoi(value());
-    else throw InvalidArgument("unknown argument " + arg + " (see the comment at the top of bench/pgo.cpp)");
+  bench::ArgumentReader in(argc, argv, "bench/pgo.cpp");
+  while (in.next()) {
+    if (in.is("--data")) a.data = in.value();
+    else if (in.is("--only")) a.only = in.value();
+    else if (in.is("--repeat")) a.repeat = std::max(1, in.integer());
+    else if (in.is("--threads")) a.threads = in.integer();
+    else in.unknown();
   }
   return a;
 }

@@ -23,6 +23,7 @@
 #include <string>
 
 #include "ann_peers.h"
+#include "arguments.h"
 #include "bench_data.h"
 #include "plot.h"
 #include "strata/core/errors.h"
@@ -51,26 +52,19 @@ struct Arguments {
 
 Arguments parseArguments(int argc, char** argv) {
   Arguments a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw InvalidArgument(arg + " needs a value");
-      return argv[++i];
-    };
-    if (arg == "--data") a.data = value();
-    else if (arg == "--k") a.k = std::stoi(value());
-    else if (arg == "--repeat") a.repeat = std::stoi(value());
-    else if (arg == "--part") a.part = value();
-    else if (arg == "--words") a.words = std::stoi(value());
-    else if (arg == "--iterations") a.iterations = std::stoi(value());
-    else if (arg == "--plots") a.plots = value();
-    else if (arg == "--big-words") a.big_words = std::stoi(value());
-    else if (arg == "--visp") a.visp = value();
-    else if (arg == "--queries") a.queries = std::stoi(value());
-    else
-      throw InvalidArgument("unknown argument " + arg +
-                            " (expected --data, --k, --repeat, --part, --words, --iterations, "
-                            "--plots, --big-words, --visp, --queries)");
+  bench::ArgumentReader in(argc, argv, "bench/quantize.cpp");
+  while (in.next()) {
+    if (in.is("--data")) a.data = in.value();
+    else if (in.is("--k")) a.k = in.integer();
+    else if (in.is("--repeat")) a.repeat = in.integer();
+    else if (in.is("--part")) a.part = in.value();
+    else if (in.is("--words")) a.words = in.integer();
+    else if (in.is("--iterations")) a.iterations = in.integer();
+    else if (in.is("--plots")) a.plots = in.value();
+    else if (in.is("--big-words")) a.big_words = in.integer();
+    else if (in.is("--visp")) a.visp = in.value();
+    else if (in.is("--queries")) a.queries = in.integer();
+    else in.unknown();
   }
   return a;
 }

@@ -25,6 +25,7 @@
 
 #include <Eigen/Geometry>
 
+#include "arguments.h"
 #include "bench_data.h"
 #include "plot.h"
 #include "strata/core/errors.h"
@@ -47,32 +48,21 @@ struct Arguments {
   std::string png = "robust";
 };
 
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  for (std::string item; std::getline(in, item, ',');) out.push_back(item);
-  return out;
-}
-
 Arguments parseArguments(int argc, char** argv) {
   Arguments a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw InvalidArgument(arg + " needs a value");
-      return argv[++i];
-    };
-    if (arg == "--data") a.data = value();
-    else if (arg == "--only") a.only = split(value());
-    else if (arg == "--fractions") {
+  bench::ArgumentReader in(argc, argv, "bench/robust.cpp");
+  while (in.next()) {
+    if (in.is("--data")) a.data = in.value();
+    else if (in.is("--only")) a.only = bench::splitList(in.value());
+    else if (in.is("--fractions")) {
       a.fractions.clear();
-      for (const std::string& f : split(value())) a.fractions.push_back(std::stod(f));
-    } else if (arg == "--seeds") a.seeds = std::max(1, std::stoi(value()));
-    else if (arg == "--kinds") a.kinds = split(value());
-    else if (arg == "--methods") a.methods = split(value());
-    else if (arg == "--group-size") a.group_size = std::max(2, std::stoi(value()));
-    else if (arg == "--png") a.png = value();
-    else throw InvalidArgument("unknown argument " + arg + " (see the comment at the top of bench/robust.cpp)");
+      for (const std::string& f : bench::splitList(in.value())) a.fractions.push_back(std::stod(f));
+    } else if (in.is("--seeds")) a.seeds = std::max(1, in.integer());
+    else if (in.is("--kinds")) a.kinds = bench::splitList(in.value());
+    else if (in.is("--methods")) a.methods = bench::splitList(in.value());
+    else if (in.is("--group-size")) a.group_size = std::max(2, in.integer());
+    else if (in.is("--png")) a.png = in.value();
+    else in.unknown();
   }
   for (const std::string& m : a.methods) parseRobustMethod(m);
   for (const std::string& k : a.kinds) {

@@ -23,7 +23,8 @@ strata_add_library(graph SOURCES
   src/robust_pose_graph.cpp
   src/synthetic_pose_graph.cpp
   src/outlier_loops.cpp
-  src/certificate.cpp)
+  src/certificate.cpp
+  src/linear_algebra_threads.cpp)
 # Debian's Ceres links ATLAS's BLAS directly, which then serves CHOLMOD's supernodal factorization. Linking
 # OpenBLAS first puts its BLAS ahead of ATLAS's in symbol resolution: sparse Cholesky on the 3-D benchmark graphs
 # runs about 2x faster (docs/architecture.md). Optional: without OpenBLAS the build uses what Ceres brings.

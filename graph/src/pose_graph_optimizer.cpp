@@ -11,6 +11,7 @@
 #include "strata/graph/between_factor.h"
 #include "strata/graph/chordal_between_factor.h"
 #include "strata/graph/information.h"
+#include "strata/graph/variable.h"
 
 namespace strata {
 namespace {
@@ -54,7 +55,7 @@ Initialization parseInitialization(const std::string& name) {
 OptimizerOptions poseGraphOptimizerOptions() {
   OptimizerOptions o;
   o.initial_trust_region_radius = 1e8;
-  o.function_tolerance = 1e-12;
+  o.function_tolerance = 1e-10;
   o.gradient_tolerance = 1e-12;
   o.parameter_tolerance = 1e-12;
   return o;
@@ -133,14 +134,33 @@ FactorGraph buildFactorGraph(const PoseGraph<PoseT>& graph, Objective objective,
   return g;
 }
 
+// Each edge's factor evaluated on its two poses, without a factor graph: reporting the objective the solve did
+// not use costs a pass over the edges, not a second problem.
 template <class PoseT>
 double evaluateObjective(const PoseGraph<PoseT>& graph, Objective objective, const PoseEstimates<PoseT>& poses) {
+  std::vector<SeSyncWeights> weights;
   try {
-    return buildFactorGraph(graph, objective, poses).objective();
+    weights = edgeWeights(graph, objective);
   } catch (const InvalidArgument&) {
     if (objective == Objective::SeSync) return std::numeric_limits<double>::quiet_NaN();
     throw;
   }
+  constexpr int kSize = PoseTraits<PoseT>::kDimension == 2 ? 3 : 7;
+  double total = 0;
+  for (std::size_t k = 0; k < graph.edges.size(); ++k) {
+    const auto& e = graph.edges[k];
+    const auto from = poses.find(e.from), to = poses.find(e.to);
+    if (from == poses.end() || to == poses.end()) throw InvalidArgument("an edge refers to a pose with no estimate");
+    double xi[kSize], xj[kSize];
+    toParameters(from->second, xi);
+    toParameters(to->second, xj);
+    const double* values[2] = {xi, xj};
+    const auto factor = detail::edgeFactor<PoseT>(e, objective == Objective::SeSync, weights[k]);
+    Eigen::VectorXd r(factor->residualDimension());
+    factor->evaluate(values, r.data(), nullptr);
+    total += r.squaredNorm();
+  }
+  return total;
 }
 
 template <class PoseT>

@@ -9,7 +9,12 @@
 namespace strata::detail {
 
 struct SparseCholesky::Impl {
-  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> llt;
+  // LL' also when simplicial (not LDL'): the factorization must fail on a matrix that is not positive definite,
+  // which the certificate and the callers of tryFactor rely on.
+  Impl() { llt.cholmod().final_ll = 1; }
+  // CHOLMOD chooses simplicial or supernodal by the factor's density: supernodal when random loops fill it
+  // in, simplicial for the sparse factors of most pose graphs, where BLAS calls on tiny supernodes cost more.
+  Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, Eigen::Lower> llt;
 };
 
 SparseCholesky::SparseCholesky(const Eigen::SparseMatrix<double>& H, const char* what) : impl_(new Impl) {

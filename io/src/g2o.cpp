@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -12,6 +13,8 @@
 #include <optional>
 #include <ostream>
 #include <sstream>
+#include <string_view>
+#include <system_error>
 #include <tuple>
 #include <utility>
 
@@ -25,18 +28,32 @@ namespace {
 
 constexpr std::size_t kWarningLinesShown = 5;
 
-std::vector<std::string> splitFields(const std::string& line) {
-  std::vector<std::string> fields;
+using Fields = std::vector<std::string_view>;
+
+// Splits at whitespace, up to a '#' comment, into views of `line` (no copy per field).
+void splitFields(const std::string& line, Fields& fields) {
+  fields.clear();
   std::size_t i = 0;
   const std::size_t end = std::min(line.find('#'), line.size());
   while (i < end) {
     while (i < end && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
     std::size_t j = i;
     while (j < end && !std::isspace(static_cast<unsigned char>(line[j]))) ++j;
-    if (j > i) fields.emplace_back(line, i, j - i);
+    if (j > i) fields.emplace_back(line.data() + i, j - i);
     i = j;
   }
-  return fields;
+}
+
+// A whole field as a double: std::from_chars (exact, and no locale), falling back to strtod for what it does
+// not take (a leading '+', hexadecimal, a value out of range: strtod makes that infinite, or 0 if tiny).
+bool parseDouble(std::string_view field, double& v) {
+  const char* last = field.data() + field.size();
+  const auto [ptr, ec] = std::from_chars(field.data(), last, v);
+  if (ec == std::errc() && ptr == last) return true;
+  const std::string copy(field);
+  char* end = nullptr;
+  v = std::strtod(copy.c_str(), &end);
+  return end != copy.c_str() && *end == '\0';
 }
 
 class Parser {
@@ -53,19 +70,19 @@ class Parser {
   }
 
   // The numbers after the tag: exactly `count`, each finite.
-  const std::vector<double>& numbers(const std::vector<std::string>& fields, std::size_t count);
-  std::uint64_t poseId(const std::string& field) const;
+  const std::vector<double>& numbers(const Fields& fields, std::size_t count);
+  std::uint64_t poseId(std::string_view field) const;
   // The id of a vertex line; throws when the id already has one.
-  std::uint64_t newVertexId(const std::string& field);
+  std::uint64_t newVertexId(std::string_view field);
   // The two pose ids of an edge line; throws for an edge from a pose to itself.
-  std::pair<std::uint64_t, std::uint64_t> edgeEnds(const std::vector<std::string>& f) const;
+  std::pair<std::uint64_t, std::uint64_t> edgeEnds(const Fields& f) const;
   void setDimension(int dimension);
 
-  void vertexSE2(const std::vector<std::string>& f);
-  void edgeSE2(const std::vector<std::string>& f, bool toro_order);
-  void vertexSE3(const std::vector<std::string>& f);
-  void edgeSE3(const std::vector<std::string>& f);
-  void fix(const std::vector<std::string>& f);
+  void vertexSE2(const Fields& f);
+  void edgeSE2(const Fields& f, bool toro_order);
+  void vertexSE3(const Fields& f);
+  void edgeSE3(const Fields& f);
+  void fix(const Fields& f);
   SO3 rotationFromQuaternion(double qx, double qy, double qz, double qw) const;
   template <class Edge>
   void checkInformation(const Edge& e);
@@ -81,38 +98,40 @@ class Parser {
   PoseGraph2D graph2_;
   PoseGraph3D graph3_;
   std::vector<double> numbers_;
+  Fields fields_;
   std::map<std::uint64_t, std::size_t> vertex_lines_;
   std::vector<std::pair<std::uint64_t, std::size_t>> fix_lines_;
   std::vector<std::size_t> not_positive_definite_;
   std::size_t skipped_ = 0;
 };
 
-const std::vector<double>& Parser::numbers(const std::vector<std::string>& fields, std::size_t count) {
+const std::vector<double>& Parser::numbers(const Fields& fields, std::size_t count) {
   if (fields.size() - 1 != count) {
     fail(tag_ + " needs " + std::to_string(count) + " numbers, found " + std::to_string(fields.size() - 1));
   }
   numbers_.resize(count);
   for (std::size_t k = 0; k < count; ++k) {
-    const std::string& s = fields[k + 1];
-    char* end = nullptr;
-    errno = 0;
-    const double v = std::strtod(s.c_str(), &end);
-    if (end == s.c_str() || *end != '\0')
-      fail(tag_ + ": field " + std::to_string(k + 1) + " '" + s + "' is not a number");
-    if (!std::isfinite(v)) fail(tag_ + ": field " + std::to_string(k + 1) + " '" + s + "' is NaN or infinite");
+    const std::string_view s = fields[k + 1];
+    double v = 0;
+    if (!parseDouble(s, v)) {
+      fail(tag_ + ": field " + std::to_string(k + 1) + " '" + std::string(s) + "' is not a number");
+    }
+    if (!std::isfinite(v)) {
+      fail(tag_ + ": field " + std::to_string(k + 1) + " '" + std::string(s) + "' is NaN or infinite");
+    }
     numbers_[k] = v;
   }
   return numbers_;
 }
 
-std::uint64_t Parser::poseId(const std::string& field) const {
-  char* end = nullptr;
-  errno = 0;
-  const unsigned long long v = std::strtoull(field.c_str(), &end, 10);
-  if (field.empty() || field[0] == '-' || field[0] == '+' || *end != '\0' || errno == ERANGE) {
-    fail(tag_ + ": '" + field + "' is not a pose id (a non-negative integer)");
+std::uint64_t Parser::poseId(std::string_view field) const {
+  std::uint64_t v = 0;
+  const char* last = field.data() + field.size();
+  const auto [ptr, ec] = std::from_chars(field.data(), last, v);
+  if (field.empty() || ec != std::errc() || ptr != last) {
+    fail(tag_ + ": '" + std::string(field) + "' is not a pose id (a non-negative integer)");
   }
-  if (v > Key::kMaxIndex) fail(tag_ + ": pose id " + field + " exceeds the largest supported id 2^56-1");
+  if (v > Key::kMaxIndex) fail(tag_ + ": pose id " + std::string(field) + " exceeds the largest supported id 2^56-1");
   return v;
 }
 
@@ -132,7 +151,7 @@ SO3 Parser::rotationFromQuaternion(double qx, double qy, double qz, double qw) c
   return SO3::fromQuaternion(q);
 }
 
-std::uint64_t Parser::newVertexId(const std::string& field) {
+std::uint64_t Parser::newVertexId(std::string_view field) {
   const std::uint64_t id = poseId(field);
   if (!vertex_lines_.emplace(id, line_).second) {
     fail("pose " + std::to_string(id) + " already defined at line " + std::to_string(vertex_lines_[id]));
@@ -140,7 +159,7 @@ std::uint64_t Parser::newVertexId(const std::string& field) {
   return id;
 }
 
-std::pair<std::uint64_t, std::uint64_t> Parser::edgeEnds(const std::vector<std::string>& f) const {
+std::pair<std::uint64_t, std::uint64_t> Parser::edgeEnds(const Fields& f) const {
   const std::uint64_t from = poseId(f[1]), to = poseId(f[2]);
   if (from == to) fail(tag_ + " connects pose " + std::to_string(from) + " to itself");
   return {from, to};
@@ -151,14 +170,14 @@ void Parser::checkInformation(const Edge& e) {
   if (!isPositiveDefinite(e.information)) not_positive_definite_.push_back(line_);
 }
 
-void Parser::vertexSE2(const std::vector<std::string>& f) {
+void Parser::vertexSE2(const Fields& f) {
   setDimension(2);
   const auto& v = numbers(f, 4);
   const std::uint64_t id = newVertexId(f[1]);
   graph2_.poses[id] = Pose2(v[1], v[2], v[3]);
 }
 
-void Parser::edgeSE2(const std::vector<std::string>& f, bool toro_order) {
+void Parser::edgeSE2(const Fields& f, bool toro_order) {
   setDimension(2);
   const auto& v = numbers(f, 11);
   PoseGraph2D::Edge e;
@@ -175,14 +194,14 @@ void Parser::edgeSE2(const std::vector<std::string>& f, bool toro_order) {
   graph2_.edges.push_back(e);
 }
 
-void Parser::vertexSE3(const std::vector<std::string>& f) {
+void Parser::vertexSE3(const Fields& f) {
   setDimension(3);
   const auto& v = numbers(f, 8);
   const std::uint64_t id = newVertexId(f[1]);
   graph3_.poses[id] = SE3(rotationFromQuaternion(v[4], v[5], v[6], v[7]), Vector3(v[1], v[2], v[3]));
 }
 
-void Parser::edgeSE3(const std::vector<std::string>& f) {
+void Parser::edgeSE3(const Fields& f) {
   setDimension(3);
   const auto& v = numbers(f, 30);
   PoseGraph3D::Edge e;
@@ -197,16 +216,17 @@ void Parser::edgeSE3(const std::vector<std::string>& f) {
   graph3_.edges.push_back(e);
 }
 
-void Parser::fix(const std::vector<std::string>& f) {
+void Parser::fix(const Fields& f) {
   if (f.size() < 2) fail("FIX needs at least one pose id");
   for (std::size_t k = 1; k < f.size(); ++k) fix_lines_.emplace_back(poseId(f[k]), line_);
 }
 
 void Parser::parseLine(std::size_t line_number, const std::string& line) {
   line_ = line_number;
-  const std::vector<std::string> fields = splitFields(line);
+  splitFields(line, fields_);
+  const Fields& fields = fields_;
   if (fields.empty()) return;
-  tag_ = fields[0];
+  tag_ = std::string(fields[0]);
   if (tag_ == "VERTEX_SE2" || tag_ == "VERTEX2") return vertexSE2(fields);
   if (tag_ == "EDGE_SE2") return edgeSE2(fields, false);
   if (tag_ == "EDGE2") return edgeSE2(fields, true);
@@ -263,10 +283,13 @@ PoseGraphFile Parser::finish() {
   return out;
 }
 
+// The shortest text that reads back as the same double (std::to_chars): lossless like %.17g, several times
+// faster to produce, and shorter files.
 void writeNumber(std::ostream& out, double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, " %.17g", v);
-  out << buffer;
+  char buffer[40];
+  buffer[0] = ' ';
+  const auto result = std::to_chars(buffer + 1, buffer + sizeof buffer, v);
+  out.write(buffer, result.ptr - buffer);
 }
 
 template <class Matrix>

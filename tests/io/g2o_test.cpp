@@ -59,6 +59,15 @@ TEST(G2oReader, Reads2DAndToroWithTheirInformationOrders) {
   EXPECT_EQ(std::get<PoseGraph2D>(g2o.graph).poseIds(), (std::vector<std::uint64_t>{0, 1}));
 }
 
+TEST(G2oReader, ReadsTheNumberFormsStrtodReads) {
+  std::istringstream in("VERTEX_SE2 0 +1.5 0x1p3 -2.5e-1\n");
+  const PoseGraphFile g2o = parsePoseGraph(in, "test.g2o");
+  const Pose2& p = std::get<PoseGraph2D>(g2o.graph).poses.at(0);
+  EXPECT_EQ(p.x(), 1.5);
+  EXPECT_EQ(p.y(), 8.0);
+  EXPECT_EQ(p.theta(), -0.25);
+}
+
 TEST(G2oReader, NamesFileLineAndProblemOfMalformedLines) {
   const std::string v = "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 0 0 0\n";
   EXPECT_EQ(errorOf(v + "EDGE_SE2 0 1 1 2 0.5 1 0 0 1 0\n"), "test.g2o:3: EDGE_SE2 needs 11 numbers, found 10");
@@ -67,6 +76,11 @@ TEST(G2oReader, NamesFileLineAndProblemOfMalformedLines) {
             "test.g2o:3: EDGE_SE2: field 4 'nan' is NaN or infinite");
   EXPECT_EQ(errorOf(v + "EDGE_SE2 0 1 inf 1 0.5 1 0 0 1 0 1\n"),
             "test.g2o:3: EDGE_SE2: field 3 'inf' is NaN or infinite");
+  EXPECT_EQ(errorOf(v + "EDGE_SE2 0 1 1e999 1 0.5 1 0 0 1 0 1\n"),
+            "test.g2o:3: EDGE_SE2: field 3 '1e999' is NaN or infinite");
+  EXPECT_EQ(errorOf(v + "EDGE_SE2 0 1 1.5x 1 0.5 1 0 0 1 0 1\n"), "test.g2o:3: EDGE_SE2: field 3 '1.5x' is not a number");
+  EXPECT_EQ(errorOf(v + "EDGE_SE2 +0 1 1 1 0.5 1 0 0 1 0 1\n"),
+            "test.g2o:3: EDGE_SE2: '+0' is not a pose id (a non-negative integer)");
   EXPECT_EQ(errorOf(v + "EDGE_SE2 0 7 1 1 0.5 1 0 0 1 0 1\n"),
             "test.g2o:3: edge 0-7 refers to pose 7, which has no vertex line");
   EXPECT_EQ(errorOf("VERTEX_SE3:QUAT 0 0 0 0 0 0 0 0\n"), "test.g2o:1: VERTEX_SE3:QUAT: zero quaternion");

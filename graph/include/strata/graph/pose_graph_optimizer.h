@@ -27,8 +27,9 @@ const char* toString(Initialization initialization);
 Objective parseObjective(const std::string& name);
 Initialization parseInitialization(const std::string& name);
 
-// Pose-graph defaults: near-Gauss-Newton start (initial radius 1e8), and convergence tests tight enough that the
-// cost is within about 1e-10 of the local minimum's, far below the 1e-6 used to compare with certified optima.
+// Pose-graph defaults: near-Gauss-Newton start (initial radius 1e8); the solve stops when an iteration changes
+// the cost by less than 1e-10 of itself (g2o's default gain is 1e-6), far below the 1e-6 used to compare with
+// certified optima, and close enough to stationary that SE-Sync's certificate holds on every shared dataset.
 OptimizerOptions poseGraphOptimizerOptions();
 
 struct PoseGraphOptions {
