@@ -26,6 +26,14 @@ void addRunCommand(CLI::App& app, RunArguments& args) {
       ->check(CLI::IsMember({"odometry", "planes", "full"}));
   cmd->add_option("--loops", args.loops, "Loop closure from the camera features: on or off")
       ->check(CLI::IsMember({"on", "off"}));
+  cmd->add_option("--loop-validation", args.loop_validation,
+                  "Check each loop against the odometry and the other loops (GNC) and switch off those they "
+                  "contradict: on or off")
+      ->check(CLI::IsMember({"on", "off"}));
+  cmd->add_option("--inject-wrong-loops", args.wrong_loops,
+                  "Test switch: add wrong loops (random keyframes, random relative poses) as this share of all loops")
+      ->check(CLI::Range(0.0, 0.9));
+  cmd->add_option("--wrong-loop-seed", args.wrong_loop_seed, "Seed of the injected wrong loops");
   cmd->add_option(
       "--vocab", args.vocabulary,
       "Vocabulary for loop closure (strata vocab train); default: one trained on another simulated building");

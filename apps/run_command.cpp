@@ -50,6 +50,9 @@ MapperOptions mapperOptions(const RunArguments& args, const sim::Dataset& d) {
   options.objects.association = parseObjectAssociation(args.association);
   options.semantic_weights = args.semantic_weights != "off";
   options.landmarks.enabled = args.landmarks == "on";
+  options.loops.validate = args.loop_validation == "on";
+  options.loops.wrong_loop_share = args.wrong_loops;
+  options.loops.wrong_loop_seed = args.wrong_loop_seed;
   if (args.loops == "on" && !d.features.empty()) {
     const auto start = std::chrono::steady_clock::now();
     options.loops.vocabulary = std::make_shared<const Vocabulary>(
@@ -88,6 +91,8 @@ nlohmann::json loopsJson(const std::vector<MapLoop>& loops) {
                    {"inliers", l.inliers},
                    {"rms_reprojection_px", l.rms_reprojection},
                    {"verified_by", l.from_query_side ? "query side" : "match side"},
+                   {"rejected", l.rejected},
+                   {"injected", l.injected},
                    {"translation", {t.x(), t.y(), t.z()}},
                    {"rotation_vector", {r.x(), r.y(), r.z()}},
                    {"sigma_translation_m", std::sqrt(covariance.topLeftCorner<3, 3>().trace())},
@@ -124,6 +129,10 @@ void printTruth(const eval::TruthScores& t, std::size_t floors_found, const std:
         "%.3f m %.2f deg, max %.3f m %.2f deg, %.1f%% within 5 cm and 1 deg\n",
         l.found, l.truth, l.precision, l.recall, l.translation_error_median, l.rotation_error_median,
         l.translation_error_max, l.rotation_error_max, 100 * l.within_5cm_1deg);
+    if (l.rejected > 0 || l.injected > 0) {
+      std::printf("  loops switched off by the validation: %zu (of the %zu wrong ones injected: %zu)\n", l.rejected,
+                  l.injected, l.injected_rejected);
+    }
   }
   if (t.objects) {
     const eval::ObjectScores& o = *t.objects;

@@ -2,6 +2,7 @@
 // summary, metrics against the ground truth when there is one, and the map written out.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -18,6 +19,9 @@ struct RunArguments {
   std::string association = "dp";
   std::string semantic_weights = "on";
   std::string landmarks = "on";
+  std::string loop_validation = "on";
+  double wrong_loops = 0;  // test switch: share of wrong loops injected
+  std::uint64_t wrong_loop_seed = 1;
 };
 
 void addRunCommand(CLI::App& app, RunArguments& args);

@@ -15,6 +15,9 @@ void addMatched(nlohmann::json& j, const std::string& prefix, const eval::Matche
 
 void addLoops(nlohmann::json& j, const eval::LoopScores& l) {
   j["loops_found"] = l.found;
+  j["loops_rejected"] = l.rejected;
+  j["loops_injected"] = l.injected;
+  j["loops_injected_rejected"] = l.injected_rejected;
   j["loops_true"] = l.truth;
   j["loops_correct"] = l.correct;
   j["loop_precision"] = l.precision;

@@ -196,7 +196,8 @@ int main(int argc, char** argv) try {
     const std::string input = inputFor(path, scratch);
     const std::string out = (scratch / "out.g2o").string();
     std::vector<Tool> tools;
-    tools.emplace_back("strata", std::vector<std::string>{a.strata, "optimize", input, "-o", out, "--objective", "chi2"});
+    tools.emplace_back("strata",
+                       std::vector<std::string>{a.strata, "optimize", input, "-o", out, "--objective", "chi2"});
     for (const char* solver : {"gn_var_cholmod", d.dimension == 2 ? "gn_fix3_2_cholmod" : "gn_fix6_3_cholmod"}) {
       tools.emplace_back(solver, std::vector<std::string>{a.g2o, "-i", "-1", "-solver", solver, "-o", out, input});
     }

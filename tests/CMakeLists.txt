@@ -48,8 +48,8 @@ strata_add_test(mapping_tests unit
 target_include_directories(mapping_tests PRIVATE ${PROJECT_SOURCE_DIR}/mapping/src)
 # Whole runs of the mapper scored against the simulator's ground truth (strata::eval).
 strata_add_test(loop_closure_tests unit
-  SOURCES mapping/loop_closure_test.cpp mapping/object_mapping_test.cpp mapping/semantic_weight_mapping_test.cpp
-          mapping/same_map_test.cpp
+  SOURCES mapping/loop_closure_test.cpp mapping/loop_validation_test.cpp mapping/object_mapping_test.cpp
+          mapping/semantic_weight_mapping_test.cpp mapping/same_map_test.cpp
   LIBS strata::eval strata::io)
 strata_add_test(data_tests data
   SOURCES data/certified_optimum_test.cpp data/g2o_round_trip_test.cpp data/sift_features_test.cpp

@@ -157,8 +157,12 @@ constexpr double kLoopTranslationTolerance = 0.05, kLoopRotationToleranceDeg = 1
 LoopScores loopScores(const MapperRun& run, const sim::Dataset& d) {
   std::vector<std::pair<int, int>> pairs;
   std::vector<double> translation, rotation;
-  std::size_t within = 0;
+  std::size_t within = 0, rejected = 0, injected = 0, injected_rejected = 0;
   for (const MapLoop& l : run.loops) {
+    rejected += l.rejected;
+    injected += l.injected;
+    injected_rejected += l.injected && l.rejected;
+    if (l.rejected) continue;
     pairs.emplace_back(l.match, l.query);
     const SE3 error = d.truth->poses[l.match].between(d.truth->poses[l.query]).inverse() * l.T_match_query;
     translation.push_back(error.translation().norm());
@@ -171,6 +175,9 @@ LoopScores loopScores(const MapperRun& run, const sim::Dataset& d) {
     return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
   };
   LoopScores out;
+  out.rejected = rejected;
+  out.injected = injected;
+  out.injected_rejected = injected_rejected;
   out.found = s.detected;
   out.truth = s.queries_with_revisit;
   out.correct = s.correct;
@@ -180,7 +187,7 @@ LoopScores loopScores(const MapperRun& run, const sim::Dataset& d) {
   out.translation_error_max = largest(translation);
   out.rotation_error_median = percentile(rotation, 0.5);
   out.rotation_error_max = largest(rotation);
-  out.within_5cm_1deg = run.loops.empty() ? 1.0 : static_cast<double>(within) / static_cast<double>(run.loops.size());
+  out.within_5cm_1deg = pairs.empty() ? 1.0 : static_cast<double>(within) / static_cast<double>(pairs.size());
   return out;
 }
 

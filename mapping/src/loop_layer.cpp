@@ -1,13 +1,40 @@
 #include "loop_layer.h"
 
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
 #include "extent.h"
 #include "strata/core/errors.h"
 #include "strata/graph/between_factor.h"
 #include "strata/graph/information.h"
+#include "strata/graph/robust_pose_graph.h"
 
 namespace strata {
 
-LoopLayer::LoopLayer(const LoopLayerOptions& options, FactorGraph& graph) : options_(options), graph_(graph) {}
+namespace {
+
+// Wrong loops reach at least this many keyframes back, as a false place match would (the closer's own window
+// keeps true loops that far apart too).
+constexpr int kWrongLoopMinGap = 20;
+// GNC runs when the loops added since its last run are at least 1/kValidationBatch of all.
+constexpr std::size_t kValidationBatch = 10;
+// The chi-square 99.9% quantile with 6 degrees of freedom: the gate a new loop passes before its factor enters.
+constexpr double kGateChi2 = 22.458;
+
+// A uniformly random rotation: a normalized 4-D Gaussian quaternion (Shoemake).
+SO3 randomRotation(Rng& rng) {
+  Quaternion q;
+  do {
+    q = Quaternion(rng.normal(), rng.normal(), rng.normal(), rng.normal());
+  } while (q.norm() < 1e-9);
+  return SO3::fromQuaternion(q.normalized());
+}
+
+}  // namespace
+
+LoopLayer::LoopLayer(const LoopLayerOptions& options, FactorGraph& graph)
+    : options_(options), graph_(graph), wrong_loop_rng_(options.wrong_loop_seed) {}
 
 LoopLayer::~LoopLayer() = default;
 
@@ -37,12 +64,108 @@ void LoopLayer::check(std::size_t k, const KeyframeInput& input) const {
   }
 }
 
+void LoopLayer::addOdometry(const SE3& odometry, const Matrix6& information) {
+  const std::uint64_t k = skeleton_.edges.size();
+  skeleton_.edges.push_back({k, k + 1, odometry, information, 0});
+}
+
 void LoopLayer::add(const MapLoop& loop) {
+  insert(loop);
+  // Wrong loops so that they are the share s of all: after n verified ones, round(n s / (1 - s)) in all.
+  const double share = options_.wrong_loop_share;
+  const std::size_t verified = loops_.size() - wrong_loops_;
+  const auto due = static_cast<std::size_t>(std::lround(static_cast<double>(verified) * share / (1 - share)));
+  while (share > 0 && wrong_loops_ < due && loop.query > kWrongLoopMinGap) {
+    insert(wrongLoop(loop));
+    ++wrong_loops_;
+  }
+  // The validation solves a pose graph of every keyframe: after each of the first loops, then when the loops
+  // not yet validated are a tenth of all, so that its cost per loop stays bounded as the map grows.
+  ++unvalidated_;
+  if (options_.validate && unvalidated_ * kValidationBatch >= loops_.size()) validate();
+}
+
+void LoopLayer::validateAll() {
+  if (options_.validate && unvalidated_ > 0) validate();
+}
+
+FactorId LoopLayer::addFactor(const MapLoop& loop) {
   auto factor = std::make_shared<BetweenFactorSE3>(X(loop.match), X(loop.query), loop.T_match_query,
                                                    betweenInformationFromTangent(loop.information));
   if (options_.loss_scale > 0) factor->setLoss(RobustLoss::huber(options_.loss_scale));
-  graph_.add(factor);
+  return graph_.add(factor);
+}
+
+// The loop's measurement against the map's relative pose of its two keyframes: the Mahalanobis distance with the
+// loop's covariance plus that of the odometry chain between them (right perturbations of T_match_query, in the
+// query's frame). The chain's covariance ignores what other loops tightened, so the gate is loose for true loops
+// and still shuts out most wrong ones before they can bend the local window; GNC decides the rest.
+double LoopLayer::gateChi2(const MapLoop& loop) const {
+  const auto pose = [this](int k) { return graph_.pose3(X(static_cast<std::size_t>(k))); };
+  const Vector6 e = loop.T_match_query.between(pose(loop.match).between(pose(loop.query))).log();
+  Matrix6 covariance = loop.information.inverse();
+  Vector6 scale;
+  scale << 1, 1, 1, 2, 2, 2;  // the factor's information is in [t, quaternion vector]; the tangent's rotation is 2x
+  SE3 T_k_query;              // from keyframe k to the query, along the odometry
+  for (int k = loop.query; k > loop.match; --k) {
+    const auto& odometry = skeleton_.edges[static_cast<std::size_t>(k - 1)];  // from k - 1 to k
+    const Matrix6 A = T_k_query.inverse().adjoint();
+    const Matrix6 tangent_covariance = scale.asDiagonal() * odometry.information.inverse() * scale.asDiagonal();
+    covariance += A * tangent_covariance * A.transpose();
+    T_k_query = odometry.measurement * T_k_query;
+  }
+  return e.dot(covariance.ldlt().solve(e));
+}
+
+void LoopLayer::insert(const MapLoop& loop) {
+  const bool admitted = !options_.validate || gateChi2(loop) <= kGateChi2;
+  factors_.push_back(admitted ? std::optional<FactorId>(addFactor(loop)) : std::nullopt);
   loops_.push_back(loop);
+  loops_.back().rejected = !admitted;
+}
+
+MapLoop LoopLayer::wrongLoop(const MapLoop& verified) {
+  MapLoop wrong = verified;
+  const auto older = static_cast<std::uint64_t>(verified.query - kWrongLoopMinGap);
+  wrong.match = static_cast<int>(wrong_loop_rng_.index(older));
+  // Within the distance the loop's two keyframes have between them, as a wrong place match at any distance.
+  const SE3 T = graph_.pose3(X(static_cast<std::size_t>(wrong.match))).between(
+      graph_.pose3(X(static_cast<std::size_t>(verified.query))));
+  const double reach = std::max(1.0, T.translation().norm());
+  Vector3 offset;
+  do {
+    offset = Vector3(wrong_loop_rng_.uniform(-1, 1), wrong_loop_rng_.uniform(-1, 1), wrong_loop_rng_.uniform(-1, 1));
+  } while (offset.norm() > 1);
+  wrong.T_match_query = SE3(randomRotation(wrong_loop_rng_), reach * offset);
+  wrong.injected = true;
+  return wrong;
+}
+
+void LoopLayer::validate() {
+  unvalidated_ = 0;
+  PoseGraph3D g = skeleton_;
+  const std::size_t odometry = g.edges.size();
+  for (const MapLoop& l : loops_) {
+    g.edges.push_back({static_cast<std::uint64_t>(l.match), static_cast<std::uint64_t>(l.query), l.T_match_query,
+                       betweenInformationFromTangent(l.information), 0});
+  }
+  for (std::uint64_t k = 0; k <= odometry; ++k) g.poses[k] = graph_.pose3(X(static_cast<std::size_t>(k)));
+  g.fixed.insert(0);
+  const auto robust = optimizeRobustPoseGraph(g, PoseGraphOptions{}, RobustMethod::Gnc, GncOptions{});
+  std::vector<bool> rejected(loops_.size(), false);
+  for (std::size_t e : robust.rejected) {
+    if (e >= odometry) rejected[e - odometry] = true;
+  }
+  for (std::size_t i = 0; i < loops_.size(); ++i) {
+    MapLoop& l = loops_[i];
+    if (rejected[i] && factors_[i]) {
+      graph_.remove(*factors_[i]);
+      factors_[i].reset();
+    } else if (!rejected[i] && !factors_[i]) {
+      factors_[i] = addFactor(l);
+    }
+    l.rejected = rejected[i];
+  }
 }
 
 void LoopLayer::posesChanged() {

@@ -1,12 +1,15 @@
 // The mapper's loop layer: each keyframe's camera features (and its scan's large planes) to the loop closer, and
-// each verified loop into the graph as a BetweenFactorSE3.
+// each verified loop into the graph as a BetweenFactorSE3, unless the loop validation (GNC over the keyframes'
+// pose graph) finds that the odometry and the other loops contradict it.
 #pragma once
 
 #include <memory>
 #include <optional>
 #include <vector>
 
+#include "strata/core/random.h"
 #include "strata/graph/factor_graph.h"
+#include "strata/graph/pose_graph.h"
 #include "strata/mapping/keyframe_input.h"
 #include "strata/mapping/loop_closer.h"
 #include "strata/mapping/mapper_options.h"
@@ -25,18 +28,36 @@ class LoopLayer {
   // keep their poses until posesChanged(); dynamic_probability is the features' evidence of moving (may be empty).
   std::optional<MapLoop> detect(const KeyframeInput& input, const std::vector<PlaneObservation>& observed,
                                 int first_moving, const std::vector<double>& dynamic_probability);
+  // Keyframe k's odometry from k - 1, for the validation's pose graph (call for k = 1, 2, ... in order).
+  void addOdometry(const SE3& odometry, const Matrix6& information);
+  // The loop, and with the test switch the wrong loops due, into the map; then the validation.
   void add(const MapLoop& loop);
+  // Validates the loops added since the last validation (the mapper's global optimization calls it first).
+  void validateAll();
   // Every pose may have moved (a global optimization).
   void posesChanged();
 
   const LoopCloser* closer() const { return closer_.get(); }
+  // Every loop verified (and injected), those switched off included (MapLoop::rejected).
   const std::vector<MapLoop>& loops() const { return loops_; }
 
  private:
+  FactorId addFactor(const MapLoop& loop);
+  double gateChi2(const MapLoop& loop) const;
+  void insert(const MapLoop& loop);
+  MapLoop wrongLoop(const MapLoop& verified);
+  // GNC on the keyframes' pose graph decides which loops are in the map.
+  void validate();
+
   LoopLayerOptions options_;
   FactorGraph& graph_;
   std::unique_ptr<LoopCloser> closer_;  // made at the first keyframe with camera features
   std::vector<MapLoop> loops_;
+  std::vector<std::optional<FactorId>> factors_;  // per loop, its factor while it is in the map
+  PoseGraph3D skeleton_;                            // the odometry chain (no poses: they come from the map)
+  Rng wrong_loop_rng_;
+  std::size_t wrong_loops_ = 0;
+  std::size_t unvalidated_ = 0;  // loops added since the last validation
 };
 
 }  // namespace strata

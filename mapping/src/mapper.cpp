@@ -78,6 +78,7 @@ std::size_t Mapper::addPose(const KeyframeInput& input) {
   } else {
     graph.addPose3(X(k), pose(k - 1) * input.odometry);
     graph.emplace<BetweenFactorSE3>(X(k - 1), X(k), input.odometry, input.odometry_information);
+    loops_->addOdometry(input.odometry, input.odometry_information);
   }
   return k;
 }
@@ -128,6 +129,7 @@ void Mapper::optimizeLocal(std::size_t k) {
 }
 
 OptimizationSummary Mapper::optimizeGlobal() {
+  loops_->validateAll();
   if (options_.layers == MapperLayers::Full) revise();
   rooms_->releaseAll();
   for (std::size_t k = 1; k < keyframes_; ++k) scene_.graph().setConstant(X(k), false);

@@ -53,6 +53,10 @@ class Check {
   const Check& within(const char* name, double v, double lo, double hi) const {
     return require(v > lo && v <= hi, name, v, "in (" + text(lo) + ", " + text(hi) + "]");
   }
+  // lo <= v <= hi
+  const Check& inClosed(const char* name, double v, double lo, double hi) const {
+    return require(v >= lo && v <= hi, name, v, "in [" + text(lo) + ", " + text(hi) + "]");
+  }
 
  private:
   static std::string text(double v) {
@@ -180,6 +184,7 @@ void validateLandmarks(const LandmarkLayerOptions& o) {
 }
 
 void validateLoops(const LoopLayerOptions& o) {
+  Check("loops.").inClosed("wrong_loop_share", o.wrong_loop_share, 0, 0.9);
   const LoopClosureOptions& c = o.closer;
   Check("loops.closer.")
       .nonNegative("window", c.window)

@@ -1,4 +1,5 @@
-# strata run: the mapper with loop closure on the small building, its JSON summary and output files; loops off;
+# strata run: the mapper with loop closure on the small building, its JSON summary and output files; the loop
+# switches' malformed values; loops off;
 # a vocabulary file that does not exist; semantic evidence from a ground truth the dataset lacks.
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
@@ -13,7 +14,8 @@ foreach(f scene_graph.json scene_graph.dot trajectory.tum planes.json loops.json
   endif()
 endforeach()
 string(REGEX MATCH "[^\n]+\n?$" json_line "${out}")
-foreach(field loops_found loops_true loop_precision loop_recall loop_translation_error_median)
+foreach(field loops_found loops_rejected loops_injected loops_true loop_precision loop_recall
+              loop_translation_error_median)
   string(JSON value ERROR_VARIABLE missing GET "${json_line}" ${field})
   if(missing)
     message(FATAL_ERROR "the summary lacks ${field}: ${json_line}")
@@ -24,11 +26,21 @@ string(JSON precision GET "${json_line}" loop_precision)
 if(found LESS 10 OR precision LESS 0.95)
   message(FATAL_ERROR "loop closure on small: ${found} loops, precision ${precision}")
 endif()
+string(JSON rejected GET "${json_line}" loops_rejected)
 file(READ ${WORK}/small/loops.json loops)
 string(JSON listed LENGTH "${loops}")
-if(NOT listed EQUAL found)
-  message(FATAL_ERROR "loops.json lists ${listed} loops, the summary ${found}")
+math(EXPR verified "${found} + ${rejected}")
+if(NOT listed EQUAL verified)
+  message(FATAL_ERROR "loops.json lists ${listed} loops, the summary ${found} in the map and ${rejected} switched off")
 endif()
+
+# The wrong-loop test switch and the validation switch take only their documented values (usage errors: 2).
+foreach(bad "--inject-wrong-loops;2" "--inject-wrong-loops;-0.1" "--inject-wrong-loops;x" "--loop-validation;maybe")
+  execute_process(COMMAND ${STRATA} run small ${bad} RESULT_VARIABLE status ERROR_VARIABLE err)
+  if(NOT status EQUAL 2)
+    message(FATAL_ERROR "run small ${bad} should be a usage error (2), got ${status}: ${err}")
+  endif()
+endforeach()
 
 execute_process(COMMAND ${STRATA} run small --loops off --layers odometry --json
                 RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)

@@ -78,7 +78,8 @@ TEST(G2oReader, NamesFileLineAndProblemOfMalformedLines) {
             "test.g2o:3: EDGE_SE2: field 3 'inf' is NaN or infinite");
   EXPECT_EQ(errorOf(v + "EDGE_SE2 0 1 1e999 1 0.5 1 0 0 1 0 1\n"),
             "test.g2o:3: EDGE_SE2: field 3 '1e999' is NaN or infinite");
-  EXPECT_EQ(errorOf(v + "EDGE_SE2 0 1 1.5x 1 0.5 1 0 0 1 0 1\n"), "test.g2o:3: EDGE_SE2: field 3 '1.5x' is not a number");
+  EXPECT_EQ(errorOf(v + "EDGE_SE2 0 1 1.5x 1 0.5 1 0 0 1 0 1\n"),
+            "test.g2o:3: EDGE_SE2: field 3 '1.5x' is not a number");
   EXPECT_EQ(errorOf(v + "EDGE_SE2 +0 1 1 1 0.5 1 0 0 1 0 1\n"),
             "test.g2o:3: EDGE_SE2: '+0' is not a pose id (a non-negative integer)");
   EXPECT_EQ(errorOf(v + "EDGE_SE2 0 7 1 1 0.5 1 0 0 1 0 1\n"),

@@ -17,10 +17,13 @@ struct MatchedCount {
   double precision = 0, recall = 0, f1 = 0;
 };
 
-// Loops against the true revisits (sim::scoreLoops): a loop between keyframes that see the same place counts as
-// correct; the relative pose's error against the ground truth's.
+// The loops in the map (those the validation kept) against the true revisits (sim::scoreLoops): a loop between
+// keyframes that see the same place counts as correct; the relative pose's error against the ground truth's.
 struct LoopScores {
-  std::size_t found = 0;
+  std::size_t found = 0;  // in the map
+  std::size_t rejected = 0;           // switched off by the validation (MapLoop::rejected)
+  std::size_t injected = 0;           // wrong loops from the test switch, and how many of them were switched off
+  std::size_t injected_rejected = 0;
   std::size_t truth = 0;  // keyframes with a true revisit
   std::size_t correct = 0;
   double precision = 0, recall = 0;

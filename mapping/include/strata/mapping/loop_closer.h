@@ -86,6 +86,8 @@ struct MapLoop {
   int shared_planes = 0;  // planes of both keyframes' scans in the solution
   double rms_reprojection = 0;
   bool from_query_side = false;  // verified by the query's landmarks (the candidate's could not place it)
+  bool rejected = false;  // switched off by the loop validation (LoopLayerOptions::validate): not in the map
+  bool injected = false;  // a wrong loop added by the test switch LoopLayerOptions::wrong_loop_share
 };
 
 class LoopCloser {

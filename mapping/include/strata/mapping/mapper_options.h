@@ -175,6 +175,15 @@ struct LoopLayerOptions {
   std::shared_ptr<const Vocabulary> vocabulary;  // none: no loop closure (and no landmarks)
   LoopClosureOptions closer;
   double loss_scale = 3.0;
+  // Each new loop is checked with the loops before it against the odometry chain: GNC (robust_pose_graph.h) on
+  // the pose graph of the keyframes, their odometry and every verified loop. A loop that the rest contradicts is
+  // switched off (its factor leaves the map; MapLoop::rejected), and one the rest later supports comes back.
+  bool validate = true;
+  // Test switch, off by default: after verified loops, wrong ones (a random keyframe at least 20 keyframes
+  // older, a random relative pose, the verified loop's information; MapLoop::injected) are added so that they
+  // are this share of all loops.
+  double wrong_loop_share = 0;
+  std::uint64_t wrong_loop_seed = 1;
 };
 
 struct MapperOptions {
