@@ -22,6 +22,7 @@
 #include "ceres_autodiff_baseline.h"
 #include "pose_graph_manifest.h"
 #include "strata/core/errors.h"
+#include "strata/graph/linear_algebra_threads.h"
 #include "strata/graph/pose_graph_optimizer.h"
 #include "strata/io/g2o.h"
 
@@ -121,6 +122,7 @@ void printRow(const Row& r) {
 int main(int argc, char** argv) {
   try {
     const Arguments args = parseArguments(argc, argv);
+    strata::setLinearAlgebraThreads(1);  // as the strata tool runs
     const std::string manifest = args.data + "/posegraph/MANIFEST.tsv";
     if (!std::ifstream(manifest)) return bench::missingData("pgo", manifest);
     const auto datasets = testing::readPoseGraphManifest(manifest);

@@ -29,6 +29,7 @@
 #include "bench_data.h"
 #include "plot.h"
 #include "strata/core/errors.h"
+#include "strata/graph/linear_algebra_threads.h"
 #include "strata/graph/outlier_loops.h"
 #include "strata/graph/robust_pose_graph.h"
 #include "strata/io/g2o.h"
@@ -201,6 +202,7 @@ void summarize(const std::vector<Run>& runs, const Arguments& args) {
 int main(int argc, char** argv) {
   try {
     const Arguments args = parseArguments(argc, argv);
+    strata::setLinearAlgebraThreads(1);  // as the strata tool runs
     std::vector<Run> runs;
     for (const Dataset& d : kDatasets) {
       if (!args.only.empty() && std::find(args.only.begin(), args.only.end(), d.name) == args.only.end()) continue;
