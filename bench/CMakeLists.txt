@@ -71,7 +71,7 @@ if(STRATA_BUILD_TESTS)
 endif()
 
 # bench/pgo_peers: whole-process `strata optimize` against g2o's command line (built outside the project and
-# given with --g2o); the smoke test only checks that it skips cleanly without g2o.
+# given with --g2o); no smoke test, since CI has no g2o.
 add_executable(pgo_peers pgo_peers.cpp plot.cpp)
 target_link_libraries(pgo_peers PRIVATE strata::io nlohmann_json::nlohmann_json PkgConfig::CAIRO)
 target_compile_definitions(pgo_peers PRIVATE STRATA_DEFAULT_DATA_DIR="${STRATA_DATA_DIR}"

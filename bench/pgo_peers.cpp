@@ -219,7 +219,7 @@ int main(int argc, char** argv) try {
   }
   fs::remove_all(scratch);
   if (!ratios.empty() && !a.png.empty()) {
-    bench::writeStripPlot(a.png, "strata time / g2o time (whole process; below 1: strata faster)", ratios, 0.0, 2.0);
+    bench::writeStripPlot(a.png, "strata / g2o, whole-process time (dots: repetitions, bar: mean)", ratios, 0.0, 2.0);
     std::printf("wrote %s\n", a.png.c_str());
   }
   return 0;

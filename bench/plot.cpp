@@ -148,7 +148,7 @@ void writeStripPlot(const std::string& path, const std::string& title, const std
   }
   cairo_set_font_size(cr, 15);
   cairo_move_to(cr, L, 30);
-  cairo_show_text(cr, (title + "  (dots: buildings, bar: mean)").c_str());
+  cairo_show_text(cr, title.c_str());
   writePng(surface, cr, path);
 }
 

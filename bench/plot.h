@@ -17,6 +17,7 @@ void writeLogXPlot(const std::string& path, const std::string& title, const std:
                    const std::string& y_label, const std::vector<Series>& series, double y_min, double y_max);
 
 // One column of values per group (each value a dot, jittered sideways; the mean a bar): a distribution at a glance.
+// The title should say what a dot is.
 struct StripGroup {
   std::string name;
   std::vector<double> values;

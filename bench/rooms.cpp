@@ -305,8 +305,9 @@ int main(int argc, char** argv) {
       groups.insert(groups.end(), {rooms, iou, objects, use});
     }
     if (!generated.empty()) {
-      bench::writeStripPlot(args.png, "bench/rooms: " + std::to_string(scenes.size()) + " generated buildings", groups,
-                            0, 1);
+      const std::string title =
+          "bench/rooms: " + std::to_string(scenes.size()) + " generated buildings (dots: buildings, bar: mean)";
+      bench::writeStripPlot(args.png, title, groups, 0, 1);
       std::printf("wrote %s\n", args.png.c_str());
     }
     return 0;
