@@ -30,7 +30,8 @@ class LoopLayer {
                                 int first_moving, const std::vector<double>& dynamic_probability);
   // Keyframe k's odometry from k - 1, for the validation's pose graph (call for k = 1, 2, ... in order).
   void addOdometry(const SE3& odometry, const Matrix6& information);
-  // The loop, and with the test switch the wrong loops due, into the map; then the validation.
+  // The loop, and with the test switch the wrong loops due: each into the map if it passes the gate (gateChi2),
+  // then GNC over all loops when enough have come since its last run.
   void add(const MapLoop& loop);
   // Validates the loops added since the last validation (the mapper's global optimization calls it first).
   void validateAll();
@@ -43,6 +44,7 @@ class LoopLayer {
 
  private:
   FactorId addFactor(const MapLoop& loop);
+  // The loop's chi2 against the map, with the odometry chain's covariance between its keyframes.
   double gateChi2(const MapLoop& loop) const;
   void insert(const MapLoop& loop);
   MapLoop wrongLoop(const MapLoop& verified);

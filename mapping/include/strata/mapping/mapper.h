@@ -55,7 +55,8 @@ class Mapper {
   // are placed in rooms, and doors found, by optimizeGlobal()).
   const SceneGraph& scene() const { return scene_; }
   const MapperOptions& options() const { return options_; }
-  // The verified loops, in the order they were closed.
+  // The verified loops, in the order they were closed, with those the loop validation switched off
+  // (MapLoop::rejected: not in the map) and any the test switch injected (MapLoop::injected).
   const std::vector<MapLoop>& loops() const;
   // The objects with at least min_detections detections, by key.
   std::vector<MapObject> objects() const;
