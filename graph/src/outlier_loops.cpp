@@ -11,22 +11,6 @@ namespace {
 
 bool consecutive(std::uint64_t a, std::uint64_t b) { return a + 1 == b || b + 1 == a; }
 
-// A uniformly random rotation: in 3-D a normalized 4-D Gaussian quaternion (Shoemake).
-template <class PoseT>
-PoseT randomPose(Rng& rng, double radius) {
-  // Uniform in the ball: a Gaussian direction, a radius with density ~ r^(d-1).
-  if constexpr (std::is_same_v<PoseT, SE3>) {
-    Vector3 t = rng.normal3(1.0);
-    t *= radius * std::cbrt(rng.uniform()) / std::max(t.norm(), 1e-12);
-    Quaternion q(rng.normal(), rng.normal(), rng.normal(), rng.normal());
-    return SE3(SO3::fromQuaternion(q.normalized()), t);
-  } else {
-    Vector2 t(rng.normal(), rng.normal());
-    t *= radius * std::sqrt(rng.uniform()) / std::max(t.norm(), 1e-12);
-    return Pose2(t, rng.uniform(-M_PI, M_PI));
-  }
-}
-
 // A small random offset: up to `meters` in each axis and `radians` about each axis.
 template <class PoseT>
 PoseT smallOffset(Rng& rng, double meters, double radians) {
@@ -111,7 +95,24 @@ CorruptedPoseGraph<PoseT> addOutlierLoops(const PoseGraph<PoseT>& graph, const P
   return out;
 }
 
+// The rotation: in 3-D a normalized 4-D Gaussian quaternion (Shoemake).
+template <class PoseT>
+PoseT randomPose(Rng& rng, double radius) {
+  // Uniform in the ball: a Gaussian direction, a radius with density ~ r^(d-1).
+  if constexpr (std::is_same_v<PoseT, SE3>) {
+    Vector3 t = rng.normal3(1.0);
+    t *= radius * std::cbrt(rng.uniform()) / std::max(t.norm(), 1e-12);
+    Quaternion q(rng.normal(), rng.normal(), rng.normal(), rng.normal());
+    return SE3(SO3::fromQuaternion(q.normalized()), t);
+  } else {
+    Vector2 t(rng.normal(), rng.normal());
+    t *= radius * std::sqrt(rng.uniform()) / std::max(t.norm(), 1e-12);
+    return Pose2(t, rng.uniform(-M_PI, M_PI));
+  }
+}
+
 #define STRATA_INSTANTIATE(PoseT)                                                         \
+  template PoseT randomPose(Rng&, double);                                                  \
   template std::size_t countLoopClosures(const PoseGraph<PoseT>&);                         \
   template CorruptedPoseGraph<PoseT> addOutlierLoops(const PoseGraph<PoseT>&, const PoseEstimates<PoseT>&, \
                                                      const OutlierLoopOptions&);

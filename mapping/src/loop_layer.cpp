@@ -8,6 +8,7 @@
 #include "strata/core/errors.h"
 #include "strata/graph/between_factor.h"
 #include "strata/graph/information.h"
+#include "strata/graph/outlier_loops.h"
 #include "strata/graph/robust_pose_graph.h"
 
 namespace strata {
@@ -21,15 +22,6 @@ constexpr int kWrongLoopMinGap = 20;
 constexpr std::size_t kValidationBatch = 10;
 // The chi-square 99.9% quantile with 6 degrees of freedom: the gate a new loop passes before its factor enters.
 constexpr double kGateChi2 = 22.458;
-
-// A uniformly random rotation: a normalized 4-D Gaussian quaternion (Shoemake).
-SO3 randomRotation(Rng& rng) {
-  Quaternion q;
-  do {
-    q = Quaternion(rng.normal(), rng.normal(), rng.normal(), rng.normal());
-  } while (q.norm() < 1e-9);
-  return SO3::fromQuaternion(q.normalized());
-}
 
 }  // namespace
 
@@ -131,12 +123,7 @@ MapLoop LoopLayer::wrongLoop(const MapLoop& verified) {
   // Within the distance the loop's two keyframes have between them, as a wrong place match at any distance.
   const SE3 T = graph_.pose3(X(static_cast<std::size_t>(wrong.match))).between(
       graph_.pose3(X(static_cast<std::size_t>(verified.query))));
-  const double reach = std::max(1.0, T.translation().norm());
-  Vector3 offset;
-  do {
-    offset = Vector3(wrong_loop_rng_.uniform(-1, 1), wrong_loop_rng_.uniform(-1, 1), wrong_loop_rng_.uniform(-1, 1));
-  } while (offset.norm() > 1);
-  wrong.T_match_query = SE3(randomRotation(wrong_loop_rng_), reach * offset);
+  wrong.T_match_query = randomPose<SE3>(wrong_loop_rng_, std::max(1.0, T.translation().norm()));
   wrong.injected = true;
   return wrong;
 }

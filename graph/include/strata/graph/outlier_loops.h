@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "strata/core/random.h"
 #include "strata/graph/pose_graph.h"
 #include "strata/graph/pose_graph_initialization.h"
 
@@ -30,6 +31,10 @@ struct CorruptedPoseGraph {
   PoseGraph<PoseT> graph;             // the input's edges first, then the outliers
   std::vector<std::size_t> outliers;  // indices of the added edges in graph.edges, ascending
 };
+
+// A random outlier's relative pose: a uniformly random rotation, a translation uniform in the ball of `radius`.
+template <class PoseT>
+PoseT randomPose(Rng& rng, double radius);
 
 // Loop closures: edges whose ends are not consecutive ids.
 template <class PoseT>
