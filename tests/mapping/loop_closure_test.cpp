@@ -2,22 +2,18 @@
 // then the mapper with odometry and loops only (no planes), scored against the simulator's revisits.
 #include <gtest/gtest.h>
 
+#include "foreign_vocabulary.h"
 #include "strata/eval/mapper_scores.h"
-#include "strata/eval/vocabularies.h"
-#include "strata/sim/simulator.h"
 
 namespace strata {
 
 TEST(LoopClosure, ClosesTheSmallBuildingsRevisitsWithAccuratePoses) {
-  sim::SceneDescription scene = sim::sceneByNameOrPath("small");
-  sim::SceneDescription other = scene;
-  other.seed = scene.seed + 500;
-  const sim::Dataset d = sim::simulate(scene).dataset;
+  const testing::DatasetWithVocabulary input = testing::datasetWithForeignVocabulary("small", 1000);
+  const sim::Dataset& d = input.dataset;
   MapperOptions options;
   options.layers = MapperLayers::Odometry;
   const eval::MapperRun without = eval::runMapper(d, options);
-  options.loops.vocabulary =
-      std::make_shared<const Vocabulary>(eval::vocabularyFromDataset(sim::simulate(other).dataset, 1000));
+  options.loops.vocabulary = input.vocabulary;
   const eval::MapperRun with = eval::runMapper(d, options);
   const eval::TruthScores s = *eval::scoreMapperRun(with, d).truth;
   const eval::LoopScores& loops = *s.loops;

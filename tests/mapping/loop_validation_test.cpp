@@ -3,22 +3,18 @@
 // is as good as without them; with the validation off, the same wrong loops bend it.
 #include <gtest/gtest.h>
 
+#include "foreign_vocabulary.h"
 #include "strata/core/errors.h"
 #include "strata/eval/mapper_scores.h"
-#include "strata/eval/vocabularies.h"
-#include "strata/sim/simulator.h"
 
 namespace strata {
 
 TEST(LoopValidation, WrongLoopsAreSwitchedOffAndTheTrajectoryStaysAsGood) {
-  sim::SceneDescription scene = sim::sceneByNameOrPath("small");
-  sim::SceneDescription other = scene;
-  other.seed = scene.seed + 500;
-  const sim::Dataset d = sim::simulate(scene).dataset;
+  const testing::DatasetWithVocabulary input = testing::datasetWithForeignVocabulary("small", 1000);
+  const sim::Dataset& d = input.dataset;
   MapperOptions options;
   options.layers = MapperLayers::Odometry;
-  options.loops.vocabulary =
-      std::make_shared<const Vocabulary>(eval::vocabularyFromDataset(sim::simulate(other).dataset, 1000));
+  options.loops.vocabulary = input.vocabulary;
   const eval::TruthScores clean = *eval::scoreMapperRun(eval::runMapper(d, options), d).truth;
   EXPECT_EQ(clean.loops->rejected, 0u);
 
