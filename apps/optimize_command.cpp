@@ -96,9 +96,10 @@ nlohmann::json certificateReport(const PoseGraph<PoseT>& graph, const RobustPose
   const Certificate c = certifySeSync(kept, robust.result.poses);
   return {{"certified", c.certified},
           {"converged", c.converged},
-          {"min_eigenvalue", c.min_eigenvalue},
+          {"min_eigenvalue", c.converged ? nlohmann::json(c.min_eigenvalue) : nlohmann::json(nullptr)},
           {"max_eigenvalue", c.max_eigenvalue},
-          {"seconds", c.seconds}};
+          {"seconds", c.seconds},
+          {"eigenvalue_seconds", c.eigenvalue_seconds}};
 }
 
 template <class PoseT>
@@ -107,6 +108,7 @@ nlohmann::json optimizeAndReport(const PoseGraph<PoseT>& graph, const Input& in,
   PoseGraphOptions options;
   options.objective = parseObjective(args.objective);
   options.initialization = parseInitialization(args.init);
+  options.solver = parsePoseGraphSolver(args.solver);
   options.optimizer.max_iterations = args.max_iterations;
   options.optimizer.num_threads = args.threads;
   options.optimizer.verbose = args.verbose;
@@ -133,6 +135,7 @@ nlohmann::json optimizeAndReport(const PoseGraph<PoseT>& graph, const Input& in,
   j["dimension"] = PoseTraits<PoseT>::kDimension;
   j["objective"] = args.objective;
   j["init"] = args.init;
+  j["solver"] = args.solver;
   j["initial_cost"] = r.summary.initial_cost;
   j["final_cost"] = r.summary.final_cost;
   j["chi2"] = r.chi2;
@@ -192,13 +195,16 @@ void printHuman(const nlohmann::json& j) {
   }
   if (j.contains("certificate")) {
     const nlohmann::json& c = j["certificate"];
-    if (!c["converged"].get<bool>()) {
-      std::printf("  certificate: the eigensolver did not converge; optimality unknown\n");
+    std::printf("  certificate: %s (%.3f s)\n",
+                c["certified"].get<bool>() ? "certified globally optimal"
+                                           : "NOT certified: the solution may not be the global optimum",
+                c["seconds"].get<double>());
+    if (c["converged"].get<bool>()) {
+      std::printf("    smallest eigenvalue off the gauge %.3g (spectral bound %.3g), %.3f s\n",
+                  c["min_eigenvalue"].get<double>(), c["max_eigenvalue"].get<double>(),
+                  c["eigenvalue_seconds"].get<double>());
     } else {
-      std::printf("  certificate: %s (min eigenvalue %.3g, max %.3g, %.3f s)\n",
-                  c["certified"].get<bool>() ? "certified globally optimal"
-                                             : "NOT certified: the solution may not be the global optimum",
-                  c["min_eigenvalue"].get<double>(), c["max_eigenvalue"].get<double>(), c["seconds"].get<double>());
+      std::printf("    smallest eigenvalue: the eigensolver did not converge\n");
     }
   }
   if (j.contains("output")) std::printf("  wrote %s\n", j["output"].get<std::string>().c_str());
@@ -214,7 +220,10 @@ void addOptimizeCommand(CLI::App& app, OptimizeArguments& args) {
       ->check(CLI::IsMember({"chi2", "sesync"}));
   cmd->add_option("--init", args.init, "Initialization: chordal, odometry or file")
       ->check(CLI::IsMember({"chordal", "odometry", "file"}));
-  cmd->add_option("--max-iterations", args.max_iterations, "Levenberg-Marquardt iteration limit")
+  cmd->add_option("--solver", args.solver,
+                  "gn: Gauss-Newton (as g2o's), Levenberg-Marquardt if a step fails; lm: Levenberg-Marquardt")
+      ->check(CLI::IsMember({"gn", "lm"}));
+  cmd->add_option("--max-iterations", args.max_iterations, "Iteration limit (both solvers together)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--threads", args.threads, "Threads for Ceres (0: all cores)")->check(CLI::NonNegativeNumber);
   cmd->add_flag("--json", args.json, "Print one JSON object as the last line of standard output");

@@ -13,6 +13,7 @@ struct OptimizeArguments {
   std::string output;
   std::string objective = "chi2";
   std::string init = "chordal";
+  std::string solver = "gn";
   int max_iterations = 100;
   int threads = 0;
   bool json = false;

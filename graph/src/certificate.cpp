@@ -6,6 +6,7 @@
 #include <type_traits>
 #include <unordered_map>
 
+#include <Eigen/QR>
 #include <Eigen/SparseCore>
 #include <Spectra/SymEigsShiftSolver.h>
 
@@ -36,15 +37,22 @@ void addSymmetric(Triplets& t, int r, int c, double v) {
 
 // (C - sigma I)^-1 through its Cholesky factor, for Spectra's shift-and-invert mode (the factor is made at sigma
 // by the caller; set_shift only checks it is the same).
+// With `null` (orthonormal columns), the operator is deflated: P (C - sigma I)^-1 P with P the projector onto
+// null's orthogonal complement, so Lanczos sees only the eigenvalues of C on that complement.
 struct ShiftInvert {
   using Scalar = double;
   const detail::SparseCholesky& factor;
   Eigen::Index n;
+  const Eigen::MatrixXd& null;
   Eigen::Index rows() const { return n; }
   Eigen::Index cols() const { return n; }
   void set_shift(double) {}
   void perform_op(const double* x, double* y) const {
-    Eigen::Map<Eigen::VectorXd>(y, n) = factor.solve(Eigen::Map<const Eigen::VectorXd>(x, n));
+    Eigen::VectorXd v = Eigen::Map<const Eigen::VectorXd>(x, n);
+    v -= null * (null.transpose() * v);
+    Eigen::VectorXd w = factor.solve(v);
+    w -= null * (null.transpose() * w);
+    Eigen::Map<Eigen::VectorXd>(y, n) = w;
   }
 };
 
@@ -63,11 +71,13 @@ SparseMatrix shifted(const SparseMatrix& C, double sigma) {
   return C - sigma * I;
 }
 
-// C's smallest eigenvalue, given a sigma below it and the factor of C - sigma I: the eigenvalue nearest sigma.
+// C's smallest eigenvalue off the columns of `null`, given a sigma below it and the factor of C - sigma I: the
+// eigenvalue nearest sigma there. (40 Lanczos vectors: the small eigenvalues of large pose graphs cluster, and
+// with 20 kitti_00 took twice the restarts.)
 std::optional<double> smallestAbove(const detail::SparseCholesky& factor, Eigen::Index n, double sigma,
-                                    const CertificateOptions& options) {
-  ShiftInvert op{factor, n};
-  Spectra::SymEigsShiftSolver<ShiftInvert> eigs(op, 1, std::min<Eigen::Index>(n, 20), sigma);
+                                    const Eigen::MatrixXd& null, const CertificateOptions& options) {
+  ShiftInvert op{factor, n, null};
+  Spectra::SymEigsShiftSolver<ShiftInvert> eigs(op, 1, std::min<Eigen::Index>(n, 40), sigma);
   eigs.init();
   eigs.compute(Spectra::SortRule::LargestMagn, options.max_iterations, options.eigen_tolerance);
   if (eigs.info() != Spectra::CompInfo::Successful) return std::nullopt;
@@ -140,8 +150,7 @@ Certificate certifySeSync(const PoseGraph<PoseT>& graph, const PoseEstimates<Pos
   C += minus_lambda;
 
   // Certified when C + eta I has a Cholesky factorization (C >= -eta I, eta the tolerance on the spectral
-  // bound); then shift-and-invert Lanczos at -eta finds lambda_min. If not, the shift doubles (in tenfold steps)
-  // until C - sigma I factors, and the same Lanczos finds the negative eigenvalue above sigma.
+  // bound). If not, the shift grows tenfold until C - sigma I factors, for the eigensolver.
   Certificate out;
   const double bound = spectralBound(C);
   out.max_eigenvalue = bound;
@@ -149,17 +158,26 @@ Certificate certifySeSync(const PoseGraph<PoseT>& graph, const PoseEstimates<Pos
   double sigma = -eta;
   std::unique_ptr<detail::SparseCholesky> factor = detail::SparseCholesky::tryFactor(shifted(C, sigma));
   out.certified = factor != nullptr;
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!options.eigenvalue) return out;
   while (!factor && sigma > -2 * bound) {
     sigma *= 10;
     factor = detail::SparseCholesky::tryFactor(shifted(C, sigma));
   }
   if (factor) {
-    if (const auto lambda = smallestAbove(*factor, N, sigma, options)) {
+    // The null directions: the columns of X^T, and ones on the translations.
+    Eigen::MatrixXd known(N, d + 1);
+    known << Xt, Eigen::VectorXd::Zero(N);
+    known.col(d).head(n).setOnes();
+    const Eigen::MatrixXd null =
+        Eigen::HouseholderQR<Eigen::MatrixXd>(known).householderQ() * Eigen::MatrixXd::Identity(N, d + 1);
+    if (const auto lambda = smallestAbove(*factor, N, sigma, null, options)) {
       out.converged = true;
       out.min_eigenvalue = *lambda;
     }
   }
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.eigenvalue_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - out.seconds;
   return out;
 }
 

@@ -6,6 +6,7 @@
 #include <type_traits>
 
 #include "pose_graph_detail.h"
+#include "pose_graph_gauss_newton.h"
 #include "strata/core/enum_names.h"
 #include "strata/core/errors.h"
 #include "strata/graph/between_factor.h"
@@ -35,12 +36,21 @@ namespace {
 constexpr NameTable<Objective, 2> kObjectiveNames{{{Objective::Chi2, "chi2"}, {Objective::SeSync, "sesync"}}};
 constexpr NameTable<Initialization, 3> kInitializationNames{
     {{Initialization::Chordal, "chordal"}, {Initialization::Odometry, "odometry"}, {Initialization::File, "file"}}};
+constexpr NameTable<PoseGraphSolver, 2> kSolverNames{
+    {{PoseGraphSolver::GaussNewton, "gn"}, {PoseGraphSolver::LevenbergMarquardt, "lm"}}};
 
 }  // namespace
 
 const char* toString(Objective objective) { return nameOf(kObjectiveNames, objective); }
 
 const char* toString(Initialization initialization) { return nameOf(kInitializationNames, initialization); }
+
+const char* toString(PoseGraphSolver solver) { return nameOf(kSolverNames, solver); }
+
+PoseGraphSolver parsePoseGraphSolver(const std::string& name) {
+  if (const auto solver = valueNamed(kSolverNames, name)) return *solver;
+  throw InvalidArgument("unknown solver '" + name + "' (expected " + namesOf(kSolverNames) + ")");
+}
 
 Objective parseObjective(const std::string& name) {
   if (const auto objective = valueNamed(kObjectiveNames, name)) return *objective;
@@ -115,22 +125,38 @@ PoseEstimates<PoseT> initialPoses(const PoseGraph<PoseT>& graph, Initialization 
   return poses;
 }
 
+namespace {
+
+// The graph's factors in the objective, with loop_loss on the loop closures; factors[k] is edges[k]'s.
+template <class PoseT>
+std::vector<std::shared_ptr<const Factor>> edgeFactors(const PoseGraph<PoseT>& graph, Objective objective,
+                                                       const RobustLoss& loop_loss) {
+  const auto weights = edgeWeights(graph, objective);
+  std::vector<std::shared_ptr<const Factor>> factors;
+  factors.reserve(graph.edges.size());
+  for (std::size_t k = 0; k < graph.edges.size(); ++k) {
+    const auto& e = graph.edges[k];
+    const RobustLoss loss = PoseGraph<PoseT>::isLoopClosure(e) ? loop_loss : RobustLoss::none();
+    factors.push_back(detail::edgeFactor<PoseT>(e, objective == Objective::SeSync, weights[k], 1.0, loss));
+  }
+  return factors;
+}
+
+// The poses held constant for the gauge.
+template <class PoseT>
+std::set<std::uint64_t> gaugePoses(const PoseGraph<PoseT>& graph) {
+  return graph.fixed.empty() ? std::set<std::uint64_t>{anchorPose(graph)} : graph.fixed;
+}
+
+}  // namespace
+
 template <class PoseT>
 FactorGraph buildFactorGraph(const PoseGraph<PoseT>& graph, Objective objective, const PoseEstimates<PoseT>& poses,
                              const RobustLoss& loop_loss) {
   FactorGraph g;
   for (const auto& [id, pose] : poses) addPose(g, X(id), pose);
-  const auto weights = edgeWeights(graph, objective);
-  for (std::size_t k = 0; k < graph.edges.size(); ++k) {
-    const auto& e = graph.edges[k];
-    const RobustLoss loss = PoseGraph<PoseT>::isLoopClosure(e) ? loop_loss : RobustLoss::none();
-    g.add(detail::edgeFactor<PoseT>(e, objective == Objective::SeSync, weights[k], 1.0, loss));
-  }
-  if (graph.fixed.empty()) {
-    g.setConstant(X(anchorPose(graph)));
-  } else {
-    for (std::uint64_t id : graph.fixed) g.setConstant(X(id));
-  }
+  for (auto& factor : edgeFactors(graph, objective, loop_loss)) g.add(std::move(factor));
+  for (std::uint64_t id : gaugePoses(graph)) g.setConstant(X(id));
   return g;
 }
 
@@ -163,22 +189,59 @@ double evaluateObjective(const PoseGraph<PoseT>& graph, Objective objective, con
   return total;
 }
 
+namespace {
+
+// Levenberg-Marquardt from `poses` (overwritten with its solution).
+template <class PoseT>
+OptimizationSummary levenbergMarquardt(const PoseGraph<PoseT>& graph, const PoseGraphOptions& options,
+                                       PoseEstimates<PoseT>& poses) {
+  FactorGraph g = buildFactorGraph(graph, options.objective, poses, options.loop_loss);
+  Optimizer optimizer(g, options.optimizer);
+  const OptimizationSummary summary = optimizer.optimize();
+  for (auto& [id, pose] : poses) pose = readPose<PoseT>(g, X(id));
+  return summary;
+}
+
+// Gauss-Newton, then Levenberg-Marquardt from its best poses when it did not converge.
+template <class PoseT>
+OptimizationSummary gaussNewtonThenLm(const PoseGraph<PoseT>& graph, const PoseGraphOptions& options,
+                                      PoseEstimates<PoseT>& poses) {
+  detail::GaussNewtonOptions gn;
+  gn.max_iterations = options.optimizer.max_iterations;
+  gn.function_tolerance = options.optimizer.function_tolerance;
+  gn.progress = options.optimizer.progress;
+  OptimizationSummary summary = detail::gaussNewtonPoseGraph(
+      graph, edgeFactors(graph, options.objective, RobustLoss::none()), gaugePoses(graph), poses, gn);
+  if (summary.converged) return summary;
+  PoseGraphOptions rest = options;
+  rest.optimizer.max_iterations = std::max(1, options.optimizer.max_iterations - summary.iterations);
+  const OptimizationSummary lm = levenbergMarquardt(graph, rest, poses);
+  summary.iterations += lm.iterations;
+  summary.final_cost = lm.final_cost;
+  summary.seconds += lm.seconds;
+  summary.termination = lm.termination;
+  summary.converged = lm.converged;
+  summary.message += "; then Levenberg-Marquardt: " + lm.message;
+  return summary;
+}
+
+}  // namespace
+
 template <class PoseT>
 PoseGraphResult<PoseT> optimizePoseGraph(const PoseGraph<PoseT>& graph, const PoseGraphOptions& options) {
   PoseGraphResult<PoseT> result;
   auto start = std::chrono::steady_clock::now();
-  const PoseEstimates<PoseT> initial = initialPoses(graph, options.initialization, options.objective);
+  result.poses = initialPoses(graph, options.initialization, options.objective);
   result.init_seconds = secondsSince(start);
 
   start = std::chrono::steady_clock::now();
-  FactorGraph g = buildFactorGraph(graph, options.objective, initial, options.loop_loss);
-  Optimizer optimizer(g, options.optimizer);
-  result.summary = optimizer.optimize();
+  const bool plain = options.loop_loss.kind == RobustLoss::Kind::None;
+  result.summary = plain && options.solver == PoseGraphSolver::GaussNewton
+                       ? gaussNewtonThenLm(graph, options, result.poses)
+                       : levenbergMarquardt(graph, options, result.poses);
   result.solve_seconds = secondsSince(start);
 
-  for (const auto& [id, pose] : initial) result.poses[id] = readPose<PoseT>(g, X(id));
   // The solve's own cost is one of the two unless a robust loss changed it.
-  const bool plain = options.loop_loss.kind == RobustLoss::Kind::None;
   auto cost = [&](Objective objective) {
     return plain && objective == options.objective ? result.summary.final_cost
                                                    : evaluateObjective(graph, objective, result.poses);

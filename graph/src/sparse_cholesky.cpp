@@ -31,6 +31,17 @@ std::unique_ptr<SparseCholesky> SparseCholesky::tryFactor(const Eigen::SparseMat
   return f;
 }
 
+std::unique_ptr<SparseCholesky> SparseCholesky::forPattern(const Eigen::SparseMatrix<double>& pattern) {
+  std::unique_ptr<SparseCholesky> f(new SparseCholesky());
+  f->impl_->llt.analyzePattern(pattern);
+  return f;
+}
+
+bool SparseCholesky::refactor(const Eigen::SparseMatrix<double>& H) {
+  impl_->llt.factorize(H);
+  return impl_->llt.info() == Eigen::Success;
+}
+
 SparseCholesky::~SparseCholesky() = default;
 
 MatrixX SparseCholesky::solve(const MatrixX& b) const { return impl_->llt.solve(b); }

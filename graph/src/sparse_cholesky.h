@@ -22,6 +22,11 @@ class SparseCholesky {
   // The factorization of H, or null when H is not (numerically) positive definite.
   static std::unique_ptr<SparseCholesky> tryFactor(const Eigen::SparseMatrix<double>& H);
 
+  // For a sequence of matrices with one sparsity pattern (Gauss-Newton's normal equations): the ordering and
+  // symbolic factorization of `pattern` once, then refactor() per matrix; false when it is not positive definite.
+  static std::unique_ptr<SparseCholesky> forPattern(const Eigen::SparseMatrix<double>& pattern);
+  bool refactor(const Eigen::SparseMatrix<double>& H);
+
   MatrixX solve(const MatrixX& b) const;
 
  private:

@@ -49,8 +49,16 @@ TEST(Certificate, TheOptimumOfANoisySphereIsCertified) {
   const Certificate c = certifySeSync(sphere.graph, r.poses);
   EXPECT_TRUE(c.certified);
   EXPECT_TRUE(c.converged);
-  EXPECT_GT(c.min_eigenvalue, -1e-6 * c.max_eigenvalue);
-  EXPECT_LT(c.min_eigenvalue, 1e-6 * c.max_eigenvalue);  // the gauge's zero eigenvalue
+  // Off the gauge's null directions the smallest eigenvalue is the margin: positive, and well above the tolerance.
+  EXPECT_GT(c.min_eigenvalue, 1e-6 * c.max_eigenvalue);
+  EXPECT_LT(c.min_eigenvalue, c.max_eigenvalue);
+
+  CertificateOptions test_only;
+  test_only.eigenvalue = false;
+  const Certificate quick = certifySeSync(sphere.graph, r.poses, test_only);
+  EXPECT_TRUE(quick.certified);
+  EXPECT_FALSE(quick.converged);
+  EXPECT_EQ(quick.eigenvalue_seconds, 0.0);
 }
 
 TEST(Certificate, ARingWoundTwiceIsALocalMinimumAndNotCertified) {
@@ -66,6 +74,7 @@ TEST(Certificate, ARingWoundTwiceIsALocalMinimumAndNotCertified) {
   EXPECT_LT(bad.min_eigenvalue, -1e-3 * bad.max_eigenvalue);
   const Certificate good = certifySeSync(g, best.poses);
   EXPECT_TRUE(good.certified);
+  EXPECT_GT(good.min_eigenvalue, 0.0);
 }
 
 TEST(Certificate, APoseWithoutAnEstimateIsAnError) {

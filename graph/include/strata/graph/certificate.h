@@ -7,9 +7,13 @@
 // relaxation when C = M - Lambda is positive semidefinite (the translations, unconstrained, need no multiplier:
 // C is PSD exactly when SE-Sync's reduced certificate is). The test is a sparse Cholesky factorization of
 // C + eta I (CHOLMOD), eta = relative_tolerance times Gershgorin's bound on C's spectrum: it succeeds exactly when
-// lambda_min(C) > -eta, C's gauge directions having eigenvalue 0. Then shift-and-invert Lanczos (Spectra) at -eta
-// finds lambda_min; when the factorization fails, the shift grows tenfold until one succeeds and the same Lanczos
-// finds the negative eigenvalue.
+// lambda_min(C) > -eta. That factorization is the whole test.
+//
+// The eigenvalue reported beside it (optional) says by how much: C has d + 1 null directions at every critical
+// point, whatever the answer (the rows of X, and the translations all moved alike), so their eigenvalue 0 says
+// nothing; shift-and-invert Lanczos (Spectra) on the rest of the space, at the shift that factored (-eta, or when
+// the test fails a shift grown tenfold until C - sigma I factors), finds the smallest eigenvalue there: the margin
+// by which a certified solution is certified, or the negative eigenvalue of one that is not.
 #pragma once
 
 #include "strata/graph/pose_graph.h"
@@ -19,16 +23,18 @@ namespace strata {
 
 struct CertificateOptions {
   double relative_tolerance = 1e-6;  // of lambda_max, for the smallest eigenvalue's sign
+  bool eigenvalue = true;            // also compute min_eigenvalue
   int max_iterations = 20000;        // Lanczos restarts
   double eigen_tolerance = 1e-10;    // Spectra's relative convergence tolerance
 };
 
 struct Certificate {
   bool certified = false;
-  bool converged = false;  // the eigensolver converged (min_eigenvalue is valid)
-  double min_eigenvalue = 0;
-  double max_eigenvalue = 0;  // Gershgorin's upper bound on |lambda|, the tolerance's scale
-  double seconds = 0;
+  bool converged = false;      // the eigensolver ran and converged (min_eigenvalue is valid)
+  double min_eigenvalue = 0;   // C's smallest eigenvalue off its d + 1 null directions
+  double max_eigenvalue = 0;   // Gershgorin's upper bound on |lambda|, the tolerance's scale
+  double seconds = 0;          // the test: building C and factoring it
+  double eigenvalue_seconds = 0;
 };
 
 // Throws InvalidArgument when a pose of the graph has no estimate or an SE-Sync weight is not positive.

@@ -1,4 +1,4 @@
-// Pose-graph optimization end to end: weights, initialization, factor graph, Levenberg-Marquardt.
+// Pose-graph optimization end to end: weights, initialization, Gauss-Newton or Levenberg-Marquardt.
 //
 // Two objectives, both first-class (docs/factors.md has the math):
 //   Chi2:   g2o's chi2 = sum e^T Omega e with g2o's error definitions (BetweenFactorSE2/SE3). Information
@@ -20,12 +20,18 @@ namespace strata {
 
 enum class Objective { Chi2, SeSync };
 enum class Initialization { Chordal, Odometry, File };
+// GaussNewton: undamped steps on CHOLMOD (as g2o's Gauss-Newton), handing over to Levenberg-Marquardt when it fails
+// to converge (pose_graph_gauss_newton.h says when); used without a loop loss, LM with one.
+// LevenbergMarquardt: Ceres' LM throughout.
+enum class PoseGraphSolver { GaussNewton, LevenbergMarquardt };
 
 const char* toString(Objective objective);
 const char* toString(Initialization initialization);
-// Throw InvalidArgument on an unknown name ("chi2", "sesync"; "chordal", "odometry", "file").
+const char* toString(PoseGraphSolver solver);
+// Throw InvalidArgument on an unknown name ("chi2", "sesync"; "chordal", "odometry", "file"; "gn", "lm").
 Objective parseObjective(const std::string& name);
 Initialization parseInitialization(const std::string& name);
+PoseGraphSolver parsePoseGraphSolver(const std::string& name);
 
 // Pose-graph defaults: near-Gauss-Newton start (initial radius 1e8); the solve stops when an iteration changes
 // the cost by less than 1e-10 of itself (g2o's default gain is 1e-6), far below the 1e-6 used to compare with
@@ -35,6 +41,7 @@ OptimizerOptions poseGraphOptimizerOptions();
 struct PoseGraphOptions {
   Objective objective = Objective::Chi2;
   Initialization initialization = Initialization::Chordal;
+  PoseGraphSolver solver = PoseGraphSolver::GaussNewton;
   OptimizerOptions optimizer = poseGraphOptimizerOptions();
   RobustLoss loop_loss;  // on the loop closures (PoseGraph::isLoopClosure); none: plain least squares
 };
