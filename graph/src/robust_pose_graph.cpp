@@ -31,10 +31,13 @@ constexpr double kRejectedScale = 1e-12;
 // four, one beyond three).
 constexpr double kFenceMads = 4;
 
-// Re-admission after GNC (readmit): candidates are rejected edges whose chi2 is below at most this many thresholds;
+// Re-admission after GNC (readmitInBatches, readmitGraduated): candidates are rejected edges whose chi2 is below at
+// most this many thresholds;
 // each batch settles in at most kSettleSteps local solves.
 constexpr double kReadmitFactor = 1e4;
 constexpr int kSettleSteps = 10;
+// The graduated re-admission's mu grows faster than GNC's: it starts from a good solution, not the relaxation's.
+constexpr double kReadmitMuFactor = 2;
 
 // GNC runs again when the kept loops' fence is below this share of the threshold.
 constexpr double kRecalibrate = 0.5;
@@ -197,15 +200,50 @@ double tlsCost(const GncSolver<PoseT>& solver, double c2, const std::vector<doub
   return cost;
 }
 
+// The weights that the threshold alone gives the current residuals, settled: a local solve after each change, at
+// most kSettleSteps; w and r2 end at the last solve.
+template <class PoseT>
+void settle(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, std::vector<double>& w,
+            std::vector<double>& r2, int& iterations) {
+  for (int k = 0; k < kSettleSteps; ++k) {
+    std::vector<double> next(r2.size());
+    for (std::size_t i = 0; i < r2.size(); ++i) next[i] = r2[i] < c2 ? 1.0 : 0.0;
+    if (next == w) break;
+    w = std::move(next);
+    solver.setWeights(w);
+    iterations += optimizer.optimize().iterations;
+    r2 = solver.chi2();
+  }
+}
+
+// GNC's state before a trial.
+template <class PoseT>
+struct SavedGnc {
+  PoseEstimates<PoseT> poses;
+  std::vector<double> w, r2;
+};
+
+// Keeps a trial's weights (already in the solver, with its poses and residuals) if they are binary and lowered the
+// truncated least-squares cost below `before`; else restores the saved state. Returns whether it kept them.
+template <class PoseT>
+bool keepIfLower(GncSolver<PoseT>& solver, double c2, double before, const SavedGnc<PoseT>& saved,
+                 std::vector<double>& w, std::vector<double>& r2) {
+  if (binary(w) && tlsCost(solver, c2, w, r2) < before) return true;
+  w = saved.w;
+  r2 = saved.r2;
+  solver.setWeights(w);
+  solver.setPoses(saved.poses);
+  return false;
+}
+
 // A local search on the truncated least-squares cost after GNC (chi2 objective). An inlier rejected on the
 // relaxation's residuals cannot come back by itself: out of the problem, its chi2 is its prediction error, not a
 // fitted residual. So the rejected edges whose chi2 is within a factor (10, 100, ... kReadmitFactor) of the
-// threshold come back together; the weights then settle by the threshold alone (a local solve after each change,
-// at most kSettleSteps), and the new set stands only if the cost fell; the first batch that does not lower it (at
-// any of its solves) is dropped and ends the search.
+// threshold come back together; the weights then settle by the threshold alone, and the new set stands only if the
+// cost fell; the first batch that does not lower it is dropped and ends the batches.
 template <class PoseT>
-void readmit(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, std::vector<double>& w,
-             std::vector<double>& r2, int& iterations) {
+void readmitInBatches(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, std::vector<double>& w,
+                      std::vector<double>& r2, int& iterations) {
   for (double factor = 10; factor <= kReadmitFactor; factor *= 10) {
     std::vector<double> trial = w;
     for (std::size_t i = 0; i < w.size(); ++i) {
@@ -213,32 +251,63 @@ void readmit(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, std::vec
     }
     if (trial == w) continue;
     const double before = tlsCost(solver, c2, w, r2);
-    const PoseEstimates<PoseT> saved_poses = solver.poses();
-    const std::vector<double> saved_w = w, saved_r2 = r2;
+    const SavedGnc<PoseT> saved{solver.poses(), w, r2};
     w = std::move(trial);
-    bool lower = true;
-    for (int k = 0; k < kSettleSteps && lower; ++k) {
-      solver.setWeights(w);
-      iterations += optimizer.optimize().iterations;
-      r2 = solver.chi2();
-      lower = tlsCost(solver, c2, w, r2) < before;
-      std::vector<double> next(r2.size());
-      for (std::size_t i = 0; i < r2.size(); ++i) next[i] = r2[i] < c2 ? 1.0 : 0.0;
-      if (next == w) break;
-      w = std::move(next);
-    }
-    solver.setWeights(w);  // the settled weights (the poses are the last solve's)
-    if (!lower || !binary(w)) {  // and larger batches would fare no better
-      w = saved_w;
-      r2 = saved_r2;
-      solver.setWeights(w);
-      solver.setPoses(saved_poses);
-      return;
-    }
+    solver.setWeights(w);
+    iterations += optimizer.optimize().iterations;
+    r2 = solver.chi2();
+    settle(solver, optimizer, c2, w, r2, iterations);
+    if (!keepIfLower(solver, c2, before, saved, w, r2)) return;  // larger batches would fare no better
   }
 }
 
-// GNC from the solver's current state with inlier threshold c2, ending with a solve at the caller's tolerances.
+// What the batches leave out: a batch that mixes a few wrong loops with the inliers of a region that GNC bent
+// (true loops tens or thousands of thresholds off) fails as a whole. Those rejected edges (chi2 below
+// kReadmitFactor thresholds) then go through a graduation of their own from the current poses: GNC's weights, mu
+// starting where the largest of them has a small positive weight and growing by kReadmitMuFactor, a local solve per
+// step, the other edges as they are. Inliers pull their region back while their weights are fractional, and
+// their chi2 falls; wrong loops, tens of thresholds off after that, lose their weight. Then the weights settle by
+// the threshold, and the result stands only if the truncated least-squares cost fell.
+template <class PoseT>
+void readmitGraduated(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, const GncOptions& gnc,
+                      std::vector<double>& w, std::vector<double>& r2, int& iterations) {
+  std::vector<std::size_t> candidates;
+  double largest = 0;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    if (w[i] == 0.0 && r2[i] < kReadmitFactor * c2) {
+      candidates.push_back(i);
+      largest = std::max(largest, r2[i]);
+    }
+  }
+  if (candidates.empty()) return;
+  const double before = tlsCost(solver, c2, w, r2);
+  const SavedGnc<PoseT> saved{solver.poses(), w, r2};
+  for (double mu = c2 / (2 * largest - c2);; mu *= kReadmitMuFactor) {
+    bool fractional = false;
+    for (std::size_t i : candidates) {
+      w[i] = gncTlsWeight(r2[i], mu, c2);
+      fractional = fractional || (w[i] > 0.0 && w[i] < 1.0);
+    }
+    solver.setWeights(w);
+    iterations += optimizer.optimize().iterations;
+    r2 = solver.chi2();
+    if (!fractional) break;
+  }
+  settle(solver, optimizer, c2, w, r2, iterations);
+  keepIfLower(solver, c2, before, saved, w, r2);
+}
+
+// The solves between GNC steps: Ceres' default tolerances, or the caller's where those are looser.
+OptimizerOptions stepOptions(const OptimizerOptions& final_options) {
+  OptimizerOptions o = final_options;
+  o.function_tolerance = std::max(o.function_tolerance, kStepFunctionTolerance);
+  o.gradient_tolerance = std::max(o.gradient_tolerance, kStepGradientTolerance);
+  o.parameter_tolerance = std::max(o.parameter_tolerance, kStepParameterTolerance);
+  return o;
+}
+
+// GNC from the solver's current state with inlier threshold c2, then the re-admission in batches (chi2 objective);
+// the poses are left at the step solves' tolerances.
 template <class PoseT>
 GncRun runGnc(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, const GncOptions& gnc, Objective objective) {
   GncRun run;
@@ -247,42 +316,52 @@ GncRun runGnc(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, const G
   std::vector<double> r2 = solver.chi2(), &w = run.weights;
   w.assign(r2.size(), 1.0);
   const double max_r2 = r2.empty() ? 0.0 : *std::max_element(r2.begin(), r2.end());
-  if (max_r2 > c2) {
-    // While some weight is strictly between 0 and 1, each step solves the weighted chordal relaxation (global, so
-    // a poor start cannot lead the graduation astray); once all are 0 or 1, each step refines locally
-    // (Levenberg-Marquardt from the last solution, to Ceres' default tolerances), so that an inlier judged on the
-    // relaxation's slightly larger residuals can come back, until the weights no longer change.
-    OptimizerOptions step_options = final_options;
-    step_options.function_tolerance = std::max(step_options.function_tolerance, kStepFunctionTolerance);
-    step_options.gradient_tolerance = std::max(step_options.gradient_tolerance, kStepGradientTolerance);
-    step_options.parameter_tolerance = std::max(step_options.parameter_tolerance, kStepParameterTolerance);
-    optimizer.setOptions(step_options);
-    double mu = c2 / (2 * max_r2 - c2);
-    bool local = false;
-    for (; run.steps < gnc.max_steps; ++run.steps, mu *= gnc.mu_factor) {
-      std::vector<double> next(r2.size());
-      for (std::size_t i = 0; i < r2.size(); ++i) next[i] = gncTlsWeight(r2[i], mu, c2);
-      if (local && next == w) break;
-      w = std::move(next);
-      local = local || binary(w);
-      solver.setWeights(w);
-      if (local) {
-        run.iterations += optimizer.optimize().iterations;
-      } else {
-        solver.relaxedSolve();
-      }
-      r2 = solver.chi2();
+  if (max_r2 <= c2) return run;
+  // While some weight is strictly between 0 and 1, each step solves the weighted chordal relaxation (global, so
+  // a poor start cannot lead the graduation astray); once all are 0 or 1, each step refines locally
+  // (Levenberg-Marquardt from the last solution, to Ceres' default tolerances), so that an inlier judged on the
+  // relaxation's slightly larger residuals can come back, until the weights no longer change.
+  optimizer.setOptions(stepOptions(final_options));
+  double mu = c2 / (2 * max_r2 - c2);
+  bool local = false;
+  for (; run.steps < gnc.max_steps; ++run.steps, mu *= gnc.mu_factor) {
+    std::vector<double> next(r2.size());
+    for (std::size_t i = 0; i < r2.size(); ++i) next[i] = gncTlsWeight(r2[i], mu, c2);
+    if (local && next == w) break;
+    w = std::move(next);
+    local = local || binary(w);
+    solver.setWeights(w);
+    if (local) {
+      run.iterations += optimizer.optimize().iterations;
+    } else {
+      solver.relaxedSolve();
     }
-    if (!binary(w)) {  // out of steps: round
-      for (double& x : w) x = x >= 0.5 ? 1.0 : 0.0;
-      solver.setWeights(w);
-    }
-    if (objective == Objective::Chi2) readmit(solver, optimizer, c2, w, r2, run.iterations);
+    r2 = solver.chi2();
+  }
+  if (!binary(w)) {  // out of steps: round
+    for (double& x : w) x = x >= 0.5 ? 1.0 : 0.0;
+    solver.setWeights(w);
+  }
+  if (objective == Objective::Chi2) readmitInBatches(solver, optimizer, c2, w, r2, run.iterations);
+  optimizer.setOptions(final_options);
+  return run;
+}
+
+// GNC's last stage at the final threshold c2: the graduated re-admission (chi2 objective; not before the threshold
+// is final, since at a threshold the file's pessimistic information inflates, a wrong loop can lower the truncated
+// cost), then a solve at the caller's tolerances.
+template <class PoseT>
+void finishGnc(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, const GncOptions& gnc, Objective objective,
+               GncRun& run) {
+  if (objective == Objective::Chi2 && binary(run.weights)) {
+    const OptimizerOptions final_options = optimizer.options();
+    optimizer.setOptions(stepOptions(final_options));
+    std::vector<double> r2 = solver.chi2();
+    readmitGraduated(solver, optimizer, c2, gnc, run.weights, r2, run.iterations);
     optimizer.setOptions(final_options);
   }
   run.last = optimizer.optimize();
   run.iterations += run.last.iterations;
-  return run;
 }
 
 }  // namespace
@@ -320,6 +399,7 @@ RobustPoseGraphResult<PoseT> optimizePoseGraphGnc(const PoseGraph<PoseT>& graph,
   const int dof = PoseTraits<PoseT>::kDof;
   const double c2 = gnc.inlier_chi2 > 0 ? gnc.inlier_chi2 : chiSquare99(dof);
   GncRun run = runGnc(solver, optimizer, c2, gnc, options.objective);
+  out.threshold = c2;
   if (gnc.inlier_chi2 == 0) {
     // The files' information matrices are often far more pessimistic than their measurements (the optimum's
     // chi2 per degree of freedom is 0.02 on intel, 4.5e-5 on parking-garage), and then a wrong loop a few of the
@@ -339,10 +419,11 @@ RobustPoseGraphResult<PoseT> optimizePoseGraphGnc(const PoseGraph<PoseT>& graph,
       run = runGnc(solver, optimizer, out.threshold, gnc, options.objective);
       run.steps += steps;
       run.iterations += iterations;
+    } else {
+      out.threshold = c2;
     }
-  } else {
-    out.threshold = c2;
   }
+  finishGnc(solver, optimizer, out.threshold, gnc, options.objective, run);
   out.steps = run.steps;
   const std::vector<double>& w = run.weights;
   OptimizationSummary last = run.last;
