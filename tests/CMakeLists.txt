@@ -52,7 +52,8 @@ strata_add_test(loop_closure_tests unit
           mapping/semantic_weight_mapping_test.cpp mapping/same_map_test.cpp
   LIBS strata::eval strata::io)
 strata_add_test(data_tests data
-  SOURCES data/certified_optimum_test.cpp data/g2o_round_trip_test.cpp data/sift_features_test.cpp
+  SOURCES data/certified_optimum_test.cpp data/g2o_round_trip_test.cpp data/robust_datasets_test.cpp
+          data/sift_features_test.cpp
   LIBS strata::io strata::place)
 
 # The command-line tool: exit status and messages on good and bad input, each a CMake script under cli/ driving
