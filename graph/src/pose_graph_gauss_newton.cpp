@@ -270,6 +270,10 @@ OptimizationSummary gaussNewtonPoseGraph(const PoseGraph<PoseT>& graph,
       best_cost = next;
     }
     if (change <= options.function_tolerance) {
+      // Stationary, but after a rise: an earlier iterate was lower, so this is not the minimum near the start.
+      if (next > best_cost * (1 + options.function_tolerance)) {
+        return finish(best, best_cost, "it settled above an earlier iterate's cost");
+      }
       summary.converged = true;
       summary.termination = "CONVERGENCE";
       return finish(best, best_cost,

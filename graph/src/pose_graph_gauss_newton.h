@@ -5,8 +5,8 @@
 // one, but LM's damping (even at 1e-8) slows the graph's flat directions, and on some graphs the first full step
 // raises the cost before the next ones converge; LM refuses it and spends iterations opening up its trust region.
 // Gauss-Newton takes the step. It gives up, leaving the best poses it reached, when the cost rises on too many
-// iterations, the normal equations are not positive definite (a gauge left free, a disconnected graph) or a cost
-// is not finite; the caller then hands the poses to LM.
+// iterations or settles above an earlier iterate's, the normal equations are not positive definite (a gauge left
+// free, a disconnected graph) or a cost is not finite; the caller then hands the poses to LM.
 #pragma once
 
 #include <cstdint>
