@@ -7,7 +7,10 @@
 // them. For each dataset the runs alternate (strata, then each g2o solver) so that drifts in the machine's speed
 // fall on all alike; the time is the median wall-clock time of the process. g2o's best solver (the variable-block
 // one and the fixed-block one that fits the dimension) is the one compared. The costs come from a separate,
-// untimed pass: strata's --json and g2o's -v log (its last chi2); they are compared relative to g2o's.
+// untimed pass: strata's --json and g2o's -v log (its last chi2); they are compared relative to g2o's. (On
+// parking-garage g2o's log says 1.238684 and strata's 1.2386906; g2o's own solution, written at 17 digits by a g2o
+// built to do so, has chi2 1.2386907 by strata's evaluation and by an independent script of g2o's error formula:
+// the gap is in how g2o's log evaluates the chi2, not a lower minimum.)
 // Prints a table with the ratios and writes a PNG strip plot of the per-repetition time ratios.
 //
 //   pgo_peers --g2o PATH [--strata PATH] [--data DIR] [--only NAME[,NAME]] [--repeat N] [--png FILE]
