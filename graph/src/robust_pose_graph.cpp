@@ -200,22 +200,6 @@ double tlsCost(const GncSolver<PoseT>& solver, double c2, const std::vector<doub
   return cost;
 }
 
-// The weights that the threshold alone gives the current residuals, settled: a local solve after each change, at
-// most kSettleSteps; w and r2 end at the last solve.
-template <class PoseT>
-void settle(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, std::vector<double>& w,
-            std::vector<double>& r2, int& iterations) {
-  for (int k = 0; k < kSettleSteps; ++k) {
-    std::vector<double> next(r2.size());
-    for (std::size_t i = 0; i < r2.size(); ++i) next[i] = r2[i] < c2 ? 1.0 : 0.0;
-    if (next == w) break;
-    w = std::move(next);
-    solver.setWeights(w);
-    iterations += optimizer.optimize().iterations;
-    r2 = solver.chi2();
-  }
-}
-
 // GNC's state before a trial.
 template <class PoseT>
 struct SavedGnc {
@@ -223,24 +207,39 @@ struct SavedGnc {
   std::vector<double> w, r2;
 };
 
-// Keeps a trial's weights (already in the solver, with its poses and residuals) if they are binary and lowered the
-// truncated least-squares cost below `before`; else restores the saved state. Returns whether it kept them.
+// Restores the state saved before a trial.
 template <class PoseT>
-bool keepIfLower(GncSolver<PoseT>& solver, double c2, double before, const SavedGnc<PoseT>& saved,
-                 std::vector<double>& w, std::vector<double>& r2) {
-  if (binary(w) && tlsCost(solver, c2, w, r2) < before) return true;
+void restore(GncSolver<PoseT>& solver, const SavedGnc<PoseT>& saved, std::vector<double>& w, std::vector<double>& r2) {
   w = saved.w;
   r2 = saved.r2;
   solver.setWeights(w);
   solver.setPoses(saved.poses);
-  return false;
+}
+
+// Settles a trial that is in the solver (weights w, after a solve): the weights the threshold alone gives the
+// residuals, a local solve after each change, at most kSettleSteps; true if every solve lowered the truncated
+// least-squares cost below `before` (the trial is abandoned at the first that does not) and the weights are binary.
+template <class PoseT>
+bool settleBelow(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, double before, std::vector<double>& w,
+                 std::vector<double>& r2, int& iterations) {
+  for (int k = 0; k < kSettleSteps; ++k) {
+    if (!(tlsCost(solver, c2, w, r2) < before)) return false;
+    std::vector<double> next(r2.size());
+    for (std::size_t i = 0; i < r2.size(); ++i) next[i] = r2[i] < c2 ? 1.0 : 0.0;
+    if (next == w) return true;
+    w = std::move(next);
+    solver.setWeights(w);
+    iterations += optimizer.optimize().iterations;
+    r2 = solver.chi2();
+  }
+  return binary(w) && tlsCost(solver, c2, w, r2) < before;
 }
 
 // A local search on the truncated least-squares cost after GNC (chi2 objective). An inlier rejected on the
 // relaxation's residuals cannot come back by itself: out of the problem, its chi2 is its prediction error, not a
 // fitted residual. So the rejected edges whose chi2 is within a factor (10, 100, ... kReadmitFactor) of the
 // threshold come back together; the weights then settle by the threshold alone, and the new set stands only if the
-// cost fell; the first batch that does not lower it is dropped and ends the batches.
+// cost fell at every solve; the first batch that does not lower it is dropped and ends the batches.
 template <class PoseT>
 void readmitInBatches(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, std::vector<double>& w,
                       std::vector<double>& r2, int& iterations) {
@@ -256,8 +255,10 @@ void readmitInBatches(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2,
     solver.setWeights(w);
     iterations += optimizer.optimize().iterations;
     r2 = solver.chi2();
-    settle(solver, optimizer, c2, w, r2, iterations);
-    if (!keepIfLower(solver, c2, before, saved, w, r2)) return;  // larger batches would fare no better
+    if (!settleBelow(solver, optimizer, c2, before, w, r2, iterations)) {
+      restore(solver, saved, w, r2);
+      return;  // larger batches would fare no better
+    }
   }
 }
 
@@ -267,7 +268,7 @@ void readmitInBatches(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2,
 // starting where the largest of them has a small positive weight and growing by kReadmitMuFactor, a local solve per
 // step, the other edges as they are. Inliers pull their region back while their weights are fractional, and
 // their chi2 falls; wrong loops, tens of thresholds off after that, lose their weight. Then the weights settle by
-// the threshold, and the result stands only if the truncated least-squares cost fell.
+// the threshold, and the result stands only if the truncated least-squares cost fell at every solve.
 template <class PoseT>
 void readmitGraduated(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, const GncOptions& gnc,
                       std::vector<double>& w, std::vector<double>& r2, int& iterations) {
@@ -293,8 +294,7 @@ void readmitGraduated(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2,
     r2 = solver.chi2();
     if (!fractional) break;
   }
-  settle(solver, optimizer, c2, w, r2, iterations);
-  keepIfLower(solver, c2, before, saved, w, r2);
+  if (!settleBelow(solver, optimizer, c2, before, w, r2, iterations)) restore(solver, saved, w, r2);
 }
 
 // The solves between GNC steps: Ceres' default tolerances, or the caller's where those are looser.
@@ -347,13 +347,18 @@ GncRun runGnc(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, const G
   return run;
 }
 
-// GNC's last stage at the final threshold c2: the graduated re-admission (chi2 objective; not before the threshold
-// is final, since at a threshold the file's pessimistic information inflates, a wrong loop can lower the truncated
-// cost), then a solve at the caller's tolerances.
+// GNC's last stage at the final threshold c2: the graduated re-admission when `graduated`, then a solve at the
+// caller's tolerances.
+//
+// The graduated re-admission is a local search on the truncated cost, which weighs the odometry's chi2 against the
+// threshold; it runs (chi2 objective) only when that comparison means something: at the file's own chi-square
+// quantile, or at a threshold the caller gave. After a recalibration the file's information is known to be wrong
+// for the loops, and nothing says by how much it is for the odometry: on parking-garage (30% wrong loops, seed 2)
+// the search took in two wrong loops, bending the map by a tenth of its radius, at a lower truncated cost.
 template <class PoseT>
 void finishGnc(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, const GncOptions& gnc, Objective objective,
-               GncRun& run) {
-  if (objective == Objective::Chi2 && binary(run.weights)) {
+               bool graduated, GncRun& run) {
+  if (graduated && objective == Objective::Chi2 && binary(run.weights)) {
     const OptimizerOptions final_options = optimizer.options();
     optimizer.setOptions(stepOptions(final_options));
     std::vector<double> r2 = solver.chi2();
@@ -423,7 +428,7 @@ RobustPoseGraphResult<PoseT> optimizePoseGraphGnc(const PoseGraph<PoseT>& graph,
       out.threshold = c2;
     }
   }
-  finishGnc(solver, optimizer, out.threshold, gnc, options.objective, run);
+  finishGnc(solver, optimizer, out.threshold, gnc, options.objective, out.threshold == c2, run);
   out.steps = run.steps;
   const std::vector<double>& w = run.weights;
   OptimizationSummary last = run.last;
