@@ -11,7 +11,12 @@ namespace strata::detail {
 struct SparseCholesky::Impl {
   // LL' also when simplicial (not LDL'): the factorization must fail on a matrix that is not positive definite,
   // which the certificate and the callers of tryFactor rely on.
-  Impl() { llt.cholmod().final_ll = 1; }
+  // print = 0: a matrix that is not positive definite is an answer here (the certificate's test, tryFactor), not
+  // something CHOLMOD should warn about on stderr.
+  Impl() {
+    llt.cholmod().final_ll = 1;
+    llt.cholmod().print = 0;
+  }
   // CHOLMOD chooses simplicial or supernodal by the factor's density: supernodal when random loops fill it
   // in, simplicial for the sparse factors of most pose graphs, where BLAS calls on tiny supernodes cost more.
   Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, Eigen::Lower> llt;
