@@ -37,7 +37,10 @@ constexpr double kFenceMads = 4;
 constexpr double kReadmitFactor = 1e4;
 constexpr int kSettleSteps = 10;
 // The graduated re-admission's mu grows faster than GNC's: it starts from a good solution, not the relaxation's.
+// After kReadmitSteps doublings from its start (at least 1 / (2 kReadmitFactor)), the band of chi2 values that keep
+// a fractional weight, (mu / (mu + 1), (mu + 1) / mu) thresholds, is narrower than double precision.
 constexpr double kReadmitMuFactor = 2;
+constexpr int kReadmitSteps = 64;
 
 // GNC runs again when the kept loops' fence is below this share of the threshold.
 constexpr double kRecalibrate = 0.5;
@@ -270,8 +273,8 @@ void readmitInBatches(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2,
 // their chi2 falls; wrong loops, tens of thresholds off after that, lose their weight. Then the weights settle by
 // the threshold, and the result stands only if the truncated least-squares cost fell at every solve.
 template <class PoseT>
-void readmitGraduated(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, const GncOptions& gnc,
-                      std::vector<double>& w, std::vector<double>& r2, int& iterations) {
+void readmitGraduated(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, std::vector<double>& w,
+                      std::vector<double>& r2, int& iterations) {
   std::vector<std::size_t> candidates;
   double largest = 0;
   for (std::size_t i = 0; i < w.size(); ++i) {
@@ -283,7 +286,8 @@ void readmitGraduated(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2,
   if (candidates.empty()) return;
   const double before = tlsCost(solver, c2, w, r2);
   const SavedGnc<PoseT> saved{solver.poses(), w, r2};
-  for (double mu = c2 / (2 * largest - c2);; mu *= kReadmitMuFactor) {
+  double mu = c2 / (2 * largest - c2);
+  for (int step = 0; step < kReadmitSteps; ++step, mu *= kReadmitMuFactor) {
     bool fractional = false;
     for (std::size_t i : candidates) {
       w[i] = gncTlsWeight(r2[i], mu, c2);
@@ -294,6 +298,8 @@ void readmitGraduated(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2,
     r2 = solver.chi2();
     if (!fractional) break;
   }
+  for (std::size_t i : candidates) w[i] = w[i] >= 0.5 ? 1.0 : 0.0;  // a chi2 at the threshold itself stays fractional
+  solver.setWeights(w);
   if (!settleBelow(solver, optimizer, c2, before, w, r2, iterations)) restore(solver, saved, w, r2);
 }
 
@@ -356,13 +362,13 @@ GncRun runGnc(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, const G
 // for the loops, and nothing says by how much it is for the odometry: on parking-garage (30% wrong loops, seed 2)
 // the search took in two wrong loops, bending the map by a tenth of its radius, at a lower truncated cost.
 template <class PoseT>
-void finishGnc(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, const GncOptions& gnc, Objective objective,
-               bool graduated, GncRun& run) {
+void finishGnc(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, Objective objective, bool graduated,
+               GncRun& run) {
   if (graduated && objective == Objective::Chi2 && binary(run.weights)) {
     const OptimizerOptions final_options = optimizer.options();
     optimizer.setOptions(stepOptions(final_options));
     std::vector<double> r2 = solver.chi2();
-    readmitGraduated(solver, optimizer, c2, gnc, run.weights, r2, run.iterations);
+    readmitGraduated(solver, optimizer, c2, run.weights, r2, run.iterations);
     optimizer.setOptions(final_options);
   }
   run.last = optimizer.optimize();
@@ -428,7 +434,7 @@ RobustPoseGraphResult<PoseT> optimizePoseGraphGnc(const PoseGraph<PoseT>& graph,
       out.threshold = c2;
     }
   }
-  finishGnc(solver, optimizer, out.threshold, gnc, options.objective, out.threshold == c2, run);
+  finishGnc(solver, optimizer, out.threshold, options.objective, out.threshold == c2, run);
   out.steps = run.steps;
   const std::vector<double>& w = run.weights;
   OptimizationSummary last = run.last;
