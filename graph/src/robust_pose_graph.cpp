@@ -312,11 +312,10 @@ OptimizerOptions stepOptions(const OptimizerOptions& final_options) {
   return o;
 }
 
-// GNC from the solver's current state with inlier threshold c2, then, when `readmit`, the re-admission in batches
-// (chi2 objective); the poses are left at the step solves' tolerances.
+// GNC from the solver's current state with inlier threshold c2, then the re-admission in batches (chi2 objective);
+// the poses are left at the step solves' tolerances.
 template <class PoseT>
-GncRun runGnc(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, const GncOptions& gnc, Objective objective,
-              bool readmit) {
+GncRun runGnc(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, const GncOptions& gnc, Objective objective) {
   GncRun run;
   const OptimizerOptions final_options = optimizer.options();
   // The first weights come from the residuals of the unweighted relaxation (every edge at weight 1).
@@ -349,7 +348,7 @@ GncRun runGnc(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, const G
     for (double& x : w) x = x >= 0.5 ? 1.0 : 0.0;
     solver.setWeights(w);
   }
-  if (readmit && objective == Objective::Chi2) readmitInBatches(solver, optimizer, c2, w, r2, run.iterations);
+  if (objective == Objective::Chi2) readmitInBatches(solver, optimizer, c2, w, r2, run.iterations);
   optimizer.setOptions(final_options);
   return run;
 }
@@ -357,12 +356,11 @@ GncRun runGnc(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, const G
 // GNC's last stage at the final threshold c2: the graduated re-admission when `graduated`, then a solve at the
 // caller's tolerances.
 //
-// Both re-admissions are local searches on the truncated cost, which weighs the odometry's chi2 against the
-// threshold; they run (chi2 objective) only when that comparison means something: at the file's own chi-square
+// The graduated re-admission is a local search on the truncated cost, which weighs the odometry's chi2 against the
+// threshold; it runs (chi2 objective) only when that comparison means something: at the file's own chi-square
 // quantile, or at a threshold the caller gave. After a recalibration the file's information is known to be wrong
-// for the loops, and nothing says by how much it is for the odometry. On parking-garage the graduated search took
-// in two wrong loops at 30% (seed 2), and the batches three at 70% (seed 2), each time bending the map (by 0.10
-// and 0.07 of its radius) at a lower truncated cost; GNC at the recalibrated threshold had kept the true loops.
+// for the loops, and nothing says by how much it is for the odometry: on parking-garage (30% wrong loops, seed 2)
+// the search took in two wrong loops, bending the map by a tenth of its radius, at a lower truncated cost.
 template <class PoseT>
 void finishGnc(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, Objective objective, bool graduated,
                GncRun& run) {
@@ -411,7 +409,7 @@ RobustPoseGraphResult<PoseT> optimizePoseGraphGnc(const PoseGraph<PoseT>& graph,
   const double initial_cost = solver.graph().objective();
   const int dof = PoseTraits<PoseT>::kDof;
   const double c2 = gnc.inlier_chi2 > 0 ? gnc.inlier_chi2 : chiSquare99(dof);
-  GncRun run = runGnc(solver, optimizer, c2, gnc, options.objective, true);
+  GncRun run = runGnc(solver, optimizer, c2, gnc, options.objective);
   out.threshold = c2;
   if (gnc.inlier_chi2 == 0) {
     // The files' information matrices are often far more pessimistic than their measurements (the optimum's
@@ -429,7 +427,7 @@ RobustPoseGraphResult<PoseT> optimizePoseGraphGnc(const PoseGraph<PoseT>& graph,
     if (out.threshold < kRecalibrate * c2) {
       const int steps = run.steps, iterations = run.iterations;
       solver.reset();
-      run = runGnc(solver, optimizer, out.threshold, gnc, options.objective, false);
+      run = runGnc(solver, optimizer, out.threshold, gnc, options.objective);
       run.steps += steps;
       run.iterations += iterations;
     } else {
