@@ -42,8 +42,10 @@ constexpr int kSettleSteps = 10;
 constexpr double kReadmitMuFactor = 2;
 constexpr int kReadmitSteps = 64;
 
-// GNC runs again when the kept loops' fence is below this share of the threshold.
+// GNC runs again when the kept loops' fence is below this share of the threshold it ran at, at most
+// kMaxRecalibrations times.
 constexpr double kRecalibrate = 0.5;
+constexpr int kMaxRecalibrations = 3;
 
 // Ceres' default convergence tolerances, for the solves between GNC steps.
 constexpr double kStepFunctionTolerance = 1e-6, kStepGradientTolerance = 1e-10, kStepParameterTolerance = 1e-8;
@@ -375,6 +377,17 @@ void finishGnc(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, Object
   run.iterations += run.last.iterations;
 }
 
+// The outlier fence (hampelFence) of the chi2 values of the suspect edges that the weights keep.
+template <class PoseT>
+double keptLoopsFence(const GncSolver<PoseT>& solver, const std::vector<double>& weights) {
+  const std::vector<double> r2 = solver.chi2();
+  std::vector<double> kept;
+  for (std::size_t i = 0; i < r2.size(); ++i) {
+    if (weights[i] == 1.0) kept.push_back(r2[i]);
+  }
+  return hampelFence(kept);
+}
+
 }  // namespace
 
 const char* toString(RobustMethod method) { return nameOf(kRobustNames, method); }
@@ -418,20 +431,21 @@ RobustPoseGraphResult<PoseT> optimizePoseGraphGnc(const PoseGraph<PoseT>& graph,
     // outlier fence in log space (Hampel's: the median plus a few scaled median absolute deviations; scale-free,
     // and wide enough for the heavy tails real loop closures have), and when that is well below the threshold,
     // GNC runs again from the start with the fence as the threshold.
-    const std::vector<double> r2 = solver.chi2();
-    std::vector<double> kept;
-    for (std::size_t i = 0; i < r2.size(); ++i) {
-      if (run.weights[i] == 1.0) kept.push_back(r2[i]);
-    }
-    out.threshold = std::min(c2, hampelFence(kept));
-    if (out.threshold < kRecalibrate * c2) {
+    //
+    // The fence of a run whose kept loops still hold wrong ones is too wide (parking-garage with 70% wrong loops,
+    // seed 2: 2.39 after the first run, against 0.013 on the clean graph, and three wrong loops taken in at it), so
+    // GNC runs again while the fence keeps falling below kRecalibrate of the threshold it ran at (at most
+    // kMaxRecalibrations times; the fence there was 0.021, and every loop was right).
+    out.threshold = c2;
+    for (int pass = 0; pass < kMaxRecalibrations; ++pass) {
+      const double fence = keptLoopsFence(solver, run.weights);
+      if (!(fence < kRecalibrate * out.threshold)) break;
+      out.threshold = fence;
       const int steps = run.steps, iterations = run.iterations;
       solver.reset();
       run = runGnc(solver, optimizer, out.threshold, gnc, options.objective);
       run.steps += steps;
       run.iterations += iterations;
-    } else {
-      out.threshold = c2;
     }
   }
   finishGnc(solver, optimizer, out.threshold, options.objective, out.threshold == c2, run);

@@ -5,10 +5,11 @@
 // it step by step (mu x mu_factor). While weights are fractional each step solves the weighted relaxation (global:
 // no initial guess); once all are 0 or 1, each step refines locally until they stop changing; then a local search
 // on the truncated least-squares cost re-admits rejected edges (chi2 objective): in batches by chi2, then, at the
-// final threshold, through a graduation of their own from the final solution (robust_pose_graph.cpp says when). An edge whose chi2 (e^T Omega e
-// at the solution) stays above the threshold ends with weight 0: rejected, reported, and left out of the final
-// costs. With the automatic threshold, a second run uses the kept loops' outlier fence when the file's information
-// is far more pessimistic than the residuals (robust_pose_graph.cpp). --init does not matter to GNC.
+// final threshold, through a graduation of their own from the final solution (robust_pose_graph.cpp says when).
+// An edge whose chi2 (e^T Omega e at the solution) stays above the threshold ends with weight 0: rejected,
+// reported, and left out of the final costs. With the automatic threshold, GNC runs again with the kept loops'
+// outlier fence as the threshold (and again while the fence keeps falling) when the file's information is far more
+// pessimistic than the residuals (robust_pose_graph.cpp). --init does not matter to GNC.
 #pragma once
 
 #include <cstddef>
