@@ -436,7 +436,6 @@ RobustPoseGraphResult<PoseT> optimizePoseGraphGnc(const PoseGraph<PoseT>& graph,
     // seed 2: 2.39 after the first run, against 0.013 on the clean graph, and three wrong loops taken in at it), so
     // GNC runs again while the fence keeps falling below kRecalibrate of the threshold it ran at (at most
     // kMaxRecalibrations times; the fence there was 0.021, and every loop was right).
-    out.threshold = c2;
     for (int pass = 0; pass < kMaxRecalibrations; ++pass) {
       const double fence = keptLoopsFence(solver, run.weights);
       if (!(fence < kRecalibrate * out.threshold)) break;
