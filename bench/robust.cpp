@@ -9,8 +9,8 @@
 // M-estimators: final weight below or above 1/2); the time. Prints every run, then per kind, method and fraction
 // the mean and the worst, and writes PNG plots of the mean error against the fraction.
 //
-//   robust [--data DIR] [--only NAME[,NAME]] [--fractions 0.1,0.3,...] [--seeds N] [--kinds random,groups]
-//          [--methods none,huber,...] [--group-size G] [--png PREFIX]
+//   robust [--data DIR] [--only NAME[,NAME]] [--fractions 0.1,0.3,...] [--seeds N] [--first-seed S]
+//          [--kinds random,groups] [--methods none,huber,...] [--group-size G] [--png PREFIX]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -43,6 +43,7 @@ struct Arguments {
   std::vector<std::string> only;
   std::vector<double> fractions{0.1, 0.3, 0.5, 0.7, 0.9};
   int seeds = 2;
+  int first_seed = 1;  // seeds first_seed ... first_seed + seeds - 1
   std::vector<std::string> kinds{"random", "groups"};
   std::vector<std::string> methods{"none", "huber", "cauchy", "dcs", "gnc"};
   int group_size = 10;
@@ -59,6 +60,7 @@ Arguments parseArguments(int argc, char** argv) {
       a.fractions.clear();
       for (const std::string& f : bench::splitList(in.value())) a.fractions.push_back(std::stod(f));
     } else if (in.is("--seeds")) a.seeds = std::max(1, in.integer());
+    else if (in.is("--first-seed")) a.first_seed = std::max(1, in.integer());
     else if (in.is("--kinds")) a.kinds = bench::splitList(in.value());
     else if (in.is("--methods")) a.methods = bench::splitList(in.value());
     else if (in.is("--group-size")) a.group_size = std::max(2, in.integer());
@@ -127,7 +129,7 @@ void benchDataset(const std::string& name, const PoseGraph<PoseT>& graph, const 
                graph.edges.size(), true_loops);
   for (const std::string& kind : args.kinds) {
     for (double fraction : args.fractions) {
-      for (int seed = 1; seed <= args.seeds; ++seed) {
+      for (int seed = args.first_seed; seed < args.first_seed + args.seeds; ++seed) {
         OutlierLoopOptions o;
         o.fraction = fraction;
         o.seed = static_cast<std::uint64_t>(seed);

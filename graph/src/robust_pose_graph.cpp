@@ -193,6 +193,8 @@ double secondsSince(std::chrono::steady_clock::time_point start) {
 struct GncRun {
   std::vector<double> weights;  // per suspect edge, each 0 or 1
   OptimizationSummary last;     // the final solve
+  // keptLoopsFence after the graduation, before the re-admission
+  double fence = std::numeric_limits<double>::infinity();
   int steps = 0, iterations = 0;
 };
 
@@ -314,6 +316,17 @@ OptimizerOptions stepOptions(const OptimizerOptions& final_options) {
   return o;
 }
 
+// The outlier fence (hampelFence) of the chi2 values of the suspect edges that the weights keep.
+template <class PoseT>
+double keptLoopsFence(const GncSolver<PoseT>& solver, const std::vector<double>& weights) {
+  const std::vector<double> r2 = solver.chi2();
+  std::vector<double> kept;
+  for (std::size_t i = 0; i < r2.size(); ++i) {
+    if (weights[i] == 1.0) kept.push_back(r2[i]);
+  }
+  return hampelFence(kept);
+}
+
 // GNC from the solver's current state with inlier threshold c2, then the re-admission in batches (chi2 objective);
 // the poses are left at the step solves' tolerances.
 template <class PoseT>
@@ -324,7 +337,10 @@ GncRun runGnc(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, const G
   std::vector<double> r2 = solver.chi2(), &w = run.weights;
   w.assign(r2.size(), 1.0);
   const double max_r2 = r2.empty() ? 0.0 : *std::max_element(r2.begin(), r2.end());
-  if (max_r2 <= c2) return run;
+  if (max_r2 <= c2) {
+    run.fence = keptLoopsFence(solver, w);
+    return run;
+  }
   // While some weight is strictly between 0 and 1, each step solves the weighted chordal relaxation (global, so
   // a poor start cannot lead the graduation astray); once all are 0 or 1, each step refines locally
   // (Levenberg-Marquardt from the last solution, to Ceres' default tolerances), so that an inlier judged on the
@@ -350,6 +366,7 @@ GncRun runGnc(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, const G
     for (double& x : w) x = x >= 0.5 ? 1.0 : 0.0;
     solver.setWeights(w);
   }
+  run.fence = keptLoopsFence(solver, w);
   if (objective == Objective::Chi2) readmitInBatches(solver, optimizer, c2, w, r2, run.iterations);
   optimizer.setOptions(final_options);
   return run;
@@ -375,17 +392,6 @@ void finishGnc(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, Object
   }
   run.last = optimizer.optimize();
   run.iterations += run.last.iterations;
-}
-
-// The outlier fence (hampelFence) of the chi2 values of the suspect edges that the weights keep.
-template <class PoseT>
-double keptLoopsFence(const GncSolver<PoseT>& solver, const std::vector<double>& weights) {
-  const std::vector<double> r2 = solver.chi2();
-  std::vector<double> kept;
-  for (std::size_t i = 0; i < r2.size(); ++i) {
-    if (weights[i] == 1.0) kept.push_back(r2[i]);
-  }
-  return hampelFence(kept);
 }
 
 }  // namespace
@@ -432,12 +438,13 @@ RobustPoseGraphResult<PoseT> optimizePoseGraphGnc(const PoseGraph<PoseT>& graph,
     // and wide enough for the heavy tails real loop closures have), and when that is well below the threshold,
     // GNC runs again from the start with the fence as the threshold.
     //
-    // The fence of a run whose kept loops still hold wrong ones is too wide (parking-garage with 70% wrong loops,
-    // seed 2: 2.39 after the first run, against 0.013 on the clean graph, and three wrong loops taken in at it), so
-    // GNC runs again while the fence keeps falling below kRecalibrate of the threshold it ran at (at most
-    // kMaxRecalibrations times; the fence there was 0.021, and every loop was right).
+    // The fence comes from the loops the graduation kept, before the re-admission: at a threshold that is too
+    // wide, the batches take in wrong loops that fit within it (parking-garage with 70% wrong loops, seed 1: the
+    // graduation kept one wrong loop and had a fence of 0.018; the batches took in 38 more, and raised it to 9.6).
+    // A fence can still hold wrong loops, so GNC runs again while the fence keeps falling below kRecalibrate of
+    // the threshold it ran at, at most kMaxRecalibrations times.
     for (int pass = 0; pass < kMaxRecalibrations; ++pass) {
-      const double fence = keptLoopsFence(solver, run.weights);
+      const double fence = run.fence;
       if (!(fence < kRecalibrate * out.threshold)) break;
       out.threshold = fence;
       const int steps = run.steps, iterations = run.iterations;
