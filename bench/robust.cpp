@@ -6,8 +6,9 @@
 // seeds; each method (none, huber, cauchy, dcs, gnc) optimizes the corrupted graph from the chordal
 // initialization. Per run: the position RMSE to the reference after a rigid alignment, over the trajectory's RMS
 // radius (the acceptance line is 1%); the share of the wrong loops rejected and of the true loops kept (for the
-// M-estimators: final weight below or above 1/2); the time. Prints every run, then per kind, method and fraction
-// the mean and the worst, and writes PNG plots of the mean error against the fraction.
+// M-estimators: final weight below or above 1/2); the time; for GNC, its truncated least-squares cost over that of
+// the outlier-free optimum (below 1: the objective prefers the wrong loops). Prints every run, then per kind, method
+// and fraction the mean and the worst, and writes PNG plots of the mean error against the fraction.
 //
 //   robust [--data DIR] [--only NAME[,NAME]] [--fractions 0.1,0.3,...] [--seeds N] [--first-seed S]
 //          [--kinds random,groups] [--methods none,huber,...] [--group-size G] [--png PREFIX]
@@ -108,6 +109,23 @@ std::pair<double, double> alignedRmse(const PoseEstimates<PoseT>& estimate, cons
   return {rmse, radius};
 }
 
+// The truncated least-squares cost that GNC minimizes, at `poses`: each edge's chi2, the suspect ones' (indices in
+// `suspect`) capped at c2.
+template <class PoseT>
+double truncatedCost(const PoseGraph<PoseT>& graph, const PoseEstimates<PoseT>& poses,
+                     const std::vector<std::size_t>& suspect, double c2) {
+  const std::set<std::size_t> capped(suspect.begin(), suspect.end());
+  double cost = 0;
+  PoseGraph<PoseT> one;
+  for (std::size_t k = 0; k < graph.edges.size(); ++k) {
+    const auto& e = graph.edges[k];
+    one.edges = {e};
+    const double chi2 = evaluateObjective(one, Objective::Chi2, {{e.from, poses.at(e.from)}, {e.to, poses.at(e.to)}});
+    cost += capped.count(k) ? std::min(chi2, c2) : chi2;
+  }
+  return cost;
+}
+
 struct Run {
   std::string dataset, kind, method;
   double fraction = 0;
@@ -116,6 +134,9 @@ struct Run {
   double outliers_rejected = 0; // shares
   double inliers_kept = 0;
   double seconds = 0;
+  // GNC only: its truncated cost over that of the outlier-free optimum at the same threshold; below 1, the
+  // objective itself prefers the wrong loops, and no solver of it would reject them
+  double truncated_ratio = std::nan("");
 };
 
 template <class PoseT>
@@ -148,10 +169,16 @@ void benchDataset(const std::string& name, const PoseGraph<PoseT>& graph, const 
           for (std::size_t k : r.rejected) (outliers.count(k) ? out_rejected : in_rejected) += 1;
           run.outliers_rejected = outliers.empty() ? 1.0 : double(out_rejected) / double(outliers.size());
           run.inliers_kept = true_loops == 0 ? 1.0 : 1.0 - double(in_rejected) / double(true_loops);
+          if (method == "gnc") {
+            run.truncated_ratio = truncatedCost(c.graph, r.result.poses, r.suspect, r.threshold) /
+                                  truncatedCost(c.graph, clean.poses, r.suspect, r.threshold);
+          }
           std::printf("%-15s %-7s %4.0f%% seed %d %-7s error %9.5f  outliers rejected %6.2f%%  inliers kept "
-                      "%6.2f%%  %8.2f s\n",
+                      "%6.2f%%  %8.2f s",
                       name.c_str(), kind.c_str(), 100 * fraction, seed, method.c_str(), run.error,
                       100 * run.outliers_rejected, 100 * run.inliers_kept, run.seconds);
+          if (method == "gnc") std::printf("  truncated cost / clean optimum's %.4f", run.truncated_ratio);
+          std::printf("\n");
           std::fflush(stdout);
           runs.push_back(run);
         }
