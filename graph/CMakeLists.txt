@@ -17,6 +17,7 @@ strata_add_library(graph SOURCES
   src/factor_graph.cpp
   src/ceres_adapter.cpp
   src/optimizer.cpp
+  src/local_optimizer.cpp
   src/pose_graph_initialization.cpp
   src/sparse_cholesky.cpp
   src/pose_graph_optimizer.cpp

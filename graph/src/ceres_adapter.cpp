@@ -1,6 +1,7 @@
 #include "ceres_adapter.h"
 
 #include <algorithm>
+#include <thread>
 #include <vector>
 
 #include "strata/core/errors.h"
@@ -120,6 +121,45 @@ ceres::LossFunction* makeLoss(const RobustLoss& loss) {
     case RobustLoss::Kind::None: break;
   }
   return nullptr;
+}
+
+ceres::Solver::Options solverOptions(const OptimizerOptions& options) {
+  ceres::Solver::Options s;
+  s.minimizer_type = ceres::TRUST_REGION;
+  s.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  s.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  s.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+  s.max_num_iterations = options.max_iterations;
+  s.initial_trust_region_radius = options.initial_trust_region_radius;
+  s.function_tolerance = options.function_tolerance;
+  s.gradient_tolerance = options.gradient_tolerance;
+  s.parameter_tolerance = options.parameter_tolerance;
+  const unsigned hw = std::thread::hardware_concurrency();
+  s.num_threads = options.num_threads > 0 ? options.num_threads : static_cast<int>(hw > 0 ? hw : 1);
+  s.minimizer_progress_to_stdout = options.verbose;
+  s.logging_type = options.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
+  return s;
+}
+
+OptimizationSummary summaryOf(const ceres::Solver::Summary& summary) {
+  OptimizationSummary out;
+  out.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
+  out.initial_cost = 2.0 * summary.initial_cost;
+  out.final_cost = 2.0 * summary.final_cost;
+  out.seconds = summary.total_time_in_seconds;
+  out.termination = ceres::TerminationTypeToString(summary.termination_type);
+  out.message = summary.message;
+  out.converged = summary.termination_type == ceres::CONVERGENCE;
+  return out;
+}
+
+ceres::Problem::Options problemOptions() {
+  ceres::Problem::Options p;
+  p.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+  p.loss_function_ownership = ceres::TAKE_OWNERSHIP;
+  p.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;  // shared static instances
+  p.enable_fast_removal = true;
+  return p;
 }
 
 }  // namespace strata::detail

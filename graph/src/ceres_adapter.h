@@ -1,11 +1,13 @@
 // Internal: a Strata Factor seen by Ceres as a cost function, and the Pose3 manifold it needs.
 #pragma once
 
+#include <functional>
 #include <memory>
 
 #include <ceres/ceres.h>
 
 #include "strata/graph/factor.h"
+#include "strata/graph/optimizer.h"
 
 namespace strata::detail {
 
@@ -46,5 +48,26 @@ class LiftedManifold final : public ceres::Manifold {
 ceres::Manifold* manifoldFor(VariableType type);
 // A new Ceres loss for a RobustLoss (null for None); the caller takes ownership.
 ceres::LossFunction* makeLoss(const RobustLoss& loss);
+
+// OptimizerOptions::progress after every Ceres iteration.
+class ProgressCallback final : public ceres::IterationCallback {
+ public:
+  explicit ProgressCallback(const std::function<void(const IterationProgress&)>& f) : f_(f) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    f_({s.iteration, 2.0 * s.cost, s.cumulative_time_in_seconds});
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const std::function<void(const IterationProgress&)>& f_;
+};
+
+// Ceres' options for a problem of Strata factors: Levenberg-Marquardt with sparse normal Cholesky (SuiteSparse),
+// the tolerances, iterations and threads of `options`.
+ceres::Solver::Options solverOptions(const OptimizerOptions& options);
+// Ceres' summary as Strata reports it (costs as the graph's objective: twice Ceres' cost).
+OptimizationSummary summaryOf(const ceres::Solver::Summary& summary);
+// The problem options every Strata problem uses: it owns the cost and loss functions, the manifolds are shared.
+ceres::Problem::Options problemOptions();
 
 }  // namespace strata::detail

@@ -14,6 +14,7 @@ void FactorGraph::insert(Key key, VariableType type, const double* x) {
   Variable v{type, {}, false};
   std::copy(x, x + ambientSize(type), v.x.begin());
   variables_.emplace(key, v);
+  free_.insert(key);
 }
 
 void FactorGraph::addPose2(Key key, const Pose2& value) {
@@ -106,7 +107,11 @@ void FactorGraph::setPose3(Key key, const SE3& value) {
   toParameters(value, variable(key).x.data());
 }
 
-void FactorGraph::setConstant(Key key, bool constant) { variable(key).constant = constant; }
+void FactorGraph::setConstant(Key key, bool constant) {
+  variable(key).constant = constant;
+  if (constant) free_.erase(key);
+  else free_.insert(key);
+}
 
 bool FactorGraph::isConstant(Key key) const { return variable(key).constant; }
 
@@ -186,6 +191,7 @@ void FactorGraph::removeVariable(Key key) {
   c.parameters = v.x.data();
   changes_.push_back(c);
   variables_.erase(key);
+  free_.erase(key);
 }
 
 namespace {

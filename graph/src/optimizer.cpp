@@ -2,7 +2,6 @@
 
 #include <iostream>
 #include <sstream>
-#include <thread>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -10,33 +9,8 @@
 
 namespace strata {
 
-namespace {
-
-class ProgressCallback final : public ceres::IterationCallback {
- public:
-  explicit ProgressCallback(const std::function<void(const IterationProgress&)>& f) : f_(f) {}
-  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
-    f_({s.iteration, 2.0 * s.cost, s.cumulative_time_in_seconds});
-    return ceres::SOLVER_CONTINUE;
-  }
-
- private:
-  const std::function<void(const IterationProgress&)>& f_;
-};
-
-}  // namespace
-
 struct Optimizer::Impl {
-  Impl(FactorGraph& g, OptimizerOptions o) : graph(g), options(o), problem(problemOptions()) {}
-
-  static ceres::Problem::Options problemOptions() {
-    ceres::Problem::Options p;
-    p.cost_function_ownership = ceres::TAKE_OWNERSHIP;
-    p.loss_function_ownership = ceres::TAKE_OWNERSHIP;
-    p.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;  // shared static instances
-    p.enable_fast_removal = true;
-    return p;
-  }
+  Impl(FactorGraph& g, OptimizerOptions o) : graph(g), options(o), problem(detail::problemOptions()) {}
 
   // Replays the graph's changes since the last call, in order. Factors with ids from next_factor on have not been
   // added yet: their removals and replacements need nothing here.
@@ -98,24 +72,6 @@ struct Optimizer::Impl {
     }
   }
 
-  ceres::Solver::Options solverOptions() const {
-    ceres::Solver::Options s;
-    s.minimizer_type = ceres::TRUST_REGION;
-    s.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-    s.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-    s.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
-    s.max_num_iterations = options.max_iterations;
-    s.initial_trust_region_radius = options.initial_trust_region_radius;
-    s.function_tolerance = options.function_tolerance;
-    s.gradient_tolerance = options.gradient_tolerance;
-    s.parameter_tolerance = options.parameter_tolerance;
-    const unsigned hw = std::thread::hardware_concurrency();
-    s.num_threads = options.num_threads > 0 ? options.num_threads : static_cast<int>(hw > 0 ? hw : 1);
-    s.minimizer_progress_to_stdout = options.verbose;
-    s.logging_type = options.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
-    return s;
-  }
-
   FactorGraph& graph;
   OptimizerOptions options;
   ceres::Problem problem;
@@ -148,20 +104,13 @@ OptimizationSummary Optimizer::optimize() {
     out.converged = true;
     return out;
   }
-  ceres::Solver::Options solver_options = impl_->solverOptions();
-  ProgressCallback progress(impl_->options.progress);
+  ceres::Solver::Options solver_options = detail::solverOptions(impl_->options);
+  detail::ProgressCallback progress(impl_->options.progress);
   if (impl_->options.progress) solver_options.callbacks.push_back(&progress);
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options, &impl_->problem, &summary);
   if (impl_->options.verbose) std::cout << summary.FullReport() << '\n';
-  out.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
-  out.initial_cost = 2.0 * summary.initial_cost;
-  out.final_cost = 2.0 * summary.final_cost;
-  out.seconds = summary.total_time_in_seconds;
-  out.termination = ceres::TerminationTypeToString(summary.termination_type);
-  out.message = summary.message;
-  out.converged = summary.termination_type == ceres::CONVERGENCE;
-  return out;
+  return detail::summaryOf(summary);
 }
 
 std::optional<MatrixX> Optimizer::marginalCovariance(Key key) {

@@ -24,10 +24,14 @@ double millisecondsSince(Clock::time_point start) {
 
 Mapper::Mapper(MapperOptions options, SE3 first_pose) : options_(std::move(options)), first_pose_(first_pose) {
   validate(options_);
-  OptimizerOptions o;
-  o.max_iterations = options_.local_iterations;
-  o.num_threads = 1;  // local problems are small; threads cost more than they give
-  optimizer_ = std::make_unique<Optimizer>(scene_.graph(), o);
+  OptimizerOptions local;
+  local.max_iterations = options_.local_iterations;
+  local.num_threads = 1;  // local problems are small; threads cost more than they give
+  local_optimizer_ = std::make_unique<LocalOptimizer>(scene_.graph(), local);
+  OptimizerOptions global;
+  global.max_iterations = options_.global_iterations;
+  global.num_threads = 0;  // every core
+  optimizer_ = std::make_unique<Optimizer>(scene_.graph(), global);
   scene_.addNode(B(0));
   floors_ = std::make_unique<FloorLayer>(options_.floors, options_.layers == MapperLayers::Full, scene_);
   planes_ = std::make_unique<PlaneLayer>(options_.planes, options_.layers != MapperLayers::Odometry, scene_, *floors_);
@@ -125,7 +129,7 @@ void Mapper::optimizeLocal(std::size_t k) {
   rooms_->setActive();
   objects_->setActive(first, k);
   landmarks_->setActive(first);
-  if (k > 0) solve(options_.local_iterations, 1);
+  if (k > 0) local_optimizer_->optimize();
 }
 
 OptimizationSummary Mapper::optimizeGlobal() {
@@ -140,7 +144,7 @@ OptimizationSummary Mapper::optimizeGlobal() {
   landmarks_->releaseAll();
   OptimizationSummary summary;
   if (solvesMap()) {
-    summary = solve(options_.global_iterations, 0);
+    summary = optimizer_->optimize();
   } else {
     summary.termination = "CONVERGENCE";
     summary.message = "only the odometry chain: nothing to optimize";
@@ -152,14 +156,6 @@ OptimizationSummary Mapper::optimizeGlobal() {
   if (options_.layers == MapperLayers::Full) rooms_->inferUses();
   loops_->posesChanged();
   return summary;
-}
-
-OptimizationSummary Mapper::solve(int iterations, int threads) {
-  OptimizerOptions o = optimizer_->options();
-  o.max_iterations = iterations;
-  o.num_threads = threads;
-  optimizer_->setOptions(o);
-  return optimizer_->optimize();
 }
 
 std::vector<SE3> Mapper::poses() const {

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <set>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -49,6 +50,9 @@ class FactorGraph {
   // A constant variable is held at its value by the optimizer.
   void setConstant(Key key, bool constant = true);
   bool isConstant(Key key) const;
+  // The variables that are not constant, in key order (kept as the flags change: a local optimization walks these,
+  // not the whole graph).
+  const std::set<Key>& freeKeys() const { return free_; }
 
   // Throws InvalidArgument when a key of the factor is missing or of the wrong type.
   FactorId add(std::shared_ptr<const Factor> factor);
@@ -106,6 +110,7 @@ class FactorGraph {
   std::map<Key, Variable> variables_;
   FactorMap factors_;
   std::uint64_t next_factor_ = 0;
+  std::set<Key> free_;                                         // the keys of the variables not constant
   std::unordered_map<Key, std::vector<FactorId>> factors_of_;  // the variable index, each list in id order
   std::vector<Change> changes_;
 };

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "strata/graph/factor_graph.h"
+#include "strata/graph/local_optimizer.h"
 #include "strata/graph/optimizer.h"
 #include "strata/graph/scene_graph.h"
 #include "strata/mapping/keyframe_input.h"
@@ -71,12 +72,12 @@ class Mapper {
   void revise();  // plane kinds; with Full layers merges, rooms and ties too
   bool solvesMap() const;
   void optimizeLocal(std::size_t keyframe);
-  OptimizationSummary solve(int iterations, int threads);
 
   MapperOptions options_;
   SE3 first_pose_;
   SceneGraph scene_;
-  std::unique_ptr<Optimizer> optimizer_;
+  std::unique_ptr<Optimizer> optimizer_;              // the whole map (optimizeGlobal)
+  std::unique_ptr<LocalOptimizer> local_optimizer_;  // the local window, in a problem of its own
   std::size_t keyframes_ = 0;
   std::unique_ptr<FloorLayer> floors_;
   std::unique_ptr<PlaneLayer> planes_;

@@ -1,0 +1,32 @@
+// LocalOptimizer: Levenberg-Marquardt over the free variables of a FactorGraph (those not constant) and the factors
+// that touch them, in a Ceres problem built for each call; the constant variables those factors reach enter it held.
+//
+// Optimizer keeps one problem of the whole graph, and Ceres walks all of it at every solve (to drop the blocks
+// held constant and to sum their cost), so a solve of a small window costs in proportion to the map. Here a solve
+// costs in proportion to the free part and its factors: a mapper's local window, whatever the map's size. The
+// result is the same optimization: a factor on constant variables only changes neither the step nor the
+// convergence tests.
+#pragma once
+
+#include "strata/graph/factor_graph.h"
+#include "strata/graph/optimizer.h"
+
+namespace strata {
+
+class LocalOptimizer {
+ public:
+  explicit LocalOptimizer(FactorGraph& graph, OptimizerOptions options = {}) : graph_(graph), options_(options) {}
+
+  // Optimizes the free variables in place. The summary's costs are over the factors that touch a free variable
+  // (not the whole graph's objective); with no such factor, nothing changes.
+  OptimizationSummary optimize();
+
+  const OptimizerOptions& options() const { return options_; }
+  void setOptions(const OptimizerOptions& options) { options_ = options; }
+
+ private:
+  FactorGraph& graph_;
+  OptimizerOptions options_;
+};
+
+}  // namespace strata
