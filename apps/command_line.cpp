@@ -34,6 +34,10 @@ void addRunCommand(CLI::App& app, RunArguments& args) {
                   "Test switch: add wrong loops (random keyframes, random relative poses) as this share of all loops")
       ->check(CLI::Range(0.0, 0.9));
   cmd->add_option("--wrong-loop-seed", args.wrong_loop_seed, "Seed of the injected wrong loops");
+  cmd->add_option("--loop-delay", args.loop_delay,
+                  "Keyframes between a keyframe and its loop entering the map: its verification runs on a worker "
+                  "thread meanwhile (0, the default: inline, on the keyframe's own time)")
+      ->check(CLI::Range(0, 1000));
   cmd->add_option(
       "--vocab", args.vocabulary,
       "Vocabulary for loop closure (strata vocab train); default: one trained on another simulated building");

@@ -53,6 +53,7 @@ MapperOptions mapperOptions(const RunArguments& args, const sim::Dataset& d) {
   options.loops.validate = args.loop_validation == "on";
   options.loops.wrong_loop_share = args.wrong_loops;
   options.loops.wrong_loop_seed = args.wrong_loop_seed;
+  if (args.loop_delay >= 0) options.loops.closer.delay = args.loop_delay;
   if (args.loops == "on" && !d.features.empty()) {
     const auto start = std::chrono::steady_clock::now();
     options.loops.vocabulary = std::make_shared<const Vocabulary>(
@@ -156,6 +157,8 @@ void printSummary(const RunArguments& args, const eval::MapperScores& s) {
       "iterations); total %.2f s\n",
       s.keyframe_ms_median, s.keyframe_ms_p99, s.loop_ms_median, s.loop_ms_p99, s.global_seconds, s.global_iterations,
       s.total_seconds);
+  std::printf("  loop verification backlog: at most %zu keyframes (mean %.2f); peak memory %.0f MB\n",
+              s.loop_backlog_max, s.loop_backlog_mean, s.peak_rss_mb);
   if (!args.output.empty()) {
     std::printf(
         "  wrote %s/{scene_graph.json, scene_graph.dot, map_floor_*.png, trajectory.tum, planes.json, loops.json}\n",

@@ -22,6 +22,7 @@ struct RunArguments {
   std::string loop_validation = "on";
   double wrong_loops = 0;  // test switch: share of wrong loops injected
   std::uint64_t wrong_loop_seed = 1;
+  int loop_delay = -1;  // keyframes; -1: the mapper's default (LoopLayerOptions::closer)
 };
 
 void addRunCommand(CLI::App& app, RunArguments& args);

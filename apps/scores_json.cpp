@@ -62,6 +62,9 @@ nlohmann::json toJson(const eval::MapperScores& s) {
   j["global_seconds"] = s.global_seconds;
   j["global_iterations"] = s.global_iterations;
   j["total_seconds"] = s.total_seconds;
+  j["loop_backlog_max"] = s.loop_backlog_max;
+  j["loop_backlog_mean"] = s.loop_backlog_mean;
+  j["peak_rss_mb"] = s.peak_rss_mb;
   if (!s.truth) return j;
   const eval::TruthScores& t = *s.truth;
   j["ate_rmse"] = t.ate_rmse;

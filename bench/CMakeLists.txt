@@ -13,9 +13,9 @@ endif()
 
 # Benches on the mapper and its scoring (strata::eval), each with a smoke test on the small building.
 function(strata_add_mapper_bench name)
-  add_executable(bench_${name} ${name}.cpp)
+  add_executable(bench_${name} ${name}.cpp plot.cpp)
   set_target_properties(bench_${name} PROPERTIES OUTPUT_NAME ${name})
-  target_link_libraries(bench_${name} PRIVATE strata::eval)
+  target_link_libraries(bench_${name} PRIVATE strata::eval PkgConfig::CAIRO)
   strata_warnings(bench_${name})
   if(STRATA_BUILD_TESTS)
     add_test(NAME bench.${name}_smoke COMMAND bench_${name} --scene small)
@@ -24,6 +24,11 @@ function(strata_add_mapper_bench name)
 endfunction()
 strata_add_mapper_bench(mapper)
 strata_add_mapper_bench(objects)
+if(STRATA_BUILD_TESTS)
+  add_test(NAME bench.mapper_timeline_smoke
+           COMMAND bench_mapper --timeline --scene small --png ${CMAKE_CURRENT_BINARY_DIR}/mapper_smoke)
+  set_tests_properties(bench.mapper_timeline_smoke PROPERTIES LABELS unit)
+endif()
 
 # bench/rooms: the room layer over generated buildings; its smoke test maps one tiny building without loops.
 add_executable(bench_rooms rooms.cpp plot.cpp)

@@ -46,11 +46,58 @@ void drawYGrid(cairo_t* cr, double y_min, double y_max, double x0, double x1, do
   }
 }
 
+// A line plot's canvas: its size and the margins around the axes.
+struct PlotFrame {
+  int W = 900, H = 600, L = 80, R = 220, T = 50, B = 60;
+};
+
+// The series as lines (with a dot per point when `dots`) and a legend at legend_x, then the title and the axis
+// labels.
+template <class ToX, class ToY>
+void drawSeriesAndLabels(cairo_t* cr, const std::vector<Series>& series, bool dots, const ToX& px, const ToY& py,
+                         const PlotFrame& f, const std::string& title, const std::string& x_label,
+                         const std::string& y_label) {
+  const double colours[][3] = {{0.85, 0.1, 0.1}, {0.1, 0.3, 0.9}, {0.1, 0.6, 0.2},
+                               {0.6, 0.3, 0.7},  {0.9, 0.5, 0.1}, {0.3, 0.3, 0.3}};
+  for (std::size_t s = 0; s < series.size(); ++s) {
+    const double* c = colours[s % 6];
+    cairo_set_source_rgb(cr, c[0], c[1], c[2]);
+    cairo_set_line_width(cr, dots ? 2 : 1);
+    std::vector<std::pair<double, double>> points = series[s].points;
+    std::sort(points.begin(), points.end());
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (i == 0) cairo_move_to(cr, px(points[i].first), py(points[i].second));
+      else cairo_line_to(cr, px(points[i].first), py(points[i].second));
+    }
+    cairo_stroke(cr);
+    for (const auto& [x, y] : points) {
+      if (!dots) break;
+      cairo_arc(cr, px(x), py(y), 3, 0, 2 * M_PI);
+      cairo_fill(cr);
+    }
+    cairo_rectangle(cr, f.W - f.R + 15, f.T + 20 * s, 14, 10);
+    cairo_fill(cr);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_move_to(cr, f.W - f.R + 35, f.T + 20 * s + 10);
+    cairo_show_text(cr, series[s].name.c_str());
+  }
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_set_font_size(cr, 15);
+  cairo_move_to(cr, f.L, 30);
+  cairo_show_text(cr, title.c_str());
+  cairo_set_font_size(cr, 12);
+  cairo_move_to(cr, (f.L + f.W - f.R) / 2.0 - 60, f.H - 15);
+  cairo_show_text(cr, x_label.c_str());
+  cairo_move_to(cr, 10, f.T - 10);
+  cairo_show_text(cr, y_label.c_str());
+}
+
 }  // namespace
 
 void writeLogXPlot(const std::string& path, const std::string& title, const std::string& x_label,
                    const std::string& y_label, const std::vector<Series>& series, double y_min, double y_max) {
-  constexpr int W = 900, H = 600, L = 80, R = 220, T = 50, B = 60;
+  const PlotFrame f;
+  const int W = f.W, H = f.H, L = f.L, R = f.R, T = f.T, B = f.B;
   double x_lo = 1e300, x_hi = 0;
   for (const Series& s : series) {
     for (const auto& [x, y] : s.points) {
@@ -80,38 +127,36 @@ void writeLogXPlot(const std::string& path, const std::string& title, const std:
     cairo_show_text(cr, label);
   }
   drawYGrid(cr, y_min, y_max, L, W - R, L - 45, py);
-  const double colours[][3] = {{0.85, 0.1, 0.1}, {0.1, 0.3, 0.9}, {0.1, 0.6, 0.2},
-                               {0.6, 0.3, 0.7},  {0.9, 0.5, 0.1}, {0.3, 0.3, 0.3}};
-  for (std::size_t s = 0; s < series.size(); ++s) {
-    const double* c = colours[s % 6];
-    cairo_set_source_rgb(cr, c[0], c[1], c[2]);
-    cairo_set_line_width(cr, 2);
-    std::vector<std::pair<double, double>> points = series[s].points;
-    std::sort(points.begin(), points.end());
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      if (i == 0) cairo_move_to(cr, px(points[i].first), py(points[i].second));
-      else cairo_line_to(cr, px(points[i].first), py(points[i].second));
-    }
-    cairo_stroke(cr);
-    for (const auto& [x, y] : points) {
-      cairo_arc(cr, px(x), py(y), 3, 0, 2 * M_PI);
-      cairo_fill(cr);
-    }
-    cairo_rectangle(cr, W - R + 15, T + 20 * s, 14, 10);
-    cairo_fill(cr);
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    cairo_move_to(cr, W - R + 35, T + 20 * s + 10);
-    cairo_show_text(cr, series[s].name.c_str());
+  drawSeriesAndLabels(cr, series, true, px, py, f, title, x_label, y_label);
+  writePng(surface, cr, path);
+}
+
+void writeLinePlot(const std::string& path, const std::string& title, const std::string& x_label,
+                   const std::string& y_label, const std::vector<Series>& series, double y_min, double y_max) {
+  const PlotFrame f;
+  double x_hi = 1;
+  for (const Series& s : series) {
+    for (const auto& p : s.points) x_hi = std::max(x_hi, p.first);
   }
-  cairo_set_source_rgb(cr, 0, 0, 0);
-  cairo_set_font_size(cr, 15);
-  cairo_move_to(cr, L, 30);
-  cairo_show_text(cr, title.c_str());
-  cairo_set_font_size(cr, 12);
-  cairo_move_to(cr, (L + W - R) / 2.0 - 60, H - 15);
-  cairo_show_text(cr, x_label.c_str());
-  cairo_move_to(cr, 10, T - 10);
-  cairo_show_text(cr, y_label.c_str());
+  auto px = [&](double x) { return f.L + x / x_hi * (f.W - f.L - f.R); };
+  auto py = [&](double y) { return f.T + (y_max - std::clamp(y, y_min, y_max)) / (y_max - y_min) * (f.H - f.T - f.B); };
+  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, f.W, f.H);
+  cairo_t* cr = blankCanvas(surface);
+  cairo_set_line_width(cr, 1);
+  for (int i = 0; i <= 10; ++i) {  // tenths of the x range
+    const double x = x_hi * i / 10;
+    cairo_set_source_rgb(cr, 0.85, 0.85, 0.85);
+    cairo_move_to(cr, px(x), f.T);
+    cairo_line_to(cr, px(x), f.H - f.B);
+    cairo_stroke(cr);
+    char label[32];
+    std::snprintf(label, sizeof label, "%.4g", x);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_move_to(cr, px(x) - 10, f.H - f.B + 18);
+    cairo_show_text(cr, label);
+  }
+  drawYGrid(cr, y_min, y_max, f.L, f.W - f.R, f.L - 45, py);
+  drawSeriesAndLabels(cr, series, false, px, py, f, title, x_label, y_label);
   writePng(surface, cr, path);
 }
 

@@ -1,4 +1,5 @@
-// A small line plot (PNG through cairo) for benchmarks: several named series of (x, y) points, x on a log scale.
+// Small plots (PNG through cairo) for benchmarks: named series of (x, y) points, x on a log or a linear scale;
+// strips of values per group.
 #pragma once
 
 #include <string>
@@ -9,11 +10,15 @@ namespace strata::bench {
 
 struct Series {
   std::string name;
-  std::vector<std::pair<double, double>> points;  // (x > 0, y)
+  std::vector<std::pair<double, double>> points;  // (x, y); x > 0 on a log scale
 };
 
 // Throws IoError when the PNG cannot be written.
 void writeLogXPlot(const std::string& path, const std::string& title, const std::string& x_label,
+                   const std::string& y_label, const std::vector<Series>& series, double y_min, double y_max);
+
+// The same with x linear from 0, lines only: a long series such as a time per keyframe against its index.
+void writeLinePlot(const std::string& path, const std::string& title, const std::string& x_label,
                    const std::string& y_label, const std::vector<Series>& series, double y_min, double y_max);
 
 // One column of values per group (each value a dot, jittered sideways; the mean a bar): a distribution at a glance.

@@ -12,9 +12,13 @@ strata_add_library(mapping SOURCES
   src/room_use.cpp
   src/feature_tracks.cpp
   src/loop_closer.cpp
+  src/loop_verifier.cpp
   src/loop_refinement.cpp)
 target_link_libraries(strata_mapping PUBLIC strata::semantics strata::graph strata::place)
 # OpenCV's image processing (distance transform, contours) for the free-space rooms, in that .cpp only.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 target_link_libraries(strata_mapping PRIVATE ${OpenCV_LIBS})
 target_include_directories(strata_mapping SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+# The loop closer's verification worker (std::thread).
+find_package(Threads REQUIRED)
+target_link_libraries(strata_mapping PRIVATE Threads::Threads)

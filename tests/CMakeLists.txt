@@ -42,9 +42,9 @@ strata_add_test(place_tests unit
 strata_add_test(mapping_tests unit
   SOURCES mapping/mapper_test.cpp mapping/mapper_options_test.cpp mapping/room_detector_test.cpp
           mapping/scene_graph_mapping_test.cpp mapping/feature_tracks_test.cpp mapping/loop_refinement_test.cpp
-          mapping/free_space_test.cpp mapping/room_use_test.cpp mapping/room_layer_test.cpp
+          mapping/free_space_test.cpp mapping/room_use_test.cpp mapping/room_layer_test.cpp mapping/serial_worker_test.cpp
   LIBS strata::mapping strata::eval strata::io)
-# The loop closer's bundle adjustment is internal to mapping/ (its header is in mapping/src).
+# The loop closer's bundle adjustment and worker are internal to mapping/ (their headers are in mapping/src).
 target_include_directories(mapping_tests PRIVATE ${PROJECT_SOURCE_DIR}/mapping/src)
 # Whole runs of the mapper scored against the simulator's ground truth (strata::eval).
 strata_add_test(loop_closure_tests unit

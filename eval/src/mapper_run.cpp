@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include "strata/core/peak_memory.h"
+
 namespace strata::eval {
 namespace {
 
@@ -21,12 +23,14 @@ MapperRun runMapper(const sim::Dataset& d, const MapperOptions& options,
     const KeyframeReport report = mapper.addKeyframe(adapter.keyframe(k));
     run.keyframe_ms.push_back(report.milliseconds);
     run.loop_ms.push_back(report.loop_milliseconds);
+    run.loop_backlog.push_back(report.loop_backlog);
     if (progress) progress(k + 1, adapter.keyframes());
   }
   const auto global_start = std::chrono::steady_clock::now();
   run.global = mapper.optimizeGlobal();
   run.global_seconds = since(global_start);
   run.total_seconds = since(start);
+  run.peak_rss_mb = peakResidentMegabytes();
   run.poses = mapper.poses();
   run.planes = mapper.planes();
   run.floors = mapper.floors();

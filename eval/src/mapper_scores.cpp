@@ -341,6 +341,12 @@ MapperScores scoreMapperRun(const MapperRun& run, const sim::Dataset& d) {
   s.global_seconds = run.global_seconds;
   s.global_iterations = run.global.iterations;
   s.total_seconds = run.total_seconds;
+  for (std::size_t b : run.loop_backlog) {
+    s.loop_backlog_max = std::max(s.loop_backlog_max, b);
+    s.loop_backlog_mean += static_cast<double>(b);
+  }
+  if (!run.loop_backlog.empty()) s.loop_backlog_mean /= static_cast<double>(run.loop_backlog.size());
+  s.peak_rss_mb = run.peak_rss_mb;
   if (d.truth) s.truth = truthScores(run, d);
   return s;
 }

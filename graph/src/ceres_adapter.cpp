@@ -127,7 +127,9 @@ ceres::Solver::Options solverOptions(const OptimizerOptions& options) {
   ceres::Solver::Options s;
   s.minimizer_type = ceres::TRUST_REGION;
   s.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  s.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  s.linear_solver_type = options.linear_solver == OptimizerOptions::LinearSolver::DenseSchur
+                             ? ceres::DENSE_SCHUR
+                             : ceres::SPARSE_NORMAL_CHOLESKY;
   s.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
   s.max_num_iterations = options.max_iterations;
   s.initial_trust_region_radius = options.initial_trust_region_radius;

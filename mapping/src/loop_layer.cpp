@@ -77,7 +77,10 @@ void LoopLayer::add(const MapLoop& loop) {
   if (options_.validate && unvalidated_ * kValidationBatch >= loops_.size()) validate();
 }
 
-void LoopLayer::validateAll() {
+void LoopLayer::finishAll() {
+  if (closer_) {
+    for (const MapLoop& loop : closer_->finish()) add(loop);
+  }
   if (options_.validate && unvalidated_ > 0) validate();
 }
 
@@ -156,7 +159,7 @@ void LoopLayer::validate() {
 }
 
 void LoopLayer::posesChanged() {
-  if (closer_) closer_->posesChanged();
+  if (closer_) closer_->posesChanged([this](int k) { return graph_.pose3(X(static_cast<std::size_t>(k))); });
 }
 
 }  // namespace strata

@@ -33,10 +33,13 @@ class LoopLayer {
   // The loop, and with the test switch the wrong loops due: each into the map if it passes the gate (gateChi2),
   // then GNC over all loops when enough have come since its last run.
   void add(const MapLoop& loop);
-  // Validates the loops added since the last validation (the mapper's global optimization calls it first).
-  void validateAll();
+  // The loops of the keyframes still being verified (LoopClosureOptions::delay), waited for and added, then the
+  // loops added since the last validation validated (the mapper's global optimization calls it first).
+  void finishAll();
   // Every pose may have moved (a global optimization).
   void posesChanged();
+  // Keyframes whose verification is still running on the worker.
+  std::size_t backlog() const { return closer_ ? closer_->backlog() : 0; }
 
   const LoopCloser* closer() const { return closer_.get(); }
   // Every loop verified (and injected), those switched off included (MapLoop::rejected).

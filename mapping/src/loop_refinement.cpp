@@ -263,6 +263,7 @@ std::optional<RefinedLoop> refineLoop(const LoopProblem& p) {
   OptimizerOptions o;
   o.max_iterations = kIterations;
   o.num_threads = 1;
+  o.linear_solver = OptimizerOptions::LinearSolver::DenseSchur;  // a few poses, hundreds of points
   // A view behind its camera at the start (a triangulation that another view contradicts) cannot be evaluated.
   b.drop([&](const ReprojectionFactor& f) { return !std::isfinite(pixelError(b.graph, f)); });
   Optimizer optimizer(b.graph, o);

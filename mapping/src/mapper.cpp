@@ -68,6 +68,7 @@ KeyframeReport Mapper::addKeyframe(const KeyframeInput& input) {
   if (loop) loops_->add(*loop);
   report.loop_closed = loop.has_value();
   report.loop_milliseconds = millisecondsSince(loop_start);
+  report.loop_backlog = loops_->backlog();
   if (solvesMap()) optimizeLocal(k);
   report.milliseconds = millisecondsSince(start);
   return report;
@@ -133,7 +134,7 @@ void Mapper::optimizeLocal(std::size_t k) {
 }
 
 OptimizationSummary Mapper::optimizeGlobal() {
-  loops_->validateAll();
+  loops_->finishAll();
   if (options_.layers == MapperLayers::Full) revise();
   rooms_->releaseAll();
   for (std::size_t k = 1; k < keyframes_; ++k) scene_.graph().setConstant(X(k), false);

@@ -188,6 +188,7 @@ void validateLoops(const LoopLayerOptions& o) {
   const LoopClosureOptions& c = o.closer;
   Check("loops.closer.")
       .nonNegative("window", c.window)
+      .nonNegative("delay", c.delay)
       .positive("projection_radius", c.projection_radius)
       .nonNegative("min_shared_landmarks", c.min_shared_landmarks)
       .atLeast("min_views", c.min_views, 1)

@@ -54,7 +54,7 @@ FrameLookup LoopDetector::lookUp(const ImageFeatures& frame) {
   const RatioMatches previous =
       frames_.empty()
           ? RatioMatches{std::vector<int>(frame.descriptors.rows(), -1), std::vector<int>(frame.descriptors.rows(), -1)}
-          : ratioMatches(frame.descriptors, frames_.back().descriptors, options_.verification.ratio, frame.kind);
+          : ratioMatches(frame.descriptors, frames_.back()->descriptors, options_.verification.ratio, frame.kind);
   out.previous_match = previous.match;
   const std::vector<int>& match = out.previous_match;
   const std::vector<int> words = quantize(frame, previous);
@@ -67,7 +67,7 @@ FrameLookup LoopDetector::lookUp(const ImageFeatures& frame) {
   const long matched = std::count_if(match.begin(), match.end(), [](int m) { return m >= 0; });
   const double smaller =
       frames_.empty() ? 0.0
-                      : static_cast<double>(std::min(frame.descriptors.rows(), frames_.back().descriptors.rows()));
+                      : static_cast<double>(std::min(frame.descriptors.rows(), frames_.back()->descriptors.rows()));
   if (frames_.empty() || smaller == 0 || matched < options_.continuity * smaller) sweep_start_ = id;
   const int before = std::min({id - std::max(1, options_.exclude_recent), firstCovisible(origins), sweep_start_});
   for (const BowMatch& m : database_.query(v, options_.candidates, before)) {
@@ -75,7 +75,7 @@ FrameLookup LoopDetector::lookUp(const ImageFeatures& frame) {
     out.candidates.push_back(m);
   }
   database_.add(v);
-  frames_.push_back(frame);
+  frames_.push_back(std::make_shared<const ImageFeatures>(frame));
   previous_words_ = words;
   previous_origins_ = origins;
   return out;
@@ -85,7 +85,7 @@ std::optional<LoopClosure> LoopDetector::addFrame(const ImageFeatures& frame) {
   const FrameLookup lookup = lookUp(frame);
   std::optional<LoopClosure> found;
   for (const BowMatch& m : lookup.candidates) {
-    const Verification check = verifyPair(frames_[m.image], frame, options_.verification);
+    const Verification check = verifyPair(*frames_[m.image], frame, options_.verification);
     if (!check.accepted) continue;
     found = LoopClosure{lookup.frame, m.image, m.score, check};
     break;

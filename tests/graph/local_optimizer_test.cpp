@@ -62,6 +62,17 @@ TEST(LocalOptimizer, ReachesTheWholeProblemsSolutionWithTheSameConstants) {
   EXPECT_NEAR(l.final_cost + held_cost, local.objective(), 1e-9 * local.objective());
 }
 
+// The dense Schur complement (bundle adjustments) solves the same problem as sparse Cholesky.
+TEST(Optimizer, DenseSchurReachesTheSparseCholeskySolution) {
+  FactorGraph sparse = ring(40, 1), schur = ring(40, 1);
+  OptimizerOptions o;
+  o.linear_solver = OptimizerOptions::LinearSolver::DenseSchur;
+  ASSERT_TRUE(Optimizer(sparse).optimize().converged);
+  const OptimizationSummary s = Optimizer(schur, o).optimize();
+  ASSERT_TRUE(s.converged) << s.toString();
+  for (int i = 0; i < 40; ++i) EXPECT_TRUE(schur.pose2(X(i)).isApprox(sparse.pose2(X(i)), 1e-8)) << i;
+}
+
 TEST(LocalOptimizer, WithNothingFreeChangesNothing) {
   FactorGraph g = ring(10, 10);
   const OptimizationSummary s = LocalOptimizer(g).optimize();

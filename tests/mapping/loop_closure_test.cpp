@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "foreign_vocabulary.h"
+#include "strata/eval/dataset_adapter.h"
+#include "strata/mapping/loop_closer.h"
 #include "strata/eval/mapper_scores.h"
 
 namespace strata {
@@ -31,6 +33,60 @@ TEST(LoopClosure, ClosesTheSmallBuildingsRevisitsWithAccuratePoses) {
   ASSERT_EQ(again.poses.size(), with.poses.size());
   for (std::size_t k = 0; k < with.poses.size(); ++k) {
     ASSERT_EQ(again.poses[k].translation(), with.poses[k].translation()) << "keyframe " << k;
+  }
+}
+
+namespace {
+
+// The closer over the dataset's keyframes, the poses those of the odometry alone (fixed: what the closer is given
+// cannot depend on when its loops come back). Per keyframe the loop returned, then those finish() returns.
+std::vector<std::optional<MapLoop>> closeLoops(const testing::DatasetWithVocabulary& input, int delay) {
+  MapperOptions options;
+  options.layers = MapperLayers::Odometry;
+  options.loops.vocabulary = input.vocabulary;
+  const eval::DatasetAdapter adapter(input.dataset, options);
+  LoopClosureOptions o = options.loops.closer;
+  o.delay = delay;
+  std::vector<SE3> poses{adapter.firstPose()};
+  std::optional<LoopCloser> closer;
+  std::vector<std::optional<MapLoop>> out;
+  for (std::size_t k = 0; k < adapter.keyframes(); ++k) {
+    const KeyframeInput in = adapter.keyframe(k);
+    if (k > 0) poses.push_back(poses.back() * in.odometry);
+    if (!closer) closer.emplace(*input.vocabulary, in.camera->camera, in.camera->T_body_camera, o);
+    out.push_back(closer->addKeyframe(in.camera->features, {}, [&](int i) { return poses.at(i); },
+                                      std::max(0, static_cast<int>(k) - 15)));
+  }
+  for (const MapLoop& loop : closer->finish()) out.emplace_back(loop);
+  return out;
+}
+
+}  // namespace
+
+// The worker thread changes when a loop comes back, not which loop: with a delay of d keyframes, keyframe k's loop
+// is the one inline verification gives, returned by keyframe k + d (or by finish()).
+TEST(LoopClosure, AWorkerThreadReturnsTheInlineLoopsDelayKeyframesLater) {
+  const testing::DatasetWithVocabulary input = testing::datasetWithForeignVocabulary("small", 1000);
+  const std::vector<std::optional<MapLoop>> inline_loops = closeLoops(input, 0);
+  const int delay = 7;
+  const std::vector<std::optional<MapLoop>> delayed = closeLoops(input, delay);
+  std::vector<MapLoop> a, b;
+  for (const auto& l : inline_loops) {
+    if (l) a.push_back(*l);
+  }
+  for (std::size_t k = 0; k < delayed.size(); ++k) {
+    if (!delayed[k]) continue;
+    b.push_back(*delayed[k]);
+    // Returned `delay` keyframes after its query (those finish() returns come after the last keyframe).
+    if (k < inline_loops.size()) EXPECT_EQ(delayed[k]->query + delay, static_cast<int>(k));
+  }
+  ASSERT_GT(a.size(), 10u);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].query, b[i].query);
+    EXPECT_EQ(a[i].match, b[i].match);
+    EXPECT_EQ(a[i].T_match_query.translation(), b[i].T_match_query.translation()) << i;
+    EXPECT_EQ(a[i].information, b[i].information) << i;
   }
 }
 

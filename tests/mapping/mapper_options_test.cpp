@@ -41,6 +41,9 @@ TEST(MapperOptions, AnOptionOutOfRangeIsNamedWithItsValue) {
   o.loops.closer.max_dynamic_probability = 1.5;
   EXPECT_EQ(problemWith(o), "MapperOptions: loops.closer.max_dynamic_probability must be in (0, 1] (got 1.5)");
   o = MapperOptions{};
+  o.loops.closer.delay = -1;
+  EXPECT_EQ(problemWith(o), "MapperOptions: loops.closer.delay must be >= 0 (got -1)");
+  o = MapperOptions{};
   o.landmarks.min_views = 1;
   EXPECT_EQ(problemWith(o), "MapperOptions: landmarks.min_views must be >= 2 (got 1)");
   o = MapperOptions{};

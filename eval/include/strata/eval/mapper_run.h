@@ -24,6 +24,8 @@ struct MapperRun {
   RoomUseOptions room_use;  // what the mapper inferred room use with
   std::vector<double> keyframe_ms;
   std::vector<double> loop_ms;  // the part of keyframe_ms spent on loop closure and landmarks
+  std::vector<std::size_t> loop_backlog;  // per keyframe, KeyframeReport::loop_backlog
+  double peak_rss_mb = 0;                 // the process's peak resident memory when the run ended
   OptimizationSummary global;
   double global_seconds = 0;
   double total_seconds = 0;

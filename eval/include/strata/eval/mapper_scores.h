@@ -70,6 +70,10 @@ struct MapperScores {
   double keyframe_ms_median = 0, keyframe_ms_p99 = 0, loop_ms_median = 0, loop_ms_p99 = 0;
   double global_seconds = 0, total_seconds = 0;
   int global_iterations = 0;
+  // Keyframes whose loop verification was still running when a keyframe returned: the most, and the mean.
+  std::size_t loop_backlog_max = 0;
+  double loop_backlog_mean = 0;
+  double peak_rss_mb = 0;
   std::optional<TruthScores> truth;  // when the dataset has ground truth
 };
 

@@ -31,6 +31,11 @@ struct OptimizerOptions {
   // cautious; from a good initialization (chordal, for pose graphs) a large radius starts near Gauss-Newton
   // and saves the iterations LM would spend opening up the damping on the graph's flat modes.
   double initial_trust_region_radius = 1e4;
+  // How each step's linear system is solved: sparse Cholesky of the normal equations (any graph), or the
+  // Schur complement with the points eliminated first and the rest dense (bundle adjustments of a few poses and
+  // many points; Ceres finds the elimination order).
+  enum class LinearSolver { SparseNormalCholesky, DenseSchur };
+  LinearSolver linear_solver = LinearSolver::SparseNormalCholesky;
   int num_threads = 0;   // 0: one per hardware thread
   bool verbose = false;  // Ceres' per-iteration log and full report on stdout
   // Called after every iteration (for progress displays); must not change the graph.

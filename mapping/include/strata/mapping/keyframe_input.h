@@ -39,9 +39,11 @@ struct KeyframeInput {
 
 struct KeyframeReport {
   double milliseconds = 0;
-  double loop_milliseconds = 0;  // of which loop detection, verification and landmarks
+  double loop_milliseconds = 0;  // of which loop detection, verification (or the wait for it) and landmarks
   int planes_observed = 0, planes_new = 0, planes_associated = 0;
-  bool loop_closed = false;
+  bool loop_closed = false;  // a verified loop entered the map: this keyframe's, or with a delay an earlier one's
+  // Keyframes whose loop verification was still running on the worker when this one returned.
+  std::size_t loop_backlog = 0;
 };
 
 }  // namespace strata

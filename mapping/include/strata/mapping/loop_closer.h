@@ -8,13 +8,14 @@
 //
 // The candidate's landmarks are triangulated with poses from one stretch of the route, so the measurement is
 // independent of the drift accumulated between the two visits: that drift is what the loop corrects.
+//
+// Detection (tracking, quantization, the BoW query) runs in addKeyframe; verification, the slow part, can run on a
+// worker thread (LoopClosureOptions::delay), with its own copy of what it reads, so a loop never stalls a keyframe.
 #pragma once
 
 #include <functional>
-#include <map>
+#include <memory>
 #include <optional>
-#include <set>
-#include <tuple>
 #include <vector>
 
 #include "strata/core/pinhole_camera.h"
@@ -26,8 +27,11 @@
 
 namespace strata {
 namespace detail {
-struct LoopProblem;
-}
+class LoopVerifier;
+struct VerificationJob;
+template <class Job, class Result>
+class SerialWorker;
+}  // namespace detail
 
 struct LoopClosureOptions {
   LoopDetectorOptions detector = [] {
@@ -65,6 +69,11 @@ struct LoopClosureOptions {
   // Tracks more likely on a moving thing than this (FeatureTracks::dynamicProbability) give no landmark: PnP's
   // RANSAC samples cannot be weighed, and a person standing in the same place on both visits would agree.
   double max_dynamic_probability = 0.5;
+  // Keyframes between a keyframe and the return of its loop. 0: each keyframe's candidates are verified before
+  // addKeyframe returns. d > 0: they are verified on a worker thread while the caller goes on, and keyframe k's
+  // loop comes back from the call for keyframe k + d (which waits for it if need be): the same loops whatever the
+  // threads' timing, each d keyframes later.
+  int delay = 0;
   TriangulationOptions triangulation;
   MetricVerificationOptions verification = [] {
     MetricVerificationOptions v;
@@ -92,21 +101,30 @@ struct MapLoop {
 
 class LoopCloser {
  public:
-  // The vocabulary must outlive the closer.
+  // The vocabulary must outlive the closer. Throws InvalidArgument for a negative delay.
   LoopCloser(const Vocabulary& vocabulary, const PinholeCamera& camera, const SE3& T_body_camera,
              LoopClosureOptions options = {});
+  ~LoopCloser();
+  LoopCloser(const LoopCloser&) = delete;
+  LoopCloser& operator=(const LoopCloser&) = delete;
 
   // The next keyframe's features and the planes of its scan (none without a lidar); body_pose(i) is keyframe i's
-  // current estimate (for every keyframe so far, this one included), and keyframes before first_moving keep their poses
-  // until posesChanged() (their landmarks are triangulated once). dynamic_probability (per feature, optional) is how
-  // likely each feature lies on something that moves: a landmark is weighed in the bundle adjustment by semanticWeight
-  // of its track's dynamic probability, and one more likely moving than not (above max_dynamic_probability) is not used
-  // at all. Returns the loop it closes, if one is verified.
+  // current estimate (for every keyframe so far, this one included), and keyframes before first_moving keep their
+  // poses until posesChanged() (their landmarks are triangulated once). dynamic_probability (per feature,
+  // optional) is how likely each feature lies on something that moves: a landmark is weighed in the bundle
+  // adjustment by semanticWeight of its track's dynamic probability, and one more likely moving than not (above
+  // max_dynamic_probability) is not used at all. Returns the loop that keyframe (this one, or with a delay the
+  // one `delay` keyframes back) closes, if one is verified.
   std::optional<MapLoop> addKeyframe(const ImageFeatures& features, std::vector<PlaneMeasurement> planes,
                                      const std::function<SE3(int)>& body_pose, int first_moving = 0,
                                      const std::vector<double>& dynamic_probability = {});
-  // Every pose may have moved (a global optimization): landmarks are triangulated anew.
-  void posesChanged() { landmark_cache_.clear(); }
+  // With a delay: waits for the keyframes whose loops have not come back yet and returns them, in keyframe order.
+  std::vector<MapLoop> finish();
+  // Every pose may have moved (a global optimization): landmarks are triangulated anew from body_pose. Call
+  // finish() first.
+  void posesChanged(const std::function<SE3(int)>& body_pose);
+  // Keyframes handed to the worker whose verification has not finished (0 without a delay).
+  std::size_t backlog() const;
 
   std::size_t keyframes() const { return tracks_.keyframes(); }
   const FeatureTracks& tracks() const { return tracks_; }
@@ -115,28 +133,16 @@ class LoopCloser {
   const SE3& bodyToCamera() const { return T_body_camera_; }
 
  private:
-  std::optional<MapLoop> verify(int match, int query, const std::function<SE3(int)>& body_pose, int first_moving);
-  // Keyframe `query` placed against the landmarks seen within track_window keyframes of `match`, triangulated in
-  // its neighbourhood first .. last (which holds match).
-  std::optional<MapLoop> locate(int match, int query, int first, int last, int track_window,
-                                const std::function<SE3(int)>& body_pose, int first_moving);
-
-  // The tracks' points in the neighbourhood problem->neighbourhood (keyframes from `first`), into problem's
-  // landmarks, with their positions in match's camera frame and one descriptor row each.
-  void triangulateNeighbourhood(const std::set<int>& tracks, int match, int first, int first_moving,
-                                detail::LoopProblem* problem, std::vector<Vector3>* points, Descriptors* descriptors);
-  // One track's point from its views in first .. last; cached when those keyframes are settled.
-  std::optional<TriangulatedPoint> triangulateTrack(int track, int first, int last, int first_moving,
-                                                    const std::vector<SE3>& poses, const std::vector<Vector2>& pixels);
+  using Worker = detail::SerialWorker<detail::VerificationJob, std::optional<MapLoop>>;
 
   PinholeCamera camera_;
   SE3 T_body_camera_;
   LoopClosureOptions options_;
   LoopDetector detector_;
-  FeatureTracks tracks_;
-  std::vector<std::vector<PlaneMeasurement>> planes_;  // per keyframe
-  // (track, first, last keyframe of the views used) -> its triangulation, for settled neighbourhoods.
-  std::map<std::tuple<int, int, int>, std::optional<TriangulatedPoint>> landmark_cache_;
+  FeatureTracks tracks_;  // the caller's (landmarks); the verifier keeps its own
+  std::unique_ptr<detail::LoopVerifier> verifier_;
+  std::unique_ptr<Worker> worker_;  // with a delay
+  std::size_t awaited_ = 0;         // keyframes handed to the worker whose loops have not been taken
 };
 
 }  // namespace strata

@@ -173,6 +173,10 @@ struct LandmarkLayerOptions {
 // BetweenFactorSE3 with the loop's information, Huber beyond loss_scale sigmas.
 struct LoopLayerOptions {
   std::shared_ptr<const Vocabulary> vocabulary;  // none: no loop closure (and no landmarks)
+  // closer.delay > 0 verifies on a worker thread: keyframe k's loop enters the map at keyframe k + delay (the last
+  // ones at the global optimization), the same loops whatever the threads' timing. Off by default: on `small`
+  // mapped from odometry and loops alone, with a fifth of the loops wrong (the test switch below), a delay of 10
+  // left the trajectory 7-13% worse than without them (seeds 1-3), against 5% inline (seed 1).
   LoopClosureOptions closer;
   double loss_scale = 3.0;
   // Each new loop is checked with the loops before it against the odometry chain: GNC (robust_pose_graph.h) on

@@ -13,6 +13,7 @@
 // and a sweep never closes a loop with itself.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -64,7 +65,11 @@ class LoopDetector {
   // Adds the next frame and returns its BoW candidates (min_score applied) without checking them.
   FrameLookup lookUp(const ImageFeatures& frame);
   std::size_t frames() const { return database_.size(); }
-  const ImageFeatures& frame(int index) const { return frames_.at(static_cast<std::size_t>(index)); }
+  const ImageFeatures& frame(int index) const { return *frames_.at(static_cast<std::size_t>(index)); }
+  // The frame, shared: it never changes once added (a verification on another thread may hold it).
+  std::shared_ptr<const ImageFeatures> sharedFrame(int index) const {
+    return frames_.at(static_cast<std::size_t>(index));
+  }
 
  private:
   // The frame's words; each feature's nearest feature in the previous frame seeds SGNNS (a weak seed when the
@@ -77,7 +82,7 @@ class LoopDetector {
   LoopDetectorOptions options_;
   GnnsQuantizer quantizer_;
   BowDatabase database_;
-  std::vector<ImageFeatures> frames_;
+  std::vector<std::shared_ptr<const ImageFeatures>> frames_;
   std::vector<int> previous_words_;
   std::vector<int> previous_origins_;   // per feature of the previous frame: the frame its track started in
   int sweep_start_ = 0;                 // the first frame of the current continuous sweep
