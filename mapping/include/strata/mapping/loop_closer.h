@@ -10,7 +10,8 @@
 // independent of the drift accumulated between the two visits: that drift is what the loop corrects.
 //
 // Detection (tracking, quantization, the BoW query) runs in addKeyframe; verification, the slow part, can run on a
-// worker thread (LoopClosureOptions::delay), with its own copy of what it reads, so a loop never stalls a keyframe.
+// worker thread (LoopClosureOptions::delay), with its own copy of what it reads: a slow verification then does not
+// hold up its keyframe, and the caller waits only when the worker falls `delay` keyframes behind.
 #pragma once
 
 #include <functional>
