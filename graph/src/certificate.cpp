@@ -171,9 +171,9 @@ Certificate certifySeSync(const PoseGraph<PoseT>& graph, const PoseEstimates<Pos
     known.col(d).head(n).setOnes();
     const Eigen::MatrixXd null =
         Eigen::HouseholderQR<Eigen::MatrixXd>(known).householderQ() * Eigen::MatrixXd::Identity(N, d + 1);
-    if (const auto lambda = smallestAbove(*factor, N, sigma, null, options)) {
+    if (const auto smallest = smallestAbove(*factor, N, sigma, null, options)) {
       out.converged = true;
-      out.min_eigenvalue = *lambda;
+      out.min_eigenvalue = *smallest;
     }
   }
   out.eigenvalue_seconds =

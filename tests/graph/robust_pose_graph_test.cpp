@@ -128,7 +128,9 @@ TEST(RobustPoseGraph, HuberIsBentByManyWrongLoopsWhereGncIsNot) {
     const auto r = optimizeRobustPoseGraph(corrupted, options, m);
     EXPECT_EQ(r.suspect.size(), countLoopClosures(corrupted)) << toString(m);
     // (Cauchy and DCS, redescending, may survive this small graph; bench/robust shows where they do not.)
-    if (m == RobustMethod::Huber) EXPECT_GT(positionRmse(r.result.poses, clean.poses), kOnePercentOfRadius);
+    if (m == RobustMethod::Huber) {
+      EXPECT_GT(positionRmse(r.result.poses, clean.poses), kOnePercentOfRadius);
+    }
   }
   const auto gnc = optimizeRobustPoseGraph(corrupted, options, RobustMethod::Gnc);
   EXPECT_LT(positionRmse(gnc.result.poses, clean.poses), kOnePercentOfRadius);

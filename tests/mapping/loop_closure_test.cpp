@@ -78,7 +78,9 @@ TEST(LoopClosure, AWorkerThreadReturnsTheInlineLoopsDelayKeyframesLater) {
     if (!delayed[k]) continue;
     b.push_back(*delayed[k]);
     // Returned `delay` keyframes after its query (those finish() returns come after the last keyframe).
-    if (k < inline_loops.size()) EXPECT_EQ(delayed[k]->query + delay, static_cast<int>(k));
+    if (k < inline_loops.size()) {
+      EXPECT_EQ(delayed[k]->query + delay, static_cast<int>(k));
+    }
   }
   ASSERT_GT(a.size(), 10u);
   ASSERT_EQ(a.size(), b.size());
