@@ -1,6 +1,9 @@
 #include "ceres_adapter.h"
 
 #include <algorithm>
+#include <array>
+#include <functional>
+#include <iostream>
 #include <thread>
 #include <vector>
 
@@ -123,6 +126,21 @@ ceres::LossFunction* makeLoss(const RobustLoss& loss) {
   return nullptr;
 }
 
+namespace {
+
+// OptimizerOptions::progress after every Ceres iteration.
+class ProgressCallback final : public ceres::IterationCallback {
+ public:
+  explicit ProgressCallback(const std::function<void(const IterationProgress&)>& f) : f_(f) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    f_({s.iteration, 2.0 * s.cost, s.cumulative_time_in_seconds});
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const std::function<void(const IterationProgress&)>& f_;
+};
+
 ceres::Solver::Options solverOptions(const OptimizerOptions& options) {
   ceres::Solver::Options s;
   s.minimizer_type = ceres::TRUST_REGION;
@@ -155,6 +173,8 @@ OptimizationSummary summaryOf(const ceres::Solver::Summary& summary) {
   return out;
 }
 
+}  // namespace
+
 ceres::Problem::Options problemOptions() {
   ceres::Problem::Options p;
   p.cost_function_ownership = ceres::TAKE_OWNERSHIP;
@@ -162,6 +182,34 @@ ceres::Problem::Options problemOptions() {
   p.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;  // shared static instances
   p.enable_fast_removal = true;
   return p;
+}
+
+ceres::ResidualBlockId addFactor(ceres::Problem& problem, FactorGraph& graph,
+                                 const std::shared_ptr<const Factor>& factor, std::unordered_set<Key>& in_problem,
+                                 FactorCostFunction** cost) {
+  auto f = std::make_unique<FactorCostFunction>(factor);  // first: it refuses more than kMaxVariables keys
+  if (cost) *cost = f.get();
+  std::array<double*, FactorCostFunction::kMaxVariables> blocks{};
+  const std::size_t n = factor->keys().size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Key key = factor->keys()[i];
+    blocks[i] = graph.mutableParameters(key);
+    if (in_problem.insert(key).second) {
+      const VariableType type = factor->variableTypes()[i];
+      problem.AddParameterBlock(blocks[i], ambientSize(type), manifoldFor(type));
+    }
+  }
+  return problem.AddResidualBlock(f.release(), makeLoss(factor->loss()), blocks.data(), static_cast<int>(n));
+}
+
+OptimizationSummary solve(ceres::Problem& problem, const OptimizerOptions& options) {
+  ceres::Solver::Options solver_options = solverOptions(options);
+  ProgressCallback progress(options.progress);
+  if (options.progress) solver_options.callbacks.push_back(&progress);
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver_options, &problem, &summary);
+  if (options.verbose) std::cout << summary.FullReport() << '\n';
+  return summaryOf(summary);
 }
 
 }  // namespace strata::detail

@@ -1,12 +1,14 @@
-// Internal: a Strata Factor seen by Ceres as a cost function, and the Pose3 manifold it needs.
+// Internal: a Strata Factor seen by Ceres as a cost function, the Pose3 manifold it needs, and the problem set-up
+// and solve that Optimizer and LocalOptimizer share.
 #pragma once
 
-#include <functional>
 #include <memory>
+#include <unordered_set>
 
 #include <ceres/ceres.h>
 
 #include "strata/graph/factor.h"
+#include "strata/graph/factor_graph.h"
 #include "strata/graph/optimizer.h"
 
 namespace strata::detail {
@@ -49,25 +51,18 @@ ceres::Manifold* manifoldFor(VariableType type);
 // A new Ceres loss for a RobustLoss (null for None); the caller takes ownership.
 ceres::LossFunction* makeLoss(const RobustLoss& loss);
 
-// OptimizerOptions::progress after every Ceres iteration.
-class ProgressCallback final : public ceres::IterationCallback {
- public:
-  explicit ProgressCallback(const std::function<void(const IterationProgress&)>& f) : f_(f) {}
-  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
-    f_({s.iteration, 2.0 * s.cost, s.cumulative_time_in_seconds});
-    return ceres::SOLVER_CONTINUE;
-  }
-
- private:
-  const std::function<void(const IterationProgress&)>& f_;
-};
-
-// Ceres' options for a problem of Strata factors: Levenberg-Marquardt with sparse normal Cholesky (SuiteSparse),
-// the tolerances, iterations and threads of `options`.
-ceres::Solver::Options solverOptions(const OptimizerOptions& options);
-// Ceres' summary as Strata reports it (costs as the graph's objective: twice Ceres' cost).
-OptimizationSummary summaryOf(const ceres::Solver::Summary& summary);
 // The problem options every Strata problem uses: it owns the cost and loss functions, the manifolds are shared.
 ceres::Problem::Options problemOptions();
+
+// Adds the graph's factor to the problem as a residual block, first adding the parameter block of each of its
+// variables that `in_problem` does not hold yet (and recording it there). Returns the residual block and, in
+// *cost (when given), its cost function, owned by the problem.
+ceres::ResidualBlockId addFactor(ceres::Problem& problem, FactorGraph& graph,
+                                 const std::shared_ptr<const Factor>& factor, std::unordered_set<Key>& in_problem,
+                                 FactorCostFunction** cost = nullptr);
+
+// Levenberg-Marquardt on the problem with `options` (linear solver, tolerances, iterations, threads, progress and
+// Ceres' log), summarized as Strata reports it: costs as the graph's objective, twice Ceres' cost.
+OptimizationSummary solve(ceres::Problem& problem, const OptimizerOptions& options);
 
 }  // namespace strata::detail

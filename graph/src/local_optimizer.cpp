@@ -1,7 +1,6 @@
 #include "strata/graph/local_optimizer.h"
 
 #include <algorithm>
-#include <iostream>
 #include <unordered_set>
 #include <vector>
 
@@ -27,29 +26,11 @@ OptimizationSummary LocalOptimizer::optimize() {
   }
   ceres::Problem problem(detail::problemOptions());
   std::unordered_set<Key> added;
-  std::vector<double*> blocks;
-  for (FactorId id : ids) {
-    const std::shared_ptr<const Factor>& factor = graph_.factors().at(id);
-    blocks.clear();
-    for (std::size_t i = 0; i < factor->keys().size(); ++i) {
-      const Key key = factor->keys()[i];
-      double* x = graph_.mutableParameters(key);
-      if (added.insert(key).second) {
-        const VariableType type = factor->variableTypes()[i];
-        problem.AddParameterBlock(x, ambientSize(type), detail::manifoldFor(type));
-        if (graph_.isConstant(key)) problem.SetParameterBlockConstant(x);
-      }
-      blocks.push_back(x);
-    }
-    problem.AddResidualBlock(new detail::FactorCostFunction(factor), detail::makeLoss(factor->loss()), blocks);
+  for (FactorId id : ids) detail::addFactor(problem, graph_, graph_.factors().at(id), added);
+  for (Key key : added) {
+    if (graph_.isConstant(key)) problem.SetParameterBlockConstant(graph_.mutableParameters(key));
   }
-  ceres::Solver::Options solver_options = detail::solverOptions(options_);
-  detail::ProgressCallback progress(options_.progress);
-  if (options_.progress) solver_options.callbacks.push_back(&progress);
-  ceres::Solver::Summary summary;
-  ceres::Solve(solver_options, &problem, &summary);
-  if (options_.verbose) std::cout << summary.FullReport() << '\n';
-  return detail::summaryOf(summary);
+  return detail::solve(problem, options_);
 }
 
 }  // namespace strata

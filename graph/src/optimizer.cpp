@@ -1,6 +1,5 @@
 #include "strata/graph/optimizer.h"
 
-#include <iostream>
 #include <sstream>
 #include <unordered_map>
 #include <unordered_set>
@@ -42,21 +41,10 @@ struct Optimizer::Impl {
 
   void addNewFactors() {
     const auto& factors = graph.factors();
-    std::vector<double*> blocks;
     for (auto it = factors.lower_bound(next_factor); it != factors.end(); ++it) {
       const auto& [id, factor] = *it;
-      blocks.clear();
-      for (std::size_t i = 0; i < factor->keys().size(); ++i) {
-        const Key key = factor->keys()[i];
-        double* x = graph.mutableParameters(key);
-        if (in_problem.insert(key).second) {
-          const VariableType type = factor->variableTypes()[i];
-          problem.AddParameterBlock(x, ambientSize(type), detail::manifoldFor(type));
-        }
-        blocks.push_back(x);
-      }
-      auto* cost = new detail::FactorCostFunction(factor);
-      residual_of[id] = {problem.AddResidualBlock(cost, detail::makeLoss(factor->loss()), blocks), cost};
+      detail::FactorCostFunction* cost = nullptr;
+      residual_of[id] = {detail::addFactor(problem, graph, factor, in_problem, &cost), cost};
       next_factor = static_cast<FactorId>(static_cast<std::uint64_t>(id) + 1);
     }
   }
@@ -104,13 +92,7 @@ OptimizationSummary Optimizer::optimize() {
     out.converged = true;
     return out;
   }
-  ceres::Solver::Options solver_options = detail::solverOptions(impl_->options);
-  detail::ProgressCallback progress(impl_->options.progress);
-  if (impl_->options.progress) solver_options.callbacks.push_back(&progress);
-  ceres::Solver::Summary summary;
-  ceres::Solve(solver_options, &impl_->problem, &summary);
-  if (impl_->options.verbose) std::cout << summary.FullReport() << '\n';
-  return detail::summaryOf(summary);
+  return detail::solve(impl_->problem, impl_->options);
 }
 
 std::optional<MatrixX> Optimizer::marginalCovariance(Key key) {

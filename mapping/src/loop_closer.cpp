@@ -28,7 +28,7 @@ LoopCloser::~LoopCloser() { worker_.reset(); }
 std::optional<MapLoop> LoopCloser::addKeyframe(const ImageFeatures& features, std::vector<PlaneMeasurement> planes,
                                                const std::function<SE3(int)>& body_pose, int first_moving,
                                                const std::vector<double>& dynamic_probability) {
-  const FrameLookup lookup = detector_.lookUp(features);
+  FrameLookup lookup = detector_.lookUp(features);
   // Features the previous keyframe missed may be in the one before: their tracks continue across the gap.
   std::vector<int> second(lookup.previous_match.size(), -1);
   if (lookup.frame >= 2) {
@@ -41,11 +41,11 @@ std::optional<MapLoop> LoopCloser::addKeyframe(const ImageFeatures& features, st
   tracks_.addKeyframe(lookup.previous_match, second, dynamic_probability);
   detail::VerificationJob job;
   job.frame = detector_.sharedFrame(lookup.frame);
-  job.previous_match = lookup.previous_match;
+  job.previous_match = std::move(lookup.previous_match);
   job.second_match = std::move(second);
   job.dynamic_probability = dynamic_probability;
   job.planes = std::move(planes);
-  job.candidates = lookup.candidates;
+  job.candidates = std::move(lookup.candidates);
   job.first_moving = std::clamp(first_moving, 0, lookup.frame);
   for (int i = job.first_moving; i <= lookup.frame; ++i) job.poses.push_back(body_pose(i));
   if (!worker_) return verifier_->add(job);
