@@ -81,13 +81,17 @@ int wallCells(const Grid& g, const FreeSpaceOptions& o) {
 cv::Mat seenFree(const Grid& g, const std::vector<std::vector<Vector2>>& polygons,
                  const std::vector<std::vector<Vector2>>& obstacles, const FreeSpaceOptions& o) {
   cv::Mat free_count(g.rows, g.cols, CV_16U, cv::Scalar(0)), hit_count(g.rows, g.cols, CV_16U, cv::Scalar(0));
-  cv::Mat one(g.rows, g.cols, CV_8U);
+  const cv::Rect whole(0, 0, g.cols, g.rows);
   for (std::size_t k = 0; k < polygons.size(); ++k) {
     std::vector<cv::Point> pts;
     for (const Vector2& p : polygons[k]) pts.push_back(g.at(p));
-    one.setTo(0);
-    cv::fillPoly(one, std::vector<std::vector<cv::Point>>{pts}, cv::Scalar(1));
-    cv::add(free_count, one, free_count, cv::noArray(), CV_16U);
+    // Only the polygon's bounding box is drawn and counted: a keyframe costs its own area, not the floor's.
+    const cv::Rect box = cv::boundingRect(pts) & whole;
+    if (box.empty()) continue;
+    cv::Mat one(box.size(), CV_8U, cv::Scalar(0));
+    cv::fillPoly(one, std::vector<std::vector<cv::Point>>{pts}, cv::Scalar(1), cv::LINE_8, 0, -box.tl());
+    cv::Mat counted = free_count(box);
+    cv::add(counted, one, counted, cv::noArray(), CV_16U);
     for (const Vector2& h : obstacles[k]) {
       const cv::Point c = g.at(h);
       if (c.x >= 0 && c.y >= 0 && c.x < g.cols && c.y < g.rows) ++hit_count.at<std::uint16_t>(c);

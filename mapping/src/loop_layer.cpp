@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "extent.h"
+#include "serial_worker.h"
 #include "strata/core/errors.h"
 #include "strata/graph/between_factor.h"
 #include "strata/graph/information.h"
@@ -23,15 +24,30 @@ constexpr std::size_t kValidationBatch = 10;
 // The chi-square 99.9% quantile with 6 degrees of freedom: the gate a new loop passes before its factor enters.
 constexpr double kGateChi2 = 22.458;
 
+// Per loop edge of the graph (those after the odometry's), whether GNC switches it off.
+std::vector<bool> rejectedLoops(const PoseGraph3D& graph, std::size_t odometry_edges) {
+  const auto robust = optimizeRobustPoseGraph(graph, PoseGraphOptions{}, RobustMethod::Gnc, GncOptions{});
+  std::vector<bool> rejected(graph.edges.size() - odometry_edges, false);
+  for (std::size_t e : robust.rejected) {
+    if (e >= odometry_edges) rejected[e - odometry_edges] = true;
+  }
+  return rejected;
+}
+
 }  // namespace
 
 LoopLayer::LoopLayer(const LoopLayerOptions& options, FactorGraph& graph)
-    : options_(options), graph_(graph), wrong_loop_rng_(options.wrong_loop_seed) {}
+    : options_(options), graph_(graph), wrong_loop_rng_(options.wrong_loop_seed) {
+  if (options_.validate && options_.closer.delay > 0) {
+    validator_ = std::make_unique<Validator>([](PoseGraph3D& g) { return rejectedLoops(g, g.poses.size() - 1); });
+  }
+}
 
 LoopLayer::~LoopLayer() = default;
 
 std::optional<MapLoop> LoopLayer::detect(const KeyframeInput& input, const std::vector<PlaneObservation>& observed,
                                          int first_moving, const std::vector<double>& dynamic_probability) {
+  if (validation_due_ && skeleton_.edges.size() >= *validation_due_) joinValidation();
   if (!options_.vocabulary || !input.camera) return std::nullopt;
   if (!closer_) {
     closer_ = std::make_unique<LoopCloser>(*options_.vocabulary, input.camera->camera, input.camera->T_body_camera,
@@ -61,7 +77,9 @@ void LoopLayer::addOdometry(const SE3& odometry, const Matrix6& information) {
   skeleton_.edges.push_back({k, k + 1, odometry, information, 0});
 }
 
-void LoopLayer::add(const MapLoop& loop) {
+void LoopLayer::add(const MapLoop& loop) { add(loop, !validator_); }
+
+void LoopLayer::add(const MapLoop& loop, bool inline_validation) {
   insert(loop);
   // Wrong loops so that they are the share s of all: after n verified ones, round(n s / (1 - s)) in all.
   const double share = options_.wrong_loop_share;
@@ -72,14 +90,23 @@ void LoopLayer::add(const MapLoop& loop) {
     ++wrong_loops_;
   }
   // The validation solves a pose graph of every keyframe: after each of the first loops, then when the loops
-  // not yet validated are a tenth of all, so that its cost per loop stays bounded as the map grows.
+  // not yet validated are a tenth of all, so that its cost per loop stays bounded as the map grows. One runs on
+  // the thread at a time; loops that come meanwhile wait for the next.
   ++unvalidated_;
-  if (options_.validate && unvalidated_ * kValidationBatch >= loops_.size()) validate();
+  if (!options_.validate || unvalidated_ * kValidationBatch < loops_.size()) return;
+  if (inline_validation) {
+    validate();
+  } else if (!validation_due_) {
+    unvalidated_ = 0;
+    validator_->submit(validationGraph());
+    validation_due_ = skeleton_.edges.size() + static_cast<std::size_t>(options_.closer.delay);
+  }
 }
 
 void LoopLayer::finishAll() {
+  joinValidation();
   if (closer_) {
-    for (const MapLoop& loop : closer_->finish()) add(loop);
+    for (const MapLoop& loop : closer_->finish()) add(loop, true);
   }
   if (options_.validate && unvalidated_ > 0) validate();
 }
@@ -131,22 +158,30 @@ MapLoop LoopLayer::wrongLoop(const MapLoop& verified) {
   return wrong;
 }
 
-void LoopLayer::validate() {
-  unvalidated_ = 0;
+PoseGraph3D LoopLayer::validationGraph() const {
   PoseGraph3D g = skeleton_;
-  const std::size_t odometry = g.edges.size();
   for (const MapLoop& l : loops_) {
     g.edges.push_back({static_cast<std::uint64_t>(l.match), static_cast<std::uint64_t>(l.query), l.T_match_query,
                        betweenInformationFromTangent(l.information), 0});
   }
-  for (std::uint64_t k = 0; k <= odometry; ++k) g.poses[k] = graph_.pose3(X(static_cast<std::size_t>(k)));
+  for (std::uint64_t k = 0; k <= skeleton_.edges.size(); ++k) g.poses[k] = graph_.pose3(X(static_cast<std::size_t>(k)));
   g.fixed.insert(0);
-  const auto robust = optimizeRobustPoseGraph(g, PoseGraphOptions{}, RobustMethod::Gnc, GncOptions{});
-  std::vector<bool> rejected(loops_.size(), false);
-  for (std::size_t e : robust.rejected) {
-    if (e >= odometry) rejected[e - odometry] = true;
-  }
-  for (std::size_t i = 0; i < loops_.size(); ++i) {
+  return g;
+}
+
+void LoopLayer::validate() {
+  unvalidated_ = 0;
+  apply(rejectedLoops(validationGraph(), skeleton_.edges.size()));
+}
+
+void LoopLayer::joinValidation() {
+  if (!validation_due_) return;
+  validation_due_.reset();
+  apply(validator_->take());
+}
+
+void LoopLayer::apply(const std::vector<bool>& rejected) {
+  for (std::size_t i = 0; i < rejected.size(); ++i) {
     MapLoop& l = loops_[i];
     if (rejected[i] && factors_[i]) {
       graph_.remove(*factors_[i]);

@@ -15,6 +15,10 @@
 #include "strata/mapping/mapper_options.h"
 
 namespace strata {
+namespace detail {
+template <class Job, class Result>
+class SerialWorker;
+}  // namespace detail
 
 class LoopLayer {
  public:
@@ -26,12 +30,14 @@ class LoopLayer {
   void check(std::size_t k, const KeyframeInput& input) const;
   // The next keyframe (checked) to the closer: the loop it closes, if one is verified. Keyframes before first_moving
   // keep their poses until posesChanged(); dynamic_probability is the features' evidence of moving (may be empty).
+  // With a delay, a validation started `delay` keyframes ago takes effect first.
   std::optional<MapLoop> detect(const KeyframeInput& input, const std::vector<PlaneObservation>& observed,
                                 int first_moving, const std::vector<double>& dynamic_probability);
   // Keyframe k's odometry from k - 1, for the validation's pose graph (call for k = 1, 2, ... in order).
   void addOdometry(const SE3& odometry, const Matrix6& information);
   // The loop, and with the test switch the wrong loops due: each into the map if it passes the gate (gateChi2),
-  // then GNC over all loops when enough have come since its last run.
+  // then GNC over all loops when enough have come since its last run: inline, or with a delay on a thread of its
+  // own, its verdict on the loops it saw taking effect `delay` keyframes later (so the map never depends on timing).
   void add(const MapLoop& loop);
   // The loops of the keyframes still being verified (LoopClosureOptions::delay), waited for and added, then the
   // loops added since the last validation validated (the mapper's global optimization calls it first).
@@ -51,8 +57,15 @@ class LoopLayer {
   double gateChi2(const MapLoop& loop) const;
   void insert(const MapLoop& loop);
   MapLoop wrongLoop(const MapLoop& verified);
-  // GNC on the keyframes' pose graph decides which loops are in the map.
+  void add(const MapLoop& loop, bool inline_validation);
+  // GNC on the keyframes' pose graph decides which loops are in the map: the graph of the loops so far and the
+  // map's poses now.
+  PoseGraph3D validationGraph() const;
   void validate();
+  // The loops' verdicts (rejected or not, for the first verdicts.size() loops) into the map.
+  void apply(const std::vector<bool>& rejected);
+  // The validation running on the thread, waited for and applied.
+  void joinValidation();
 
   LoopLayerOptions options_;
   FactorGraph& graph_;
@@ -63,6 +76,9 @@ class LoopLayer {
   Rng wrong_loop_rng_;
   std::size_t wrong_loops_ = 0;
   std::size_t unvalidated_ = 0;  // loops added since the last validation
+  using Validator = detail::SerialWorker<PoseGraph3D, std::vector<bool>>;
+  std::unique_ptr<Validator> validator_;  // with a delay
+  std::optional<std::size_t> validation_due_;  // the keyframe at which the running validation takes effect
 };
 
 }  // namespace strata

@@ -49,9 +49,18 @@ std::optional<MapLoop> LoopVerifier::add(const VerificationJob& job) {
   poses_.resize(frames_.size());
   const int first_moving = std::clamp(job.first_moving, 0, query);
   std::copy(job.poses.begin(), job.poses.end(), poses_.begin() + first_moving);
+  // A candidate within `window` keyframes of one that failed is the same place (its neighbourhood holds nearly
+  // the same tracks): it is skipped, as DBoW2 checks one candidate per island of consecutive matches.
+  std::vector<int> failed;
   for (const BowMatch& candidate : job.candidates) {
+    const bool same_place = std::any_of(failed.begin(), failed.end(),
+                                        [&](int f) { return std::abs(f - candidate.image) <= options_.window; });
+    if (same_place) continue;
     std::optional<MapLoop> loop = verify(candidate.image, query, first_moving);
-    if (!loop) continue;
+    if (!loop) {
+      failed.push_back(candidate.image);
+      continue;
+    }
     loop->score = candidate.score;
     return loop;
   }

@@ -41,6 +41,21 @@ Matrix6 poseInformation(const SE3& T_qc, const std::vector<cv::Point3f>& object,
   return H / (sigma * sigma);
 }
 
+// RANSAC's hypotheses needed to draw, with 99.9% probability, one all-inlier minimal set of the least inlier share a
+// pose may have and still pass (the larger of min_inliers / matches and min_inlier_ratio): more cannot find a pose
+// that passes where these found none. With few matches that share is high and the bound far below the cap; with
+// many, the cap rules (and RANSAC's own stop, once a good pose raises the share, comes sooner still).
+int ransacHypotheses(std::size_t matches, const MetricVerificationOptions& o) {
+  constexpr int kMinimalSet = 5;  // EPnP's, as solvePnPRansac draws it
+  constexpr double kConfidence = 0.999;
+  const double n = static_cast<double>(matches);
+  const double share = std::min(1.0, std::max(static_cast<double>(o.min_inliers) / n, o.min_inlier_ratio));
+  const double all_inliers = std::pow(share, kMinimalSet);
+  if (all_inliers >= 1) return 1;
+  const double needed = std::ceil(std::log(1 - kConfidence) / std::log(1 - all_inliers));
+  return static_cast<int>(std::min<double>(o.ransac_iterations, std::max(1.0, needed)));
+}
+
 }  // namespace
 
 std::optional<MetricVerification> locateQuery(const std::vector<Vector3>& points, const Descriptors& point_descriptors,
@@ -60,7 +75,7 @@ std::optional<MetricVerification> locateQuery(const std::vector<Vector3>& points
   const cv::Mat K = (cv::Mat_<double>(3, 3) << camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);
   cv::Mat rvec, tvec;
   std::vector<int> inliers;
-  if (!cv::solvePnPRansac(object, image, K, cv::noArray(), rvec, tvec, false, o.ransac_iterations,
+  if (!cv::solvePnPRansac(object, image, K, cv::noArray(), rvec, tvec, false, ransacHypotheses(object.size(), o),
                           static_cast<float>(o.max_reprojection), 0.999, inliers, cv::SOLVEPNP_EPNP)) {
     return std::nullopt;
   }

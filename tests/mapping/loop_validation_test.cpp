@@ -1,6 +1,7 @@
 // Loop validation in the mapper, end to end on the `small` building with odometry and loops only (the map leans
 // on its loops): wrong loops injected as a fifth of all are switched off, the true ones kept, and the trajectory
-// is as good as without them; with the validation off, the same wrong loops bend it.
+// is as good as without them; with the validation off, the same wrong loops bend it. Inline, and with the loops'
+// verification and validation on threads of their own (a delay of 10 keyframes).
 #include <gtest/gtest.h>
 
 #include "foreign_vocabulary.h"
@@ -9,12 +10,15 @@
 
 namespace strata {
 
-TEST(LoopValidation, WrongLoopsAreSwitchedOffAndTheTrajectoryStaysAsGood) {
+class LoopValidation : public ::testing::TestWithParam<int> {};
+
+TEST_P(LoopValidation, WrongLoopsAreSwitchedOffAndTheTrajectoryStaysAsGood) {
   const testing::DatasetWithVocabulary input = testing::datasetWithForeignVocabulary("small", 1000);
   const sim::Dataset& d = input.dataset;
   MapperOptions options;
   options.layers = MapperLayers::Odometry;
   options.loops.vocabulary = input.vocabulary;
+  options.loops.closer.delay = GetParam();
   const eval::TruthScores clean = *eval::scoreMapperRun(eval::runMapper(d, options), d).truth;
   EXPECT_EQ(clean.loops->rejected, 0u);
 
@@ -36,7 +40,10 @@ TEST(LoopValidation, WrongLoopsAreSwitchedOffAndTheTrajectoryStaysAsGood) {
   EXPECT_GT(bent.ate_rmse, 2 * clean.ate_rmse);
 }
 
-TEST(LoopValidation, TheWrongLoopShareIsChecked) {
+INSTANTIATE_TEST_SUITE_P(Delay, LoopValidation, ::testing::Values(0, 10),
+                         [](const ::testing::TestParamInfo<int>& p) { return "Delay" + std::to_string(p.param); });
+
+TEST(LoopValidationOptions, TheWrongLoopShareIsChecked) {
   MapperOptions options;
   options.loops.wrong_loop_share = 0.95;
   EXPECT_THROW(validate(options), InvalidArgument);
