@@ -145,9 +145,17 @@ ceres::Solver::Options solverOptions(const OptimizerOptions& options) {
   ceres::Solver::Options s;
   s.minimizer_type = ceres::TRUST_REGION;
   s.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  s.linear_solver_type = options.linear_solver == OptimizerOptions::LinearSolver::DenseSchur
-                             ? ceres::DENSE_SCHUR
-                             : ceres::SPARSE_NORMAL_CHOLESKY;
+  switch (options.linear_solver) {
+    case OptimizerOptions::LinearSolver::SparseNormalCholesky:
+      s.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+      break;
+    case OptimizerOptions::LinearSolver::DenseSchur:
+      s.linear_solver_type = ceres::DENSE_SCHUR;
+      break;
+    case OptimizerOptions::LinearSolver::SparseSchur:
+      s.linear_solver_type = ceres::SPARSE_SCHUR;
+      break;
+  }
   s.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
   s.max_num_iterations = options.max_iterations;
   s.initial_trust_region_radius = options.initial_trust_region_radius;
@@ -156,6 +164,9 @@ ceres::Solver::Options solverOptions(const OptimizerOptions& options) {
   s.parameter_tolerance = options.parameter_tolerance;
   const unsigned hw = std::thread::hardware_concurrency();
   s.num_threads = options.num_threads > 0 ? options.num_threads : static_cast<int>(hw > 0 ? hw : 1);
+  // Ceres' Schur eliminator adds into the reduced system's blocks in whatever order its threads reach them: the
+  // same problem would give results that differ in the last bits from run to run. One thread keeps it exact.
+  if (s.linear_solver_type != ceres::SPARSE_NORMAL_CHOLESKY) s.num_threads = 1;
   s.minimizer_progress_to_stdout = options.verbose;
   s.logging_type = options.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
   return s;

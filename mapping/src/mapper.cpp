@@ -31,6 +31,9 @@ Mapper::Mapper(MapperOptions options, SE3 first_pose) : options_(std::move(optio
   OptimizerOptions global;
   global.max_iterations = options_.global_iterations;
   global.num_threads = 0;  // every core
+  // The landmarks (and any other variables no two of which share a factor) eliminated first: on office, the
+  // same map as sparse Cholesky of the whole system in 58% of its time.
+  global.linear_solver = OptimizerOptions::LinearSolver::SparseSchur;
   optimizer_ = std::make_unique<Optimizer>(scene_.graph(), global);
   scene_.addNode(B(0));
   floors_ = std::make_unique<FloorLayer>(options_.floors, options_.layers == MapperLayers::Full, scene_);

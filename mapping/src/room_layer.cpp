@@ -135,15 +135,15 @@ void RoomLayer::keepWallPairRoom(const DetectedRoom& d, const std::vector<MapPla
 }
 
 RoomLayer::Regions RoomLayer::freeSpaceRegions(const std::vector<MapPlane>& planes, std::size_t keyframes) const {
-  std::map<int, std::pair<std::vector<SE3>, std::vector<FreeSpaceScan>>> seen;  // by floor
+  std::map<int, FloorFreeSpace> seen;  // by floor: the inputs now
   for (std::size_t k = 0; k < std::min(keyframes, scans_.size()); ++k) {
     const int floor = floors_.floorOf(k);
     if (floor < 0 || scans_[k].range.empty()) continue;
-    seen[floor].first.push_back(graph_.pose3(X(k)));
-    seen[floor].second.push_back(scans_[k]);
+    seen[floor].keyframes.push_back(k);
+    seen[floor].poses.push_back(graph_.pose3(X(k)).matrix());
   }
   Regions out;
-  for (const auto& [floor, views] : seen) {
+  for (auto& [floor, now] : seen) {
     std::vector<WallSegment> walls;
     for (const MapPlane& p : planes) {
       if (p.kind != PlaneKind::Wall || p.floor != floor) continue;
@@ -153,8 +153,20 @@ RoomLayer::Regions RoomLayer::freeSpaceRegions(const std::vector<MapPlane>& plan
       const Vector2 on_line = -p.plane.distance() * n / n.squaredNorm();
       const auto [lo, hi] = detail::spanAlong(p.extent_min, p.extent_max, u);
       walls.push_back({on_line + (lo - u.dot(on_line)) * u, on_line + (hi - u.dot(on_line)) * u});
+      now.walls.emplace_back(walls.back().a, walls.back().b);
     }
-    out[floor] = segmentFreeSpace(views.first, views.second, walls, options_.free_space);
+    FloorFreeSpace& last = free_space_[floor];
+    if (last.keyframes != now.keyframes || last.poses != now.poses || last.walls != now.walls) {
+      std::vector<SE3> poses;
+      std::vector<FreeSpaceScan> scans;
+      for (std::size_t k : now.keyframes) {
+        poses.push_back(graph_.pose3(X(k)));
+        scans.push_back(scans_[k]);
+      }
+      now.regions = segmentFreeSpace(poses, scans, walls, options_.free_space);
+      last = std::move(now);
+    }
+    out[floor] = last.regions;
   }
   return out;
 }

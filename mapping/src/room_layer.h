@@ -53,6 +53,14 @@ class RoomLayer {
     bool corridor = false;   // its kind when it is not found to be a stairwell
   };
   using Regions = std::map<int, std::vector<FreeSpaceRegion>>;  // by floor
+  // One floor's free-space regions and what they were cut from: a floor the robot is not on keeps its keyframes,
+  // their poses and its walls between global optimizations, and its regions are not cut again.
+  struct FloorFreeSpace {
+    std::vector<std::size_t> keyframes;
+    std::vector<Matrix4> poses;
+    std::vector<std::pair<Vector2, Vector2>> walls;
+    std::vector<FreeSpaceRegion> regions;
+  };
 
   std::vector<RobotPath> paths(std::size_t keyframes) const;
   void keepWallPairRoom(const DetectedRoom& d, const std::vector<MapPlane>& planes, std::vector<bool>* kept);
@@ -80,6 +88,7 @@ class RoomLayer {
   std::vector<MapRoom> rooms_;
   std::size_t next_room_ = 0;
   std::vector<FreeSpaceScan> scans_;  // per keyframe
+  mutable std::map<int, FloorFreeSpace> free_space_;  // by floor, as last cut
 };
 
 }  // namespace strata

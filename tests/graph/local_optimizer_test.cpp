@@ -63,15 +63,24 @@ TEST(LocalOptimizer, ReachesTheWholeProblemsSolutionWithTheSameConstants) {
 }
 
 // The dense Schur complement (bundle adjustments) solves the same problem as sparse Cholesky.
-TEST(Optimizer, DenseSchurReachesTheSparseCholeskySolution) {
+class SchurSolver : public ::testing::TestWithParam<OptimizerOptions::LinearSolver> {};
+
+TEST_P(SchurSolver, ReachesTheSparseCholeskySolution) {
   FactorGraph sparse = ring(40, 1), schur = ring(40, 1);
   OptimizerOptions o;
-  o.linear_solver = OptimizerOptions::LinearSolver::DenseSchur;
+  o.linear_solver = GetParam();
   ASSERT_TRUE(Optimizer(sparse).optimize().converged);
   const OptimizationSummary s = Optimizer(schur, o).optimize();
   ASSERT_TRUE(s.converged) << s.toString();
   for (int i = 0; i < 40; ++i) EXPECT_TRUE(schur.pose2(X(i)).isApprox(sparse.pose2(X(i)), 1e-8)) << i;
 }
+
+INSTANTIATE_TEST_SUITE_P(Optimizer, SchurSolver,
+                         ::testing::Values(OptimizerOptions::LinearSolver::DenseSchur,
+                                           OptimizerOptions::LinearSolver::SparseSchur),
+                         [](const auto& p) {
+                           return p.param == OptimizerOptions::LinearSolver::DenseSchur ? "Dense" : "Sparse";
+                         });
 
 TEST(LocalOptimizer, WithNothingFreeChangesNothing) {
   FactorGraph g = ring(10, 10);

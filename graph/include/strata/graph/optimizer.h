@@ -32,11 +32,11 @@ struct OptimizerOptions {
   // and saves the iterations LM would spend opening up the damping on the graph's flat modes.
   double initial_trust_region_radius = 1e4;
   // How each step's linear system is solved: sparse Cholesky of the normal equations (any graph), or the
-  // Schur complement with the points eliminated first and the rest dense (bundle adjustments of a few poses and
-  // many points; Ceres finds the elimination order).
-  enum class LinearSolver { SparseNormalCholesky, DenseSchur };
+  // Schur complement with the points eliminated first (Ceres finds the elimination order) and the rest dense
+  // (bundle adjustments of a few poses and many points) or sparse (a map: many poses, many landmarks).
+  enum class LinearSolver { SparseNormalCholesky, DenseSchur, SparseSchur };
   LinearSolver linear_solver = LinearSolver::SparseNormalCholesky;
-  int num_threads = 0;   // 0: one per hardware thread
+  int num_threads = 0;   // 0: one per hardware thread (the Schur solvers run on one, to be deterministic)
   bool verbose = false;  // Ceres' per-iteration log and full report on stdout
   // Called after every iteration (for progress displays); must not change the graph.
   std::function<void(const IterationProgress&)> progress;
