@@ -8,6 +8,7 @@ strata_add_library(graph SOURCES
   src/pose_object_factor.cpp
   src/reprojection_factor.cpp
   src/keyframe_floor_factor.cpp
+  src/scalar_measurements_factor.cpp
   src/room_planes_factor.cpp
   src/room_walls_factor.cpp
   src/floor_room_factor.cpp

@@ -1,6 +1,7 @@
 #include "strata/graph/local_optimizer.h"
 
 #include <algorithm>
+#include <iterator>
 #include <unordered_set>
 #include <vector>
 
@@ -8,8 +9,9 @@
 
 namespace strata {
 
-OptimizationSummary LocalOptimizer::optimize() {
-  // The factors of the free variables, in id order (the order Optimizer adds them in), each once.
+OptimizationSummary LocalOptimizer::optimize(const FactorSubstitution& substitution) {
+  // The factors of the free variables, in id order (the order Optimizer adds them in), each once, without those
+  // the substitution replaces.
   std::vector<FactorId> ids;
   for (Key key : graph_.freeKeys()) {
     const std::vector<FactorId>& of = graph_.factorsOf(key);
@@ -17,8 +19,15 @@ OptimizationSummary LocalOptimizer::optimize() {
   }
   std::sort(ids.begin(), ids.end());
   ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  if (!substitution.replaced.empty()) {
+    std::vector<FactorId> replaced = substitution.replaced;
+    std::sort(replaced.begin(), replaced.end());
+    std::vector<FactorId> kept;
+    std::set_difference(ids.begin(), ids.end(), replaced.begin(), replaced.end(), std::back_inserter(kept));
+    ids = std::move(kept);
+  }
   OptimizationSummary out;
-  if (ids.empty()) {
+  if (ids.empty() && substitution.by.empty()) {
     out.termination = "CONVERGENCE";
     out.message = "no factor touches a free variable";
     out.converged = true;
@@ -27,6 +36,7 @@ OptimizationSummary LocalOptimizer::optimize() {
   ceres::Problem problem(detail::problemOptions());
   std::unordered_set<Key> added;
   for (FactorId id : ids) detail::addFactor(problem, graph_, graph_.factors().at(id), added);
+  for (const auto& factor : substitution.by) detail::addFactor(problem, graph_, factor, added);
   for (Key key : added) {
     if (graph_.isConstant(key)) problem.SetParameterBlockConstant(graph_.mutableParameters(key));
   }

@@ -35,6 +35,7 @@ FloorLayer::FloorLayer(const FloorLayerOptions& options, bool tracking, SceneGra
 
 int FloorLayer::addKeyframe(std::size_t k) {
   floor_of_.push_back(-1);
+  measurement_.emplace_back();
   if (!tracking_) return -1;
   const double z = graph_.pose3(X(k)).translation().z();
   if (k > 0 && std::abs(z - graph_.pose3(X(k - 1)).translation().z()) > options_.level_step) return -1;  // stairs
@@ -48,12 +49,30 @@ int FloorLayer::addKeyframe(std::size_t k) {
     graph_.addScalar(f.key, z);
     floor = static_cast<int>(floors_.size());
     floors_.push_back(f);
+    held_.emplace_back();
     scene_.addNode(f.key, B(0));
   }
   ++floors_[static_cast<std::size_t>(floor)].keyframes;
   floor_of_.back() = floor;
-  graph_.emplace<KeyframeFloorFactor>(X(k), key(floor), options_.floor_sigma);
+  measurement_.back() = graph_.emplace<KeyframeFloorFactor>(X(k), key(floor), options_.floor_sigma);
   return floor;
+}
+
+void FloorLayer::hold(std::size_t k) {
+  if (k >= measurement_.size() || !measurement_[k]) return;
+  Held& h = held_.at(static_cast<std::size_t>(floor_of_[k]));
+  h.sum.add(graph_.pose3(X(k)).translation().z(), options_.floor_sigma);
+  h.factors.push_back(*measurement_[k]);
+}
+
+FactorSubstitution FloorLayer::heldMeasurements() const {
+  FactorSubstitution s;
+  for (std::size_t f = 0; f < held_.size(); ++f) {
+    if (held_[f].sum.empty()) continue;
+    s.replaced.insert(s.replaced.end(), held_[f].factors.begin(), held_[f].factors.end());
+    s.by.push_back(std::make_shared<ScalarMeasurementsFactor>(floors_[f].key, held_[f].sum));
+  }
+  return s;
 }
 
 int FloorLayer::lastFloor(std::size_t k) const {
@@ -71,6 +90,7 @@ Key FloorLayer::home(int floor) const {
 double FloorLayer::travelHeight(int floor) const { return graph_.scalar(key(floor)); }
 
 void FloorLayer::releaseAll() {
+  for (Held& h : held_) h = Held{};
   for (const MapFloor& f : floors_) graph_.setConstant(f.key, false);
 }
 

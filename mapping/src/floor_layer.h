@@ -2,8 +2,11 @@
 // height per floor that its keyframes keep, and the floors' surfaces from the horizontal planes.
 #pragma once
 
+#include <optional>
 #include <vector>
 
+#include "strata/graph/local_optimizer.h"
+#include "strata/graph/scalar_measurements_factor.h"
 #include "strata/graph/scene_graph.h"
 #include "strata/mapping/map_types.h"
 #include "strata/mapping/mapper_options.h"
@@ -30,6 +33,12 @@ class FloorLayer {
   double travelHeight(int floor) const;
   const FloorLayerOptions& options() const { return options_; }
 
+  // Keyframe k is held constant from now on (it left the local window): its floor measurement joins its floor's
+  // sum of held ones.
+  void hold(std::size_t k);
+  // For a local solve: each floor's measurements by held keyframes, replaced by their exact sum.
+  FactorSubstitution heldMeasurements() const;
+  // Every keyframe may move (a global optimization): no measurement is held.
   void releaseAll();
   // The floors with their current travel heights, and their surfaces from the map's classified planes.
   std::vector<MapFloor> floors(const std::vector<MapPlane>& planes) const;
@@ -41,6 +50,12 @@ class FloorLayer {
   FactorGraph& graph_;
   std::vector<MapFloor> floors_;
   std::vector<int> floor_of_;  // per keyframe
+  std::vector<std::optional<FactorId>> measurement_;  // per keyframe, its KeyframeFloorFactor
+  struct Held {
+    ScalarMeasurementSum sum;
+    std::vector<FactorId> factors;
+  };
+  std::vector<Held> held_;  // per floor
 };
 
 }  // namespace strata

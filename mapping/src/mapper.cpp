@@ -128,12 +128,15 @@ bool Mapper::solvesMap() const {
 void Mapper::optimizeLocal(std::size_t k) {
   const auto window = static_cast<std::size_t>(options_.local_window);
   const std::size_t first = k + 1 > window ? k + 1 - window : 0;
-  if (first > 0) scene_.graph().setConstant(X(first - 1));
+  if (first > 0) {
+    scene_.graph().setConstant(X(first - 1));
+    floors_->hold(first - 1);
+  }
   planes_->setActive(first, k);
   rooms_->setActive();
   objects_->setActive(first, k);
   landmarks_->setActive(first);
-  if (k > 0) local_optimizer_->optimize();
+  if (k > 0) local_optimizer_->optimize(floors_->heldMeasurements());
 }
 
 OptimizationSummary Mapper::optimizeGlobal() {

@@ -8,18 +8,30 @@
 // convergence tests.
 #pragma once
 
+#include <memory>
+#include <vector>
+
 #include "strata/graph/factor_graph.h"
 #include "strata/graph/optimizer.h"
 
 namespace strata {
+
+// Factors of the graph that a local solve replaces by others that sum them (ScalarMeasurementsFactor: a floor's
+// measurements by the keyframes held constant), so that its cost stays that of the window, not of all that the
+// window's variables were ever measured from. `by` need not be in the graph.
+struct FactorSubstitution {
+  std::vector<FactorId> replaced;
+  std::vector<std::shared_ptr<const Factor>> by;
+};
 
 class LocalOptimizer {
  public:
   explicit LocalOptimizer(FactorGraph& graph, OptimizerOptions options = {}) : graph_(graph), options_(options) {}
 
   // Optimizes the free variables in place. The summary's costs are over the factors that touch a free variable
-  // (not the whole graph's objective); with no such factor, nothing changes.
-  OptimizationSummary optimize();
+  // (not the whole graph's objective); with no such factor, nothing changes. The substitution's factors replace
+  // those it names.
+  OptimizationSummary optimize(const FactorSubstitution& substitution = {});
 
   const OptimizerOptions& options() const { return options_; }
   void setOptions(const OptimizerOptions& options) { options_ = options; }
