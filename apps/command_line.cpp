@@ -36,7 +36,7 @@ void addRunCommand(CLI::App& app, RunArguments& args) {
   cmd->add_option("--wrong-loop-seed", args.wrong_loop_seed, "Seed of the injected wrong loops");
   cmd->add_option("--loop-delay", args.loop_delay,
                   "Keyframes between a keyframe and its loop entering the map: its verification runs on a worker "
-                  "thread meanwhile (0, the default: inline, on the keyframe's own time)")
+                  "thread meanwhile (default 10; 0: inline, on the keyframe's own time)")
       ->check(CLI::Range(0, 1000));
   cmd->add_option(
       "--vocab", args.vocabulary,

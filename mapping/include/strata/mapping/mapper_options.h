@@ -175,11 +175,14 @@ struct LoopLayerOptions {
   std::shared_ptr<const Vocabulary> vocabulary;  // none: no loop closure (and no landmarks)
   // closer.delay > 0 verifies on a worker thread: keyframe k's loop enters the map at keyframe k + delay (the last
   // ones at the global optimization), the same loops whatever the threads' timing; the validation below then runs
-  // on a thread of its own too, its verdict taking effect `delay` keyframes after it starts. Off by default until
-  // its accuracy matches inline on every built-in: on tower a delay of 10 finds rooms with F1 0.963, against 0.977
-  // inline (measured before the validation had its thread). With a fifth of the loops wrong on `small` (odometry
-  // and loops alone, the test switch below), a delay of 10 now leaves the trajectory as good as without them.
-  LoopClosureOptions closer;
+  // on a thread of its own too, its verdict taking effect `delay` keyframes after it starts. The default, 10, is
+  // slack for the bursts of loops a revisit brings (the worker then takes longer per keyframe than the mapper);
+  // 0 verifies inline, on the keyframe's own time.
+  LoopClosureOptions closer = [] {
+    LoopClosureOptions c;
+    c.delay = 10;
+    return c;
+  }();
   double loss_scale = 3.0;
   // Each new loop is checked with the loops before it against the odometry chain: GNC (robust_pose_graph.h) on
   // the pose graph of the keyframes, their odometry and every verified loop. A loop that the rest contradicts is
