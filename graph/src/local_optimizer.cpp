@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "ceres_adapter.h"
+#include "strata/core/errors.h"
 
 namespace strata {
 
@@ -19,9 +20,10 @@ OptimizationSummary LocalOptimizer::optimize(const FactorSubstitution& substitut
   }
   std::sort(ids.begin(), ids.end());
   ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
-  if (!substitution.replaced.empty()) {
-    std::vector<FactorId> replaced = substitution.replaced;
-    std::sort(replaced.begin(), replaced.end());
+  const std::vector<FactorId>& replaced = substitution.replaced;
+  if (!std::is_sorted(replaced.begin(), replaced.end()))
+    throw InvalidArgument("LocalOptimizer: the substitution's replaced factors must be in ascending order");
+  if (!replaced.empty()) {
     std::vector<FactorId> kept;
     std::set_difference(ids.begin(), ids.end(), replaced.begin(), replaced.end(), std::back_inserter(kept));
     ids = std::move(kept);

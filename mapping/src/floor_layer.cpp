@@ -1,5 +1,6 @@
 #include "floor_layer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -50,6 +51,7 @@ int FloorLayer::addKeyframe(std::size_t k) {
     floor = static_cast<int>(floors_.size());
     floors_.push_back(f);
     held_.emplace_back();
+    by_slot_.push_back(-1);
     scene_.addNode(f.key, B(0));
   }
   ++floors_[static_cast<std::size_t>(floor)].keyframes;
@@ -60,19 +62,18 @@ int FloorLayer::addKeyframe(std::size_t k) {
 
 void FloorLayer::hold(std::size_t k) {
   if (k >= measurement_.size() || !measurement_[k]) return;
-  Held& h = held_.at(static_cast<std::size_t>(floor_of_[k]));
-  h.sum.add(graph_.pose3(X(k)).translation().z(), options_.floor_sigma);
-  h.factors.push_back(*measurement_[k]);
-}
-
-FactorSubstitution FloorLayer::heldMeasurements() const {
-  FactorSubstitution s;
-  for (std::size_t f = 0; f < held_.size(); ++f) {
-    if (held_[f].sum.empty()) continue;
-    s.replaced.insert(s.replaced.end(), held_[f].factors.begin(), held_[f].factors.end());
-    s.by.push_back(std::make_shared<ScalarMeasurementsFactor>(floors_[f].key, held_[f].sum));
+  const auto floor = static_cast<std::size_t>(floor_of_[k]);
+  held_[floor].add(graph_.pose3(X(k)).translation().z(), options_.floor_sigma);
+  std::vector<FactorId>& replaced = held_measurements_.replaced;
+  // Keyframes leave the window in order, so this is nearly always an append.
+  replaced.insert(std::upper_bound(replaced.begin(), replaced.end(), *measurement_[k]), *measurement_[k]);
+  auto sum = std::make_shared<ScalarMeasurementsFactor>(floors_[floor].key, held_[floor]);
+  if (by_slot_[floor] < 0) {
+    by_slot_[floor] = static_cast<int>(held_measurements_.by.size());
+    held_measurements_.by.push_back(std::move(sum));
+  } else {
+    held_measurements_.by[static_cast<std::size_t>(by_slot_[floor])] = std::move(sum);
   }
-  return s;
 }
 
 int FloorLayer::lastFloor(std::size_t k) const {
@@ -90,7 +91,9 @@ Key FloorLayer::home(int floor) const {
 double FloorLayer::travelHeight(int floor) const { return graph_.scalar(key(floor)); }
 
 void FloorLayer::releaseAll() {
-  for (Held& h : held_) h = Held{};
+  for (ScalarMeasurementSum& h : held_) h = ScalarMeasurementSum{};
+  held_measurements_ = FactorSubstitution{};
+  for (int& slot : by_slot_) slot = -1;
   for (const MapFloor& f : floors_) graph_.setConstant(f.key, false);
 }
 

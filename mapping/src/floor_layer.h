@@ -36,8 +36,9 @@ class FloorLayer {
   // Keyframe k is held constant from now on (it left the local window): its floor measurement joins its floor's
   // sum of held ones.
   void hold(std::size_t k);
-  // For a local solve: each floor's measurements by held keyframes, replaced by their exact sum.
-  FactorSubstitution heldMeasurements() const;
+  // For a local solve: each floor's measurements by held keyframes, replaced by their exact sum (kept up to date
+  // by hold(), not rebuilt per call).
+  const FactorSubstitution& heldMeasurements() const { return held_measurements_; }
   // Every keyframe may move (a global optimization): no measurement is held.
   void releaseAll();
   // The floors with their current travel heights, and their surfaces from the map's classified planes.
@@ -51,11 +52,9 @@ class FloorLayer {
   std::vector<MapFloor> floors_;
   std::vector<int> floor_of_;  // per keyframe
   std::vector<std::optional<FactorId>> measurement_;  // per keyframe, its KeyframeFloorFactor
-  struct Held {
-    ScalarMeasurementSum sum;
-    std::vector<FactorId> factors;
-  };
-  std::vector<Held> held_;  // per floor
+  std::vector<ScalarMeasurementSum> held_;  // per floor, of its held keyframes' measurements
+  FactorSubstitution held_measurements_;      // replaced in ascending order; `by` holds a floor's sum at by_slot_
+  std::vector<int> by_slot_;                  // per floor, -1 while it has no held keyframe
 };
 
 }  // namespace strata

@@ -143,8 +143,12 @@ RoomLayer::Regions RoomLayer::freeSpaceRegions(const std::vector<MapPlane>& plan
     seen[floor].poses.push_back(graph_.pose3(X(k)).matrix());
   }
   Regions out;
+  const auto same_walls = [](const std::vector<WallSegment>& x, const std::vector<WallSegment>& y) {
+    return std::equal(x.begin(), x.end(), y.begin(), y.end(),
+                      [](const WallSegment& u, const WallSegment& v) { return u.a == v.a && u.b == v.b; });
+  };
   for (auto& [floor, now] : seen) {
-    std::vector<WallSegment> walls;
+    std::vector<WallSegment>& walls = now.walls;
     for (const MapPlane& p : planes) {
       if (p.kind != PlaneKind::Wall || p.floor != floor) continue;
       const Vector2 n = p.plane.normal().head<2>();
@@ -153,10 +157,9 @@ RoomLayer::Regions RoomLayer::freeSpaceRegions(const std::vector<MapPlane>& plan
       const Vector2 on_line = -p.plane.distance() * n / n.squaredNorm();
       const auto [lo, hi] = detail::spanAlong(p.extent_min, p.extent_max, u);
       walls.push_back({on_line + (lo - u.dot(on_line)) * u, on_line + (hi - u.dot(on_line)) * u});
-      now.walls.emplace_back(walls.back().a, walls.back().b);
     }
     FloorFreeSpace& last = free_space_[floor];
-    if (last.keyframes != now.keyframes || last.poses != now.poses || last.walls != now.walls) {
+    if (last.keyframes != now.keyframes || last.poses != now.poses || !same_walls(last.walls, now.walls)) {
       std::vector<SE3> poses;
       std::vector<FreeSpaceScan> scans;
       for (std::size_t k : now.keyframes) {

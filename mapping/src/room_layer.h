@@ -58,7 +58,7 @@ class RoomLayer {
   struct FloorFreeSpace {
     std::vector<std::size_t> keyframes;
     std::vector<Matrix4> poses;
-    std::vector<std::pair<Vector2, Vector2>> walls;
+    std::vector<WallSegment> walls;
     std::vector<FreeSpaceRegion> regions;
   };
 

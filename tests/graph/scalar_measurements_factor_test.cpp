@@ -1,5 +1,6 @@
 // ScalarMeasurementsFactor: its residual, its Jacobian, and a local solve with a floor's held measurements summed
 // into one such factor reaching the solve with all of them.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -95,6 +96,8 @@ TEST(LocalOptimizer, HeldMeasurementsSummedGiveTheSameSolve) {
   EXPECT_NEAR(summed.scalar(F(0)), all.scalar(F(0)), 1e-10);
   for (int k = 15; k < 20; ++k) EXPECT_TRUE(summed.pose3(X(k)).isApprox(all.pose3(X(k)), 1e-10)) << k;
   EXPECT_NE(summed.scalar(F(0)), 1.3);  // it did move
+  std::reverse(s.replaced.begin(), s.replaced.end());
+  EXPECT_THROW(LocalOptimizer(summed).optimize(s), InvalidArgument);
 }
 
 }  // namespace strata

@@ -20,7 +20,7 @@ namespace strata {
 // measurements by the keyframes held constant), so that its cost stays that of the window, not of all that the
 // window's variables were ever measured from. `by` need not be in the graph.
 struct FactorSubstitution {
-  std::vector<FactorId> replaced;
+  std::vector<FactorId> replaced;  // in ascending order
   std::vector<std::shared_ptr<const Factor>> by;
 };
 
@@ -30,7 +30,7 @@ class LocalOptimizer {
 
   // Optimizes the free variables in place. The summary's costs are over the factors that touch a free variable
   // (not the whole graph's objective); with no such factor, nothing changes. The substitution's factors replace
-  // those it names.
+  // those it names. Throws InvalidArgument when those are not in ascending order.
   OptimizationSummary optimize(const FactorSubstitution& substitution = {});
 
   const OptimizerOptions& options() const { return options_; }
