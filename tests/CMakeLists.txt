@@ -24,7 +24,7 @@ strata_add_test(graph_tests unit
           graph/factor_graph_test.cpp graph/initialization_test.cpp graph/pose_graph_optimizer_test.cpp
           graph/robust_pose_graph_test.cpp graph/certificate_test.cpp graph/linear_algebra_threads_test.cpp
           graph/scene_graph_test.cpp graph/local_optimizer_test.cpp
-          graph/scalar_measurements_factor_test.cpp
+          graph/scalar_measurements_factor_test.cpp graph/optimizer_update_test.cpp
   LIBS strata::graph)
 strata_add_test(io_tests unit
   SOURCES io/g2o_test.cpp io/scene_graph_json_test.cpp
@@ -42,7 +42,7 @@ strata_add_test(place_tests unit
   LIBS strata::place)
 strata_add_test(mapping_tests unit
   SOURCES mapping/mapper_test.cpp mapping/mapper_options_test.cpp mapping/room_detector_test.cpp
-          mapping/scene_graph_mapping_test.cpp mapping/feature_tracks_test.cpp mapping/loop_refinement_test.cpp
+          mapping/scene_graph_mapping_test.cpp mapping/feature_tracks_test.cpp mapping/loop_refinement_test.cpp mapping/loop_layer_test.cpp
           mapping/free_space_test.cpp mapping/room_use_test.cpp mapping/room_layer_test.cpp mapping/serial_worker_test.cpp
   LIBS strata::mapping strata::eval strata::io)
 # The loop closer's bundle adjustment and worker are internal to mapping/ (their headers are in mapping/src).

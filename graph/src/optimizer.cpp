@@ -81,9 +81,13 @@ const OptimizerOptions& Optimizer::options() const { return impl_->options; }
 
 void Optimizer::setOptions(const OptimizerOptions& options) { impl_->options = options; }
 
-OptimizationSummary Optimizer::optimize() {
+void Optimizer::update() {
   impl_->applyChanges();
   impl_->addNewFactors();
+}
+
+OptimizationSummary Optimizer::optimize() {
+  update();
   impl_->syncConstantFlags();
   OptimizationSummary out;
   if (impl_->problem.NumResidualBlocks() == 0) {

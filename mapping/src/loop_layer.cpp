@@ -77,9 +77,22 @@ void LoopLayer::addOdometry(const SE3& odometry, const Matrix6& information) {
   skeleton_.edges.push_back({k, k + 1, odometry, information, 0});
 }
 
-void LoopLayer::add(const MapLoop& loop) { add(loop, !validator_); }
+void LoopLayer::add(const MapLoop& loop) {
+  record(loop);
+  // The validation solves a pose graph of every keyframe: after each of the first loops, then when the loops
+  // not yet validated are a tenth of all, so that its cost per loop stays bounded as the map grows. One runs on
+  // the thread at a time; loops that come meanwhile wait for the next.
+  if (!options_.validate || unvalidated_ * kValidationBatch < loops_.size()) return;
+  if (!validator_) {
+    validate();
+  } else if (!validation_due_) {
+    unvalidated_ = 0;
+    validator_->submit(validationGraph());
+    validation_due_ = skeleton_.edges.size() + static_cast<std::size_t>(options_.closer.delay);
+  }
+}
 
-void LoopLayer::add(const MapLoop& loop, bool inline_validation) {
+void LoopLayer::record(const MapLoop& loop) {
   insert(loop);
   // Wrong loops so that they are the share s of all: after n verified ones, round(n s / (1 - s)) in all.
   const double share = options_.wrong_loop_share;
@@ -89,26 +102,33 @@ void LoopLayer::add(const MapLoop& loop, bool inline_validation) {
     insert(wrongLoop(loop));
     ++wrong_loops_;
   }
-  // The validation solves a pose graph of every keyframe: after each of the first loops, then when the loops
-  // not yet validated are a tenth of all, so that its cost per loop stays bounded as the map grows. One runs on
-  // the thread at a time; loops that come meanwhile wait for the next.
   ++unvalidated_;
-  if (!options_.validate || unvalidated_ * kValidationBatch < loops_.size()) return;
-  if (inline_validation) {
-    validate();
-  } else if (!validation_due_) {
-    unvalidated_ = 0;
-    validator_->submit(validationGraph());
-    validation_due_ = skeleton_.edges.size() + static_cast<std::size_t>(options_.closer.delay);
-  }
 }
 
 void LoopLayer::finishAll() {
   joinValidation();
   if (closer_) {
-    for (const MapLoop& loop : closer_->finish()) add(loop, true);
+    for (const MapLoop& loop : closer_->finish()) record(loop);
   }
-  if (options_.validate && unvalidated_ > 0) validate();
+  if (!options_.validate || unvalidated_ == 0) return;
+  if (!validator_) {
+    validate();
+    return;
+  }
+  // The verdict depends only on the loops and the poses now: it is the same whichever thread computes it.
+  unvalidated_ = 0;
+  validator_->submit(validationGraph());
+  final_validation_ = true;
+}
+
+bool LoopLayer::settle() {
+  if (!final_validation_) return false;
+  final_validation_ = false;
+  const std::vector<bool> rejected = validator_->take();
+  bool changed = false;
+  for (std::size_t i = 0; i < rejected.size(); ++i) changed = changed || rejected[i] != loops_[i].rejected;
+  apply(rejected);
+  return changed;
 }
 
 FactorId LoopLayer::addFactor(const MapLoop& loop) {

@@ -40,8 +40,12 @@ class LoopLayer {
   // own, its verdict on the loops it saw taking effect `delay` keyframes later (so the map never depends on timing).
   void add(const MapLoop& loop);
   // The loops of the keyframes still being verified (LoopClosureOptions::delay), waited for and added, then the
-  // loops added since the last validation validated (the mapper's global optimization calls it first).
+  // loops added since the last validation validated: inline, or with a delay started on the validation's thread
+  // (the mapper's global optimization calls it first, and settle() when it has solved the map as it is).
   void finishAll();
+  // The validation finishAll() started, waited for and its verdict applied: true when that changed which loops
+  // are in the map (the map is then to be solved again).
+  bool settle();
   // Every pose may have moved (a global optimization).
   void posesChanged();
   // Keyframes whose verification is still running on the worker.
@@ -57,7 +61,8 @@ class LoopLayer {
   double gateChi2(const MapLoop& loop) const;
   void insert(const MapLoop& loop);
   MapLoop wrongLoop(const MapLoop& verified);
-  void add(const MapLoop& loop, bool inline_validation);
+  // The loop (and the wrong loops due) into the map, not yet validated.
+  void record(const MapLoop& loop);
   // GNC on the keyframes' pose graph decides which loops are in the map: the graph of the loops so far and the
   // map's poses now.
   PoseGraph3D validationGraph() const;
@@ -79,6 +84,7 @@ class LoopLayer {
   using Validator = detail::SerialWorker<PoseGraph3D, std::vector<bool>>;
   std::unique_ptr<Validator> validator_;  // with a delay
   std::optional<std::size_t> validation_due_;  // the keyframe at which the running validation takes effect
+  bool final_validation_ = false;              // finishAll() started one on the thread
 };
 
 }  // namespace strata

@@ -20,6 +20,14 @@ double millisecondsSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
+// Two solves in a row reported as one.
+OptimizationSummary resumed(const OptimizationSummary& first, OptimizationSummary then) {
+  then.iterations += first.iterations;
+  then.initial_cost = first.initial_cost;
+  then.seconds += first.seconds;
+  return then;
+}
+
 }  // namespace
 
 Mapper::Mapper(MapperOptions options, SE3 first_pose) : options_(std::move(options)), first_pose_(first_pose) {
@@ -34,6 +42,10 @@ Mapper::Mapper(MapperOptions options, SE3 first_pose) : options_(std::move(optio
   // The landmarks (and any other variables no two of which share a factor) eliminated first: on office, the
   // same map as sparse Cholesky of the whole system in 58% of its time.
   global.linear_solver = OptimizerOptions::LinearSolver::SparseSchur;
+  // The local windows leave the map right in the small and wrong in the large (each loop bent only its window):
+  // the correction is smooth along the trajectory, where the system's curvature is small, and Ceres' default
+  // damping held it back for iterations (office: 8 at 1e4, 5 at 1e8; tower: 14 and 12; the same ATE).
+  global.initial_trust_region_radius = 1e8;
   optimizer_ = std::make_unique<Optimizer>(scene_.graph(), global);
   scene_.addNode(B(0));
   floors_ = std::make_unique<FloorLayer>(options_.floors, options_.layers == MapperLayers::Full, scene_);
@@ -73,6 +85,7 @@ KeyframeReport Mapper::addKeyframe(const KeyframeInput& input) {
   report.loop_milliseconds = millisecondsSince(loop_start);
   report.loop_backlog = loops_->backlog();
   if (solvesMap()) optimizeLocal(k);
+  optimizer_->update();  // the global problem kept up with the graph, a keyframe's factors at a time
   report.milliseconds = millisecondsSince(start);
   return report;
 }
@@ -152,7 +165,10 @@ OptimizationSummary Mapper::optimizeGlobal() {
   OptimizationSummary summary;
   if (solvesMap()) {
     summary = optimizer_->optimize();
+    // The last loops' validation ran beside the solve; only a verdict that changed the loops costs another.
+    if (loops_->settle()) summary = resumed(summary, optimizer_->optimize());
   } else {
+    loops_->settle();
     summary.termination = "CONVERGENCE";
     summary.message = "only the odometry chain: nothing to optimize";
     summary.converged = true;

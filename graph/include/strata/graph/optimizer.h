@@ -62,6 +62,9 @@ class Optimizer {
   Optimizer& operator=(const Optimizer&) = delete;
 
   OptimizationSummary optimize();
+  // Brings the problem up to the graph's changes without solving, so that a mapper can spread the cost of adding
+  // factors over its keyframes instead of paying it all at its first optimize().
+  void update();
   // The covariance of a variable's tangent increment at the current values (the inverse of the Gauss-Newton
   // Hessian, marginalized over every other variable, constants held), after optimize(). Nothing when the problem
   // is rank deficient there or the variable is constant or not in the problem. Ceres' covariance (SuiteSparse's
