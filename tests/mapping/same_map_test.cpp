@@ -2,7 +2,9 @@
 // out for size): node by node and variable by variable, the same map. A change that alters what the mapper builds
 // shows here. The map was saved at 9a695a4, when the simulator's rooms began to be furnished for their use (until
 // then this compared with tests/fixtures/small_map_v1.json, the map the mapper made before it was split into layers,
-// which the version-1 reader still reads here).
+// which the version-1 reader still reads here). Saved again at e328e7c, when the global optimization began with a
+// large trust region: it stopped at a point up to 7e-6 away in the variables (median 7e-8), with the same nodes,
+// rooms, walls and doors.
 #include <gtest/gtest.h>
 
 #include <cmath>
