@@ -86,8 +86,7 @@ void LoopLayer::add(const MapLoop& loop) {
   if (!validator_) {
     validate();
   } else if (!validation_due_) {
-    unvalidated_ = 0;
-    validator_->submit(validationGraph());
+    startValidation();
     validation_due_ = skeleton_.edges.size() + static_cast<std::size_t>(options_.closer.delay);
   }
 }
@@ -116,19 +115,14 @@ void LoopLayer::finishAll() {
     return;
   }
   // The verdict depends only on the loops and the poses now: it is the same whichever thread computes it.
-  unvalidated_ = 0;
-  validator_->submit(validationGraph());
+  startValidation();
   final_validation_ = true;
 }
 
 bool LoopLayer::settle() {
   if (!final_validation_) return false;
   final_validation_ = false;
-  const std::vector<bool> rejected = validator_->take();
-  bool changed = false;
-  for (std::size_t i = 0; i < rejected.size(); ++i) changed = changed || rejected[i] != loops_[i].rejected;
-  apply(rejected);
-  return changed;
+  return apply(validator_->take());
 }
 
 FactorId LoopLayer::addFactor(const MapLoop& loop) {
@@ -194,23 +188,32 @@ void LoopLayer::validate() {
   apply(rejectedLoops(validationGraph(), skeleton_.edges.size()));
 }
 
+void LoopLayer::startValidation() {
+  unvalidated_ = 0;
+  validator_->submit(validationGraph());
+}
+
 void LoopLayer::joinValidation() {
   if (!validation_due_) return;
   validation_due_.reset();
   apply(validator_->take());
 }
 
-void LoopLayer::apply(const std::vector<bool>& rejected) {
+bool LoopLayer::apply(const std::vector<bool>& rejected) {
+  bool changed = false;
   for (std::size_t i = 0; i < rejected.size(); ++i) {
     MapLoop& l = loops_[i];
     if (rejected[i] && factors_[i]) {
       graph_.remove(*factors_[i]);
       factors_[i].reset();
+      changed = true;
     } else if (!rejected[i] && !factors_[i]) {
       factors_[i] = addFactor(l);
+      changed = true;
     }
     l.rejected = rejected[i];
   }
+  return changed;
 }
 
 void LoopLayer::posesChanged() {

@@ -67,8 +67,11 @@ class LoopLayer {
   // map's poses now.
   PoseGraph3D validationGraph() const;
   void validate();
-  // The loops' verdicts (rejected or not, for the first verdicts.size() loops) into the map.
-  void apply(const std::vector<bool>& rejected);
+  // The loops' verdicts (rejected or not, for the first verdicts.size() loops) into the map: true when a loop's
+  // factor left or entered it.
+  bool apply(const std::vector<bool>& rejected);
+  // The graph of the loops so far to the validation's thread.
+  void startValidation();
   // The validation running on the thread, waited for and applied.
   void joinValidation();
 

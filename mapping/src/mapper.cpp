@@ -168,7 +168,6 @@ OptimizationSummary Mapper::optimizeGlobal() {
     // The last loops' validation ran beside the solve; only a verdict that changed the loops costs another.
     if (loops_->settle()) summary = resumed(summary, optimizer_->optimize());
   } else {
-    loops_->settle();
     summary.termination = "CONVERGENCE";
     summary.message = "only the odometry chain: nothing to optimize";
     summary.converged = true;
