@@ -1,5 +1,6 @@
 strata_add_library(place SOURCES
   src/descriptors.cpp
+  src/distance_kernel.cpp
   src/binary_descriptors.cpp
   src/knn_graph.cpp
   src/quantizer.cpp
@@ -17,3 +18,5 @@ strata_add_library(place SOURCES
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs features2d calib3d)
 target_link_libraries(strata_place PUBLIC strata::core PRIVATE ${OpenCV_LIBS})
 target_include_directories(strata_place SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+# The SIMD kernels must round as the scalar code does (distance_kernel.cpp).
+set_source_files_properties(src/distance_kernel.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

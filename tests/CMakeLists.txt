@@ -37,7 +37,7 @@ strata_add_test(semantics_tests unit
   SOURCES semantics/plane_extractor_test.cpp semantics/object_association_test.cpp
   LIBS strata::semantics)
 strata_add_test(place_tests unit
-  SOURCES place/quantizer_test.cpp place/vocabulary_test.cpp place/binary_vocabulary_test.cpp place/bow_database_test.cpp
+  SOURCES place/quantizer_test.cpp place/distance_kernel_test.cpp place/vocabulary_test.cpp place/binary_vocabulary_test.cpp place/bow_database_test.cpp
           place/metric_verification_test.cpp place/triangulation_test.cpp
   LIBS strata::place)
 strata_add_test(mapping_tests unit

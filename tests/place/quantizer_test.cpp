@@ -2,6 +2,9 @@
 #include "strata/place/quantizer.h"
 
 #include <algorithm>
+#include <array>
+#include <limits>
+#include <tuple>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -168,6 +171,117 @@ TEST(Sgnns, AWeakStartSearchesWithItsOwnPool) {
   EXPECT_GE(weak_exact, 36);
   o.weak_seed_pool = -1;
   EXPECT_THROW(GnnsQuantizer(words, g, o), InvalidArgument);
+}
+
+// The descent as quantizer.h states it, written plainly (a sorted pool, every distance through squaredDistance),
+// for runs without entry words: the quantizer's cache-line records, prefetching, branch-free bookkeeping and SIMD
+// kernel must give the same word, distance bits and count.
+Quantized referenceDescent(const Descriptors& words, const KnnGraph& graph, const GnnsOptions& o, const float* q,
+                           const QuantizeHint& hint) {
+  const int n = static_cast<int>(words.rows()), dim = static_cast<int>(words.cols());
+  std::vector<float> known(n, -1);
+  Quantized out;
+  out.squared_distance = std::numeric_limits<float>::infinity();
+  auto distanceTo = [&](int w) {
+    if (known[w] < 0) {
+      known[w] = squaredDistance(q, words.row(w).data(), dim);
+      ++out.distance_computations;
+    }
+    return known[w];
+  };
+  const bool seeded = hint.start_word >= 0;
+  const int pool_size = seeded && (hint.weak ? o.weak_seed_pool : o.seeded_pool) > 0
+                            ? (hint.weak ? o.weak_seed_pool : o.seeded_pool)
+                            : o.pool;
+  for (int r = 0; r < (seeded ? o.seeded_restarts : o.restarts); ++r) {
+    const int start = seeded && r == 0 ? hint.start_word : static_cast<int>(splitMix64(hint.seed * 1000003ULL + r) % n);
+    std::vector<std::tuple<float, int, bool>> pool{{distanceTo(start), start, false}};
+    for (int t = 0; t < o.steps; ++t) {
+      auto next = std::find_if(pool.begin(), pool.end(), [](const auto& e) { return !std::get<2>(e); });
+      if (next == pool.end()) break;
+      std::get<2>(*next) = true;
+      const int from = std::get<1>(*next);
+      for (int e = 0; e < std::min(o.expansions, graph.degree(from)); ++e) {
+        const int w = graph.of(from)[e];
+        if (known[w] >= 0) continue;
+        const float d = distanceTo(w);
+        auto at = std::upper_bound(pool.begin(), pool.end(), d, [](float x, const auto& p) { return x < std::get<0>(p); });
+        pool.insert(at, {d, w, false});
+        if (static_cast<int>(pool.size()) > pool_size) pool.pop_back();
+      }
+    }
+    if (std::get<0>(pool.front()) < out.squared_distance) {
+      out.squared_distance = std::get<0>(pool.front());
+      out.word = std::get<1>(pool.front());
+    }
+  }
+  return out;
+}
+
+TEST(Gnns, AnswersAsThePlainDescentDoes) {
+  const Descriptors words = randomPoints(3000, 128, 21);  // SIFT's dimension: the SIMD kernels' main loop
+  const KnnGraph graph = diversified(words, withReverseEdges(words, buildKnnGraphApproximate(words, 12, 3), 24), 24);
+  const Descriptors queries = randomPoints(60, 128, 22);
+  const LinearScanQuantizer linear(words);
+  for (const auto& [restarts, pool, seeded_pool, weak_pool] :
+       std::vector<std::array<int, 4>>{{1, 1, 0, 0}, {1, 16, 2, 8}, {3, 8, 1, 0}, {2, 32, 4, 32}}) {
+    GnnsOptions o;
+    o.restarts = restarts;
+    o.seeded_restarts = restarts;
+    o.pool = pool;
+    o.seeded_pool = seeded_pool;
+    o.weak_seed_pool = weak_pool;
+    o.expansions = 20;
+    o.steps = 200;
+    const GnnsQuantizer gnns(words, graph, o);
+    for (int q = 0; q < queries.rows(); ++q) {
+      const float* x = queries.row(q).data();
+      for (const QuantizeHint& hint : {QuantizeHint{-1, static_cast<std::uint64_t>(q)},
+                                       QuantizeHint{q * 37 % 3000, 5, false}, QuantizeHint{q * 11 % 3000, 6, true}}) {
+        const Quantized want = referenceDescent(words, graph, o, x, hint), got = gnns.quantize(x, hint);
+        ASSERT_EQ(got.word, want.word) << "pool " << pool << " query " << q;
+        ASSERT_EQ(got.squared_distance, want.squared_distance);
+        ASSERT_EQ(got.distance_computations, want.distance_computations);
+      }
+    }
+  }
+}
+
+// Entry words: the descent starts from the nearest of them, so a query at an entry word is answered with that word
+// from the first distances, and every entry word is counted once.
+TEST(Gnns, EntryWordsStartNearTheQuery) {
+  const Descriptors words = randomPoints(2000, 16, 23);
+  const KnnGraph graph = withReverseEdges(words, buildKnnGraphExact(words, 8), 16);
+  GnnsOptions o;
+  o.restarts = 1;
+  o.pool = 4;
+  o.entry_words = 50;  // words 0, 40, 80, ...
+  o.steps = 1;         // one expansion: only the start's neighbours besides the entry words
+  const GnnsQuantizer gnns(words, graph, o);
+  for (int entry = 0; entry < 2000; entry += 40) {
+    const Quantized r = gnns.quantize(words.row(entry).data(), {-1, 1});
+    EXPECT_EQ(r.word, entry);
+    EXPECT_EQ(r.squared_distance, 0.0f);
+    EXPECT_LE(r.distance_computations, 50 + graph.degree(entry));
+    EXPECT_GE(r.distance_computations, 50);
+  }
+  // More accurate than random starts on the same budget of steps, over queries near the words.
+  GnnsOptions random = o;
+  random.entry_words = 0;
+  random.steps = 5;
+  o.steps = 5;
+  const GnnsQuantizer from_entries(words, graph, o), from_random(words, graph, random);
+  const LinearScanQuantizer linear(words);
+  const Descriptors queries = randomPoints(300, 16, 24);
+  int entries_right = 0, random_right = 0;
+  for (int q = 0; q < queries.rows(); ++q) {
+    const int exact = linear.quantize(queries.row(q).data()).word;
+    entries_right += from_entries.quantize(queries.row(q).data(), {-1, static_cast<std::uint64_t>(q)}).word == exact;
+    random_right += from_random.quantize(queries.row(q).data(), {-1, static_cast<std::uint64_t>(q)}).word == exact;
+  }
+  EXPECT_GT(entries_right, random_right);
+  o.entry_words = -1;
+  EXPECT_THROW(GnnsQuantizer(words, graph, o), InvalidArgument);
 }
 
 TEST(Gnns, SameSeedSameAnswerAndRejectsAMismatchedGraph) {
