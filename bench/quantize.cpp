@@ -9,11 +9,14 @@
 // Part (e): a 100,000-word vocabulary trained by approximate k-means (GNNS assignment) on the SIFT of the real
 // images in ../shared/data/vision and Debian's visp-images-data (apt-get install visp-images-data; without it,
 // fewer descriptors), every fifth image held out: training time, loading time, and GNNS against linear scan.
-//   quantize [--data DIR] [--k K] [--repeat N] [--part a|b|d|e|all] [--words N] [--iterations N] [--plots DIR]
-//            [--big-words N] [--visp DIR] [--queries N]
+// Part (f): SGNNS on sparse keyframes (ten TUM RGB-D frames in order), as part (c). --part s runs (c) and (f) alone.
+//   quantize [--data DIR] [--k K] [--repeat N] [--part a|b|s|d|e|all] [--words N] [--iterations N] [--plots DIR]
+//            [--big-words N] [--visp DIR] [--queries N] [--vocabulary FILE]
+// --vocabulary caches part (b)'s vocabulary between runs (trained and saved when FILE is missing).
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -28,7 +31,9 @@
 #include "plot.h"
 #include "strata/core/errors.h"
 #include "strata/place/batched_search.h"
+#include "strata/place/distance_kernel.h"
 #include "strata/place/image_features.h"
+#include "strata/place/image_folder.h"
 #include "strata/place/quantizer.h"
 #include "strata/place/vocabulary.h"
 #include "strata/place/vocabulary_io.h"
@@ -48,6 +53,7 @@ struct Arguments {
   int big_words = 100000;
   std::string visp = "/usr/share/visp-images-data/ViSP-images";
   int queries = 5000;
+  std::string vocabulary;  // part (b): load the vocabulary from here when the file exists, else train and save it
 };
 
 Arguments parseArguments(int argc, char** argv) {
@@ -64,6 +70,7 @@ Arguments parseArguments(int argc, char** argv) {
     else if (in.is("--big-words")) a.big_words = in.integer();
     else if (in.is("--visp")) a.visp = in.value();
     else if (in.is("--queries")) a.queries = in.integer();
+    else if (in.is("--vocabulary")) a.vocabulary = in.value();
     else in.unknown();
   }
   return a;
@@ -73,7 +80,8 @@ struct Measured {
   double accuracy = 0, computations = 0, queries_per_second = 0;
 };
 
-// Best-of-repeat time over all queries; accuracy against the ground truth's first neighbour.
+// Best-of-repeat time over all queries; accuracy against the ground truth's first neighbour. A peer's distances
+// are counted in a pass of their own after the timed ones (AnnPeer::distances), never inside them.
 Measured measure(const Quantizer& q, const Descriptors& queries, const std::vector<std::vector<int>>& truth,
                  int repeat) {
   Measured m;
@@ -92,11 +100,16 @@ Measured measure(const Quantizer& q, const Descriptors& queries, const std::vect
     m.computations = static_cast<double>(computations) / queries.rows();
   }
   m.queries_per_second = queries.rows() / best;
+  if (const auto* peer = dynamic_cast<const bench::AnnPeer*>(&q)) {
+    long computations = 0;
+    for (Eigen::Index i = 0; i < queries.rows(); ++i) computations += peer->distances(queries.row(i).data());
+    m.computations = static_cast<double>(computations) / queries.rows();
+  }
   return m;
 }
 
-const char* kHeader = "%-30s %9s %12s %10s %12s\n";
-const char* kRow = "%-30s %9.3f %12.1f %10.1f %12.0f\n";
+const char* kHeader = "%-36s %9s %12s %10s %12s\n";
+const char* kRow = "%-36s %9.3f %12.1f %10.1f %12.0f\n";
 
 double seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
@@ -190,6 +203,7 @@ std::vector<std::string> imagesUnder(const std::string& dir) {
 
 struct SequenceResult {
   double accuracy = 0, computations = 0, seconds = 0;
+  double matching_seconds = 0;  // of `seconds`: the ratio-test matching to the previous frame (SGNNS's hints)
   std::size_t features = 0, seeded = 0;
   double seeded_accuracy = 0, seeded_computations = 0;  // over the features that had a match
 };
@@ -199,9 +213,25 @@ enum class Seeding { None, Matched, Nearest };
 // Quantizes a video's frames in order. Seeding::Matched: a feature matched (ratio test) to one of the previous
 // frame's starts from that feature's word (SGNNS), the others search as plain GNNS; Seeding::Nearest: the others
 // start from the word of their nearest previous feature (a weak seed).
+SequenceResult runSequenceOnce(const GnnsQuantizer& q, const std::vector<const ImageFeatures*>& frames,
+                               const std::vector<std::vector<int>>& truth,
+                               const std::vector<std::vector<bool>>& matched, Seeding seeding);
+
+// Best of `repeat` runs (the same answers each time; the fastest time).
 SequenceResult runSequence(const GnnsQuantizer& q, const std::vector<const ImageFeatures*>& frames,
                            const std::vector<std::vector<int>>& truth, const std::vector<std::vector<bool>>& matched,
-                           Seeding seeding) {
+                           Seeding seeding, int repeat) {
+  SequenceResult best;
+  for (int r = 0; r < repeat; ++r) {
+    const SequenceResult run = runSequenceOnce(q, frames, truth, matched, seeding);
+    if (r == 0 || run.seconds < best.seconds) best = run;
+  }
+  return best;
+}
+
+SequenceResult runSequenceOnce(const GnnsQuantizer& q, const std::vector<const ImageFeatures*>& frames,
+                               const std::vector<std::vector<int>>& truth,
+                               const std::vector<std::vector<bool>>& matched, Seeding seeding) {
   const bool sequential = seeding != Seeding::None;
   SequenceResult r;
   std::vector<int> previous_words;
@@ -209,9 +239,11 @@ SequenceResult runSequence(const GnnsQuantizer& q, const std::vector<const Image
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t f = 0; f < frames.size(); ++f) {
     const Descriptors& d = frames[f]->descriptors;
+    const auto matching_start = std::chrono::steady_clock::now();
     const RatioMatches previous = sequential && f > 0
                                       ? ratioMatches(d, frames[f - 1]->descriptors)
                                       : RatioMatches{std::vector<int>(d.rows(), -1), std::vector<int>(d.rows(), -1)};
+    r.matching_seconds += seconds(matching_start);
     const std::vector<int>& match = previous.match;
     std::vector<int> words(d.rows());
     for (Eigen::Index i = 0; i < d.rows(); ++i) {
@@ -245,110 +277,236 @@ SequenceResult runSequence(const GnnsQuantizer& q, const std::vector<const Image
   return r;
 }
 
-// Part (c): SGNNS against GNNS on a real video (the features' previous-frame matching is timed with SGNNS).
-void partC(const Arguments& args, const Vocabulary& vocabulary, const std::vector<ImageFeatures>& all,
-           const std::vector<std::string>& images) {
-  std::vector<const ImageFeatures*> frames;
+// hnswlib over M and ef with its own kernel (and, with strata_kernel, with Strata's), one row per setting.
+struct PeerRow {
+  std::string series, name;
+  Measured measured;
+};
+std::vector<PeerRow> hnswGrid(const Descriptors& words, const Descriptors& queries,
+                              const std::vector<std::vector<int>>& truth, int repeat, bool strata_kernel) {
+  std::vector<PeerRow> rows;
+  const std::string series = strata_kernel ? "hnswlib, Strata's kernel" : "hnswlib HNSW";
+  for (int M : {8, 12, 16, 24, 32}) {
+    const bench::HnswIndex index(words, M, 200, strata_kernel);
+    for (int ef : {8, 10, 12, 16, 20, 24, 32, 48, 64, 96}) {
+      rows.push_back({series, series + " M=" + std::to_string(M) + " ef=" + std::to_string(ef),
+                      measure(*index.search(ef), queries, truth, repeat)});
+    }
+  }
+  return rows;
+}
+
+// Points (accuracy, value) sorted by accuracy: the value at an accuracy, linearly between measured points (-1
+// beyond the most accurate one).
+double interpolate(std::vector<std::pair<double, double>> curve, double accuracy) {
+  std::sort(curve.begin(), curve.end());
+  for (std::size_t i = 0; i < curve.size(); ++i) {
+    const auto& [a1, v1] = curve[i];
+    if (accuracy > a1) continue;
+    if (i == 0 || accuracy == a1) return v1;
+    const auto& [a0, v0] = curve[i - 1];
+    return v0 + (v1 - v0) * (accuracy - a0) / (a1 - a0);
+  }
+  return -1;
+}
+
+// The upper-left frontier of (accuracy, speed): for each point, the fastest speed at that accuracy or higher.
+std::vector<std::pair<double, double>> frontier(std::vector<std::pair<double, double>> points) {
+  std::sort(points.begin(), points.end());
+  double best = 0;
+  for (auto it = points.rbegin(); it != points.rend(); ++it) best = it->second = std::max(it->second, best);
+  return points;
+}
+
+// SGNNS settings (entry words P, pool K, seeded K, weak K): weak starts only with Seeding::Nearest.
+std::vector<std::array<int, 4>> sgnnsGrid(Seeding seeding) {
+  std::vector<std::array<int, 4>> grid;
+  for (int entries : {0, 32}) {
+    for (int pool : {16, 32}) {
+      for (int seeded_pool : {1, 2, 4, 8}) {
+        if (seeding == Seeding::Matched) grid.push_back({entries, pool, seeded_pool, 0});
+        else if (seeded_pool > 1) {
+          for (int weak_pool : {8, 16, 32}) grid.push_back({entries, pool, seeded_pool, weak_pool});
+        }
+      }
+    }
+  }
+  return grid;
+}
+
+// Part (c) and (f): SGNNS against GNNS and hnswlib on a real sequence of frames in order (SGNNS's time includes
+// its previous-frame matching).
+void sequenceComparison(const Arguments& args, const Vocabulary& vocabulary,
+                        const std::vector<const ImageFeatures*>& frames) {
   std::vector<std::vector<int>> truth;
-  for (std::size_t i = 0; i < images.size(); ++i) {
-    if (images[i].find("sequences/dlib_video_frames") == std::string::npos) continue;
-    frames.push_back(&all[i]);
-    truth.push_back(nearestWordsBatched(all[i].descriptors, vocabulary.words).word);
+  std::vector<const Descriptors*> parts;
+  for (const ImageFeatures* f : frames) {
+    truth.push_back(nearestWordsBatched(f->descriptors, vocabulary.words).word);
+    parts.push_back(&f->descriptors);
   }
   std::vector<std::vector<bool>> matched(frames.size());
   for (std::size_t f = 1; f < frames.size(); ++f) {
     for (int m : matchByRatio(frames[f]->descriptors, frames[f - 1]->descriptors)) matched[f].push_back(m >= 0);
   }
-  std::printf(
-      "\nbench/quantize (c): the dlib video, %zu frames in order (a fifth of them held out of the training);\n"
-      "features matched to the previous frame (ratio 0.8) start SGNNS from that feature's word\n",
-      frames.size());
-  std::printf("%-30s %9s %12s %12s %9s %14s %14s\n", "method", "accuracy", "dist/query", "features/s", "matched",
-              "matched: acc", "matched: dist");
-  // hnswlib on the same frames, one feature at a time (it has no use for the previous frame).
-  double hnsw99 = 0, sgnns99 = 0;  // the fastest at >= 99% accuracy, features per second
-  for (int ef : {10, 20, 40, 80}) {
-    const auto peer = bench::hnsw(vocabulary.words, ef);
-    long correct = 0, computations = 0, count = 0;
-    const auto start = std::chrono::steady_clock::now();
-    for (std::size_t f = 0; f < frames.size(); ++f) {
-      for (Eigen::Index i = 0; i < frames[f]->descriptors.rows(); ++i) {
-        const Quantized out = peer->quantize(frames[f]->descriptors.row(i).data());
-        correct += out.word == truth[f][i];
-        computations += out.distance_computations;
-        ++count;
-      }
-    }
-    char name[64];
-    std::snprintf(name, sizeof name, "hnswlib HNSW ef=%d", ef);
-    const double accuracy = static_cast<double>(correct) / count, per_second = count / seconds(start);
-    std::printf("%-30s %9.3f %12.1f %12.0f\n", name, accuracy, static_cast<double>(computations) / count, per_second);
-    if (accuracy >= 0.99) hnsw99 = std::max(hnsw99, per_second);
+  // hnswlib on the same features, one at a time (it has no use for the previous frame).
+  const Descriptors all = stackRows(parts);
+  std::vector<std::vector<int>> all_truth;
+  for (const auto& t : truth) {
+    for (int w : t) all_truth.push_back({w});
   }
-  // GNNS's accuracy against distance computations, to compare the seeded runs with at the same accuracy.
-  std::vector<std::pair<double, double>> gnns_curve;  // (accuracy, computations)
+  std::printf("%-36s %9s %12s %12s %12s %9s %14s %14s\n", "method", "accuracy", "dist/query", "features/s",
+              "w/ matching", "matched", "matched: acc", "matched: dist");
+  std::vector<std::pair<double, double>> hnsw_speed, gnns_speed, gnns_distances;  // (accuracy, value)
+  for (const PeerRow& r : hnswGrid(vocabulary.words, all, all_truth, args.repeat, false)) {
+    std::printf("%-36s %9.3f %12.1f %12.0f\n", r.name.c_str(), r.measured.accuracy, r.measured.computations,
+                r.measured.queries_per_second);
+    hnsw_speed.emplace_back(r.measured.accuracy, r.measured.queries_per_second);
+  }
   auto row = [&](const std::string& name, const SequenceResult& r) {
-    std::printf("%-30s %9.3f %12.1f %12.0f %8.0f%% %14.3f %14.1f\n", name.c_str(), r.accuracy, r.computations,
-                r.features / r.seconds, 100.0 * r.seeded / r.features, r.seeded_accuracy, r.seeded_computations);
+    std::printf("%-36s %9.3f %12.1f %12.0f %12.0f %8.0f%% %14.3f %14.1f\n", name.c_str(), r.accuracy, r.computations,
+                r.features / (r.seconds - r.matching_seconds), r.features / r.seconds, 100.0 * r.seeded / r.features,
+                r.seeded_accuracy, r.seeded_computations);
   };
   GnnsOptions g;
   g.restarts = 1;
   g.seeded_restarts = 1;
   g.expansions = 2 * args.k;
   g.steps = 1000;
-  for (int pool : {1, 2, 4, 8, 12, 16, 24, 32, 48, 64}) {
-    g.pool = pool;
-    const SequenceResult r =
-        runSequence(GnnsQuantizer(vocabulary.words, vocabulary.graph, g), frames, truth, matched, Seeding::None);
-    gnns_curve.emplace_back(r.accuracy, r.computations);
-    row("GNNS R=1 K=" + std::to_string(pool), r);
-  }
-  std::sort(gnns_curve.begin(), gnns_curve.end());
-  // GNNS's computations at an accuracy, linearly between the measured points (none beyond the best one).
-  auto gnnsAt = [&](double accuracy) {
-    for (std::size_t i = 1; i < gnns_curve.size(); ++i) {
-      const auto& [a0, c0] = gnns_curve[i - 1];
-      const auto& [a1, c1] = gnns_curve[i];
-      if (accuracy <= a1) return accuracy <= a0 ? c0 : c0 + (c1 - c0) * (accuracy - a0) / (a1 - a0);
+  for (int entries : {0, 32}) {
+    for (int pool : {1, 2, 4, 8, 12, 16, 20, 24, 28, 32, 40, 48, 64}) {
+      g.pool = pool;
+      g.entry_words = entries;
+      const SequenceResult r = runSequence(GnnsQuantizer(vocabulary.words, vocabulary.graph, g), frames, truth,
+                                           matched, Seeding::None, args.repeat);
+      gnns_speed.emplace_back(r.accuracy, r.features / r.seconds);
+      gnns_distances.emplace_back(r.accuracy, r.computations);
+      row("GNNS P=" + std::to_string(entries) + " K=" + std::to_string(pool), r);
     }
-    return -1.0;
-  };
-  double best_ratio = 0;
+  }
+  // SGNNS's speed with its hints given (the tracker matches each frame to the one before anyway) and with the
+  // matching counted in its time.
+  std::vector<std::pair<double, double>> sgnns_speed, sgnns_with_matching, sgnns_distances;
+  double best_distance_ratio = 0;
   std::string best_name;
+  double best_speed = 0;
   for (const Seeding seeding : {Seeding::Matched, Seeding::Nearest}) {
-    for (int pool : {8, 16, 32}) {
-      for (int seeded_pool : {1, 2, 4}) {
-        for (int weak_pool : seeding == Seeding::Nearest ? std::vector<int>{4, 8, 16, 24} : std::vector<int>{0}) {
-          g.pool = pool;
-          g.seeded_pool = seeded_pool;
-          g.weak_seed_pool = weak_pool;
-          const SequenceResult r =
-              runSequence(GnnsQuantizer(vocabulary.words, vocabulary.graph, g), frames, truth, matched, seeding);
-          std::string name = "SGNNS K=" + std::to_string(pool) + " seeded K=" + std::to_string(seeded_pool);
-          if (seeding == Seeding::Nearest) name += " weak K=" + std::to_string(weak_pool);
-          row(name, r);
-          const double gnns = gnnsAt(r.accuracy);
-          if (r.accuracy >= 0.99) sgnns99 = std::max(sgnns99, r.features / r.seconds);
-          if (r.accuracy >= 0.99 && gnns > 0 && gnns / r.computations > best_ratio) {
-            best_ratio = gnns / r.computations;
-            best_name = name;
-          }
-        }
+    for (const auto& [entries, pool, seeded_pool, weak_pool] : sgnnsGrid(seeding)) {
+      g.pool = pool;
+      g.seeded_pool = seeded_pool;
+      g.weak_seed_pool = weak_pool;
+      g.entry_words = entries;
+      const SequenceResult r = runSequence(GnnsQuantizer(vocabulary.words, vocabulary.graph, g), frames, truth,
+                                           matched, seeding, args.repeat);
+      std::string name = "SGNNS P=" + std::to_string(entries) + " K=" + std::to_string(pool) +
+                         " seeded K=" + std::to_string(seeded_pool);
+      if (seeding == Seeding::Nearest) name += " weak K=" + std::to_string(weak_pool);
+      row(name, r);
+      const double speed = r.features / (r.seconds - r.matching_seconds);
+      sgnns_speed.emplace_back(r.accuracy, speed);
+      sgnns_with_matching.emplace_back(r.accuracy, r.features / r.seconds);
+      sgnns_distances.emplace_back(r.accuracy, r.computations);
+      if (r.accuracy < 0.99) continue;
+      const double distances = interpolate(gnns_distances, r.accuracy);
+      if (distances > 0) best_distance_ratio = std::max(best_distance_ratio, distances / r.computations);
+      if (speed > best_speed) {
+        best_speed = speed;
+        best_name = name;
       }
     }
   }
-  if (best_ratio > 0) {
-    std::printf(
-        "SGNNS at >= 99%% accuracy: %.2fx fewer distance computations per feature than GNNS at the same accuracy "
-        "(%s; GNNS interpolated between its measured pools)\n",
-        best_ratio, best_name.c_str());
+  const auto gnns_frontier = frontier(gnns_speed), hnsw_frontier = frontier(hnsw_speed);
+  const double hnsw99 = interpolate(hnsw_frontier, 0.99), gnns99 = interpolate(gnns_frontier, 0.99);
+  const double sgnns99 = interpolate(frontier(sgnns_speed), 0.99);
+  const double sgnns99_matching = interpolate(frontier(sgnns_with_matching), 0.99);
+  if (best_speed == 0) {
+    std::printf("SGNNS did not reach 99%% accuracy on this grid\n");
+    return;
   }
-  if (hnsw99 > 0 && sgnns99 > 0) {
-    std::printf(
-        "at >= 99%% accuracy SGNNS (with its previous-frame matching) is %.2fx as fast as hnswlib (%.0f against %.0f "
-        "features/s)\n",
-        sgnns99 / hnsw99, sgnns99, hnsw99);
+  std::printf("fastest at >= 99%% (features/s): SGNNS %.0f (%s; %.0f with its matching), GNNS %.0f, hnswlib at its "
+              "best %.0f\n",
+              sgnns99, best_name.c_str(), sgnns99_matching, gnns99, hnsw99);
+  std::printf("SGNNS at >= 99%%: %.2fx as fast as hnswlib (%.2fx with its matching), %.2fx as fast as GNNS (%.2fx); "
+              "%.2fx fewer distances than GNNS at the same accuracy\n",
+              sgnns99 / hnsw99, sgnns99_matching / hnsw99, sgnns99 / gnns99, sgnns99_matching / gnns99,
+              best_distance_ratio);
+  // SGNNS's fastest against GNNS's fastest at every accuracy from 99% to the most SGNNS reaches (GNNS's frontier
+  // at an accuracy is its fastest setting at that accuracy or more; where GNNS reaches none, SGNNS wins).
+  double worst = 1e300, worst_matching = 1e300, worst_at = 0;
+  const auto sgnns_frontier = frontier(sgnns_speed), matching_frontier = frontier(sgnns_with_matching);
+  for (const auto& [accuracy, speed] : sgnns_frontier) {
+    if (accuracy < 0.99) continue;
+    double gnns = 0;
+    for (const auto& [a, v] : gnns_frontier) {
+      if (a >= accuracy) gnns = std::max(gnns, v);
+    }
+    double with_matching = 0;
+    for (const auto& [a, v] : matching_frontier) {
+      if (a >= accuracy) with_matching = std::max(with_matching, v);
+    }
+    if (gnns > 0 && speed / gnns < worst) {
+      worst = speed / gnns;
+      worst_at = accuracy;
+    }
+    if (gnns > 0) worst_matching = std::min(worst_matching, with_matching / gnns);
   }
+  if (worst < 1e300)
+    std::printf("SGNNS's fastest against GNNS's fastest at the same accuracy, from 99%% up: at worst %.2fx (at %.4f; "
+                "%.2fx with its matching)\n",
+                worst, worst_at, worst_matching);
+  // The same on distances (no timing noise): GNNS's fewest at that accuracy or more over SGNNS's fewest.
+  double fewest_ratio = 1e300, fewest_at = 0;
+  for (const auto& [accuracy, distances] : sgnns_distances) {
+    if (accuracy < 0.99) continue;
+    double sgnns = distances, gnns = 1e300;
+    for (const auto& [a, v] : sgnns_distances) {
+      if (a >= accuracy) sgnns = std::min(sgnns, v);
+    }
+    for (const auto& [a, v] : gnns_distances) {
+      if (a >= accuracy) gnns = std::min(gnns, v);
+    }
+    if (gnns < 1e300 && gnns / sgnns < fewest_ratio) {
+      fewest_ratio = gnns / sgnns;
+      fewest_at = accuracy;
+    }
+  }
+  if (fewest_ratio < 1e300)
+    std::printf("GNNS's fewest distances over SGNNS's at the same accuracy, from 99%% up: at worst %.2fx (at %.4f)\n",
+                fewest_ratio, fewest_at);
+}
+
+// The fraction of a sequence's features with a ratio-test match in the frame before.
+double matchedFraction(const std::vector<const ImageFeatures*>& frames) {
+  std::size_t matched = 0, features = 0;
+  for (std::size_t f = 1; f < frames.size(); ++f) {
+    for (int m : matchByRatio(frames[f]->descriptors, frames[f - 1]->descriptors)) matched += m >= 0;
+    features += frames[f]->descriptors.rows();
+  }
+  return static_cast<double>(matched) / std::max<std::size_t>(1, features);
+}
+
+// Part (c): the dlib video, every frame. Part (f): sparse keyframes, the ten TUM RGB-D freiburg2-desk frames of
+// ../shared/data/vision/loop_closure/slambook_tum_fr2_desk in order, a keyframe sequence of a real SLAM dataset
+// (far fewer of their features match the frame before than a video's).
+void partsCF(const Arguments& args, const Vocabulary& vocabulary, const std::vector<ImageFeatures>& all,
+             const std::vector<std::string>& images) {
+  std::vector<const ImageFeatures*> video;
+  std::vector<std::pair<std::string, const ImageFeatures*>> desk;
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    if (images[i].find("sequences/dlib_video_frames") != std::string::npos) video.push_back(&all[i]);
+    if (images[i].find("slambook_tum_fr2_desk") != std::string::npos) desk.emplace_back(images[i], &all[i]);
+  }
+  std::printf(
+      "\nbench/quantize (c): the dlib video, %zu frames in order (a fifth of them held out of the training);\n"
+      "features matched to the previous frame (ratio 0.8) start SGNNS from that feature's word; %.0f%% match\n",
+      video.size(), 100 * matchedFraction(video));
+  sequenceComparison(args, vocabulary, video);
+  std::sort(desk.begin(), desk.end(), [](const auto& a, const auto& b) { return naturalLess(a.first, b.first); });
+  std::vector<const ImageFeatures*> keyframes;
+  for (const auto& [path, features] : desk) keyframes.push_back(features);
+  std::printf("\nbench/quantize (f): sparse keyframes, the %zu TUM freiburg2-desk frames in order: %.0f%% of the "
+              "features match the keyframe before\n",
+              keyframes.size(), 100 * matchedFraction(keyframes));
+  sequenceComparison(args, vocabulary, keyframes);
 }
 
 // SIFT of each image (1,500 at most); the descriptors of every fifth image held out of the training set.
@@ -370,30 +528,9 @@ HeldOutSplit siftWithHeldOut(const std::vector<std::string>& images) {
   return split;
 }
 
-// Part (b): a vocabulary of real SIFT.
-void partB(const Arguments& args) {
-  const std::vector<std::string> images = imagesUnder(args.data + "/vision");
+// Part (b)'s table: every method on the held-out descriptors, with the plots.
+void wordsTable(const Arguments& args, const Vocabulary& vocabulary, const Descriptors& queries) {
   auto start = std::chrono::steady_clock::now();
-  const HeldOutSplit split = siftWithHeldOut(images);
-  const std::vector<ImageFeatures>& features = split.features;
-  const Descriptors& train = split.train;
-  const Descriptors& queries = split.held_out;
-  std::printf("\nbench/quantize (b): SIFT of %zu real images in %.1f s: %ld training and %ld held-out descriptors\n",
-              images.size(), seconds(start), static_cast<long>(train.rows()), static_cast<long>(queries.rows()));
-  KMeansOptions o;
-  o.words = args.words;
-  o.iterations = args.iterations;
-  o.graph_k = args.k;
-  const bool tty = ::isatty(STDERR_FILENO);
-  o.progress = [&](int it, int total, std::size_t changed) {
-    if (tty) std::fprintf(stderr, "\r  k-means iteration %d/%d, %zu assignments changed   ", it, total, changed);
-  };
-  start = std::chrono::steady_clock::now();
-  const Vocabulary vocabulary = trainVocabulary(train, o);
-  if (tty) std::fprintf(stderr, "\r%70s\r", "");
-  std::printf("vocabulary: %ld words, %d Lloyd iterations and the word graph in %.1f s\n",
-              static_cast<long>(vocabulary.words.rows()), args.iterations, seconds(start));
-  start = std::chrono::steady_clock::now();
   const BatchedNearest exact = nearestWordsBatched(queries, vocabulary.words);
   const double batched_seconds = seconds(start);
   std::vector<std::vector<int>> truth;
@@ -415,45 +552,57 @@ void partB(const Arguments& args) {
     by_speed[series].points.emplace_back(m.queries_per_second, m.accuracy);
   };
   by_speed["exact, batched GEMM"] = {"exact, batched GEMM", {{queries.rows() / batched_seconds, 1.0}}};
-  for (int restarts : {1, 2}) {
-    for (int pool : {4, 8, 16, 32}) {
+  // GNNS from a random word, and from the nearest of P entry words.
+  for (int entries : {0, 16, 32, 64}) {
+    for (int pool : {4, 8, 12, 16, 20, 24, 28, 32, 40, 48}) {
+      if (entries > 0 && pool < 12) continue;
       GnnsOptions g;
-      g.restarts = restarts;
+      g.restarts = 1;
       g.expansions = 2 * args.k;
       g.steps = 1000;
       g.pool = pool;
+      g.entry_words = entries;
       const GnnsQuantizer gnns(vocabulary.words, vocabulary.graph, g);
-      report("GNNS R=" + std::to_string(restarts), "GNNS R=" + std::to_string(restarts) + " K=" + std::to_string(pool),
+      report(entries > 0 ? "GNNS, entry words" : "GNNS",
+             "GNNS P=" + std::to_string(entries) + " K=" + std::to_string(pool),
              measure(gnns, queries, truth, args.repeat));
     }
   }
-  // The peers, on the same words and queries (FLANN counts checks, a lower bound of its distance computations).
-  for (int checks : {32, 64, 128, 256, 512, 1024, 2048}) {
-    report("FLANN k-means tree", "FLANN k-means tree c=" + std::to_string(checks),
-           measure(*bench::flannKMeansTree(vocabulary.words, checks), queries, truth, args.repeat));
-  }
-  for (int checks : {64, 256, 1024, 4096}) {
-    report("FLANN 4 kd-trees", "FLANN 4 kd-trees c=" + std::to_string(checks),
-           measure(*bench::flannKdTrees(vocabulary.words, checks), queries, truth, args.repeat));
-  }
-  for (int ef : {10, 20, 40, 80, 160}) {
-    report("hnswlib HNSW", "hnswlib HNSW ef=" + std::to_string(ef),
-           measure(*bench::hnsw(vocabulary.words, ef), queries, truth, args.repeat));
-  }
-  // Wall time at 99% accuracy: each method's fastest setting that reaches it, against GNNS's.
-  auto fastestAt99 = [&](const std::string& series) {
-    double best = 0;
-    for (const auto& [qps, accuracy] : by_speed[series].points) {
-      if (accuracy >= 0.99) best = std::max(best, qps);
+  // The peers, on the same words and queries, each over its own parameters (FLANN counts checks, a lower bound of
+  // its distance computations).
+  for (int branching : {16, 32, 64}) {
+    for (int checks : {32, 64, 128, 256, 512, 1024, 2048}) {
+      report("FLANN k-means tree", "FLANN k-means b=" + std::to_string(branching) + " c=" + std::to_string(checks),
+             measure(*bench::flannKMeansTree(vocabulary.words, checks, branching), queries, truth, args.repeat));
     }
-    return best;
-  };
-  const double gnns99 = std::max(fastestAt99("GNNS R=1"), fastestAt99("GNNS R=2"));
-  for (const std::string peer : {"exact, batched GEMM", "FLANN k-means tree", "FLANN 4 kd-trees", "hnswlib HNSW"}) {
-    const double q = fastestAt99(peer);
-    if (q > 0 && gnns99 > 0)
-      std::printf("at >= 99%% accuracy GNNS is %.2fx as fast as %s (%.0f against %.0f queries/s)\n", gnns99 / q,
-                  peer.c_str(), gnns99, q);
+  }
+  for (int trees : {1, 4, 8, 16}) {
+    for (int checks : {64, 256, 1024, 4096}) {
+      report("FLANN kd-trees", "FLANN " + std::to_string(trees) + " kd-trees c=" + std::to_string(checks),
+             measure(*bench::flannKdTrees(vocabulary.words, checks, trees), queries, truth, args.repeat));
+    }
+  }
+  for (const bool strata_kernel : {false, true}) {
+    for (const PeerRow& r : hnswGrid(vocabulary.words, queries, truth, args.repeat, strata_kernel))
+      report(r.series, r.name, r.measured);
+  }
+  // Wall time at an accuracy: each method's fastest setting that reaches it, against GNNS's.
+  for (const double level : {0.99, 0.995}) {
+    auto fastestAt = [&](const std::string& series) {
+      double best = 0;
+      for (const auto& [qps, accuracy] : by_speed[series].points) {
+        if (accuracy >= level) best = std::max(best, qps);
+      }
+      return best;
+    };
+    const double gnns = std::max(fastestAt("GNNS"), fastestAt("GNNS, entry words"));
+    for (const std::string peer : {"exact, batched GEMM", "FLANN k-means tree", "FLANN kd-trees", "hnswlib HNSW",
+                                   "hnswlib, Strata's kernel"}) {
+      const double q = fastestAt(peer);
+      if (q > 0 && gnns > 0)
+        std::printf("at >= %.1f%% accuracy GNNS is %.2fx as fast as %s at its best (%.0f against %.0f queries/s)\n",
+                    100 * level, gnns / q, peer.c_str(), gnns, q);
+    }
   }
   std::vector<bench::Series> computations, speed{by_speed["exact, batched GEMM"]};
   for (const std::string& name : order) {
@@ -467,7 +616,41 @@ void partB(const Arguments& args) {
                        "1-NN accuracy", speed, 0.7, 1.0);
   std::printf("plots: %s/quantize_accuracy_vs_distances.png, %s/quantize_accuracy_vs_speed.png\n", args.plots.c_str(),
               args.plots.c_str());
-  partC(args, vocabulary, features, images);
+}
+
+// Part (b): a vocabulary of real SIFT.
+void partB(const Arguments& args) {
+  const std::vector<std::string> images = imagesUnder(args.data + "/vision");
+  auto start = std::chrono::steady_clock::now();
+  const HeldOutSplit split = siftWithHeldOut(images);
+  const std::vector<ImageFeatures>& features = split.features;
+  const Descriptors& train = split.train;
+  const Descriptors& queries = split.held_out;
+  std::printf("\nbench/quantize (b): SIFT of %zu real images in %.1f s: %ld training and %ld held-out descriptors\n",
+              images.size(), seconds(start), static_cast<long>(train.rows()), static_cast<long>(queries.rows()));
+  KMeansOptions o;
+  o.words = args.words;
+  o.iterations = args.iterations;
+  o.graph_k = args.k;
+  const bool tty = ::isatty(STDERR_FILENO);
+  o.progress = [&](int it, int total, std::size_t changed) {
+    if (tty) std::fprintf(stderr, "\r  k-means iteration %d/%d, %zu assignments changed   ", it, total, changed);
+  };
+  start = std::chrono::steady_clock::now();
+  const bool cached = !args.vocabulary.empty() && std::filesystem::exists(args.vocabulary);
+  const Vocabulary vocabulary = cached ? loadVocabulary(args.vocabulary) : trainVocabulary(train, o);
+  if (tty) std::fprintf(stderr, "\r%70s\r", "");
+  if (cached) {
+    std::printf("vocabulary: %ld words loaded from %s\n", static_cast<long>(vocabulary.words.rows()),
+                args.vocabulary.c_str());
+  } else {
+    std::printf("vocabulary: %ld words, %d Lloyd iterations and the word graph in %.1f s\n",
+                static_cast<long>(vocabulary.words.rows()), args.iterations, seconds(start));
+    if (!args.vocabulary.empty()) saveVocabulary(vocabulary, args.vocabulary);
+  }
+  std::printf("distance kernel: %s (one thread throughout)\n", simdLevelName(supportedSimdLevel()));
+  if (args.part != "s") wordsTable(args, vocabulary, queries);
+  partsCF(args, vocabulary, features, images);
 }
 
 // Best-of-five time to load a vocabulary file.
@@ -579,12 +762,13 @@ void partE(const Arguments& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // rows as they are measured, also into a file
   try {
     const Arguments args = parseArguments(argc, argv);
     const std::string dir = args.data + "/vision/descriptors/ann_sift10k/";
     if (!std::ifstream(dir + "siftsmall_base.fvecs")) return bench::missingData("quantize", dir);
     if (args.part == "a" || args.part == "all") partA(args, dir);
-    if (args.part == "b" || args.part == "all") partB(args);
+    if (args.part == "b" || args.part == "s" || args.part == "all") partB(args);
     if (args.part == "d" || args.part == "all") partD();
     if (args.part == "e" || args.part == "all") partE(args);
     return 0;
