@@ -5,7 +5,10 @@
 // --timeline instead runs the default mapper (every layer, loops, objects, landmarks) once per scene and shows how
 // its cost grows with the map: the per-keyframe time against the keyframe index (PNG, with a running median), the
 // medians over the first 500 keyframes after the first 100 and over the last 500 and their ratio, the p99, the loop
-// verification backlog, the global optimization's time, the mapping's total and the peak memory.
+// verification backlog, the global optimization's time, the mapping's total and the peak memory, and the loop
+// latency: over the true revisits (episodes of consecutive keyframes that revisit a place), how many a loop closed
+// and the keyframes from each one's start until its first loop was in the map (median, 90th percentile, max), with
+// the accuracy figures of the run. bench/scenes/tower_long.yaml is the building-scale case (over 8,000 keyframes).
 //
 //   mapper [--scene small|office|tower|dynamic|SCENE.yaml ...] [--timeline] [--png PREFIX]   (default: office)
 #include <algorithm>
@@ -19,6 +22,7 @@
 #include "strata/core/errors.h"
 #include "strata/eval/mapper_scores.h"
 #include "strata/eval/vocabularies.h"
+#include "strata/mapping/loop_closer.h"
 #include "strata/sim/simulator.h"
 
 namespace {
@@ -57,6 +61,42 @@ double medianOver(const std::vector<double>& ms, std::size_t first, std::size_t 
   return medianOf(std::vector<double>(ms.begin() + static_cast<long>(first), ms.begin() + static_cast<long>(last)));
 }
 
+// Loop latency: the true revisits (query keyframes with a true revisit) in episodes of consecutive keyframes; an
+// episode's latency is the keyframes from its first keyframe to the one at which the first loop of a keyframe of
+// the episode entered the map (that loop's keyframe plus the loop closer's delay). Episodes no loop closed are
+// counted apart.
+struct LoopLatency {
+  std::size_t episodes = 0, closed = 0;
+  double median = 0, p90 = 0, max = 0;  // [keyframes], over the closed episodes
+};
+
+LoopLatency loopLatency(const eval::MapperRun& run, const sim::Dataset& d, int delay) {
+  std::vector<int> revisiting;
+  for (const auto& [match, query] : d.truth->revisits) revisiting.push_back(query);
+  std::sort(revisiting.begin(), revisiting.end());
+  revisiting.erase(std::unique(revisiting.begin(), revisiting.end()), revisiting.end());
+  std::vector<int> looped;  // query keyframes of the loops in the map
+  for (const MapLoop& l : run.loops) {
+    if (!l.rejected) looped.push_back(l.query);
+  }
+  std::sort(looped.begin(), looped.end());
+  LoopLatency out;
+  std::vector<double> latencies;
+  for (std::size_t i = 0; i < revisiting.size();) {
+    std::size_t j = i + 1;
+    while (j < revisiting.size() && revisiting[j] == revisiting[j - 1] + 1) ++j;
+    ++out.episodes;
+    const auto first = std::lower_bound(looped.begin(), looped.end(), revisiting[i]);
+    if (first != looped.end() && *first <= revisiting[j - 1]) latencies.push_back(*first - revisiting[i] + delay);
+    i = j;
+  }
+  out.closed = latencies.size();
+  out.median = eval::percentile(latencies, 0.5);
+  out.p90 = eval::percentile(latencies, 0.9);
+  out.max = latencies.empty() ? 0 : *std::max_element(latencies.begin(), latencies.end());
+  return out;
+}
+
 void timeline(const std::string& name, const std::shared_ptr<const Vocabulary>& vocabulary, const std::string& png) {
   const sim::SceneDescription scene = sim::sceneByNameOrPath(name);
   const sim::Dataset d = sim::simulate(scene).dataset;
@@ -69,9 +109,22 @@ void timeline(const std::string& name, const std::shared_ptr<const Vocabulary>& 
   // The first 500 after the first 100 (the map still empty), and the last 500; shorter runs split what they have.
   const std::size_t skip = std::min<std::size_t>(100, n / 10), window = std::min<std::size_t>(500, (n - skip) / 2);
   const double first = medianOver(ms, skip, skip + window), last = medianOver(ms, n - window, n);
-  std::printf("%-10s %9zu %10.1f %9.1f %11.1f %11.1f %7.2f %8zu %8.2f %9.2f %9.1f %8.0f\n", name.c_str(), n,
-              s.keyframe_ms_median, s.keyframe_ms_p99, first, last, first > 0 ? last / first : 0.0,
-              s.loop_backlog_max, s.loop_backlog_mean, s.global_seconds, s.total_seconds, s.peak_rss_mb);
+  const LoopLatency latency = loopLatency(run, d, options.loops.closer.delay);
+  std::printf("%-10s %9zu %10.1f %9.1f %11.1f %11.1f %7.2f %8zu %8.2f %9.2f %9.1f %8.0f %5zu/%-5zu %6.0f %6.0f %6.0f\n",
+              scene.name.c_str(), n, s.keyframe_ms_median, s.keyframe_ms_p99, first, last, first > 0 ? last / first : 0.0,
+              s.loop_backlog_max, s.loop_backlog_mean, s.global_seconds, s.total_seconds, s.peak_rss_mb,
+              latency.closed, latency.episodes, latency.median, latency.p90, latency.max);
+  // Where the growth is: the part of each keyframe spent on loop closure and landmarks, and the rest.
+  const std::vector<double>& loop = run.loop_ms;
+  std::vector<double> rest(n);
+  for (std::size_t k = 0; k < n; ++k) rest[k] = ms[k] - (k < loop.size() ? loop[k] : 0.0);
+  std::printf("%-10s first / last 500 medians: loops and landmarks %.1f / %.1f ms, the rest %.1f / %.1f ms\n",
+              scene.name.c_str(), medianOver(loop, skip, skip + window), medianOver(loop, n - window, n),
+              medianOver(rest, skip, skip + window), medianOver(rest, n - window, n));
+  const eval::TruthScores& t = *s.truth;
+  std::printf("%-10s ATE %.4f m, walls F1 %.3f, rooms F1 %.3f, floors %zu/%zu, loops P %.3f R %.3f\n",
+              scene.name.c_str(), t.ate_rmse, t.walls.f1, t.rooms.f1, s.floors_found, t.floors.truth,
+              t.loops ? t.loops->precision : 0.0, t.loops ? t.loops->recall : 0.0);
   bench::Series raw{"per keyframe", {}}, running{"median of 51", {}};
   for (std::size_t k = 0; k < n; ++k) {
     raw.points.emplace_back(static_cast<double>(k), ms[k]);
@@ -91,9 +144,9 @@ int main(int argc, char** argv) {
     const Arguments args = parseArguments(argc, argv);
     const auto vocabulary = std::make_shared<const Vocabulary>(eval::simulatedVocabulary());
     if (args.timeline) {
-      std::printf("%-10s %9s %10s %9s %11s %11s %7s %8s %8s %9s %9s %8s\n", "scene", "keyframes", "median ms",
-                  "p99 ms", "first500 ms", "last500 ms", "ratio", "backlog", "bkl mean", "global s", "total s",
-                  "peak MB");
+      std::printf("%-10s %9s %10s %9s %11s %11s %7s %8s %8s %9s %9s %8s %11s %6s %6s %6s\n", "scene", "keyframes",
+                  "median ms", "p99 ms", "first500 ms", "last500 ms", "ratio", "backlog", "bkl mean", "global s",
+                  "total s", "peak MB", "revisits", "lat50", "lat90", "latmax");
       for (const std::string& name : args.scenes) timeline(name, vocabulary, args.png);
       return 0;
     }
