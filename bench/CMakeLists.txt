@@ -53,7 +53,7 @@ target_compile_definitions(quantize PRIVATE STRATA_DEFAULT_DATA_DIR="${STRATA_DA
 strata_warnings(quantize)
 if(STRATA_BUILD_TESTS)
   add_test(NAME bench.quantize_smoke COMMAND quantize --k 10 --repeat 1 --words 500 --iterations 2
-                                          --big-words 3000 --visp "" --queries 300
+                                          --big-words 3000 --visp "" --queries 300 --quick
                                           --plots ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(bench.quantize_smoke PROPERTIES LABELS data SKIP_RETURN_CODE 77)
 endif()

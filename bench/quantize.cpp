@@ -11,7 +11,7 @@
 // fewer descriptors), every fifth image held out: training time, loading time, and GNNS against linear scan.
 // Part (f): SGNNS on sparse keyframes (ten TUM RGB-D frames in order), as part (c). --part s runs (c) and (f) alone.
 //   quantize [--data DIR] [--k K] [--repeat N] [--part a|b|s|d|e|all] [--words N] [--iterations N] [--plots DIR]
-//            [--big-words N] [--visp DIR] [--queries N] [--vocabulary FILE]
+//            [--big-words N] [--visp DIR] [--queries N] [--vocabulary FILE] [--quick]
 // --vocabulary caches part (b)'s vocabulary between runs (trained and saved when FILE is missing).
 #include <unistd.h>
 
@@ -42,6 +42,13 @@ namespace {
 
 using namespace strata;
 
+// --quick: every grid below cut to its first and last values (CI's smoke run exercises the code, not the figures).
+bool quick_grids = false;
+std::vector<int> grid(std::vector<int> values) {
+  if (quick_grids && values.size() > 2) values = {values.front(), values.back()};
+  return values;
+}
+
 struct Arguments {
   std::string data = bench::dataDirectory();
   int k = 20;
@@ -71,6 +78,7 @@ Arguments parseArguments(int argc, char** argv) {
     else if (in.is("--visp")) a.visp = in.value();
     else if (in.is("--queries")) a.queries = in.integer();
     else if (in.is("--vocabulary")) a.vocabulary = in.value();
+    else if (in.is("--quick")) quick_grids = true;
     else in.unknown();
   }
   return a;
@@ -286,9 +294,9 @@ std::vector<PeerRow> hnswGrid(const Descriptors& words, const Descriptors& queri
                               const std::vector<std::vector<int>>& truth, int repeat, bool strata_kernel) {
   std::vector<PeerRow> rows;
   const std::string series = strata_kernel ? "hnswlib, Strata's kernel" : "hnswlib HNSW";
-  for (int M : {8, 12, 16, 24, 32}) {
+  for (int M : grid({8, 12, 16, 24, 32})) {
     const bench::HnswIndex index(words, M, 200, strata_kernel);
-    for (int ef : {8, 10, 12, 16, 20, 24, 32, 48, 64, 96}) {
+    for (int ef : grid({8, 10, 12, 16, 20, 24, 32, 48, 64, 96})) {
       rows.push_back({series, series + " M=" + std::to_string(M) + " ef=" + std::to_string(ef),
                       measure(*index.search(ef), queries, truth, repeat)});
     }
@@ -320,22 +328,22 @@ std::vector<std::pair<double, double>> frontier(std::vector<std::pair<double, do
 
 // SGNNS settings (entry words P, pool K, seeded K, weak K): weak starts only with Seeding::Nearest.
 std::vector<std::array<int, 4>> sgnnsGrid(Seeding seeding) {
-  std::vector<std::array<int, 4>> grid;
+  std::vector<std::array<int, 4>> settings;
   for (int entries : {0, 32}) {
     for (int pool : {16, 32}) {
-      for (int seeded_pool : {1, 2, 4, 8}) {
-        if (seeding == Seeding::Matched) grid.push_back({entries, pool, seeded_pool, 0});
+      for (int seeded_pool : grid({1, 2, 4, 8})) {
+        if (seeding == Seeding::Matched) settings.push_back({entries, pool, seeded_pool, 0});
         else if (seeded_pool > 1) {
-          for (int weak_pool : {8, 16, 32}) grid.push_back({entries, pool, seeded_pool, weak_pool});
+          for (int weak_pool : grid({8, 16, 32})) settings.push_back({entries, pool, seeded_pool, weak_pool});
         }
       }
     }
   }
-  return grid;
+  return settings;
 }
 
-// Part (c) and (f): SGNNS against GNNS and hnswlib on a real sequence of frames in order (SGNNS's time includes
-// its previous-frame matching).
+// Part (c) and (f): SGNNS against GNNS and hnswlib on a real sequence of frames in order; SGNNS timed with its
+// hints given and with the previous-frame matching that makes them.
 void sequenceComparison(const Arguments& args, const Vocabulary& vocabulary,
                         const std::vector<const ImageFeatures*>& frames) {
   std::vector<std::vector<int>> truth;
@@ -373,7 +381,7 @@ void sequenceComparison(const Arguments& args, const Vocabulary& vocabulary,
   g.expansions = 2 * args.k;
   g.steps = 1000;
   for (int entries : {0, 32}) {
-    for (int pool : {1, 2, 4, 8, 12, 16, 20, 24, 28, 32, 40, 48, 64}) {
+    for (int pool : grid({1, 2, 4, 8, 12, 16, 20, 24, 28, 32, 40, 48, 64})) {
       g.pool = pool;
       g.entry_words = entries;
       const SequenceResult r = runSequence(GnnsQuantizer(vocabulary.words, vocabulary.graph, g), frames, truth,
@@ -553,8 +561,8 @@ void wordsTable(const Arguments& args, const Vocabulary& vocabulary, const Descr
   };
   by_speed["exact, batched GEMM"] = {"exact, batched GEMM", {{queries.rows() / batched_seconds, 1.0}}};
   // GNNS from a random word, and from the nearest of P entry words.
-  for (int entries : {0, 16, 32, 64}) {
-    for (int pool : {4, 8, 12, 16, 20, 24, 28, 32, 40, 48}) {
+  for (int entries : grid({0, 16, 32, 64})) {
+    for (int pool : grid({4, 8, 12, 16, 20, 24, 28, 32, 40, 48})) {
       if (entries > 0 && pool < 12) continue;
       GnnsOptions g;
       g.restarts = 1;
@@ -570,14 +578,14 @@ void wordsTable(const Arguments& args, const Vocabulary& vocabulary, const Descr
   }
   // The peers, on the same words and queries, each over its own parameters (FLANN counts checks, a lower bound of
   // its distance computations).
-  for (int branching : {16, 32, 64}) {
-    for (int checks : {32, 64, 128, 256, 512, 1024, 2048}) {
+  for (int branching : grid({16, 32, 64})) {
+    for (int checks : grid({32, 64, 128, 256, 512, 1024, 2048})) {
       report("FLANN k-means tree", "FLANN k-means b=" + std::to_string(branching) + " c=" + std::to_string(checks),
              measure(*bench::flannKMeansTree(vocabulary.words, checks, branching), queries, truth, args.repeat));
     }
   }
-  for (int trees : {1, 4, 8, 16}) {
-    for (int checks : {64, 256, 1024, 4096}) {
+  for (int trees : grid({1, 4, 8, 16})) {
+    for (int checks : grid({64, 256, 1024, 4096})) {
       report("FLANN kd-trees", "FLANN " + std::to_string(trees) + " kd-trees c=" + std::to_string(checks),
              measure(*bench::flannKdTrees(vocabulary.words, checks, trees), queries, truth, args.repeat));
     }

@@ -16,7 +16,7 @@ using SquaredDistanceKernel = float (*)(const float* a, const float* b, int dime
 SimdLevel supportedSimdLevel();
 const char* simdLevelName(SimdLevel level);
 
-// The kernel of a level; a level above supportedSimdLevel() gives the supported one's.
+// The kernel of a level (whatever STRATA_SIMD says); a level the CPU lacks gives the CPU's widest one.
 SquaredDistanceKernel squaredDistanceKernel(SimdLevel level);
 
 // The kernel of supportedSimdLevel(), looked up once.
