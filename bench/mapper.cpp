@@ -20,6 +20,7 @@
 
 #include "plot.h"
 #include "strata/core/errors.h"
+#include "strata/graph/linear_algebra_threads.h"
 #include "strata/eval/mapper_scores.h"
 #include "strata/eval/vocabularies.h"
 #include "strata/mapping/loop_closer.h"
@@ -142,6 +143,7 @@ void timeline(const std::string& name, const std::shared_ptr<const Vocabulary>& 
 int main(int argc, char** argv) {
   try {
     const Arguments args = parseArguments(argc, argv);
+    setLinearAlgebraThreads(1);  // as the strata tool runs: idle BLAS threads spin (sched_yield) on 2 cores
     const auto vocabulary = std::make_shared<const Vocabulary>(eval::simulatedVocabulary());
     if (args.timeline) {
       std::printf("%-10s %9s %10s %9s %11s %11s %7s %8s %8s %9s %9s %8s %11s %6s %6s %6s\n", "scene", "keyframes",

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "strata/core/errors.h"
+#include "strata/graph/linear_algebra_threads.h"
 #include "strata/eval/mapper_scores.h"
 #include "strata/sim/simulator.h"
 
@@ -32,6 +33,7 @@ Scores score(const strata::sim::Dataset& d, strata::ObjectAssociation associatio
 int main(int argc, char** argv) {
   using namespace strata;
   try {
+    setLinearAlgebraThreads(1);  // as the strata tool runs
     std::vector<std::string> scenes;
     int seeds = 1;
     for (int i = 1; i < argc; ++i) {

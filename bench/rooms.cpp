@@ -23,6 +23,7 @@
 #include "plot.h"
 #include "strata/core/atomic_file.h"
 #include "strata/core/errors.h"
+#include "strata/graph/linear_algebra_threads.h"
 #include "strata/core/random.h"
 #include "strata/eval/mapper_scores.h"
 #include "strata/eval/vocabularies.h"
@@ -251,6 +252,7 @@ void printSummary(const std::vector<Row>& rows, int noise) {
 int main(int argc, char** argv) {
   try {
     const Arguments args = parse(argc, argv);
+    setLinearAlgebraThreads(1);  // as the strata tool runs
     MapperOptions options;
     if (args.loops) options.loops.vocabulary = std::make_shared<const Vocabulary>(eval::simulatedVocabulary());
     std::vector<sim::SceneDescription> scenes;
