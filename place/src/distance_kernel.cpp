@@ -3,7 +3,6 @@
 #include "strata/place/distance_kernel.h"
 
 #include <cstdlib>
-#include <cstring>
 
 #include <immintrin.h>
 
@@ -11,6 +10,7 @@
 // uninitialized" (it is masked out); the warning is about its own header.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 
+#include "strata/core/enum_names.h"
 #include "strata/place/descriptors.h"
 
 namespace strata {
@@ -69,12 +69,14 @@ SimdLevel cpuLevel() {
   return SimdLevel::Scalar;
 }
 
+// The levels' names, as STRATA_SIMD takes them and simdLevelName gives them.
+constexpr NameTable<SimdLevel, 3> kLevelNames{
+    {{SimdLevel::Scalar, "scalar"}, {SimdLevel::Avx2, "avx2"}, {SimdLevel::Avx512, "avx512"}}};
+
+// No STRATA_SIMD, or a value it does not name: the widest.
 SimdLevel requestedLevel() {
   const char* value = std::getenv("STRATA_SIMD");
-  if (value == nullptr) return SimdLevel::Avx512;
-  if (std::strcmp(value, "scalar") == 0) return SimdLevel::Scalar;
-  if (std::strcmp(value, "avx2") == 0) return SimdLevel::Avx2;
-  return SimdLevel::Avx512;
+  return value == nullptr ? SimdLevel::Avx512 : valueNamed(kLevelNames, value).value_or(SimdLevel::Avx512);
 }
 
 }  // namespace
@@ -87,14 +89,7 @@ SimdLevel supportedSimdLevel() {
   return level;
 }
 
-const char* simdLevelName(SimdLevel level) {
-  switch (level) {
-    case SimdLevel::Avx512: return "AVX-512";
-    case SimdLevel::Avx2: return "AVX2";
-    case SimdLevel::Scalar: break;
-  }
-  return "scalar";
-}
+const char* simdLevelName(SimdLevel level) { return nameOf(kLevelNames, level); }
 
 SquaredDistanceKernel squaredDistanceKernel(SimdLevel level) {
   const SimdLevel cpu = cpuLevel();

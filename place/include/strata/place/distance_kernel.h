@@ -14,6 +14,7 @@ using SquaredDistanceKernel = float (*)(const float* a, const float* b, int dime
 // The widest level this CPU supports (the environment variable STRATA_SIMD=scalar|avx2|avx512 lowers it, to
 // compare kernels; a level the CPU lacks is never chosen).
 SimdLevel supportedSimdLevel();
+// "scalar", "avx2" or "avx512", as STRATA_SIMD takes them.
 const char* simdLevelName(SimdLevel level);
 
 // The kernel of a level (whatever STRATA_SIMD says); a level the CPU lacks gives the CPU's widest one.
