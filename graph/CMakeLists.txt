@@ -13,6 +13,9 @@ strata_add_library(graph SOURCES
   src/room_walls_factor.cpp
   src/floor_room_factor.cpp
   src/coplanar_factor.cpp
+  src/relative_poses_factor.cpp
+  src/marginal_summary.cpp
+  src/point_linearity.cpp
   src/scene_graph.cpp
   src/room_footprint.cpp
   src/factor_graph.cpp

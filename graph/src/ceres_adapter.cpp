@@ -13,7 +13,7 @@ namespace strata::detail {
 
 FactorCostFunction::FactorCostFunction(std::shared_ptr<const Factor> factor) : factor_(std::move(factor)) {
   if (factor_->keys().size() > static_cast<std::size_t>(kMaxVariables)) {
-    throw InvalidArgument("a factor may connect at most 8 variables");
+    throw InvalidArgument("a factor may connect at most 16 variables");
   }
   set_num_residuals(factor_->residualDimension());
   for (VariableType type : factor_->variableTypes()) {
@@ -141,6 +141,19 @@ class ProgressCallback final : public ceres::IterationCallback {
   const std::function<void(const IterationProgress&)>& f_;
 };
 
+// OptimizerOptions::objective_tolerance: Ceres' cost is half the objective.
+class ObjectiveTolerance final : public ceres::IterationCallback {
+ public:
+  explicit ObjectiveTolerance(double tolerance) : tolerance_(tolerance) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    const bool negligible = s.iteration > 0 && s.step_is_successful && 2.0 * s.cost_change < tolerance_;
+    return negligible ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  double tolerance_;
+};
+
 ceres::Solver::Options solverOptions(const OptimizerOptions& options) {
   ceres::Solver::Options s;
   s.minimizer_type = ceres::TRUST_REGION;
@@ -180,7 +193,8 @@ OptimizationSummary summaryOf(const ceres::Solver::Summary& summary) {
   out.seconds = summary.total_time_in_seconds;
   out.termination = ceres::TerminationTypeToString(summary.termination_type);
   out.message = summary.message;
-  out.converged = summary.termination_type == ceres::CONVERGENCE;
+  // USER_SUCCESS: OptimizerOptions::objective_tolerance was met.
+  out.converged = summary.termination_type == ceres::CONVERGENCE || summary.termination_type == ceres::USER_SUCCESS;
   return out;
 }
 
@@ -217,6 +231,8 @@ OptimizationSummary solve(ceres::Problem& problem, const OptimizerOptions& optio
   ceres::Solver::Options solver_options = solverOptions(options);
   ProgressCallback progress(options.progress);
   if (options.progress) solver_options.callbacks.push_back(&progress);
+  ObjectiveTolerance objective_tolerance(options.objective_tolerance);
+  if (options.objective_tolerance > 0) solver_options.callbacks.push_back(&objective_tolerance);
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options, &problem, &summary);
   if (options.verbose) std::cout << summary.FullReport() << '\n';

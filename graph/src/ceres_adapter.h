@@ -18,7 +18,7 @@ namespace strata::detail {
 // PlusJacobian is [I; 0] this gives Ceres exactly the tangent Jacobian, without the extra chain-rule product.
 class FactorCostFunction final : public ceres::CostFunction {
  public:
-  static constexpr int kMaxVariables = 8;
+  static constexpr int kMaxVariables = 16;
   explicit FactorCostFunction(std::shared_ptr<const Factor> factor);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
   // A factor on the same variables with the same residual size (FactorGraph::replace), between solves.

@@ -12,7 +12,7 @@ namespace {
 std::vector<Key> roomKeys(Key room, const std::vector<Key>& walls) {
   if (walls.empty()) throw InvalidArgument("room " + room.toString() + " needs at least one wall");
   if (walls.size() > 7)
-    throw InvalidArgument("room " + room.toString() + ": at most 7 walls (a factor joins 8 variables)");
+    throw InvalidArgument("room " + room.toString() + ": at most 7 walls");
   std::set<Key> seen;
   for (Key w : walls) {
     if (!seen.insert(w).second)

@@ -1,6 +1,11 @@
 #include "landmark_layer.h"
 
 #include <algorithm>
+#include <set>
+#include <thread>
+
+#include "strata/graph/marginal_summary.h"
+#include "strata/graph/point_linearity.h"
 
 #include "strata/place/triangulation.h"
 #include "strata/semantics/semantic_weight.h"
@@ -74,6 +79,7 @@ void LandmarkLayer::observe(const LoopCloser& closer, int track, std::size_t key
 
 void LandmarkLayer::setActive(std::size_t first) {
   if (first == 0) return;
+  settle(first);
   for (int t : seen_[first - 1]) {
     if (landmarks_.at(t).last_seen == first - 1) graph_.setConstant(L(static_cast<std::uint64_t>(t)));
   }
@@ -81,6 +87,99 @@ void LandmarkLayer::setActive(std::size_t first) {
 
 void LandmarkLayer::releaseAll() {
   for (const auto& [track, landmark] : landmarks_) graph_.setConstant(L(static_cast<std::uint64_t>(track)), false);
+}
+
+std::optional<std::size_t> LandmarkLayer::stretchOf(const MapLandmark& landmark) const {
+  const auto span = static_cast<std::size_t>(options_.summary_span);
+  if (span == 0 || landmark.views.empty()) return std::nullopt;
+  std::size_t first = landmark.last_seen;
+  for (const auto& view : landmark.views) first = std::min(first, view.second->keys()[0].index());
+  const std::size_t start = first / span * span;
+  if (landmark.last_seen >= start + 2 * span) return std::nullopt;
+  return start;
+}
+
+std::map<std::size_t, std::vector<int>> LandmarkLayer::stretches() const {
+  std::map<std::size_t, std::vector<int>> out;
+  for (const auto& [track, landmark] : landmarks_) {
+    if (const auto start = stretchOf(landmark)) out[*start].push_back(track);
+  }
+  return out;
+}
+
+// A stretch whose keyframes have all left the local window keeps its values until the global optimization (nothing
+// moves held variables, and its tracks have ended): its summary is made now, at the value the global optimization
+// would make it at, so that the global optimization does not wait for it.
+void LandmarkLayer::settle(std::size_t held) {
+  const auto span = static_cast<std::size_t>(options_.summary_span);
+  if (span == 0) return;
+  for (; next_settled_ + 2 * span <= held; next_settled_ += span) {
+    std::set<int> tracks;
+    for (std::size_t k = next_settled_; k < next_settled_ + 2 * span; ++k) {
+      for (int t : seen_[k])
+        if (stretchOf(landmarks_.at(t)) == next_settled_) tracks.insert(t);
+    }
+    std::vector<int> candidates(tracks.begin(), tracks.end());
+    Summary summary = summarizeStretch(candidates);
+    settled_[next_settled_] = {std::move(candidates), std::move(summary)};
+  }
+}
+
+LandmarkLayer::Summary LandmarkLayer::summarizeStretch(const std::vector<int>& tracks) const {
+  Summary out;
+  std::set<Key> keyframes;
+  for (int t : tracks) {
+    std::vector<FactorId> views;
+    for (const auto& view : landmarks_.at(t).views) views.push_back(view.first);
+    if (!(pointLinearityIndex(graph_, L(static_cast<std::uint64_t>(t)), views) < options_.summary_max_linearity))
+      continue;
+    for (const auto& view : landmarks_.at(t).views) keyframes.insert(view.second->keys()[0]);
+    out.views.insert(out.views.end(), views.begin(), views.end());
+    out.tracks.push_back(t);
+  }
+  if (keyframes.size() < 2) return {};
+  out.keyframes.assign(keyframes.begin(), keyframes.end());
+  out.factor = summarizeOnPoses(graph_, out.views, out.keyframes);
+  return out;
+}
+
+// The stretches are summarized on two threads, each into its own slot: the same summary whatever the timing.
+// The settled summaries are taken as they are where their stretch's landmarks are the same.
+FactorSubstitution LandmarkLayer::summarize() {
+  std::vector<std::vector<int>> candidates;
+  std::vector<const Summary*> settled;
+  for (auto& [start, tracks] : stretches()) {
+    const auto it = settled_.find(start);
+    settled.push_back(it != settled_.end() && it->second.first == tracks ? &it->second.second : nullptr);
+    candidates.push_back(std::move(tracks));
+  }
+  std::vector<Summary> summaries(candidates.size());
+  auto work = [&](std::size_t from) {
+    for (std::size_t i = from; i < candidates.size(); i += 2)
+      summaries[i] = settled[i] ? *settled[i] : summarizeStretch(candidates[i]);
+  };
+  std::thread other(work, 1);
+  work(0);
+  other.join();
+  FactorSubstitution out;
+  summarized_.clear();
+  for (const Summary& s : summaries) {
+    if (s.keyframes.empty()) continue;
+    if (s.factor) out.by.push_back(s.factor);
+    out.replaced.insert(out.replaced.end(), s.views.begin(), s.views.end());
+    for (int t : s.tracks) summarized_.emplace_back(t, s.keyframes.front());
+  }
+  std::sort(out.replaced.begin(), out.replaced.end());
+  return out;
+}
+
+void LandmarkLayer::follow(const std::vector<SE3>& before) {
+  for (const auto& [track, anchor] : summarized_) {
+    const Key key = L(static_cast<std::uint64_t>(track));
+    const SE3 moved = graph_.pose3(anchor) * before.at(anchor.index()).inverse();
+    graph_.setPoint3(key, moved * graph_.point3(key));
+  }
+  summarized_.clear();
 }
 
 }  // namespace strata

@@ -5,9 +5,12 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <utility>
 #include <vector>
 
+#include "strata/graph/local_optimizer.h"
+#include "strata/graph/relative_poses_factor.h"
 #include "strata/graph/reprojection_factor.h"
 #include "strata/graph/scene_graph.h"
 #include "strata/mapping/loop_closer.h"
@@ -27,6 +30,12 @@ class LandmarkLayer {
   void releaseAll();
   bool empty() const { return landmarks_.empty(); }
 
+  // For the global optimization: the views of the landmarks that a stretch of keyframes alone sees, replaced by their
+  // summary on those keyframes (LandmarkLayerOptions::summary_span). Those landmarks are left out of the solve; after
+  // it, follow() carries each along with its stretch's first keyframe, from where `before` had the keyframes.
+  FactorSubstitution summarize();
+  void follow(const std::vector<SE3>& before);
+
  private:
   struct MapLandmark {
     std::size_t last_seen = 0;  // the last keyframe observing it
@@ -41,7 +50,27 @@ class LandmarkLayer {
 
   LandmarkLayerOptions options_;
   FactorGraph& graph_;
+  // The first keyframe of the stretch that alone sees the landmark, if one does; all such landmarks (tracks, in
+  // order) by their stretch's first keyframe.
+  std::optional<std::size_t> stretchOf(const MapLandmark& landmark) const;
+  std::map<std::size_t, std::vector<int>> stretches() const;
+  // One stretch's summary: of its landmarks linear enough to summarize, their views and keyframes (none: nothing to
+  // summarize).
+  struct Summary {
+    std::vector<int> tracks;
+    std::vector<FactorId> views;
+    std::vector<Key> keyframes;
+    std::shared_ptr<RelativePosesFactor> factor;  // null when the views fix no relative pose
+  };
+  Summary summarizeStretch(const std::vector<int>& tracks) const;
+  // Summarizes the stretches whose keyframes are all before `held` (held constant from now on).
+  void settle(std::size_t held);
+
   std::map<int, MapLandmark> landmarks_;  // per track with a landmark L(track)
+  std::vector<std::pair<int, Key>> summarized_;  // by the last summarize(): landmark (track) and its anchor
+  std::size_t next_settled_ = 0;                  // the first stretch not settled
+  // By stretch, its landmarks (tracks) when it settled and their summary.
+  std::map<std::size_t, std::pair<std::vector<int>, Summary>> settled_;
   std::vector<std::vector<int>> seen_;    // per keyframe, the landmarks (tracks) it observes
 };
 

@@ -38,15 +38,20 @@ Mapper::Mapper(MapperOptions options, SE3 first_pose) : options_(std::move(optio
   local_optimizer_ = std::make_unique<LocalOptimizer>(scene_.graph(), local);
   OptimizerOptions global;
   global.max_iterations = options_.global_iterations;
-  global.num_threads = 0;  // every core
-  // The landmarks (and any other variables no two of which share a factor) eliminated first: on office, the
-  // same map as sparse Cholesky of the whole system in 58% of its time.
-  global.linear_solver = OptimizerOptions::LinearSolver::SparseSchur;
+  // With the landmarks summarized (LandmarkLayerOptions::summary_span), sparse Cholesky of the whole system; on one
+  // thread, so that the same map comes whatever the timing (tower: no faster on two).
+  global.linear_solver = OptimizerOptions::LinearSolver::SparseNormalCholesky;
+  global.num_threads = 1;
   // The local windows leave the map right in the small and wrong in the large (each loop bent only its window):
   // the correction is smooth along the trajectory, where the system's curvature is small, and Ceres' default
   // damping held it back for iterations (office: 8 at 1e4, 5 at 1e8; tower: 14 and 12; the same ATE).
   global.initial_trust_region_radius = 1e8;
-  optimizer_ = std::make_unique<Optimizer>(scene_.graph(), global);
+  // Once an iteration gains less than a unit of chi^2, the robust losses' reweighting tail is all that is left
+  // (tower: 10 iterations instead of 15, the poses within 1 mm rms of the converged ones).
+  global.objective_tolerance = 1.0;
+  // A problem of its own at each global optimization (nothing kept up with the graph between them), with the
+  // landmarks summarized.
+  global_optimizer_ = std::make_unique<LocalOptimizer>(scene_.graph(), global);
   scene_.addNode(B(0));
   floors_ = std::make_unique<FloorLayer>(options_.floors, options_.layers == MapperLayers::Full, scene_);
   planes_ = std::make_unique<PlaneLayer>(options_.planes, options_.layers != MapperLayers::Odometry, scene_, *floors_);
@@ -85,7 +90,6 @@ KeyframeReport Mapper::addKeyframe(const KeyframeInput& input) {
   report.loop_milliseconds = millisecondsSince(loop_start);
   report.loop_backlog = loops_->backlog();
   if (solvesMap()) optimizeLocal(k);
-  optimizer_->update();  // the global problem kept up with the graph, a keyframe's factors at a time
   report.milliseconds = millisecondsSince(start);
   return report;
 }
@@ -164,9 +168,9 @@ OptimizationSummary Mapper::optimizeGlobal() {
   landmarks_->releaseAll();
   OptimizationSummary summary;
   if (solvesMap()) {
-    summary = optimizer_->optimize();
+    summary = solveGlobal();
     // The last loops' validation ran beside the solve; only a verdict that changed the loops costs another.
-    if (loops_->settle()) summary = resumed(summary, optimizer_->optimize());
+    if (loops_->settle()) summary = resumed(summary, solveGlobal());
   } else {
     summary.termination = "CONVERGENCE";
     summary.message = "only the odometry chain: nothing to optimize";
@@ -177,6 +181,15 @@ OptimizationSummary Mapper::optimizeGlobal() {
   objects_->place();
   if (options_.layers == MapperLayers::Full) rooms_->inferUses();
   loops_->posesChanged();
+  return summary;
+}
+
+// Everything free; the landmarks a few keyframes alone see enter as their summary on those keyframes, and follow
+// them afterwards.
+OptimizationSummary Mapper::solveGlobal() {
+  const std::vector<SE3> before = poses();
+  const OptimizationSummary summary = global_optimizer_->optimize(landmarks_->summarize());
+  landmarks_->follow(before);
   return summary;
 }
 

@@ -180,7 +180,9 @@ void validateLandmarks(const LandmarkLayerOptions& o) {
       .atLeast("min_views", o.min_views, 2)
       .positive("pixel_sigma", o.pixel_sigma)
       .nonNegative("loss_scale", o.loss_scale)
-      .positive("max_reprojection", o.max_reprojection);
+      .positive("max_reprojection", o.max_reprojection)
+      .within("summary_span", o.summary_span, 0, 8)
+      .positive("summary_max_linearity", o.summary_max_linearity);
 }
 
 void validateLoops(const LoopLayerOptions& o) {

@@ -231,7 +231,7 @@ void RoomLayer::dropContradicted(std::vector<DetectedRoom>* detected, const Regi
 std::vector<Key> RoomLayer::boundingWalls(int floor, const FreeSpaceRegion& region,
                                           const std::vector<MapPlane>& planes) const {
   constexpr double kMinEdge = 0.5, kMinOverlap = 0.3;  // [m]
-  constexpr std::size_t kMaxWalls = 7;                 // a factor joins at most 8 variables: the centre and 7 walls
+  constexpr std::size_t kMaxWalls = 7;                 // a RoomWallsFactor joins the centre and at most 7 walls
   const double max_sin = std::sin(deg2rad(options_.wall_snap_deg));
   std::map<Key, double> along;  // wall -> length of outline it runs along
   const std::vector<Vector2>& o = region.outline;

@@ -4,7 +4,9 @@
 // then this compared with tests/fixtures/small_map_v1.json, the map the mapper made before it was split into layers,
 // which the version-1 reader still reads here). Saved again at e328e7c, when the global optimization began with a
 // large trust region: it stopped at a point up to 7e-6 away in the variables (median 7e-8), with the same nodes,
-// rooms, walls and doors.
+// rooms, walls and doors. Saved again when the global optimization began to stop once an iteration gains less than
+// a unit of chi^2 (OptimizerOptions::objective_tolerance) and to solve by sparse Cholesky: up to 1.4e-3 away (median
+// 2.6e-5), the same nodes, rooms, walls and doors.
 #include <gtest/gtest.h>
 
 #include <cmath>

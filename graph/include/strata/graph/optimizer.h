@@ -27,6 +27,11 @@ struct OptimizerOptions {
   double function_tolerance = 1e-6;
   double gradient_tolerance = 1e-10;
   double parameter_tolerance = 1e-8;
+  // Stops too once a successful iteration lowers the objective (sum rho(|r|^2)) by less than this (0: never). Robust
+  // losses make Ceres' steps those of iteratively reweighted least squares, which close in on the optimum at a
+  // constant rate; on a map of 10^5 measurements the relative test then waits for changes far below what the
+  // measurements can tell apart.
+  double objective_tolerance = 0;
   // Levenberg-Marquardt's damping starts at 1 / radius (on Jacobi-scaled columns). Ceres' default, 1e4, is
   // cautious; from a good initialization (chordal, for pose graphs) a large radius starts near Gauss-Newton
   // and saves the iterations LM would spend opening up the damping on the graph's flat modes.

@@ -72,11 +72,12 @@ class Mapper {
   void revise();  // plane kinds; with Full layers merges, rooms and ties too
   bool solvesMap() const;
   void optimizeLocal(std::size_t keyframe);
+  OptimizationSummary solveGlobal();
 
   MapperOptions options_;
   SE3 first_pose_;
   SceneGraph scene_;
-  std::unique_ptr<Optimizer> optimizer_;              // the whole map (optimizeGlobal)
+  std::unique_ptr<LocalOptimizer> global_optimizer_;  // the whole map (optimizeGlobal), in a problem of its own
   std::unique_ptr<LocalOptimizer> local_optimizer_;  // the local window, in a problem of its own
   std::size_t keyframes_ = 0;
   std::unique_ptr<FloorLayer> floors_;

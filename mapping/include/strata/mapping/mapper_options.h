@@ -167,6 +167,14 @@ struct LandmarkLayerOptions {
   double loss_scale = 2.0;
   double max_reprojection = 8.0;  // [px] a view farther off at the current estimate is not added
   TriangulationOptions triangulation;
+  // The global optimization summarizes the landmarks seen only within 2 summary_span keyframes from a multiple of
+  // summary_span: one RelativePosesFactor per such stretch takes the place of their views (marginal_summary.h), and
+  // they follow the stretch's first keyframe afterwards. 0: every landmark in the global problem. At most 8 (a
+  // factor of the optimizer connects at most 16 variables). Only landmarks whose pointLinearityIndex is below
+  // summary_max_linearity are summarized (Civera et al.'s 0.1: a point seen over a short baseline is not linear
+  // enough over its depth's uncertainty for a Gauss-Newton summary); the others stay in the problem.
+  int summary_span = 6;
+  double summary_max_linearity = 0.1;
 };
 
 // Loop closure (any layers): with a vocabulary and camera features in the keyframes, each verified loop becomes a
