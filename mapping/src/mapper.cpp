@@ -47,7 +47,7 @@ Mapper::Mapper(MapperOptions options, SE3 first_pose) : options_(std::move(optio
   // damping held it back for iterations (office: 8 at 1e4, 5 at 1e8; tower: 14 and 12; the same ATE).
   global.initial_trust_region_radius = 1e8;
   // Once an iteration gains less than a unit of chi^2, the robust losses' reweighting tail is all that is left
-  // (tower: 10 iterations instead of 15, the poses within 1 mm rms of the converged ones).
+  // (tower: 10 iterations instead of 15, the poses within 1.2 mm rms of the full problem's optimum).
   global.objective_tolerance = 1.0;
   // A problem of its own at each global optimization (nothing kept up with the graph between them), with the
   // landmarks summarized.
