@@ -114,12 +114,12 @@ void LandmarkLayer::settle(std::size_t held) {
   const auto span = static_cast<std::size_t>(options_.summary_span);
   if (span == 0) return;
   for (; next_settled_ + 2 * span <= held; next_settled_ += span) {
-    std::set<int> tracks;
-    for (std::size_t k = next_settled_; k < next_settled_ + 2 * span; ++k) {
-      for (int t : seen_[k])
-        if (stretchOf(landmarks_.at(t)) == next_settled_) tracks.insert(t);
-    }
-    std::vector<int> candidates(tracks.begin(), tracks.end());
+    std::set<int> seen;
+    for (std::size_t k = next_settled_; k < next_settled_ + 2 * span; ++k)
+      seen.insert(seen_[k].begin(), seen_[k].end());
+    std::vector<int> candidates;
+    for (int t : seen)
+      if (stretchOf(landmarks_.at(t)) == next_settled_) candidates.push_back(t);
     Summary summary = summarizeStretch(candidates);
     settled_[next_settled_] = {std::move(candidates), std::move(summary)};
   }
@@ -153,17 +153,18 @@ FactorSubstitution LandmarkLayer::summarize() {
     settled.push_back(it != settled_.end() && it->second.first == tracks ? &it->second.second : nullptr);
     candidates.push_back(std::move(tracks));
   }
-  std::vector<Summary> summaries(candidates.size());
+  std::vector<Summary> fresh(candidates.size());
   auto work = [&](std::size_t from) {
     for (std::size_t i = from; i < candidates.size(); i += 2)
-      summaries[i] = settled[i] ? *settled[i] : summarizeStretch(candidates[i]);
+      if (!settled[i]) fresh[i] = summarizeStretch(candidates[i]);
   };
   std::thread other(work, 1);
   work(0);
   other.join();
   FactorSubstitution out;
   summarized_.clear();
-  for (const Summary& s : summaries) {
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    const Summary& s = settled[i] ? *settled[i] : fresh[i];
     if (s.keyframes.empty()) continue;
     if (s.factor) out.by.push_back(s.factor);
     out.replaced.insert(out.replaced.end(), s.views.begin(), s.views.end());

@@ -3,7 +3,7 @@
 //
 // r = W e(X) + r0 with e = [e_1; ...; e_m] and e_i BetweenFactorSE3's error of X_0^-1 X_i against the relative pose
 // Z_i it had when the summary was made (e = 0 there). W (rows x 6m) and r0 are the square root of the marginal's
-// information and its gradient there (landmark_summary.h). The residual depends only on the relative poses: when the
+// information and its gradient there (marginal_summary.h). The residual depends only on the relative poses: when the
 // whole group moves rigidly, as a loop's correction of a building's large scale moves a few keyframes, it is unchanged.
 #pragma once
 
@@ -22,8 +22,6 @@ class RelativePosesFactor final : public Factor {
   RelativePosesFactor(std::vector<Key> poses, const std::vector<SE3>& relative, MatrixX W, VectorX r0);
   int residualDimension() const override { return static_cast<int>(W_.rows()); }
   bool evaluate(const double* const* values, double* residuals, double** jacobians) const override;
-  const MatrixX& squareRoot() const { return W_; }
-  const VectorX& offset() const { return r0_; }
 
  private:
   std::vector<BetweenFactorSE3> errors_;  // e_i, unit information
