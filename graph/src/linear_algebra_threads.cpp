@@ -39,3 +39,25 @@ bool setLinearAlgebraThreads(int threads) {
 }
 
 }  // namespace strata
+
+// CHOLMOD's supernodal factorization opens an OpenMP parallel region for every supernode, whatever its size (the
+// region's `if` clause only picks one thread). libgomp runs even a one-thread region as a team, and ends it with a
+// barrier that makes a futex system call: on this project's 2-core virtual machine 5.7 us each, 53,000 of them in
+// tower's global optimization, 45% of its sparse Cholesky time. Where no level of parallelism is allowed
+// (setLinearAlgebraThreads(1) sets that), libgomp would run the region on the calling thread anyway: this runs it
+// there without the team. Anything else goes to libgomp's own entry point. It takes effect where the definition
+// comes before libgomp in the symbol lookup (an executable linking Strata's libraries; not a module loaded with
+// RTLD_LOCAL, which just keeps libgomp's behaviour).
+extern "C" __attribute__((visibility("default"))) void GOMP_parallel(void (*fn)(void*), void* data,
+                                                                    unsigned num_threads, unsigned flags) {
+  using MaxActiveLevels = int (*)();
+  using Parallel = void (*)(void (*)(void*), void*, unsigned, unsigned);
+  static const auto max_active_levels =
+      reinterpret_cast<MaxActiveLevels>(dlsym(RTLD_DEFAULT, "omp_get_max_active_levels"));
+  static const auto next = reinterpret_cast<Parallel>(dlsym(RTLD_NEXT, "GOMP_parallel"));
+  if (next && (!max_active_levels || max_active_levels() > 0)) {
+    next(fn, data, num_threads, flags);
+  } else {
+    fn(data);  // an inactive region: the thread is the whole team (omp_get_thread_num() 0, one thread)
+  }
+}
