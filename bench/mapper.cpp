@@ -122,6 +122,22 @@ void timeline(const std::string& name, const std::shared_ptr<const Vocabulary>& 
   std::printf("%-10s first / last 500 medians: loops and landmarks %.1f / %.1f ms, the rest %.1f / %.1f ms\n",
               scene.name.c_str(), medianOver(loop, skip, skip + window), medianOver(loop, n - window, n),
               medianOver(rest, skip, skip + window), medianOver(rest, n - window, n));
+  // And in the slowest 1% (the keyframes at or above the p99): which part makes them slow, and how many were
+  // revisions (every revision_interval keyframes: plane kinds, merges, rooms).
+  double tail_loop = 0, tail_rest = 0;
+  std::size_t tail = 0, tail_revisions = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (ms[k] < s.keyframe_ms_p99) continue;
+    ++tail;
+    tail_loop += k < loop.size() ? loop[k] : 0.0;
+    tail_rest += rest[k];
+    tail_revisions += options.revision_interval > 0 && (k + 1) % static_cast<std::size_t>(options.revision_interval) == 0;
+  }
+  if (tail > 0) {
+    std::printf("%-10s slowest 1%% (%zu keyframes, %zu of them revisions): loops and landmarks %.1f ms, the rest %.1f ms (means)\n",
+                scene.name.c_str(), tail, tail_revisions, tail_loop / static_cast<double>(tail),
+                tail_rest / static_cast<double>(tail));
+  }
   const eval::TruthScores& t = *s.truth;
   std::printf("%-10s ATE %.4f m, walls F1 %.3f, rooms F1 %.3f, floors %zu/%zu, loops P %.3f R %.3f\n",
               scene.name.c_str(), t.ate_rmse, t.walls.f1, t.rooms.f1, s.floors_found, t.floors.truth,

@@ -14,6 +14,8 @@ strata_add_library(graph SOURCES
   src/floor_room_factor.cpp
   src/coplanar_factor.cpp
   src/relative_poses_factor.cpp
+  src/gaussian_square_root.cpp
+  src/linear_prior_factor.cpp
   src/marginal_summary.cpp
   src/point_linearity.cpp
   src/scene_graph.cpp

@@ -25,6 +25,7 @@ strata_add_test(graph_tests unit
           graph/robust_pose_graph_test.cpp graph/certificate_test.cpp graph/linear_algebra_threads_test.cpp
           graph/scene_graph_test.cpp graph/local_optimizer_test.cpp
           graph/scalar_measurements_factor_test.cpp graph/optimizer_update_test.cpp graph/marginal_summary_test.cpp
+          graph/linear_prior_factor_test.cpp
   LIBS strata::graph)
 strata_add_test(io_tests unit
   SOURCES io/g2o_test.cpp io/scene_graph_json_test.cpp

@@ -2,13 +2,43 @@
 
 #include <algorithm>
 #include <iterator>
+#include <map>
 #include <unordered_set>
 #include <vector>
 
 #include "ceres_adapter.h"
 #include "strata/core/errors.h"
+#include "strata/graph/linear_prior_factor.h"
 
 namespace strata {
+
+// Groups of at least held_prior_min_factors_ factors whose only free variable is the same one leave *ids for one
+// LinearPriorFactor each (those that cannot be evaluated stay); in key order, so the same graph gives the same problem.
+std::vector<std::shared_ptr<const Factor>> LocalOptimizer::collapseHeld(std::vector<FactorId>* ids) const {
+  std::map<Key, std::vector<FactorId>> held_on;  // free variable -> the factors it alone of theirs is free in
+  for (FactorId id : *ids) {
+    const std::vector<Key>& keys = graph_.factor(id).keys();
+    const auto free = std::count_if(keys.begin(), keys.end(), [&](Key k) { return !graph_.isConstant(k); });
+    if (free != 1 || keys.size() < 2) continue;
+    held_on[*std::find_if(keys.begin(), keys.end(), [&](Key k) { return !graph_.isConstant(k); })].push_back(id);
+  }
+  std::vector<std::shared_ptr<const Factor>> priors;
+  std::vector<FactorId> collapsed;
+  for (auto& [key, factors] : held_on) {
+    if (factors.size() < static_cast<std::size_t>(held_prior_min_factors_)) continue;
+    std::vector<FactorId> left_out;
+    auto prior = linearPrior(graph_, key, factors, &left_out);
+    if (!prior) continue;
+    priors.push_back(std::move(prior));
+    std::set_difference(factors.begin(), factors.end(), left_out.begin(), left_out.end(),
+                        std::back_inserter(collapsed));
+  }
+  std::sort(collapsed.begin(), collapsed.end());
+  std::vector<FactorId> kept;
+  std::set_difference(ids->begin(), ids->end(), collapsed.begin(), collapsed.end(), std::back_inserter(kept));
+  *ids = std::move(kept);
+  return priors;
+}
 
 OptimizationSummary LocalOptimizer::optimize(const FactorSubstitution& substitution) {
   // The factors of the free variables, in id order (the order Optimizer adds them in), each once, without those
@@ -35,10 +65,13 @@ OptimizationSummary LocalOptimizer::optimize(const FactorSubstitution& substitut
     out.converged = true;
     return out;
   }
+  std::vector<std::shared_ptr<const Factor>> priors;
+  if (held_prior_min_factors_ > 0) priors = collapseHeld(&ids);
   ceres::Problem problem(detail::problemOptions());
   std::unordered_set<Key> added;
   for (FactorId id : ids) detail::addFactor(problem, graph_, graph_.factors().at(id), added);
   for (const auto& factor : substitution.by) detail::addFactor(problem, graph_, factor, added);
+  for (const auto& factor : priors) detail::addFactor(problem, graph_, factor, added);
   for (Key key : added) {
     if (graph_.isConstant(key)) problem.SetParameterBlockConstant(graph_.mutableParameters(key));
   }

@@ -3,18 +3,15 @@
 #include <algorithm>
 #include <map>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
+#include "gaussian_square_root.h"
 #include "strata/core/errors.h"
 
 namespace strata {
 namespace {
 
 using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-
-// Eigenvalues below this share of the largest are directions the factors do not constrain.
-constexpr double kRankTolerance = 1e-10;
 
 // The Gauss-Newton model of the factors: pose blocks (6 each, in the order of `poses`) and, per eliminated variable,
 // its own block, its coupling to the poses and its gradient.
@@ -88,54 +85,15 @@ bool accumulate(const FactorGraph& graph, const Factor& factor, const std::vecto
   return true;
 }
 
-// 1 / lambda for the eigenvalues the factors constrain (above kRankTolerance of the largest), 0 for the others.
-template <class Vector>
-Vector constrainedInverse(const Vector& lambda) {
-  const double floor = kRankTolerance * std::max(lambda.maxCoeff(), 0.0);
-  Vector inverse = Vector::Zero(lambda.size());
-  for (Eigen::Index i = 0; i < lambda.size(); ++i)
-    if (lambda[i] > floor && lambda[i] > 0) inverse[i] = 1.0 / lambda[i];
-  return inverse;
-}
-
 // H^+ by eigen-decomposition: a variable the factors fix in no direction (a point seen along one ray) drops out.
 MatrixX pseudoInverse(const MatrixX& H) {
   if (H.rows() == 3) {  // a landmark: the closed-form 3 x 3 eigen-decomposition
     Eigen::SelfAdjointEigenSolver<Matrix3> eig;
     eig.computeDirect(Matrix3(H));
-    return eig.eigenvectors() * constrainedInverse(eig.eigenvalues()).asDiagonal() * eig.eigenvectors().transpose();
+    return eig.eigenvectors() * detail::constrainedInverse(eig.eigenvalues()).asDiagonal() * eig.eigenvectors().transpose();
   }
   const Eigen::SelfAdjointEigenSolver<MatrixX> eig(H);
-  return eig.eigenvectors() * constrainedInverse(eig.eigenvalues()).asDiagonal() * eig.eigenvectors().transpose();
-}
-
-// W, r0 with |W e + r0|^2 = e^T H e + 2 g^T e + const: the Cholesky factor when H is positive definite (many
-// landmarks on a few poses), else the directions of H's positive eigenvalues. False when there are none.
-bool squareRoot(const MatrixX& H, const VectorX& g, MatrixX* W, VectorX* r0) {
-  const Eigen::LLT<MatrixX> llt(H);
-  if (llt.info() == Eigen::Success) {
-    const VectorX diagonal = MatrixX(llt.matrixL()).diagonal();
-    if (diagonal.minCoeff() * diagonal.minCoeff() > kRankTolerance * H.diagonal().maxCoeff()) {
-      *W = llt.matrixU();            // H = U^T U
-      *r0 = llt.matrixL().solve(g);  // U^T r0 = g
-      return true;
-    }
-  }
-  const Eigen::SelfAdjointEigenSolver<MatrixX> eig(H);
-  const VectorX inverse = constrainedInverse(eig.eigenvalues());
-  std::vector<Eigen::Index> kept;
-  for (Eigen::Index i = 0; i < inverse.size(); ++i)
-    if (inverse[i] > 0) kept.push_back(i);
-  if (kept.empty()) return false;
-  W->resize(static_cast<Eigen::Index>(kept.size()), H.cols());
-  r0->resize(W->rows());
-  for (Eigen::Index row = 0; row < W->rows(); ++row) {
-    const Eigen::Index i = kept[static_cast<std::size_t>(row)];
-    const double s = std::sqrt(eig.eigenvalues()[i]);
-    W->row(row) = s * eig.eigenvectors().col(i).transpose();
-    (*r0)[row] = eig.eigenvectors().col(i).dot(g) / s;
-  }
-  return true;
+  return eig.eigenvectors() * detail::constrainedInverse(eig.eigenvalues()).asDiagonal() * eig.eigenvectors().transpose();
 }
 
 void checkEliminable(const FactorGraph& graph, const std::vector<FactorId>& factors, const Model& model) {
@@ -186,7 +144,7 @@ std::shared_ptr<RelativePosesFactor> summarizeOnPoses(const FactorGraph& graph, 
   const VectorX g = M_inverse.transpose() * model.g.tail(n);
   MatrixX W;
   VectorX r0;
-  if (!squareRoot(0.5 * (H + H.transpose()), g, &W, &r0)) return nullptr;
+  if (!detail::gaussianSquareRoot(0.5 * (H + H.transpose()), g, &W, &r0)) return nullptr;
   return std::make_shared<RelativePosesFactor>(poses, relative, std::move(W), std::move(r0));
 }
 

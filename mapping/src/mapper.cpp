@@ -36,6 +36,7 @@ Mapper::Mapper(MapperOptions options, SE3 first_pose) : options_(std::move(optio
   local.max_iterations = options_.local_iterations;
   local.num_threads = 1;  // local problems are small; threads cost more than they give
   local_optimizer_ = std::make_unique<LocalOptimizer>(scene_.graph(), local);
+  local_optimizer_->setHeldPriors(options_.local_held_priors);
   OptimizerOptions global;
   global.max_iterations = options_.global_iterations;
   // With the landmarks summarized (LandmarkLayerOptions::summary_span), sparse Cholesky of the whole system; on one

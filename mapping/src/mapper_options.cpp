@@ -210,6 +210,7 @@ void validate(const MapperOptions& o) {
   Check("")
       .atLeast("local_window", o.local_window, 1)
       .nonNegative("local_iterations", o.local_iterations)
+      .nonNegative("local_held_priors", o.local_held_priors)
       .nonNegative("global_iterations", o.global_iterations)
       .nonNegative("revision_interval", o.revision_interval);
   validatePlanes(o.planes);

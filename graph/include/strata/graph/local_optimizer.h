@@ -36,9 +36,19 @@ class LocalOptimizer {
   const OptimizerOptions& options() const { return options_; }
   void setOptions(const OptimizerOptions& options) { options_ = options; }
 
+  // With n > 0, every free variable that is the only free one of at least n factors (a wall's views from the
+  // keyframes that left a mapper's window) enters with those factors replaced by their LinearPriorFactor at the
+  // solve's start: the solve then costs what the window costs, not what the variable was ever measured from. The
+  // step differs from the full problem's only by how the held factors' Jacobians and robust weights would change
+  // over the solve's own (small) steps. 0 (the default): every factor enters as it is.
+  void setHeldPriors(int n) { held_prior_min_factors_ = n; }
+
  private:
+  std::vector<std::shared_ptr<const Factor>> collapseHeld(std::vector<FactorId>* ids) const;
+
   FactorGraph& graph_;
   OptimizerOptions options_;
+  int held_prior_min_factors_ = 0;
 };
 
 }  // namespace strata
