@@ -26,6 +26,7 @@ std::vector<std::shared_ptr<const Factor>> LocalOptimizer::collapseHeld(std::vec
   std::vector<FactorId> collapsed;
   for (auto& [key, factors] : held_on) {
     if (factors.size() < static_cast<std::size_t>(held_prior_min_factors_)) continue;
+    if (held_prior_eligible_ && !held_prior_eligible_(key)) continue;
     std::vector<FactorId> left_out;
     auto prior = linearPrior(graph_, key, factors, &left_out);
     if (!prior) continue;

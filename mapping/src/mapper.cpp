@@ -36,7 +36,11 @@ Mapper::Mapper(MapperOptions options, SE3 first_pose) : options_(std::move(optio
   local.max_iterations = options_.local_iterations;
   local.num_threads = 1;  // local problems are small; threads cost more than they give
   local_optimizer_ = std::make_unique<LocalOptimizer>(scene_.graph(), local);
-  local_optimizer_->setHeldPriors(options_.local_held_priors);
+  // Not the landmarks, for now. With their priors too, tower_long's last-500 median was 1.13-1.19x its first-500 (1.65
+  // without), and 8 seeds of `small` with people (odometry layers) moved by 2% at most; but on one seed of the
+  // semantic-weights test the loop validation then switched off 29 of 136 true loops (ATE 0.013 -> 0.028 m). That
+  // validation does the same there without the priors when the weights are off: its false rejections come first.
+  local_optimizer_->setHeldPriors(options_.local_held_priors, [](Key key) { return key.layer() != Layer::Landmark; });
   OptimizerOptions global;
   global.max_iterations = options_.global_iterations;
   // With the landmarks summarized (LandmarkLayerOptions::summary_span), sparse Cholesky of the whole system; on one

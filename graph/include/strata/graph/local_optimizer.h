@@ -8,6 +8,7 @@
 // convergence tests.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -40,8 +41,12 @@ class LocalOptimizer {
   // keyframes that left a mapper's window) enters with those factors replaced by their LinearPriorFactor at the
   // solve's start: the solve then costs what the window costs, not what the variable was ever measured from. The
   // step differs from the full problem's only by how the held factors' Jacobians and robust weights would change
-  // over the solve's own (small) steps. 0 (the default): every factor enters as it is.
-  void setHeldPriors(int n) { held_prior_min_factors_ = n; }
+  // over the solve's own (small) steps. 0 (the default): every factor enters as it is. With `eligible` given, only
+  // the variables it accepts are summarized so.
+  void setHeldPriors(int n, std::function<bool(Key)> eligible = {}) {
+    held_prior_min_factors_ = n;
+    held_prior_eligible_ = std::move(eligible);
+  }
 
  private:
   std::vector<std::shared_ptr<const Factor>> collapseHeld(std::vector<FactorId>* ids) const;
@@ -49,6 +54,7 @@ class LocalOptimizer {
   FactorGraph& graph_;
   OptimizerOptions options_;
   int held_prior_min_factors_ = 0;
+  std::function<bool(Key)> held_prior_eligible_;
 };
 
 }  // namespace strata

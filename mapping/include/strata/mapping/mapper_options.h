@@ -207,7 +207,7 @@ struct MapperOptions {
   MapperLayers layers = MapperLayers::Full;
   int local_window = 15;  // keyframes optimized after each new one
   int local_iterations = 4;
-  // A variable of the window that is the only free one of at least this many factors (a wall or a landmark seen
+  // A variable of the window (not a landmark) that is the only free one of at least this many factors (a wall seen
   // from keyframes that left the window) enters each local solve with those factors as one Gaussian at the solve's
   // start (LocalOptimizer::setHeldPriors): a place seen on every revisit then costs the local solve what a new one
   // costs. 0: every factor enters as it is.
