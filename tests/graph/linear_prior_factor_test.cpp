@@ -128,6 +128,22 @@ TEST(LinearPrior, LocalSolvesWithHeldPriorsLandWhereTheFullOneDoes) {
   }
 }
 
+// Variables the predicate refuses keep their factors: with every wall refused, the solve is the full one.
+TEST(LinearPrior, OnlyTheVariablesAcceptedAreSummarized) {
+  Walls full = walls(6, false), refused = walls(6, false);
+  OptimizerOptions options;
+  options.max_iterations = 20;
+  LocalOptimizer(full.graph, options).optimize();
+  LocalOptimizer with_priors(refused.graph, options);
+  with_priors.setHeldPriors(4, [](Key key) { return key.layer() != Layer::Plane; });
+  with_priors.optimize();
+  for (int j = 0; j < 3; ++j) {
+    const std::vector<double> a(full.graph.parameters(P(j)), full.graph.parameters(P(j)) + 4);
+    const std::vector<double> b(refused.graph.parameters(P(j)), refused.graph.parameters(P(j)) + 4);
+    EXPECT_EQ(a, b);
+  }
+}
+
 // The prior's gradient and information at its linearization point are the factors' Gauss-Newton ones.
 TEST(LinearPrior, IsTheFactorsGaussNewtonModel) {
   Walls w = walls(4, false);

@@ -41,8 +41,9 @@ class LocalOptimizer {
   // keyframes that left a mapper's window) enters with those factors replaced by their LinearPriorFactor at the
   // solve's start: the solve then costs what the window costs, not what the variable was ever measured from. The
   // step differs from the full problem's only by how the held factors' Jacobians and robust weights would change
-  // over the solve's own (small) steps. 0 (the default): every factor enters as it is. With `eligible` given, only
-  // the variables it accepts are summarized so.
+  // over the solve's own (small) steps. The summary's costs then count the priors in place of those factors (the
+  // same changes, another constant). 0 (the default): every factor enters as it is. With `eligible` given, only the
+  // variables it accepts are summarized so.
   void setHeldPriors(int n, std::function<bool(Key)> eligible = {}) {
     held_prior_min_factors_ = n;
     held_prior_eligible_ = std::move(eligible);
