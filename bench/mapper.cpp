@@ -131,10 +131,12 @@ void timeline(const std::string& name, const std::shared_ptr<const Vocabulary>& 
     ++tail;
     tail_loop += k < loop.size() ? loop[k] : 0.0;
     tail_rest += rest[k];
-    tail_revisions += options.revision_interval > 0 && (k + 1) % static_cast<std::size_t>(options.revision_interval) == 0;
+    const auto interval = static_cast<std::size_t>(std::max(options.revision_interval, 0));
+    tail_revisions += interval > 0 && (k + 1) % interval == 0;
   }
   if (tail > 0) {
-    std::printf("%-10s slowest 1%% (%zu keyframes, %zu of them revisions): loops and landmarks %.1f ms, the rest %.1f ms (means)\n",
+    std::printf("%-10s slowest 1%% (%zu keyframes, %zu of them revisions): loops and landmarks %.1f ms, the rest %.1f "
+                "ms (means)\n",
                 scene.name.c_str(), tail, tail_revisions, tail_loop / static_cast<double>(tail),
                 tail_rest / static_cast<double>(tail));
   }

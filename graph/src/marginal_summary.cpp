@@ -90,10 +90,12 @@ MatrixX pseudoInverse(const MatrixX& H) {
   if (H.rows() == 3) {  // a landmark: the closed-form 3 x 3 eigen-decomposition
     Eigen::SelfAdjointEigenSolver<Matrix3> eig;
     eig.computeDirect(Matrix3(H));
-    return eig.eigenvectors() * detail::constrainedInverse(eig.eigenvalues()).asDiagonal() * eig.eigenvectors().transpose();
+    return eig.eigenvectors() * detail::constrainedInverse(eig.eigenvalues()).asDiagonal() *
+           eig.eigenvectors().transpose();
   }
   const Eigen::SelfAdjointEigenSolver<MatrixX> eig(H);
-  return eig.eigenvectors() * detail::constrainedInverse(eig.eigenvalues()).asDiagonal() * eig.eigenvectors().transpose();
+  return eig.eigenvectors() * detail::constrainedInverse(eig.eigenvalues()).asDiagonal() *
+         eig.eigenvectors().transpose();
 }
 
 void checkEliminable(const FactorGraph& graph, const std::vector<FactorId>& factors, const Model& model) {
