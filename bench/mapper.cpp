@@ -126,12 +126,12 @@ void timeline(const std::string& name, const std::shared_ptr<const Vocabulary>& 
   // revisions (every revision_interval keyframes: plane kinds, merges, rooms).
   double tail_loop = 0, tail_rest = 0;
   std::size_t tail = 0, tail_revisions = 0;
+  const auto interval = static_cast<std::size_t>(std::max(options.revision_interval, 0));
   for (std::size_t k = 0; k < n; ++k) {
     if (ms[k] < s.keyframe_ms_p99) continue;
     ++tail;
     tail_loop += k < loop.size() ? loop[k] : 0.0;
     tail_rest += rest[k];
-    const auto interval = static_cast<std::size_t>(std::max(options.revision_interval, 0));
     tail_revisions += interval > 0 && (k + 1) % interval == 0;
   }
   if (tail > 0) {

@@ -60,6 +60,7 @@ std::shared_ptr<LinearPriorFactor> linearPrior(const FactorGraph& graph, Key key
   MatrixX H = MatrixX::Zero(t, t);
   VectorX g = VectorX::Zero(t);
   std::vector<const double*> values;
+  std::vector<double*> jacobians;
   RowMajor J;
   VectorX r;
   for (FactorId id : factors) {
@@ -69,7 +70,7 @@ std::shared_ptr<LinearPriorFactor> linearPrior(const FactorGraph& graph, Key key
     if (at == keys.end()) throw InvalidArgument("linearPrior: a factor does not touch the variable");
     values.clear();
     for (Key k : keys) values.push_back(graph.parameters(k));
-    std::vector<double*> jacobians(keys.size(), nullptr);
+    jacobians.assign(keys.size(), nullptr);
     J.resize(factor.residualDimension(), t);
     jacobians[static_cast<std::size_t>(at - keys.begin())] = J.data();
     r.resize(factor.residualDimension());

@@ -18,9 +18,12 @@ std::vector<std::shared_ptr<const Factor>> LocalOptimizer::collapseHeld(std::vec
   std::map<Key, std::vector<FactorId>> held_on;  // free variable -> the factors it alone of theirs is free in
   for (FactorId id : *ids) {
     const std::vector<Key>& keys = graph_.factor(id).keys();
-    const auto free = std::count_if(keys.begin(), keys.end(), [&](Key k) { return !graph_.isConstant(k); });
-    if (free != 1 || keys.size() < 2) continue;
-    held_on[*std::find_if(keys.begin(), keys.end(), [&](Key k) { return !graph_.isConstant(k); })].push_back(id);
+    std::size_t free = 0;
+    Key only = keys.front();
+    for (Key k : keys) {
+      if (!graph_.isConstant(k)) ++free, only = k;
+    }
+    if (free == 1 && keys.size() >= 2) held_on[only].push_back(id);
   }
   std::vector<std::shared_ptr<const Factor>> priors;
   std::vector<FactorId> collapsed;
