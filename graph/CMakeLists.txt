@@ -29,6 +29,7 @@ strata_add_library(graph SOURCES
   src/pose_graph_optimizer.cpp
   src/pose_graph_gauss_newton.cpp
   src/robust_pose_graph.cpp
+  src/pose_graph_reduction.cpp
   src/synthetic_pose_graph.cpp
   src/outlier_loops.cpp
   src/certificate.cpp

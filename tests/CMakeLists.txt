@@ -22,7 +22,7 @@ strata_add_test(core_tests unit
 strata_add_test(graph_tests unit
   SOURCES graph/factor_jacobian_test.cpp graph/factor_residual_test.cpp graph/information_test.cpp
           graph/factor_graph_test.cpp graph/initialization_test.cpp graph/pose_graph_optimizer_test.cpp
-          graph/robust_pose_graph_test.cpp graph/certificate_test.cpp graph/linear_algebra_threads_test.cpp
+          graph/robust_pose_graph_test.cpp graph/certificate_test.cpp graph/linear_algebra_threads_test.cpp graph/pose_graph_reduction_test.cpp
           graph/scene_graph_test.cpp graph/local_optimizer_test.cpp
           graph/scalar_measurements_factor_test.cpp graph/optimizer_update_test.cpp graph/marginal_summary_test.cpp
           graph/linear_prior_factor_test.cpp

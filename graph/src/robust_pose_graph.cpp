@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <type_traits>
 
 #include "pose_graph_detail.h"
@@ -394,6 +395,34 @@ void finishGnc(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, Object
   run.iterations += run.last.iterations;
 }
 
+// The least-squares solution from the graph's poses as GNC's result when every suspect edge is an inlier there at
+// the threshold GNC would settle on (GncOptions::least_squares_first); nothing otherwise.
+template <class PoseT>
+std::optional<RobustPoseGraphResult<PoseT>> allInliers(const PoseGraph<PoseT>& graph, const PoseGraphOptions& options,
+                                                       const GncOptions& gnc) {
+  PoseGraphOptions o = options;
+  o.initialization = Initialization::File;
+  RobustPoseGraphResult<PoseT> out;
+  out.result = optimizePoseGraph(graph, o);
+  std::vector<double> chi2;
+  for (std::size_t k = 0; k < graph.edges.size(); ++k) {
+    const auto& e = graph.edges[k];
+    if (!isSuspect<PoseT>(e, gnc)) continue;
+    out.suspect.push_back(k);
+    PoseGraph<PoseT> one;
+    one.edges = {e};
+    const PoseEstimates<PoseT> ends{{e.from, out.result.poses.at(e.from)}, {e.to, out.result.poses.at(e.to)}};
+    chi2.push_back(evaluateObjective(one, Objective::Chi2, ends));
+  }
+  out.threshold = gnc.inlier_chi2 > 0 ? gnc.inlier_chi2 : chiSquare99(PoseTraits<PoseT>::kDof);
+  if (gnc.inlier_chi2 == 0) {
+    const double fence = hampelFence(chi2);
+    if (fence < kRecalibrate * out.threshold) out.threshold = fence;
+  }
+  if (!chi2.empty() && *std::max_element(chi2.begin(), chi2.end()) > out.threshold) return std::nullopt;
+  return out;
+}
+
 }  // namespace
 
 const char* toString(RobustMethod method) { return nameOf(kRobustNames, method); }
@@ -419,6 +448,11 @@ RobustPoseGraphResult<PoseT> optimizePoseGraphGnc(const PoseGraph<PoseT>& graph,
                                                   const GncOptions& gnc) {
   if (!(gnc.mu_factor > 1) || gnc.max_steps < 1 || !(gnc.inlier_chi2 >= 0))
     throw InvalidArgument("GNC needs mu_factor > 1, max_steps >= 1 and inlier_chi2 >= 0");
+  if (gnc.least_squares_first) {
+    if (graph.poses.size() != graph.poseIds().size())
+      throw InvalidArgument("GNC: least_squares_first needs an estimate of every pose");
+    if (auto inliers = allInliers(graph, options, gnc)) return *std::move(inliers);
+  }
   RobustPoseGraphResult<PoseT> out;
   auto start = std::chrono::steady_clock::now();
   GncSolver<PoseT> solver(graph, options, gnc);

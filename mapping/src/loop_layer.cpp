@@ -10,6 +10,7 @@
 #include "strata/graph/between_factor.h"
 #include "strata/graph/information.h"
 #include "strata/graph/outlier_loops.h"
+#include "strata/graph/pose_graph_reduction.h"
 #include "strata/graph/robust_pose_graph.h"
 
 namespace strata {
@@ -24,12 +25,19 @@ constexpr std::size_t kValidationBatch = 10;
 // The chi-square 99.9% quantile with 6 degrees of freedom: the gate a new loop passes before its factor enters.
 constexpr double kGateChi2 = 22.458;
 
-// Per loop edge of the graph (those after the odometry's), whether GNC switches it off.
+// Per loop edge of the graph (those after the odometry's), whether GNC switches it off. GNC solves the graph
+// reduced to the loops' keyframes (pose_graph_reduction.h), and first by least squares from the map's poses: when
+// that leaves every loop an inlier (as it does unless a wrong loop came), GNC's dozens of solves are not needed
+// (tower_long's validation graph at 6,252 keyframes: GNC 2.4 s, least squares from the map's poses 0.27 s).
 std::vector<bool> rejectedLoops(const PoseGraph3D& graph, std::size_t odometry_edges) {
-  const auto robust = optimizeRobustPoseGraph(graph, PoseGraphOptions{}, RobustMethod::Gnc, GncOptions{});
+  const ReducedPoseGraph reduced = reduceOdometryChains(graph);
+  GncOptions gnc;
+  gnc.least_squares_first = true;
+  const auto robust = optimizeRobustPoseGraph(reduced.graph, PoseGraphOptions{}, RobustMethod::Gnc, gnc);
+  const std::size_t runs = reduced.original_id.size() - 1;
   std::vector<bool> rejected(graph.edges.size() - odometry_edges, false);
   for (std::size_t e : robust.rejected) {
-    if (e >= odometry_edges) rejected[e - odometry_edges] = true;
+    if (e >= runs) rejected[reduced.original_edge[e - runs] - odometry_edges] = true;
   }
   return rejected;
 }
@@ -79,7 +87,7 @@ void LoopLayer::addOdometry(const SE3& odometry, const Matrix6& information) {
 
 void LoopLayer::add(const MapLoop& loop) {
   record(loop);
-  // The validation solves a pose graph of every keyframe: after each of the first loops, then when the loops
+  // The validation solves a pose graph of the loops' keyframes: after each of the first loops, then when the loops
   // not yet validated are a tenth of all, so that its cost per loop stays bounded as the map grows. One runs on
   // the thread at a time; loops that come meanwhile wait for the next.
   if (!options_.validate || unvalidated_ * kValidationBatch < loops_.size()) return;
@@ -139,17 +147,9 @@ FactorId LoopLayer::addFactor(const MapLoop& loop) {
 double LoopLayer::gateChi2(const MapLoop& loop) const {
   const auto pose = [this](int k) { return graph_.pose3(X(static_cast<std::size_t>(k))); };
   const Vector6 e = loop.T_match_query.between(pose(loop.match).between(pose(loop.query))).log();
-  Matrix6 covariance = loop.information.inverse();
-  Vector6 scale;
-  scale << 1, 1, 1, 2, 2, 2;  // the factor's information is in [t, quaternion vector]; the tangent's rotation is 2x
-  SE3 T_k_query;              // from keyframe k to the query, along the odometry
-  for (int k = loop.query; k > loop.match; --k) {
-    const auto& odometry = skeleton_.edges[static_cast<std::size_t>(k - 1)];  // from k - 1 to k
-    const Matrix6 A = T_k_query.inverse().adjoint();
-    const Matrix6 tangent_covariance = scale.asDiagonal() * odometry.information.inverse() * scale.asDiagonal();
-    covariance += A * tangent_covariance * A.transpose();
-    T_k_query = odometry.measurement * T_k_query;
-  }
+  const Matrix6 covariance =
+      loop.information.inverse() + composeOdometry(skeleton_.edges, static_cast<std::size_t>(loop.match),
+                                                   static_cast<std::size_t>(loop.query)).covariance;
   return e.dot(covariance.ldlt().solve(e));
 }
 

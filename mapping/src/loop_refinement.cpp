@@ -145,20 +145,20 @@ std::vector<std::pair<int, int>> associatePlanes(const LoopProblem& p, const SE3
   return pairs;
 }
 
-// The planes both keyframes saw, as plane variables measured from the anchor and from the query, solved with the
-// rest; shared planes the solution does not explain (wrong associations) are dropped, the worst first, and the
-// problem solved again. Returns how many remain; nothing when the solver fails.
-std::optional<int> addSharedPlanes(const LoopProblem& p, Key query_key, FactorGraph* graph, Optimizer* optimizer) {
+// A plane both keyframes saw: one plane variable, measured from the anchor and from the query.
+struct SharedPlane {
+  Key key;
+  FactorId from_anchor, from_query;
+  std::shared_ptr<const Factor> anchor_factor, query_factor;
+};
+
+// The planes both keyframes saw (associated at the graph's relative pose of the two), into the graph.
+std::vector<SharedPlane> addSharedPlanes(const LoopProblem& p, Key query_key, FactorGraph* graph) {
   const Key anchor_key = X(static_cast<std::uint64_t>(p.anchor));
   const SE3 T_world_anchor = graph->pose3(anchor_key);
   const auto pairs = associatePlanes(p, graph->pose3(query_key).inverse() * T_world_anchor);
-  if (pairs.empty()) return 0;
   const RobustLoss loss = RobustLoss::huber(kLossScale);
-  struct SharedPlane {
-    FactorId from_anchor, from_query;
-    std::shared_ptr<const Factor> anchor_factor, query_factor;
-  };
-  std::vector<SharedPlane> factors;
+  std::vector<SharedPlane> planes;
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     const PlaneMeasurement& a = p.anchor_planes[static_cast<std::size_t>(pairs[i].first)];
     const PlaneMeasurement& q = p.query_planes[static_cast<std::size_t>(pairs[i].second)];
@@ -168,30 +168,29 @@ std::optional<int> addSharedPlanes(const LoopProblem& p, Key query_key, FactorGr
     from_anchor->setLoss(loss);
     from_query->setLoss(loss);
     const FactorId anchor_id = graph->add(from_anchor), query_id = graph->add(from_query);
-    factors.push_back({anchor_id, query_id, from_anchor, from_query});
+    planes.push_back({P(i), anchor_id, query_id, from_anchor, from_query});
   }
-  // One wrong plane pulls the others off too: the worst is dropped, one at a time, until all fit.
-  std::vector<bool> kept(pairs.size(), true);
-  for (std::size_t round = 0; round <= pairs.size(); ++round) {
-    if (optimizer->optimize().termination == "FAILURE") return std::nullopt;
-    double worst = p.plane_outlier_chi2;
-    int drop = -1;
-    for (std::size_t i = 0; i < factors.size(); ++i) {
-      const double c = kept[i] ? factorSquaredError(*graph, *factors[i].anchor_factor) +
-                                     factorSquaredError(*graph, *factors[i].query_factor)
-                               : 0;
-      if (c > worst) {
-        worst = c;
-        drop = static_cast<int>(i);
-      }
+  return planes;
+}
+
+// The shared plane the solution explains worst, out of the graph and the list, when its chi2 is above the
+// outlier gate: one wrong association pulls the others off too, so they go one at a time.
+bool dropWorstPlane(const LoopProblem& p, FactorGraph* graph, std::vector<SharedPlane>* planes) {
+  double worst = p.plane_outlier_chi2;
+  auto drop = planes->end();
+  for (auto it = planes->begin(); it != planes->end(); ++it) {
+    const double c = factorSquaredError(*graph, *it->anchor_factor) + factorSquaredError(*graph, *it->query_factor);
+    if (c > worst) {
+      worst = c;
+      drop = it;
     }
-    if (drop < 0) break;
-    graph->remove(factors[static_cast<std::size_t>(drop)].from_anchor);
-    graph->remove(factors[static_cast<std::size_t>(drop)].from_query);
-    graph->removeVariable(P(static_cast<std::uint64_t>(drop)));
-    kept[static_cast<std::size_t>(drop)] = false;
   }
-  return static_cast<int>(std::count(kept.begin(), kept.end(), true));
+  if (drop == planes->end()) return false;
+  graph->remove(drop->from_anchor);
+  graph->remove(drop->from_query);
+  graph->removeVariable(drop->key);
+  planes->erase(drop);
+  return true;
 }
 
 // The loop's bundle-adjustment graph, and every view in it with its factor (views are what gets dropped and
@@ -266,15 +265,22 @@ std::optional<RefinedLoop> refineLoop(const LoopProblem& p) {
   o.linear_solver = OptimizerOptions::LinearSolver::DenseSchur;  // a few poses, hundreds of points
   // A view behind its camera at the start (a triangulation that another view contradicts) cannot be evaluated.
   b.drop([&](const ReprojectionFactor& f) { return !std::isfinite(pixelError(b.graph, f)); });
+  // The shared planes are associated at PnP's pose, which is within the gates' reach (degrees, decimetres) of the
+  // solution, so that they are solved with the views from the first solve on.
+  std::vector<SharedPlane> planes = addSharedPlanes(p, query_key, &b.graph);
   Optimizer optimizer(b.graph, o);
   if (optimizer.optimize().termination == "FAILURE") return std::nullopt;
-  // Views the solution does not explain (a track that joined two points, a wrong match) are dropped, and the
-  // problem solved again without them.
-  const bool outliers =
+  // Views the solution does not explain (a track that joined two points, a wrong match) are dropped, and with them
+  // the worst shared plane it does not explain (a wrong association); the problem is solved again without them,
+  // then without each next worst plane, until every plane fits.
+  bool dropped =
       b.drop([&](const ReprojectionFactor& f) { return pixelError(b.graph, f) > p.max_reprojection; });
-  if (outliers && optimizer.optimize().termination == "FAILURE") return std::nullopt;
-  const std::optional<int> shared_planes = addSharedPlanes(p, query_key, &b.graph, &optimizer);
-  if (!shared_planes) return std::nullopt;
+  for (;;) {
+    dropped = dropWorstPlane(p, &b.graph, &planes) || dropped;
+    if (!dropped) break;
+    if (optimizer.optimize().termination == "FAILURE") return std::nullopt;
+    dropped = false;
+  }
   const auto covariance = queryCovariance(b.graph, query_key);
   if (!covariance || !covariance->allFinite()) return std::nullopt;
   const std::optional<double> rms = queryRms(b, query_key, p.min_query_views);
@@ -282,7 +288,7 @@ std::optional<RefinedLoop> refineLoop(const LoopProblem& p) {
   RefinedLoop out;
   out.rms_reprojection = *rms;
   out.covariance = *covariance;
-  out.shared_planes = *shared_planes;
+  out.shared_planes = static_cast<int>(planes.size());
   out.T_anchor_query = b.graph.pose3(X(p.anchor)).between(b.graph.pose3(query_key));
   return out;
 }

@@ -164,6 +164,33 @@ TEST(RobustPoseGraph, OutlierGroupsAgreeWithTheOdometryAndOneAnother) {
   EXPECT_THROW(addOutlierLoops(g, s.ground_truth, bad), InvalidArgument);
 }
 
+TEST(RobustPoseGraph, LeastSquaresFirstTakesAConsistentGraphAsItIsAndStillFindsWrongLoops) {
+  const SyntheticPoseGraph s = sphere();
+  PoseGraphOptions options;
+  GncOptions first;
+  first.least_squares_first = true;
+  // No wrong loop, poses from the odometry: one solve, nothing rejected, the least-squares optimum.
+  const auto clean = optimizePoseGraph(s.graph, options);
+  const auto kept = optimizePoseGraphGnc(s.graph, options, first);
+  EXPECT_EQ(kept.steps, 0);
+  EXPECT_TRUE(kept.rejected.empty());
+  EXPECT_EQ(kept.suspect.size(), countLoopClosures(s.graph));
+  EXPECT_LT(positionRmse(kept.result.poses, clean.poses), 1e-6);
+  EXPECT_NEAR(kept.result.chi2, clean.chi2, 1e-6 * clean.chi2);
+  // Wrong loops, poses at the clean optimum (as a map validated before them would have): least squares leaves some
+  // loop beyond the threshold, so GNC runs and rejects them all.
+  PoseGraph3D corrupted = s.graph;
+  const std::set<std::size_t> outliers = corrupt(corrupted, clean.poses, 0.2, 3);
+  corrupted.poses = clean.poses;
+  const auto robust = optimizePoseGraphGnc(corrupted, options, first);
+  EXPECT_GT(robust.steps, 0);
+  expectRejected(robust.rejected, outliers, countLoopClosures(s.graph));
+  EXPECT_LT(positionRmse(robust.result.poses, clean.poses), kOnePercentOfRadius);
+  PoseGraph3D no_estimates = s.graph;
+  no_estimates.poses.erase(no_estimates.poses.begin());
+  EXPECT_THROW(optimizePoseGraphGnc(no_estimates, options, first), InvalidArgument);
+}
+
 TEST(RobustPoseGraph, DcsWeightAndLoss) {
   const RobustLoss dcs = RobustLoss::dcs(1.0);  // Phi = 1
   EXPECT_EQ(dcs.weight(0.5), 1.0);

@@ -32,6 +32,13 @@ struct GncOptions {
   double inlier_chi2 = 0;
   double mu_factor = 1.4;   // how much sharper each step makes the loss
   int max_steps = 1000;     // GNC steps (each one weighted solve) before the weights are rounded
+  // First a least-squares solve from the graph's own poses (all of them given; Gauss-Newton). When it leaves every
+  // suspect edge within the threshold GNC would settle on (inlier_chi2, or automatically the chi-square quantile,
+  // or the suspect edges' outlier fence where that is below half of it), the truncated least-squares cost there is
+  // the least-squares cost: a solution with every edge an inlier, returned as GNC's (nothing rejected, no steps).
+  // Else GNC runs as without it. For a graph whose loops were mostly judged before and whose poses are near its
+  // optimum (an incremental validation), that is a few iterations instead of GNC's dozens of solves.
+  bool least_squares_first = false;
 };
 
 template <class PoseT>
