@@ -9,11 +9,37 @@
 
 namespace strata {
 
+FactorGraph::FactorGraph(const FactorGraph& other)
+    : variables_(other.variables_),
+      factors_(other.factors_),
+      next_factor_(other.next_factor_),
+      free_(other.free_),
+      factors_of_(other.factors_of_),
+      changes_(other.changes_) {
+  rebuildIndexes();
+}
+
+FactorGraph& FactorGraph::operator=(const FactorGraph& other) {
+  if (this != &other) {
+    FactorGraph copy(other);
+    *this = std::move(copy);
+  }
+  return *this;
+}
+
+void FactorGraph::rebuildIndexes() {
+  variable_index_.clear();
+  for (auto& [key, v] : variables_) variable_index_.emplace(key, &v);
+  factor_index_.assign(next_factor_, nullptr);
+  for (const auto& [id, f] : factors_) factor_index_[static_cast<std::uint64_t>(id)] = f.get();
+}
+
 void FactorGraph::insert(Key key, VariableType type, const double* x) {
   if (contains(key)) throw InvalidArgument("variable " + key.toString() + " already exists");
   Variable v{type, {}, false};
   std::copy(x, x + ambientSize(type), v.x.begin());
-  variables_.emplace(key, v);
+  const auto it = variables_.emplace(key, v).first;
+  variable_index_.emplace(key, &it->second);
   free_.insert(key);
 }
 
@@ -63,9 +89,9 @@ std::vector<Key> FactorGraph::keys() const {
 }
 
 const FactorGraph::Variable& FactorGraph::variable(Key key) const {
-  const auto it = variables_.find(key);
-  if (it == variables_.end()) throw InvalidArgument("no variable " + key.toString() + " in the graph");
-  return it->second;
+  const auto it = variable_index_.find(key);
+  if (it == variable_index_.end()) throw InvalidArgument("no variable " + key.toString() + " in the graph");
+  return *it->second;
 }
 
 FactorGraph::Variable& FactorGraph::variable(Key key) {
@@ -129,16 +155,16 @@ FactorId FactorGraph::add(std::shared_ptr<const Factor> factor) {
     std::vector<FactorId>& on = factors_of_[k];
     if (on.empty() || on.back() != id) on.push_back(id);  // a key twice in one factor is listed once
   }
+  factor_index_.push_back(factor.get());  // ids are consecutive: this is the id's place
   factors_.emplace(id, std::move(factor));
   return id;
 }
 
 const Factor& FactorGraph::factor(FactorId id) const {
-  const auto it = factors_.find(id);
-  if (it == factors_.end()) {
+  if (!contains(id)) {
     throw InvalidArgument("factor " + std::to_string(static_cast<std::uint64_t>(id)) + " is not in the graph");
   }
-  return *it->second;
+  return *factor_index_[static_cast<std::uint64_t>(id)];
 }
 
 const std::vector<FactorId>& FactorGraph::factorsOf(Key key) const {
@@ -159,6 +185,7 @@ void FactorGraph::remove(FactorId id) {
     if (ids.empty()) factors_of_.erase(on);
   }
   factors_.erase(it);
+  factor_index_[static_cast<std::uint64_t>(id)] = nullptr;
   Change c;
   c.kind = Change::Kind::RemoveFactor;
   c.factor = id;
@@ -175,6 +202,7 @@ void FactorGraph::replace(FactorId id, std::shared_ptr<const Factor> factor) {
       factor->residualDimension() != old.residualDimension() || !same_loss) {
     throw InvalidArgument("replace: the new factor needs the same keys, variable types, residual size and loss");
   }
+  factor_index_[static_cast<std::uint64_t>(id)] = factor.get();
   it->second = std::move(factor);
   Change c;
   c.kind = Change::Kind::ReplaceFactor;
@@ -190,6 +218,7 @@ void FactorGraph::removeVariable(Key key) {
   c.key = key;
   c.parameters = v.x.data();
   changes_.push_back(c);
+  variable_index_.erase(key);
   variables_.erase(key);
   free_.erase(key);
 }

@@ -72,21 +72,35 @@ int BowDatabase::add(const BowVector& v) {
 }
 
 std::vector<BowMatch> BowDatabase::query(const BowVector& v, std::size_t max_results, int before) const {
-  // Accumulate the shared-word terms of l1Score per image through the inverted index.
-  std::unordered_map<int, double> shared;
+  // Accumulate the shared-word terms of l1Score per image through the inverted index, into a dense array (the
+  // images are numbered 0 .. n - 1; a hash map cost more than the sums themselves once the database is large).
+  const std::size_t images = static_cast<std::size_t>(std::clamp(before, 0, static_cast<int>(size())));
+  std::vector<double> shared(images, 0.0);
+  std::vector<char> seen(images, 0);
+  std::vector<int> touched;
   for (const auto& [w, x] : v) {
     const auto it = inverted_.find(w);
     if (it == inverted_.end()) continue;
     for (const auto& [image, y] : it->second) {
-      if (image < before) shared[image] += std::abs(x) + std::abs(y) - std::abs(x - y);
+      if (image >= before) continue;
+      const auto i = static_cast<std::size_t>(image);
+      if (!seen[i]) {
+        seen[i] = 1;
+        touched.push_back(image);
+      }
+      shared[i] += std::abs(x) + std::abs(y) - std::abs(x - y);
     }
   }
   std::vector<BowMatch> out;
-  for (const auto& [image, s] : shared) out.push_back({image, 0.5 * s});
-  std::sort(out.begin(), out.end(), [](const BowMatch& a, const BowMatch& b) {
+  out.reserve(touched.size());
+  for (int image : touched) out.push_back({image, 0.5 * shared[static_cast<std::size_t>(image)]});
+  // Only the best max_results are ordered (by score, then image).
+  const auto better = [](const BowMatch& a, const BowMatch& b) {
     return a.score != b.score ? a.score > b.score : a.image < b.image;
-  });
-  if (out.size() > max_results) out.resize(max_results);
+  };
+  const std::size_t kept = std::min(max_results, out.size());
+  std::partial_sort(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(kept), out.end(), better);
+  out.resize(kept);
   return out;
 }
 

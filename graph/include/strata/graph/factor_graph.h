@@ -24,6 +24,12 @@ enum class FactorId : std::uint64_t {};
 
 class FactorGraph {
  public:
+  FactorGraph() = default;
+  FactorGraph(const FactorGraph& other);
+  FactorGraph& operator=(const FactorGraph& other);
+  FactorGraph(FactorGraph&&) noexcept = default;  // the maps' nodes move with them: the indexes stay right
+  FactorGraph& operator=(FactorGraph&&) noexcept = default;
+
   // Each throws InvalidArgument when the key is already present.
   void addPose2(Key key, const Pose2& value);
   void addPose3(Key key, const SE3& value);
@@ -31,7 +37,7 @@ class FactorGraph {
   void addScalar(Key key, double value);
   void addPoint3(Key key, const Vector3& value);
 
-  bool contains(Key key) const { return variables_.count(key) > 0; }
+  bool contains(Key key) const { return variable_index_.count(key) > 0; }
   std::size_t variableCount() const { return variables_.size(); }
   std::vector<Key> keys() const;
   // Each throws InvalidArgument for an unknown key or a variable of another type.
@@ -64,7 +70,10 @@ class FactorGraph {
   // Every factor by id, in the order they were added.
   const FactorMap& factors() const { return factors_; }
   std::size_t factorCount() const { return factors_.size(); }
-  bool contains(FactorId id) const { return factors_.count(id) > 0; }
+  bool contains(FactorId id) const {
+    const auto i = static_cast<std::uint64_t>(id);
+    return i < factor_index_.size() && factor_index_[i] != nullptr;
+  }
   // Throws InvalidArgument for an id that is not (or no longer) in the graph.
   const Factor& factor(FactorId id) const;
   // The factors on a variable, in id order (empty for an unknown key).
@@ -106,9 +115,14 @@ class FactorGraph {
   Variable& variable(Key key);
   const Variable& variableOfType(Key key, VariableType type) const;
   void insert(Key key, VariableType type, const double* x);
+  void rebuildIndexes();
 
   std::map<Key, Variable> variables_;
   FactorMap factors_;
+  // Lookups by key and by id in constant time (the maps keep the order; in a building's map they hold millions of
+  // entries, and a keyframe looks up thousands).
+  std::unordered_map<Key, Variable*> variable_index_;
+  std::vector<const Factor*> factor_index_;  // by id; null once removed
   std::uint64_t next_factor_ = 0;
   std::set<Key> free_;                                         // the keys of the variables not constant
   std::unordered_map<Key, std::vector<FactorId>> factors_of_;  // the variable index, each list in id order
