@@ -36,10 +36,9 @@ Mapper::Mapper(MapperOptions options, SE3 first_pose) : options_(std::move(optio
   local.max_iterations = options_.local_iterations;
   local.num_threads = 1;  // local problems are small; threads cost more than they give
   local_optimizer_ = std::make_unique<LocalOptimizer>(scene_.graph(), local);
-  // Not the landmarks, for now. With their priors too, tower_long's last-500 median was 1.13-1.19x its first-500 (1.65
-  // without), and 8 seeds of `small` with people (odometry layers) moved by 2% at most; but on one seed of the
-  // semantic-weights test the loop validation then switched off 29 of 136 true loops (ATE 0.013 -> 0.028 m). That
-  // validation does the same there without the priors when the weights are off: its false rejections come first.
+  // Not the landmarks: with their priors too, tower_long's last-500 median was no lower (21.2 ms against 19.1-21.6)
+  // and its first-500 one rose (16.9 against 13.7 ms): a landmark's held views are few, and its prior costs more
+  // than they do.
   local_optimizer_->setHeldPriors(options_.local_held_priors, [](Key key) { return key.layer() != Layer::Landmark; });
   OptimizerOptions global;
   global.max_iterations = options_.global_iterations;
