@@ -34,6 +34,7 @@
 #include "strata/place/distance_kernel.h"
 #include "strata/place/image_features.h"
 #include "strata/place/image_folder.h"
+#include "strata/place/keypoint_neighbours.h"
 #include "strata/place/quantizer.h"
 #include "strata/place/vocabulary.h"
 #include "strata/place/vocabulary_io.h"
@@ -216,11 +217,17 @@ struct SequenceResult {
   double seeded_accuracy = 0, seeded_computations = 0;  // over the features that had a match
 };
 
-enum class Seeding { None, Matched, Nearest };
+enum class Seeding { None, Matched, Nearest, Pixel, Window };
+// Seeding::Window's radius [px]: room for a video's frame-to-frame motion at 640 x 480 (the table's "matched"
+// column says how many features it seeds).
+constexpr double kWindowRadius = 32;
 
 // Quantizes a video's frames in order. Seeding::Matched: a feature matched (ratio test) to one of the previous
 // frame's starts from that feature's word (SGNNS), the others search as plain GNNS; Seeding::Nearest: the others
-// start from the word of their nearest previous feature (a weak seed).
+// start from the word of their nearest previous feature (a weak seed); Seeding::Pixel: every feature starts from
+// the word of the previous frame's keypoint nearest in the image (a weak seed, no descriptor matching at all);
+// Seeding::Window: as Nearest, with the ratio test among the previous features within kWindowRadius pixels only
+// (ratioMatchesWithin) instead of the whole frame's.
 SequenceResult runSequenceOnce(const GnnsQuantizer& q, const std::vector<const ImageFeatures*>& frames,
                                const std::vector<std::vector<int>>& truth,
                                const std::vector<std::vector<bool>>& matched, Seeding seeding);
@@ -248,9 +255,14 @@ SequenceResult runSequenceOnce(const GnnsQuantizer& q, const std::vector<const I
   for (std::size_t f = 0; f < frames.size(); ++f) {
     const Descriptors& d = frames[f]->descriptors;
     const auto matching_start = std::chrono::steady_clock::now();
-    const RatioMatches previous = sequential && f > 0
-                                      ? ratioMatches(d, frames[f - 1]->descriptors)
-                                      : RatioMatches{std::vector<int>(d.rows(), -1), std::vector<int>(d.rows(), -1)};
+    const bool by_descriptor = sequential && seeding != Seeding::Pixel && f > 0;
+    const RatioMatches previous =
+        !by_descriptor               ? RatioMatches{std::vector<int>(d.rows(), -1), std::vector<int>(d.rows(), -1)}
+        : seeding == Seeding::Window ? ratioMatchesWithin(*frames[f], *frames[f - 1], kWindowRadius)
+                                     : ratioMatches(d, frames[f - 1]->descriptors);
+    const std::vector<int> nearest_pixel = seeding == Seeding::Pixel && f > 0
+                                               ? nearestKeypoints(frames[f]->keypoints, frames[f - 1]->keypoints)
+                                               : std::vector<int>(d.rows(), -1);
     r.matching_seconds += seconds(matching_start);
     const std::vector<int>& match = previous.match;
     std::vector<int> words(d.rows());
@@ -259,8 +271,11 @@ SequenceResult runSequenceOnce(const GnnsQuantizer& q, const std::vector<const I
       if (match[i] >= 0) {
         hint.start_word = previous_words[match[i]];
         ++r.seeded;
-      } else if (seeding == Seeding::Nearest && previous.nearest[i] >= 0) {
+      } else if ((seeding == Seeding::Nearest || seeding == Seeding::Window) && previous.nearest[i] >= 0) {
         hint.start_word = previous_words[previous.nearest[i]];
+        hint.weak = true;
+      } else if (nearest_pixel[i] >= 0) {
+        hint.start_word = previous_words[nearest_pixel[i]];
         hint.weak = true;
       }
       const Quantized out = q.quantize(d.row(i).data(), hint);
@@ -326,11 +341,22 @@ std::vector<std::pair<double, double>> frontier(std::vector<std::pair<double, do
   return points;
 }
 
-// SGNNS settings (entry words P, pool K, seeded K, weak K): weak starts only with Seeding::Nearest.
+// SGNNS settings (entry words P, pool K, seeded K, weak K): weak starts only with Seeding::Nearest and Pixel (whose
+// starts are all weak).
 std::vector<std::array<int, 4>> sgnnsGrid(Seeding seeding) {
   std::vector<std::array<int, 4>> settings;
   for (int entries : {0, 32}) {
     for (int pool : {16, 32}) {
+      if (seeding == Seeding::Pixel) {
+        for (int weak_pool : grid({2, 4, 8, 16, 32})) settings.push_back({entries, pool, 0, weak_pool});
+        continue;
+      }
+      if (seeding == Seeding::Window) {
+        for (int seeded_pool : {2, 4}) {
+          for (int weak_pool : grid({8, 16, 32})) settings.push_back({entries, pool, seeded_pool, weak_pool});
+        }
+        continue;
+      }
       for (int seeded_pool : grid({1, 2, 4, 8})) {
         if (seeding == Seeding::Matched) settings.push_back({entries, pool, seeded_pool, 0});
         else if (seeded_pool > 1) {
@@ -397,7 +423,7 @@ void sequenceComparison(const Arguments& args, const Vocabulary& vocabulary,
   double best_distance_ratio = 0;
   std::string best_name;
   double best_speed = 0;
-  for (const Seeding seeding : {Seeding::Matched, Seeding::Nearest}) {
+  for (const Seeding seeding : {Seeding::Matched, Seeding::Nearest, Seeding::Pixel, Seeding::Window}) {
     for (const auto& [entries, pool, seeded_pool, weak_pool] : sgnnsGrid(seeding)) {
       g.pool = pool;
       g.seeded_pool = seeded_pool;
@@ -407,7 +433,12 @@ void sequenceComparison(const Arguments& args, const Vocabulary& vocabulary,
                                            matched, seeding, args.repeat);
       std::string name = "SGNNS P=" + std::to_string(entries) + " K=" + std::to_string(pool) +
                          " seeded K=" + std::to_string(seeded_pool);
-      if (seeding == Seeding::Nearest) name += " weak K=" + std::to_string(weak_pool);
+      if (seeding == Seeding::Nearest || seeding == Seeding::Window) name += " weak K=" + std::to_string(weak_pool);
+      if (seeding == Seeding::Window) name = "SGNNS window " + name.substr(6);
+      if (seeding == Seeding::Pixel) {
+        name = "SGNNS pixel P=" + std::to_string(entries) + " K=" + std::to_string(pool) +
+               " weak K=" + std::to_string(weak_pool);
+      }
       row(name, r);
       const double speed = r.features / (r.seconds - r.matching_seconds);
       sgnns_speed.emplace_back(r.accuracy, speed);

@@ -4,6 +4,7 @@ strata_add_library(place SOURCES
   src/binary_descriptors.cpp
   src/knn_graph.cpp
   src/quantizer.cpp
+  src/keypoint_neighbours.cpp
   src/batched_search.cpp
   src/vocabulary.cpp
   src/vocabulary_io.cpp

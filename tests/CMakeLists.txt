@@ -39,7 +39,7 @@ strata_add_test(semantics_tests unit
   LIBS strata::semantics)
 strata_add_test(place_tests unit
   SOURCES place/quantizer_test.cpp place/distance_kernel_test.cpp place/vocabulary_test.cpp place/binary_vocabulary_test.cpp place/bow_database_test.cpp
-          place/metric_verification_test.cpp place/triangulation_test.cpp
+          place/metric_verification_test.cpp place/triangulation_test.cpp place/keypoint_neighbours_test.cpp
   LIBS strata::place)
 strata_add_test(mapping_tests unit
   SOURCES mapping/mapper_test.cpp mapping/mapper_options_test.cpp mapping/room_detector_test.cpp
