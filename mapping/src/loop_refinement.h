@@ -1,8 +1,8 @@
 // Bundle adjustment of a verified loop (internal to the loop closer): the candidate's neighbourhood keyframes,
 // their landmarks and the query camera, refined together on the reprojection errors, the candidate held fixed and
-// the neighbourhood's relative poses kept near the mapper's (they fix the scale); then, when both keyframes saw
-// planes in their lidar scans, the planes they share (associated under the visual solution) constrain the relative
-// pose as well: a camera's narrow view of few points leaves a translation-rotation ambiguity that walls and floor
+// the neighbourhood's relative poses kept near the mapper's (they fix the scale); when both keyframes saw planes in
+// their lidar scans, the planes they share (associated at PnP's pose) constrain the relative pose too, from the
+// first solve on: a camera's narrow view of few points leaves a translation-rotation ambiguity that walls and floor
 // remove. Then the marginal covariance of the query pose.
 #pragma once
 

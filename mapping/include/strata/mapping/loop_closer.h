@@ -54,7 +54,7 @@ struct LoopClosureOptions {
   // The query's views (PnP inliers and matches by projection) the bundle adjustment must keep. PnP itself needs
   // fewer (verification below): the matches by projection come after it.
   int min_views = 15;
-  // Planes of the two keyframes' scans are one when, under the visual solution, their normals agree within
+  // Planes of the two keyframes' scans are one when, under PnP's solution, their normals agree within
   // plane_angle_gate_deg and their offsets within plane_distance_gate (and nothing else of either is as close).
   double plane_angle_gate_deg = 6;
   double plane_distance_gate = 0.2;  // [m]
