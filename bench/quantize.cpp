@@ -346,7 +346,9 @@ std::vector<std::pair<double, double>> frontier(std::vector<std::pair<double, do
 std::vector<std::array<int, 4>> sgnnsGrid(Seeding seeding) {
   std::vector<std::array<int, 4>> settings;
   for (int entries : {0, 32}) {
-    for (int pool : {16, 32}) {
+    // With matched seeds only, the unmatched features search as GNNS does: the pools GNNS's fastest settings near
+    // 99% use, so that SGNNS's frontier holds GNNS's plus the matches' savings (on sparse keyframes few match).
+    for (int pool : seeding == Seeding::Matched ? std::vector<int>{12, 16, 20, 24, 28, 32} : std::vector<int>{16, 32}) {
       if (seeding == Seeding::Pixel) {
         for (int weak_pool : grid({2, 4, 8, 16, 32})) settings.push_back({entries, pool, 0, weak_pool});
         continue;
@@ -371,7 +373,7 @@ std::vector<std::array<int, 4>> sgnnsGrid(Seeding seeding) {
 // Part (c) and (f): SGNNS against GNNS and hnswlib on a real sequence of frames in order; SGNNS timed with its
 // hints given and with the previous-frame matching that makes them.
 void sequenceComparison(const Arguments& args, const Vocabulary& vocabulary,
-                        const std::vector<const ImageFeatures*>& frames) {
+                        const std::vector<const ImageFeatures*>& frames, int repeat) {
   std::vector<std::vector<int>> truth;
   std::vector<const Descriptors*> parts;
   for (const ImageFeatures* f : frames) {
@@ -391,7 +393,7 @@ void sequenceComparison(const Arguments& args, const Vocabulary& vocabulary,
   std::printf("%-36s %9s %12s %12s %12s %9s %14s %14s\n", "method", "accuracy", "dist/query", "features/s",
               "w/ matching", "matched", "matched: acc", "matched: dist");
   std::vector<std::pair<double, double>> hnsw_speed, gnns_speed, gnns_distances;  // (accuracy, value)
-  for (const PeerRow& r : hnswGrid(vocabulary.words, all, all_truth, args.repeat, false)) {
+  for (const PeerRow& r : hnswGrid(vocabulary.words, all, all_truth, repeat, false)) {
     std::printf("%-36s %9.3f %12.1f %12.0f\n", r.name.c_str(), r.measured.accuracy, r.measured.computations,
                 r.measured.queries_per_second);
     hnsw_speed.emplace_back(r.measured.accuracy, r.measured.queries_per_second);
@@ -411,7 +413,7 @@ void sequenceComparison(const Arguments& args, const Vocabulary& vocabulary,
       g.pool = pool;
       g.entry_words = entries;
       const SequenceResult r = runSequence(GnnsQuantizer(vocabulary.words, vocabulary.graph, g), frames, truth,
-                                           matched, Seeding::None, args.repeat);
+                                           matched, Seeding::None, repeat);
       gnns_speed.emplace_back(r.accuracy, r.features / r.seconds);
       gnns_distances.emplace_back(r.accuracy, r.computations);
       row("GNNS P=" + std::to_string(entries) + " K=" + std::to_string(pool), r);
@@ -430,7 +432,7 @@ void sequenceComparison(const Arguments& args, const Vocabulary& vocabulary,
       g.weak_seed_pool = weak_pool;
       g.entry_words = entries;
       const SequenceResult r = runSequence(GnnsQuantizer(vocabulary.words, vocabulary.graph, g), frames, truth,
-                                           matched, seeding, args.repeat);
+                                           matched, seeding, repeat);
       std::string name = "SGNNS P=" + std::to_string(entries) + " K=" + std::to_string(pool) +
                          " seeded K=" + std::to_string(seeded_pool);
       if (seeding == Seeding::Nearest || seeding == Seeding::Window) name += " weak K=" + std::to_string(weak_pool);
@@ -538,14 +540,21 @@ void partsCF(const Arguments& args, const Vocabulary& vocabulary, const std::vec
       "\nbench/quantize (c): the dlib video, %zu frames in order (a fifth of them held out of the training);\n"
       "features matched to the previous frame (ratio 0.8) start SGNNS from that feature's word; %.0f%% match\n",
       video.size(), 100 * matchedFraction(video));
-  sequenceComparison(args, vocabulary, video);
+  sequenceComparison(args, vocabulary, video, args.repeat);
   std::sort(desk.begin(), desk.end(), [](const auto& a, const auto& b) { return naturalLess(a.first, b.first); });
   std::vector<const ImageFeatures*> keyframes;
   for (const auto& [path, features] : desk) keyframes.push_back(features);
   std::printf("\nbench/quantize (f): sparse keyframes, the %zu TUM freiburg2-desk frames in order: %.0f%% of the "
               "features match the keyframe before\n",
               keyframes.size(), 100 * matchedFraction(keyframes));
-  sequenceComparison(args, vocabulary, keyframes);
+  // Each setting timed over about as many features as on the video (the best of more runs of a shorter sequence),
+  // so that the two sequences' timing noise is alike.
+  std::size_t video_features = 0, keyframe_features = 0;
+  for (const ImageFeatures* f : video) video_features += static_cast<std::size_t>(f->descriptors.rows());
+  for (const ImageFeatures* f : keyframes) keyframe_features += static_cast<std::size_t>(f->descriptors.rows());
+  const std::size_t per_run = std::max<std::size_t>(1, keyframe_features);
+  const auto scale = static_cast<int>((video_features + per_run - 1) / per_run);
+  sequenceComparison(args, vocabulary, keyframes, args.repeat * std::max(1, scale));
 }
 
 // SIFT of each image (1,500 at most); the descriptors of every fifth image held out of the training set.

@@ -1,6 +1,7 @@
 #include "strata/graph/factor_graph.h"
 
 #include <cmath>
+#include <memory>
 
 #include <gtest/gtest.h>
 
@@ -31,6 +32,36 @@ TEST(FactorGraph, RejectsFactorsOnMissingOrMistypedVariables) {
   EXPECT_THROW(g.emplace<BetweenFactorSE2>(X(0), X(1), Pose2(), Matrix3::Identity()), InvalidArgument);
   EXPECT_THROW(g.emplace<BetweenFactorSE2>(X(0), X(5), Pose2(), Matrix3::Identity()), InvalidArgument);
   EXPECT_TRUE(g.factors().empty());
+}
+
+TEST(FactorGraph, CopiesAndMovesLookUpTheirOwnVariablesAndFactors) {
+  auto original = std::make_unique<FactorGraph>();
+  original->addPose3(X(0), SE3());
+  original->addPose3(X(1), SE3(SO3(), Vector3(1, 0, 0)));
+  const FactorId a = original->emplace<BetweenFactorSE3>(X(0), X(1), SE3(), Matrix6::Identity());
+  const FactorId b = original->emplace<BetweenFactorSE3>(X(0), X(1), SE3(), Matrix6::Identity());
+  original->remove(a);
+  FactorGraph copy = *original;
+  FactorGraph assigned;
+  assigned.addPose3(X(7), SE3());
+  assigned = copy;
+  copy.setPose3(X(1), SE3(SO3(), Vector3(2, 0, 0)));
+  EXPECT_DOUBLE_EQ(original->pose3(X(1)).translation().x(), 1.0);  // the copy has storage of its own
+  original.reset();
+  for (const FactorGraph* g : {&copy, &assigned}) {
+    EXPECT_FALSE(g->contains(a));
+    EXPECT_TRUE(g->contains(b));
+    EXPECT_FALSE(g->contains(X(7)));
+    EXPECT_EQ(g->factor(b).keys(), (std::vector<Key>{X(0), X(1)}));
+    EXPECT_THROW(g->factor(a), InvalidArgument);
+    EXPECT_THROW(g->pose3(X(7)), InvalidArgument);
+  }
+  EXPECT_DOUBLE_EQ(copy.pose3(X(1)).translation().x(), 2.0);
+  EXPECT_DOUBLE_EQ(assigned.pose3(X(1)).translation().x(), 1.0);
+  const FactorGraph moved = std::move(copy);
+  EXPECT_DOUBLE_EQ(moved.pose3(X(1)).translation().x(), 2.0);
+  EXPECT_TRUE(moved.contains(b));
+  EXPECT_FALSE(moved.contains(static_cast<FactorId>(99)));
 }
 
 TEST(FactorGraph, ObjectiveSumsSquaredResidualsAndAppliesRobustLoss) {
