@@ -341,8 +341,17 @@ std::vector<std::pair<double, double>> frontier(std::vector<std::pair<double, do
   return points;
 }
 
-// SGNNS settings (entry words P, pool K, seeded K, weak K): weak starts only with Seeding::Nearest and Pixel (whose
-// starts are all weak).
+// The table's name of an SGNNS setting: the pools the seeding uses.
+std::string sgnnsName(Seeding seeding, int entries, int pool, int seeded_pool, int weak_pool) {
+  std::string name = seeding == Seeding::Pixel ? "SGNNS pixel" : seeding == Seeding::Window ? "SGNNS window" : "SGNNS";
+  name += " P=" + std::to_string(entries) + " K=" + std::to_string(pool);
+  if (seeding != Seeding::Pixel) name += " seeded K=" + std::to_string(seeded_pool);
+  if (seeding != Seeding::Matched) name += " weak K=" + std::to_string(weak_pool);
+  return name;
+}
+
+// SGNNS settings (entry words P, pool K, seeded K, weak K): weak starts with Seeding::Nearest, Window and Pixel
+// (whose starts are all weak), none with Matched.
 std::vector<std::array<int, 4>> sgnnsGrid(Seeding seeding) {
   std::vector<std::array<int, 4>> settings;
   for (int entries : {0, 32}) {
@@ -433,14 +442,7 @@ void sequenceComparison(const Arguments& args, const Vocabulary& vocabulary,
       g.entry_words = entries;
       const SequenceResult r = runSequence(GnnsQuantizer(vocabulary.words, vocabulary.graph, g), frames, truth,
                                            matched, seeding, repeat);
-      std::string name = "SGNNS P=" + std::to_string(entries) + " K=" + std::to_string(pool) +
-                         " seeded K=" + std::to_string(seeded_pool);
-      if (seeding == Seeding::Nearest || seeding == Seeding::Window) name += " weak K=" + std::to_string(weak_pool);
-      if (seeding == Seeding::Window) name = "SGNNS window " + name.substr(6);
-      if (seeding == Seeding::Pixel) {
-        name = "SGNNS pixel P=" + std::to_string(entries) + " K=" + std::to_string(pool) +
-               " weak K=" + std::to_string(weak_pool);
-      }
+      const std::string name = sgnnsName(seeding, entries, pool, seeded_pool, weak_pool);
       row(name, r);
       const double speed = r.features / (r.seconds - r.matching_seconds);
       sgnns_speed.emplace_back(r.accuracy, speed);

@@ -44,10 +44,21 @@ SeSyncWeights seSyncWeights(const Matrix6& information_3d) {
   return {3.0 / (2.0 * rr.inverse().trace()), 3.0 / tt.inverse().trace()};
 }
 
-Matrix6 betweenInformationFromTangent(const Matrix6& tangent_information) {
+namespace {
+
+// The factor's rotation error vec(q) is about phi / 2: its rows and columns scale by 2 against the tangent's.
+Matrix6 scaleRotation(const Matrix6& M) {
   Vector6 scale;
   scale << 1, 1, 1, 2, 2, 2;
-  return scale.asDiagonal() * tangent_information * scale.asDiagonal();
+  return scale.asDiagonal() * M * scale.asDiagonal();
+}
+
+}  // namespace
+
+Matrix6 betweenInformationFromTangent(const Matrix6& tangent_information) { return scaleRotation(tangent_information); }
+
+Matrix6 tangentCovarianceFromBetween(const Matrix6& between_information) {
+  return scaleRotation(between_information.inverse());
 }
 
 }  // namespace strata

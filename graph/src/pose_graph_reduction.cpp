@@ -11,13 +11,6 @@ namespace strata {
 
 namespace {
 
-// The tangent covariance of an edge whose information is PoseGraph's (the rotation error vec(q) ~ phi / 2).
-Matrix6 tangentCovariance(const Matrix6& information) {
-  Vector6 scale;
-  scale << 1, 1, 1, 2, 2, 2;
-  return scale.asDiagonal() * information.inverse() * scale.asDiagonal();
-}
-
 // The odometry edges by their first pose: chain[k] from k to k + 1; the other edges' indices in `loops`.
 std::vector<PoseGraph3D::Edge> splitChain(const PoseGraph3D& graph, std::vector<std::size_t>& loops) {
   const std::vector<std::uint64_t> ids = graph.poseIds();
@@ -75,7 +68,7 @@ ComposedOdometry composeOdometry(const std::vector<PoseGraph3D::Edge>& chain, st
   for (std::size_t k = to; k > from; --k) {
     const PoseGraph3D::Edge& edge = chain[k - 1];
     const Matrix6 A = T_k_to.inverse().adjoint();
-    run.covariance += A * tangentCovariance(edge.information) * A.transpose();
+    run.covariance += A * tangentCovarianceFromBetween(edge.information) * A.transpose();
     T_k_to = edge.measurement * T_k_to;
   }
   run.measurement = T_k_to;

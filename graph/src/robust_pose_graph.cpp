@@ -395,6 +395,14 @@ void finishGnc(GncSolver<PoseT>& solver, Optimizer& optimizer, double c2, Object
   run.iterations += run.last.iterations;
 }
 
+// One edge's term of the objective at the given poses (of its two ends at least).
+template <class PoseT>
+double edgeObjective(const typename PoseGraph<PoseT>::Edge& e, Objective objective, const PoseEstimates<PoseT>& poses) {
+  PoseGraph<PoseT> one;
+  one.edges = {e};
+  return evaluateObjective(one, objective, PoseEstimates<PoseT>{{e.from, poses.at(e.from)}, {e.to, poses.at(e.to)}});
+}
+
 // The least-squares solution from the graph's poses as GNC's result when every suspect edge is an inlier there at
 // the threshold GNC would settle on (GncOptions::least_squares_first); nothing otherwise.
 template <class PoseT>
@@ -409,10 +417,7 @@ std::optional<RobustPoseGraphResult<PoseT>> allInliers(const PoseGraph<PoseT>& g
     const auto& e = graph.edges[k];
     if (!isSuspect<PoseT>(e, gnc)) continue;
     out.suspect.push_back(k);
-    PoseGraph<PoseT> one;
-    one.edges = {e};
-    const PoseEstimates<PoseT> ends{{e.from, out.result.poses.at(e.from)}, {e.to, out.result.poses.at(e.to)}};
-    chi2.push_back(evaluateObjective(one, Objective::Chi2, ends));
+    chi2.push_back(edgeObjective<PoseT>(e, Objective::Chi2, out.result.poses));
   }
   out.threshold = gnc.inlier_chi2 > 0 ? gnc.inlier_chi2 : chiSquare99(PoseTraits<PoseT>::kDof);
   if (gnc.inlier_chi2 == 0) {
@@ -537,10 +542,8 @@ RobustPoseGraphResult<PoseT> optimizeRobustPoseGraph(const PoseGraph<PoseT>& gra
     const auto& e = graph.edges[k];
     if (!PoseGraph<PoseT>::isLoopClosure(e)) continue;
     out.suspect.push_back(k);
-    PoseGraph<PoseT> one;
-    one.edges = {e};
-    const PoseEstimates<PoseT> ends{{e.from, out.result.poses.at(e.from)}, {e.to, out.result.poses.at(e.to)}};
-    if (o.loop_loss.weight(evaluateObjective(one, options.objective, ends)) < 0.5) out.rejected.push_back(k);
+    if (o.loop_loss.weight(edgeObjective<PoseT>(e, options.objective, out.result.poses)) < 0.5)
+      out.rejected.push_back(k);
   }
   return out;
 }

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
-#include <unordered_map>
 
 #include "strata/core/errors.h"
 #include "strata/place/batched_search.h"

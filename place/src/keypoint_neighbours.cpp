@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "strata/core/errors.h"
 #include "strata/place/batched_search.h"
@@ -11,10 +12,18 @@ namespace strata {
 
 namespace {
 
-void checkFinite(const std::vector<Vector2>& points, const char* which) {
+void checkFinite(const std::vector<Vector2>& points, const char* function, const char* which) {
   for (const Vector2& p : points) {
-    if (!p.allFinite()) throw InvalidArgument(std::string("nearestKeypoints: a ") + which + " point is not finite");
+    if (!p.allFinite()) throw InvalidArgument(std::string(function) + ": a " + which + " keypoint is not finite");
   }
+}
+
+void checkFrame(const ImageFeatures& f, const char* which) {
+  if (static_cast<Eigen::Index>(f.keypoints.size()) != f.descriptors.rows())
+    throw InvalidArgument(std::string("ratioMatchesWithin: the ") + which + " frame has " +
+                          std::to_string(f.keypoints.size()) + " keypoints and " +
+                          std::to_string(f.descriptors.rows()) + " descriptors");
+  checkFinite(f.keypoints, "ratioMatchesWithin", which);
 }
 
 // The previous points bucketed into square cells, row-major, each cell's indices ascending.
@@ -51,8 +60,8 @@ struct PointGrid {
 }  // namespace
 
 std::vector<int> nearestKeypoints(const std::vector<Vector2>& queries, const std::vector<Vector2>& previous) {
-  checkFinite(queries, "query");
-  checkFinite(previous, "previous");
+  checkFinite(queries, "nearestKeypoints", "query");
+  checkFinite(previous, "nearestKeypoints", "previous");
   std::vector<int> out(queries.size(), -1);
   if (previous.empty()) return out;
   const PointGrid grid(previous, 0);
@@ -87,11 +96,11 @@ std::vector<int> nearestKeypoints(const std::vector<Vector2>& queries, const std
 
 RatioMatches ratioMatchesWithin(const ImageFeatures& query, const ImageFeatures& previous, double radius,
                                 float ratio) {
-  if (!(radius > 0)) throw InvalidArgument("matchByRatioWithin: the radius must be positive");
+  if (!(radius > 0)) throw InvalidArgument("ratioMatchesWithin: the radius must be positive");
   if (query.descriptors.cols() != previous.descriptors.cols() && previous.descriptors.rows() > 0)
-    throw InvalidArgument("matchByRatioWithin: the two frames' descriptors differ in dimension");
-  checkFinite(query.keypoints, "query");
-  checkFinite(previous.keypoints, "previous");
+    throw InvalidArgument("ratioMatchesWithin: the two frames' descriptors differ in dimension");
+  checkFrame(query, "query");
+  checkFrame(previous, "previous");
   RatioMatches out{std::vector<int>(query.keypoints.size(), -1), std::vector<int>(query.keypoints.size(), -1)};
   if (previous.keypoints.empty()) return out;
   // The squared Euclidean distance is the Hamming distance itself for bit vectors (as ratioMatches).

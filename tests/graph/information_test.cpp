@@ -67,6 +67,9 @@ TEST(BetweenInformationFromTangent, WeighsASmallPerturbationAsItsTangentInformat
   const BetweenFactorSE3 f(X(0), X(1), measured, betweenInformationFromTangent(tangent_information));
   const Eigen::VectorXd r = testing::residualAt(f, {testing::parametersOf(xi), testing::parametersOf(xj)});
   EXPECT_NEAR(r.squaredNorm(), delta.dot(tangent_information * delta), 1e-3 * delta.dot(tangent_information * delta));
+  // And back: the factor's information gives the tangent covariance, the inverse of the tangent information.
+  const Matrix6 covariance = tangentCovarianceFromBetween(betweenInformationFromTangent(tangent_information));
+  EXPECT_LT((covariance * tangent_information - Matrix6::Identity()).norm(), 1e-9);
 }
 
 }  // namespace strata

@@ -113,6 +113,8 @@ TEST(RatioMatchesWithin, AWindowFindsTheMovedPointsAndOnlyLooksNearby) {
   EXPECT_THROW(ratioMatchesWithin(one, two, 0), InvalidArgument);
   two.descriptors = Descriptors::Zero(2, 8);
   EXPECT_THROW(ratioMatchesWithin(one, two, 10), InvalidArgument);
+  two.descriptors = f.previous.descriptors.topRows(3);  // three descriptors for two keypoints
+  EXPECT_THROW(ratioMatchesWithin(one, two, 10), InvalidArgument);
 }
 
 }  // namespace

@@ -24,6 +24,9 @@ MatrixX sqrtInformation(const MatrixX& M);
 // relative pose (what a least-squares estimate of it gives): the factor's rotation error is vec(q) ~ phi / 2, so the
 // rotation rows and columns scale by 2 (4 on the rotation block).
 Matrix6 betweenInformationFromTangent(const Matrix6& tangent_information);
+// The other way: the covariance of the right perturbation [rho; phi] that a BetweenFactorSE3 (or a PoseGraph3D
+// edge) of this information describes.
+Matrix6 tangentCovarianceFromBetween(const Matrix6& between_information);
 
 // SE-Sync's scalar weights, exactly as its g2o reader derives them (see docs/factors.md):
 //   2-D (order x, y, theta): tau = 2 / tr(Omega_tt^-1), kappa = Omega_33;

@@ -25,7 +25,8 @@ std::vector<int> nearestKeypoints(const std::vector<Vector2>& queries, const std
 // ratioMatches (batched_search.h) with the window's features for the whole frame's. For video, where a point moves
 // a few pixels between frames, that costs a few descriptor distances a feature instead of a GEMM against the whole
 // previous frame; with a radius that covers the image it is ratioMatches. InvalidArgument for a radius that is not
-// positive, descriptors of two dimensions or keypoints that are not finite.
+// positive, descriptors of two dimensions, a frame whose keypoints and descriptor rows differ in number, or
+// keypoints that are not finite.
 RatioMatches ratioMatchesWithin(const ImageFeatures& query, const ImageFeatures& previous, double radius,
                                 float ratio = 0.8f);
 
