@@ -5,6 +5,7 @@
 #include <functional>
 #include <map>
 #include <queue>
+#include <set>
 
 #include <opencv2/imgproc.hpp>
 
@@ -16,6 +17,33 @@ namespace {
 
 constexpr int kMaxGridCells = 4000 * 4000;  // a floor larger than 400 x 400 m at 0.1 m is refused, not allocated
 constexpr int kMinObstacleHits = 2;         // scan endpoints in a cell before it is an obstacle
+constexpr double kMaxStairStep = 2.0;       // [m] farther between two keyframes on the stairs is a gap, not a walk
+
+// Labels joined into groups, each relabelled to its root (b's group joins a's).
+class LabelUnion {
+ public:
+  void join(int a, int b) {
+    a = find(a), b = find(b);
+    if (a != b) parent_[b] = a;
+  }
+  void relabel(cv::Mat& labels) {
+    if (parent_.empty()) return;
+    std::map<int, int> root;  // resolved before the parallel pass, which only reads it
+    for (const auto& entry : parent_) root[entry.first] = find(entry.first);
+    labels.forEach<int>([&](int& l, const int*) {
+      const auto it = root.find(l);
+      if (it != root.end()) l = it->second;
+    });
+  }
+
+ private:
+  int find(int x) {
+    const auto it = parent_.find(x);
+    if (it == parent_.end() || it->second == x) return x;
+    return it->second = find(it->second);
+  }
+  std::map<int, int> parent_;
+};
 
 // The grid over all the scans' reach: world (x, y) -> (column, row).
 struct Grid {
@@ -263,19 +291,42 @@ void mergeWideOpenings(cv::Mat& labels, const Grid& g, const FreeSpaceOptions& o
       }
     }
   }
-  std::map<int, int> parent;
-  std::function<int(int)> find = [&](int x) {
-    auto it = parent.find(x);
-    if (it == parent.end() || it->second == x) return x;
-    return it->second = find(it->second);
-  };
+  LabelUnion joined;
   for (const auto& [pair, box] : contact) {
-    if (std::hypot(box.width, box.height) * g.cell > o.door_width) parent[find(pair.second)] = find(pair.first);
+    if (std::hypot(box.width, box.height) * g.cell > o.door_width) joined.join(pair.first, pair.second);
   }
-  if (parent.empty()) return;
-  labels.forEach<int>([&](int& l, const int*) {
-    if (l > 0) l = find(l);
-  });
+  joined.relabel(labels);
+}
+
+// A region the robot never stood in that a flight of stairs passes over (the stairwell's opening, seen from this
+// floor: the free space ends at its edge, or at hits on the flight below) is part of the stairwell: of the region
+// next to it along the flight. A region it stood in is floor, and stays a room of its own.
+void mergeStairOpenings(cv::Mat& labels, const Grid& g, const std::vector<SE3>& poses,
+                        const std::vector<std::vector<Vector2>>& flights) {
+  const cv::Rect whole(0, 0, labels.cols, labels.rows);
+  std::set<int> stood;
+  for (const SE3& pose : poses) {
+    const cv::Point c = g.at(pose.translation().head<2>());
+    if (whole.contains(c)) stood.insert(labels.at<int>(c));
+  }
+  LabelUnion joined;
+  for (const std::vector<Vector2>& flight : flights) {
+    int previous = 0;  // the last region the flight passed over
+    for (std::size_t i = 1; i < flight.size(); ++i) {
+      if ((flight[i] - flight[i - 1]).norm() > kMaxStairStep) {
+        previous = 0;
+        continue;
+      }
+      cv::LineIterator it(labels, g.at(flight[i - 1]), g.at(flight[i]), 8);
+      for (int n = 0; n < it.count; ++n, ++it) {
+        const int l = labels.at<int>(it.pos());
+        if (l <= 0) continue;
+        if (previous > 0 && l != previous && (!stood.count(l) || !stood.count(previous))) joined.join(previous, l);
+        previous = l;
+      }
+    }
+  }
+  joined.relabel(labels);
 }
 
 // A region smaller than a room (a strip behind a table, a corner cut off by furniture) is the neighbour's it touches
@@ -361,7 +412,12 @@ FreeSpaceScan summarizeScan(const std::vector<Eigen::Vector3f>& scan, const SE3&
   if (!(floor_below > 0)) floor_below = estimatedFloorBelow(scan, T_body_lidar);
   s.origin = origin.head<2>();
   const int bins = o.azimuth_bins;
-  std::vector<float> free(static_cast<std::size_t>(bins), 0.f), blocked(static_cast<std::size_t>(bins), 0.f);
+  // Per bin: how far points were seen (floor, ceiling), the nearest point in the band (an obstacle), and the nearest
+  // place a beam went through the floor's level (a drop: a stairwell's opening seen from above).
+  std::vector<float> free(static_cast<std::size_t>(bins), 0.f), blocked(free), drop(free);
+  const auto nearer = [](float& slot, double r) {
+    slot = slot > 0 ? std::min(slot, static_cast<float>(r)) : static_cast<float>(r);
+  };
   for (const Eigen::Vector3f& p : scan) {
     if (!p.allFinite()) continue;
     const Vector3 q = T_body_lidar * p.cast<double>();
@@ -370,19 +426,30 @@ FreeSpaceScan summarizeScan(const std::vector<Eigen::Vector3f>& scan, const SE3&
     if (r <= 0) continue;
     const double height = q.z() - origin.z() + floor_below;
     const int b = std::clamp(static_cast<int>((std::atan2(v.y(), v.x()) + M_PI) / (2 * M_PI) * bins), 0, bins - 1);
-    auto& slot = height >= o.band_low && height <= o.band_high ? blocked : free;
     const std::size_t i = static_cast<std::size_t>(b);
-    if (&slot == &blocked) slot[i] = slot[i] > 0 ? std::min(slot[i], static_cast<float>(r)) : static_cast<float>(r);
-    else slot[i] = std::max(slot[i], static_cast<float>(r));
+    if (height >= o.band_low && height <= o.band_high) {
+      nearer(blocked[i], r);
+    } else if (height < -o.drop_depth) {
+      // A beam that returns from d below the floor, the lidar h above it, went through the floor's level r h / (h + d)
+      // away: there is a hole in the floor there, whatever the beam met beyond it.
+      nearer(drop[i], r * floor_below / (floor_below - height));
+    } else {
+      free[i] = std::max(free[i], static_cast<float>(r));
+    }
   }
   s.range.resize(static_cast<std::size_t>(bins));
-  // Positive: free up to an obstacle; negative: free as far as seen, nothing in the way.
-  for (std::size_t i = 0; i < s.range.size(); ++i) s.range[i] = blocked[i] > 0 ? blocked[i] : -free[i];
+  // Positive: free up to an obstacle, or to the edge of a drop (which ends the floor as a wall does); negative: free
+  // as far as seen, nothing in the way.
+  for (std::size_t i = 0; i < s.range.size(); ++i) {
+    const bool drop_first = drop[i] > 0 && (blocked[i] <= 0 || drop[i] < blocked[i]);
+    s.range[i] = drop_first ? drop[i] : blocked[i] > 0 ? blocked[i] : -free[i];
+  }
   return s;
 }
 
 std::vector<FreeSpaceRegion> segmentFreeSpace(const std::vector<SE3>& poses, const std::vector<FreeSpaceScan>& scans,
-                                              const std::vector<WallSegment>& walls, const FreeSpaceOptions& o) {
+                                              const std::vector<WallSegment>& walls, const FreeSpaceOptions& o,
+                                              const std::vector<std::vector<Vector2>>& flights) {
   if (poses.size() != scans.size()) throw InvalidArgument("segmentFreeSpace: one pose per scan");
   if (scans.empty()) return {};
   std::vector<std::vector<Vector2>> obstacles;
@@ -397,6 +464,7 @@ std::vector<FreeSpaceRegion> segmentFreeSpace(const std::vector<SE3>& poses, con
   cv::Mat distance;
   cv::Mat labels = labelRegions(mask, g, o, &distance);
   mergeWideOpenings(labels, g, o);
+  mergeStairOpenings(labels, g, poses, flights);
   mergeSmallRegions(labels, g, o);
   absorbClutter(labels, structure, g, o);
   distance = regionDistance(labels, g);

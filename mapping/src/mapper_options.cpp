@@ -156,6 +156,7 @@ void validateRooms(const RoomLayerOptions& o) {
   Check("rooms.free_space.")
       .atLeast("azimuth_bins", f.azimuth_bins, 8)
       .atLeast("band_high", f.band_high, f.band_low)
+      .positive("drop_depth", f.drop_depth)
       .positive("max_range", f.max_range)
       .atLeast("cell", f.cell, 0.01)
       .nonNegative("wall_half_width", f.wall_half_width)

@@ -136,8 +136,10 @@ void RoomLayer::keepWallPairRoom(const DetectedRoom& d, const std::vector<MapPla
 
 RoomLayer::Regions RoomLayer::freeSpaceRegions(const std::vector<MapPlane>& planes, std::size_t keyframes) const {
   std::map<int, FloorFreeSpace> seen;  // by floor: the inputs now
+  std::vector<std::pair<std::size_t, Vector3>> on_stairs;
   for (std::size_t k = 0; k < std::min(keyframes, scans_.size()); ++k) {
     const int floor = floors_.floorOf(k);
+    if (floor < 0) on_stairs.emplace_back(k, graph_.pose3(X(k)).translation());
     if (floor < 0 || scans_[k].range.empty()) continue;
     seen[floor].keyframes.push_back(k);
     seen[floor].poses.push_back(graph_.pose3(X(k)).matrix());
@@ -158,20 +160,38 @@ RoomLayer::Regions RoomLayer::freeSpaceRegions(const std::vector<MapPlane>& plan
       const auto [lo, hi] = detail::spanAlong(p.extent_min, p.extent_max, u);
       walls.push_back({on_line + (lo - u.dot(on_line)) * u, on_line + (hi - u.dot(on_line)) * u});
     }
+    now.flights = flightsNear(floor, on_stairs);
     FloorFreeSpace& last = free_space_[floor];
-    if (last.keyframes != now.keyframes || last.poses != now.poses || !same_walls(last.walls, now.walls)) {
+    if (last.keyframes != now.keyframes || last.poses != now.poses || !same_walls(last.walls, now.walls) ||
+        last.flights != now.flights) {
       std::vector<SE3> poses;
       std::vector<FreeSpaceScan> scans;
       for (std::size_t k : now.keyframes) {
         poses.push_back(graph_.pose3(X(k)));
         scans.push_back(scans_[k]);
       }
-      now.regions = segmentFreeSpace(poses, scans, walls, options_.free_space);
+      now.regions = segmentFreeSpace(poses, scans, walls, options_.free_space, now.flights);
       last = std::move(now);
     }
     out[floor] = last.regions;
   }
   return out;
+}
+
+// The robot's paths on the stairs (keyframes on no floor, consecutive but for kStairGap) within a storey of `floor`,
+// in x-y: the flights that climb to or from it.
+std::vector<std::vector<Vector2>> RoomLayer::flightsNear(
+    int floor, const std::vector<std::pair<std::size_t, Vector3>>& on_stairs) const {
+  std::vector<std::vector<Vector2>> flights;
+  const double height = floors_.travelHeight(floor), storey = storeyHeight(floor);
+  std::size_t last = 0;
+  for (const auto& [k, p] : on_stairs) {
+    if (std::abs(p.z() - height) > storey) continue;
+    if (flights.empty() || k - last > kStairGap) flights.emplace_back();
+    flights.back().push_back(p.head<2>());
+    last = k;
+  }
+  return flights;
 }
 
 // Two wall-pair detections in one place (a wall mapped as two planes a few centimetres apart pairs with the
@@ -411,7 +431,6 @@ double RoomLayer::storeyHeight(int floor) const {
 // keyframes on the stairs (consecutive but for kStairGap) inside the room: a keyframe on a floor that odometry noise
 // made look like a step off it stands alone at its floor's height and climbs nothing, whichever floor it is on.
 void RoomLayer::classifyStairwells(const std::vector<Vector3>& positions) {
-  constexpr std::size_t kStairGap = 2;
   struct Stretch {
     std::size_t last = 0;
     double low = 0, high = 0, climb = 0;

@@ -59,13 +59,18 @@ class RoomLayer {
     std::vector<std::size_t> keyframes;
     std::vector<Matrix4> poses;
     std::vector<WallSegment> walls;
+    std::vector<std::vector<Vector2>> flights;
     std::vector<FreeSpaceRegion> regions;
   };
+  // Keyframes on the stairs this many apart or fewer are on one flight (one off a floor in between is noise).
+  static constexpr std::size_t kStairGap = 2;
 
   std::vector<RobotPath> paths(std::size_t keyframes) const;
   void keepWallPairRoom(const DetectedRoom& d, const std::vector<MapPlane>& planes, std::vector<bool>* kept);
   // The free space of each floor, cut into regions.
   Regions freeSpaceRegions(const std::vector<MapPlane>& planes, std::size_t keyframes) const;
+  std::vector<std::vector<Vector2>> flightsNear(int floor,
+                                               const std::vector<std::pair<std::size_t, Vector3>>& on_stairs) const;
   // Wall-pair rooms that span two regions or more are no rooms.
   void dropContradicted(std::vector<DetectedRoom>* detected, const Regions& regions) const;
   void dropDuplicates(std::vector<DetectedRoom>* detected, const std::vector<MapPlane>& planes) const;

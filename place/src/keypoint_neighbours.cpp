@@ -7,6 +7,7 @@
 
 #include "strata/core/errors.h"
 #include "strata/place/batched_search.h"
+#include "strata/place/distance_kernel.h"
 
 namespace strata {
 
@@ -107,6 +108,9 @@ RatioMatches ratioMatchesWithin(const ImageFeatures& query, const ImageFeatures&
   const float squared_ratio = query.kind == DescriptorKind::Binary ? ratio : ratio * ratio;
   const double r2 = radius * radius;
   const PointGrid grid(previous.keypoints, radius);
+  // The quantizer's SIMD kernel: the matching costs a few distances per feature, as the search does.
+  const SquaredDistanceKernel distance = fastestSquaredDistance();
+  const int dimension = static_cast<int>(query.descriptors.cols());
   for (std::size_t q = 0; q < query.keypoints.size(); ++q) {
     const Vector2& p = query.keypoints[q];
     const auto [qc, qr] = grid.at(p);
@@ -116,8 +120,8 @@ RatioMatches ratioMatchesWithin(const ImageFeatures& query, const ImageFeatures&
       for (int c = std::max(0, qc - 1); c <= std::min(grid.cols - 1, qc + 1); ++c) {
         for (int i : grid.cells[static_cast<std::size_t>(r) * grid.cols + c]) {
           if ((previous.keypoints[static_cast<std::size_t>(i)] - p).squaredNorm() > r2) continue;
-          const float d = (query.descriptors.row(static_cast<Eigen::Index>(q)) - previous.descriptors.row(i))
-                              .squaredNorm();
+          const float d = distance(query.descriptors.row(static_cast<Eigen::Index>(q)).data(),
+                                   previous.descriptors.row(i).data(), dimension);
           if (d < first || (d == first && i < best)) {
             second = first;
             first = d;

@@ -153,4 +153,39 @@ TEST(FreeSpace, ScansAreSummarizedByTheirBand) {
   EXPECT_THROW(segmentFreeSpace({SE3()}, {}, {}), InvalidArgument);
 }
 
+TEST(FreeSpace, ADropEndsTheFreeFloorWhereTheBeamWentThroughTheFloorsLevel) {
+  // Ahead: the floor 2 m away, then a point 1 m below the floor 6 m away (down a stairwell's opening): the beam went
+  // through the floor's level at 6 * 1.2 / 2.2 m, and the wall behind the opening does not make the floor free.
+  // To the left: a point 0.15 m below the floor (noise, a threshold) is floor.
+  const std::vector<Eigen::Vector3f> scan{{2, 0, -1.2f}, {6, 0, -2.2f}, {7, 0, -0.5f}, {0, 5, -1.35f}};
+  const FreeSpaceScan s = summarizeScan(scan, SE3(), 1.2);
+  const int ahead = 90, left = 135;
+  EXPECT_NEAR(s.range[ahead], 6 * 1.2 / 2.2, 1e-5);
+  EXPECT_NEAR(s.range[left], -5, 1e-6);
+  // An obstacle before the drop blocks first.
+  const FreeSpaceScan blocked = summarizeScan({{2, 0, -0.5f}, {6, 0, -2.2f}}, SE3(), 1.2);
+  EXPECT_NEAR(blocked.range[ahead], 2, 1e-6);
+}
+
+TEST(FreeSpace, AnOpeningAFlightOfStairsPassesOverJoinsTheRegionTheRobotStoodIn) {
+  // A 6 x 5 landing, and east of it a 3 x 1.3 strip seen through a 0.8 m gap in the wall at x = 6 (as a stairwell's
+  // opening is seen past the edge of its drop): the gap is narrower than a door, so the free space cuts them apart.
+  Segments walls = ring({{0, 0}, {9, 0}, {9, 1.3}, {6, 1.3}, {6, 5}, {0, 5}});
+  walls.push_back({{6, 1.05}, {6, 1.3}});
+  Segments obstacles = walls;
+  obstacles.push_back({{6, 0}, {6, 0.25}});
+  std::vector<SE3> poses;
+  std::vector<FreeSpaceScan> scans;
+  scanFrom({{1, 0.6}, {3, 0.6}, {5, 0.6}, {2, 3}, {4, 4}}, obstacles, &poses, &scans);
+  ASSERT_EQ(segmentFreeSpace(poses, scans, walls).size(), 2u);
+  // A flight of stairs from the landing over the strip: the strip, where no keyframe stands, is the stairwell's.
+  const std::vector<std::vector<Vector2>> flight{{{4.5, 0.65}, {5.5, 0.65}, {6.5, 0.65}, {7.5, 0.65}}};
+  const auto joined = segmentFreeSpace(poses, scans, walls, {}, flight);
+  ASSERT_EQ(joined.size(), 1u);
+  EXPECT_GT(joined[0].area, 30 + 2);
+  // A keyframe standing in the strip makes it floor: a room of its own, whatever the flight.
+  scanFrom({{7.5, 0.65}}, obstacles, &poses, &scans);
+  EXPECT_EQ(segmentFreeSpace(poses, scans, walls, {}, flight).size(), 2u);
+}
+
 }  // namespace strata

@@ -16,6 +16,8 @@ struct FreeSpaceOptions {
   int azimuth_bins = 180;           // of a scan's summary (2 degrees each)
   double band_low = 0.3;            // [m] above the floor: scan points between band_low and band_high are obstacles
   double band_high = 1.95;          // [m] (below door height, so that lintels do not close the doors)
+  double drop_depth = 0.3;          // [m] below the floor: a point this low lies past the edge of a drop (a
+                                    // stairwell's opening, a hole in the slab), where the floor ends
   double max_range = 15;            // [m] free space is not trusted farther (sparse rays)
   double cell = 0.1;                // [m] grid resolution
   double wall_half_width = 0;       // [m] a wall segment is drawn this thick on either side of its line (0: one cell)
@@ -52,8 +54,12 @@ struct FreeSpaceRegion {
 };
 
 // The regions of one floor, largest first. `poses` are T_world_body of the keyframes whose `scans` these are.
+// `flights` are the robot's paths (world x-y, one point per keyframe) on the stairs that climb to or from this floor:
+// a region that one passes over and that no keyframe stands in (the stairwell's opening, cut off by its edge) is one
+// with the region next to it along the flight.
 std::vector<FreeSpaceRegion> segmentFreeSpace(const std::vector<SE3>& poses, const std::vector<FreeSpaceScan>& scans,
                                               const std::vector<WallSegment>& walls,
-                                              const FreeSpaceOptions& options = {});
+                                              const FreeSpaceOptions& options = {},
+                                              const std::vector<std::vector<Vector2>>& flights = {});
 
 }  // namespace strata
