@@ -230,22 +230,6 @@ constexpr double kWindowRadius = 32;
 // (ratioMatchesWithin) instead of the whole frame's.
 SequenceResult runSequenceOnce(const GnnsQuantizer& q, const std::vector<const ImageFeatures*>& frames,
                                const std::vector<std::vector<int>>& truth,
-                               const std::vector<std::vector<bool>>& matched, Seeding seeding);
-
-// Best of `repeat` runs (the same answers each time; the fastest time).
-SequenceResult runSequence(const GnnsQuantizer& q, const std::vector<const ImageFeatures*>& frames,
-                           const std::vector<std::vector<int>>& truth, const std::vector<std::vector<bool>>& matched,
-                           Seeding seeding, int repeat) {
-  SequenceResult best;
-  for (int r = 0; r < repeat; ++r) {
-    const SequenceResult run = runSequenceOnce(q, frames, truth, matched, seeding);
-    if (r == 0 || run.seconds < best.seconds) best = run;
-  }
-  return best;
-}
-
-SequenceResult runSequenceOnce(const GnnsQuantizer& q, const std::vector<const ImageFeatures*>& frames,
-                               const std::vector<std::vector<int>>& truth,
                                const std::vector<std::vector<bool>>& matched, Seeding seeding) {
   const bool sequential = seeding != Seeding::None;
   SequenceResult r;
@@ -363,8 +347,9 @@ std::vector<std::array<int, 4>> sgnnsGrid(Seeding seeding) {
         continue;
       }
       if (seeding == Seeding::Window) {
+        // Weak pools as dense as GNNS's near 99%: most of a video's features that match nothing start weak.
         for (int seeded_pool : {2, 4}) {
-          for (int weak_pool : grid({8, 16, 32})) settings.push_back({entries, pool, seeded_pool, weak_pool});
+          for (int weak_pool : grid({8, 10, 12, 16, 24, 32})) settings.push_back({entries, pool, seeded_pool, weak_pool});
         }
         continue;
       }
@@ -402,16 +387,31 @@ void sequenceComparison(const Arguments& args, const Vocabulary& vocabulary,
   std::printf("%-36s %9s %12s %12s %12s %9s %14s %14s\n", "method", "accuracy", "dist/query", "features/s",
               "w/ matching", "matched", "matched: acc", "matched: dist");
   std::vector<std::pair<double, double>> hnsw_speed, gnns_speed, gnns_distances;  // (accuracy, value)
+  std::string hnsw_best_name;
+  double hnsw_best_speed = 0;
   for (const PeerRow& r : hnswGrid(vocabulary.words, all, all_truth, repeat, false)) {
     std::printf("%-36s %9.3f %12.1f %12.0f\n", r.name.c_str(), r.measured.accuracy, r.measured.computations,
                 r.measured.queries_per_second);
     hnsw_speed.emplace_back(r.measured.accuracy, r.measured.queries_per_second);
+    if (r.measured.accuracy >= 0.99 && r.measured.queries_per_second > hnsw_best_speed) {
+      hnsw_best_speed = r.measured.queries_per_second;
+      hnsw_best_name = r.name;
+    }
   }
   auto row = [&](const std::string& name, const SequenceResult& r) {
     std::printf("%-36s %9.3f %12.1f %12.0f %12.0f %8.0f%% %14.3f %14.1f\n", name.c_str(), r.accuracy, r.computations,
                 r.features / (r.seconds - r.matching_seconds), r.features / r.seconds, 100.0 * r.seeded / r.features,
                 r.seeded_accuracy, r.seeded_computations);
   };
+  // Every setting, GNNS's and SGNNS's, is timed once per round, and each keeps its best of `repeat` rounds: the
+  // machine's drift over the run (its clock, the other core's load) falls on all of them alike.
+  struct Job {
+    std::string name;
+    GnnsOptions options;
+    Seeding seeding = Seeding::None;
+    SequenceResult best;
+  };
+  std::vector<Job> jobs;
   GnnsOptions g;
   g.restarts = 1;
   g.seeded_restarts = 1;
@@ -421,40 +421,57 @@ void sequenceComparison(const Arguments& args, const Vocabulary& vocabulary,
     for (int pool : grid({1, 2, 4, 8, 12, 16, 20, 24, 28, 32, 40, 48, 64})) {
       g.pool = pool;
       g.entry_words = entries;
-      const SequenceResult r = runSequence(GnnsQuantizer(vocabulary.words, vocabulary.graph, g), frames, truth,
-                                           matched, Seeding::None, repeat);
-      gnns_speed.emplace_back(r.accuracy, r.features / r.seconds);
-      gnns_distances.emplace_back(r.accuracy, r.computations);
-      row("GNNS P=" + std::to_string(entries) + " K=" + std::to_string(pool), r);
+      jobs.push_back({"GNNS P=" + std::to_string(entries) + " K=" + std::to_string(pool), g, Seeding::None, {}});
     }
   }
-  // SGNNS's speed with its hints given (the tracker matches each frame to the one before anyway) and with the
-  // matching counted in its time.
-  std::vector<std::pair<double, double>> sgnns_speed, sgnns_with_matching, sgnns_distances;
-  double best_distance_ratio = 0;
-  std::string best_name;
-  double best_speed = 0;
   for (const Seeding seeding : {Seeding::Matched, Seeding::Nearest, Seeding::Pixel, Seeding::Window}) {
     for (const auto& [entries, pool, seeded_pool, weak_pool] : sgnnsGrid(seeding)) {
       g.pool = pool;
       g.seeded_pool = seeded_pool;
       g.weak_seed_pool = weak_pool;
       g.entry_words = entries;
-      const SequenceResult r = runSequence(GnnsQuantizer(vocabulary.words, vocabulary.graph, g), frames, truth,
-                                           matched, seeding, repeat);
-      const std::string name = sgnnsName(seeding, entries, pool, seeded_pool, weak_pool);
-      row(name, r);
-      const double speed = r.features / (r.seconds - r.matching_seconds);
-      sgnns_speed.emplace_back(r.accuracy, speed);
-      sgnns_with_matching.emplace_back(r.accuracy, r.features / r.seconds);
-      sgnns_distances.emplace_back(r.accuracy, r.computations);
-      if (r.accuracy < 0.99) continue;
-      const double distances = interpolate(gnns_distances, r.accuracy);
-      if (distances > 0) best_distance_ratio = std::max(best_distance_ratio, distances / r.computations);
-      if (speed > best_speed) {
-        best_speed = speed;
-        best_name = name;
-      }
+      jobs.push_back({sgnnsName(seeding, entries, pool, seeded_pool, weak_pool), g, seeding, {}});
+    }
+  }
+  for (int round = 0; round < repeat; ++round) {
+    for (Job& job : jobs) {
+      const SequenceResult r = runSequenceOnce(GnnsQuantizer(vocabulary.words, vocabulary.graph, job.options),
+                                               frames, truth, matched, job.seeding);
+      if (round == 0 || r.seconds < job.best.seconds) job.best = r;
+    }
+  }
+  for (const Job& job : jobs) {
+    if (job.seeding != Seeding::None) continue;
+    const SequenceResult& r = job.best;
+    gnns_speed.emplace_back(r.accuracy, r.features / r.seconds);
+    gnns_distances.emplace_back(r.accuracy, r.computations);
+    row(job.name, r);
+  }
+  // SGNNS's speed with its hints given (the tracker matches each frame to the one before anyway) and with the
+  // matching counted in its time.
+  std::vector<std::pair<double, double>> sgnns_speed, sgnns_with_matching, sgnns_distances;
+  double best_distance_ratio = 0;
+  std::string best_name, best_matching_name;
+  double best_speed = 0, best_matching_speed = 0;
+  for (const Job& job : jobs) {
+    if (job.seeding == Seeding::None) continue;
+    const SequenceResult& r = job.best;
+    const std::string& name = job.name;
+    row(name, r);
+    const double speed = r.features / (r.seconds - r.matching_seconds);
+    sgnns_speed.emplace_back(r.accuracy, speed);
+    sgnns_with_matching.emplace_back(r.accuracy, r.features / r.seconds);
+    sgnns_distances.emplace_back(r.accuracy, r.computations);
+    if (r.accuracy < 0.99) continue;
+    const double distances = interpolate(gnns_distances, r.accuracy);
+    if (distances > 0) best_distance_ratio = std::max(best_distance_ratio, distances / r.computations);
+    if (speed > best_speed) {
+      best_speed = speed;
+      best_name = name;
+    }
+    if (r.features / r.seconds > best_matching_speed) {
+      best_matching_speed = r.features / r.seconds;
+      best_matching_name = name;
     }
   }
   const auto gnns_frontier = frontier(gnns_speed), hnsw_frontier = frontier(hnsw_speed);
@@ -465,9 +482,12 @@ void sequenceComparison(const Arguments& args, const Vocabulary& vocabulary,
     std::printf("SGNNS did not reach 99%% accuracy on this grid\n");
     return;
   }
-  std::printf("fastest at >= 99%% (features/s): SGNNS %.0f (%s; %.0f with its matching), GNNS %.0f, hnswlib at its "
-              "best %.0f\n",
-              sgnns99, best_name.c_str(), sgnns99_matching, gnns99, hnsw99);
+  std::printf("fastest at >= 99%% (features/s, on each frontier at 0.99): SGNNS %.0f (%.0f with its matching), GNNS "
+              "%.0f, hnswlib at its best %.0f\n",
+              sgnns99, sgnns99_matching, gnns99, hnsw99);
+  std::printf("fastest settings measured at >= 99%%: SGNNS %s %.0f/s; with its matching %s %.0f/s (%.2fx %s, %.0f/s)\n",
+              best_name.c_str(), best_speed, best_matching_name.c_str(), best_matching_speed,
+              best_matching_speed / hnsw_best_speed, hnsw_best_name.c_str(), hnsw_best_speed);
   std::printf("SGNNS at >= 99%%: %.2fx as fast as hnswlib (%.2fx with its matching), %.2fx as fast as GNNS (%.2fx); "
               "%.2fx fewer distances than GNNS at the same accuracy\n",
               sgnns99 / hnsw99, sgnns99_matching / hnsw99, sgnns99 / gnns99, sgnns99_matching / gnns99,
