@@ -10,6 +10,7 @@ strata_add_library(sim SOURCES
   src/world.cpp
   src/trajectory.cpp
   src/objects.cpp
+  src/people.cpp
   src/raycaster.cpp
   src/simulator.cpp
   src/dataset_io.cpp

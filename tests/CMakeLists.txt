@@ -32,7 +32,7 @@ strata_add_test(io_tests unit
   LIBS strata::io)
 strata_add_test(sim_tests unit
   SOURCES sim/scene_test.cpp sim/simulation_test.cpp sim/dataset_io_test.cpp sim/metrics_test.cpp sim/room_shape_test.cpp
-    sim/floor_plans_test.cpp
+    sim/floor_plans_test.cpp sim/people_test.cpp
   LIBS strata::sim)
 strata_add_test(semantics_tests unit
   SOURCES semantics/plane_extractor_test.cpp semantics/object_association_test.cpp

@@ -2,6 +2,7 @@
 // scans, a small binary format for camera features, JSON lines for detections.
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -405,11 +406,15 @@ json truthJson(const GroundTruth& g) {
   for (const auto& p : g.people) {
     json path = json::array();
     for (const Vector2& q : p.path) path.push_back({q.x(), q.y()});
+    json legs = json::array();
+    for (const auto& l : p.legs) legs.push_back({l.t0, l.t1, l.from.x(), l.from.y(), l.to.x(), l.to.y()});
     j["people"].push_back({{"id", p.id},
                            {"floor", p.floor},
+                           {"kind", p.kind},
                            {"path", path},
                            {"speed", p.speed},
                            {"phase", p.phase},
+                           {"legs", legs},
                            {"size", vec(p.size)}});
   }
   for (const char* key : {"floors", "rooms", "planes", "objects", "doors"}) {
@@ -463,6 +468,27 @@ GroundTruth readTruth(const std::string& dir) {
     p.speed = r.get<double>(x, "speed");
     p.phase = r.get<double>(x, "phase");
     p.size = r.vector3(x, "size");
+    // Optional: datasets written before people had schedules have walkers only.
+    if (x.contains("kind")) p.kind = r.get<std::string>(x, "kind");
+    if (p.kind != "walker" && p.kind != "stop_and_go" && p.kind != "group" && p.kind != "sitter")
+      r.fail("a person's kind is walker, stop_and_go, group or sitter, not '" + p.kind + "'");
+    if (x.contains("legs")) {
+      double end = 0;
+      for (const json& l : r.at(x, "legs")) {
+        const bool numbers = l.is_array() && l.size() == 6 &&
+                             std::all_of(l.begin(), l.end(), [](const json& v) { return v.is_number(); });
+        if (!numbers) r.fail("a person's leg is [t0, t1, from x, from y, to x, to y]");
+        std::vector<double> v;
+        for (const json& e : l) v.push_back(e.get<double>());
+        if (!std::all_of(v.begin(), v.end(), [](double e) { return std::isfinite(e); }))
+          r.fail("a person's leg has a number that is not finite");
+        if (!(v[0] >= end - 1e-9 && v[1] >= v[0])) r.fail("a person's legs must follow each other in time");
+        end = v[1];
+        p.legs.push_back({v[0], v[1], Vector2(v[2], v[3]), Vector2(v[4], v[5])});
+      }
+    }
+    if (p.kind == "walker" ? p.path.empty() : p.legs.empty())
+      r.fail("a walker needs a path and any other person legs");
     g.people.push_back(p);
   }
   // Landmarks: one JSON object per line.
@@ -491,6 +517,14 @@ void writeText(const std::string& path, const std::string& text) {
 }
 
 }  // namespace
+
+bool GroundTruth::Person::movingAt(double t) const {
+  if (legs.empty()) return speed > 0 && path.size() > 1;
+  const auto after =
+      std::upper_bound(legs.begin(), legs.end(), t, [](double x, const PersonLeg& l) { return x < l.t0; });
+  const PersonLeg& l = after == legs.begin() ? legs.front() : *(after - 1);
+  return l.from != l.to && t >= l.t0 && t <= l.t1;
+}
 
 void writeTum(const std::string& path, const std::vector<double>& timestamps, const std::vector<SE3>& poses) {
   if (timestamps.size() != poses.size()) throw InvalidArgument(path + ": one timestamp per pose");

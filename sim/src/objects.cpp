@@ -1,4 +1,4 @@
-// Furniture by room use, placed clear of the route and the doors, and people walking the corridors.
+// Furniture by room use, placed clear of the route and the doors.
 #include <algorithm>
 #include <cmath>
 
@@ -301,40 +301,6 @@ class Furnisher {
 void placeObjects(World& world, const std::vector<Waypoint>& route, const ObjectSpec& spec, Rng& rng) {
   Furnisher furnisher(world, route, rng);
   for (Room& room : world.rooms) furnisher.furnish(room, spec.density);
-}
-
-void placePeople(World& world, const PeopleSpec& spec, Rng& rng) {
-  std::vector<const Room*> corridors;
-  for (const Room& r : world.rooms) {
-    if (r.type == RoomType::Corridor) corridors.push_back(&r);
-  }
-  if (corridors.empty()) {
-    for (const Room& r : world.rooms) {
-      if (r.type == RoomType::Room) corridors.push_back(&r);
-    }
-  }
-  if (corridors.empty()) return;
-  for (int i = 0; i < spec.count; ++i) {
-    const Room& r = *corridors[static_cast<std::size_t>(i) % corridors.size()];
-    Person p;
-    p.id = i;
-    p.floor = r.floor;
-    // Walk the long axis of the room's largest part, off its centre line so that the robot passes them.
-    const Rect& q = *std::max_element(r.parts.begin(), r.parts.end(), [](const Rect& a, const Rect& b) {
-      return a.width() * a.depth() < b.width() * b.depth();
-    });
-    const bool along_x = q.width() >= q.depth();
-    const double offset = (rng.uniform() < 0.5 ? -1 : 1) * std::min(0.6, 0.25 * std::min(q.width(), q.depth()));
-    const Vector2 c(0.5 * (q.min_x + q.max_x), 0.5 * (q.min_y + q.max_y));
-    const double half = 0.5 * (along_x ? q.width() : q.depth()) - 1.0;
-    const Vector2 axis = along_x ? Vector2(1, 0) : Vector2(0, 1), side = along_x ? Vector2(0, 1) : Vector2(1, 0);
-    const Frame& frame = world.frames[r.frame];
-    p.path = {frame.toBuilding(Vector2(c - half * axis + offset * side)),
-              frame.toBuilding(Vector2(c + half * axis + offset * side))};
-    p.speed = spec.speed * rng.uniform(0.8, 1.2);
-    p.phase = rng.uniform(0, 4 * half);
-    world.people.push_back(p);
-  }
 }
 
 }  // namespace strata::sim

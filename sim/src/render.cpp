@@ -163,9 +163,14 @@ class FloorPlan {
       colour(classColour(kPersonClass));
       cairo_set_line_width(cr_, 2);
       cairo_set_dash(cr_, dash, 2, 0);
-      for (std::size_t i = 0; i < p.path.size(); ++i) {
-        if (i == 0) cairo_move_to(cr_, px(p.path[i].x()), py(p.path[i].y()));
-        else cairo_line_to(cr_, px(p.path[i].x()), py(p.path[i].y()));
+      // A walker's line, or where a person's schedule takes them (each leg from its start to its end).
+      std::vector<Vector2> route = p.path;
+      if (route.empty()) {
+        for (const PersonLeg& l : p.legs) route.insert(route.end(), {l.from, l.to});
+      }
+      for (std::size_t i = 0; i < route.size(); ++i) {
+        if (i == 0) cairo_move_to(cr_, px(route[i].x()), py(route[i].y()));
+        else cairo_line_to(cr_, px(route[i].x()), py(route[i].y()));
       }
       cairo_stroke(cr_);
       cairo_set_dash(cr_, nullptr, 0, 0);

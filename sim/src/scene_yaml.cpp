@@ -312,9 +312,23 @@ class Reader {
       read(n, "objects", "density", &s.objects.density, "nonnegative");
     }
     if (const YAML::Node n = root["people"]) {
-      requireKeys(n, "people", {"count", "speed"});
-      read(n, "people", "count", &s.people.count, "nonnegative");
-      read(n, "people", "speed", &s.people.speed, "positive");
+      PeopleSpec& q = s.people;
+      requireKeys(n, "people",
+                  {"count", "speed", "stop_and_go", "stand_seconds", "groups", "group_size", "sitters", "sit_seconds"});
+      read(n, "people", "count", &q.count, "nonnegative");
+      read(n, "people", "speed", &q.speed, "positive");
+      read(n, "people", "stop_and_go", &q.stop_and_go, "nonnegative");
+      read(n, "people", "stand_seconds", &q.stand_seconds, "positive");
+      read(n, "people", "groups", &q.groups, "nonnegative");
+      read(n, "people", "group_size", &q.group_size, "positive");
+      read(n, "people", "sitters", &q.sitters, "nonnegative");
+      read(n, "people", "sit_seconds", &q.sit_seconds, "positive");
+      const long floors_count = static_cast<long>(s.floors.size());
+      if (static_cast<long>(q.count) + q.stop_and_go + static_cast<long>(q.groups) * q.group_size + q.sitters >
+          kMaxPeoplePerFloor * floors_count) {
+        fail(n, "people", "more than " + std::to_string(kMaxPeoplePerFloor) + " people per floor (" +
+                              std::to_string(floors_count) + " floors)");
+      }
     }
     if (const YAML::Node n = root["trajectory"]) {
       const std::string p = "trajectory";

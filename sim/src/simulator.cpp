@@ -572,9 +572,12 @@ GroundTruth Simulator::truth(const std::vector<SE3>& poses) const {
     GroundTruth::Person out;
     out.id = p.id;
     out.floor = p.floor;
+    out.kind = personKindName(p.kind);
     for (const Vector2& q : p.path) out.path.push_back(world2(q.x(), q.y()));
     out.speed = p.speed;
     out.phase = p.phase;
+    for (const PersonLeg& l : p.legs)
+      out.legs.push_back({l.t0, l.t1, world2(l.from.x(), l.from.y()), world2(l.to.x(), l.to.y())});
     out.size = p.size;
     g.people.push_back(out);
   }
@@ -625,8 +628,8 @@ Simulation simulate(const SceneDescription& scene, const std::function<void(std:
   World world = buildWorld(scene, rng);
   const std::vector<Waypoint> route = planRoute(world, scene.trajectory, rng);
   placeObjects(world, route, scene.objects, rng);
-  placePeople(world, scene.people, rng);
   std::vector<Keyframe> keyframes = sampleKeyframes(world, route, scene.trajectory);
+  placePeople(world, scene.people, keyframes.empty() ? 0.0 : keyframes.back().time, rng);
   Simulation out;
   out.world = world;
   out.keyframes = keyframes;

@@ -89,8 +89,8 @@ void addWalls(World& w, int floor, const std::vector<int>& room_ids) {
       bool operator<(const Gap& o) const { return begin < o.begin; }
     };
     std::vector<Gap> gaps;
-    auto cut = [&](int f, int gap_floor, bool gap_along_x, const Vector2& centre, double width, bool lintel) {
-      if (f != frame || gap_floor != floor || gap_along_x != along_x) return;
+    auto cut = [&](int gap_frame, int gap_floor, bool gap_along_x, const Vector2& centre, double width, bool lintel) {
+      if (gap_frame != frame || gap_floor != floor || gap_along_x != along_x) return;
       if (std::abs((along_x ? centre.y() : centre.x()) - c) > kEps) return;
       const double s = along_x ? centre.x() : centre.y();
       gaps.push_back({s - width / 2, s + width / 2, lintel});
@@ -544,25 +544,58 @@ const char* toString(RoomUse use) {
   return "office";
 }
 
-Box Person::boxAt(double t, double floor_z) const {
+namespace {
+
+// The leg a schedule is in at time t: the last one starting at or before t (the first before it starts).
+const PersonLeg& legAt(const std::vector<PersonLeg>& legs, double t) {
+  const auto after = std::upper_bound(legs.begin(), legs.end(), t, [](double x, const PersonLeg& l) { return x < l.t0; });
+  return after == legs.begin() ? legs.front() : *(after - 1);
+}
+
+}  // namespace
+
+Vector2 Person::positionAt(double t) const {
+  if (!legs.empty()) {
+    const PersonLeg& l = legAt(legs, t);
+    const double span = l.t1 - l.t0;
+    const double f = span > 0 ? std::clamp((t - l.t0) / span, 0.0, 1.0) : 1.0;
+    return l.from + f * (l.to - l.from);
+  }
   // Ping-pong along the polyline: position s in [0, 2L).
   double length = 0;
   for (std::size_t i = 1; i < path.size(); ++i) length += (path[i] - path[i - 1]).norm();
-  Vector2 p = path.front();
-  if (length > 0) {
-    double s = std::fmod(phase + speed * t, 2 * length);
-    if (s > length) s = 2 * length - s;
-    for (std::size_t i = 1; i < path.size(); ++i) {
-      const double seg = (path[i] - path[i - 1]).norm();
-      if (s <= seg || i + 1 == path.size()) {
-        p = path[i - 1] + (path[i] - path[i - 1]) * (seg > 0 ? std::min(s / seg, 1.0) : 0.0);
-        break;
-      }
-      s -= seg;
-    }
+  if (length <= 0) return path.front();
+  double s = std::fmod(phase + speed * t, 2 * length);
+  if (s > length) s = 2 * length - s;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const double seg = (path[i] - path[i - 1]).norm();
+    if (s <= seg || i + 1 == path.size())
+      return path[i - 1] + (path[i] - path[i - 1]) * (seg > 0 ? std::min(s / seg, 1.0) : 0.0);
+    s -= seg;
   }
+  return path.back();
+}
+
+bool Person::movingAt(double t) const {
+  if (legs.empty()) return speed > 0 && path.size() > 1;
+  const PersonLeg& l = legAt(legs, t);
+  return l.moving() && t >= l.t0 && t <= l.t1;
+}
+
+Box Person::boxAt(double t, double floor_z) const {
+  const Vector2 p = positionAt(t);
   const Vector3 half(size.x() / 2, size.y() / 2, 0);
   return Box{Vector3(p.x(), p.y(), floor_z) - half, Vector3(p.x(), p.y(), floor_z + size.z()) + half};
+}
+
+const char* personKindName(PersonKind kind) {
+  switch (kind) {
+    case PersonKind::Walker: return "walker";
+    case PersonKind::StopAndGo: return "stop_and_go";
+    case PersonKind::Group: return "group";
+    case PersonKind::Sitter: return "sitter";
+  }
+  return "walker";
 }
 
 int World::stairwell(int floor) const {

@@ -93,10 +93,21 @@ struct ObjectSpec {
   double density = 1.0;  // scales the number of objects per room
 };
 
+// People (docs/scene_format.md). Walkers go back and forth along a corridor; the others stand still for long
+// stretches, long enough to be mapped, and then move on.
 struct PeopleSpec {
-  int count = 0;
-  double speed = 1.0;  // [m/s]
+  int count = 0;               // walkers
+  double speed = 1.0;          // [m/s] everyone's walking speed (each person 0.8-1.2 times it)
+  int stop_and_go = 0;         // walkers along a corridor who stop on the way: walk 2-8 m, stand, walk on
+  double stand_seconds = 20;   // [s] mean of a stop-and-go person's and a group's standing (exponential)
+  int groups = 0;              // groups standing together in rooms (the largest first), then dispersing and back
+  int group_size = 3;          // people per group
+  int sitters = 0;             // people at a desk in a room, seated, then walking a few metres away and back
+  double sit_seconds = 120;    // [s] mean of a sitter's stay at the desk (exponential)
+  int total() const { return count + stop_and_go + groups * group_size + sitters; }
 };
+// Crowds up to this many people per floor; a scene asking for more is refused.
+constexpr int kMaxPeoplePerFloor = 30;
 
 struct TrajectorySpec {
   double keyframe_distance = 0.9;  // [m] between keyframes while driving

@@ -33,8 +33,10 @@ std::vector<Keyframe> sampleKeyframes(const World& world, const std::vector<Wayp
 // Room containing a building-frame point on a floor, -1 if none.
 int roomAt(const World& world, int floor, const Vector2& p);
 
-// Objects of typical classes in every room, clear of the route and the doors; people walking along corridors.
+// Objects of typical classes in every room, clear of the route and the doors.
 void placeObjects(World& world, const std::vector<Waypoint>& route, const ObjectSpec& spec, Rng& rng);
-void placePeople(World& world, const PeopleSpec& spec, Rng& rng);
+// People (PeopleSpec): walkers and stop-and-go walkers along corridors, groups in the largest rooms, sitters in
+// rooms; schedules reach `horizon` seconds (the trajectory's length), where everyone stays.
+void placePeople(World& world, const PeopleSpec& spec, double horizon, Rng& rng);
 
 }  // namespace strata::sim

@@ -111,16 +111,31 @@ struct Object {
   double yaw = 0;  // in that frame, multiple of pi/2 (objects stand parallel to walls)
 };
 
-// A walker going back and forth along a polyline on one floor at constant speed.
+// A stretch of a person's schedule: walking from `from` to `to` over [t0, t1], or standing where from == to.
+struct PersonLeg {
+  double t0 = 0, t1 = 0;  // [s]
+  Vector2 from = Vector2::Zero(), to = Vector2::Zero();
+  bool moving() const { return from != to; }
+};
+
+enum class PersonKind : std::uint8_t { Walker, StopAndGo, Group, Sitter };
+
+// A person on one floor (building frame). A walker goes back and forth along `path` at constant speed; the others
+// follow `legs`, back to back from t = 0 (before the first leg at its start, after the last at its end).
 struct Person {
   int id = 0;
   int floor = 0;
+  PersonKind kind = PersonKind::Walker;
   std::vector<Vector2> path;
   double speed = 1.0;
   double phase = 0;  // [m] along the ping-pong path at t = 0
-  Vector3 size{0.5, 0.5, 1.75};
+  std::vector<PersonLeg> legs;
+  Vector3 size{0.5, 0.5, 1.75};  // a sitter's is a seated person's, 1.3 m tall
+  Vector2 positionAt(double t) const;
+  bool movingAt(double t) const;
   Box boxAt(double t, double floor_z) const;
 };
+const char* personKindName(PersonKind kind);
 
 struct FloorInfo {
   int index = 0;
