@@ -9,8 +9,9 @@
 // Part (e): a 100,000-word vocabulary trained by approximate k-means (GNNS assignment) on the SIFT of the real
 // images in ../shared/data/vision and Debian's visp-images-data (apt-get install visp-images-data; without it,
 // fewer descriptors), every fifth image held out: training time, loading time, and GNNS against linear scan.
-// Part (f): SGNNS on sparse keyframes (ten TUM RGB-D frames in order), as part (c). --part s runs (c) and (f) alone.
-//   quantize [--data DIR] [--k K] [--repeat N] [--part a|b|s|d|e|all] [--words N] [--iterations N] [--plots DIR]
+// Part (f): SGNNS on sparse keyframes (ten TUM RGB-D frames in order), as part (c). --part s runs (c) and (f) alone,
+// --part w (b)'s table of the held-out words alone.
+//   quantize [--data DIR] [--k K] [--repeat N] [--part a|b|s|w|d|e|all] [--words N] [--iterations N] [--plots DIR]
 //            [--big-words N] [--visp DIR] [--queries N] [--vocabulary FILE] [--quick]
 // --vocabulary caches part (b)'s vocabulary between runs (trained and saved when FILE is missing).
 #include <unistd.h>
@@ -71,7 +72,12 @@ Arguments parseArguments(int argc, char** argv) {
     if (in.is("--data")) a.data = in.value();
     else if (in.is("--k")) a.k = in.integer();
     else if (in.is("--repeat")) a.repeat = in.integer();
-    else if (in.is("--part")) a.part = in.value();
+    else if (in.is("--part")) {
+      a.part = in.value();
+      if (a.part != "a" && a.part != "b" && a.part != "s" && a.part != "w" && a.part != "d" && a.part != "e" &&
+          a.part != "all")
+        throw InvalidArgument("--part " + a.part + ": one of a, b, s, w, d, e, all");
+    }
     else if (in.is("--words")) a.words = in.integer();
     else if (in.is("--iterations")) a.iterations = in.integer();
     else if (in.is("--plots")) a.plots = in.value();
@@ -720,7 +726,7 @@ void partB(const Arguments& args) {
   }
   std::printf("distance kernel: %s (one thread throughout)\n", simdLevelName(supportedSimdLevel()));
   if (args.part != "s") wordsTable(args, vocabulary, queries);
-  partsCF(args, vocabulary, features, images);
+  if (args.part != "w") partsCF(args, vocabulary, features, images);
 }
 
 // Best-of-five time to load a vocabulary file.
@@ -838,7 +844,7 @@ int main(int argc, char** argv) {
     const std::string dir = args.data + "/vision/descriptors/ann_sift10k/";
     if (!std::ifstream(dir + "siftsmall_base.fvecs")) return bench::missingData("quantize", dir);
     if (args.part == "a" || args.part == "all") partA(args, dir);
-    if (args.part == "b" || args.part == "s" || args.part == "all") partB(args);
+    if (args.part == "b" || args.part == "s" || args.part == "w" || args.part == "all") partB(args);
     if (args.part == "d" || args.part == "all") partD();
     if (args.part == "e" || args.part == "all") partE(args);
     return 0;
