@@ -577,11 +577,13 @@ void partsCF(const Arguments& args, const Vocabulary& vocabulary, const std::vec
               keyframes.size(), 100 * matchedFraction(keyframes));
   // Each setting timed over about as many features as on the video (the best of more runs of a shorter sequence),
   // so that the two sequences' timing noise is alike.
-  std::size_t video_features = 0, keyframe_features = 0;
-  for (const ImageFeatures* f : video) video_features += static_cast<std::size_t>(f->descriptors.rows());
-  for (const ImageFeatures* f : keyframes) keyframe_features += static_cast<std::size_t>(f->descriptors.rows());
-  const std::size_t per_run = std::max<std::size_t>(1, keyframe_features);
-  const auto scale = static_cast<int>((video_features + per_run - 1) / per_run);
+  const auto features = [](const std::vector<const ImageFeatures*>& frames) {
+    std::size_t n = 0;
+    for (const ImageFeatures* f : frames) n += static_cast<std::size_t>(f->descriptors.rows());
+    return n;
+  };
+  const std::size_t per_run = std::max<std::size_t>(1, features(keyframes));
+  const auto scale = static_cast<int>((features(video) + per_run - 1) / per_run);
   sequenceComparison(args, vocabulary, keyframes, args.repeat * std::max(1, scale));
 }
 

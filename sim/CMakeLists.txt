@@ -11,6 +11,7 @@ strata_add_library(sim SOURCES
   src/trajectory.cpp
   src/objects.cpp
   src/people.cpp
+  src/person_schedule.cpp
   src/raycaster.cpp
   src/simulator.cpp
   src/dataset_io.cpp

@@ -410,7 +410,7 @@ json truthJson(const GroundTruth& g) {
     for (const auto& l : p.legs) legs.push_back({l.t0, l.t1, l.from.x(), l.from.y(), l.to.x(), l.to.y()});
     j["people"].push_back({{"id", p.id},
                            {"floor", p.floor},
-                           {"kind", p.kind},
+                           {"kind", personKindName(p.kind)},
                            {"path", path},
                            {"speed", p.speed},
                            {"phase", p.phase},
@@ -469,9 +469,12 @@ GroundTruth readTruth(const std::string& dir) {
     p.phase = r.get<double>(x, "phase");
     p.size = r.vector3(x, "size");
     // Optional: datasets written before people had schedules have walkers only.
-    if (x.contains("kind")) p.kind = r.get<std::string>(x, "kind");
-    if (p.kind != "walker" && p.kind != "stop_and_go" && p.kind != "group" && p.kind != "sitter")
-      r.fail("a person's kind is walker, stop_and_go, group or sitter, not '" + p.kind + "'");
+    if (x.contains("kind")) {
+      const std::string kind = r.get<std::string>(x, "kind");
+      const std::optional<PersonKind> known = personKindNamed(kind);
+      if (!known) r.fail("a person's kind is walker, stop_and_go, group or sitter, not '" + kind + "'");
+      p.kind = *known;
+    }
     if (x.contains("legs")) {
       double end = 0;
       for (const json& l : r.at(x, "legs")) {
@@ -487,7 +490,7 @@ GroundTruth readTruth(const std::string& dir) {
         p.legs.push_back({v[0], v[1], Vector2(v[2], v[3]), Vector2(v[4], v[5])});
       }
     }
-    if (p.kind == "walker" ? p.path.empty() : p.legs.empty())
+    if (p.kind == PersonKind::Walker ? p.path.empty() : p.legs.empty())
       r.fail("a walker needs a path and any other person legs");
     g.people.push_back(p);
   }
@@ -519,11 +522,7 @@ void writeText(const std::string& path, const std::string& text) {
 }  // namespace
 
 bool GroundTruth::Person::movingAt(double t) const {
-  if (legs.empty()) return speed > 0 && path.size() > 1;
-  const auto after =
-      std::upper_bound(legs.begin(), legs.end(), t, [](double x, const PersonLeg& l) { return x < l.t0; });
-  const PersonLeg& l = after == legs.begin() ? legs.front() : *(after - 1);
-  return l.from != l.to && t >= l.t0 && t <= l.t1;
+  return legs.empty() ? speed > 0 && path.size() > 1 : sim::movingAt(legs, t);
 }
 
 void writeTum(const std::string& path, const std::vector<double>& timestamps, const std::vector<SE3>& poses) {

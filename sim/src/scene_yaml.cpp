@@ -324,8 +324,7 @@ class Reader {
       read(n, "people", "sitters", &q.sitters, "nonnegative");
       read(n, "people", "sit_seconds", &q.sit_seconds, "positive");
       const long floors_count = static_cast<long>(s.floors.size());
-      if (static_cast<long>(q.count) + q.stop_and_go + static_cast<long>(q.groups) * q.group_size + q.sitters >
-          kMaxPeoplePerFloor * floors_count) {
+      if (q.total() > kMaxPeoplePerFloor * floors_count) {
         fail(n, "people", "more than " + std::to_string(kMaxPeoplePerFloor) + " people per floor (" +
                               std::to_string(floors_count) + " floors)");
       }

@@ -572,7 +572,7 @@ GroundTruth Simulator::truth(const std::vector<SE3>& poses) const {
     GroundTruth::Person out;
     out.id = p.id;
     out.floor = p.floor;
-    out.kind = personKindName(p.kind);
+    out.kind = p.kind;
     for (const Vector2& q : p.path) out.path.push_back(world2(q.x(), q.y()));
     out.speed = p.speed;
     out.phase = p.phase;

@@ -544,16 +544,6 @@ const char* toString(RoomUse use) {
   return "office";
 }
 
-namespace {
-
-// The leg a schedule is in at time t: the last one starting at or before t (the first before it starts).
-const PersonLeg& legAt(const std::vector<PersonLeg>& legs, double t) {
-  const auto after = std::upper_bound(legs.begin(), legs.end(), t, [](double x, const PersonLeg& l) { return x < l.t0; });
-  return after == legs.begin() ? legs.front() : *(after - 1);
-}
-
-}  // namespace
-
 Vector2 Person::positionAt(double t) const {
   if (!legs.empty()) {
     const PersonLeg& l = legAt(legs, t);
@@ -577,25 +567,13 @@ Vector2 Person::positionAt(double t) const {
 }
 
 bool Person::movingAt(double t) const {
-  if (legs.empty()) return speed > 0 && path.size() > 1;
-  const PersonLeg& l = legAt(legs, t);
-  return l.moving() && t >= l.t0 && t <= l.t1;
+  return legs.empty() ? speed > 0 && path.size() > 1 : sim::movingAt(legs, t);
 }
 
 Box Person::boxAt(double t, double floor_z) const {
   const Vector2 p = positionAt(t);
   const Vector3 half(size.x() / 2, size.y() / 2, 0);
   return Box{Vector3(p.x(), p.y(), floor_z) - half, Vector3(p.x(), p.y(), floor_z + size.z()) + half};
-}
-
-const char* personKindName(PersonKind kind) {
-  switch (kind) {
-    case PersonKind::Walker: return "walker";
-    case PersonKind::StopAndGo: return "stop_and_go";
-    case PersonKind::Group: return "group";
-    case PersonKind::Sitter: return "sitter";
-  }
-  return "walker";
 }
 
 int World::stairwell(int floor) const {

@@ -120,7 +120,7 @@ TEST(People, TheGroundTruthRecordsWhenEachPersonMoves) {
   for (std::size_t i = 0; i < g.people.size(); ++i) {
     const Person& p = s.world.people[i];
     const GroundTruth::Person& t = g.people[i];
-    EXPECT_EQ(t.kind, personKindName(p.kind));
+    EXPECT_EQ(t.kind, p.kind);
     ASSERT_EQ(t.legs.size(), p.legs.size());
     for (double time = 0; time < duration(s); time += 7.3) EXPECT_EQ(t.movingAt(time), p.movingAt(time)) << i;
   }
@@ -195,7 +195,7 @@ TEST(People, DamagedSchedulesNameTheFileAndProblem) {
   std::ofstream(world, std::ios::trunc) << old.dump();
   const Dataset back = readDataset(dir);
   ASSERT_EQ(back.truth->people.size(), 2u);
-  EXPECT_EQ(back.truth->people[0].kind, "walker");
+  EXPECT_EQ(back.truth->people[0].kind, PersonKind::Walker);
   EXPECT_TRUE(back.truth->people[0].movingAt(10));
 }
 

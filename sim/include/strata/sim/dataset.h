@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "strata/core/se3.h"
+#include "strata/sim/person_schedule.h"
 
 namespace strata::sim {
 
@@ -105,18 +106,12 @@ struct GroundTruth {
     Vector3 center = Vector3::Zero();
     double width = 0;
   };
-  // A stretch of a person's schedule: walking from `from` to `to` (world x-y) over [t0, t1], standing where they
-  // are equal.
-  struct PersonLeg {
-    double t0 = 0, t1 = 0;
-    Vector2 from = Vector2::Zero(), to = Vector2::Zero();
-  };
   struct Person {
     int id = 0, floor = 0;
-    std::string kind = "walker";  // walker, stop_and_go, group, sitter
-    std::vector<Vector2> path;    // a walker's: world x-y, walked back and forth
+    PersonKind kind = PersonKind::Walker;
+    std::vector<Vector2> path;  // a walker's: world x-y, walked back and forth
     double speed = 0, phase = 0;
-    std::vector<PersonLeg> legs;  // the others': their schedule from t = 0, back to back
+    std::vector<PersonLeg> legs;  // the others': their schedule (world x-y) from t = 0, back to back
     Vector3 size = Vector3::Zero();
     // Whether the person walks at time t [s] (a walker always does).
     bool movingAt(double t) const;

@@ -104,7 +104,9 @@ struct PeopleSpec {
   int group_size = 3;          // people per group
   int sitters = 0;             // people at a desk in a room, seated, then walking a few metres away and back
   double sit_seconds = 120;    // [s] mean of a sitter's stay at the desk (exponential)
-  int total() const { return count + stop_and_go + groups * group_size + sitters; }
+  long total() const {  // wide enough for any counts the scene file gives
+    return static_cast<long>(count) + stop_and_go + static_cast<long>(groups) * group_size + sitters;
+  }
 };
 // Crowds up to this many people per floor; a scene asking for more is refused.
 constexpr int kMaxPeoplePerFloor = 30;

@@ -9,6 +9,7 @@
 #include "strata/core/plane3.h"
 #include "strata/core/random.h"
 #include "strata/core/se3.h"
+#include "strata/sim/person_schedule.h"
 #include "strata/sim/room_shape.h"
 #include "strata/sim/scene.h"
 
@@ -111,15 +112,6 @@ struct Object {
   double yaw = 0;  // in that frame, multiple of pi/2 (objects stand parallel to walls)
 };
 
-// A stretch of a person's schedule: walking from `from` to `to` over [t0, t1], or standing where from == to.
-struct PersonLeg {
-  double t0 = 0, t1 = 0;  // [s]
-  Vector2 from = Vector2::Zero(), to = Vector2::Zero();
-  bool moving() const { return from != to; }
-};
-
-enum class PersonKind : std::uint8_t { Walker, StopAndGo, Group, Sitter };
-
 // A person on one floor (building frame). A walker goes back and forth along `path` at constant speed; the others
 // follow `legs`, back to back from t = 0 (before the first leg at its start, after the last at its end).
 struct Person {
@@ -135,7 +127,6 @@ struct Person {
   bool movingAt(double t) const;
   Box boxAt(double t, double floor_z) const;
 };
-const char* personKindName(PersonKind kind);
 
 struct FloorInfo {
   int index = 0;
