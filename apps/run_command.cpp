@@ -135,6 +135,11 @@ void printTruth(const eval::TruthScores& t, std::size_t floors_found, const std:
                   l.injected, l.injected_rejected);
     }
   }
+  if (t.landmarks) {
+    const eval::LandmarkScores& l = *t.landmarks;
+    std::printf("  landmarks: %zu with %zu views; on people %zu with %zu views, weighing as %.1f views\n", l.landmarks,
+                l.views, l.on_people, l.views_on_people, l.weighted_views_on_people);
+  }
   if (t.objects) {
     const eval::ObjectScores& o = *t.objects;
     std::printf(

@@ -46,6 +46,15 @@ void addObjects(nlohmann::json& j, const eval::ObjectScores& o) {
   j["room_use_called_corridor"] = o.use_called_corridor;
 }
 
+void addLandmarks(nlohmann::json& j, const eval::LandmarkScores& l) {
+  j["map_landmarks"] = l.landmarks;
+  j["landmarks_on_people"] = l.on_people;
+  j["landmark_views"] = l.views;
+  j["landmark_views_on_people"] = l.views_on_people;
+  j["landmark_weighted_views"] = l.weighted_views;
+  j["landmark_weighted_views_on_people"] = l.weighted_views_on_people;
+}
+
 }  // namespace
 
 nlohmann::json toJson(const eval::MapperScores& s) {
@@ -78,6 +87,7 @@ nlohmann::json toJson(const eval::MapperScores& s) {
   addMatched(j, "floors", t.floors, false);
   if (t.loops) addLoops(j, *t.loops);
   if (t.objects) addObjects(j, *t.objects);
+  if (t.landmarks) addLandmarks(j, *t.landmarks);
   return j;
 }
 

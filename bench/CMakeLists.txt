@@ -41,6 +41,16 @@ if(STRATA_BUILD_TESTS)
   set_tests_properties(bench.rooms_smoke PROPERTIES LABELS unit)
 endif()
 
+# bench/dynamic: semantic weights against the oracle; its smoke test maps one tiny building in both modes.
+add_executable(bench_dynamic dynamic.cpp plot.cpp)
+set_target_properties(bench_dynamic PROPERTIES OUTPUT_NAME dynamic)
+target_link_libraries(bench_dynamic PRIVATE strata::eval PkgConfig::CAIRO)
+strata_warnings(bench_dynamic)
+if(STRATA_BUILD_TESTS)
+  add_test(NAME bench.dynamic_smoke COMMAND bench_dynamic --tiny --png ${CMAKE_CURRENT_BINARY_DIR}/dynamic_smoke.png)
+  set_tests_properties(bench.dynamic_smoke PROPERTIES LABELS unit)
+endif()
+
 add_executable(quantize quantize.cpp ann_peers.cpp plot.cpp)
 target_link_libraries(quantize PRIVATE strata::place)
 # The peers: FLANN (C++ headers; only its core and LZ4, no HDF5 I/O) and hnswlib (header-only).

@@ -4,5 +4,6 @@ strata_add_library(eval SOURCES
   src/dataset_adapter.cpp
   src/mapper_run.cpp
   src/mapper_scores.cpp
-  src/vocabularies.cpp)
+  src/vocabularies.cpp
+  src/weighting_gain.cpp)
 target_link_libraries(strata_eval PUBLIC strata::mapping strata::sim)

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "strata/core/errors.h"
+#include "strata/core/random.h"
 
 namespace strata::eval {
 namespace {
@@ -23,16 +24,6 @@ std::vector<std::vector<std::size_t>> detectionsByKeyframe(const sim::Dataset& d
   return out;
 }
 
-// The dataset's camera features per keyframe, in the dataset's order (features of keyframes it does not have are
-// left out).
-std::vector<std::vector<const sim::FeatureObservation*>> featuresByKeyframe(const sim::Dataset& d) {
-  std::vector<std::vector<const sim::FeatureObservation*>> out(d.odometry.size());
-  for (const sim::FeatureObservation& f : d.features) {
-    if (f.keyframe < out.size()) out[f.keyframe].push_back(&f);
-  }
-  return out;
-}
-
 ImageFeatures imageFeatures(const std::vector<const sim::FeatureObservation*>& features, const sim::DatasetInfo& info) {
   ImageFeatures frame;
   frame.width = info.camera.width;
@@ -46,15 +37,29 @@ ImageFeatures imageFeatures(const std::vector<const sim::FeatureObservation*>& f
   return frame;
 }
 
-// Per ground-truth landmark, whether it lies on a person.
-std::map<std::int64_t, bool> landmarksOnPeople(const sim::Dataset& d) {
+// Per ground-truth landmark, whether it lies on a person (GroundTruth), or whether it is one of the static ones
+// drawn (Placebo).
+std::map<std::int64_t, bool> evidenceByLandmark(const sim::Dataset& d, DynamicEvidence evidence) {
   if (!d.truth) throw InvalidArgument("dynamic probabilities from the ground truth: the dataset has none");
   std::map<std::int64_t, bool> on_person;
   for (const sim::GroundTruth::Landmark& l : d.truth->landmarks) on_person[l.id] = l.person >= 0;
-  return on_person;
+  if (evidence != DynamicEvidence::Placebo) return on_person;
+  double people = 0, all = 0;
+  for (const sim::FeatureObservation& f : d.features) {
+    const auto it = on_person.find(f.landmark);
+    people += it != on_person.end() && it->second;
+    ++all;
+  }
+  const double share = all > people ? people / (all - people) : 0;  // of the static features
+  std::map<std::int64_t, bool> drawn;
+  for (const auto& [id, person] : on_person) {
+    const double u = static_cast<double>(splitMix64(static_cast<std::uint64_t>(id)) >> 11) * 0x1.0p-53;
+    drawn[id] = !person && u < share;
+  }
+  return drawn;
 }
 
-// One feature's probability of lying on something dynamic: the ground truth's (on_person given), else the
+// One feature's probability of lying on something dynamic: its landmark's evidence (on_person given), else the
 // detector's confidence in the dynamic box it falls in.
 double dynamicProbability(const sim::FeatureObservation& f, const ObjectLayerOptions& objects,
                           const std::map<std::int64_t, bool>* on_person) {
@@ -76,7 +81,11 @@ DatasetAdapter::DatasetAdapter(const sim::Dataset& dataset, const MapperOptions&
     options_.loops.closer.verification.pixel_sigma = options_.landmarks.pixel_sigma = dataset.info.pixel_noise;
   }
   options_.objects.class_names = dataset.info.class_names;
-  if (evidence == DynamicEvidence::GroundTruth) on_person_ = landmarksOnPeople(dataset);
+  // The oracle's and the placebo's evidence are theirs alone: not the detector's people too.
+  if (evidence != DynamicEvidence::Detector) {
+    on_person_ = evidenceByLandmark(dataset, evidence);
+    options_.landmarks.person_sightings = false;
+  }
   // Each keyframe's features are copied out of the dataset when it is asked for: the mapper keeps its own.
   if (options_.loops.vocabulary) features_ = featuresByKeyframe(dataset);
   if (options_.objects.association != ObjectAssociation::None) {
@@ -110,6 +119,15 @@ KeyframeInput DatasetAdapter::keyframe(std::size_t k) const {
   return in;
 }
 
+// In the dataset's order; features of keyframes it does not have are left out.
+std::vector<std::vector<const sim::FeatureObservation*>> featuresByKeyframe(const sim::Dataset& d) {
+  std::vector<std::vector<const sim::FeatureObservation*>> out(d.odometry.size());
+  for (const sim::FeatureObservation& f : d.features) {
+    if (f.keyframe < out.size()) out[f.keyframe].push_back(&f);
+  }
+  return out;
+}
+
 Matrix6 odometryInformation(const sim::DatasetInfo& info, const SE3& delta) {
   const double d = delta.translation().norm();
   const double st = std::max(info.odometry_min_translation_noise, info.odometry_translation_noise * d);
@@ -140,7 +158,7 @@ std::vector<ImageFeatures> cameraFrames(const sim::Dataset& d) {
 std::vector<std::vector<double>> dynamicProbabilities(const sim::Dataset& d, const ObjectLayerOptions& objects,
                                                       DynamicEvidence evidence) {
   std::optional<std::map<std::int64_t, bool>> on_person;
-  if (evidence == DynamicEvidence::GroundTruth) on_person = landmarksOnPeople(d);
+  if (evidence != DynamicEvidence::Detector) on_person = evidenceByLandmark(d, evidence);
   std::vector<std::vector<double>> out;
   for (const auto& features : featuresByKeyframe(d)) {
     out.emplace_back();

@@ -38,6 +38,7 @@ MapperRun runMapper(const sim::Dataset& d, const MapperOptions& options,
   run.loops = mapper.loops();
   run.loops_enabled = options.loops.vocabulary != nullptr;
   run.objects = mapper.objects();
+  run.landmarks = mapper.landmarks();
   run.objects_enabled = options.objects.association != ObjectAssociation::None;
   run.min_object_detections = options.objects.min_detections;
   run.room_use = options.rooms.use;

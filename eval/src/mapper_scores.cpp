@@ -299,6 +299,30 @@ ObjectScores objectScores(const MapperRun& run, const sim::Dataset& d, const std
   return out;
 }
 
+LandmarkScores landmarkScores(const MapperRun& run, const sim::Dataset& d) {
+  std::set<std::int64_t> on_person;
+  for (const sim::GroundTruth::Landmark& l : d.truth->landmarks) {
+    if (l.person >= 0) on_person.insert(l.id);
+  }
+  const std::vector<std::vector<const sim::FeatureObservation*>> features = featuresByKeyframe(d);
+  LandmarkScores out;
+  for (const MapLandmark& l : run.landmarks) {
+    std::size_t views_on_person = 0;
+    for (const auto& [keyframe, feature] : l.views) {
+      views_on_person += on_person.count(features.at(keyframe).at(static_cast<std::size_t>(feature))->landmark);
+    }
+    const bool person = 2 * views_on_person > l.views.size();
+    ++out.landmarks;
+    out.views += l.views.size();
+    out.weighted_views += l.weight * static_cast<double>(l.views.size());
+    if (!person) continue;
+    ++out.on_people;
+    out.views_on_people += l.views.size();
+    out.weighted_views_on_people += l.weight * static_cast<double>(l.views.size());
+  }
+  return out;
+}
+
 TruthScores truthScores(const MapperRun& run, const sim::Dataset& d) {
   const sim::GroundTruth& g = *d.truth;
   TruthScores t;
@@ -313,6 +337,7 @@ TruthScores truthScores(const MapperRun& run, const sim::Dataset& d) {
   t.floors = floorScores(run, g);
   if (!run.loops.empty() || run.loops_enabled) t.loops = loopScores(run, d);
   if (run.objects_enabled) t.objects = objectScores(run, d, rooms.map_room_of);
+  if (run.loops_enabled) t.landmarks = landmarkScores(run, d);
   return t;
 }
 

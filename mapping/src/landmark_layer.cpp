@@ -1,6 +1,8 @@
 #include "landmark_layer.h"
 
 #include <algorithm>
+#include <cmath>
+#include <map>
 #include <set>
 #include <thread>
 
@@ -12,30 +14,84 @@
 
 namespace strata {
 
+std::vector<PersonSighting> personSightings(const std::vector<ObjectMeasurement>& detections, const SE3& T_world_body,
+                                            const ObjectLayerOptions& options) {
+  std::vector<PersonSighting> out;
+  const Matrix3 axes = T_world_body.rotation().matrix().cwiseAbs();
+  for (const ObjectMeasurement& m : detections) {
+    double dynamic = 0;
+    for (std::size_t c = 0; c < m.probabilities.size(); ++c)
+      if (isDynamicClass(options, c)) dynamic += m.probabilities[c];
+    if (dynamic <= 0) continue;
+    const double sigma = std::sqrt(std::max(0.0, m.covariance.trace() / 3));
+    out.push_back({T_world_body * m.position, axes * (0.5 * m.size) + Vector3::Constant(2 * sigma),
+                   std::min(1.0, dynamic)});
+  }
+  return out;
+}
+
 LandmarkLayer::LandmarkLayer(const LandmarkLayerOptions& options, FactorGraph& graph)
     : options_(options), graph_(graph) {}
 
-void LandmarkLayer::addKeyframe(std::size_t k, const LoopCloser* closer) {
+void LandmarkLayer::addKeyframe(std::size_t k, const LoopCloser* closer, std::vector<PersonSighting> people) {
   seen_.emplace_back();
+  people_.push_back(std::move(people));
   if (!options_.enabled || !closer) return;
   const FeatureTracks& tracks = closer->tracks();
   const std::vector<int>& here = tracks.tracksIn(static_cast<int>(k));
   for (std::size_t feature = 0; feature < here.size(); ++feature) {
     const int track = here[feature];
-    const double weight = semanticWeight(tracks.dynamicProbability(track));
     const auto known = landmarks_.find(track);
     if (known != landmarks_.end()) {
-      reweigh(known->second, weight);
+      Tracked& landmark = known->second;
+      landmark.on_person =
+          std::max(landmark.on_person, personAt(graph_.point3(L(static_cast<std::uint64_t>(track))), k, k));
+      const double weight = weightOf(*closer, track, landmark);
+      reweigh(landmark, weight);
       observe(*closer, track, k, static_cast<int>(feature), weight);
     } else {
-      triangulate(*closer, track, weight);
+      triangulate(*closer, track, tracks.dynamicProbability(track));
+    }
+  }
+  checkRecent(k, *closer);
+}
+
+double LandmarkLayer::weightOf(const LoopCloser& closer, int track, const Tracked& landmark) const {
+  const double dynamic = closer.tracks().dynamicProbability(track);
+  return semanticWeight(1 - (1 - dynamic) * (1 - landmark.on_person));
+}
+
+double LandmarkLayer::personAt(const Vector3& point, std::size_t first, std::size_t last) const {
+  double p = 0;
+  for (std::size_t k = first; k <= last && k < people_.size(); ++k) {
+    for (const PersonSighting& s : people_[k]) {
+      if (((point - s.centre).cwiseAbs() - s.half_extent).maxCoeff() <= 0) p = std::max(p, s.probability);
+    }
+  }
+  return p;
+}
+
+// A person seen now may have stood where landmarks of the keyframes just before were (their detection missed then):
+// those landmarks are checked against this keyframe's sightings. The ones seen here were checked as they came.
+void LandmarkLayer::checkRecent(std::size_t k, const LoopCloser& closer) {
+  if (people_[k].empty() || options_.person_window == 0) return;
+  const std::size_t from = k >= static_cast<std::size_t>(options_.person_window) ? k - options_.person_window : 0;
+  std::set<int> checked(seen_[k].begin(), seen_[k].end());
+  for (std::size_t before = from; before < k; ++before) {
+    for (int track : seen_[before]) {
+      if (!checked.insert(track).second) continue;
+      Tracked& landmark = landmarks_.at(track);
+      const double p = personAt(graph_.point3(L(static_cast<std::uint64_t>(track))), k, k);
+      if (p <= landmark.on_person) continue;
+      landmark.on_person = p;
+      reweigh(landmark, weightOf(closer, track, landmark));
     }
   }
 }
 
 // This view may have shown the point on a person: the earlier views weigh as little from now on (all of a
 // landmark's views share one weight). The graph is told, so that the optimizer sees the new factors.
-void LandmarkLayer::reweigh(MapLandmark& landmark, double weight) {
+void LandmarkLayer::reweigh(Tracked& landmark, double weight) {
   if (landmark.views.empty() || landmark.views.front().second->weight() == weight) return;
   for (auto& [id, view] : landmark.views) {
     view = view->withWeight(weight);
@@ -43,7 +99,7 @@ void LandmarkLayer::reweigh(MapLandmark& landmark, double weight) {
   }
 }
 
-void LandmarkLayer::triangulate(const LoopCloser& closer, int track, double weight) {
+void LandmarkLayer::triangulate(const LoopCloser& closer, int track, double dynamic) {
   const std::vector<FeatureTracks::Observation>& views = closer.tracks().observations(track);
   if (static_cast<int>(views.size()) < options_.min_views) return;
   std::vector<SE3> poses;
@@ -55,6 +111,11 @@ void LandmarkLayer::triangulate(const LoopCloser& closer, int track, double weig
   const std::optional<TriangulatedPoint> point =
       triangulatePoint(poses, pixels, closer.camera(), options_.triangulation);
   if (!point || static_cast<int>(point->inliers.size()) < options_.min_views) return;
+  const auto first = static_cast<std::size_t>(views.front().keyframe);
+  const auto window = static_cast<std::size_t>(options_.person_window);
+  Tracked& landmark = landmarks_[track];
+  landmark.on_person = personAt(point->position, first > window ? first - window : 0, people_.size() - 1);
+  const double weight = semanticWeight(1 - (1 - dynamic) * (1 - landmark.on_person));
   graph_.addPoint3(L(static_cast<std::uint64_t>(track)), point->position);
   for (int i : point->inliers)
     observe(closer, track, static_cast<std::size_t>(views[i].keyframe), views[i].feature, weight);
@@ -64,7 +125,7 @@ void LandmarkLayer::triangulate(const LoopCloser& closer, int track, double weig
 // behind the camera cannot be evaluated at all, which would stop the solver).
 void LandmarkLayer::observe(const LoopCloser& closer, int track, std::size_t keyframe, int feature, double weight) {
   const Key key = L(static_cast<std::uint64_t>(track));
-  MapLandmark& landmark = landmarks_[track];
+  Tracked& landmark = landmarks_[track];
   const Vector2& pixel = closer.frame(static_cast<int>(keyframe)).keypoints.at(static_cast<std::size_t>(feature));
   auto f = std::make_shared<ReprojectionFactor>(X(keyframe), key, pixel, closer.camera(), closer.bodyToCamera(),
                                                 options_.pixel_sigma, weight);
@@ -75,6 +136,27 @@ void LandmarkLayer::observe(const LoopCloser& closer, int track, std::size_t key
   seen_[keyframe].push_back(track);
   landmark.last_seen = std::max(landmark.last_seen, keyframe);
   graph_.setConstant(key, false);
+}
+
+std::vector<MapLandmark> LandmarkLayer::landmarks(const LoopCloser& closer) const {
+  std::vector<MapLandmark> out;
+  for (const auto& [track, landmark] : landmarks_) {
+    if (landmark.views.empty()) continue;
+    MapLandmark m;
+    m.key = L(static_cast<std::uint64_t>(track));
+    m.position = graph_.point3(m.key);
+    m.weight = landmark.views.front().second->weight();
+    // A track has one feature per keyframe at most: a view's keyframe names its feature.
+    std::map<std::size_t, int> feature_in;
+    for (const FeatureTracks::Observation& o : closer.tracks().observations(track))
+      feature_in[static_cast<std::size_t>(o.keyframe)] = o.feature;
+    for (const auto& view : landmark.views) {
+      const std::size_t k = view.second->keys()[0].index();
+      m.views.emplace_back(k, feature_in.at(k));
+    }
+    out.push_back(std::move(m));
+  }
+  return out;
 }
 
 void LandmarkLayer::setActive(std::size_t first) {
@@ -89,7 +171,7 @@ void LandmarkLayer::releaseAll() {
   for (const auto& [track, landmark] : landmarks_) graph_.setConstant(L(static_cast<std::uint64_t>(track)), false);
 }
 
-std::optional<std::size_t> LandmarkLayer::stretchOf(const MapLandmark& landmark) const {
+std::optional<std::size_t> LandmarkLayer::stretchOf(const Tracked& landmark) const {
   const auto span = static_cast<std::size_t>(options_.summary_span);
   if (span == 0 || landmark.views.empty()) return std::nullopt;
   std::size_t first = landmark.last_seen;

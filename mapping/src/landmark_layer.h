@@ -13,22 +13,40 @@
 #include "strata/graph/relative_poses_factor.h"
 #include "strata/graph/reprojection_factor.h"
 #include "strata/graph/scene_graph.h"
+#include "strata/mapping/keyframe_input.h"
 #include "strata/mapping/loop_closer.h"
+#include "strata/mapping/map_types.h"
 #include "strata/mapping/mapper_options.h"
 
 namespace strata {
+
+// A person the detector saw at a keyframe, in the world frame (at the keyframe's estimate then): its box, grown by
+// the detection's uncertainty, and how likely the detection is a person (or another dynamic class).
+struct PersonSighting {
+  Vector3 centre = Vector3::Zero();
+  Vector3 half_extent = Vector3::Zero();
+  double probability = 0;
+};
+
+// The detections of keyframe k (at T_world_body) of a dynamic class, as sightings: the box grown by twice the
+// detection's standard deviation, the probability the sum of its dynamic classes'.
+std::vector<PersonSighting> personSightings(const std::vector<ObjectMeasurement>& detections, const SE3& T_world_body,
+                                            const ObjectLayerOptions& options);
 
 class LandmarkLayer {
  public:
   LandmarkLayer(const LandmarkLayerOptions& options, FactorGraph& graph);
 
   // Keyframe k's tracked features (the closer has seen keyframe k; null without loop closure) into landmarks and
-  // their views.
-  void addKeyframe(std::size_t k, const LoopCloser* closer);
+  // their views. `people` are keyframe k's sightings: a landmark inside one, or inside one of a keyframe within
+  // LandmarkLayerOptions::person_window of its views, is on that person with the sighting's probability.
+  void addKeyframe(std::size_t k, const LoopCloser* closer, std::vector<PersonSighting> people = {});
   // Landmarks last seen by the keyframe just before `first` (which left the local window) are held from now on.
   void setActive(std::size_t first);
   void releaseAll();
   bool empty() const { return landmarks_.empty(); }
+  // The landmarks with views, at their current estimates; closer is the one addKeyframe was given.
+  std::vector<MapLandmark> landmarks(const LoopCloser& closer) const;
 
   // For the global optimization: the views of the landmarks that a stretch of keyframes alone sees, replaced by their
   // summary on those keyframes (LandmarkLayerOptions::summary_span). Those landmarks are left out of the solve; after
@@ -37,22 +55,28 @@ class LandmarkLayer {
   void follow(const std::vector<SE3>& before);
 
  private:
-  struct MapLandmark {
+  struct Tracked {
     std::size_t last_seen = 0;  // the last keyframe observing it
+    double on_person = 0;  // the likeliest sighting it was inside
     // One weight for all: semanticWeight of the track's dynamic probability.
     std::vector<std::pair<FactorId, std::shared_ptr<const ReprojectionFactor>>> views;
   };
 
   // A view of track's landmark from `keyframe`, if the landmark projects near its feature there.
   void observe(const LoopCloser& closer, int track, std::size_t keyframe, int feature, double weight);
-  void reweigh(MapLandmark& landmark, double weight);
-  void triangulate(const LoopCloser& closer, int track, double weight);
+  void reweigh(Tracked& landmark, double weight);
+  void triangulate(const LoopCloser& closer, int track, double dynamic);
+  // The most likely of the sightings of keyframes first..last (clamped to those seen) that holds `point`.
+  double personAt(const Vector3& point, std::size_t first, std::size_t last) const;
+  // The landmarks seen within person_window before keyframe k, checked against k's sightings.
+  void checkRecent(std::size_t k, const LoopCloser& closer);
+  double weightOf(const LoopCloser& closer, int track, const Tracked& landmark) const;
 
   LandmarkLayerOptions options_;
   FactorGraph& graph_;
   // The first keyframe of the stretch that alone sees the landmark, if one does; all such landmarks (tracks, in
   // order) by their stretch's first keyframe.
-  std::optional<std::size_t> stretchOf(const MapLandmark& landmark) const;
+  std::optional<std::size_t> stretchOf(const Tracked& landmark) const;
   std::map<std::size_t, std::vector<int>> stretches() const;
   // One stretch's summary: of its landmarks linear enough to summarize, their views and keyframes (none: nothing to
   // summarize).
@@ -66,12 +90,13 @@ class LandmarkLayer {
   // Summarizes the stretches whose keyframes are all before `held` (held constant from now on).
   void settle(std::size_t held);
 
-  std::map<int, MapLandmark> landmarks_;  // per track with a landmark L(track)
+  std::map<int, Tracked> landmarks_;  // per track with a landmark L(track)
   std::vector<std::pair<int, Key>> summarized_;  // by the last summarize(): landmark (track) and its anchor
   std::size_t next_settled_ = 0;                  // the first stretch not settled
   // By stretch, its landmarks (tracks) when it settled and their summary.
   std::map<std::size_t, std::pair<std::vector<int>, Summary>> settled_;
   std::vector<std::vector<int>> seen_;    // per keyframe, the landmarks (tracks) it observes
+  std::vector<std::vector<PersonSighting>> people_;  // per keyframe
 };
 
 }  // namespace strata

@@ -88,7 +88,10 @@ KeyframeReport Mapper::addKeyframe(const KeyframeInput& input) {
   const int first_moving = std::max(0, static_cast<int>(k) + 1 - options_.local_window - 1);
   const std::optional<MapLoop> loop =
       loops_->detect(input, observed, first_moving, evidence ? input.camera->dynamic_probability : kNoEvidence);
-  landmarks_->addKeyframe(k, loops_->closer());
+  landmarks_->addKeyframe(k, loops_->closer(),
+                          evidence && options_.landmarks.person_sightings
+                              ? personSightings(input.objects, pose(k), options_.objects)
+                              : std::vector<PersonSighting>{});
   if (loop) loops_->add(*loop);
   report.loop_closed = loop.has_value();
   report.loop_milliseconds = millisecondsSince(loop_start);
@@ -210,6 +213,11 @@ std::vector<MapFloor> Mapper::floors() const { return floors_->floors(planes_->p
 const std::vector<MapLoop>& Mapper::loops() const { return loops_->loops(); }
 
 std::vector<MapObject> Mapper::objects() const { return objects_->objects(); }
+
+std::vector<MapLandmark> Mapper::landmarks() const {
+  const LoopCloser* closer = loops_->closer();
+  return closer ? landmarks_->landmarks(*closer) : std::vector<MapLandmark>{};
+}
 
 std::vector<int> Mapper::detectionObjects() const { return objects_->detectionObjects(); }
 

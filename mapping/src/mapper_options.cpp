@@ -219,6 +219,7 @@ void validate(const MapperOptions& o) {
   validateRooms(o.rooms);
   validateObjects(o.objects);
   validateLandmarks(o.landmarks);
+  Check("landmarks.").inClosed("person_window", o.landmarks.person_window, 0, std::max(0, o.local_window - 2));
   validateLoops(o.loops);
 }
 

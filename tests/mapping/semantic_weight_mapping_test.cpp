@@ -87,4 +87,40 @@ TEST(SemanticWeights, PeoplesFeaturesCountLittleAndStaticOnesFully) {
   EXPECT_LE(ate_ratio, 1.10);
 }
 
+// People who stand still, then walk on: their points are triangulated like any other while they stand, and the
+// detector sees them in some keyframes only. Once a detection's box in the world holds a landmark (in a keyframe of
+// its views or up to person_window after), the landmark is on a person and all of its views weigh little.
+TEST(SemanticWeights, APersonWhoStandsThenWalksIsWeightedDownOnceSeen) {
+  sim::SceneDescription other = sim::sceneByNameOrPath("small");
+  other.seed += 500;
+  MapperOptions options;
+  options.layers = MapperLayers::Odometry;
+  options.loops.vocabulary =
+      std::make_shared<const Vocabulary>(eval::vocabularyFromDataset(sim::simulate(other).dataset, 1000));
+  const sim::Dataset d = sim::simulate(sim::parseScene(sim::builtinSceneYaml("small") +
+                                                           "people: {count: 0, speed: 0.5, stop_and_go: 4, "
+                                                           "stand_seconds: 30}\n",
+                                                       "small with stop-and-go people"))
+                             .dataset;
+  auto weights = [&](bool sightings) {
+    MapperOptions o = options;
+    o.landmarks.person_sightings = sightings;
+    const eval::LandmarkScores l = *eval::scoreMapperRun(eval::runMapper(d, o), d).truth->landmarks;
+    const double static_views = static_cast<double>(l.views - l.views_on_people);
+    std::printf("sightings %s: %zu landmarks on people with %zu views weighing %.3f each; static views %.4f\n",
+                sightings ? "on" : "off", l.on_people, l.views_on_people,
+                l.weighted_views_on_people / static_cast<double>(l.views_on_people),
+                (l.weighted_views - l.weighted_views_on_people) / static_views);
+    return std::pair{l.weighted_views_on_people / static_cast<double>(l.views_on_people),
+                     (l.weighted_views - l.weighted_views_on_people) / static_views};
+  };
+  const auto [people_seen, static_seen] = weights(true);
+  const auto [people_unseen, static_unseen] = weights(false);
+  // Measured: 0.142 with the sightings, 0.396 without (the image boxes alone); static views 0.963 and 0.990. The
+  // rest are people the detector never finds (beyond its range, or their middle hidden).
+  EXPECT_LT(people_seen, 0.2);
+  EXPECT_LT(people_seen, 0.5 * people_unseen);
+  EXPECT_GT(static_seen, 0.95);  // the boxes hold few static points
+}
+
 }  // namespace strata

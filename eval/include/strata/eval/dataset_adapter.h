@@ -16,16 +16,18 @@
 namespace strata::eval {
 
 // Where the features' dynamic probabilities come from. Detector: the feature's detection box's confidence when the
-// box's class is dynamic (isDynamicClass), else 0. GroundTruth: 1 for a feature on a person, 0 for any other: what
-// a perfect segmentation would give.
-enum class DynamicEvidence { Detector, GroundTruth };
+// box's class is dynamic (isDynamicClass), else 0 (and the mapper's own evidence, such as its person sightings).
+// GroundTruth: 1 for a feature on a person, 0 for any other: what a perfect segmentation would give, alone.
+// Placebo: 1 for the features of static points drawn at random (by landmark, as many features as lie on people),
+// 0 for any other: how much a map moves when as much is taken out of it at random, the noise floor of the others.
+enum class DynamicEvidence { Detector, GroundTruth, Placebo };
 
 class DatasetAdapter {
  public:
   // The keyframes carry the camera features when options.loops.vocabulary is set (their dynamic probabilities from
   // `evidence`), and the detections unless options.objects.association is None. The dataset must outlive the
-  // adapter. Throws InvalidArgument for an empty dataset, GroundTruth evidence without ground truth, or a detection
-  // of a keyframe the dataset does not have.
+  // adapter. Throws InvalidArgument for an empty dataset, GroundTruth or Placebo evidence without ground truth, or a
+  // detection of a keyframe the dataset does not have.
   DatasetAdapter(const sim::Dataset& dataset, const MapperOptions& options,
                  DynamicEvidence evidence = DynamicEvidence::Detector);
 
@@ -44,7 +46,8 @@ class DatasetAdapter {
   std::vector<std::vector<std::size_t>> detections_;  // per keyframe, dataset indices
   std::vector<std::size_t> detection_order_;
   std::vector<std::vector<const sim::FeatureObservation*>> features_;  // per keyframe, with a vocabulary
-  std::optional<std::map<std::int64_t, bool>> on_person_;  // per ground-truth landmark, for GroundTruth evidence
+  // Per ground-truth landmark, its evidence (GroundTruth and Placebo)
+  std::optional<std::map<std::int64_t, bool>> on_person_;
 };
 
 // The odometry information between two keyframes from the dataset's noise model (g2o's error: the rotation part is
@@ -55,12 +58,15 @@ Matrix6 odometryInformation(const sim::DatasetInfo& info, const SE3& delta);
 // when the recording does not say).
 ObjectMeasurement objectMeasurement(const sim::DatasetInfo& info, const sim::Detection& detection);
 
+// The dataset's camera features per keyframe, in the order the keyframes give them to the mapper (CameraInput).
+std::vector<std::vector<const sim::FeatureObservation*>> featuresByKeyframe(const sim::Dataset& dataset);
+
 // The dataset's camera features, one frame per keyframe.
 std::vector<ImageFeatures> cameraFrames(const sim::Dataset& dataset);
 
 // Per keyframe and feature (in cameraFrames' order), the probability that it lies on something dynamic
-// (objects.class_names must be the dataset's). Throws InvalidArgument for GroundTruth on a dataset without ground
-// truth.
+// (objects.class_names must be the dataset's). Throws InvalidArgument for GroundTruth or Placebo on a dataset without
+// ground truth.
 std::vector<std::vector<double>> dynamicProbabilities(const sim::Dataset& dataset, const ObjectLayerOptions& objects,
                                                       DynamicEvidence evidence = DynamicEvidence::Detector);
 

@@ -20,6 +20,7 @@ struct MapperRun {
   std::vector<MapObject> objects;      // confirmed
   std::vector<int> detection_objects;  // per dataset detection: its object's index (-1: dynamic or not given)
   bool objects_enabled = false;
+  std::vector<MapLandmark> landmarks;  // Mapper::landmarks()
   int min_object_detections = 3;
   RoomUseOptions room_use;  // what the mapper inferred room use with
   std::vector<double> keyframe_ms;

@@ -53,6 +53,15 @@ struct ObjectScores {
   std::size_t use_room_missing = 0, use_called_corridor = 0;
 };
 
+// The map's landmarks against the ground truth: a landmark is on a person when most of its views' features are
+// points on people. Their weighted views (weight x views) are what the people put into the map; with the ground
+// truth as the weights, min_weight of their views.
+struct LandmarkScores {
+  std::size_t landmarks = 0, on_people = 0;
+  std::size_t views = 0, views_on_people = 0;
+  double weighted_views = 0, weighted_views_on_people = 0;
+};
+
 struct TruthScores {
   double ate_rmse = 0, ate_rmse_odometry = 0, rpe_trans = 0;  // [m]
   MatchedCount walls;                                         // wall planes against the true walls (each face its own)
@@ -63,6 +72,7 @@ struct TruthScores {
   MatchedCount floors;                  // by elevation within 0.5 m
   std::optional<LoopScores> loops;      // with loop closure
   std::optional<ObjectScores> objects;  // with the object layer
+  std::optional<LandmarkScores> landmarks;  // with loop closure (the landmarks use its tracks)
 };
 
 struct MapperScores {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 #include "strata/core/key.h"
@@ -41,6 +42,17 @@ struct MapObject {
   std::vector<double> class_probabilities;
   int detections = 0;
   std::size_t first_keyframe = 0;  // that of its earliest detection
+};
+
+// A landmark of the map (a triangulated feature track), in the world frame.
+struct MapLandmark {
+  Key key = L(0);
+  Vector3 position = Vector3::Zero();
+  // The weight each of its views has in the map (semanticWeight of its track's dynamic probability; 1 with
+  // MapperOptions::semantic_weights off).
+  double weight = 1;
+  // Its views in the map: keyframe and the feature's index in that keyframe's CameraInput.
+  std::vector<std::pair<std::size_t, int>> views;
 };
 
 }  // namespace strata

@@ -61,6 +61,8 @@ class Mapper {
   const std::vector<MapLoop>& loops() const;
   // The objects with at least min_detections detections, by key.
   std::vector<MapObject> objects() const;
+  // The landmarks (with loop closure and LandmarkLayerOptions::enabled), by key, at their current estimates.
+  std::vector<MapLandmark> landmarks() const;
   // Per detection given (in the order given, dynamic ones included), the index of its object's key O(i), whether
   // or not the object has enough detections to be in the map; -1 for a dynamic detection.
   std::vector<int> detectionObjects() const;

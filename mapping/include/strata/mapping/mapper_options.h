@@ -175,6 +175,13 @@ struct LandmarkLayerOptions {
   // enough over its depth's uncertainty for a Gauss-Newton summary); the others stay in the problem.
   int summary_span = 6;
   double summary_max_linearity = 0.1;
+  // With semantic weights, the detector's people (detections of a dynamic class) as boxes in the world: a landmark
+  // inside one seen within person_window keyframes of its views is on that person with the detection's probability
+  // of a dynamic class (combined with its track's evidence). A box tells a point on a person from the wall behind
+  // them, which the person's image box holds too, and keeps a person known for the keyframes their detection is
+  // missed. At most local_window - 2: a landmark is reweighed only while its views are in the local window.
+  bool person_sightings = true;
+  int person_window = 8;
 };
 
 // Loop closure (any layers): with a vocabulary and camera features in the keyframes, each verified loop becomes a

@@ -1,0 +1,215 @@
+// bench/dynamic: semantic weights where people do harm. Scene families of people who stand still long enough to be
+// mapped and then move (a queue of stop-and-go walkers in a corridor, groups in an open hall, a crowded two-floor
+// office with sitters at their desks), several seeds each (each seed another building of the family and other
+// people), mapped in two modes (the full map; and the camera-led map: odometry with loop closure and landmarks),
+// each with the semantic weights off, on, from the ground truth (the oracle: a perfect segmentation of the people),
+// and a placebo's (as many features of static points taken out at random: how far chance alone moves a map). Per
+// run: ATE, RPE, loops (precision, recall, pose error median and max), the map's landmarks on people, their views and
+// what those weigh, and the mean weight of the static points' views. Per family and mode: the mean ATE ratios on/off,
+// truth/off and placebo/off, the share of the oracle's gain the weights reach, (1 - on/off) / (1 - truth/off), the
+// worst on/off, and the placebo's farthest |placebo/off - 1|; a PNG of the ratios.
+//
+//   dynamic [--families queue,hall,crowd] [--seeds N] [--first-seed S] [--modes full,camera] [--png PATH] [--tiny]
+//           [--weights off,on,truth,placebo]   (some of them; without off, on or truth the runs alone, no summary)
+//
+// --tiny: the smoke test's case (a small one-floor building with a few stop-and-go walkers, one seed).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "arguments.h"
+#include "plot.h"
+#include "strata/core/errors.h"
+#include "strata/core/random.h"
+#include "strata/eval/mapper_scores.h"
+#include "strata/eval/vocabularies.h"
+#include "strata/eval/weighting_gain.h"
+#include "strata/graph/linear_algebra_threads.h"
+#include "strata/sim/simulator.h"
+
+namespace {
+
+using namespace strata;
+
+struct Arguments {
+  std::vector<std::string> families{"queue", "hall", "crowd"};
+  std::vector<std::string> modes{"full", "camera"};
+  std::vector<std::string> weights{"off", "on", "truth", "placebo"};  // without off, on or truth: no summary
+  int seeds = 5;
+  std::uint64_t first_seed = 1;
+  std::string png = "dynamic.png";
+  bool tiny = false;
+};
+
+Arguments parse(int argc, char** argv) {
+  Arguments a;
+  bench::ArgumentReader in(argc, argv, "bench/dynamic.cpp");
+  while (in.next()) {
+    if (in.is("--families")) a.families = bench::splitList(in.value());
+    else if (in.is("--modes")) a.modes = bench::splitList(in.value());
+    else if (in.is("--weights")) a.weights = bench::splitList(in.value());
+    else if (in.is("--seeds")) a.seeds = in.integer();
+    else if (in.is("--first-seed")) a.first_seed = std::stoull(in.value());
+    else if (in.is("--png")) a.png = in.value();
+    else if (in.is("--tiny")) a.tiny = true;
+    else in.unknown();
+  }
+  if (a.tiny) a.families = {"tiny"}, a.seeds = 1;
+  if (a.seeds < 1) throw InvalidArgument("dynamic: --seeds must be at least 1");
+  for (const std::string& m : a.modes) {
+    if (m != "full" && m != "camera") throw InvalidArgument("dynamic: unknown mode " + m + " (full or camera)");
+  }
+  return a;
+}
+
+// A floor's `generate` line.
+std::string floorYaml(const std::string& style, double length, double corridor, double lower, double upper,
+                      int per_row) {
+  std::ostringstream y;
+  y << "  - height: 3.0\n    generate: {style: " << style << ", length: " << length << ", corridor_width: " << corridor
+    << ", depth: [" << lower << ", " << upper << "], rooms: [" << per_row << ", " << per_row
+    << "], room_width: [3.5, 9], inner_doors: 0.3}\n";
+  return y.str();
+}
+
+// Family `family`'s building and people for `seed`, as scene YAML: the sizes and head counts are drawn from the
+// seed around the family's shape, so that each seed is another building of its kind.
+std::string familyYaml(const std::string& family, std::uint64_t seed) {
+  std::uint64_t family_code = 0;
+  for (const char c : family) family_code = family_code * 131 + static_cast<unsigned char>(c);
+  Rng rng(seed * 104729 + family_code);
+  const double length = rng.uniform(24, 32), corridor = rng.uniform(2.2, 2.8);
+  const double lower = rng.uniform(4.5, 6.0), upper = rng.uniform(4.5, 6.0);
+  const int per_row = static_cast<int>(length / 7);
+  std::ostringstream y;
+  y << "name: " << family << "\nseed: " << seed << "\nbuilding: {yaw_deg: " << rng.uniform(-40, 40) << "}\nfloors:\n";
+  if (family == "tiny") {
+    y << floorYaml("corridor", 16, 2.4, 4.5, 4.5, 2) << "trajectory: {revisits: 1}\n"
+      << "people: {count: 0, speed: 0.5, stop_and_go: 4, stand_seconds: 30}\n";
+  } else if (family == "queue") {
+    // People who walk a few metres along the corridor and wait there, over and over.
+    y << floorYaml("corridor", length, corridor, lower, upper, per_row) << "trajectory: {revisits: 2}\n"
+      << "people: {count: 0, speed: " << rng.uniform(0.5, 0.8) << ", stop_and_go: " << 10 + rng.index(5)
+      << ", stand_seconds: " << rng.uniform(30, 50) << "}\n";
+  } else if (family == "hall") {
+    // Groups standing and talking in an open hall and the largest rooms; a few sitters and walkers.
+    y << floorYaml("hall", length, corridor, lower, upper, per_row) << "trajectory: {revisits: 2}\n"
+      << "people: {count: 2, speed: 0.8, groups: " << 3 + rng.index(2) << ", group_size: " << 4 + rng.index(2)
+      << ", stand_seconds: " << rng.uniform(45, 75) << ", sitters: 3, sit_seconds: 120}\n";
+  } else if (family == "crowd") {
+    // Two floors of offices with people at their desks, groups, stop-and-go and slow walkers.
+    const std::string floor = floorYaml("corridor", length, corridor, lower, upper, per_row);
+    y << floor << floor << "trajectory: {revisits: 2}\n"
+      << "people: {count: 4, speed: " << rng.uniform(0.4, 0.6) << ", stop_and_go: " << 6 + rng.index(4)
+      << ", stand_seconds: 30, groups: 3, group_size: 4, sitters: " << 6 + rng.index(4) << ", sit_seconds: 120}\n";
+  } else {
+    throw InvalidArgument("dynamic: unknown family " + family + " (queue, hall, crowd)");
+  }
+  return y.str();
+}
+
+enum class Weights { Off, On, Truth, Placebo };
+const char* weightsName(Weights w) {
+  static const char* kNames[] = {"off", "on", "truth", "placebo"};
+  return kNames[static_cast<int>(w)];
+}
+
+struct Run {
+  eval::TruthScores truth;
+  double seconds = 0;
+};
+
+Run mapOnce(const sim::Dataset& d, const std::string& mode, Weights weights,
+            const std::shared_ptr<const Vocabulary>& vocabulary) {
+  MapperOptions options;
+  options.layers = mode == "full" ? MapperLayers::Full : MapperLayers::Odometry;
+  options.loops.vocabulary = vocabulary;
+  options.semantic_weights = weights != Weights::Off;
+  const eval::DynamicEvidence evidence = weights == Weights::Truth     ? eval::DynamicEvidence::GroundTruth
+                                         : weights == Weights::Placebo ? eval::DynamicEvidence::Placebo
+                                                                       : eval::DynamicEvidence::Detector;
+  const eval::MapperRun run = eval::runMapper(d, options, {}, evidence);
+  return {*eval::scoreMapperRun(run, d).truth, run.total_seconds};
+}
+
+void printRun(const std::string& family, std::uint64_t seed, const std::string& mode, Weights w, const Run& r) {
+  const eval::LoopScores loops = r.truth.loops.value_or(eval::LoopScores{});
+  const eval::LandmarkScores lm = r.truth.landmarks.value_or(eval::LandmarkScores{});
+  const double static_views = static_cast<double>(lm.views - lm.views_on_people);
+  const double static_weight = static_views > 0 ? (lm.weighted_views - lm.weighted_views_on_people) / static_views : 1;
+  std::printf("%-6s %4llu %-6s %-5s %8.5f %8.5f %6.3f %6.3f %5zu %7zu %6zu %7zu %9.1f %7.4f %6.1f %6.1f %6.1f\n", family.c_str(),
+              static_cast<unsigned long long>(seed), mode.c_str(), weightsName(w), r.truth.ate_rmse,
+              r.truth.rpe_trans, loops.precision, loops.recall, loops.found, lm.landmarks, lm.on_people,
+              lm.views_on_people, lm.weighted_views_on_people, static_weight, 1000 * loops.translation_error_median,
+              1000 * loops.translation_error_max, r.seconds);
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    setLinearAlgebraThreads(1);  // as the strata tool runs
+    const Arguments args = parse(argc, argv);
+    std::fprintf(stderr, "dynamic: training the vocabulary on another simulated building\n");
+    const auto vocabulary = std::make_shared<const Vocabulary>(eval::simulatedVocabulary());
+    std::printf("%-6s %4s %-6s %-5s %8s %8s %6s %6s %5s %7s %6s %7s %9s %7s %6s %6s %6s\n", "family", "seed", "mode", "wts",
+                "ATE", "RPE", "loopP", "loopR", "loops", "lmarks", "people", "p.views", "p.weight", "s.mean", "lp.med", "lp.max", "s");
+    std::map<std::pair<std::string, std::string>, std::vector<eval::WeightingAtes>> ates;  // by family and mode
+    double worst_precision = 1;
+    for (const std::string& family : args.families) {
+      for (int s = 0; s < args.seeds; ++s) {
+        const std::uint64_t seed = args.first_seed + static_cast<std::uint64_t>(s);
+        const sim::Dataset d = sim::simulate(sim::parseScene(familyYaml(family, seed), family)).dataset;
+        for (const std::string& mode : args.modes) {
+          eval::WeightingAtes a;
+          for (Weights w : {Weights::Off, Weights::On, Weights::Truth, Weights::Placebo}) {
+            if (std::find(args.weights.begin(), args.weights.end(), weightsName(w)) == args.weights.end()) continue;
+            const Run r = mapOnce(d, mode, w, vocabulary);
+            printRun(family, seed, mode, w, r);
+            (w == Weights::Off ? a.off : w == Weights::On ? a.on : w == Weights::Truth ? a.truth : a.placebo) =
+                r.truth.ate_rmse;
+            if (r.truth.loops && r.truth.loops->found > 0)
+              worst_precision = std::min(worst_precision, r.truth.loops->precision);
+          }
+          if (a.off > 0 && a.on > 0 && a.truth > 0) ates[{family, mode}].push_back(a);
+        }
+      }
+    }
+    std::printf("\n%-6s %-6s %5s %9s %9s %9s %7s %9s %9s %8s\n", "family", "mode", "seeds", "ATE off", "on/off",
+                "truth/off", "share", "worst on", "plac/off", "plac|d|");
+    std::vector<bench::StripGroup> groups;
+    for (const auto& [key, runs] : ates) {
+      const eval::WeightingGain g = eval::weightingGain(runs);
+      double off = 0;
+      for (const eval::WeightingAtes& a : runs) off += a.off / static_cast<double>(runs.size());
+      std::printf("%-6s %-6s %5zu %9.5f %9.3f %9.3f %7.2f %9.3f %9.3f %8.3f%s\n", key.first.c_str(),
+                  key.second.c_str(), g.runs, off, g.on_ratio, g.truth_ratio, g.share, g.worst_on_ratio,
+                  g.placebo_ratio, g.placebo_spread, g.truth_ratio <= 0.85 ? "  (oracle gains >= 15%)" : "");
+      const std::string name = key.first + " " + key.second;
+      bench::StripGroup on{name + " on", {}}, truth{name + " truth", {}}, placebo{name + " placebo", {}};
+      for (const eval::WeightingAtes& a : runs) {
+        on.values.push_back(a.on / a.off);
+        truth.values.push_back(a.truth / a.off);
+        if (a.placebo > 0) placebo.values.push_back(a.placebo / a.off);
+      }
+      for (bench::StripGroup* group : {&on, &truth, &placebo})
+        if (!group->values.empty()) groups.push_back(std::move(*group));
+    }
+    std::printf("loop precision, worst run: %.3f\n", worst_precision);
+    if (!args.png.empty()) {
+      bench::writeStripPlot(args.png, "ATE / ATE with the weights off: weights on, the ground truth's, a placebo's (a dot: a seed)",
+                            groups, 0.4, 1.4);
+      std::printf("wrote %s\n", args.png.c_str());
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dynamic: %s\n", e.what());
+    return 1;
+  }
+}
