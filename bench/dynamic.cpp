@@ -11,6 +11,7 @@
 //
 //   dynamic [--families queue,hall,crowd] [--seeds N] [--first-seed S] [--modes full,camera] [--png PATH] [--tiny]
 //           [--weights off,on,truth,placebo]   (some of them; without off, on or truth the runs alone, no summary)
+//           [--write-scenes DIR]   (each family-seed's scene YAML, FAMILY_SEED.yaml, to run it alone with `strata run`)
 //
 // --tiny: the smoke test's case (a small one-floor building with a few stop-and-go walkers, one seed).
 #include <algorithm>
@@ -24,6 +25,7 @@
 
 #include "arguments.h"
 #include "plot.h"
+#include "strata/core/atomic_file.h"
 #include "strata/core/errors.h"
 #include "strata/core/random.h"
 #include "strata/eval/mapper_scores.h"
@@ -43,6 +45,7 @@ struct Arguments {
   int seeds = 5;
   std::uint64_t first_seed = 1;
   std::string png = "dynamic.png";
+  std::string scenes_dir;  // when set, each family-seed's scene YAML is written there
   bool tiny = false;
 };
 
@@ -57,6 +60,7 @@ Arguments parse(int argc, char** argv) {
     else if (in.is("--first-seed")) a.first_seed = std::stoull(in.value());
     else if (in.is("--png")) a.png = in.value();
     else if (in.is("--tiny")) a.tiny = true;
+    else if (in.is("--write-scenes")) a.scenes_dir = in.value();
     else in.unknown();
   }
   if (a.tiny) a.families = {"tiny"}, a.seeds = 1;
@@ -165,7 +169,12 @@ int main(int argc, char** argv) {
     for (const std::string& family : args.families) {
       for (int s = 0; s < args.seeds; ++s) {
         const std::uint64_t seed = args.first_seed + static_cast<std::uint64_t>(s);
-        const sim::Dataset d = sim::simulate(sim::parseScene(familyYaml(family, seed), family)).dataset;
+        const std::string yaml = familyYaml(family, seed);
+        if (!args.scenes_dir.empty()) {
+          const std::string path = args.scenes_dir + "/" + family + "_" + std::to_string(seed) + ".yaml";
+          writeFileAtomically(path, [&](std::ostream& out) { out << yaml; });
+        }
+        const sim::Dataset d = sim::simulate(sim::parseScene(yaml, family)).dataset;
         for (const std::string& mode : args.modes) {
           eval::WeightingAtes a;
           for (Weights w : {Weights::Off, Weights::On, Weights::Truth, Weights::Placebo}) {
