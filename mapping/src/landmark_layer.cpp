@@ -19,10 +19,13 @@ std::vector<PersonSighting> personSightings(const std::vector<ObjectMeasurement>
   std::vector<PersonSighting> out;
   const Matrix3 axes = T_world_body.rotation().matrix().cwiseAbs();
   for (const ObjectMeasurement& m : detections) {
+    // As the object layer decides: a detection whose likeliest class is dynamic is no object but a person.
+    const auto top = std::max_element(m.probabilities.begin(), m.probabilities.end());
+    if (top == m.probabilities.end() || !isDynamicClass(options, static_cast<std::size_t>(top - m.probabilities.begin())))
+      continue;
     double dynamic = 0;
     for (std::size_t c = 0; c < m.probabilities.size(); ++c)
       if (isDynamicClass(options, c)) dynamic += m.probabilities[c];
-    if (dynamic <= 0) continue;
     const double sigma = std::sqrt(std::max(0.0, m.covariance.trace() / 3));
     out.push_back({T_world_body * m.position, axes * (0.5 * m.size) + Vector3::Constant(2 * sigma),
                    std::min(1.0, dynamic)});
@@ -36,6 +39,7 @@ LandmarkLayer::LandmarkLayer(const LandmarkLayerOptions& options, FactorGraph& g
 void LandmarkLayer::addKeyframe(std::size_t k, const LoopCloser* closer, std::vector<PersonSighting> people) {
   seen_.emplace_back();
   people_.push_back(std::move(people));
+  const std::vector<std::pair<std::size_t, std::size_t>> confirmed = confirm(k);
   if (!options_.enabled || !closer) return;
   const FeatureTracks& tracks = closer->tracks();
   const std::vector<int>& here = tracks.tracksIn(static_cast<int>(k));
@@ -53,7 +57,7 @@ void LandmarkLayer::addKeyframe(std::size_t k, const LoopCloser* closer, std::ve
       triangulate(*closer, track, tracks.dynamicProbability(track));
     }
   }
-  checkRecent(k, *closer);
+  for (const auto& [keyframe, index] : confirmed) checkAround(keyframe, people_[keyframe][index], k, *closer);
 }
 
 double LandmarkLayer::weightOf(const LoopCloser& closer, int track, const Tracked& landmark) const {
@@ -61,29 +65,50 @@ double LandmarkLayer::weightOf(const LoopCloser& closer, int track, const Tracke
   return semanticWeight(1 - (1 - dynamic) * (1 - landmark.on_person));
 }
 
+// A detector's false person is one detection at a random place; a person is seen again near where they were, in
+// one of the next keyframes (standing, or a step further). A sighting counts once another keyframe's is near it.
+std::vector<std::pair<std::size_t, std::size_t>> LandmarkLayer::confirm(std::size_t k) {
+  std::vector<std::pair<std::size_t, std::size_t>> fresh;
+  const auto window = static_cast<std::size_t>(options_.person_window);
+  for (std::size_t j = k > window ? k - window : 0; j < k; ++j) {
+    for (std::size_t a = 0; a < people_[k].size(); ++a) {
+      for (std::size_t b = 0; b < people_[j].size(); ++b) {
+        PersonSighting &now = people_[k][a], &then = people_[j][b];
+        if ((now.centre - then.centre).norm() > options_.person_confirm_distance) continue;
+        if (!now.confirmed) fresh.emplace_back(k, a);
+        if (!then.confirmed) fresh.emplace_back(j, b);
+        now.confirmed = then.confirmed = true;
+      }
+    }
+  }
+  return fresh;
+}
+
 double LandmarkLayer::personAt(const Vector3& point, std::size_t first, std::size_t last) const {
   double p = 0;
   for (std::size_t k = first; k <= last && k < people_.size(); ++k) {
     for (const PersonSighting& s : people_[k]) {
-      if (((point - s.centre).cwiseAbs() - s.half_extent).maxCoeff() <= 0) p = std::max(p, s.probability);
+      if (s.confirmed && ((point - s.centre).cwiseAbs() - s.half_extent).maxCoeff() <= 0)
+        p = std::max(p, s.probability);
     }
   }
   return p;
 }
 
-// A person seen now may have stood where landmarks of the keyframes just before were (their detection missed then):
-// those landmarks are checked against this keyframe's sightings. The ones seen here were checked as they came.
-void LandmarkLayer::checkRecent(std::size_t k, const LoopCloser& closer) {
-  if (people_[k].empty() || options_.person_window == 0) return;
-  const std::size_t from = k >= static_cast<std::size_t>(options_.person_window) ? k - options_.person_window : 0;
-  std::set<int> checked(seen_[k].begin(), seen_[k].end());
-  for (std::size_t before = from; before < k; ++before) {
-    for (int track : seen_[before]) {
+// A person confirmed now was where they were seen, at `keyframe`: the landmarks seen from person_window keyframes
+// before it up to now are checked against that sighting (their views may have missed the person's detection).
+void LandmarkLayer::checkAround(std::size_t keyframe, const PersonSighting& sighting, std::size_t now,
+                                const LoopCloser& closer) {
+  const auto window = static_cast<std::size_t>(options_.person_window);
+  std::set<int> checked;
+  for (std::size_t j = keyframe > window ? keyframe - window : 0; j <= now; ++j) {
+    for (int track : seen_[j]) {
       if (!checked.insert(track).second) continue;
       Tracked& landmark = landmarks_.at(track);
-      const double p = personAt(graph_.point3(L(static_cast<std::uint64_t>(track))), k, k);
-      if (p <= landmark.on_person) continue;
-      landmark.on_person = p;
+      const Vector3 point = graph_.point3(L(static_cast<std::uint64_t>(track)));
+      if (((point - sighting.centre).cwiseAbs() - sighting.half_extent).maxCoeff() > 0) continue;
+      if (sighting.probability <= landmark.on_person) continue;
+      landmark.on_person = sighting.probability;
       reweigh(landmark, weightOf(closer, track, landmark));
     }
   }

@@ -26,10 +26,11 @@ struct PersonSighting {
   Vector3 centre = Vector3::Zero();
   Vector3 half_extent = Vector3::Zero();
   double probability = 0;
+  bool confirmed = false;  // the layer's: another keyframe's sighting is near it
 };
 
-// The detections of keyframe k (at T_world_body) of a dynamic class, as sightings: the box grown by twice the
-// detection's standard deviation, the probability the sum of its dynamic classes'.
+// The detections of keyframe k (at T_world_body) whose likeliest class is dynamic, as sightings: the box grown by
+// twice the detection's standard deviation, the probability the sum of its dynamic classes'.
 std::vector<PersonSighting> personSightings(const std::vector<ObjectMeasurement>& detections, const SE3& T_world_body,
                                             const ObjectLayerOptions& options);
 
@@ -39,7 +40,8 @@ class LandmarkLayer {
 
   // Keyframe k's tracked features (the closer has seen keyframe k; null without loop closure) into landmarks and
   // their views. `people` are keyframe k's sightings: a landmark inside one, or inside one of a keyframe within
-  // LandmarkLayerOptions::person_window of its views, is on that person with the sighting's probability.
+  // LandmarkLayerOptions::person_window of its views, is on that person with the sighting's probability, once
+  // a sighting of another keyframe in that window is within person_confirm_distance of it.
   void addKeyframe(std::size_t k, const LoopCloser* closer, std::vector<PersonSighting> people = {});
   // Landmarks last seen by the keyframe just before `first` (which left the local window) are held from now on.
   void setActive(std::size_t first);
@@ -68,8 +70,10 @@ class LandmarkLayer {
   void triangulate(const LoopCloser& closer, int track, double dynamic);
   // The most likely of the sightings of keyframes first..last (clamped to those seen) that holds `point`.
   double personAt(const Vector3& point, std::size_t first, std::size_t last) const;
-  // The landmarks seen within person_window before keyframe k, checked against k's sightings.
-  void checkRecent(std::size_t k, const LoopCloser& closer);
+  // Sightings of keyframe k and those of the person_window keyframes before it that confirm each other; returns
+  // the newly confirmed ones (keyframe, index).
+  std::vector<std::pair<std::size_t, std::size_t>> confirm(std::size_t k);
+  void checkAround(std::size_t keyframe, const PersonSighting& sighting, std::size_t now, const LoopCloser& closer);
   double weightOf(const LoopCloser& closer, int track, const Tracked& landmark) const;
 
   LandmarkLayerOptions options_;

@@ -33,14 +33,16 @@ TEST(PersonSightings, APersonsBoxInTheWorldGrownByItsUncertainty) {
   EXPECT_DOUBLE_EQ(s[0].probability, 0.8);
 }
 
-TEST(PersonSightings, OnlyDetectionsWithADynamicClass) {
+TEST(PersonSightings, OnlyDetectionsWhoseLikeliestClassIsDynamic) {
   const std::vector<PersonSighting> s =
-      personSightings({detection({1, 0, 0}, {1, 1, 1}, {0.7, 0.3, 0.0}, 0.05),
-                       detection({3, 0, 0}, {0.5, 0.5, 1.7}, {0.5, 0.2, 0.3}, 0.05)},
+      personSightings({detection({1, 0, 0}, {1, 1, 1}, {0.7, 0.29, 0.01}, 0.05),   // a chair
+                       detection({2, 0, 0}, {0.5, 0.5, 1.7}, {0.5, 0.2, 0.3}, 0.05),  // taken for a chair
+                       detection({3, 0, 0}, {0.5, 0.5, 1.7}, {0.3, 0.1, 0.6}, 0.05)},
                       SE3(), classes());
-  ASSERT_EQ(s.size(), 1u);  // not the chair; a person taken for a chair, with its share of person
+  ASSERT_EQ(s.size(), 1u);
   EXPECT_TRUE(s[0].centre.isApprox(Vector3(3, 0, 0)));
-  EXPECT_DOUBLE_EQ(s[0].probability, 0.3);
+  EXPECT_DOUBLE_EQ(s[0].probability, 0.6);
+  EXPECT_FALSE(s[0].confirmed);  // the layer's to say
 }
 
 }  // namespace

@@ -179,9 +179,12 @@ struct LandmarkLayerOptions {
   // inside one seen within person_window keyframes of its views is on that person with the detection's probability
   // of a dynamic class (combined with its track's evidence). A box tells a point on a person from the wall behind
   // them, which the person's image box holds too, and keeps a person known for the keyframes their detection is
-  // missed. At most local_window - 2: a landmark is reweighed only while its views are in the local window.
+  // missed. At most local_window - 2: a landmark is reweighed only while its views are in the local window. A
+  // sighting counts once one of another keyframe within person_window is within person_confirm_distance of it (a
+  // person standing, or a step further): the detector's false people are single detections at random places.
   bool person_sightings = true;
   int person_window = 8;
+  double person_confirm_distance = 1.5;  // [m]
 };
 
 // Loop closure (any layers): with a vocabulary and camera features in the keyframes, each verified loop becomes a
