@@ -57,7 +57,7 @@ void LandmarkLayer::addKeyframe(std::size_t k, const LoopCloser* closer, std::ve
       triangulate(*closer, track, tracks.dynamicProbability(track));
     }
   }
-  for (const auto& [keyframe, index] : confirmed) checkAround(keyframe, people_[keyframe][index], k, *closer);
+  for (const auto& [keyframe, index] : confirmed) checkAround(people_[keyframe][index], k, *closer);
 }
 
 double LandmarkLayer::weightOf(const LoopCloser& closer, int track, const Tracked& landmark) const {
@@ -95,13 +95,13 @@ double LandmarkLayer::personAt(const Vector3& point, std::size_t first, std::siz
   return p;
 }
 
-// A person confirmed now was where they were seen, at `keyframe`: the landmarks seen from person_window keyframes
-// before it up to now are checked against that sighting (their views may have missed the person's detection).
-void LandmarkLayer::checkAround(std::size_t keyframe, const PersonSighting& sighting, std::size_t now,
-                                const LoopCloser& closer) {
+// A person confirmed now was where they were seen: the landmarks seen in the last person_window keyframes are
+// checked against that sighting (their views may have missed the person's detection). Not further back: those
+// have left the local window, and their stretch's summary may be made (LandmarkLayerOptions::person_window).
+void LandmarkLayer::checkAround(const PersonSighting& sighting, std::size_t now, const LoopCloser& closer) {
   const auto window = static_cast<std::size_t>(options_.person_window);
   std::set<int> checked;
-  for (std::size_t j = keyframe > window ? keyframe - window : 0; j <= now; ++j) {
+  for (std::size_t j = now > window ? now - window : 0; j <= now; ++j) {
     for (int track : seen_[j]) {
       if (!checked.insert(track).second) continue;
       Tracked& landmark = landmarks_.at(track);

@@ -73,7 +73,7 @@ class LandmarkLayer {
   // Sightings of keyframe k and those of the person_window keyframes before it that confirm each other; returns
   // the newly confirmed ones (keyframe, index).
   std::vector<std::pair<std::size_t, std::size_t>> confirm(std::size_t k);
-  void checkAround(std::size_t keyframe, const PersonSighting& sighting, std::size_t now, const LoopCloser& closer);
+  void checkAround(const PersonSighting& sighting, std::size_t now, const LoopCloser& closer);
   double weightOf(const LoopCloser& closer, int track, const Tracked& landmark) const;
 
   LandmarkLayerOptions options_;

@@ -116,7 +116,7 @@ TEST(SemanticWeights, APersonWhoStandsThenWalksIsWeightedDownOnceSeen) {
   };
   const auto [people_seen, static_seen] = weights(true);
   const auto [people_unseen, static_unseen] = weights(false);
-  // Measured: 0.142 with the sightings, 0.396 without (the image boxes alone); static views 0.963 and 0.990. The
+  // Measured: 0.148 with the sightings, 0.396 without (the image boxes alone); static views 0.978 and 0.990. The
   // rest are people the detector never finds (beyond its range, or their middle hidden).
   EXPECT_LT(people_seen, 0.2);
   EXPECT_LT(people_seen, 0.5 * people_unseen);
