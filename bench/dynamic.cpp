@@ -89,7 +89,8 @@ std::string familyYaml(const std::string& family, std::uint64_t seed) {
   Rng rng(seed * 104729 + family_code);
   const double length = rng.uniform(24, 32), corridor = rng.uniform(2.2, 2.8);
   const double lower = rng.uniform(4.5, 6.0), upper = rng.uniform(4.5, 6.0);
-  const int per_row = static_cast<int>(length / 7);
+  int per_row = static_cast<int>(length / 7);
+  if (per_row * 9 < length) ++per_row;  // rooms are at most 9 m wide (room_width below)
   std::ostringstream y;
   y << "name: " << family << "\nseed: " << seed << "\nbuilding: {yaw_deg: " << rng.uniform(-40, 40) << "}\nfloors:\n";
   if (family == "tiny") {
