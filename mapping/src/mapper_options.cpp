@@ -182,7 +182,7 @@ void validateLandmarks(const LandmarkLayerOptions& o) {
       .positive("pixel_sigma", o.pixel_sigma)
       .nonNegative("loss_scale", o.loss_scale)
       .positive("max_reprojection", o.max_reprojection)
-      .within("summary_span", o.summary_span, 0, 8)
+      .inClosed("summary_span", o.summary_span, 0, 8)
       .positive("summary_max_linearity", o.summary_max_linearity)
       .positive("person_confirm_distance", o.person_confirm_distance);
 }

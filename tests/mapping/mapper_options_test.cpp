@@ -49,6 +49,14 @@ TEST(MapperOptions, AnOptionOutOfRangeIsNamedWithItsValue) {
   o = MapperOptions{};
   o.planes.extraction.min_inliers = 0;
   EXPECT_EQ(problemWith(o), "MapperOptions: planes.extraction.min_inliers must be >= 3 (got 0)");
+  o = MapperOptions{};
+  o.landmarks.person_window = o.local_window - 1;  // a landmark would be reweighed after its stretch's summary
+  EXPECT_EQ(problemWith(o), "MapperOptions: landmarks.person_window must be in [0, 13] (got 14)");
+  o = MapperOptions{};
+  o.landmarks.summary_span = 9;
+  EXPECT_EQ(problemWith(o), "MapperOptions: landmarks.summary_span must be in [0, 8] (got 9)");
+  o.landmarks.summary_span = 0;  // every landmark in the global problem
+  EXPECT_EQ(problemWith(o), "");
 }
 
 TEST(MapperOptions, TheMapperRefusesOptionsOutOfRange) {
