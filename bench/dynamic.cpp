@@ -124,6 +124,16 @@ const char* weightsName(Weights w) {
   return kNames[static_cast<int>(w)];
 }
 
+double& ateOf(eval::WeightingAtes& a, Weights w) {
+  switch (w) {
+    case Weights::Off: return a.off;
+    case Weights::On: return a.on;
+    case Weights::Truth: return a.truth;
+    case Weights::Placebo: break;
+  }
+  return a.placebo;
+}
+
 struct Run {
   eval::TruthScores truth;
   double seconds = 0;
@@ -147,8 +157,8 @@ void printRun(const std::string& family, std::uint64_t seed, const std::string& 
   const eval::LandmarkScores lm = r.truth.landmarks.value_or(eval::LandmarkScores{});
   const double static_views = static_cast<double>(lm.views - lm.views_on_people);
   const double static_weight = static_views > 0 ? (lm.weighted_views - lm.weighted_views_on_people) / static_views : 1;
-  std::printf("%-6s %4llu %-6s %-5s %8.5f %8.5f %6.3f %6.3f %5zu %7zu %6zu %7zu %9.1f %7.4f %6.1f %6.1f %6.1f\n", family.c_str(),
-              static_cast<unsigned long long>(seed), mode.c_str(), weightsName(w), r.truth.ate_rmse,
+  std::printf("%-6s %4llu %-6s %-5s %8.5f %8.5f %6.3f %6.3f %5zu %7zu %6zu %7zu %9.1f %7.4f %6.1f %6.1f %6.1f\n",
+              family.c_str(), static_cast<unsigned long long>(seed), mode.c_str(), weightsName(w), r.truth.ate_rmse,
               r.truth.rpe_trans, loops.precision, loops.recall, loops.found, lm.landmarks, lm.on_people,
               lm.views_on_people, lm.weighted_views_on_people, static_weight, 1000 * loops.translation_error_median,
               1000 * loops.translation_error_max, r.seconds);
@@ -163,8 +173,9 @@ int main(int argc, char** argv) {
     const Arguments args = parse(argc, argv);
     std::fprintf(stderr, "dynamic: training the vocabulary on another simulated building\n");
     const auto vocabulary = std::make_shared<const Vocabulary>(eval::simulatedVocabulary());
-    std::printf("%-6s %4s %-6s %-5s %8s %8s %6s %6s %5s %7s %6s %7s %9s %7s %6s %6s %6s\n", "family", "seed", "mode", "wts",
-                "ATE", "RPE", "loopP", "loopR", "loops", "lmarks", "people", "p.views", "p.weight", "s.mean", "lp.med", "lp.max", "s");
+    std::printf("%-6s %4s %-6s %-5s %8s %8s %6s %6s %5s %7s %6s %7s %9s %7s %6s %6s %6s\n", "family", "seed", "mode",
+                "wts", "ATE", "RPE", "loopP", "loopR", "loops", "lmarks", "people", "p.views", "p.weight", "s.mean",
+                "lp.med", "lp.max", "s");
     std::map<std::pair<std::string, std::string>, std::vector<eval::WeightingAtes>> ates;  // by family and mode
     double worst_precision = 1;
     for (const std::string& family : args.families) {
@@ -182,8 +193,7 @@ int main(int argc, char** argv) {
             if (std::find(args.weights.begin(), args.weights.end(), weightsName(w)) == args.weights.end()) continue;
             const Run r = mapOnce(d, mode, w, vocabulary);
             printRun(family, seed, mode, w, r);
-            (w == Weights::Off ? a.off : w == Weights::On ? a.on : w == Weights::Truth ? a.truth : a.placebo) =
-                r.truth.ate_rmse;
+            ateOf(a, w) = r.truth.ate_rmse;
             if (r.truth.loops && r.truth.loops->found > 0)
               worst_precision = std::min(worst_precision, r.truth.loops->precision);
           }
@@ -198,9 +208,9 @@ int main(int argc, char** argv) {
       const eval::WeightingGain g = eval::weightingGain(runs);
       double off = 0;
       for (const eval::WeightingAtes& a : runs) off += a.off / static_cast<double>(runs.size());
-      std::printf("%-6s %-6s %5zu %9.5f %9.3f %9.3f %7.2f %9.3f %9.3f %8.3f%s\n", key.first.c_str(),
-                  key.second.c_str(), g.runs, off, g.on_ratio, g.truth_ratio, g.share, g.worst_on_ratio,
-                  g.placebo_ratio, g.placebo_spread, g.truth_ratio <= 0.85 ? "  (oracle gains >= 15%)" : "");
+      std::printf("%-6s %-6s %5zu %9.5f %9.3f %9.3f %7.2f %9.3f %9.3f %8.3f%s\n", key.first.c_str(), key.second.c_str(),
+                  g.runs, off, g.on_ratio, g.truth_ratio, g.share, g.worst_on_ratio, g.placebo_ratio, g.placebo_spread,
+                  g.truth_ratio <= 0.85 ? "  (oracle gains >= 15%)" : "");
       const std::string name = key.first + " " + key.second;
       bench::StripGroup on{name + " on", {}}, truth{name + " truth", {}}, placebo{name + " placebo", {}};
       for (const eval::WeightingAtes& a : runs) {
@@ -213,8 +223,9 @@ int main(int argc, char** argv) {
     }
     std::printf("loop precision, worst run: %.3f\n", worst_precision);
     if (!args.png.empty()) {
-      bench::writeStripPlot(args.png, "ATE / ATE with the weights off: weights on, the ground truth's, a placebo's (a dot: a seed)",
-                            groups, 0.4, 1.4);
+      bench::writeStripPlot(
+          args.png, "ATE / ATE with the weights off: weights on, the ground truth's, a placebo's (a dot: a seed)",
+          groups, 0.4, 1.4);
       std::printf("wrote %s\n", args.png.c_str());
     }
     return 0;

@@ -21,14 +21,15 @@ std::vector<PersonSighting> personSightings(const std::vector<ObjectMeasurement>
   for (const ObjectMeasurement& m : detections) {
     // As the object layer decides: a detection whose likeliest class is dynamic is no object but a person.
     const auto top = std::max_element(m.probabilities.begin(), m.probabilities.end());
-    if (top == m.probabilities.end() || !isDynamicClass(options, static_cast<std::size_t>(top - m.probabilities.begin())))
+    if (top == m.probabilities.end() ||
+        !isDynamicClass(options, static_cast<std::size_t>(top - m.probabilities.begin())))
       continue;
     double dynamic = 0;
     for (std::size_t c = 0; c < m.probabilities.size(); ++c)
       if (isDynamicClass(options, c)) dynamic += m.probabilities[c];
     const double sigma = std::sqrt(std::max(0.0, m.covariance.trace() / 3));
-    out.push_back({T_world_body * m.position, axes * (0.5 * m.size) + Vector3::Constant(2 * sigma),
-                   std::min(1.0, dynamic)});
+    out.push_back(
+        {T_world_body * m.position, axes * (0.5 * m.size) + Vector3::Constant(2 * sigma), std::min(1.0, dynamic)});
   }
   return out;
 }
