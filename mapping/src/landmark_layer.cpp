@@ -55,7 +55,7 @@ void LandmarkLayer::addKeyframe(std::size_t k, const LoopCloser* closer, std::ve
       reweigh(landmark, weight);
       observe(*closer, track, k, static_cast<int>(feature), weight);
     } else {
-      triangulate(*closer, track, tracks.dynamicProbability(track));
+      triangulate(*closer, track);
     }
   }
   for (const auto& [keyframe, index] : confirmed) checkAround(people_[keyframe][index], k, *closer);
@@ -89,8 +89,7 @@ double LandmarkLayer::personAt(const Vector3& point, std::size_t first, std::siz
   double p = 0;
   for (std::size_t k = first; k <= last && k < people_.size(); ++k) {
     for (const PersonSighting& s : people_[k]) {
-      if (s.confirmed && ((point - s.centre).cwiseAbs() - s.half_extent).maxCoeff() <= 0)
-        p = std::max(p, s.probability);
+      if (s.confirmed && s.holds(point)) p = std::max(p, s.probability);
     }
   }
   return p;
@@ -107,7 +106,7 @@ void LandmarkLayer::checkAround(const PersonSighting& sighting, std::size_t now,
       if (!checked.insert(track).second) continue;
       Tracked& landmark = landmarks_.at(track);
       const Vector3 point = graph_.point3(L(static_cast<std::uint64_t>(track)));
-      if (((point - sighting.centre).cwiseAbs() - sighting.half_extent).maxCoeff() > 0) continue;
+      if (!sighting.holds(point)) continue;
       if (sighting.probability <= landmark.on_person) continue;
       landmark.on_person = sighting.probability;
       reweigh(landmark, weightOf(closer, track, landmark));
@@ -125,7 +124,7 @@ void LandmarkLayer::reweigh(Tracked& landmark, double weight) {
   }
 }
 
-void LandmarkLayer::triangulate(const LoopCloser& closer, int track, double dynamic) {
+void LandmarkLayer::triangulate(const LoopCloser& closer, int track) {
   const std::vector<FeatureTracks::Observation>& views = closer.tracks().observations(track);
   if (static_cast<int>(views.size()) < options_.min_views) return;
   std::vector<SE3> poses;
@@ -141,7 +140,7 @@ void LandmarkLayer::triangulate(const LoopCloser& closer, int track, double dyna
   const auto window = static_cast<std::size_t>(options_.person_window);
   Tracked& landmark = landmarks_[track];
   landmark.on_person = personAt(point->position, first > window ? first - window : 0, people_.size() - 1);
-  const double weight = semanticWeight(1 - (1 - dynamic) * (1 - landmark.on_person));
+  const double weight = weightOf(closer, track, landmark);
   graph_.addPoint3(L(static_cast<std::uint64_t>(track)), point->position);
   for (int i : point->inliers)
     observe(closer, track, static_cast<std::size_t>(views[i].keyframe), views[i].feature, weight);

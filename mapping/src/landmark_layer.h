@@ -27,6 +27,7 @@ struct PersonSighting {
   Vector3 half_extent = Vector3::Zero();
   double probability = 0;
   bool confirmed = false;  // the layer's: another keyframe's sighting is near it
+  bool holds(const Vector3& point) const { return ((point - centre).cwiseAbs() - half_extent).maxCoeff() <= 0; }
 };
 
 // The detections of keyframe k (at T_world_body) whose likeliest class is dynamic, as sightings: the box grown by
@@ -67,7 +68,7 @@ class LandmarkLayer {
   // A view of track's landmark from `keyframe`, if the landmark projects near its feature there.
   void observe(const LoopCloser& closer, int track, std::size_t keyframe, int feature, double weight);
   void reweigh(Tracked& landmark, double weight);
-  void triangulate(const LoopCloser& closer, int track, double dynamic);
+  void triangulate(const LoopCloser& closer, int track);
   // The most likely of the sightings of keyframes first..last (clamped to those seen) that holds `point`.
   double personAt(const Vector3& point, std::size_t first, std::size_t last) const;
   // Sightings of keyframe k and those of the person_window keyframes before it that confirm each other; returns
