@@ -60,7 +60,7 @@ class LandmarkLayer {
  private:
   struct Tracked {
     std::size_t last_seen = 0;  // the last keyframe observing it
-    double on_person = 0;  // the likeliest sighting it was inside
+    double on_person = 0;       // the likeliest sighting it was inside
     // One weight for all: semanticWeight of the track's dynamic probability.
     std::vector<std::pair<FactorId, std::shared_ptr<const ReprojectionFactor>>> views;
   };
@@ -95,12 +95,12 @@ class LandmarkLayer {
   // Summarizes the stretches whose keyframes are all before `held` (held constant from now on).
   void settle(std::size_t held);
 
-  std::map<int, Tracked> landmarks_;  // per track with a landmark L(track)
+  std::map<int, Tracked> landmarks_;             // per track with a landmark L(track)
   std::vector<std::pair<int, Key>> summarized_;  // by the last summarize(): landmark (track) and its anchor
-  std::size_t next_settled_ = 0;                  // the first stretch not settled
+  std::size_t next_settled_ = 0;                 // the first stretch not settled
   // By stretch, its landmarks (tracks) when it settled and their summary.
   std::map<std::size_t, std::pair<std::vector<int>, Summary>> settled_;
-  std::vector<std::vector<int>> seen_;    // per keyframe, the landmarks (tracks) it observes
+  std::vector<std::vector<int>> seen_;               // per keyframe, the landmarks (tracks) it observes
   std::vector<std::vector<PersonSighting>> people_;  // per keyframe
 };
 
