@@ -85,7 +85,9 @@ void validatePlanes(const PlaneLayerOptions& o) {
       .atLeast("max_effective_points", e.max_effective_points, 1)
       .atLeast("max_sample", e.max_sample, 1)
       .nonNegative("min_patch_width", e.min_patch_width)
-      .positive("cluster_tolerance", e.cluster_tolerance);
+      .positive("cluster_tolerance", e.cluster_tolerance)
+      .nonNegative("surface_radius", e.surface_radius)
+      .within("surface_angle_deg", e.surface_angle_deg, 0, 90);
   Check("planes.")
       .nonNegative("min_extent", o.min_extent)
       .within("angle_gate_deg", o.angle_gate_deg, 0, 90)

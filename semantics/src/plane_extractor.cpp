@@ -4,6 +4,7 @@
 #include <pcl/console/print.h>
 #include <pcl/filters/extract_indices.h>
 #include <pcl/filters/voxel_grid.h>
+#include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_types.h>
 #include <pcl/sample_consensus/method_types.h>
 #include <pcl/sample_consensus/model_types.h>
@@ -14,32 +15,47 @@
 #include <cmath>
 #include <unordered_map>
 
+#include "strata/core/angles.h"
+
 namespace strata {
 namespace {
 
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
+// The mean of some of a cloud's points and the eigen-decomposition of their covariance (axes by increasing spread).
+struct Spread {
+  Vector3 mean = Vector3::Zero();
+  Eigen::SelfAdjointEigenSolver<Matrix3> axes;
+};
+
+Spread spreadOf(const Cloud& cloud, const std::vector<int>& indices) {
+  Spread s;
+  for (int i : indices) s.mean += cloud[i].getVector3fMap().cast<double>();
+  s.mean /= static_cast<double>(indices.size());
+  Matrix3 scatter = Matrix3::Zero();
+  for (int i : indices) {
+    const Vector3 d = cloud[i].getVector3fMap().cast<double>() - s.mean;
+    scatter += d * d.transpose();
+  }
+  s.axes.compute(scatter / static_cast<double>(indices.size()));
+  return s;
+}
+
 // Least-squares plane through the inliers (PCA), oriented towards the sensor, with its measurement information.
 PlaneObservation fit(const Cloud& cloud, const std::vector<int>& inliers, const PlaneExtractorOptions& o) {
   PlaneObservation obs;
   obs.inliers = static_cast<int>(inliers.size());
-  Vector3 mean = Vector3::Zero();
   obs.extent_min = Vector3::Constant(1e300);
   obs.extent_max = -obs.extent_min;
   for (int i : inliers) {
     const Vector3 p = cloud[i].getVector3fMap().cast<double>();
-    mean += p;
     obs.extent_min = obs.extent_min.cwiseMin(p);
     obs.extent_max = obs.extent_max.cwiseMax(p);
   }
-  mean /= inliers.size();
-  Matrix3 scatter = Matrix3::Zero();
-  for (int i : inliers) {
-    const Vector3 d = cloud[i].getVector3fMap().cast<double>() - mean;
-    scatter += d * d.transpose();
-  }
+  const Spread spread_of_inliers = spreadOf(cloud, inliers);
+  const Vector3& mean = spread_of_inliers.mean;
+  const auto& eig = spread_of_inliers.axes;
   const double n = static_cast<double>(inliers.size());
-  Eigen::SelfAdjointEigenSolver<Matrix3> eig(scatter / n);
   Vector3 normal = eig.eigenvectors().col(0);
   if (normal.dot(-mean) < 0) normal = -normal;  // towards the sensor at the origin
   obs.plane = Plane3(normal, -normal.dot(mean));
@@ -101,18 +117,37 @@ std::vector<int> largestPatch(const Cloud& cloud, const std::vector<int>& inlier
   }
   if (best.empty()) return {};
   // A surface spreads in two directions; a strip (a line of points within the band) does not.
-  Vector3 mean = Vector3::Zero();
-  for (int i : best) mean += cloud[i].getVector3fMap().cast<double>();
-  mean /= best.size();
-  Matrix3 scatter = Matrix3::Zero();
-  for (int i : best) {
-    const Vector3 d = cloud[i].getVector3fMap().cast<double>() - mean;
-    scatter += d * d.transpose();
-  }
-  const Eigen::SelfAdjointEigenSolver<Matrix3> eig(scatter / best.size());
-  if (std::sqrt(std::max(eig.eigenvalues()(1), 0.0)) < o.min_patch_width / std::sqrt(12.0)) return {};
+  const Spread spread = spreadOf(cloud, best);
+  if (std::sqrt(std::max(spread.axes.eigenvalues()(1), 0.0)) < o.min_patch_width / std::sqrt(12.0)) return {};
   std::sort(best.begin(), best.end());  // a deterministic order, whatever the hash map's
   return best;
+}
+
+// Whether most of a patch's points lie on surfaces of their own that face elsewhere: the patch is then pieces of
+// the other surfaces a RANSAC band crosses (the lidar rings on many walls at one height make a level "plane"), not
+// a plane. A point's own surface is the PCA of its neighbours in the whole scan; a neighbourhood that is a line
+// (one lidar ring on a floor) or a blob (a corner) shows no surface, and such points do not count against the
+// patch (a floor's points are mostly lone rings). Judging the patch whole, not point by point, keeps a real plane
+// whose edge points' neighbourhoods reach a wall.
+bool facesElsewhere(const Cloud& cloud, const std::vector<int>& patch, const Vector3& normal, const Cloud& scan,
+                    const pcl::KdTreeFLANN<pcl::PointXYZ>& tree, const PlaneExtractorOptions& o) {
+  // A surface spreads in two directions (second axis at least a quarter of the first) and is thin (its normal
+  // axis at most half the second); both are shape ratios, independent of the scene's scale.
+  constexpr double kMinSecondAxis = 0.25, kMaxThickness = 0.5;
+  constexpr std::size_t kMaxChecked = 100;  // spread over the patch: enough for a majority
+  const double cos_agree = std::cos(deg2rad(o.surface_angle_deg));
+  const std::size_t stride = std::max<std::size_t>(1, patch.size() / kMaxChecked);
+  std::vector<int> neighbours;
+  std::vector<float> distances;
+  int checked = 0, elsewhere = 0;
+  for (std::size_t i = 0; i < patch.size(); i += stride, ++checked) {
+    if (tree.radiusSearch(cloud[patch[i]], o.surface_radius, neighbours, distances) < 4) continue;
+    const Spread surface = spreadOf(scan, neighbours);
+    const Vector3 l = surface.axes.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+    if (l(1) < kMinSecondAxis * l(2) || l(0) > kMaxThickness * l(1)) continue;
+    if (std::abs(surface.axes.eigenvectors().col(0).dot(normal)) < cos_agree) ++elsewhere;
+  }
+  return 2 * elsewhere > checked;
 }
 
 }  // namespace
@@ -146,6 +181,10 @@ std::vector<PlaneObservation> extractPlanes(const std::vector<Eigen::Vector3f>& 
     cloud = filtered;
   }
   r.used_points = cloud->size();
+  // Every point's own surface is judged in the whole scan, also once earlier candidates have taken their inliers.
+  const Cloud::ConstPtr scan = cloud;
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  if (o.surface_radius > 0 && !scan->empty()) tree.setInputCloud(scan);
   std::vector<PlaneObservation> out;
   pcl::SACSegmentation<pcl::PointXYZ> seg;
   seg.setOptimizeCoefficients(false);  // refined below by our own least squares
@@ -167,7 +206,8 @@ std::vector<PlaneObservation> extractPlanes(const std::vector<Eigen::Vector3f>& 
     const Vector3 normal(coefficients.values[0], coefficients.values[1], coefficients.values[2]);
     const std::vector<int> patch =
         normal.norm() > 0 ? largestPatch(*cloud, inliers->indices, normal, o) : std::vector<int>{};
-    if (static_cast<int>(patch.size()) >= o.min_inliers) {
+    if (static_cast<int>(patch.size()) >= o.min_inliers &&
+        !(o.surface_radius > 0 && facesElsewhere(*cloud, patch, normal.normalized(), *scan, tree, o))) {
       PlaneObservation obs = fit(*cloud, patch, o);
       if (obs.inliers > 0) out.push_back(obs);
     }

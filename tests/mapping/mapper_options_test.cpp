@@ -50,6 +50,12 @@ TEST(MapperOptions, AnOptionOutOfRangeIsNamedWithItsValue) {
   o.planes.extraction.min_inliers = 0;
   EXPECT_EQ(problemWith(o), "MapperOptions: planes.extraction.min_inliers must be >= 3 (got 0)");
   o = MapperOptions{};
+  o.planes.extraction.surface_angle_deg = 0;
+  EXPECT_EQ(problemWith(o), "MapperOptions: planes.extraction.surface_angle_deg must be in (0, 90] (got 0)");
+  o.planes.extraction.surface_angle_deg = 45;
+  o.planes.extraction.surface_radius = 0;  // no check
+  EXPECT_EQ(problemWith(o), "");
+  o = MapperOptions{};
   o.landmarks.person_window = o.local_window - 1;  // a landmark would be reweighed after its stretch's summary
   EXPECT_EQ(problemWith(o), "MapperOptions: landmarks.person_window must be in [0, 13] (got 14)");
   o = MapperOptions{};

@@ -21,6 +21,12 @@ struct PlaneExtractorOptions {
   int max_sample = 120;
   double min_patch_width = 0.5;    // [m] narrower (along its second axis) connected patches are not planes
   double cluster_tolerance = 0.8;  // [m] gaps that still connect a patch (lidar rings on a floor are ~0.7 m apart)
+  // A RANSAC band can collect pieces of other surfaces it crosses (lidar rings on several walls at one height make a
+  // level "plane"). Each point's own surface is fitted over its neighbours within surface_radius in the whole scan
+  // (wider than the ring spacing at a few metres: 2 degrees is 0.17 m at 5 m); a patch whose points mostly lie on
+  // surfaces facing more than surface_angle_deg away from it is not a plane.
+  double surface_radius = 0.3;  // [m] (0: no check)
+  double surface_angle_deg = 45;
 };
 
 struct PlaneObservation {
