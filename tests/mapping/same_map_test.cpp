@@ -6,7 +6,9 @@
 // large trust region: it stopped at a point up to 7e-6 away in the variables (median 7e-8), with the same nodes,
 // rooms, walls and doors. Saved again when the global optimization began to stop once an iteration gains less than
 // a unit of chi^2 (OptimizerOptions::objective_tolerance) and to solve by sparse Cholesky: up to 1.4e-3 away (median
-// 2.6e-5), the same nodes, rooms, walls and doors.
+// 2.6e-5), the same nodes, rooms, walls and doors. Saved again at 103e10d, when the plane extractor began to refuse
+// candidates whose points lie on surfaces facing elsewhere: 4 of the 5 level planes and 2 of the 20 others gone (the
+// planes numbered anew), the same rooms, walls, doors and objects; poses up to 2.0 mm away (median 0.54 mm).
 #include <gtest/gtest.h>
 
 #include <cmath>
