@@ -109,9 +109,12 @@ Vocabulary loadVocabulary(const std::string& path) {
   const bool binary = kind == 1;
   if (binary && dim % 8 != 0)
     throw ParseError(path, 0, "binary words of " + std::to_string(dim) + " bits are not whole bytes");
-  const std::size_t word_bytes = binary ? 1ull * words * (dim / 8) : 4ull * words * dim;
-  const std::size_t expected = c.position() + word_bytes + 4ull * words + 4ull * (words + 1ull) + 4ull * edges + 8;
-  if (words == 0 || dim == 0 || expected != data.size()) {
+  // Each count is bounded by the file's size before it is multiplied, so that no product wraps around (a header
+  // whose sizes wrap to the file's size would pass and then ask for an allocation of exabytes).
+  const std::uint64_t size = data.size(), word_size = binary ? dim / 8 : 4ull * dim;
+  const bool fits = words > 0 && dim > 0 && word_size <= size / words && edges <= size / 4;
+  const std::uint64_t word_bytes = fits ? words * word_size : 0;
+  if (!fits || c.position() + word_bytes + 4ull * words + 4ull * (words + 1ull) + 4ull * edges + 8 != size) {
     throw ParseError(path, 0,
                      "sizes in the header (" + std::to_string(words) + " words of " + std::to_string(dim) +
                          " dimensions, " + std::to_string(edges) + " edges) disagree with the file's " +

@@ -1,6 +1,7 @@
 // k-means vocabularies on clusters with known centres, and the binary format on good, truncated and corrupted files.
 #include "strata/place/vocabulary.h"
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -135,6 +136,31 @@ TEST(VocabularyFile, RoundTripsAndRejectsDamagedFiles) {
   newer[8] = 9;
   EXPECT_NE(loadError(write("strata_newer.bin", newer)).find("version 9"), std::string::npos);
   EXPECT_THROW(loadVocabulary(path("strata_missing_vocabulary.bin")), IoError);
+}
+
+// Header sizes that would ask for more than the file holds are refused before anything is allocated, also when
+// their products wrap around to the file's size.
+TEST(VocabularyFile, HeaderSizesBeyondTheFileAreRefused) {
+  Descriptors centres;
+  KMeansOptions o;
+  o.words = 20;
+  const std::string good = path("strata_vocabulary_sizes.bin");
+  saveVocabulary(trainVocabulary(clusters(4, &centres), o), good);
+  std::ifstream in(good, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto patched = [&](std::size_t offset, auto value) {
+    std::string b = bytes;
+    std::memcpy(b.data() + offset, &value, sizeof value);
+    const std::string file = path("strata_vocabulary_patched.bin");
+    std::ofstream(file, std::ios::binary) << b;
+    return file;
+  };
+  std::uint64_t edges;
+  std::memcpy(&edges, bytes.data() + 24, 8);  // magic, version, words, dim, k, then the edge count
+  // 2^62 more edges: 4 bytes each, 2^64 more bytes, the same size modulo 2^64.
+  EXPECT_NE(loadError(patched(24, edges + (std::uint64_t{1} << 62))).find("disagree"), std::string::npos);
+  EXPECT_NE(loadError(patched(12, std::uint32_t{1000000000})).find("1000000000 words"), std::string::npos);
+  EXPECT_NE(loadError(patched(16, std::uint32_t{0xffffffff})).find("disagree"), std::string::npos);
 }
 
 }  // namespace strata
