@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -183,14 +184,22 @@ Scan readScan(const std::string& path) {
   const std::string header = data.substr(0, end);
   const std::size_t at = header.find("element vertex ");
   if (at == std::string::npos) throw ParseError(path, 0, "PLY header has no 'element vertex'");
-  const std::size_t count = std::stoull(header.substr(at + 15));
+  std::size_t count = 0;
+  const char* digits = header.data() + at + 15;
+  const auto [rest, problem] = std::from_chars(digits, header.data() + header.size(), count);
+  if (problem != std::errc() || rest == digits || (*rest != '\n' && *rest != ' ')) {
+    throw ParseError(
+        path, 0,
+        "PLY vertex count '" + header.substr(at + 15, header.find('\n', at) - at - 15) + "' is not a count of points");
+  }
   const char* layout =
       "property float x\nproperty float y\nproperty float z\nproperty uchar label\nproperty int instance\n";
   if (header.find(layout) == std::string::npos) {
     throw ParseError(path, 0, "PLY properties must be float x, y, z, uchar label, int instance");
   }
   const std::size_t body = end + 11, record = 3 * sizeof(float) + 1 + sizeof(std::int32_t);
-  if (data.size() != body + count * record) {
+  // The count is bounded by the file's size before it is multiplied: no product wraps around.
+  if (count > (data.size() - body) / record || data.size() != body + count * record) {
     throw ParseError(path, 0,
                      "PLY body has " + std::to_string(data.size() - body) + " bytes, expected " +
                          std::to_string(count * record) + " for " + std::to_string(count) + " points");
@@ -249,7 +258,7 @@ std::vector<FeatureObservation> readFeatures(const std::string& path, std::size_
   if (version != kFeatureVersion)
     throw ParseError(path, 0, "unsupported feature file version " + std::to_string(version));
   if (size != kDescriptorSize) throw ParseError(path, 0, "descriptor size " + std::to_string(size) + ", expected 128");
-  if (data.size() != header + count * record) {
+  if (count > (data.size() - header) / record || data.size() != header + count * record) {
     throw ParseError(path, 0,
                      "file holds " + std::to_string(data.size() - header) + " bytes of records, expected " +
                          std::to_string(count * record) + " for " + std::to_string(count) + " features");

@@ -2,6 +2,7 @@
 #include <dirent.h>
 #include <unistd.h>
 
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -137,6 +138,43 @@ TEST(DatasetIo, DamagedFilesNameTheFileAndProblem) {
   }
   EXPECT_THROW(readDataset(dir), ParseError);
   EXPECT_THROW(readDataset(dir + "/missing"), IoError);
+}
+
+// Counts in a file's header that ask for more than the file holds are refused before anything is allocated, also
+// when their product wraps around to the file's size, and a count that is no number is named.
+TEST(DatasetIo, CountsBeyondTheFileAreRefused) {
+  const std::string dir = temporaryDirectory("counts");
+  writeDataset(dir, simulate(small(3)).dataset);
+  auto expectProblem = [&](const std::string& file, const std::string& content, const std::string& problem) {
+    const std::string original = slurp(dir + "/" + file);
+    {
+      std::ofstream out(dir + "/" + file, std::ios::binary | std::ios::trunc);
+      out << content;
+    }
+    try {
+      readDataset(dir);
+      ADD_FAILURE() << file << ": expected a ParseError";
+    } catch (const ParseError& e) {
+      EXPECT_NE(std::string(e.what()).find(file), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(problem), std::string::npos) << e.what();
+    }
+    std::ofstream(dir + "/" + file, std::ios::binary | std::ios::trunc) << original;
+  };
+  // features.bin: magic, version, descriptor size, then the count; 2^62 more records of 540 bytes are 135 * 2^64
+  // more bytes, the same size modulo 2^64.
+  std::string features = slurp(dir + "/features.bin");
+  std::uint64_t count;
+  std::memcpy(&count, features.data() + 16, 8);
+  count += std::uint64_t{1} << 62;
+  std::memcpy(features.data() + 16, &count, 8);
+  expectProblem("features.bin", features, "features");
+  const std::string scan = slurp(dir + "/scans/000000.ply");
+  const std::size_t at = scan.find("element vertex ") + 15, end = scan.find('\n', at);
+  auto withCount = [&](const std::string& text) { return scan.substr(0, at) + text + scan.substr(end); };
+  expectProblem("scans/000000.ply", withCount("1000000000000"), "1000000000000 points");
+  expectProblem("scans/000000.ply", withCount("99999999999999999999999"), "is not a count of points");
+  expectProblem("scans/000000.ply", withCount("many"), "'many' is not a count of points");
+  EXPECT_NO_THROW(readDataset(dir));  // every file put back
 }
 
 }  // namespace strata::sim
