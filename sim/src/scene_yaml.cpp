@@ -69,7 +69,8 @@ class Reader {
     return "number";
   }
 
-  // Reads map[key] into *out when present. `rule` checks the value: "positive", "nonnegative", "probability".
+  // Reads map[key] into *out when present. `rule` checks the value: "positive", "nonnegative", "probability",
+  // "size" (a length of the building: positive, at most kMaxBuildingSize), "coordinate" (within it of the origin).
   template <class T>
   void read(const YAML::Node& map, const std::string& path, const char* key, T* out, const char* rule = "") const {
     const YAML::Node node = map[key];
@@ -95,6 +96,12 @@ class Reader {
   void check(const YAML::Node& node, const std::string& path, double v, const std::string& rule) const {
     if (!std::isfinite(v)) fail(node, path, "must be finite");
     if (rule == "positive" && !(v > 0)) fail(node, path, "must be positive");
+    if (rule == "size" && !(v > 0 && v <= kMaxBuildingSize)) {
+      fail(node, path, "must be positive and at most " + std::to_string(static_cast<int>(kMaxBuildingSize)) + " m");
+    }
+    if (rule == "coordinate" && std::abs(v) > kMaxBuildingSize) {
+      fail(node, path, "must be within " + std::to_string(static_cast<int>(kMaxBuildingSize)) + " m of the origin");
+    }
     if (rule == "nonnegative" && v < 0) fail(node, path, "must not be negative");
     if (rule == "probability" && (v < 0 || v > 1)) fail(node, path, "must be between 0 and 1");
   }
@@ -105,8 +112,8 @@ class Reader {
     std::array<double, 2> min{0, 0}, size{0, 0};
     if (!node["min"]) fail(node, path, "needs 'min'");
     if (!node["size"]) fail(node, path, "needs 'size'");
-    readArray(node, path, "min", &min);
-    readArray(node, path, "size", &size, "positive");
+    readArray(node, path, "min", &min, "coordinate");
+    readArray(node, path, "size", &size, "size");
     return {min[0], min[1], min[0] + size[0], min[1] + size[1]};
   }
 
@@ -122,7 +129,8 @@ class Reader {
       const std::string c = p + "[" + std::to_string(i) + "]";
       if (!corners[i].IsSequence() || corners[i].size() != 2) fail(corners[i], c, "expected a corner [x, y]");
       polygon.emplace_back(scalar<double>(corners[i][0], c + "[0]"), scalar<double>(corners[i][1], c + "[1]"));
-      check(corners[i], c, polygon.back().x() + polygon.back().y(), "");
+      check(corners[i], c, polygon.back().x(), "coordinate");
+      check(corners[i], c, polygon.back().y(), "coordinate");
     }
     try {
       return rectanglesOf(polygon, p);
@@ -159,7 +167,7 @@ class Reader {
     d.room_a = rooms[0];
     d.room_b = rooms[1];
     read(node, path, "at", &d.at, "nonnegative");
-    read(node, path, "width", &d.width, "positive");
+    read(node, path, "width", &d.width, "size");
     return d;
   }
 
@@ -174,11 +182,11 @@ class Reader {
         fail(node["style"], join(path, "style"), "'" + name + "' is not a style (" + namesOf(kLayoutStyles) + ")");
       l.style = *style;
     }
-    read(node, path, "length", &l.length, "positive");
-    read(node, path, "corridor_width", &l.corridor_width, "positive");
-    readArray(node, path, "depth", &l.depth, "positive");
+    read(node, path, "length", &l.length, "size");
+    read(node, path, "corridor_width", &l.corridor_width, "size");
+    readArray(node, path, "depth", &l.depth, "size");
     readArray(node, path, "rooms", &l.rooms, "nonnegative");
-    readArray(node, path, "room_width", &l.room_width, "positive");
+    readArray(node, path, "room_width", &l.room_width, "size");
     read(node, path, "inner_doors", &l.inner_door_probability, "probability");
     read(node, path, "closets", &l.closet_probability, "probability");
     if (l.room_width[0] > l.room_width[1]) fail(node["room_width"], join(path, "room_width"), "min exceeds max");
@@ -188,7 +196,7 @@ class Reader {
   FloorSpec floor(const YAML::Node& node, const std::string& path, double default_door_width) const {
     requireKeys(node, path, {"height", "generate", "rooms", "doors"});
     FloorSpec f;
-    read(node, path, "height", &f.height, "positive");
+    read(node, path, "height", &f.height, "size");
     if (node["generate"]) f.generate = layout(node["generate"], join(path, "generate"));
     if (node["rooms"]) {
       if (f.generate) fail(node["rooms"], join(path, "rooms"), "a floor is either generated or has rooms, not both");
@@ -215,11 +223,11 @@ class Reader {
         node, path,
         {"yaw_deg", "origin", "wall_thickness", "slab_thickness", "door_height", "door_width", "stairs", "wing"});
     read(node, path, "yaw_deg", &b->yaw_deg);
-    readArray(node, path, "origin", &b->origin);
-    read(node, path, "wall_thickness", &b->wall_thickness, "positive");
-    read(node, path, "slab_thickness", &b->slab_thickness, "positive");
-    read(node, path, "door_height", &b->door_height, "positive");
-    read(node, path, "door_width", &b->default_door_width, "positive");
+    readArray(node, path, "origin", &b->origin, "coordinate");
+    read(node, path, "wall_thickness", &b->wall_thickness, "size");
+    read(node, path, "slab_thickness", &b->slab_thickness, "size");
+    read(node, path, "door_height", &b->door_height, "size");
+    read(node, path, "door_width", &b->default_door_width, "size");
     if (node["stairs"]) b->stairs = rect(node["stairs"], "building.stairs");
     if (node["wing"]) b->wing = wing(node["wing"], "building.wing");
   }
@@ -232,11 +240,11 @@ class Reader {
     if (std::abs(w.angle_deg) < 20 || std::abs(w.angle_deg) > 70) {
       fail(node["angle_deg"], join(path, "angle_deg"), "must be between 20 and 70 degrees in magnitude");
     }
-    read(node, path, "length", &w.length, "positive");
-    read(node, path, "corridor_width", &w.corridor_width, "positive");
-    read(node, path, "depth", &w.depth, "positive");
+    read(node, path, "length", &w.length, "size");
+    read(node, path, "corridor_width", &w.corridor_width, "size");
+    read(node, path, "depth", &w.depth, "size");
     read(node, path, "rooms", &w.rooms, "positive");
-    read(node, path, "passage_width", &w.passage_width, "positive");
+    read(node, path, "passage_width", &w.passage_width, "size");
     read(node, path, "inner_doors", &w.inner_door_probability, "probability");
     return w;
   }
@@ -325,8 +333,9 @@ class Reader {
       read(n, "people", "sit_seconds", &q.sit_seconds, "positive");
       const long floors_count = static_cast<long>(s.floors.size());
       if (q.total() > kMaxPeoplePerFloor * floors_count) {
-        fail(n, "people", "more than " + std::to_string(kMaxPeoplePerFloor) + " people per floor (" +
-                              std::to_string(floors_count) + " floors)");
+        fail(n, "people",
+             "more than " + std::to_string(kMaxPeoplePerFloor) + " people per floor (" + std::to_string(floors_count) +
+                 " floors)");
       }
     }
     if (const YAML::Node n = root["trajectory"]) {

@@ -1,4 +1,6 @@
 // Scene files: the built-in ones parse and build; bad files name the key and the problem.
+#include <chrono>
+
 #include <gtest/gtest.h>
 
 #include "strata/core/errors.h"
@@ -69,6 +71,33 @@ floors:
   EXPECT_NE(e.find("floors[0].rooms[0].size: must be positive"), std::string::npos) << e;
   EXPECT_NE(errorOf("floors: [{height: -3, generate: {}}]\n").find("floors[0].height: must be positive"),
             std::string::npos);
+}
+
+// A building larger than kMaxBuildingSize is refused when it is read: a room 10^11 m deep once ran past 120 s and
+// 9.4 GB in the simulator with no error.
+TEST(Scene, SizesBeyondABuildingAreNamedAtOnce) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::string small = builtinSceneYaml("small");
+  auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string yaml = small;
+    const std::size_t at = yaml.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return at == std::string::npos ? yaml : yaml.replace(at, from.size(), to);
+  };
+  EXPECT_NE(errorOf(replaced("depth: [4.5, 4.5]", "depth: [99999999999, 4.5]"))
+                .find("floors[0].generate.depth: must be positive and at most 1000 m"),
+            std::string::npos);
+  EXPECT_NE(errorOf(replaced("height: 3.0", "height: 99999999")).find("floors[0].height: must be positive and at"),
+            std::string::npos);
+  EXPECT_NE(errorOf(replaced("length: 12", "length: 1e12")).find("floors[0].generate.length: must be"),
+            std::string::npos);
+  EXPECT_NE(errorOf("floors: [{height: 3, rooms: [{name: A, min: [1e7, 0], size: [4, 3]}]}]\n")
+                .find("floors[0].rooms[0].min: must be within 1000 m of the origin"),
+            std::string::npos);
+  EXPECT_NE(errorOf("floors: [{height: 3, rooms: [{name: A, polygon: [[0, 0], [4, 0], [4, 1e9], [0, 1e9]]}]}]\n")
+                .find("must be within 1000 m of the origin"),
+            std::string::npos);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 1.0);
 }
 
 TEST(Scene, OverlappingRoomsAreNamed) {

@@ -96,20 +96,23 @@ struct ObjectSpec {
 // People (docs/scene_format.md). Walkers go back and forth along a corridor; the others stand still for long
 // stretches, long enough to be mapped, and then move on.
 struct PeopleSpec {
-  int count = 0;               // walkers
-  double speed = 1.0;          // [m/s] everyone's walking speed (each person 0.8-1.2 times it)
-  int stop_and_go = 0;         // walkers along a corridor who stop on the way: walk 2-8 m, stand, walk on
-  double stand_seconds = 20;   // [s] mean of a stop-and-go person's and a group's standing (exponential)
-  int groups = 0;              // groups standing together in rooms (the largest first), then dispersing and back
-  int group_size = 3;          // people per group
-  int sitters = 0;             // people at a desk in a room, seated, then walking a few metres away and back
-  double sit_seconds = 120;    // [s] mean of a sitter's stay at the desk (exponential)
-  long total() const {  // wide enough for any counts the scene file gives
+  int count = 0;              // walkers
+  double speed = 1.0;         // [m/s] everyone's walking speed (each person 0.8-1.2 times it)
+  int stop_and_go = 0;        // walkers along a corridor who stop on the way: walk 2-8 m, stand, walk on
+  double stand_seconds = 20;  // [s] mean of a stop-and-go person's and a group's standing (exponential)
+  int groups = 0;             // groups standing together in rooms (the largest first), then dispersing and back
+  int group_size = 3;         // people per group
+  int sitters = 0;            // people at a desk in a room, seated, then walking a few metres away and back
+  double sit_seconds = 120;   // [s] mean of a sitter's stay at the desk (exponential)
+  long total() const {        // wide enough for any counts the scene file gives
     return static_cast<long>(count) + stop_and_go + static_cast<long>(groups) * group_size + sitters;
   }
 };
 // Crowds up to this many people per floor; a scene asking for more is refused.
 constexpr int kMaxPeoplePerFloor = 30;
+// No length of a building (a room, a floor's height, a wing) is larger, nor any coordinate farther from the origin:
+// the simulator's work grows with the area it walks and casts rays in (a room 10^11 m deep never finished).
+constexpr double kMaxBuildingSize = 1000;  // [m]
 
 struct TrajectorySpec {
   double keyframe_distance = 0.9;  // [m] between keyframes while driving
