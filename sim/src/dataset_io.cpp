@@ -185,9 +185,9 @@ Scan readScan(const std::string& path) {
   const std::size_t at = header.find("element vertex ");
   if (at == std::string::npos) throw ParseError(path, 0, "PLY header has no 'element vertex'");
   std::size_t count = 0;
-  const char* digits = header.data() + at + 15;
-  const auto [rest, problem] = std::from_chars(digits, header.data() + header.size(), count);
-  if (problem != std::errc() || rest == digits || (*rest != '\n' && *rest != ' ')) {
+  const char *digits = header.data() + at + 15, *last = header.data() + header.size();
+  const auto [rest, problem] = std::from_chars(digits, last, count);
+  if (problem != std::errc() || rest == digits || rest == last || (*rest != '\n' && *rest != ' ')) {
     throw ParseError(
         path, 0,
         "PLY vertex count '" + header.substr(at + 15, header.find('\n', at) - at - 15) + "' is not a count of points");
