@@ -2,6 +2,7 @@
 // the file, line and key path.
 #include <cmath>
 #include <fstream>
+#include <iomanip>
 #include <set>
 #include <sstream>
 #include <type_traits>
@@ -23,6 +24,13 @@ constexpr NameTable<LayoutStyle, 6> kLayoutStyles{{{LayoutStyle::Corridor, "corr
                                                    {LayoutStyle::Turning, "turning"},
                                                    {LayoutStyle::Mixed, "mixed"}}};
 constexpr std::size_t kMaxPolygonCorners = 64;  // a room's outline; more is not a room
+// What a scene may ask of the simulator's sensors and walk: beyond these its work has no useful bound (a lidar of
+// 10^8 beams, a keyframe every micrometre, 10^9 appearance words never finished or ran out of memory).
+constexpr double kMaxLidarPointsPerScan = 1e6;  // a 128-beam lidar at 0.1 degrees gives 460,800
+constexpr double kMinKeyframeDistance = 0.01;   // [m]
+constexpr double kMinKeyframeAngleDeg = 0.1;
+constexpr int kMaxAppearanceWords = 1000000;
+constexpr int kMaxRevisits = 1000;
 
 class Reader {
  public:
@@ -104,6 +112,16 @@ class Reader {
     }
     if (rule == "nonnegative" && v < 0) fail(node, path, "must not be negative");
     if (rule == "probability" && (v < 0 || v > 1)) fail(node, path, "must be between 0 and 1");
+  }
+
+  // map[key], when present, must lie in [lo, hi]; `what` says why (a limit of the simulator's work).
+  void limit(const YAML::Node& map, const std::string& path, const char* key, double v, double lo, double hi) const {
+    if (map[key] && !(v >= lo && v <= hi)) {
+      std::ostringstream range;
+      range << std::setprecision(10) << "must be between " << lo << " and " << hi
+            << " (a limit of what the simulator is asked)";
+      fail(map[key], join(path, key), range.str());
+    }
   }
 
   Rect rect(const YAML::Node& node, const std::string& path, std::set<std::string> keys = {}) const {
@@ -267,6 +285,12 @@ class Reader {
       read(n, p, "horizontal_step_deg", &s->lidar.horizontal_step_deg, "positive");
       read(n, p, "max_range", &s->lidar.max_range, "positive");
       read(n, p, "noise", &s->lidar.noise, "nonnegative");
+      const double points = s->lidar.beams * (360 / s->lidar.horizontal_step_deg);
+      if (!(points <= kMaxLidarPointsPerScan)) {
+        fail(n, p,
+             "beams and horizontal_step_deg ask for " + std::to_string(static_cast<long long>(points)) +
+                 " points per scan (at most " + std::to_string(static_cast<long>(kMaxLidarPointsPerScan)) + ")");
+      }
     }
     if (const YAML::Node n = node["camera"]) {
       const std::string p = "sensors.camera";
@@ -285,6 +309,7 @@ class Reader {
       read(n, p, "point_density", &c.point_density, "positive");
       read(n, p, "max_features", &c.max_features, "positive");
       read(n, p, "words", &c.words, "positive");
+      limit(n, p, "words", c.words, 1, kMaxAppearanceWords);
       read(n, p, "descriptor_spread", &c.descriptor_spread, "nonnegative");
       read(n, p, "descriptor_noise", &c.descriptor_noise, "nonnegative");
     }
@@ -349,6 +374,9 @@ class Reader {
       read(n, p, "angular_speed_deg", &t.angular_speed_deg, "positive");
       read(n, p, "sensor_height", &t.sensor_height, "positive");
       read(n, p, "revisits", &t.revisits, "nonnegative");
+      limit(n, p, "keyframe_distance", t.keyframe_distance, kMinKeyframeDistance, kMaxBuildingSize);
+      limit(n, p, "keyframe_angle_deg", t.keyframe_angle_deg, kMinKeyframeAngleDeg, 360);
+      limit(n, p, "revisits", t.revisits, 0, kMaxRevisits);
     }
     if (root["sensors"]) sensors(root["sensors"], &s.sensors);
     return s;

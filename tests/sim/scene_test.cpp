@@ -100,6 +100,24 @@ TEST(Scene, SizesBeyondABuildingAreNamedAtOnce) {
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 1.0);
 }
 
+// Sensors and walks that would ask the simulator for unbounded work are refused when read, each naming its key.
+TEST(Scene, SensorsAndWalksBeyondTheSimulatorsLimitsAreNamed) {
+  const std::string floors = "floors: [{height: 3, generate: {}}]\n";
+  EXPECT_NE(errorOf(floors + "sensors: {lidar: {beams: 100000000}}\n").find("sensors.lidar: beams and"),
+            std::string::npos);
+  EXPECT_NE(errorOf(floors + "sensors: {lidar: {horizontal_step_deg: 0.000001}}\n").find("points per scan"),
+            std::string::npos);
+  EXPECT_NE(errorOf(floors + "trajectory: {keyframe_distance: 0.000001}\n")
+                .find("trajectory.keyframe_distance: must be between 0.01 and 1000"),
+            std::string::npos);
+  EXPECT_NE(errorOf(floors + "trajectory: {revisits: 1000000000}\n").find("trajectory.revisits: must be between"),
+            std::string::npos);
+  EXPECT_NE(errorOf(floors + "sensors: {camera: {words: 1000000000}}\n")
+                .find("sensors.camera.words: must be between 1 and 1000000"),
+            std::string::npos);
+  EXPECT_EQ(errorOf(floors + "sensors: {lidar: {beams: 128, horizontal_step_deg: 0.1}}\n"), "");  // a real lidar
+}
+
 TEST(Scene, OverlappingRoomsAreNamed) {
   const std::string e = errorOf(R"(
 floors:
