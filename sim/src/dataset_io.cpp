@@ -161,6 +161,12 @@ void readTum(const std::string& path, std::vector<double>* stamps, std::vector<S
   }
 }
 
+// Whether `bytes` are exactly `count` records of `record` bytes, decided by division: count * record, which a header
+// may make wrap around to the file's size, is never formed.
+bool holdsRecords(std::size_t bytes, std::uint64_t count, std::size_t record) {
+  return bytes % record == 0 && bytes / record == count;
+}
+
 // ---------------------------------------------------------------- PLY scans
 void writeScan(std::ostream& out, const Scan& s) {
   out << "ply\nformat binary_little_endian 1.0\ncomment strata scan: points in the lidar frame\n"
@@ -198,8 +204,7 @@ Scan readScan(const std::string& path) {
     throw ParseError(path, 0, "PLY properties must be float x, y, z, uchar label, int instance");
   }
   const std::size_t body = end + 11, record = 3 * sizeof(float) + 1 + sizeof(std::int32_t);
-  // The count is bounded by the file's size before it is multiplied: no product wraps around.
-  if (count > (data.size() - body) / record || data.size() != body + count * record) {
+  if (!holdsRecords(data.size() - body, count, record)) {
     throw ParseError(path, 0,
                      "PLY body has " + std::to_string(data.size() - body) + " bytes, expected " +
                          std::to_string(count * record) + " for " + std::to_string(count) + " points");
@@ -258,7 +263,7 @@ std::vector<FeatureObservation> readFeatures(const std::string& path, std::size_
   if (version != kFeatureVersion)
     throw ParseError(path, 0, "unsupported feature file version " + std::to_string(version));
   if (size != kDescriptorSize) throw ParseError(path, 0, "descriptor size " + std::to_string(size) + ", expected 128");
-  if (count > (data.size() - header) / record || data.size() != header + count * record) {
+  if (!holdsRecords(data.size() - header, count, record)) {
     throw ParseError(path, 0,
                      "file holds " + std::to_string(data.size() - header) + " bytes of records, expected " +
                          std::to_string(count * record) + " for " + std::to_string(count) + " features");
