@@ -21,8 +21,20 @@ option(STRATA_BUILD_TESTS "Build the tests" ON)
 option(STRATA_BUILD_APPS "Build the strata command-line tool" ON)
 option(STRATA_BUILD_BENCH "Build the benchmarks" ON)
 option(STRATA_BUILD_EXAMPLES "Build the examples" ON)
+# Checked builds (docs/testing.md): every target instrumented with sanitizers, and libFuzzer targets (clang).
+set(STRATA_SANITIZE "" CACHE STRING "Sanitizers for every target, as -fsanitize= takes them (address,undefined or thread)")
+option(STRATA_BUILD_FUZZERS "Build the libFuzzer targets under fuzz/ (clang; the libraries get its coverage)" OFF)
 set(STRATA_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Default location of the shared datasets (overridden at run time by the STRATA_DATA_DIR variable)")
+
+if(STRATA_SANITIZE)
+  # Abort on the first report, so that a test or a fuzzer fails on it.
+  add_compile_options(-fsanitize=${STRATA_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${STRATA_SANITIZE})
+endif()
+if(STRATA_BUILD_FUZZERS AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "STRATA_BUILD_FUZZERS needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+endif()
 
 include(GNUInstallDirs)
 include(cmake/StrataTarget.cmake)
@@ -57,6 +69,9 @@ if(STRATA_BUILD_BENCH)
 endif()
 if(STRATA_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(STRATA_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 # Installation: headers, libraries and an exported package configuration for find_package(Strata).

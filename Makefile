@@ -1,12 +1,25 @@
 # Strata's two commands. Both install missing Debian packages first (scripts/install-deps.sh), then build.
 #   make run   - build Release and run the main job (`strata run office`: simulate the office, map it, score it)
 #   make test  - build and run the whole test suite with ctest
+# Checked builds (docs/testing.md), with clang:
+#   make sanitize  - the unit tests under AddressSanitizer and UndefinedBehaviorSanitizer
+#   make fuzz      - every reader's libFuzzer target for FUZZ_SECONDS each (FUZZ_TARGETS: some of them)
+#   make tsan      - the unit tests under ThreadSanitizer
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 OUT_DIR ?= $(BUILD_DIR)/out
 CMAKE_ARGS ?=
+CHECKED_DIR ?= build-checked
+TSAN_DIR ?= build-tsan
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS ?=
+# The tests the sanitizer runs take (ctest's label options): all but the install test, which builds a project of
+# its own against the library; CI takes -L unit (no whole mapper runs, no shared data).
+SANITIZED_TESTS ?= -LE install
+CHECKED_CMAKE = -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DSTRATA_BUILD_BENCH=OFF \
+  -DSTRATA_BUILD_EXAMPLES=OFF
 
-.PHONY: all deps configure build run test bench clean
+.PHONY: all deps configure build run test bench clean deps-checked checked-configure sanitize fuzz tsan
 
 all: build
 
@@ -27,8 +40,30 @@ run: build
 test: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
+deps-checked:
+	@bash scripts/install-deps.sh checked
+
+checked-configure: deps-checked
+	@cmake -S . -B $(CHECKED_DIR) $(CHECKED_CMAKE) -DSTRATA_SANITIZE=address,undefined -DSTRATA_BUILD_FUZZERS=ON \
+	  > $(CHECKED_DIR).configure.log 2>&1 || (cat $(CHECKED_DIR).configure.log; exit 1)
+
+sanitize: checked-configure
+	@cmake --build $(CHECKED_DIR) -j $(JOBS)
+	@cd $(CHECKED_DIR) && ctest $(SANITIZED_TESTS) --output-on-failure -j $(JOBS)
+
+fuzz: checked-configure
+	@cmake --build $(CHECKED_DIR) -j $(JOBS) --target fuzzers
+	@scripts/fuzz.sh $(CHECKED_DIR) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
+
+tsan: deps-checked
+	@cmake -S . -B $(TSAN_DIR) $(CHECKED_CMAKE) -DSTRATA_SANITIZE=thread > $(TSAN_DIR).configure.log 2>&1 \
+	  || (cat $(TSAN_DIR).configure.log; exit 1)
+	@cmake --build $(TSAN_DIR) -j $(JOBS)
+	@cd $(TSAN_DIR) && ctest $(SANITIZED_TESTS) --output-on-failure -j $(JOBS)
+
 bench: build
 	$(BUILD_DIR)/bench/pgo
 
 clean:
-	rm -rf $(BUILD_DIR) $(BUILD_DIR).configure.log
+	rm -rf $(BUILD_DIR) $(BUILD_DIR).configure.log $(CHECKED_DIR) $(CHECKED_DIR).configure.log $(TSAN_DIR) \
+	  $(TSAN_DIR).configure.log

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages Strata needs that are missing; does nothing when all are present.
 # Idempotent: safe to run before every build. Exit status non-zero with a clear message when apt fails.
+# `install-deps.sh checked` adds what the checked builds need (clang and its sanitizer and libFuzzer runtimes).
 set -euo pipefail
 
 PACKAGES=(
@@ -9,6 +10,9 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   nlohmann-json3-dev libcli11-dev libyaml-cpp-dev libcairo2-dev libpcl-dev libcgal-dev libboost-dev libopencv-dev libflann-dev libhnswlib-dev liblz4-dev libspectra-dev
 )
+if [[ ${1:-} == checked ]]; then
+  PACKAGES+=(clang libclang-rt-14-dev)
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

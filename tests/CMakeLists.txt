@@ -49,8 +49,9 @@ strata_add_test(mapping_tests unit
   LIBS strata::mapping strata::eval strata::io)
 # The loop closer's bundle adjustment and worker are internal to mapping/ (their headers are in mapping/src).
 target_include_directories(mapping_tests PRIVATE ${PROJECT_SOURCE_DIR}/mapping/src)
-# Whole runs of the mapper scored against the simulator's ground truth (strata::eval).
-strata_add_test(loop_closure_tests unit
+# Whole runs of the mapper scored against the simulator's ground truth (strata::eval): label whole_run, so that
+# the sanitizer runs in CI can leave them out (docs/testing.md).
+strata_add_test(loop_closure_tests whole_run
   SOURCES mapping/loop_closure_test.cpp mapping/loop_validation_test.cpp mapping/object_mapping_test.cpp
           mapping/semantic_weight_mapping_test.cpp mapping/same_map_test.cpp
   LIBS strata::eval strata::io)
@@ -71,7 +72,7 @@ endfunction()
 if(TARGET strata)
   strata_add_cli_test(cli.optimize_synthetic_json unit optimize_cli_test.cmake cli)
   strata_add_cli_test(cli.simulate_small_render unit simulate_cli_test.cmake cli_sim)
-  strata_add_cli_test(cli.run_small_loops unit run_cli_test.cmake cli_run)
+  strata_add_cli_test(cli.run_small_loops whole_run run_cli_test.cmake cli_run)
   strata_add_cli_test(cli.loops_real_images data loops_cli_test.cmake cli_loops -DDATA=${STRATA_DATA_DIR})
 endif()
 
@@ -80,4 +81,4 @@ add_test(NAME install.consumer_project
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_check -DCONSUMER=${CMAKE_CURRENT_SOURCE_DIR}/consumer
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
-set_tests_properties(install.consumer_project PROPERTIES LABELS unit TIMEOUT 600)
+set_tests_properties(install.consumer_project PROPERTIES LABELS install TIMEOUT 600)

@@ -406,6 +406,8 @@ class Reader {
       doc_ = Json::parse(text);
     } catch (const Json::parse_error& e) {
       throw ParseError(source, lineAt(text, e.byte), std::string("not valid JSON: ") + e.what());
+    } catch (const Json::exception& e) {  // a number too large for a double, which the parser names
+      throw ParseError(source, 0, std::string("not valid JSON: ") + e.what());
     }
     const Where top{source_, 1};
     if (!doc_.is_object() || doc_.value("format", "") != kFormat) top.fail(std::string("not a ") + kFormat + " file");

@@ -91,8 +91,9 @@ void RoomLayer::detect(const std::vector<MapPlane>& planes, std::size_t keyframe
   dropContradicted(&detected, regions);
   std::vector<bool> kept(rooms_.size(), false);
   for (const DetectedRoom& d : detected) keepWallPairRoom(d, planes, &kept);
-  for (const auto& [floor, list] : regions) {
-    for (const FreeSpaceRegion& region : list) {
+  for (const auto& floor_regions : regions) {
+    const auto floor = floor_regions.first;  // a name of its own: a lambda may not capture a structured binding
+    for (const FreeSpaceRegion& region : floor_regions.second) {
       // A region a wall-pair room matches is that room; one that lies partly inside a wall-pair room is a piece
       // of it (seen through its door, or cut off by furniture), not a room of its own.
       constexpr double kPieceShare = 0.3;

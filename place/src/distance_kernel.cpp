@@ -8,7 +8,9 @@
 
 // GCC 12 warns that the AVX-512 intrinsics' deliberately undefined pass-through operand "may be used
 // uninitialized" (it is masked out); the warning is about its own header.
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 
 #include "strata/core/enum_names.h"
 #include "strata/place/descriptors.h"

@@ -11,20 +11,6 @@ namespace {
 
 constexpr char kMagic[8] = {'S', 'T', 'R', 'A', 'T', 'A', 'V', 'B'};
 
-// FNV-1a over 8-byte little-endian words (then the tail bytes): eight times fewer steps than byte-wise, which keeps
-// checking a 100,000-word file within the load budget.
-std::uint64_t checksum(const char* data, std::size_t n) {
-  std::uint64_t h = 1469598103934665603ULL;
-  std::size_t i = 0;
-  for (; i + 8 <= n; i += 8) {
-    std::uint64_t word;
-    std::memcpy(&word, data + i, 8);
-    h = (h ^ word) * 1099511628211ULL;
-  }
-  for (; i < n; ++i) h = (h ^ static_cast<unsigned char>(data[i])) * 1099511628211ULL;
-  return h;
-}
-
 template <class T>
 void put(std::string& out, const T& value) {
   out.append(reinterpret_cast<const char*>(&value), sizeof value);
@@ -38,6 +24,7 @@ class Cursor {
   Cursor(const std::string& data, const std::string& path) : data_(data), path_(path) {}
   void read(void* to, std::size_t n, const char* what) {
     if (n > data_.size() - at_) throw ParseError(path_, 0, std::string("truncated: the file ends in the ") + what);
+    if (n == 0) return;  // an empty vector's data() may be null, which memcpy may not be given even for 0 bytes
     std::memcpy(to, data_.data() + at_, n);
     at_ += n;
   }
@@ -56,6 +43,20 @@ class Cursor {
 };
 
 }  // namespace
+
+// FNV-1a over 8-byte little-endian words (then the tail bytes): eight times fewer steps than byte-wise, which keeps
+// checking a 100,000-word file within the load budget.
+std::uint64_t vocabularyChecksum(const char* data, std::size_t n) {
+  std::uint64_t h = 1469598103934665603ULL;
+  std::size_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    std::uint64_t word;
+    std::memcpy(&word, data + i, 8);
+    h = (h ^ word) * 1099511628211ULL;
+  }
+  for (; i < n; ++i) h = (h ^ static_cast<unsigned char>(data[i])) * 1099511628211ULL;
+  return h;
+}
 
 void saveVocabulary(const Vocabulary& v, const std::string& path) {
   const std::uint32_t words = static_cast<std::uint32_t>(v.words.rows()),
@@ -80,7 +81,7 @@ void saveVocabulary(const Vocabulary& v, const std::string& path) {
   putBytes(out, v.idf.data(), sizeof(float) * words);
   putBytes(out, v.graph.offsets.data(), sizeof(int) * v.graph.offsets.size());
   putBytes(out, v.graph.neighbours.data(), sizeof(int) * v.graph.neighbours.size());
-  put(out, checksum(out.data(), out.size()));
+  put(out, vocabularyChecksum(out.data(), out.size()));
   writeFileAtomically(path, [&](std::ostream& o) { o.write(out.data(), static_cast<std::streamsize>(out.size())); });
 }
 
@@ -120,7 +121,7 @@ Vocabulary loadVocabulary(const std::string& path) {
                          " dimensions, " + std::to_string(edges) + " edges) disagree with the file's " +
                          std::to_string(data.size()) + " bytes (truncated or corrupted)");
   }
-  if (checksum(data.data(), data.size() - 8) != [&] {
+  if (vocabularyChecksum(data.data(), data.size() - 8) != [&] {
         std::uint64_t stored;
         std::memcpy(&stored, data.data() + data.size() - 8, 8);
         return stored;

@@ -47,7 +47,7 @@ std::string slurp(const std::string& path) {
 json parseJson(const std::string& path) {
   try {
     return json::parse(slurp(path));
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // a syntax error, or a number too large for a double
     throw ParseError(path, 0, std::string("not valid JSON: ") + e.what());
   }
 }
@@ -118,7 +118,7 @@ void forEachJsonLine(const std::string& path, F f) {
     json j;
     try {
       j = json::parse(line);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {
       r.fail(std::string("not valid JSON: ") + e.what());
     }
     f(r, j);

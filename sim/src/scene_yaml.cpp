@@ -45,6 +45,7 @@ class Reader {
   void requireKeys(const YAML::Node& node, const std::string& path, const std::set<std::string>& known) const {
     if (!node.IsMap()) fail(node, path, "expected a mapping");
     for (const auto& entry : node) {
+      if (!entry.first.IsScalar()) fail(entry.first, path, "a key must be a single word, not a list or a mapping");
       const std::string key = entry.first.as<std::string>();
       if (!known.count(key)) {
         std::string list;
@@ -406,7 +407,11 @@ SceneDescription parseScene(const std::string& yaml_text, const std::string& sou
   } catch (const YAML::Exception& e) {
     throw ParseError(source, static_cast<std::size_t>(e.mark.line + 1), "not valid YAML: " + e.msg);
   }
-  return Reader(source).scene(root);
+  try {
+    return Reader(source).scene(root);
+  } catch (const YAML::Exception& e) {  // a conversion the reader did not check first: still the file's fault
+    throw ParseError(source, e.mark.line >= 0 ? static_cast<std::size_t>(e.mark.line + 1) : 0, e.msg);
+  }
 }
 
 SceneDescription loadScene(const std::string& path) {

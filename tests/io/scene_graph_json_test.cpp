@@ -159,6 +159,14 @@ TEST(SceneGraphJson, MalformedFilesNameTheLineAndTheProblem) {
 
 // Version 1 said what a node is in a free-text label; it reads into the same typed attributes ("plane": a plane
 // not classified yet).
+// Found by the scene-graph fuzzer (fuzz/): a number beyond a double's range escaped as nlohmann-json's out_of_range.
+TEST(SceneGraphJson, NumbersBeyondADoubleAreRefused) {
+  const std::string good = sceneGraphToJson(everyKindOfFactor());
+  const std::string e = errorOf(replaceFirst(good, "\"version\": 2", "\"version\": 5.2e3086525139"));
+  EXPECT_NE(e.find("scene.json: not valid JSON"), std::string::npos) << e;
+  EXPECT_NE(e.find("5.2e3086525139"), std::string::npos) << e;
+}
+
 TEST(SceneGraphJson, ReadsVersionOne) {
   const std::string v1 = R"({
   "format": "strata-scene-graph",

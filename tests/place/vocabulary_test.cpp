@@ -163,4 +163,20 @@ TEST(VocabularyFile, HeaderSizesBeyondTheFileAreRefused) {
   EXPECT_NE(loadError(patched(16, std::uint32_t{0xffffffff})).find("disagree"), std::string::npos);
 }
 
+// Found by the vocabulary fuzzer (fuzz/): a vocabulary whose words' graph has no edges read its empty neighbour list
+// by copying 0 bytes to a null pointer, undefined behaviour that UBSan reports (make sanitize runs this test).
+TEST(VocabularyFile, AVocabularyWithoutGraphEdgesRoundTrips) {
+  Vocabulary v;
+  v.words = Descriptors::Constant(3, 2, 0.5f);
+  v.idf = {1.0f, 2.0f, 3.0f};
+  v.graph.offsets = {0, 0, 0, 0};
+  const std::string file = path("strata_vocabulary_no_edges.bin");
+  saveVocabulary(v, file);
+  const Vocabulary back = loadVocabulary(file);
+  EXPECT_EQ(back.words, v.words);
+  EXPECT_EQ(back.idf, v.idf);
+  EXPECT_EQ(back.graph.offsets, v.graph.offsets);
+  EXPECT_TRUE(back.graph.neighbours.empty());
+}
+
 }  // namespace strata

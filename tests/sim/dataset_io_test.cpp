@@ -62,6 +62,25 @@ SceneDescription small(std::uint64_t seed) {
   return s;
 }
 
+// Reading the dataset with `content` in place of one of its files is a ParseError naming the file and the problem;
+// the file is put back after.
+void expectProblemIn(const std::string& dir, const std::string& file, const std::string& content,
+                     const std::string& problem) {
+  const std::string original = slurp(dir + "/" + file);
+  {
+    std::ofstream out(dir + "/" + file, std::ios::binary | std::ios::trunc);
+    out << content;
+  }
+  try {
+    readDataset(dir);
+    ADD_FAILURE() << file << ": expected a ParseError";
+  } catch (const ParseError& e) {
+    EXPECT_NE(std::string(e.what()).find(file), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(problem), std::string::npos) << e.what();
+  }
+  std::ofstream(dir + "/" + file, std::ios::binary | std::ios::trunc) << original;
+}
+
 }  // namespace
 
 TEST(DatasetIo, SameSceneAndSeedGiveIdenticalBytesAndOtherSeedsDiffer) {
@@ -146,19 +165,7 @@ TEST(DatasetIo, CountsBeyondTheFileAreRefused) {
   const std::string dir = temporaryDirectory("counts");
   writeDataset(dir, simulate(small(3)).dataset);
   auto expectProblem = [&](const std::string& file, const std::string& content, const std::string& problem) {
-    const std::string original = slurp(dir + "/" + file);
-    {
-      std::ofstream out(dir + "/" + file, std::ios::binary | std::ios::trunc);
-      out << content;
-    }
-    try {
-      readDataset(dir);
-      ADD_FAILURE() << file << ": expected a ParseError";
-    } catch (const ParseError& e) {
-      EXPECT_NE(std::string(e.what()).find(file), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find(problem), std::string::npos) << e.what();
-    }
-    std::ofstream(dir + "/" + file, std::ios::binary | std::ios::trunc) << original;
+    expectProblemIn(dir, file, content, problem);
   };
   // features.bin: magic, version, descriptor size, then the count; 2^62 more records of 540 bytes are 135 * 2^64
   // more bytes, the same size modulo 2^64.
@@ -175,6 +182,21 @@ TEST(DatasetIo, CountsBeyondTheFileAreRefused) {
   expectProblem("scans/000000.ply", withCount("99999999999999999999999"), "is not a count of points");
   expectProblem("scans/000000.ply", withCount("many"), "'many' is not a count of points");
   EXPECT_NO_THROW(readDataset(dir));  // every file put back
+}
+
+// Found by the dataset fuzzers (fuzz/): a number beyond a double's range in a JSON file escaped as nlohmann-json's
+// out_of_range instead of naming the file.
+TEST(DatasetIo, NumbersBeyondADoubleAreRefused) {
+  const std::string dir = temporaryDirectory("huge_numbers");
+  writeDataset(dir, simulate(small(4)).dataset);
+  std::string info = slurp(dir + "/dataset.json");
+  const std::size_t seed = info.find("\"seed\": ");
+  ASSERT_NE(seed, std::string::npos);
+  info.insert(seed + 8, "1.7e43296, \"was\": ");
+  expectProblemIn(dir, "dataset.json", info, "not valid JSON");
+  expectProblemIn(dir, "detections.jsonl", "{\"keyframe\": 1e99999}\n", "detections.jsonl:1: not valid JSON");
+  expectProblemIn(dir, "groundtruth/world.json", "{\"building_yaw\": -4e400}", "not valid JSON");
+  EXPECT_NO_THROW(readDataset(dir));
 }
 
 }  // namespace strata::sim

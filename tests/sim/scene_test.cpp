@@ -164,4 +164,14 @@ TEST(Scene, WrongTypesAndBadYamlAreNamed) {
   EXPECT_NE(errorOf("name: x\n").find("floors: needs a list"), std::string::npos);
 }
 
+// Found by the scene fuzzer (fuzz/): a list or a mapping where a key belongs escaped as yaml-cpp's conversion error.
+TEST(Scene, KeysThatAreListsOrMappingsAreNamed) {
+  EXPECT_NE(errorOf("floors:\n  - height: 3.0\n    generate: {length: 34, [3.5, 9], rooms: [4, 4]}\n")
+                .find("bad.yaml:3: floors[0].generate: a key must be a single word"),
+            std::string::npos)
+      << errorOf("floors:\n  - height: 3.0\n    generate: {length: 34, [3.5, 9], rooms: [4, 4]}\n");
+  EXPECT_NE(errorOf("{name: x}: 1\nfloors: [{height: 3, generate: {}}]\n").find("a key must be a single word"),
+            std::string::npos);
+}
+
 }  // namespace strata::sim

@@ -7,6 +7,8 @@
 // words, then the tail bytes). Version 1 (no kind, float words) is still read.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <string>
 
 #include "strata/place/vocabulary.h"
@@ -20,5 +22,9 @@ void saveVocabulary(const Vocabulary& vocabulary, const std::string& path);  // 
 // newer version, an unknown descriptor kind, a size that disagrees with the file's length (truncated), a checksum that
 // does not match (corrupted), graph offsets or neighbours out of range.
 Vocabulary loadVocabulary(const std::string& path);
+
+// The checksum a file ends with, over its first n bytes: for tools that write the format (the fuzzer seals its
+// inputs with it, so that it reaches what lies behind the check).
+std::uint64_t vocabularyChecksum(const char* data, std::size_t n);
 
 }  // namespace strata
