@@ -14,10 +14,17 @@ TSAN_DIR ?= build-tsan
 FUZZ_SECONDS ?= 60
 FUZZ_TARGETS ?=
 # The tests the sanitizer runs take (ctest's label options): all but the install test, which builds a project of
-# its own against the library; CI takes -L unit (no whole mapper runs, no shared data).
+# its own against the library; CI takes -L unit (no whole mapper runs, no shared data) and builds only what those
+# need (SANITIZED_BUILD=unit_tests).
 SANITIZED_TESTS ?= -LE install
-CHECKED_CMAKE = -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DSTRATA_BUILD_BENCH=OFF \
-  -DSTRATA_BUILD_EXAMPLES=OFF
+SANITIZED_BUILD ?= all
+# Optimized as Release is, with line tables for the reports' stacks.
+CHECKED_CMAKE = -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO='-O2 -gline-tables-only -DNDEBUG' \
+  -DCMAKE_CXX_COMPILER=clang++ -DSTRATA_BUILD_BENCH=OFF -DSTRATA_BUILD_EXAMPLES=OFF
+
+# Reports with stacks; libraries' own lifetime allocations are not Strata's leaks (tests/sanitizers/lsan.supp).
+SANITIZER_ENV = UBSAN_OPTIONS=print_stacktrace=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitizers/lsan.supp \
+  TSAN_OPTIONS=halt_on_error=1
 
 .PHONY: all deps configure build run test bench clean deps-checked checked-configure sanitize fuzz tsan
 
@@ -48,18 +55,18 @@ checked-configure: deps-checked
 	  > $(CHECKED_DIR).configure.log 2>&1 || (cat $(CHECKED_DIR).configure.log; exit 1)
 
 sanitize: checked-configure
-	@cmake --build $(CHECKED_DIR) -j $(JOBS)
-	@cd $(CHECKED_DIR) && ctest $(SANITIZED_TESTS) --output-on-failure -j $(JOBS)
+	@cmake --build $(CHECKED_DIR) -j $(JOBS) --target $(SANITIZED_BUILD)
+	@cd $(CHECKED_DIR) && $(SANITIZER_ENV) ctest $(SANITIZED_TESTS) --output-on-failure -j $(JOBS)
 
 fuzz: checked-configure
 	@cmake --build $(CHECKED_DIR) -j $(JOBS) --target fuzzers
-	@scripts/fuzz.sh $(CHECKED_DIR) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
+	@$(SANITIZER_ENV) scripts/fuzz.sh $(CHECKED_DIR) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 
 tsan: deps-checked
 	@cmake -S . -B $(TSAN_DIR) $(CHECKED_CMAKE) -DSTRATA_SANITIZE=thread > $(TSAN_DIR).configure.log 2>&1 \
 	  || (cat $(TSAN_DIR).configure.log; exit 1)
 	@cmake --build $(TSAN_DIR) -j $(JOBS)
-	@cd $(TSAN_DIR) && ctest $(SANITIZED_TESTS) --output-on-failure -j $(JOBS)
+	@cd $(TSAN_DIR) && $(SANITIZER_ENV) ctest $(SANITIZED_TESTS) --output-on-failure -j $(JOBS)
 
 bench: build
 	$(BUILD_DIR)/bench/pgo

@@ -46,9 +46,10 @@ void poseGraphSeeds(const fs::path& out) {
   std::ostringstream g3;
   writeG2o(g3, makeSpherePoseGraph(sphere).graph);
   write(out / "g2o" / "se3.g2o", g3.str());
-  write(out / "g2o" / "edges_only.g2o", "# no vertices: initialized from the edges\n"
-                                        "EDGE_SE3:QUAT 0 1 1 0 0 0 0 0 1 " + std::string("1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 ") +
-                                            "1 0 0 1 0 1\n");
+  write(out / "g2o" / "edges_only.g2o",
+        "# no vertices: initialized from the edges\n"
+        "EDGE_SE3:QUAT 0 1 1 0 0 0 0 0 1 " +
+            std::string("1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 ") + "1 0 0 1 0 1\n");
   write(out / "toro" / "toro.graph",
         "VERTEX2 0 0 0 0\nVERTEX2 1 1 0 0.1\nVERTEX2 2 1 1 1.6\n"
         "EDGE2 0 1 1 0 0.1 500 0 500 5000 0 0\nEDGE2 1 2 0 1 1.5 500 0 500 5000 0 0\n"
@@ -56,7 +57,8 @@ void poseGraphSeeds(const fs::path& out) {
 }
 
 void sceneSeeds(const fs::path& out) {
-  for (const std::string& name : sim::builtinSceneNames()) write(out / "scene" / (name + ".yaml"), sim::builtinSceneYaml(name));
+  for (const std::string& name : sim::builtinSceneNames())
+    write(out / "scene" / (name + ".yaml"), sim::builtinSceneYaml(name));
 }
 
 void sceneGraphSeeds(const fs::path& out, const fs::path& fixtures) {

@@ -7,9 +7,14 @@ target_compile_definitions(strata_test_support INTERFACE STRATA_DEFAULT_DATA_DIR
 target_link_libraries(strata_test_support INTERFACE GTest::gtest GTest::gtest_main)
 
 # strata_add_test(NAME LABEL SOURCES ... LIBS ...): one GoogleTest executable, its tests registered with ctest.
+# The executables of each label are also built by the target LABEL_tests (CI's sanitizer run builds unit_tests).
 function(strata_add_test name label)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
+  if(NOT TARGET ${label}_tests)
+    add_custom_target(${label}_tests)
+  endif()
+  add_dependencies(${label}_tests ${name})
   target_link_libraries(${name} PRIVATE strata_test_support ${ARG_LIBS})
   strata_warnings(${name})
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
@@ -70,6 +75,7 @@ function(strata_add_cli_test name label script work)
 endfunction()
 
 if(TARGET strata)
+  add_dependencies(unit_tests strata)
   strata_add_cli_test(cli.optimize_synthetic_json unit optimize_cli_test.cmake cli)
   strata_add_cli_test(cli.simulate_small_render unit simulate_cli_test.cmake cli_sim)
   strata_add_cli_test(cli.run_small_loops whole_run run_cli_test.cmake cli_run)

@@ -19,7 +19,10 @@ PoseT smallOffset(Rng& rng, double meters, double radians) {
     for (int k = 0; k < 6; ++k) xi[k] = rng.uniform(-1, 1) * (k < 3 ? meters : radians);
     return SE3::exp(xi);
   } else {
-    return Pose2(rng.uniform(-meters, meters), rng.uniform(-meters, meters), rng.uniform(-radians, radians));
+    // Drawn in this order (core/random.h's normal3 says why).
+    const double theta = rng.uniform(-radians, radians), y = rng.uniform(-meters, meters),
+                 x = rng.uniform(-meters, meters);
+    return Pose2(x, y, theta);
   }
 }
 
@@ -102,18 +105,20 @@ PoseT randomPose(Rng& rng, double radius) {
   if constexpr (std::is_same_v<PoseT, SE3>) {
     Vector3 t = rng.normal3(1.0);
     t *= radius * std::cbrt(rng.uniform()) / std::max(t.norm(), 1e-12);
-    Quaternion q(rng.normal(), rng.normal(), rng.normal(), rng.normal());
+    const double z = rng.normal(), y = rng.normal(), x = rng.normal(), w = rng.normal();  // in this order
+    Quaternion q(w, x, y, z);
     return SE3(SO3::fromQuaternion(q.normalized()), t);
   } else {
-    Vector2 t(rng.normal(), rng.normal());
+    const double ty = rng.normal(), tx = rng.normal();  // in this order
+    Vector2 t(tx, ty);
     t *= radius * std::sqrt(rng.uniform()) / std::max(t.norm(), 1e-12);
     return Pose2(t, rng.uniform(-M_PI, M_PI));
   }
 }
 
-#define STRATA_INSTANTIATE(PoseT)                                                         \
-  template PoseT randomPose(Rng&, double);                                                  \
-  template std::size_t countLoopClosures(const PoseGraph<PoseT>&);                         \
+#define STRATA_INSTANTIATE(PoseT)                                                                          \
+  template PoseT randomPose(Rng&, double);                                                                 \
+  template std::size_t countLoopClosures(const PoseGraph<PoseT>&);                                         \
   template CorruptedPoseGraph<PoseT> addOutlierLoops(const PoseGraph<PoseT>&, const PoseEstimates<PoseT>&, \
                                                      const OutlierLoopOptions&);
 STRATA_INSTANTIATE(Pose2)

@@ -50,11 +50,10 @@ struct PointGrid {
       cells[static_cast<std::size_t>(r) * cols + c].push_back(static_cast<int>(i));
     }
   }
-  // The cell of p, clamped to the grid.
+  // The cell of p, clamped to the grid (as a double: a query far outside it has no int cell index).
   std::pair<int, int> at(const Vector2& p) const {
-    const int c = static_cast<int>(std::floor((p.x() - origin.x()) / cell));
-    const int r = static_cast<int>(std::floor((p.y() - origin.y()) / cell));
-    return {std::clamp(c, 0, cols - 1), std::clamp(r, 0, rows - 1)};
+    const double c = std::floor((p.x() - origin.x()) / cell), r = std::floor((p.y() - origin.y()) / cell);
+    return {static_cast<int>(std::clamp(c, 0.0, cols - 1.0)), static_cast<int>(std::clamp(r, 0.0, rows - 1.0))};
   }
 };
 
@@ -95,8 +94,7 @@ std::vector<int> nearestKeypoints(const std::vector<Vector2>& queries, const std
   return out;
 }
 
-RatioMatches ratioMatchesWithin(const ImageFeatures& query, const ImageFeatures& previous, double radius,
-                                float ratio) {
+RatioMatches ratioMatchesWithin(const ImageFeatures& query, const ImageFeatures& previous, double radius, float ratio) {
   if (!(radius > 0)) throw InvalidArgument("ratioMatchesWithin: the radius must be positive");
   if (query.descriptors.cols() != previous.descriptors.cols() && previous.descriptors.rows() > 0)
     throw InvalidArgument("ratioMatchesWithin: the two frames' descriptors differ in dimension");

@@ -81,7 +81,10 @@ std::vector<int> largestPatch(const Cloud& cloud, const std::vector<int>& inlier
   const Eigen::Matrix<double, 3, 2> B = Plane3(normal, 0.0).tangentBasis();
   const double cell = o.cluster_tolerance;
   std::unordered_map<std::int64_t, std::vector<int>> cells;
-  auto key = [](std::int64_t i, std::int64_t j) { return (i << 32) ^ (j & 0xffffffff); };
+  auto key = [](std::int64_t i, std::int64_t j) {  // shifted as unsigned: a negative value may not be shifted
+    return static_cast<std::int64_t>((static_cast<std::uint64_t>(i) << 32) ^
+                                     (static_cast<std::uint64_t>(j) & 0xffffffff));
+  };
   for (int index : inliers) {
     const Eigen::Vector2d uv = B.transpose() * cloud[index].getVector3fMap().cast<double>();
     cells[key(static_cast<std::int64_t>(std::floor(uv.x() / cell)),

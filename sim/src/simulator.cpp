@@ -175,7 +175,8 @@ class Simulator {
     const Vector2 n = frame.rotate(Vector2(normal.head<2>()));
     const Vector3 turned(n.x(), n.y(), normal.z());
     for (int i = 0; i < count; ++i) {
-      const Vector3 p = frame.toBuilding(Vector3(origin + rng.uniform() * e1 + rng.uniform() * e2));
+      const double b = rng.uniform(), a = rng.uniform();  // in this order (core/random.h's normal3 says why)
+      const Vector3 p = frame.toBuilding(Vector3(origin + a * e1 + b * e2));
       if (!skip(p)) addLandmark(p, turned, floor, person, rng);
     }
   }
@@ -453,8 +454,8 @@ class Simulator {
       Detection d;
       d.keyframe = static_cast<std::uint32_t>(k);
       d.probabilities = classProbabilities(label, rng);
-      d.position =
-          Vector3((rng.uniform(0, c.width) - c.cx) * z / c.fx, (rng.uniform(0, c.height) - c.cy) * z / c.fy, z);
+      const double v = rng.uniform(0, c.height), u = rng.uniform(0, c.width);  // in this order (see normal3)
+      d.position = Vector3((u - c.cx) * z / c.fx, (v - c.cy) * z / c.fy, z);
       d.size = Vector3(0.5, 0.5, 0.5) * rng.uniform(0.5, 2.0);
       detections_[k].push_back(d);
     }

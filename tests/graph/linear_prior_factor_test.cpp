@@ -83,18 +83,21 @@ Walls walls(std::uint64_t seed, bool robust) {
   std::vector<SE3> poses;
   for (int k = 0; k < 23; ++k) {
     poses.emplace_back(SO3::exp(Vector3(0, 0, 0.1 * k)), Vector3(0.1 * k, 0.05 * k, 0));
-    w.graph.addPose3(X(k), poses.back() * SE3(SO3::exp(rng.normal3(0.005)), rng.normal3(0.02)));
+    const Vector3 dt = rng.normal3(0.02), dr = rng.normal3(0.005);  // GCC's order
+    w.graph.addPose3(X(k), poses.back() * SE3(SO3::exp(dr), dt));
     if (k < 20) w.graph.setConstant(X(k));
   }
   for (int k = 20; k < 23; ++k) {
-    const SE3 odometry = poses[k - 1].inverse() * poses[k] * SE3(SO3::exp(rng.normal3(0.002)), rng.normal3(0.01));
+    const Vector3 dt = rng.normal3(0.01), dr = rng.normal3(0.002);  // GCC's order
+    const SE3 odometry = poses[k - 1].inverse() * poses[k] * SE3(SO3::exp(dr), dt);
     w.graph.emplace<BetweenFactorSE3>(X(k - 1), X(k), odometry, Matrix6::Identity() * 1e4);
   }
   for (std::size_t j = 0; j < truth.size(); ++j) {
     w.graph.addPlane3(P(j), truth[j].retract(rng.normal3(0.02)));
     for (int k = 0; k < 23; ++k) {
-      const Plane3 seen = truth[j].transformedBy(poses[k].inverse()).retract(
-          Vector3(rng.normal(0, 0.017), rng.normal(0, 0.017), rng.normal(0, 0.02)));
+      // Drawn last first, the order GCC gives a constructor's arguments (core/random.h's normal3).
+      const double distance = rng.normal(0, 0.02), tilt_b = rng.normal(0, 0.017), tilt_a = rng.normal(0, 0.017);
+      const Plane3 seen = truth[j].transformedBy(poses[k].inverse()).retract(Vector3(tilt_a, tilt_b, distance));
       auto view = std::make_shared<PosePlaneFactor>(X(k), P(j), seen, Matrix3::Identity() * 2500);
       if (robust) view->setLoss(RobustLoss::huber(1.0));
       const FactorId id = w.graph.add(view);

@@ -34,19 +34,24 @@ Scene scene(std::uint64_t seed, double start_noise, double sideways = 1.0, bool 
   Scene s;
   for (int k = 0; k < 4; ++k) {
     s.truth.emplace_back(SO3::exp(Vector3(0, 0, 0.05 * k)), Vector3(0.4 * k, sideways * k, 0));
-    s.graph.addPose3(X(k), s.truth.back() * SE3(SO3::exp(rng.normal3(start_noise)), rng.normal3(start_noise)));
+    const Vector3 dt = rng.normal3(start_noise), dr = rng.normal3(start_noise);  // GCC's order
+    s.graph.addPose3(X(k), s.truth.back() * SE3(SO3::exp(dr), dt));
   }
   s.graph.emplace<PriorFactorSE3>(X(0), s.truth[0], Matrix6::Identity() * 1e4);
   for (int k = 0; k + 1 < 4; ++k) {
-    const SE3 odometry = s.truth[k].inverse() * s.truth[k + 1] * SE3(SO3::exp(rng.normal3(0.002)), rng.normal3(0.01));
+    const Vector3 dt = rng.normal3(0.01), dr = rng.normal3(0.002);  // GCC's order
+    const SE3 odometry = s.truth[k].inverse() * s.truth[k + 1] * SE3(SO3::exp(dr), dt);
     s.graph.emplace<BetweenFactorSE3>(X(k), X(k + 1), odometry, Matrix6::Identity() * 1e4);
   }
   for (int j = 0; j < 40; ++j) {
-    const Vector3 point(rng.uniform(4, 9), rng.uniform(-3, 3), rng.uniform(-1, 2));
+    // Each draw sequenced, last coordinate first: the order GCC gives a constructor's arguments (core/random.h).
+    const double pz = rng.uniform(-1, 2), py = rng.uniform(-3, 3), px = rng.uniform(4, 9);
+    const Vector3 point(px, py, pz);
     s.graph.addPoint3(L(j), point + rng.normal3(start_noise));
     for (int k = 0; k < 4; ++k) {
       const Vector3 in_camera = (s.truth[k] * kBodyCamera).inverse() * point;
-      const Vector2 pixel = kCamera.project(in_camera) + Vector2(rng.normal(0, 1), rng.normal(0, 1));
+      const double dv = rng.normal(0, 1), du = rng.normal(0, 1);
+      const Vector2 pixel = kCamera.project(in_camera) + Vector2(du, dv);
       auto view = std::make_shared<ReprojectionFactor>(X(k), L(j), pixel, kCamera, kBodyCamera, 1.0);
       if (robust) view->setLoss(RobustLoss::huber(2.0));
       s.views.push_back(s.graph.add(view));
@@ -97,7 +102,8 @@ TEST(RelativePosesFactor, JacobiansMatchNumericalDifferentiation) {
     std::vector<SE3> at;
     for (int i = 0; i < 4; ++i) at.emplace_back(SO3::exp(rng.normal3(0.5)), rng.normal3(2.0));
     std::vector<SE3> relative;
-    for (int i = 1; i < 4; ++i) relative.push_back(at[0].inverse() * at[i] * SE3(SO3::exp(rng.normal3(0.05)), rng.normal3(0.1)));
+    for (int i = 1; i < 4; ++i)
+      relative.push_back(at[0].inverse() * at[i] * SE3(SO3::exp(rng.normal3(0.05)), rng.normal3(0.1)));
     const MatrixX W = MatrixX::Random(10, 18);
     const RelativePosesFactor f({X(0), X(1), X(2), X(3)}, relative, W, VectorX::Random(10));
     testing::Parameters values;
@@ -144,18 +150,18 @@ TEST(MarginalSummary, KeepsTheOptimumWhereItIs) {
 // views. With robust losses the summary keeps the weights of the start, so it lands less close.
 TEST(MarginalSummary, FindsThePosesTheFullProblemFinds) {
   for (std::uint64_t seed : {1, 2, 3}) {
-   for (bool robust : {false, true}) {
-    Scene s = scene(seed, 0.001, 1.0, robust);
-    FactorGraph full = s.graph, without = s.graph;
-    LocalOptimizer(full, tight()).optimize();
-    FactorSubstitution summary{s.views, {summarizeOnPoses(s.graph, s.views, poses())}};
-    LocalOptimizer(s.graph, tight()).optimize(summary);
-    FactorSubstitution none{s.views, {}};
-    LocalOptimizer(without, tight()).optimize(none);
-    const double error = largestTranslationDifference(s.graph, full);
-    EXPECT_LT(error, robust ? 4e-3 : 1e-3) << "seed " << seed;
-    EXPECT_LT(error, (robust ? 0.5 : 0.1) * largestTranslationDifference(without, full)) << "seed " << seed;
-   }
+    for (bool robust : {false, true}) {
+      Scene s = scene(seed, 0.001, 1.0, robust);
+      FactorGraph full = s.graph, without = s.graph;
+      LocalOptimizer(full, tight()).optimize();
+      FactorSubstitution summary{s.views, {summarizeOnPoses(s.graph, s.views, poses())}};
+      LocalOptimizer(s.graph, tight()).optimize(summary);
+      FactorSubstitution none{s.views, {}};
+      LocalOptimizer(without, tight()).optimize(none);
+      const double error = largestTranslationDifference(s.graph, full);
+      EXPECT_LT(error, robust ? 4e-3 : 1e-3) << "seed " << seed;
+      EXPECT_LT(error, (robust ? 0.5 : 0.1) * largestTranslationDifference(without, full)) << "seed " << seed;
+    }
   }
 }
 

@@ -109,7 +109,7 @@ TEST(People, ASitterIsSeatedAtItsDeskThenComesBack) {
     EXPECT_FALSE(p->movingAt(0.5 * p->legs.front().t1));
     ASSERT_GE(p->legs.size(), 4u);
     EXPECT_GE((p->legs[1].to - seat).norm(), 0.5);  // out
-    EXPECT_EQ(p->legs[3].to, seat);                // and back
+    EXPECT_EQ(p->legs[3].to, seat);                 // and back
   }
 }
 

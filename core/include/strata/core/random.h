@@ -24,7 +24,12 @@ class Rng {
   // Standard normal (Box-Muller).
   double normal();
   double normal(double mean, double sigma) { return mean + sigma * normal(); }
-  Vector3 normal3(double sigma) { return Vector3(normal(0, sigma), normal(0, sigma), normal(0, sigma)); }
+  // The draws are sequenced, z first (a constructor's arguments are evaluated in an order the compiler chooses:
+  // GCC's, right to left, is kept, so that clang builds draw the same numbers).
+  Vector3 normal3(double sigma) {
+    const double z = normal(0, sigma), y = normal(0, sigma), x = normal(0, sigma);
+    return Vector3(x, y, z);
+  }
 
  private:
   std::mt19937_64 engine_;
