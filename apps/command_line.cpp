@@ -34,6 +34,10 @@ void addRunCommand(CLI::App& app, RunArguments& args) {
                   "Test switch: add wrong loops (random keyframes, random relative poses) as this share of all loops")
       ->check(CLI::Range(0.0, 0.9));
   cmd->add_option("--wrong-loop-seed", args.wrong_loop_seed, "Seed of the injected wrong loops");
+  cmd->add_option("--sensor-fault", args.sensor_faults,
+                  "Test switch, repeatable: inject a sensor fault over keyframes FIRST .. FIRST + COUNT - 1, as "
+                  "KIND@FIRST[+COUNT], KIND one of dropped_scans, dropped_camera_frames, odometry_spike, stuck_lidar, "
+                  "non_finite_points, duplicated_timestamps, backward_timestamps, silent_detector");
   cmd->add_option("--loop-delay", args.loop_delay,
                   "Keyframes between a keyframe and its loop entering the map: its verification runs on a worker "
                   "thread meanwhile (default 10; 0: inline, on the keyframe's own time)")

@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "strata/core/errors.h"
+#include "strata/sim/render.h"
 
 namespace strata::cli {
 namespace {
@@ -22,7 +24,9 @@ class MapPlan {
   }
 
   void write(const std::string& path) {
-    cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width_, height_);
+    const std::unique_ptr<cairo_surface_t, void (*)(cairo_surface_t*)> image(
+        cairo_image_surface_create(CAIRO_FORMAT_RGB24, width_, height_), cairo_surface_destroy);
+    cairo_surface_t* surface = image.get();
     cr_ = cairo_create(surface);
     cairo_set_source_rgb(cr_, 1, 1, 1);
     cairo_paint(cr_);
@@ -32,9 +36,9 @@ class MapPlan {
     doors();
     header();
     cairo_destroy(cr_);
-    const cairo_status_t status = cairo_surface_write_to_png(surface, path.c_str());
-    cairo_surface_destroy(surface);
-    if (status != CAIRO_STATUS_SUCCESS) throw IoError(path + ": cannot write PNG: " + cairo_status_to_string(status));
+    cairo_surface_flush(surface);
+    sim::writePngAtomically(path, cairo_image_surface_get_data(surface), cairo_image_surface_get_width(surface),
+                            cairo_image_surface_get_height(surface), cairo_image_surface_get_stride(surface));
   }
 
  private:

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <map>
 
 #include <nlohmann/json.hpp>
 
@@ -40,7 +41,6 @@ sim::Dataset loadDataset(const std::string& input) {
 }
 
 }  // namespace
-
 
 namespace {
 
@@ -171,6 +171,19 @@ void printSummary(const RunArguments& args, const eval::MapperScores& s) {
   }
 }
 
+// One line per kind of input warning, on stderr: how many keyframes, which, and what the mapper did.
+nlohmann::json reportWarnings(const std::vector<InputWarning>& warnings) {
+  std::map<InputProblem, std::vector<const InputWarning*>> by_problem;
+  for (const InputWarning& w : warnings) by_problem[w.problem].push_back(&w);
+  nlohmann::json counts = nlohmann::json::object();
+  for (const auto& [problem, list] : by_problem) {
+    std::fprintf(stderr, "strata run: warning: %zu keyframe(s), %zu to %zu: %s\n", list.size(), list.front()->keyframe,
+                 list.back()->keyframe, list.front()->message.c_str());
+    counts[toString(problem)] = list.size();
+  }
+  return counts;
+}
+
 }  // namespace
 
 int runMapper(const RunArguments& args) {
@@ -183,6 +196,8 @@ int runMapper(const RunArguments& args) {
   if (evidence == eval::DynamicEvidence::GroundTruth && !d.truth) {
     throw InvalidArgument(args.input + ": --semantic-weights truth needs a dataset with ground truth");
   }
+  std::vector<eval::FaultInjection> faults;
+  for (const std::string& spec : args.sensor_faults) faults.push_back(eval::parseFaultInjection(spec));
   const MapperOptions options = mapperOptions(args, d);
   const bool tty = ::isatty(STDERR_FILENO);
   const eval::MapperRun run = eval::runMapper(
@@ -190,7 +205,7 @@ int runMapper(const RunArguments& args) {
       [&](std::size_t done, std::size_t total) {
         if (tty && (done % 25 == 0 || done == total)) std::fprintf(stderr, "\r  keyframe %zu/%zu", done, total);
       },
-      evidence);
+      evidence, faults);
   if (tty) std::fprintf(stderr, "\r%60s\r", "");
   const eval::MapperScores scores = eval::scoreMapperRun(run, d);
   nlohmann::json j = toJson(scores);
@@ -201,6 +216,7 @@ int runMapper(const RunArguments& args) {
   j["landmarks"] = options.landmarks.enabled;
   j["loops"] = options.loops.vocabulary != nullptr;
   j["load_seconds"] = load_seconds;
+  j["input_warnings"] = reportWarnings(run.warnings);
   if (!args.output.empty()) {
     writeMap(run, d, args.output);
     j["output"] = args.output;

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -22,7 +23,8 @@ struct RunArguments {
   std::string loop_validation = "on";
   double wrong_loops = 0;  // test switch: share of wrong loops injected
   std::uint64_t wrong_loop_seed = 1;
-  int loop_delay = -1;  // keyframes; -1: the mapper's default (LoopLayerOptions::closer)
+  int loop_delay = -1;                     // keyframes; -1: the mapper's default (LoopLayerOptions::closer)
+  std::vector<std::string> sensor_faults;  // test switch: KIND@FIRST[+COUNT] (eval/sensor_faults.h)
 };
 
 void addRunCommand(CLI::App& app, RunArguments& args);

@@ -1,6 +1,7 @@
 strata_add_library(mapping SOURCES
   src/mapper.cpp
   src/mapper_options.cpp
+  src/input_screen.cpp
   src/floor_layer.cpp
   src/plane_layer.cpp
   src/room_layer.cpp

@@ -50,7 +50,7 @@ strata_add_test(mapping_tests unit
   SOURCES mapping/mapper_test.cpp mapping/mapper_options_test.cpp mapping/room_detector_test.cpp
           mapping/scene_graph_mapping_test.cpp mapping/feature_tracks_test.cpp mapping/loop_refinement_test.cpp mapping/loop_layer_test.cpp
           mapping/free_space_test.cpp mapping/room_use_test.cpp mapping/room_layer_test.cpp mapping/serial_worker_test.cpp
-          mapping/person_sightings_test.cpp mapping/weighting_gain_test.cpp
+          mapping/person_sightings_test.cpp mapping/weighting_gain_test.cpp mapping/input_screen_test.cpp
   LIBS strata::mapping strata::eval strata::io)
 # The loop closer's bundle adjustment and worker are internal to mapping/ (their headers are in mapping/src).
 target_include_directories(mapping_tests PRIVATE ${PROJECT_SOURCE_DIR}/mapping/src)
@@ -58,7 +58,7 @@ target_include_directories(mapping_tests PRIVATE ${PROJECT_SOURCE_DIR}/mapping/s
 # the sanitizer runs in CI can leave them out (docs/testing.md).
 strata_add_test(loop_closure_tests whole_run
   SOURCES mapping/loop_closure_test.cpp mapping/loop_validation_test.cpp mapping/object_mapping_test.cpp
-          mapping/semantic_weight_mapping_test.cpp mapping/same_map_test.cpp
+          mapping/semantic_weight_mapping_test.cpp mapping/same_map_test.cpp mapping/sensor_faults_test.cpp
   LIBS strata::eval strata::io)
 strata_add_test(data_tests data
   SOURCES data/certified_optimum_test.cpp data/g2o_round_trip_test.cpp data/robust_datasets_test.cpp
@@ -80,6 +80,10 @@ if(TARGET strata)
   strata_add_cli_test(cli.simulate_small_render unit simulate_cli_test.cmake cli_sim)
   strata_add_cli_test(cli.run_small_loops whole_run run_cli_test.cmake cli_run)
   strata_add_cli_test(cli.loops_real_images data loops_cli_test.cmake cli_loops -DDATA=${STRATA_DATA_DIR})
+  # The writers killed at several moments (SIGKILL): whole runs of strata, many times over.
+  strata_add_test(kill_tests whole_run SOURCES cli/kill_test.cpp)
+  target_compile_definitions(kill_tests PRIVATE STRATA_EXECUTABLE="$<TARGET_FILE:strata>")
+  add_dependencies(kill_tests strata)
 endif()
 
 # Installing Strata and building a small consumer project against the install tree.

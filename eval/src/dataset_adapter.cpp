@@ -1,6 +1,7 @@
 #include "strata/eval/dataset_adapter.h"
 
 #include <algorithm>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -73,8 +74,9 @@ double dynamicProbability(const sim::FeatureObservation& f, const ObjectLayerOpt
 
 }  // namespace
 
-DatasetAdapter::DatasetAdapter(const sim::Dataset& dataset, const MapperOptions& options, DynamicEvidence evidence)
-    : dataset_(dataset), options_(options), detections_(detectionsByKeyframe(dataset)) {
+DatasetAdapter::DatasetAdapter(const sim::Dataset& dataset, const MapperOptions& options, DynamicEvidence evidence,
+                               std::vector<FaultInjection> faults)
+    : dataset_(dataset), options_(options), detections_(detectionsByKeyframe(dataset)), faults_(std::move(faults)) {
   if (dataset.odometry.empty()) throw InvalidArgument("the dataset has no keyframes");
   // The camera's pixel noise from the dataset's sensor model, as the odometry's information is.
   if (dataset.info.pixel_noise > 0) {
@@ -116,7 +118,40 @@ KeyframeInput DatasetAdapter::keyframe(std::size_t k) const {
   if (options_.objects.association != ObjectAssociation::None) {
     for (std::size_t i : detections_[k]) in.objects.push_back(objectMeasurement(d.info, d.detections[i]));
   }
+  if (k < d.timestamps.size()) in.timestamp = d.timestamps[k];
+  applyFaults(k, &in);
   return in;
+}
+
+void DatasetAdapter::applyFaults(std::size_t k, KeyframeInput* in) const {
+  for (const FaultInjection& f : faults_) {
+    if (k < f.first || k - f.first >= f.count) continue;
+    // The time before the run: a clock stuck there, or going back from it a tenth of a second per keyframe.
+    const std::optional<double> before = f.first > 0 && f.first - 1 < dataset_.timestamps.size()
+                                             ? std::optional<double>(dataset_.timestamps[f.first - 1])
+                                             : std::nullopt;
+    switch (f.fault) {
+      case SensorFault::DroppedScans: in->scan.clear(); break;
+      case SensorFault::DroppedCameraFrames: in->camera.reset(); break;
+      case SensorFault::OdometrySpike:
+        if (k == f.first && k > 0) in->odometry = in->odometry * odometrySpike();
+        break;
+      case SensorFault::StuckLidar:
+        if (f.first > 0) in->scan = dataset_.scans.at(f.first - 1).points;
+        break;
+      case SensorFault::NonFinitePoints:
+        for (std::size_t i = 0; i < in->scan.size(); i += 10) in->scan[i].x() = std::numeric_limits<float>::quiet_NaN();
+        for (std::size_t i = 5; i < in->scan.size(); i += 10) in->scan[i].z() = std::numeric_limits<float>::infinity();
+        break;
+      case SensorFault::DuplicatedTimestamps:
+        if (before) in->timestamp = before;
+        break;
+      case SensorFault::BackwardTimestamps:
+        if (before) in->timestamp = *before - 0.1 * static_cast<double>(k - f.first + 1);
+        break;
+      case SensorFault::SilentDetector: in->objects.clear(); break;
+    }
+  }
 }
 
 // In the dataset's order; features of keyframes it does not have are left out.

@@ -14,9 +14,10 @@ double since(std::chrono::steady_clock::time_point start) {
 }  // namespace
 
 MapperRun runMapper(const sim::Dataset& d, const MapperOptions& options,
-                    const std::function<void(std::size_t, std::size_t)>& progress, DynamicEvidence evidence) {
+                    const std::function<void(std::size_t, std::size_t)>& progress, DynamicEvidence evidence,
+                    const std::vector<FaultInjection>& faults) {
   const auto start = std::chrono::steady_clock::now();
-  const DatasetAdapter adapter(d, options, evidence);
+  const DatasetAdapter adapter(d, options, evidence, faults);
   Mapper mapper(adapter.mapperOptions(), adapter.firstPose());
   MapperRun run;
   for (std::size_t k = 0; k < adapter.keyframes(); ++k) {
@@ -39,6 +40,7 @@ MapperRun runMapper(const sim::Dataset& d, const MapperOptions& options,
   run.loops_enabled = options.loops.vocabulary != nullptr;
   run.objects = mapper.objects();
   run.landmarks = mapper.landmarks();
+  run.warnings = mapper.warnings();
   run.objects_enabled = options.objects.association != ObjectAssociation::None;
   run.min_object_detections = options.objects.min_detections;
   run.room_use = options.rooms.use;

@@ -1,14 +1,19 @@
 #include "strata/mapping/mapper.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 
 #include "extent.h"
 #include "floor_layer.h"
+#include "input_screen.h"
 #include "landmark_layer.h"
 #include "loop_layer.h"
 #include "object_layer.h"
 #include "plane_layer.h"
 #include "room_layer.h"
+#include "strata/core/angles.h"
 #include "strata/graph/between_factor.h"
 
 namespace strata {
@@ -63,21 +68,32 @@ Mapper::Mapper(MapperOptions options, SE3 first_pose) : options_(std::move(optio
   objects_ = std::make_unique<ObjectLayer>(options_.objects, scene_, *floors_);
   loops_ = std::make_unique<LoopLayer>(options_.loops, scene_.graph());
   landmarks_ = std::make_unique<LandmarkLayer>(options_.landmarks, scene_.graph());
+  screen_ = std::make_unique<InputScreen>();
 }
 
 Mapper::~Mapper() = default;
 
 // The data flow of one keyframe, layer by layer; each layer keeps its own record of the keyframe.
-KeyframeReport Mapper::addKeyframe(const KeyframeInput& input) {
+KeyframeReport Mapper::addKeyframe(const KeyframeInput& given) {
   const Clock::time_point start = Clock::now();
   // A keyframe the layers cannot take is refused before any of them changes: the map stays as it was.
-  objects_->check(input.objects);
-  loops_->check(keyframes_, input);
+  objects_->check(given.objects);
   KeyframeReport report;
+  InputScreen screen = *screen_;  // committed once the keyframe is taken
+  KeyframeInput input = screen.screen(given, keyframes_, &report.warnings);
+  loops_->check(keyframes_, input);
+  *screen_ = std::move(screen);
+  const std::vector<PlaneObservation> observed = planesInScan(input);
+  bool distrusted = false;
+  checkOdometry(observed, &input, &report.warnings, &distrusted);
+  if (!distrusted && keyframes_ > 0) {
+    largest_step_ = std::max(largest_step_, input.odometry.translation().norm());
+    largest_turn_ = std::max(largest_turn_, input.odometry.rotation().log().norm());
+  }
+  warnings_.insert(warnings_.end(), report.warnings.begin(), report.warnings.end());
   const std::size_t k = addPose(input);
   const int floor = floors_->addKeyframe(k);
   scene_.addNode(X(k), floors_->home(floor));
-  const std::vector<PlaneObservation> observed = planesInScan(input);
   planes_->addKeyframe(k, input.T_body_lidar, observed, &report);
   if (options_.layers == MapperLayers::Full) rooms_->addKeyframe(k, input.scan, input.T_body_lidar);
   if (revisionDue(k)) revise();
@@ -99,6 +115,43 @@ KeyframeReport Mapper::addKeyframe(const KeyframeInput& input) {
   if (solvesMap()) optimizeLocal(k);
   report.milliseconds = millisecondsSince(start);
   return report;
+}
+
+// An odometry step is distrusted when at most a quarter of the walls the scan sees fit the map where it lands: the
+// wheels slipped or the odometry jumped, or the robot entered a part of the building the map has not seen. The
+// walls tell which: if a pose near the last one (registerWalls) fits at least half of them, the keyframe takes the
+// step to that pose, with almost no weight, so that its planes (and later loops) place it.
+void Mapper::checkOdometry(const std::vector<PlaneObservation>& observed, KeyframeInput* input,
+                           std::vector<InputWarning>* warnings, bool* distrusted) const {
+  constexpr int kMinWalls = 3;                // fewer walls seen say too little either way
+  constexpr double kDistrustedWeight = 1e-6;  // of the step's information: sigmas a thousand times larger
+  const std::size_t k = keyframes_;
+  if (k < 2) return;
+  const SE3 guess = pose(k - 1) * input->odometry;
+  const PlaneLayer::WallFit by_odometry = planes_->wallFit(k - 1, guess, input->T_body_lidar, observed);
+  if (by_odometry.walls < kMinWalls || 4 * by_odometry.associated > by_odometry.walls) return;
+  // The walls a scan sees lie within its range of the sensor; the robot is within a step or two of the last pose.
+  double range = 0;
+  for (const PlaneObservation& obs : observed) {
+    for (const Vector3& q : obs.sample) range = std::max(range, q.norm());
+  }
+  // The robot moves in a step no farther, nor turns more, than twice the most it did in any trusted step before.
+  const std::optional<PlaneLayer::WallRegistration> fit =
+      planes_->registerWalls(k - 1, guess, pose(k - 1), range + 2 * largest_step_, 2 * largest_step_, 2 * largest_turn_,
+                             input->T_body_lidar, observed);
+  if (!fit || 2 * fit->fit.associated < fit->fit.walls || fit->fit.associated < kMinWalls) return;
+  const SE3 step = pose(k - 1).between(fit->T_world_body);
+  char message[320];
+  std::snprintf(message, sizeof message,
+                "the odometry step (%.2f m, %.1f deg) lands where %d of %d walls fit the map; a step of %.2f m, "
+                "%.1f deg fits %d: taken instead, with almost no weight",
+                input->odometry.translation().norm(), rad2deg(input->odometry.rotation().log().norm()),
+                by_odometry.associated, by_odometry.walls, step.translation().norm(),
+                rad2deg(step.rotation().log().norm()), fit->fit.associated);
+  warnings->push_back({k, InputProblem::OdometryJump, message});
+  input->odometry = step;
+  input->odometry_information *= kDistrustedWeight;
+  *distrusted = true;
 }
 
 std::size_t Mapper::addPose(const KeyframeInput& input) {

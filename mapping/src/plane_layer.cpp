@@ -122,6 +122,95 @@ void PlaneLayer::addKeyframe(std::size_t k, const SE3& T_body_lidar, const std::
   }
 }
 
+PlaneLayer::WallFit PlaneLayer::wallFit(std::size_t last, const SE3& T_world_body, const SE3& T_body_lidar,
+                                        const std::vector<PlaneObservation>& observed) const {
+  WallFit fit;
+  if (!enabled_ || floors_.onStairs(last)) return fit;
+  const SE3 T_wl = T_world_body * T_body_lidar;
+  const SE3 T_lw = T_wl.inverse();
+  const Vector3 up = T_lw.rotation() * Vector3::UnitZ();
+  for (const PlaneObservation& obs : observed) {
+    if (!(std::abs(obs.plane.normal().dot(up)) < options_.wall_max_up_component)) continue;
+    ++fit.walls;
+    Vector3 lo, hi;
+    worldExtent(obs, T_wl, up, &lo, &hi);
+    fit.associated += associate(obs, T_lw, floors_.lastFloor(last), lo, hi) >= 0;
+  }
+  return fit;
+}
+
+std::optional<PlaneLayer::WallRegistration> PlaneLayer::registerWalls(
+    std::size_t last, const SE3& guess, const SE3& near, double radius, double max_distance, double max_turn,
+    const SE3& T_body_lidar, const std::vector<PlaneObservation>& observed) const {
+  constexpr std::size_t kObservedPairs = 3;       // the pairs of the largest walls tried
+  const double min_sine = std::sin(deg2rad(30));  // walls meeting at less say little about the position
+  const double gate = deg2rad(options_.angle_gate_deg);
+  if (!enabled_ || floors_.onStairs(last)) return std::nullopt;
+  const int floor = floors_.lastFloor(last);
+  // The observed walls in the body frame, largest first.
+  std::vector<Plane3> seen;
+  {
+    std::vector<std::pair<int, Plane3>> walls;
+    const Vector3 up = (guess * T_body_lidar).inverse().rotation() * Vector3::UnitZ();
+    for (const PlaneObservation& obs : observed) {
+      if (std::abs(obs.plane.normal().dot(up)) < options_.wall_max_up_component) {
+        walls.emplace_back(obs.inliers, obs.plane.transformedBy(T_body_lidar));
+      }
+    }
+    std::stable_sort(walls.begin(), walls.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    for (const auto& w : walls) seen.push_back(w.second);
+  }
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;
+  for (std::size_t a = 0; a < seen.size() && pairs.size() < kObservedPairs; ++a) {
+    for (std::size_t b = a + 1; b < seen.size() && pairs.size() < kObservedPairs; ++b) {
+      if (seen[a].normal().cross(seen[b].normal()).norm() > min_sine) pairs.emplace_back(a, b);
+    }
+  }
+  if (pairs.empty()) return std::nullopt;
+  // The map's walls of the floor near the last pose (world frame).
+  std::vector<Plane3> walls;
+  const Vector2 at = near.translation().head<2>();
+  for (std::size_t m = 0; m < planes_.size(); ++m) {
+    const MapPlane& p = planes_[m];
+    if (merged_[m] || p.floor != floor) continue;
+    const Plane3 plane = graph_.plane3(p.key);
+    if (std::abs(plane.normal().z()) >= options_.wall_max_up_component) continue;
+    const Vector2 lo = p.extent_min.head<2>(), hi = p.extent_max.head<2>();
+    if ((at.cwiseMax(lo).cwiseMin(hi) - at).norm() <= radius) walls.push_back(plane);
+  }
+  auto yawOf = [](const Vector3& v) { return std::atan2(v.y(), v.x()); };
+  std::optional<WallRegistration> best;
+  double best_distance = 0;
+  for (const auto& [a, b] : pairs) {
+    const Vector3 na = guess.rotation() * seen[a].normal(), nb = guess.rotation() * seen[b].normal();
+    for (const Plane3& ma : walls) {
+      const double yaw = yawOf(ma.normal()) - yawOf(na);
+      const SO3 turn = SO3::exp(Vector3(0, 0, yaw));
+      for (const Plane3& mb : walls) {
+        if ((turn * nb).dot(mb.normal()) < std::cos(gate)) continue;  // the pair does not meet at this angle
+        const SO3 R = turn * guess.rotation();
+        // Each wall's distance fixes the position along its normal: m . t = d_body - d_map (height kept).
+        Eigen::Matrix2d A;
+        A << ma.normal().x(), ma.normal().y(), mb.normal().x(), mb.normal().y();
+        const double z = guess.translation().z();
+        const Eigen::Vector2d rhs(seen[a].distance() - ma.distance() - ma.normal().z() * z,
+                                  seen[b].distance() - mb.distance() - mb.normal().z() * z);
+        const Eigen::Vector2d xy = A.partialPivLu().solve(rhs);
+        const SE3 pose(R, Vector3(xy.x(), xy.y(), z));
+        const double distance = (pose.translation() - near.translation()).norm();
+        if (distance > max_distance || near.rotation().between(pose.rotation()).log().norm() > max_turn) continue;
+        const WallFit fit = wallFit(last, pose, T_body_lidar, observed);
+        if (!best || fit.associated > best->fit.associated ||
+            (fit.associated == best->fit.associated && distance < best_distance)) {
+          best = WallRegistration{pose, fit};
+          best_distance = distance;
+        }
+      }
+    }
+  }
+  return best;
+}
+
 void PlaneLayer::worldExtent(const PlaneObservation& obs, const SE3& T_wl, const Vector3& up, Vector3* lo,
                              Vector3* hi) const {
   boundingBox(T_wl, obs.sample, lo, hi);

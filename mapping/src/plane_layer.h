@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <unordered_map>
 #include <vector>
 
@@ -26,6 +27,29 @@ class PlaneLayer {
   // per plane seen. On the stairs only walls, of the floor the robot left, and no new planes.
   void addKeyframe(std::size_t k, const SE3& T_body_lidar, const std::vector<PlaneObservation>& observed,
                    KeyframeReport* report);
+
+  // Of the walls observed from the body pose T_world_body on the floor of keyframe `last` (the latest in the map):
+  // how many there are, and how many would associate to the map's walls. An odometry step that lands where few
+  // walls fit is suspect (Mapper's odometry check).
+  struct WallFit {
+    int walls = 0, associated = 0;
+  };
+  WallFit wallFit(std::size_t last, const SE3& T_world_body, const SE3& T_body_lidar,
+                  const std::vector<PlaneObservation>& observed) const;
+  // Where the body must be for the walls it sees to fit the map's walls near `near` (the last keyframe's pose):
+  // for the best few pairs of non-parallel walls observed and every pair of map walls on that floor within
+  // `radius` of it that meet at the same angle, the yaw (about the guess's, whose roll, pitch and height it keeps)
+  // and position that put the observed pair on the map's. Of the poses within `max_distance` and `max_turn` [rad]
+  // of `near` (a robot moves no farther in a step: a building's rooms repeat, and a pose a room away can fit as
+  // well), the one where most observed walls associate, the nearest among equals. Nothing when fewer than two
+  // non-parallel walls are seen or no pose is within reach.
+  struct WallRegistration {
+    SE3 T_world_body;
+    WallFit fit;
+  };
+  std::optional<WallRegistration> registerWalls(std::size_t last, const SE3& guess, const SE3& near, double radius,
+                                                double max_distance, double max_turn, const SE3& T_body_lidar,
+                                                const std::vector<PlaneObservation>& observed) const;
 
   // The planes keyframes first .. last see move; every other is held.
   void setActive(std::size_t first, std::size_t last);

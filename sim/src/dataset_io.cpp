@@ -9,7 +9,9 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <sstream>
+#include <type_traits>
 
 #include <nlohmann/json.hpp>
 
@@ -65,6 +67,38 @@ json vec(const Eigen::VectorXd& v) {
   return a;
 }
 
+// Whether a JSON value converts to T without a cast out of range (a float or an integer too large for an integral
+// T is undefined behaviour in nlohmann-json's conversion); lists element by element. Other mismatches are left to
+// the conversion's type_error.
+template <class T>
+struct JsonFits {
+  static bool check(const json& v) {
+    if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+      if (v.is_number_unsigned())
+        return v.get<std::uint64_t>() <= static_cast<std::uint64_t>(std::numeric_limits<T>::max());
+      if (v.is_number_integer()) {
+        const std::int64_t x = v.get<std::int64_t>();
+        return std::is_signed_v<T> ? x >= static_cast<std::int64_t>(std::numeric_limits<T>::min()) &&
+                                         x <= static_cast<std::int64_t>(std::numeric_limits<T>::max())
+                                   : x >= 0;
+      }
+      return !v.is_number_float();
+    } else {
+      return true;
+    }
+  }
+};
+template <class U>
+struct JsonFits<std::vector<U>> {
+  static bool check(const json& v) {
+    return !v.is_array() || std::all_of(v.begin(), v.end(), [](const json& e) { return JsonFits<U>::check(e); });
+  }
+};
+template <class T>
+bool fits(const json& v) {
+  return JsonFits<T>::check(v);
+}
+
 // Reading JSON values with the file and the field named in errors.
 class JsonReader {
  public:
@@ -78,8 +112,10 @@ class JsonReader {
   }
   template <class T>
   T get(const json& j, const char* key) const {
+    const json& value = at(j, key);
+    if (!fits<T>(value)) fail(std::string("field '") + key + "' has the wrong type or a number out of range");
     try {
-      return at(j, key).get<T>();
+      return value.get<T>();
     } catch (const json::type_error&) {
       fail(std::string("field '") + key + "' has the wrong type");
     }
@@ -90,9 +126,8 @@ class JsonReader {
     return Vector3(v[0], v[1], v[2]);
   }
   Vector2 vector2(const json& j) const {
-    const auto v = j.get<std::vector<double>>();
-    if (v.size() != 2) fail("a point needs 2 numbers");
-    return Vector2(v[0], v[1]);
+    if (!j.is_array() || j.size() != 2 || !j[0].is_number() || !j[1].is_number()) fail("a point needs 2 numbers");
+    return Vector2(j[0].get<double>(), j[1].get<double>());
   }
   SE3 pose(const json& j, const char* key) const {
     const auto v = get<std::vector<double>>(j, key);

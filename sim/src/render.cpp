@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 #include "strata/core/angles.h"
+#include "strata/core/atomic_file.h"
 #include "strata/core/errors.h"
 
 namespace strata::sim {
@@ -50,7 +52,9 @@ class FloorPlan {
   }
 
   void write(const std::string& path) {
-    cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width_, height_);
+    const std::unique_ptr<cairo_surface_t, void (*)(cairo_surface_t*)> image(
+        cairo_image_surface_create(CAIRO_FORMAT_RGB24, width_, height_), cairo_surface_destroy);
+    cairo_surface_t* surface = image.get();
     cr_ = cairo_create(surface);
     cairo_set_source_rgb(cr_, 1, 1, 1);
     cairo_paint(cr_);
@@ -64,9 +68,9 @@ class FloorPlan {
     header();
     legend();
     cairo_destroy(cr_);
-    const cairo_status_t status = cairo_surface_write_to_png(surface, path.c_str());
-    cairo_surface_destroy(surface);
-    if (status != CAIRO_STATUS_SUCCESS) throw IoError(path + ": cannot write PNG: " + cairo_status_to_string(status));
+    cairo_surface_flush(surface);
+    writePngAtomically(path, cairo_image_surface_get_data(surface), cairo_image_surface_get_width(surface),
+                       cairo_image_surface_get_height(surface), cairo_image_surface_get_stride(surface));
   }
 
  private:
@@ -287,6 +291,25 @@ std::vector<std::string> renderFloorPlans(const Simulation& simulation, const st
     paths.push_back(path);
   }
   return paths;
+}
+
+void writePngAtomically(const std::string& path, const unsigned char* pixels, int width, int height, int stride) {
+  const std::unique_ptr<cairo_surface_t, void (*)(cairo_surface_t*)> image(
+      cairo_image_surface_create_for_data(const_cast<unsigned char*>(pixels), CAIRO_FORMAT_RGB24, width, height,
+                                          stride),
+      cairo_surface_destroy);
+  cairo_surface_t* surface = image.get();
+  cairo_status_t status = CAIRO_STATUS_SUCCESS;
+  writeFileAtomically(path, [&](std::ostream& out) {
+    status = cairo_surface_write_to_png_stream(
+        surface,
+        [](void* closure, const unsigned char* data, unsigned int length) {
+          static_cast<std::ostream*>(closure)->write(reinterpret_cast<const char*>(data), length);
+          return CAIRO_STATUS_SUCCESS;
+        },
+        &out);
+    if (status != CAIRO_STATUS_SUCCESS) throw IoError(path + ": cannot write PNG: " + cairo_status_to_string(status));
+  });
 }
 
 }  // namespace strata::sim

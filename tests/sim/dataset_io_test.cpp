@@ -199,4 +199,25 @@ TEST(DatasetIo, NumbersBeyondADoubleAreRefused) {
   EXPECT_NO_THROW(readDataset(dir));
 }
 
+// Found by the dataset fuzzers in CI (fuzz/): a point of a room's footprint that is not two numbers escaped as
+// nlohmann-json's type_error; a count given as a float beyond an integer's range was converted with undefined
+// behaviour.
+TEST(DatasetIo, FieldsOfTheWrongTypeOrRangeAreNamed) {
+  const std::string dir = temporaryDirectory("wrong_types");
+  writeDataset(dir, simulate(small(4)).dataset);
+  std::string world = slurp(dir + "/groundtruth/world.json");
+  const std::size_t footprint = world.find("\"footprint\": [");
+  ASSERT_NE(footprint, std::string::npos);
+  world.insert(footprint + 14, "[\"a\", 1], ");
+  expectProblemIn(dir, "groundtruth/world.json", world, "a point needs 2 numbers");
+  std::string info = slurp(dir + "/dataset.json");
+  const std::size_t keyframes = info.find("\"keyframes\": ");
+  ASSERT_NE(keyframes, std::string::npos);
+  expectProblemIn(dir, "dataset.json",
+                  info.substr(0, keyframes + 13) + "1e300, \"was\": " + info.substr(keyframes + 13),
+                  "field 'keyframes' has the wrong type or a number out of range");
+  expectProblemIn(dir, "detections.jsonl", "{\"keyframe\": -1}\n", "field 'keyframe' has the wrong type or a number");
+  EXPECT_NO_THROW(readDataset(dir));
+}
+
 }  // namespace strata::sim

@@ -9,6 +9,7 @@
 #include <optional>
 #include <vector>
 
+#include "strata/eval/sensor_faults.h"
 #include "strata/mapping/keyframe_input.h"
 #include "strata/mapping/mapper_options.h"
 #include "strata/sim/dataset.h"
@@ -28,8 +29,9 @@ class DatasetAdapter {
   // `evidence`), and the detections unless options.objects.association is None. The dataset must outlive the
   // adapter. Throws InvalidArgument for an empty dataset, GroundTruth or Placebo evidence without ground truth, or a
   // detection of a keyframe the dataset does not have.
+  // `faults` are injected into the keyframes as they are asked for (sensor_faults.h; none by default).
   DatasetAdapter(const sim::Dataset& dataset, const MapperOptions& options,
-                 DynamicEvidence evidence = DynamicEvidence::Detector);
+                 DynamicEvidence evidence = DynamicEvidence::Detector, std::vector<FaultInjection> faults = {});
 
   // The options with the dataset's sensor models in (pixel noise, the detector's class names): what the mapper runs
   // with.
@@ -41,6 +43,8 @@ class DatasetAdapter {
   const std::vector<std::size_t>& detectionOrder() const { return detection_order_; }
 
  private:
+  void applyFaults(std::size_t k, KeyframeInput* in) const;
+
   const sim::Dataset& dataset_;
   MapperOptions options_;
   std::vector<std::vector<std::size_t>> detections_;  // per keyframe, dataset indices
@@ -48,6 +52,7 @@ class DatasetAdapter {
   std::vector<std::vector<const sim::FeatureObservation*>> features_;  // per keyframe, with a vocabulary
   // Per ground-truth landmark, its evidence (GroundTruth and Placebo)
   std::optional<std::map<std::int64_t, bool>> on_person_;
+  std::vector<FaultInjection> faults_;
 };
 
 // The odometry information between two keyframes from the dataset's noise model (g2o's error: the rotation part is

@@ -24,8 +24,9 @@ struct MapperRun {
   int min_object_detections = 3;
   RoomUseOptions room_use;  // what the mapper inferred room use with
   std::vector<double> keyframe_ms;
-  std::vector<double> loop_ms;  // the part of keyframe_ms spent on loop closure and landmarks
+  std::vector<double> loop_ms;            // the part of keyframe_ms spent on loop closure and landmarks
   std::vector<std::size_t> loop_backlog;  // per keyframe, KeyframeReport::loop_backlog
+  std::vector<InputWarning> warnings;     // the mapper's, about its input (Mapper::warnings())
   double peak_rss_mb = 0;                 // the process's peak resident memory when the run ended
   OptimizationSummary global;
   double global_seconds = 0;
@@ -35,6 +36,7 @@ struct MapperRun {
 // Every keyframe to the mapper, then its global optimization. progress(done, total) after each keyframe.
 MapperRun runMapper(const sim::Dataset& dataset, const MapperOptions& options,
                     const std::function<void(std::size_t, std::size_t)>& progress = {},
-                    DynamicEvidence evidence = DynamicEvidence::Detector);
+                    DynamicEvidence evidence = DynamicEvidence::Detector,
+                    const std::vector<FaultInjection>& faults = {});
 
 }  // namespace strata::eval

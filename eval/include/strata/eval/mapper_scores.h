@@ -20,9 +20,9 @@ struct MatchedCount {
 // The loops in the map (those the validation kept) against the true revisits (sim::scoreLoops): a loop between
 // keyframes that see the same place counts as correct; the relative pose's error against the ground truth's.
 struct LoopScores {
-  std::size_t found = 0;  // in the map
-  std::size_t rejected = 0;           // switched off by the validation (MapLoop::rejected)
-  std::size_t injected = 0;           // wrong loops from the test switch, and how many of them were switched off
+  std::size_t found = 0;     // in the map
+  std::size_t rejected = 0;  // switched off by the validation (MapLoop::rejected)
+  std::size_t injected = 0;  // wrong loops from the test switch, and how many of them were switched off
   std::size_t injected_rejected = 0;
   std::size_t truth = 0;  // keyframes with a true revisit
   std::size_t correct = 0;
@@ -69,9 +69,9 @@ struct TruthScores {
   MatchedCount rooms;          // rooms and corridors (footprint IoU >= 0.5 on the same level); stairwells apart
   double room_iou_median = 0;  // footprint IoU of the matched rooms (0 when none matched)
   std::size_t stairwells_truth = 0;
-  MatchedCount floors;                  // by elevation within 0.5 m
-  std::optional<LoopScores> loops;      // with loop closure
-  std::optional<ObjectScores> objects;  // with the object layer
+  MatchedCount floors;                      // by elevation within 0.5 m
+  std::optional<LoopScores> loops;          // with loop closure
+  std::optional<ObjectScores> objects;      // with the object layer
   std::optional<LandmarkScores> landmarks;  // with loop closure (the landmarks use its tracks)
 };
 

@@ -7,6 +7,7 @@
 
 #include "strata/core/pinhole_camera.h"
 #include "strata/core/se3.h"
+#include "strata/mapping/input_warning.h"
 #include "strata/place/image_features.h"
 
 namespace strata {
@@ -35,6 +36,7 @@ struct KeyframeInput {
   SE3 T_body_lidar;
   std::optional<CameraInput> camera;       // for loop closure and landmarks
   std::vector<ObjectMeasurement> objects;  // detections, for the object layer
+  std::optional<double> timestamp;         // [s]; checked for order (the mapper chains keyframes as given)
 };
 
 struct KeyframeReport {
@@ -44,6 +46,7 @@ struct KeyframeReport {
   bool loop_closed = false;  // a verified loop entered the map: this keyframe's, or with a delay an earlier one's
   // Keyframes whose loop verification was still running on the worker when this one returned.
   std::size_t loop_backlog = 0;
+  std::vector<InputWarning> warnings;  // what was wrong with the input and what the mapper did about it
 };
 
 }  // namespace strata

@@ -26,6 +26,7 @@ class RoomLayer;
 class ObjectLayer;
 class LoopLayer;
 class LandmarkLayer;
+class InputScreen;
 
 class Mapper {
  public:
@@ -35,9 +36,12 @@ class Mapper {
   Mapper(const Mapper&) = delete;
   Mapper& operator=(const Mapper&) = delete;
 
+  // Sensor faults are screened first (input_warning.h): non-finite lidar points dropped, a stuck lidar's repeated
+  // scan ignored, a missing camera frame replaced by an empty one, timestamps out of order and a silent detector
+  // noted; each is a warning in the report (and in warnings()), and the keyframe is mapped.
   // Throws InvalidArgument, leaving the map as it was, for a keyframe the mapper cannot take: with loop closure,
-  // camera features missing or arriving late; an object detection without class probabilities, with another
-  // number of classes than the first, or with a position that is not finite.
+  // camera features arriving late (after keyframes without); an object detection without class probabilities,
+  // with another number of classes than the first, or with a position that is not finite.
   KeyframeReport addKeyframe(const KeyframeInput& input);
   // Revises the rooms and objects over the whole map, optimizes every variable together (when the map holds more
   // than the odometry chain: planes, loops or landmarks), and places keyframes and objects in their rooms. May be
@@ -66,10 +70,14 @@ class Mapper {
   // Per detection given (in the order given, dynamic ones included), the index of its object's key O(i), whether
   // or not the object has enough detections to be in the map; -1 for a dynamic detection.
   std::vector<int> detectionObjects() const;
+  // Every warning about the input so far, in keyframe order.
+  const std::vector<InputWarning>& warnings() const { return warnings_; }
 
  private:
   std::size_t addPose(const KeyframeInput& input);
   std::vector<PlaneObservation> planesInScan(const KeyframeInput& input) const;
+  void checkOdometry(const std::vector<PlaneObservation>& observed, KeyframeInput* input,
+                     std::vector<InputWarning>* warnings, bool* distrusted) const;
   bool revisionDue(std::size_t keyframe) const;
   void revise();  // plane kinds; with Full layers merges, rooms and ties too
   bool solvesMap() const;
@@ -80,7 +88,7 @@ class Mapper {
   SE3 first_pose_;
   SceneGraph scene_;
   std::unique_ptr<LocalOptimizer> global_optimizer_;  // the whole map (optimizeGlobal), in a problem of its own
-  std::unique_ptr<LocalOptimizer> local_optimizer_;  // the local window, in a problem of its own
+  std::unique_ptr<LocalOptimizer> local_optimizer_;   // the local window, in a problem of its own
   std::size_t keyframes_ = 0;
   std::unique_ptr<FloorLayer> floors_;
   std::unique_ptr<PlaneLayer> planes_;
@@ -88,6 +96,9 @@ class Mapper {
   std::unique_ptr<ObjectLayer> objects_;
   std::unique_ptr<LoopLayer> loops_;
   std::unique_ptr<LandmarkLayer> landmarks_;
+  std::unique_ptr<InputScreen> screen_;
+  std::vector<InputWarning> warnings_;
+  double largest_step_ = 0, largest_turn_ = 0;  // of the odometry steps trusted so far [m], [rad]
 };
 
 }  // namespace strata

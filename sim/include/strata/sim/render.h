@@ -12,4 +12,8 @@ namespace strata::sim {
 // Writes DIR/floor_<k>.png for every floor and returns their paths; throws IoError.
 std::vector<std::string> renderFloorPlans(const Simulation& simulation, const std::string& directory);
 
+// Writes an image (cairo's RGB24 layout: 32 bits per pixel, `stride` bytes per row) as a PNG file, atomically
+// (core/atomic_file.h): a reader, or a process killed while it writes, never leaves a torn file. Throws IoError.
+void writePngAtomically(const std::string& path, const unsigned char* pixels, int width, int height, int stride);
+
 }  // namespace strata::sim
