@@ -13,6 +13,7 @@ CHECKED_DIR ?= build-checked
 TSAN_DIR ?= build-tsan
 FUZZ_SECONDS ?= 60
 FUZZ_TARGETS ?=
+FUZZ_SEED ?=
 # The tests the sanitizer runs take (ctest's label options): all but the install test, which builds a project of
 # its own against the library; CI takes -L unit (no whole mapper runs, no shared data) and builds only what those
 # need (SANITIZED_BUILD=unit_tests).
@@ -23,8 +24,12 @@ CHECKED_CMAKE = -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBIN
   -DCMAKE_CXX_COMPILER=clang++ -DSTRATA_BUILD_BENCH=OFF -DSTRATA_BUILD_EXAMPLES=OFF
 
 # Reports with stacks; libraries' own lifetime allocations are not Strata's leaks (tests/sanitizers/lsan.supp).
-SANITIZER_ENV = UBSAN_OPTIONS=print_stacktrace=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitizers/lsan.supp \
-  TSAN_OPTIONS=halt_on_error=1
+SANITIZER_ENV = UBSAN_OPTIONS=print_stacktrace=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitizers/lsan.supp
+
+# Debian's OpenMP runtime (CHOLMOD's threads), OpenBLAS, TBB and OpenCV are not built for ThreadSanitizer, which
+# takes their thread pools' synchronization for races: their reports are suppressed (tests/sanitizers/tsan.supp);
+# Strata's own threads are checked.
+TSAN_ENV = TSAN_OPTIONS='halt_on_error=1 suppressions=$(CURDIR)/tests/sanitizers/tsan.supp' 
 
 .PHONY: all deps configure build run test bench clean deps-checked checked-configure sanitize fuzz tsan
 
@@ -60,13 +65,13 @@ sanitize: checked-configure
 
 fuzz: checked-configure
 	@cmake --build $(CHECKED_DIR) -j $(JOBS) --target fuzzers
-	@$(SANITIZER_ENV) scripts/fuzz.sh $(CHECKED_DIR) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
+	@$(SANITIZER_ENV) FUZZ_SEED=$(FUZZ_SEED) scripts/fuzz.sh $(CHECKED_DIR) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 
 tsan: deps-checked
 	@cmake -S . -B $(TSAN_DIR) $(CHECKED_CMAKE) -DSTRATA_SANITIZE=thread > $(TSAN_DIR).configure.log 2>&1 \
 	  || (cat $(TSAN_DIR).configure.log; exit 1)
 	@cmake --build $(TSAN_DIR) -j $(JOBS)
-	@cd $(TSAN_DIR) && $(SANITIZER_ENV) ctest $(SANITIZED_TESTS) --output-on-failure -j $(JOBS)
+	@cd $(TSAN_DIR) && $(SANITIZER_ENV) $(TSAN_ENV) ctest $(SANITIZED_TESTS) --output-on-failure -j $(JOBS)
 
 bench: build
 	$(BUILD_DIR)/bench/pgo

@@ -4,7 +4,8 @@
 # Each target's corpus grows in BUILD_DIR/fuzz/corpus/TARGET between runs; it starts from seeds that
 # strata_fuzz_seeds writes (and, for g2o, the small files of ../shared/data/posegraph when present). A crash, a hang
 # (an input taking over 1 s), a leak, a sanitizer report or an allocation over 1 GiB fails the run: the input is
-# kept in BUILD_DIR/fuzz/artifacts/ and the exit status is non-zero.
+# kept in BUILD_DIR/fuzz/artifacts/ and the exit status is non-zero. FUZZ_SEED fixes libFuzzer's random seed (CI: the
+# same mutations each run); unset, each run explores anew.
 set -euo pipefail
 
 if (($# < 2)); then
@@ -53,6 +54,7 @@ for t in "${targets[@]}"; do
   mkdir -p "$corpus"
   status=0
   "$fuzz/strata_fuzz_${binary[$t]}" -max_total_time="$seconds" -timeout=1 -rss_limit_mb=1024 -print_final_stats=1 \
+    ${FUZZ_SEED:+-seed="$FUZZ_SEED"} \
     -dict="$dict/${dictionary[$t]}.dict" -artifact_prefix="$fuzz/artifacts/$t-" "$corpus" "$seeds/$t" \
     >"$log" 2>&1 || status=$?
   done_line=$(grep -E '^#[0-9]+' "$log" | tail -1 || true)
