@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 
 #include "extent.h"
 #include "floor_layer.h"
@@ -84,9 +83,7 @@ KeyframeReport Mapper::addKeyframe(const KeyframeInput& given) {
   loops_->check(keyframes_, input);
   *screen_ = std::move(screen);
   const std::vector<PlaneObservation> observed = planesInScan(input);
-  bool distrusted = false;
-  checkOdometry(observed, &input, &report.warnings, &distrusted);
-  if (!distrusted && keyframes_ > 0) {
+  if (!distrustOdometry(observed, &input, &report.warnings) && keyframes_ > 0) {
     largest_step_ = std::max(largest_step_, input.odometry.translation().norm());
     largest_turn_ = std::max(largest_turn_, input.odometry.rotation().log().norm());
   }
@@ -121,15 +118,15 @@ KeyframeReport Mapper::addKeyframe(const KeyframeInput& given) {
 // wheels slipped or the odometry jumped, or the robot entered a part of the building the map has not seen. The
 // walls tell which: if a pose near the last one (registerWalls) fits at least half of them, the keyframe takes the
 // step to that pose, with almost no weight, so that its planes (and later loops) place it.
-void Mapper::checkOdometry(const std::vector<PlaneObservation>& observed, KeyframeInput* input,
-                           std::vector<InputWarning>* warnings, bool* distrusted) const {
+bool Mapper::distrustOdometry(const std::vector<PlaneObservation>& observed, KeyframeInput* input,
+                              std::vector<InputWarning>* warnings) const {
   constexpr int kMinWalls = 3;                // fewer walls seen say too little either way
   constexpr double kDistrustedWeight = 1e-6;  // of the step's information: sigmas a thousand times larger
   const std::size_t k = keyframes_;
-  if (k < 2) return;
+  if (k < 2) return false;
   const SE3 guess = pose(k - 1) * input->odometry;
   const PlaneLayer::WallFit by_odometry = planes_->wallFit(k - 1, guess, input->T_body_lidar, observed);
-  if (by_odometry.walls < kMinWalls || 4 * by_odometry.associated > by_odometry.walls) return;
+  if (by_odometry.walls < kMinWalls || 4 * by_odometry.associated > by_odometry.walls) return false;
   // The walls a scan sees lie within its range of the sensor; the robot is within a step or two of the last pose.
   double range = 0;
   for (const PlaneObservation& obs : observed) {
@@ -139,7 +136,7 @@ void Mapper::checkOdometry(const std::vector<PlaneObservation>& observed, Keyfra
   const std::optional<PlaneLayer::WallRegistration> fit =
       planes_->registerWalls(k - 1, guess, pose(k - 1), range + 2 * largest_step_, 2 * largest_step_, 2 * largest_turn_,
                              input->T_body_lidar, observed);
-  if (!fit || 2 * fit->fit.associated < fit->fit.walls || fit->fit.associated < kMinWalls) return;
+  if (!fit || 2 * fit->fit.associated < fit->fit.walls || fit->fit.associated < kMinWalls) return false;
   const SE3 step = pose(k - 1).between(fit->T_world_body);
   char message[320];
   std::snprintf(message, sizeof message,
@@ -151,7 +148,7 @@ void Mapper::checkOdometry(const std::vector<PlaneObservation>& observed, Keyfra
   warnings->push_back({k, InputProblem::OdometryJump, message});
   input->odometry = step;
   input->odometry_information *= kDistrustedWeight;
-  *distrusted = true;
+  return true;
 }
 
 std::size_t Mapper::addPose(const KeyframeInput& input) {

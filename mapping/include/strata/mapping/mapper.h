@@ -76,8 +76,9 @@ class Mapper {
  private:
   std::size_t addPose(const KeyframeInput& input);
   std::vector<PlaneObservation> planesInScan(const KeyframeInput& input) const;
-  void checkOdometry(const std::vector<PlaneObservation>& observed, KeyframeInput* input,
-                     std::vector<InputWarning>* warnings, bool* distrusted) const;
+  // Whether the odometry step was distrusted (and replaced: see mapper.cpp).
+  bool distrustOdometry(const std::vector<PlaneObservation>& observed, KeyframeInput* input,
+                        std::vector<InputWarning>* warnings) const;
   bool revisionDue(std::size_t keyframe) const;
   void revise();  // plane kinds; with Full layers merges, rooms and ties too
   bool solvesMap() const;
