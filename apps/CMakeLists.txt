@@ -1,7 +1,8 @@
 # The mapping module: the subcommands that need the simulator, the mapper and place recognition (and through them
 # PCL, OpenCV ...), loaded by `strata` only when one of them runs (mapping_commands.h).
 add_library(strata_mapping_commands MODULE mapping_commands.cpp simulate_command.cpp run_command.cpp scores_json.cpp
-                                           map_plan.cpp place_commands.cpp)
+                                           map_plan.cpp place_commands.cpp view_command.cpp
+                                           viewer_truth.cpp)
 target_link_libraries(strata_mapping_commands PRIVATE strata::io strata::sim strata::mapping strata::place strata::eval
                                                       CLI11::CLI11 nlohmann_json::nlohmann_json PkgConfig::CAIRO)
 # Only the entry point is exported; the libraries linked in stay private to the module.

@@ -3,6 +3,7 @@
 #include "place_commands.h"
 #include "run_command.h"
 #include "simulate_command.h"
+#include "view_command.h"
 
 namespace strata::cli {
 
@@ -78,6 +79,17 @@ void addPlaceCommands(CLI::App& app, VocabArguments& vocab, LoopsArguments& loop
   l->add_option("--exclude-recent", loops.exclude_recent, "The last frames are never loop candidates");
   l->add_option("--consistency", loops.consistency, "Frames in a row that must close the same loop");
   l->add_option("--min-inliers", loops.min_inliers, "Geometric inliers (essential matrix) to accept a loop");
+}
+
+void addViewCommand(CLI::App& app, ViewArguments& args) {
+  CLI::App* cmd = app.add_subcommand(
+      "view", "Write a 3-D viewer page (one self-contained HTML file) of a map directory or a scene-graph JSON file");
+  cmd->add_option("map", args.input, "Map directory (strata run -o) or scene-graph JSON file")->required();
+  cmd->add_option("-o,--output", args.output, "Page to write (default: MAP_DIR/view.html, or FILE.html)");
+  cmd->add_option("--truth", args.truth,
+                  "Ground truth to overlay: a dataset directory or its groundtruth folder (default: "
+                  "MAP_DIR/groundtruth when present)");
+  cmd->add_flag("--open", args.open, "Open the page in the desktop's browser");
 }
 
 }  // namespace strata::cli

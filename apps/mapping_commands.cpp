@@ -12,6 +12,7 @@ extern "C" __attribute__((visibility("default"))) int strata_run_mapping_command
       case Kind::Run: return strata::cli::runMapper(*command.run);
       case Kind::VocabTrain: return strata::cli::runVocabTrain(*command.vocab);
       case Kind::Loops: return strata::cli::runLoops(*command.loops);
+      case Kind::View: return strata::cli::runView(*command.view);
     }
     return 3;
   });

@@ -6,16 +6,18 @@
 #include "place_commands.h"
 #include "run_command.h"
 #include "simulate_command.h"
+#include "view_command.h"
 
 namespace strata::cli {
 
 struct MappingCommand {
-  enum class Kind { Simulate, Run, VocabTrain, Loops };
+  enum class Kind { Simulate, Run, VocabTrain, Loops, View };
   Kind kind = Kind::Run;
   const SimulateArguments* simulate = nullptr;
   const RunArguments* run = nullptr;
   const VocabArguments* vocab = nullptr;
   const LoopsArguments* loops = nullptr;
+  const ViewArguments* view = nullptr;
 };
 
 // The module's entry point (extern "C", so that dlsym finds it by this name); returns the exit status.

@@ -14,6 +14,8 @@
 #include "map_plan.h"
 #include "strata/io/scene_graph_dot.h"
 #include "strata/io/scene_graph_json.h"
+#include "strata/io/scene_graph_viewer.h"
+#include "viewer_truth.h"
 
 #include "scores_json.h"
 #include "strata/core/angles.h"
@@ -111,6 +113,13 @@ void writeMap(const eval::MapperRun& run, const sim::Dataset& d, const std::stri
   saveSceneGraph(run.scene, dir + "/scene_graph.json");
   writeSceneGraphDot(dir + "/scene_graph.dot", run.scene);
   writeMapPlans(run.scene, dir);
+  // The ground truth beside the map, for `strata view` to overlay; and the page itself.
+  std::optional<ViewerTruth> truth;
+  if (d.truth) {
+    sim::writeGroundTruth(dir + "/groundtruth", d.timestamps, *d.truth);
+    truth = viewerTruth(*d.truth);
+  }
+  writeSceneGraphViewer(dir + "/view.html", run.scene, d.info.name, truth ? &*truth : nullptr);
 }
 
 void printTruth(const eval::TruthScores& t, std::size_t floors_found, const std::string& association) {
@@ -166,8 +175,9 @@ void printSummary(const RunArguments& args, const eval::MapperScores& s) {
               s.loop_backlog_max, s.loop_backlog_mean, s.peak_rss_mb);
   if (!args.output.empty()) {
     std::printf(
-        "  wrote %s/{scene_graph.json, scene_graph.dot, map_floor_*.png, trajectory.tum, planes.json, loops.json}\n",
-        args.output.c_str());
+        "  wrote %s/{scene_graph.json, scene_graph.dot, map_floor_*.png, trajectory.tum, planes.json, loops.json%s}\n"
+        "  viewer: %s/view.html (open it in a browser; it needs no network)\n",
+        args.output.c_str(), s.truth ? ", groundtruth/" : "", args.output.c_str());
   }
 }
 

@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
   cli::VocabArguments vocab;
   cli::LoopsArguments loops;
   cli::addPlaceCommands(app, vocab, loops);
+  cli::ViewArguments view;
+  cli::addViewCommand(app, view);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -36,10 +38,12 @@ int main(int argc, char** argv) {
     command.run = &run;
     command.vocab = &vocab;
     command.loops = &loops;
+    command.view = &view;
     if (app.got_subcommand("simulate")) command.kind = cli::MappingCommand::Kind::Simulate;
     else if (app.got_subcommand("run")) command.kind = cli::MappingCommand::Kind::Run;
     else if (app.got_subcommand("vocab")) command.kind = cli::MappingCommand::Kind::VocabTrain;
     else if (app.got_subcommand("loops")) command.kind = cli::MappingCommand::Kind::Loops;
+    else if (app.got_subcommand("view")) command.kind = cli::MappingCommand::Kind::View;
     else return 0;
     return cli::runMappingCommand(command);
   });

@@ -8,8 +8,9 @@ target_link_libraries(strata_test_support INTERFACE GTest::gtest GTest::gtest_ma
 
 # strata_add_test(NAME LABEL SOURCES ... LIBS ...): one GoogleTest executable, its tests registered with ctest.
 # The executables of each label are also built by the target LABEL_tests (CI's sanitizer run builds unit_tests).
+# FIXTURE: a ctest fixture its tests need (FIXTURES_REQUIRED).
 function(strata_add_test name label)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "FIXTURE" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   if(NOT TARGET ${label}_tests)
     add_custom_target(${label}_tests)
@@ -17,7 +18,11 @@ function(strata_add_test name label)
   add_dependencies(${label}_tests ${name})
   target_link_libraries(${name} PRIVATE strata_test_support ${ARG_LIBS})
   strata_warnings(${name})
-  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  if(ARG_FIXTURE)
+    gtest_discover_tests(${name} PROPERTIES LABELS ${label} FIXTURES_REQUIRED ${ARG_FIXTURE} DISCOVERY_TIMEOUT 60)
+  else()
+    gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 strata_add_test(core_tests unit
@@ -33,7 +38,7 @@ strata_add_test(graph_tests unit
           graph/linear_prior_factor_test.cpp
   LIBS strata::graph)
 strata_add_test(io_tests unit
-  SOURCES io/g2o_test.cpp io/scene_graph_json_test.cpp
+  SOURCES io/g2o_test.cpp io/scene_graph_json_test.cpp io/scene_graph_viewer_test.cpp
   LIBS strata::io)
 strata_add_test(sim_tests unit
   SOURCES sim/scene_test.cpp sim/simulation_test.cpp sim/dataset_io_test.cpp sim/metrics_test.cpp sim/room_shape_test.cpp
@@ -84,6 +89,16 @@ if(TARGET strata)
   strata_add_test(kill_tests whole_run SOURCES cli/kill_test.cpp)
   target_compile_definitions(kill_tests PRIVATE STRATA_EXECUTABLE="$<TARGET_FILE:strata>")
   add_dependencies(kill_tests strata)
+  # The viewer page in headless Chromium, of the map one whole run of the mapper writes (the fixture).
+  set(viewer_map ${CMAKE_CURRENT_BINARY_DIR}/viewer_map)
+  add_test(NAME viewer.map_small COMMAND $<TARGET_FILE:strata> run small -o ${viewer_map}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(viewer.map_small PROPERTIES LABELS whole_run FIXTURES_SETUP viewer_map)
+  find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
+  strata_add_test(viewer_browser_tests whole_run FIXTURE viewer_map SOURCES cli/viewer_browser_test.cpp
+                  LIBS strata::io nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+  target_include_directories(viewer_browser_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_compile_definitions(viewer_browser_tests PRIVATE STRATA_VIEWER_MAP="${viewer_map}")
 endif()
 
 # Installing Strata and building a small consumer project against the install tree.

@@ -591,11 +591,12 @@ void writeDataset(const std::string& directory, const Dataset& d) {
   }
   writeFileAtomically(directory + "/features.bin", [&](std::ostream& out) { writeFeatures(out, d.features); });
   writeText(directory + "/detections.jsonl", detectionsText(d.detections));
-  if (!d.truth) return;
-  const GroundTruth& g = *d.truth;
-  const std::string gt = directory + "/groundtruth";
+  if (d.truth) writeGroundTruth(directory + "/groundtruth", d.timestamps, *d.truth);
+}
+
+void writeGroundTruth(const std::string& gt, const std::vector<double>& timestamps, const GroundTruth& g) {
   makeDirectory(gt);
-  writeTum(gt + "/poses.tum", d.timestamps, g.poses);
+  writeTum(gt + "/poses.tum", timestamps, g.poses);
   writeText(gt + "/world.json", truthJson(g).dump(1) + "\n");
   std::string landmarks;
   for (const auto& l : g.landmarks) {
@@ -606,6 +607,8 @@ void writeDataset(const std::string& directory, const Dataset& d) {
   for (const auto& [a, b] : g.revisits) revisits += std::to_string(a) + " " + std::to_string(b) + "\n";
   writeText(gt + "/revisits.txt", revisits);
 }
+
+GroundTruth readGroundTruth(const std::string& directory) { return readTruth(directory); }
 
 Dataset readDataset(const std::string& directory) {
   Dataset d;

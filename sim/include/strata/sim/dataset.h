@@ -153,4 +153,9 @@ void writeDataset(const std::string& directory, const Dataset& dataset);
 // Throws IoError or ParseError (naming the file and line or record) on anything it cannot accept.
 Dataset readDataset(const std::string& directory);
 
+// A dataset's ground-truth folder on its own (poses.tum, world.json, landmarks.jsonl, revisits.txt): `strata run
+// -o` writes it beside the map, where the viewer finds it. Throw as writeDataset and readDataset do.
+void writeGroundTruth(const std::string& directory, const std::vector<double>& timestamps, const GroundTruth& truth);
+GroundTruth readGroundTruth(const std::string& directory);
+
 }  // namespace strata::sim
