@@ -1,4 +1,5 @@
 #include "run_command.h"
+#include "map_dataset.h"
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -181,25 +182,37 @@ void printSummary(const RunArguments& args, const eval::MapperScores& s) {
   }
 }
 
-// One line per kind of input warning, on stderr: how many keyframes, which, and what the mapper did.
-nlohmann::json reportWarnings(const std::vector<InputWarning>& warnings) {
-  std::map<InputProblem, std::vector<const InputWarning*>> by_problem;
-  for (const InputWarning& w : warnings) by_problem[w.problem].push_back(&w);
+// How many keyframes had each kind of input problem.
+nlohmann::json warningCounts(const std::vector<InputWarning>& warnings) {
   nlohmann::json counts = nlohmann::json::object();
-  for (const auto& [problem, list] : by_problem) {
-    std::fprintf(stderr, "strata run: warning: %zu keyframe(s), %zu to %zu: %s\n", list.size(), list.front()->keyframe,
-                 list.back()->keyframe, list.front()->message.c_str());
-    counts[toString(problem)] = list.size();
+  for (const InputWarning& w : warnings) {
+    const std::string name = toString(w.problem);
+    counts[name] = counts.value(name, 0) + 1;
   }
   return counts;
 }
 
+// One line per kind of input warning, on stderr: how many keyframes, which, and what the mapper did.
+void printWarnings(const std::vector<InputWarning>& warnings) {
+  std::map<InputProblem, std::vector<const InputWarning*>> by_problem;
+  for (const InputWarning& w : warnings) by_problem[w.problem].push_back(&w);
+  for (const auto& [problem, list] : by_problem) {
+    std::fprintf(stderr, "strata run: warning: %zu keyframe(s), %zu to %zu: %s\n", list.size(), list.front()->keyframe,
+                 list.back()->keyframe, list.front()->message.c_str());
+  }
+}
+
 }  // namespace
 
-int runMapper(const RunArguments& args) {
+MappedDataset mapDataset(const RunArguments& args, const std::function<void(std::size_t, std::size_t)>& progress) {
   const auto start = std::chrono::steady_clock::now();
   const sim::Dataset d = loadDataset(args.input);
   const double load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return mapDataset(d, args, load_seconds, progress);
+}
+
+MappedDataset mapDataset(const sim::Dataset& d, const RunArguments& args, double load_seconds,
+                         const std::function<void(std::size_t, std::size_t)>& progress) {
   if (d.odometry.empty()) throw InvalidArgument(args.input + ": the dataset has no keyframes");
   const eval::DynamicEvidence evidence =
       args.semantic_weights == "truth" ? eval::DynamicEvidence::GroundTruth : eval::DynamicEvidence::Detector;
@@ -209,16 +222,9 @@ int runMapper(const RunArguments& args) {
   std::vector<eval::FaultInjection> faults;
   for (const std::string& spec : args.sensor_faults) faults.push_back(eval::parseFaultInjection(spec));
   const MapperOptions options = mapperOptions(args, d);
-  const bool tty = ::isatty(STDERR_FILENO);
-  const eval::MapperRun run = eval::runMapper(
-      d, options,
-      [&](std::size_t done, std::size_t total) {
-        if (tty && (done % 25 == 0 || done == total)) std::fprintf(stderr, "\r  keyframe %zu/%zu", done, total);
-      },
-      evidence, faults);
-  if (tty) std::fprintf(stderr, "\r%60s\r", "");
-  const eval::MapperScores scores = eval::scoreMapperRun(run, d);
-  nlohmann::json j = toJson(scores);
+  MappedDataset out{eval::runMapper(d, options, progress, evidence, faults), {}, {}};
+  out.scores = eval::scoreMapperRun(out.run, d);
+  nlohmann::json j = toJson(out.scores);
   j["input"] = args.input;
   j["layers"] = args.layers;
   j["association"] = args.association;
@@ -226,13 +232,24 @@ int runMapper(const RunArguments& args) {
   j["landmarks"] = options.landmarks.enabled;
   j["loops"] = options.loops.vocabulary != nullptr;
   j["load_seconds"] = load_seconds;
-  j["input_warnings"] = reportWarnings(run.warnings);
+  j["input_warnings"] = warningCounts(out.run.warnings);
   if (!args.output.empty()) {
-    writeMap(run, d, args.output);
+    writeMap(out.run, d, args.output);
     j["output"] = args.output;
   }
-  printSummary(args, scores);
-  if (args.json) std::cout << j.dump() << std::endl;
+  out.summary_json = j.dump();
+  return out;
+}
+
+int runMapper(const RunArguments& args) {
+  const bool tty = ::isatty(STDERR_FILENO);
+  const MappedDataset mapped = mapDataset(args, [&](std::size_t done, std::size_t total) {
+    if (tty && (done % 25 == 0 || done == total)) std::fprintf(stderr, "\r  keyframe %zu/%zu", done, total);
+  });
+  if (tty) std::fprintf(stderr, "\r%60s\r", "");
+  printWarnings(mapped.run.warnings);
+  printSummary(args, mapped.scores);
+  if (args.json) std::cout << mapped.summary_json << std::endl;
   return 0;
 }
 

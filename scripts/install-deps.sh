@@ -9,7 +9,7 @@ PACKAGES=(
   libeigen3-dev libceres-dev libsuitesparse-dev libgoogle-glog-dev libgflags-dev libopenblas-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   nlohmann-json3-dev libcli11-dev libyaml-cpp-dev libcairo2-dev libpcl-dev libcgal-dev libboost-dev libopencv-dev libflann-dev libhnswlib-dev liblz4-dev libspectra-dev
-  libjs-three chromium
+  libjs-three chromium pybind11-dev python3-dev python3-numpy python3-pytest
 )
 if [[ ${1:-} == checked ]]; then
   PACKAGES+=(clang libclang-rt-14-dev)
