@@ -106,7 +106,7 @@ nlohmann::json loopsJson(const std::vector<MapLoop>& loops) {
 }
 
 void writeMap(const eval::MapperRun& run, const sim::Dataset& d, const std::string& dir) {
-  ::mkdir(dir.c_str(), 0755);
+  makeDirectories(dir);
   sim::writeTum(dir + "/trajectory.tum", d.timestamps, run.poses);
   const nlohmann::json planes = planesJson(run.planes), loops = loopsJson(run.loops);
   writeFileAtomically(dir + "/planes.json", [&](std::ostream& out) { out << planes.dump(1) << "\n"; });

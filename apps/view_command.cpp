@@ -27,6 +27,13 @@ std::string withoutExtension(const std::string& path) {
   return dot != std::string::npos && (slash == std::string::npos || dot > slash) ? path.substr(0, dot) : path;
 }
 
+// The page's title: the map folder's or file's name ("office" for build/out/office/).
+std::string title(std::string path) {
+  while (path.size() > 1 && path.back() == '/') path.pop_back();
+  const std::size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
 // The ground truth a map is shown with: the folder asked for (or a dataset's groundtruth/ inside it), else the map
 // directory's own groundtruth/, else none.
 std::optional<std::string> truthFolder(const ViewArguments& args, bool input_is_directory) {
@@ -64,7 +71,7 @@ int runView(const ViewArguments& args) {
   if (const std::optional<std::string> folder = truthFolder(args, directory)) {
     truth = viewerTruth(sim::readGroundTruth(*folder));
   }
-  writeSceneGraphViewer(page, scene, args.input, truth ? &*truth : nullptr);
+  writeSceneGraphViewer(page, scene, title(args.input), truth ? &*truth : nullptr);
   std::printf("strata view: wrote %s (%zu nodes%s)\n", page.c_str(), scene.nodeCount(),
               truth ? ", ground truth overlaid" : "");
   if (args.open) openInBrowser(page);

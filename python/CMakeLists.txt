@@ -23,3 +23,12 @@ if(STRATA_BUILD_TESTS)
   set_tests_properties(python.pytest PROPERTIES LABELS python TIMEOUT 900
                        ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;STRATA_EXECUTABLE=$<TARGET_FILE:strata>;STRATA_DATA_DIR=${STRATA_DATA_DIR}")
 endif()
+
+# The quickstart's commands, as written (paths under build/): only where the build is the README's build/.
+if(STRATA_BUILD_TESTS AND PROJECT_BINARY_DIR STREQUAL "${PROJECT_SOURCE_DIR}/build")
+  add_test(NAME docs.quickstart
+           COMMAND ${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/docs/run_markdown.py
+                   ${PROJECT_SOURCE_DIR}/docs/quickstart.md ${PROJECT_SOURCE_DIR} --skip "make test"
+                   --python-path build/python)
+  set_tests_properties(docs.quickstart PROPERTIES LABELS whole_run TIMEOUT 1200)
+endif()

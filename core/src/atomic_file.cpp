@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 
 #include <fcntl.h>
@@ -46,6 +47,14 @@ void writeFileAtomically(const std::string& path, const std::function<void(std::
     const std::string reason = std::strerror(errno);
     std::remove(temporary.c_str());
     throw IoError(path + ": cannot rename the temporary file into place: " + reason);
+  }
+}
+
+void makeDirectories(const std::string& path) {
+  std::error_code error;
+  std::filesystem::create_directories(path, error);
+  if (error || !std::filesystem::is_directory(path)) {
+    throw IoError(path + ": cannot create directory: " + (error ? error.message() : "a file of that name exists"));
   }
 }
 

@@ -30,10 +30,29 @@
     return OBJECT_PALETTE[h % OBJECT_PALETTE.length];
   }
   function roomColour(i) { return ROOM_PALETTE[i % ROOM_PALETTE.length]; }
-  function basic(colour, extra) {
-    return new THREE.MeshBasicMaterial(Object.assign({ color: colour, side: THREE.DoubleSide }, extra || {}));
+  // One material per colour, shared by every mesh (and line) of it: a map of hundreds of objects draws fast.
+  const materials = {}, lineMaterials = {};
+  function basic(colour) {
+    return materials[colour] || (materials[colour] = new THREE.MeshBasicMaterial({ color: colour,
+                                                                                   side: THREE.DoubleSide }));
   }
-  function lineMaterial(colour) { return new THREE.LineBasicMaterial({ color: colour }); }
+  function lineMaterial(colour) {
+    return lineMaterials[colour] || (lineMaterials[colour] = new THREE.LineBasicMaterial({ color: colour }));
+  }
+  // Walls are see-through, so that the rooms and objects they stand around show from any side.
+  const WALL_OPACITY = 0.4;
+  const wallMaterial = new THREE.MeshBasicMaterial({ color: COLOURS.wall, side: THREE.DoubleSide, transparent: true,
+                                                     opacity: WALL_OPACITY, depthWrite: false });
+  // A colour as it shows drawn with this opacity over the background.
+  function over(colour, opacity, background) {
+    let out = 0;
+    for (const shift of [16, 8, 0]) {
+      const c = (colour >> shift) & 255, b = (background >> shift) & 255;
+      out |= Math.round(opacity * c + (1 - opacity) * b) << shift;
+    }
+    return out;
+  }
+  const unitBox = new THREE.BoxBufferGeometry(1, 1, 1), unitBoxEdges = new THREE.EdgesGeometry(unitBox);
 
   // The floor a height belongs to in the map's ranks: the highest floor at or below it (with half a metre's slack).
   function rankAt(z) {
@@ -64,9 +83,9 @@
 
   function lift(rank) { return rank * state.gap; }
 
-  function polygonMesh(points, z, colour, extra) {
+  function polygonMesh(points, z, colour) {
     const shape = new THREE.Shape(points.map(p => new THREE.Vector2(p[0], p[1])));
-    const mesh = new THREE.Mesh(new THREE.ShapeBufferGeometry(shape), basic(colour, extra));
+    const mesh = new THREE.Mesh(new THREE.ShapeBufferGeometry(shape), basic(colour));
     mesh.position.z = z;
     return mesh;
   }
@@ -101,6 +120,8 @@
     state.pickables.push(object);
     return object;
   }
+
+  const ball = new THREE.SphereBufferGeometry(0.25, 12, 8);
 
   // Where the hierarchy draws each node (the keys of view.hierarchy), filled while the layers are built.
   let anchors = {};
@@ -154,7 +175,7 @@
       group.add(pickable(polygonMesh(r.footprint, z, roomColour(i)), 'room', r, { colour: roomColour(i) }));
       const top = new THREE.Vector3(r.center[0], r.center[1], z + Math.max(r.height, 2) + 1.0);
       anchors[r.key] = top;
-      labels.add(label(r.key + ' ' + r.kind, top.clone().add(new THREE.Vector3(0, 0, 0.4)), 0x333333));
+      if (labels) labels.add(label(r.key + ' ' + r.kind, top.clone().add(new THREE.Vector3(0, 0, 0.4)), 0x333333));
     });
     return view.rooms.length;
   }
@@ -166,7 +187,7 @@
       g.setAttribute('position', new THREE.Float32BufferAttribute([
         a[0], a[1], a[2] + dz, b[0], b[1], a[2] + dz, b[0], b[1], b[2] + dz,
         a[0], a[1], a[2] + dz, b[0], b[1], b[2] + dz, a[0], a[1], b[2] + dz], 3));
-      group.add(pickable(new THREE.Mesh(g, basic(COLOURS.wall)), 'wall', w));
+      group.add(pickable(new THREE.Mesh(g, wallMaterial), 'wall', w));
     }
     return view.walls.length;
   }
@@ -174,12 +195,15 @@
   function buildObjects(group, labels) {
     for (const o of view.objects) {
       const size = o.size.map(s => Math.max(s, 0.05));
-      const mesh = new THREE.Mesh(new THREE.BoxBufferGeometry(size[0], size[1], size[2]), basic(classColour(o.class)));
+      const mesh = new THREE.Mesh(unitBox, basic(classColour(o.class)));
+      mesh.scale.set(size[0], size[1], size[2]);
       mesh.position.set(o.center[0], o.center[1], o.center[2] + lift(o.floor));
       group.add(pickable(mesh, 'object', o));
       anchors[o.key] = mesh.position.clone();
-      labels.add(label(o.class, mesh.position.clone().add(new THREE.Vector3(0, 0, 0.5 * size[2] + 0.3)),
-                       classColour(o.class)));
+      if (labels) {
+        labels.add(label(o.class, mesh.position.clone().add(new THREE.Vector3(0, 0, 0.5 * size[2] + 0.3)),
+                         classColour(o.class)));
+      }
     }
     return view.objects.length;
   }
@@ -223,7 +247,6 @@
       if (a && b) pairs.push([a.x, a.y, a.z, b.x, b.y, b.z]);
     }
     if (pairs.length) group.add(segments(pairs, COLOURS.hierarchy));
-    const ball = new THREE.SphereBufferGeometry(0.25, 12, 8);
     const records = {};
     view.floors.forEach(f => { records[f.key] = ['floor', f, COLOURS.floorNode]; });
     view.rooms.forEach((r, i) => { records[r.key] = ['room', r, roomColour(i)]; });
@@ -243,8 +266,8 @@
     if (!truth) return [0, 0];
     for (const r of truth.rooms) group.add(loopLine(r.footprint, r.z + 0.03 + lift(rankAt(r.z)), COLOURS.truth));
     for (const o of truth.objects) {
-      const box = new THREE.LineSegments(new THREE.EdgesGeometry(new THREE.BoxBufferGeometry(...o.size)),
-                                         lineMaterial(COLOURS.truth));
+      const box = new THREE.LineSegments(unitBoxEdges, lineMaterial(COLOURS.truth));
+      box.scale.set(...o.size.map(v => Math.max(v, 0.01)));
       box.position.set(o.center[0], o.center[1], o.center[2] + lift(rankAt(o.center[2] - 0.5 * o.size[2])));
       box.rotation.z = o.yaw;
       group.add(box);
@@ -256,10 +279,13 @@
     return [truth.rooms.length, truth.objects.length];
   }
 
+  // Frees what a layer made for itself (the shared materials and unit boxes stay).
   function dispose(object) {
     object.traverse(o => {
-      if (o.geometry) o.geometry.dispose();
-      if (o.material) { if (o.material.map) o.material.map.dispose(); o.material.dispose(); }
+      if (o.geometry && o.geometry !== unitBox && o.geometry !== unitBoxEdges && o.geometry !== ball) {
+        o.geometry.dispose();
+      }
+      if (o.material && o.material.map) { o.material.map.dispose(); o.material.dispose(); }
     });
   }
 
@@ -270,9 +296,11 @@
     LAYERS.forEach(([id]) => { layers[id] = new THREE.Group(); layers[id].name = id; scene.add(layers[id]); });
     const c = state.counts;
     c.floors = buildFloors(layers.floors);
-    c.rooms = buildRooms(layers.rooms, layers.labels);
+    // Labels (a canvas each) only while they are shown: the switch rebuilds them.
+    const labels = state.visible.labels ? layers.labels : null;
+    c.rooms = buildRooms(layers.rooms, labels);
     c.walls = buildWalls(layers.walls);
-    c.objects = buildObjects(layers.objects, layers.labels);
+    c.objects = buildObjects(layers.objects, labels);
     c.keyframes = buildKeyframes(layers.keyframes, layers.trajectory);
     c.loops = buildLoops(layers.loops);
     c.hierarchyEdges = buildHierarchy(layers.hierarchy);
@@ -363,7 +391,12 @@
       input.type = 'checkbox';
       input.id = 'layer-' + id;
       input.checked = state.visible[id];
-      input.addEventListener('change', () => { state.visible[id] = input.checked; layers[id].visible = input.checked; render(); });
+      input.addEventListener('change', () => {
+        state.visible[id] = input.checked;
+        if (id === 'labels') build();
+        layers[id].visible = input.checked;
+        render();
+      });
       row.appendChild(input);
       row.appendChild(document.createTextNode(' ' + name));
       box.appendChild(row);
@@ -390,7 +423,9 @@
       hierarchyEdges: c.hierarchyEdges, truthRooms: c.truthRooms, truthObjects: c.truthObjects,
       colours: JSON.stringify({
         rooms: view.rooms.map((r, i) => hex(roomColour(i))).filter((v, i, a) => a.indexOf(v) === i),
-        walls: hex(COLOURS.wall), keyframes: hex(COLOURS.keyframe), floors: hex(COLOURS.floor),
+        walls: hex(over(COLOURS.wall, WALL_OPACITY, COLOURS.background)), wall: hex(COLOURS.wall),
+        wallOpacity: WALL_OPACITY, keyframes: hex(COLOURS.keyframe),
+        floors: hex(COLOURS.floor),
         objects: [...new Set(view.objects.map(o => hex(classColour(o.class))))],
       }),
     });
@@ -405,5 +440,6 @@
   resize();
   publish();
   body.dataset.drawMs = Math.round(performance.now() - started);
+  body.dataset.loadMs = Math.round(performance.now());  // since the page was asked for: parsing three.js too
   body.dataset.ready = 'true';
 })();

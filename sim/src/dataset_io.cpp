@@ -27,11 +27,7 @@ using nlohmann::json;
 constexpr char kFeatureMagic[8] = {'S', 'T', 'R', 'A', 'T', 'A', 'F', '1'};
 constexpr std::uint32_t kFeatureVersion = 1;
 
-void makeDirectory(const std::string& path) {
-  if (::mkdir(path.c_str(), 0755) != 0 && errno != EEXIST) {
-    throw IoError(path + ": cannot create directory: " + std::strerror(errno));
-  }
-}
+void makeDirectory(const std::string& path) { makeDirectories(path); }
 
 bool exists(const std::string& path) {
   struct stat st {};

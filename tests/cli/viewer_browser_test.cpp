@@ -4,6 +4,7 @@
 // the layers the page lists. Needs chromium: fails under CI (CI=true) without it, skips elsewhere.
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -140,18 +141,37 @@ TEST_F(ViewerInBrowser, ItsScreenshotShowsTheLayers) {
       ++pixels[(std::uint32_t{p[2]} << 16) | (std::uint32_t{p[1]} << 8) | p[0]];
     }
   }
+  // The share of the pixels of a colour, within 2 per channel (a see-through layer's blend is rounded by the GPU).
   const auto share = [&](const std::string& hex) {
-    const std::uint32_t c = (channel(hex, 0) << 16) | (channel(hex, 1) << 8) | channel(hex, 2);
-    const auto it = pixels.find(c);
-    return it == pixels.end() ? 0.0 : static_cast<double>(it->second) / (image.rows * image.cols);
+    std::size_t count = 0;
+    for (const auto& [c, n] : pixels) {
+      bool near = true;
+      for (int i = 0; i < 3; ++i) near = near && std::abs(int((c >> (16 - 8 * i)) & 255) - channel(hex, i)) <= 2;
+      if (near) count += n;
+    }
+    return static_cast<double>(count) / (image.rows * image.cols);
   };
   // Not blank: no colour covers nine tenths of it, and the map's own colours cover a good part.
   for (const auto& [colour, count] : pixels) EXPECT_LT(count, 0.9 * image.rows * image.cols) << std::hex << colour;
   EXPECT_GT(share(colours.at("walls")), 0.01) << "walls";
   EXPECT_GT(share(colours.at("floors")), 0.001) << "floors";
   EXPECT_GT(share(colours.at("keyframes")), 0.0005) << "keyframes";
+  // A room shows in its colour, or through the see-through walls in front of it: one, or the two faces of one wall
+  // (each face is a plane of the map).
+  const double opacity = colours.at("wallOpacity").get<double>();
+  const std::string wall = colours.at("wall").get<std::string>();
+  const auto behindWall = [&](const std::string& room) {
+    char hex[8];
+    int c[3];
+    for (int i = 0; i < 3; ++i) c[i] = int(std::lround(opacity * channel(wall, i) + (1 - opacity) * channel(room, i)));
+    std::snprintf(hex, sizeof hex, "#%02x%02x%02x", c[0], c[1], c[2]);
+    return std::string(hex);
+  };
   std::size_t rooms_seen = 0, classes_seen = 0;
-  for (const json& c : colours.at("rooms")) rooms_seen += share(c.get<std::string>()) > 0.002;
+  for (const json& c : colours.at("rooms")) {
+    const std::string room = c.get<std::string>();
+    rooms_seen += share(room) + share(behindWall(room)) + share(behindWall(behindWall(room))) > 0.002;
+  }
   for (const json& c : colours.at("objects")) classes_seen += share(c.get<std::string>()) > 0.0002;
   EXPECT_EQ(rooms_seen, colours.at("rooms").size()) << "a room's colour is missing from the screenshot";
   EXPECT_GE(classes_seen, colours.at("objects").size() / 2) << "most object classes should show";

@@ -1,6 +1,7 @@
 #include "strata/core/atomic_file.h"
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -22,6 +23,19 @@ std::string slurp(const std::string& path) {
 
 std::string temporaryPath(const char* name) {
   return ::testing::TempDir() + "/strata_" + std::to_string(::getpid()) + "_" + name;
+}
+
+TEST(MakeDirectories, CreatesMissingParentsAndAcceptsWhatExists) {
+  const std::string root = ::testing::TempDir() + "strata_make_directories";
+  std::filesystem::remove_all(root);
+  const std::string deep = root + "/a/b/c";
+  makeDirectories(deep);
+  EXPECT_TRUE(std::filesystem::is_directory(deep));
+  EXPECT_NO_THROW(makeDirectories(deep));  // again: nothing to do
+  writeFileAtomically(root + "/file", [](std::ostream& out) { out << "x"; });
+  EXPECT_THROW(makeDirectories(root + "/file"), IoError);  // a file stands there
+  EXPECT_THROW(makeDirectories(root + "/file/below"), IoError);
+  std::filesystem::remove_all(root);
 }
 
 }  // namespace

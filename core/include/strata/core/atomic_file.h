@@ -12,4 +12,8 @@ namespace strata {
 // (the temporary file is removed and any existing file at path is left untouched).
 void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write);
 
+// Creates a directory and any missing parents, as `mkdir -p` does (an output folder given as a/b/c just works);
+// throws IoError naming the path when it cannot, or when it exists and is not a directory.
+void makeDirectories(const std::string& path);
+
 }  // namespace strata
