@@ -4,7 +4,7 @@
 # Checked builds (docs/testing.md), with clang:
 #   make sanitize  - the unit tests under AddressSanitizer and UndefinedBehaviorSanitizer
 #   make fuzz      - every reader's libFuzzer target for FUZZ_SECONDS each (FUZZ_TARGETS: some of them)
-#   make tsan      - the unit tests under ThreadSanitizer
+#   make tsan      - the unit tests under ThreadSanitizer (TSAN_TESTS: other ctest label options)
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 OUT_DIR ?= $(BUILD_DIR)/out
@@ -19,6 +19,10 @@ FUZZ_SEED ?=
 # need (SANITIZED_BUILD=unit_tests).
 SANITIZED_TESTS ?= -LE install
 SANITIZED_BUILD ?= all
+# ThreadSanitizer takes the unit tests: those that run threads (the loop closer's worker, Ceres' and the mapper's
+# parallel solves, the serial worker's own tests) among them, at TSan's 5-15x cost (TSAN_TESTS='-LE install' for all).
+TSAN_TESTS ?= -L unit
+TSAN_BUILD ?= unit_tests
 # Optimized as Release is, with line tables for the reports' stacks.
 CHECKED_CMAKE = -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO='-O2 -gline-tables-only -DNDEBUG' \
   -DCMAKE_CXX_COMPILER=clang++ -DSTRATA_BUILD_BENCH=OFF -DSTRATA_BUILD_EXAMPLES=OFF
@@ -70,8 +74,8 @@ fuzz: checked-configure
 tsan: deps-checked
 	@cmake -S . -B $(TSAN_DIR) $(CHECKED_CMAKE) -DSTRATA_SANITIZE=thread > $(TSAN_DIR).configure.log 2>&1 \
 	  || (cat $(TSAN_DIR).configure.log; exit 1)
-	@cmake --build $(TSAN_DIR) -j $(JOBS)
-	@cd $(TSAN_DIR) && $(SANITIZER_ENV) $(TSAN_ENV) ctest $(SANITIZED_TESTS) --output-on-failure -j $(JOBS)
+	@cmake --build $(TSAN_DIR) -j $(JOBS) --target $(TSAN_BUILD)
+	@cd $(TSAN_DIR) && $(SANITIZER_ENV) $(TSAN_ENV) ctest $(TSAN_TESTS) --output-on-failure -j $(JOBS)
 
 bench: build
 	$(BUILD_DIR)/bench/pgo
