@@ -374,7 +374,11 @@
   renderer.domElement.addEventListener('pointermove', e => {
     if (state.selected) return;
     const hit = pick(e);
-    if (hit) document.getElementById('info').innerHTML = describe(hit);
+    if (hit) {
+      document.getElementById('info').innerHTML = describe(hit);
+      body.dataset.hoverKind = hit.object.userData.kind;
+      body.dataset.hoverKey = hit.object.userData.record ? hit.object.userData.record.key : '';
+    }
   });
   renderer.domElement.addEventListener('click', e => {
     const hit = pick(e);
@@ -439,6 +443,15 @@
   window.addEventListener('resize', resize);
   resize();
   publish();
+  // With #selftest-hover in the URL: the pointer moved over the first room's node, as a person would move it, so
+  // that a headless browser can check what hovering shows (data-hover-kind, data-hover-key and the panel).
+  if (location.hash === '#selftest-hover' && view.rooms.length && anchors[view.rooms[0].key]) {
+    const at = anchors[view.rooms[0].key].clone().project(camera);
+    const rect = renderer.domElement.getBoundingClientRect();
+    renderer.domElement.dispatchEvent(new PointerEvent('pointermove', {
+      clientX: rect.left + (at.x + 1) / 2 * rect.width, clientY: rect.top + (1 - at.y) / 2 * rect.height,
+      bubbles: true }));
+  }
   body.dataset.drawMs = Math.round(performance.now() - started);
   body.dataset.loadMs = Math.round(performance.now());  // since the page was asked for: parsing three.js too
   body.dataset.ready = 'true';

@@ -67,15 +67,16 @@ class ViewerInBrowser : public ::testing::Test {
   }
 
   // Chromium headless on the page, WebGL by SwiftShader, every host name unresolvable (the page needs no network).
-  static std::string browser(const std::string& what) {
+  // `fragment` ("#...") is added to the page's URL.
+  static std::string browser(const std::string& what, const std::string& fragment = "") {
     return chromium() + " --headless --no-sandbox --use-angle=swiftshader --enable-unsafe-swiftshader" +
            " --host-resolver-rules='MAP * ~NOTFOUND' --user-data-dir=" + (work_ / "profile").string() +
            " --window-size=1280,800 --virtual-time-budget=10000 " + what + " file://" + (kMap / "view.html").string() +
-           " 2>/dev/null";
+           fragment + " 2>/dev/null";
   }
 
-  static std::map<std::string, std::string> bodyAttributes() {
-    const std::string dom = output(browser("--dump-dom"));
+  static std::map<std::string, std::string> bodyAttributes(const std::string& fragment = "") {
+    const std::string dom = output(browser("--dump-dom", fragment));
     std::smatch body;
     std::map<std::string, std::string> attributes;
     if (!std::regex_search(dom, body, std::regex("<body([^>]*)>"))) return attributes;
@@ -122,6 +123,26 @@ TEST_F(ViewerInBrowser, ItsSelfTestMatchesTheMap) {
   EXPECT_GT(rooms, 0u);
   EXPECT_GT(loops, 0u);
   EXPECT_GT(map.nodes(Layer::Object).size(), 0u);
+}
+
+TEST_F(ViewerInBrowser, HoveringOverARoomShowsItsAttributes) {
+  // The page moves the pointer over the first room's node itself (#selftest-hover), through its own handler.
+  const auto attributes = bodyAttributes("#selftest-hover");
+  ASSERT_EQ(attributes.count("hover-kind"), 1u) << "the pointer found no node";
+  EXPECT_EQ(attributes.at("hover-kind"), "room");
+  const SceneGraph map = loadSceneGraph((kMap / "scene_graph.json").string());
+  const Key room = Key::parse(attributes.at("hover-key"));
+  ASSERT_TRUE(map.hasNode(room));
+  EXPECT_EQ(room.layer(), Layer::Room);
+  const std::string dom = output(browser("--dump-dom", "#selftest-hover"));
+  const std::size_t info = dom.find("id=\"info\"");
+  ASSERT_NE(info, std::string::npos);
+  const std::string panel = dom.substr(info, dom.find("</div>", info) - info);
+  EXPECT_NE(panel.find("<td>" + room.toString() + "</td>"), std::string::npos) << panel;
+  EXPECT_NE(panel.find("<td>area</td>"), std::string::npos) << panel;
+  char area[32];
+  std::snprintf(area, sizeof area, "%.2f", map.area(room));
+  EXPECT_NE(panel.find(area), std::string::npos) << "the panel should show the area " << area << ": " << panel;
 }
 
 int channel(const std::string& hex, int i) { return std::stoi(hex.substr(1 + 2 * i, 2), nullptr, 16); }
