@@ -26,10 +26,15 @@ def test_run_gives_the_figures_of_the_cli(small_map, strata_executable, tmp_path
     assert (folder / "scene_graph.json").exists() and (folder / "view.html").exists()
 
 
-def test_simulate_a_scene_given_as_yaml_text():
-    dataset = strata.simulate("small", seed=3)
-    assert dataset.keyframes > 100 and dataset.has_truth
-    assert dataset.scan(0).shape[1] == 3
+def test_simulate_a_scene_given_as_yaml_text(strata_executable, tmp_path):
+    import subprocess
+    text = subprocess.run([strata_executable, "simulate", "small", "--print-scene"], cwd=tmp_path,
+                          capture_output=True, text=True, check=True).stdout
+    from_text = strata.simulate(text, seed=3)
+    by_name = strata.simulate("small", seed=3)
+    assert from_text.keyframes == by_name.keyframes > 100 and from_text.has_truth
+    assert np.array_equal(from_text.scan(7), by_name.scan(7))  # the same building, the same sensors
+    assert from_text.scan(0).shape[1] == 3
     with pytest.raises(strata.Error):
         strata.simulate("rooms: [unclosed\n")
 
