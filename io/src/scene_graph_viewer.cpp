@@ -66,11 +66,13 @@ json floorsJson(const SceneGraph& s, const FloorOrder& floors) {
   for (const auto& [key, rank] : floors.rank) {
     const AlignedBox3 box = s.boundingBox(key);
     const Vector3 c = box.isEmpty() ? Vector3(0, 0, floors.elevation.at(key)) : Vector3(box.center());
+    const std::vector<Key> children = s.children(key);
     out.push_back({{"key", key.toString()},
                    {"rank", rank},
                    {"elevation", floors.elevation.at(key)},
                    {"center", xyz(c)},
-                   {"rooms", s.children(key).size()}});
+                   {"rooms", std::count_if(children.begin(), children.end(),
+                                           [](Key child) { return child.layer() == Layer::Room; })}});
   }
   std::sort(out.begin(), out.end(), [](const json& a, const json& b) { return a["rank"] < b["rank"]; });
   return out;

@@ -82,6 +82,15 @@ TEST(SceneGraphView, LoopClosuresAreBetweenFactorsOfKeyframesThatAreNotConsecuti
   EXPECT_EQ(v["loops"], json::parse(R"([["x5", "x1"]])"));
 }
 
+TEST(SceneGraphView, AFloorCountsItsRoomsOnly) {
+  testing::HandMadeScene scene;
+  scene.g.graph().addPose3(X(9), SE3(SO3(), Vector3(1, 1, 1.2)));
+  scene.g.addNode(X(9), F(0));  // a keyframe right under the floor, as the mapper puts those outside rooms
+  const json v = viewOf(scene.g);
+  EXPECT_EQ(v["floors"][0]["rooms"], 4);  // r0, r1, r2 and the L-room r4
+  EXPECT_EQ(v["floors"][1]["rooms"], 1);
+}
+
 TEST(SceneGraphView, LeavesOutWhatHasNoPlace) {
   testing::HandMadeScene scene;
   scene.g.setAttributes(O(0), ObjectNode{"chair", AlignedBox3()});  // no box and no variable: nowhere to draw
