@@ -87,13 +87,7 @@ nlohmann::json robustReport(const PoseGraph<PoseT>& graph, const RobustPoseGraph
 // SE-Sync's certificate for the solution, over the edges kept.
 template <class PoseT>
 nlohmann::json certificateReport(const PoseGraph<PoseT>& graph, const RobustPoseGraphResult<PoseT>& robust) {
-  PoseGraph<PoseT> kept = graph;
-  kept.edges.clear();
-  for (std::size_t k = 0, r = 0; k < graph.edges.size(); ++k) {
-    if (r < robust.rejected.size() && robust.rejected[r] == k) ++r;
-    else kept.edges.push_back(graph.edges[k]);
-  }
-  const Certificate c = certifySeSync(kept, robust.result.poses);
+  const Certificate c = certifySeSync(withoutEdges(graph, robust.rejected), robust.result.poses);
   return {{"certified", c.certified},
           {"converged", c.converged},
           {"min_eigenvalue", c.converged ? nlohmann::json(c.min_eigenvalue) : nlohmann::json(nullptr)},
@@ -185,10 +179,10 @@ void printHuman(const nlohmann::json& j) {
   }
   if (j.contains("robust_report")) {
     const nlohmann::json& r = j["robust_report"];
-    const std::string how = j["robust"] == "gnc" ? " (" + std::to_string(r["gnc_steps"].get<int>()) +
-                                                       " GNC steps, inlier chi2 " +
-                                                       std::to_string(r["inlier_chi2"].get<double>()) + ")"
-                                                 : " (weight below 1/2)";
+    const std::string how = j["robust"] == "gnc"
+                                ? " (" + std::to_string(r["gnc_steps"].get<int>()) + " GNC steps, inlier chi2 " +
+                                      std::to_string(r["inlier_chi2"].get<double>()) + ")"
+                                : " (weight below 1/2)";
     std::printf("  robust %s: %zu of %zu suspect edges rejected%s%s\n", j["robust"].get<std::string>().c_str(),
                 r["rejected_count"].get<std::size_t>(), r["suspect_edges"].get<std::size_t>(), how.c_str(),
                 r.contains("rejected_file") ? (", listed in " + r["rejected_file"].get<std::string>()).c_str() : "");

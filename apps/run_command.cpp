@@ -1,7 +1,6 @@
 #include "run_command.h"
 #include "map_dataset.h"
 
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -18,6 +17,7 @@
 #include "strata/io/scene_graph_viewer.h"
 #include "viewer_truth.h"
 
+#include "file_paths.h"
 #include "scores_json.h"
 #include "strata/core/angles.h"
 #include "strata/core/atomic_file.h"
@@ -32,11 +32,6 @@
 
 namespace strata::cli {
 namespace {
-
-bool isDirectory(const std::string& path) {
-  struct stat st {};
-  return ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
-}
 
 sim::Dataset loadDataset(const std::string& input) {
   if (isDirectory(input)) return sim::readDataset(input);

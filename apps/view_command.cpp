@@ -1,11 +1,11 @@
 #include "view_command.h"
 
 #include <spawn.h>
-#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <cstdio>
 
+#include "file_paths.h"
 #include "strata/core/errors.h"
 #include "strata/io/scene_graph_json.h"
 #include "strata/io/scene_graph_viewer.h"
@@ -16,11 +16,6 @@ extern char** environ;
 
 namespace strata::cli {
 namespace {
-
-bool isDirectory(const std::string& path) {
-  struct stat st {};
-  return ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
-}
 
 std::string withoutExtension(const std::string& path) {
   const std::size_t slash = path.find_last_of('/'), dot = path.find_last_of('.');

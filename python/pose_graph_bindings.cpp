@@ -147,13 +147,7 @@ py::dict optimizeGraph(const PoseGraph<PoseT>& graph, const OptimizeSettings& s)
   for (std::size_t k : robust.rejected) rejected.append(py::make_tuple(graph.edges[k].from, graph.edges[k].to));
   d["rejected"] = rejected;
   if (s.certify) {
-    PoseGraph<PoseT> kept = graph;
-    kept.edges.clear();
-    for (std::size_t k = 0, i = 0; k < graph.edges.size(); ++k) {
-      if (i < robust.rejected.size() && robust.rejected[i] == k) ++i;
-      else kept.edges.push_back(graph.edges[k]);
-    }
-    const Certificate c = certifySeSync(kept, r.poses);
+    const Certificate c = certifySeSync(withoutEdges(graph, robust.rejected), r.poses);
     py::dict cert;
     cert["certified"] = c.certified;
     cert["converged"] = c.converged;

@@ -504,15 +504,7 @@ RobustPoseGraphResult<PoseT> optimizePoseGraphGnc(const PoseGraph<PoseT>& graph,
     if (w[i] < 0.5) out.rejected.push_back(out.suspect[i]);
   }
   for (std::uint64_t id : graph.poseIds()) out.result.poses[id] = detail::readPose<PoseT>(solver.graph(), X(id));
-  PoseGraph<PoseT> kept = graph;
-  kept.edges.clear();
-  for (std::size_t k = 0, r = 0; k < graph.edges.size(); ++k) {
-    if (r < out.rejected.size() && out.rejected[r] == k) {
-      ++r;
-      continue;
-    }
-    kept.edges.push_back(graph.edges[k]);
-  }
+  const PoseGraph<PoseT> kept = withoutEdges(graph, out.rejected);
   out.result.summary = last;
   out.result.summary.initial_cost = initial_cost;
   out.result.summary.iterations = iterations;  // over every solve
@@ -548,10 +540,22 @@ RobustPoseGraphResult<PoseT> optimizeRobustPoseGraph(const PoseGraph<PoseT>& gra
   return out;
 }
 
-#define STRATA_INSTANTIATE(PoseT)                                                             \
-  template bool isSuspect<PoseT>(const PoseGraph<PoseT>::Edge&, const GncOptions&);          \
-  template RobustPoseGraphResult<PoseT> optimizePoseGraphGnc(const PoseGraph<PoseT>&, const PoseGraphOptions&, \
-                                                             const GncOptions&);                    \
+template <class PoseT>
+PoseGraph<PoseT> withoutEdges(const PoseGraph<PoseT>& graph, const std::vector<std::size_t>& removed) {
+  PoseGraph<PoseT> kept = graph;
+  kept.edges.clear();
+  for (std::size_t k = 0, r = 0; k < graph.edges.size(); ++k) {
+    if (r < removed.size() && removed[r] == k) ++r;
+    else kept.edges.push_back(graph.edges[k]);
+  }
+  return kept;
+}
+
+#define STRATA_INSTANTIATE(PoseT)                                                                                 \
+  template PoseGraph<PoseT> withoutEdges(const PoseGraph<PoseT>&, const std::vector<std::size_t>&);               \
+  template bool isSuspect<PoseT>(const PoseGraph<PoseT>::Edge&, const GncOptions&);                               \
+  template RobustPoseGraphResult<PoseT> optimizePoseGraphGnc(const PoseGraph<PoseT>&, const PoseGraphOptions&,    \
+                                                             const GncOptions&);                                  \
   template RobustPoseGraphResult<PoseT> optimizeRobustPoseGraph(const PoseGraph<PoseT>&, const PoseGraphOptions&, \
                                                                 RobustMethod, const GncOptions&);
 STRATA_INSTANTIATE(Pose2)

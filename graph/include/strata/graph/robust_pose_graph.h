@@ -30,8 +30,8 @@ struct GncOptions {
   // An edge whose chi2 exceeds this is an outlier; 0: the chi-square distribution's 99% quantile for the edge's
   // degrees of freedom (11.34 in 2-D, 16.81 in 3-D).
   double inlier_chi2 = 0;
-  double mu_factor = 1.4;   // how much sharper each step makes the loss
-  int max_steps = 1000;     // GNC steps (each one weighted solve) before the weights are rounded
+  double mu_factor = 1.4;  // how much sharper each step makes the loss
+  int max_steps = 1000;    // GNC steps (each one weighted solve) before the weights are rounded
   // First a least-squares solve from the graph's own poses (all of them given; Gauss-Newton). When it leaves every
   // suspect edge within the threshold GNC would settle on (inlier_chi2, or automatically the chi-square quantile,
   // or the suspect edges' outlier fence where that is below half of it), the truncated least-squares cost there is
@@ -43,10 +43,10 @@ struct GncOptions {
 
 template <class PoseT>
 struct RobustPoseGraphResult {
-  PoseGraphResult<PoseT> result;     // the poses; chi2 and sesync_cost over the kept edges only
-  std::vector<std::size_t> suspect;  // indices into graph.edges
-  std::vector<std::size_t> rejected; // ascending; a subset of suspect
-  int steps = 0;                     // GNC steps taken
+  PoseGraphResult<PoseT> result;      // the poses; chi2 and sesync_cost over the kept edges only
+  std::vector<std::size_t> suspect;   // indices into graph.edges
+  std::vector<std::size_t> rejected;  // ascending; a subset of suspect
+  int steps = 0;                      // GNC steps taken
   // The inlier threshold in the end: with the automatic one, the chi-square quantile or, when the loops kept by a
   // first run are far less noisy than the file's information says, their outlier fence (robust_pose_graph.cpp).
   double threshold = 0;
@@ -68,6 +68,11 @@ RobustPoseGraphResult<PoseT> optimizePoseGraphGnc(const PoseGraph<PoseT>& graph,
 template <class PoseT>
 RobustPoseGraphResult<PoseT> optimizeRobustPoseGraph(const PoseGraph<PoseT>& graph, const PoseGraphOptions& options,
                                                      RobustMethod method, const GncOptions& gnc = {});
+
+// The graph without the edges listed (ascending indices into graph.edges, as RobustPoseGraphResult::rejected):
+// what the kept edges' costs and SE-Sync's certificate are computed over.
+template <class PoseT>
+PoseGraph<PoseT> withoutEdges(const PoseGraph<PoseT>& graph, const std::vector<std::size_t>& removed);
 
 // The truncated least-squares weight GNC gives an edge of this chi2 at this mu (Yang et al., eq. 14).
 double gncTlsWeight(double chi2, double mu, double inlier_chi2);
