@@ -9,6 +9,7 @@
 
 #include "bindings.h"
 #include "map_dataset.h"
+#include "pose_matrix.h"
 #include "strata/core/errors.h"
 #include "strata/eval/dataset_adapter.h"
 #include "strata/mapping/mapper.h"
@@ -21,14 +22,6 @@ namespace strata::python {
 namespace {
 
 py::object fromJson(const std::string& text) { return py::module_::import("json").attr("loads")(text); }
-
-SE3 se3Of(const Matrix4& T) {
-  const Matrix3 R = T.topLeftCorner<3, 3>();
-  if (!((R.transpose() * R - Matrix3::Identity()).norm() < 1e-6) || !(R.determinant() > 0)) {
-    throw InvalidArgument("a pose is a 4 x 4 rigid transform: its rotation block is not a rotation");
-  }
-  return SE3(SO3::fromMatrix(R), T.topRightCorner<3, 1>());
-}
 
 std::vector<Matrix4> matrices(const std::vector<SE3>& poses) {
   std::vector<Matrix4> out;

@@ -6,6 +6,7 @@
 #include <variant>
 
 #include "bindings.h"
+#include "pose_matrix.h"
 #include "strata/core/errors.h"
 #include "strata/graph/certificate.h"
 #include "strata/graph/pose_graph_optimizer.h"
@@ -19,14 +20,6 @@ namespace {
 
 using AnyPoseGraph = std::variant<PoseGraph2D, PoseGraph3D>;
 
-// A pose as Python gives it: a 4 x 4 matrix in 3-D, (x, y, theta) in 2-D.
-SE3 se3Of(const Matrix4& T) {
-  const Matrix3 R = T.topLeftCorner<3, 3>();
-  if (!((R.transpose() * R - Matrix3::Identity()).norm() < 1e-6) || !(R.determinant() > 0)) {
-    throw InvalidArgument("a 3-D pose is a 4 x 4 rigid transform: its rotation block is not a rotation");
-  }
-  return SE3(SO3::fromMatrix(R), T.topRightCorner<3, 1>());
-}
 Pose2 pose2Of(const Vector3& v) { return Pose2(v.x(), v.y(), v.z()); }
 py::object poseObject(const SE3& T) { return py::cast(Matrix4(T.matrix())); }
 py::object poseObject(const Pose2& p) { return py::cast(Vector3(p.x(), p.y(), p.theta())); }
