@@ -12,6 +12,7 @@
 //   dynamic [--families queue,hall,crowd] [--seeds N] [--first-seed S] [--modes full,camera] [--png PATH] [--tiny]
 //           [--weights off,on,truth,placebo]   (some of them; without off, on or truth the runs alone, no summary)
 //           [--write-scenes DIR]   (each family-seed's scene YAML, FAMILY_SEED.yaml, to run it alone with `strata run`)
+//           [--person-ray-tolerance DEG]   (landmarks.person_ray_tolerance_deg: the lidar's ray test, 0 off)
 //
 // --tiny: the smoke test's case (a small one-floor building with a few stop-and-go walkers, one seed).
 #include <algorithm>
@@ -46,6 +47,7 @@ struct Arguments {
   std::uint64_t first_seed = 1;
   std::string png = "dynamic.png";
   std::string scenes_dir;  // when set, each family-seed's scene YAML is written there
+  double person_ray_tolerance_deg = LandmarkLayerOptions{}.person_ray_tolerance_deg;
   bool tiny = false;
 };
 
@@ -61,6 +63,7 @@ Arguments parse(int argc, char** argv) {
     else if (in.is("--png")) a.png = in.value();
     else if (in.is("--tiny")) a.tiny = true;
     else if (in.is("--write-scenes")) a.scenes_dir = in.value();
+    else if (in.is("--person-ray-tolerance")) a.person_ray_tolerance_deg = in.number();
     else in.unknown();
   }
   if (a.tiny) a.families = {"tiny"}, a.seeds = 1;
@@ -140,8 +143,9 @@ struct Run {
 };
 
 Run mapOnce(const sim::Dataset& d, const std::string& mode, Weights weights,
-            const std::shared_ptr<const Vocabulary>& vocabulary) {
+            const std::shared_ptr<const Vocabulary>& vocabulary, double person_ray_tolerance_deg) {
   MapperOptions options;
+  options.landmarks.person_ray_tolerance_deg = person_ray_tolerance_deg;
   options.layers = mode == "full" ? MapperLayers::Full : MapperLayers::Odometry;
   options.loops.vocabulary = vocabulary;
   options.semantic_weights = weights != Weights::Off;
@@ -191,7 +195,7 @@ int main(int argc, char** argv) {
           eval::WeightingAtes a;
           for (Weights w : {Weights::Off, Weights::On, Weights::Truth, Weights::Placebo}) {
             if (std::find(args.weights.begin(), args.weights.end(), weightsName(w)) == args.weights.end()) continue;
-            const Run r = mapOnce(d, mode, w, vocabulary);
+            const Run r = mapOnce(d, mode, w, vocabulary, args.person_ray_tolerance_deg);
             printRun(family, seed, mode, w, r);
             ateOf(a, w) = r.truth.ate_rmse;
             if (r.truth.loops && r.truth.loops->found > 0)

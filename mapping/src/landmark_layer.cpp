@@ -6,6 +6,7 @@
 #include <set>
 #include <thread>
 
+#include "strata/core/angles.h"
 #include "strata/graph/marginal_summary.h"
 #include "strata/graph/point_linearity.h"
 
@@ -28,10 +29,60 @@ std::vector<PersonSighting> personSightings(const std::vector<ObjectMeasurement>
     for (std::size_t c = 0; c < m.probabilities.size(); ++c)
       if (isDynamicClass(options, c)) dynamic += m.probabilities[c];
     const double sigma = std::sqrt(std::max(0.0, m.covariance.trace() / 3));
-    out.push_back(
-        {T_world_body * m.position, axes * (0.5 * m.size) + Vector3::Constant(2 * sigma), std::min(1.0, dynamic)});
+    PersonSighting s;
+    s.centre = T_world_body * m.position;
+    s.growth = 2 * sigma;
+    s.half_extent = axes * (0.5 * m.size) + Vector3::Constant(s.growth);
+    s.probability = std::min(1.0, dynamic);
+    s.T_world_body = T_world_body;
+    out.push_back(std::move(s));
   }
   return out;
+}
+
+namespace {
+
+// A plane's extent is its inliers' bounding box; a point a little beyond it (the band's width and a lidar ring's
+// gap along the surface) still lies on that surface.
+bool onPlane(const PlaneObservation& plane, const Vector3& point, double band) {
+  if (std::abs(plane.plane.signedDistance(point)) > band) return false;
+  const Vector3 margin = Vector3::Constant(band + 0.2);
+  return ((point - plane.extent_max).array() <= margin.array()).all() &&
+         ((plane.extent_min - point).array() <= margin.array()).all();
+}
+
+}  // namespace
+
+void addLidarReturns(std::vector<PersonSighting>* people, const std::vector<Eigen::Vector3f>& scan,
+                     const SE3& T_body_lidar, const std::vector<PlaneObservation>& planes, double plane_band) {
+  for (PersonSighting& s : *people) {
+    const SE3 T_world_lidar = s.T_world_body * T_body_lidar;
+    const double lowest = s.centre.z() - s.half_extent.z() + 2 * s.growth;  // the floor is a growth below the person
+    for (const Eigen::Vector3f& p : scan) {
+      const Vector3 local = p.cast<double>();
+      const Vector3 world = T_world_lidar * local;
+      if (!local.allFinite() || !s.holds(world) || world.z() < lowest) continue;
+      if (std::any_of(planes.begin(), planes.end(),
+                      [&](const PlaneObservation& plane) { return onPlane(plane, local, plane_band); }))
+        continue;
+      s.returns.push_back(world);
+    }
+  }
+}
+
+bool PersonSighting::meets(const Vector3& origin, const Vector3& direction, double tolerance) const {
+  const double level = direction.head<2>().norm();
+  if (!(level > 1e-9)) return false;  // straight up or down: no bearing to compare
+  const Vector2 bearing = direction.head<2>() / level;
+  const double cos_tolerance = std::cos(tolerance);
+  for (const Vector3& r : returns) {
+    const Vector2 towards = (r - origin).head<2>();
+    const double range = towards.norm();
+    if (!(range > 1e-9) || bearing.dot(towards) < cos_tolerance * range) continue;
+    const double height = origin.z() + direction.z() * range / level;
+    if (std::abs(height - centre.z()) <= half_extent.z() - growth) return true;  // the person's height, not grown
+  }
+  return false;
 }
 
 LandmarkLayer::LandmarkLayer(const LandmarkLayerOptions& options, FactorGraph& graph)
@@ -42,6 +93,7 @@ void LandmarkLayer::addKeyframe(std::size_t k, const LoopCloser* closer, std::ve
   people_.push_back(std::move(people));
   const std::vector<std::pair<std::size_t, std::size_t>> confirmed = confirm(k);
   if (!options_.enabled || !closer) return;
+  for (const auto& [keyframe, index] : confirmed) raysThrough(keyframe, people_[keyframe][index], *closer);
   const FeatureTracks& tracks = closer->tracks();
   const std::vector<int>& here = tracks.tracksIn(static_cast<int>(k));
   for (std::size_t feature = 0; feature < here.size(); ++feature) {
@@ -49,9 +101,8 @@ void LandmarkLayer::addKeyframe(std::size_t k, const LoopCloser* closer, std::ve
     const auto known = landmarks_.find(track);
     if (known != landmarks_.end()) {
       Tracked& landmark = known->second;
-      landmark.on_person =
-          std::max(landmark.on_person, personAt(graph_.point3(L(static_cast<std::uint64_t>(track))), k, k));
-      const double weight = weightOf(*closer, track, landmark);
+      notePerson(track, personAt(graph_.point3(L(static_cast<std::uint64_t>(track))), k));
+      const double weight = weightOf(*closer, track);
       reweigh(landmark, weight);
       observe(*closer, track, k, static_cast<int>(feature), weight);
     } else {
@@ -61,9 +112,38 @@ void LandmarkLayer::addKeyframe(std::size_t k, const LoopCloser* closer, std::ve
   for (const auto& [keyframe, index] : confirmed) checkAround(people_[keyframe][index], k, *closer);
 }
 
-double LandmarkLayer::weightOf(const LoopCloser& closer, int track, const Tracked& landmark) const {
+void LandmarkLayer::raysThrough(std::size_t k, const PersonSighting& sighting, const LoopCloser& closer) {
+  if (sighting.returns.empty() || !(options_.person_ray_tolerance_deg > 0)) return;
+  const SE3 camera = sighting.T_world_body * closer.bodyToCamera();
+  const std::vector<Vector2>& pixels = closer.frame(static_cast<int>(k)).keypoints;
+  const std::vector<int>& tracks = closer.tracks().tracksIn(static_cast<int>(k));
+  const double tolerance = deg2rad(options_.person_ray_tolerance_deg);
+  for (std::size_t feature = 0; feature < tracks.size(); ++feature) {
+    const Vector3 direction = camera.rotation() * closer.camera().ray(pixels.at(feature));
+    if (!sighting.meets(camera.translation(), direction, tolerance)) continue;
+    const int track = tracks[feature];
+    if (!notePerson(track, sighting.probability)) continue;
+    if (const auto known = landmarks_.find(track); known != landmarks_.end())
+      reweigh(known->second, weightOf(closer, track));
+  }
+}
+
+bool LandmarkLayer::notePerson(int track, double probability) {
+  if (!(probability > 0)) return false;
+  double& on_person = on_person_[track];
+  if (probability <= on_person) return false;
+  on_person = probability;
+  return true;
+}
+
+double LandmarkLayer::onPerson(int track) const {
+  const auto found = on_person_.find(track);
+  return found == on_person_.end() ? 0 : found->second;
+}
+
+double LandmarkLayer::weightOf(const LoopCloser& closer, int track) const {
   const double dynamic = closer.tracks().dynamicProbability(track);
-  return semanticWeight(1 - (1 - dynamic) * (1 - landmark.on_person));
+  return semanticWeight(1 - (1 - dynamic) * (1 - onPerson(track)));
 }
 
 // A detector's false person is one detection at a random place; a person is seen again near where they were, in
@@ -85,12 +165,10 @@ std::vector<std::pair<std::size_t, std::size_t>> LandmarkLayer::confirm(std::siz
   return fresh;
 }
 
-double LandmarkLayer::personAt(const Vector3& point, std::size_t first, std::size_t last) const {
+double LandmarkLayer::personAt(const Vector3& point, std::size_t k) const {
   double p = 0;
-  for (std::size_t k = first; k <= last && k < people_.size(); ++k) {
-    for (const PersonSighting& s : people_[k]) {
-      if (s.confirmed && s.holds(point)) p = std::max(p, s.probability);
-    }
+  for (const PersonSighting& s : people_.at(k)) {
+    if (s.confirmed && s.holds(point)) p = std::max(p, s.probability);
   }
   return p;
 }
@@ -106,10 +184,8 @@ void LandmarkLayer::checkAround(const PersonSighting& sighting, std::size_t now,
       if (!checked.insert(track).second) continue;
       Tracked& landmark = landmarks_.at(track);
       const Vector3 point = graph_.point3(L(static_cast<std::uint64_t>(track)));
-      if (!sighting.holds(point)) continue;
-      if (sighting.probability <= landmark.on_person) continue;
-      landmark.on_person = sighting.probability;
-      reweigh(landmark, weightOf(closer, track, landmark));
+      if (!sighting.holds(point) || !notePerson(track, sighting.probability)) continue;
+      reweigh(landmark, weightOf(closer, track));
     }
   }
 }
@@ -138,9 +214,9 @@ void LandmarkLayer::triangulate(const LoopCloser& closer, int track) {
   if (!point || static_cast<int>(point->inliers.size()) < options_.min_views) return;
   const auto first = static_cast<std::size_t>(views.front().keyframe);
   const auto window = static_cast<std::size_t>(options_.person_window);
-  Tracked& landmark = landmarks_[track];
-  landmark.on_person = personAt(point->position, first > window ? first - window : 0, people_.size() - 1);
-  const double weight = weightOf(closer, track, landmark);
+  for (std::size_t j = first > window ? first - window : 0; j < people_.size(); ++j)
+    notePerson(track, personAt(point->position, j));
+  const double weight = weightOf(closer, track);
   graph_.addPoint3(L(static_cast<std::uint64_t>(track)), point->position);
   for (int i : point->inliers)
     observe(closer, track, static_cast<std::size_t>(views[i].keyframe), views[i].feature, weight);

@@ -17,6 +17,7 @@
 #include "strata/mapping/loop_closer.h"
 #include "strata/mapping/map_types.h"
 #include "strata/mapping/mapper_options.h"
+#include "strata/semantics/plane_extractor.h"
 
 namespace strata {
 
@@ -26,14 +27,31 @@ struct PersonSighting {
   Vector3 centre = Vector3::Zero();
   Vector3 half_extent = Vector3::Zero();
   double probability = 0;
+  double growth = 0;       // [m] how much the box was grown on each side for the detection's uncertainty
   bool confirmed = false;  // the layer's: another keyframe's sighting is near it
+  // What the keyframe's lidar saw of the person: its returns inside the box, off the scan's planes (world frame, at
+  // the keyframe's estimate then, as the box), and that estimate, from which the keyframe's camera looked.
+  std::vector<Vector3> returns;
+  SE3 T_world_body;
   bool holds(const Vector3& point) const { return ((point - centre).cwiseAbs() - half_extent).maxCoeff() <= 0; }
+  // Whether the ray from `origin` along `direction` meets the person: it passes within `tolerance` [rad],
+  // horizontally, of one of the lidar's returns on them, at a height within the detected box (not grown: above a
+  // person's head is the wall behind) at that return's range. A
+  // person stands upright and hides what is behind them, so a feature on such a ray is on the person, whatever the
+  // depth its landmark was triangulated at (a walking person's is anywhere along the ray).
+  bool meets(const Vector3& origin, const Vector3& direction, double tolerance) const;
 };
 
 // The detections of keyframe k (at T_world_body) whose likeliest class is dynamic, as sightings: the box grown by
 // twice the detection's standard deviation, the probability the sum of its dynamic classes'.
 std::vector<PersonSighting> personSightings(const std::vector<ObjectMeasurement>& detections, const SE3& T_world_body,
                                             const ObjectLayerOptions& options);
+
+// Each sighting's lidar returns: the scan's points (lidar frame, T_world_body * T_body_lidar) inside its box, but for
+// those within plane_band of one of the scan's planes (lidar frame) near its extent and those in the lowest two
+// growths of the box: the floor under a person and a wall behind them that the grown box reaches are not the person.
+void addLidarReturns(std::vector<PersonSighting>* people, const std::vector<Eigen::Vector3f>& scan,
+                     const SE3& T_body_lidar, const std::vector<PlaneObservation>& planes, double plane_band);
 
 class LandmarkLayer {
  public:
@@ -60,7 +78,6 @@ class LandmarkLayer {
  private:
   struct Tracked {
     std::size_t last_seen = 0;  // the last keyframe observing it
-    double on_person = 0;       // the likeliest sighting it was inside
     // One weight for all: semanticWeight of the track's dynamic probability.
     std::vector<std::pair<FactorId, std::shared_ptr<const ReprojectionFactor>>> views;
   };
@@ -69,13 +86,22 @@ class LandmarkLayer {
   void observe(const LoopCloser& closer, int track, std::size_t keyframe, int feature, double weight);
   void reweigh(Tracked& landmark, double weight);
   void triangulate(const LoopCloser& closer, int track);
-  // The most likely of the sightings of keyframes first..last (clamped to those seen) that holds `point`.
-  double personAt(const Vector3& point, std::size_t first, std::size_t last) const;
+  // The most likely of keyframe k's confirmed sightings that holds `point` (0: none).
+  double personAt(const Vector3& point, std::size_t k) const;
+  // A sighting of that probability placed the track on a person; returns whether the track's probability of being
+  // on one rose. The likeliest sighting counts, not their product: the ray test (PersonSighting::meets) also takes
+  // the static points just beside a person, and a wall behind a group standing for minutes would be met in every
+  // keyframe (with the product, crowd seed 3's camera-led map went from 0.030 to 0.125 m).
+  bool notePerson(int track, double probability);
+  double onPerson(int track) const;
   // Sightings of keyframe k and those of the person_window keyframes before it that confirm each other; returns
   // the newly confirmed ones (keyframe, index).
   std::vector<std::pair<std::size_t, std::size_t>> confirm(std::size_t k);
   void checkAround(const PersonSighting& sighting, std::size_t now, const LoopCloser& closer);
-  double weightOf(const LoopCloser& closer, int track, const Tracked& landmark) const;
+  double weightOf(const LoopCloser& closer, int track) const;
+  // The features of keyframe k whose rays meet the confirmed sighting (of keyframe k): their tracks are on that
+  // person, and so are their landmarks, now and when triangulated later.
+  void raysThrough(std::size_t k, const PersonSighting& sighting, const LoopCloser& closer);
 
   LandmarkLayerOptions options_;
   FactorGraph& graph_;
@@ -102,6 +128,9 @@ class LandmarkLayer {
   std::map<std::size_t, std::pair<std::vector<int>, Summary>> settled_;
   std::vector<std::vector<int>> seen_;               // per keyframe, the landmarks (tracks) it observes
   std::vector<std::vector<PersonSighting>> people_;  // per keyframe
+  // Per track, the likeliest sighting that placed it on a person (its landmark inside the box, or one of its rays
+  // meeting the person), also for tracks not yet triangulated.
+  std::map<int, double> on_person_;
 };
 
 }  // namespace strata

@@ -101,10 +101,14 @@ KeyframeReport Mapper::addKeyframe(const KeyframeInput& given) {
   const int first_moving = std::max(0, static_cast<int>(k) + 1 - options_.local_window - 1);
   const std::optional<MapLoop> loop =
       loops_->detect(input, observed, first_moving, evidence ? input.camera->dynamic_probability : kNoEvidence);
-  landmarks_->addKeyframe(k, loops_->closer(),
-                          evidence && options_.landmarks.person_sightings
-                              ? personSightings(input.objects, pose(k), options_.objects)
-                              : std::vector<PersonSighting>{});
+  std::vector<PersonSighting> people;
+  if (evidence && options_.landmarks.person_sightings) {
+    people = personSightings(input.objects, pose(k), options_.objects);
+    if (options_.landmarks.person_ray_tolerance_deg > 0)
+      addLidarReturns(&people, input.scan, input.T_body_lidar, observed,
+                      options_.planes.extraction.distance_threshold);
+  }
+  landmarks_->addKeyframe(k, loops_->closer(), std::move(people));
   if (loop) loops_->add(*loop);
   report.loop_closed = loop.has_value();
   report.loop_milliseconds = millisecondsSince(loop_start);

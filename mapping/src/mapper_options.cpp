@@ -186,7 +186,8 @@ void validateLandmarks(const LandmarkLayerOptions& o) {
       .positive("max_reprojection", o.max_reprojection)
       .inClosed("summary_span", o.summary_span, 0, 8)
       .positive("summary_max_linearity", o.summary_max_linearity)
-      .positive("person_confirm_distance", o.person_confirm_distance);
+      .positive("person_confirm_distance", o.person_confirm_distance)
+      .inClosed("person_ray_tolerance_deg", o.person_ray_tolerance_deg, 0, 45);
 }
 
 void validateLoops(const LoopLayerOptions& o) {

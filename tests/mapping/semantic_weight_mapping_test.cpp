@@ -97,11 +97,11 @@ TEST(SemanticWeights, APersonWhoStandsThenWalksIsWeightedDownOnceSeen) {
   options.layers = MapperLayers::Odometry;
   options.loops.vocabulary =
       std::make_shared<const Vocabulary>(eval::vocabularyFromDataset(sim::simulate(other).dataset, 1000));
-  const sim::Dataset d = sim::simulate(sim::parseScene(sim::builtinSceneYaml("small") +
-                                                           "people: {count: 0, speed: 0.5, stop_and_go: 4, "
-                                                           "stand_seconds: 30}\n",
-                                                       "small with stop-and-go people"))
-                             .dataset;
+  const sim::Dataset d =
+      sim::simulate(sim::parseScene(sim::builtinSceneYaml("small") + "people: {count: 0, speed: 0.5, stop_and_go: 4, "
+                                                                     "stand_seconds: 30}\n",
+                                    "small with stop-and-go people"))
+          .dataset;
   auto weights = [&](bool sightings) {
     MapperOptions o = options;
     o.landmarks.person_sightings = sightings;
@@ -121,6 +121,39 @@ TEST(SemanticWeights, APersonWhoStandsThenWalksIsWeightedDownOnceSeen) {
   EXPECT_LT(people_seen, 0.2);
   EXPECT_LT(people_seen, 0.5 * people_unseen);
   EXPECT_GT(static_seen, 0.95);  // the boxes hold few static points
+}
+
+// Walkers, whose points do not stay where they were triangulated: a landmark of theirs lies anywhere along its views'
+// rays, seldom inside the person's box. The keyframe's lidar returns on the person (PersonSighting::meets) find
+// those views by their rays.
+TEST(SemanticWeights, AWalkersViewsAreFoundByTheirRaysThroughTheLidarsPerson) {
+  sim::SceneDescription other = sim::sceneByNameOrPath("small");
+  other.seed += 500;
+  MapperOptions options;
+  options.layers = MapperLayers::Odometry;
+  options.semantic_weights = true;
+  options.loops.vocabulary =
+      std::make_shared<const Vocabulary>(eval::vocabularyFromDataset(sim::simulate(other).dataset, 1000));
+  const sim::Dataset d =
+      sim::simulate(
+          sim::parseScene(sim::builtinSceneYaml("small") + "people: {count: 6, speed: 0.5}\n", "small with walkers"))
+          .dataset;
+  auto weights = [&](double tolerance_deg) {
+    MapperOptions o = options;
+    o.landmarks.person_ray_tolerance_deg = tolerance_deg;
+    const eval::LandmarkScores l = *eval::scoreMapperRun(eval::runMapper(d, o), d).truth->landmarks;
+    const double people = l.weighted_views_on_people / static_cast<double>(l.views_on_people);
+    const double statics =
+        (l.weighted_views - l.weighted_views_on_people) / static_cast<double>(l.views - l.views_on_people);
+    std::printf("ray tolerance %.1f deg: %zu views on people weighing %.3f each; static views %.4f\n", tolerance_deg,
+                l.views_on_people, people, statics);
+    return std::pair{people, statics};
+  };
+  const auto [people_rays, static_rays] = weights(1.0);
+  const auto [people_boxes, static_boxes] = weights(0);
+  EXPECT_LT(people_rays, 0.7 * people_boxes);
+  EXPECT_GT(static_rays, 0.95);
+  EXPECT_LE(static_rays, static_boxes);  // the rays take a little of the static points beside a person
 }
 
 }  // namespace strata

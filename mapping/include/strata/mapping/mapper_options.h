@@ -185,6 +185,15 @@ struct LandmarkLayerOptions {
   bool person_sightings = true;
   int person_window = 8;
   double person_confirm_distance = 1.5;  // [m]
+  // A confirmed sighting's lidar returns (off the scan's planes) show where the person stood at that keyframe: a
+  // feature of that keyframe whose ray passes within person_ray_tolerance_deg of one, horizontally, at a height
+  // within the person's box, is on the person (who hides what is behind them), however far off its landmark was
+  // triangulated, as a walking person's is. About half the lidar's horizontal step, so that a ray between two of
+  // its columns on the person meets one, and one beside the person meets none further than that. 0: no ray test,
+  // the default for now: on bench/dynamic it takes the people's views' weight down (crowd: 223-370 to 112-284
+  // weighted views) but also 1-3% of the static views' weight, and the maps are no better for it on the whole
+  // (docs/objects.md).
+  double person_ray_tolerance_deg = 0;
 };
 
 // Loop closure (any layers): with a vocabulary and camera features in the keyframes, each verified loop becomes a
