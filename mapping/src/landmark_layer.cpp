@@ -122,7 +122,11 @@ void LandmarkLayer::raysThrough(std::size_t k, const PersonSighting& sighting, c
     const Vector3 direction = camera.rotation() * closer.camera().ray(pixels.at(feature));
     if (!sighting.meets(camera.translation(), direction, tolerance)) continue;
     const int track = tracks[feature];
-    if (!notePerson(track, sighting.probability)) continue;
+    RayEvidence& rays = rays_[track];
+    rays.keyframes.insert(k);
+    rays.probability = std::max(rays.probability, sighting.probability);
+    if (static_cast<int>(rays.keyframes.size()) < options_.person_ray_keyframes) continue;
+    if (!notePerson(track, rays.probability)) continue;
     if (const auto known = landmarks_.find(track); known != landmarks_.end())
       reweigh(known->second, weightOf(closer, track));
   }

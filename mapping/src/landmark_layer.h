@@ -6,6 +6,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <utility>
 #include <vector>
 
@@ -131,6 +132,12 @@ class LandmarkLayer {
   // Per track, the likeliest sighting that placed it on a person (its landmark inside the box, or one of its rays
   // meeting the person), also for tracks not yet triangulated.
   std::map<int, double> on_person_;
+  // Per track, the keyframes whose rays met a person and the likeliest of those sightings.
+  struct RayEvidence {
+    std::set<std::size_t> keyframes;
+    double probability = 0;
+  };
+  std::map<int, RayEvidence> rays_;
 };
 
 }  // namespace strata

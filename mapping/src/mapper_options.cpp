@@ -187,7 +187,8 @@ void validateLandmarks(const LandmarkLayerOptions& o) {
       .inClosed("summary_span", o.summary_span, 0, 8)
       .positive("summary_max_linearity", o.summary_max_linearity)
       .positive("person_confirm_distance", o.person_confirm_distance)
-      .inClosed("person_ray_tolerance_deg", o.person_ray_tolerance_deg, 0, 45);
+      .inClosed("person_ray_tolerance_deg", o.person_ray_tolerance_deg, 0, 45)
+      .atLeast("person_ray_keyframes", o.person_ray_keyframes, 1);
 }
 
 void validateLoops(const LoopLayerOptions& o) {

@@ -116,7 +116,7 @@ TEST(SemanticWeights, APersonWhoStandsThenWalksIsWeightedDownOnceSeen) {
   };
   const auto [people_seen, static_seen] = weights(true);
   const auto [people_unseen, static_unseen] = weights(false);
-  // Measured: 0.148 with the sightings, 0.396 without (the image boxes alone); static views 0.978 and 0.990. The
+  // Measured: 0.144 with the sightings, 0.396 without (the image boxes alone); static views 0.977 and 0.990. The
   // rest are people the detector never finds (beyond its range, or their middle hidden).
   EXPECT_LT(people_seen, 0.2);
   EXPECT_LT(people_seen, 0.5 * people_unseen);
@@ -125,7 +125,8 @@ TEST(SemanticWeights, APersonWhoStandsThenWalksIsWeightedDownOnceSeen) {
 
 // Walkers, whose points do not stay where they were triangulated: a landmark of theirs lies anywhere along its views'
 // rays, seldom inside the person's box. The keyframe's lidar returns on the person (PersonSighting::meets) find
-// those views by their rays.
+// those views by their rays; asking for two keyframes' rays (the default) gives back the static points beside a
+// person that one keyframe's ray test takes.
 TEST(SemanticWeights, AWalkersViewsAreFoundByTheirRaysThroughTheLidarsPerson) {
   sim::SceneDescription other = sim::sceneByNameOrPath("small");
   other.seed += 500;
@@ -138,22 +139,27 @@ TEST(SemanticWeights, AWalkersViewsAreFoundByTheirRaysThroughTheLidarsPerson) {
       sim::simulate(
           sim::parseScene(sim::builtinSceneYaml("small") + "people: {count: 6, speed: 0.5}\n", "small with walkers"))
           .dataset;
-  auto weights = [&](double tolerance_deg) {
+  auto weights = [&](double tolerance_deg, int keyframes) {
     MapperOptions o = options;
     o.landmarks.person_ray_tolerance_deg = tolerance_deg;
+    o.landmarks.person_ray_keyframes = keyframes;
     const eval::LandmarkScores l = *eval::scoreMapperRun(eval::runMapper(d, o), d).truth->landmarks;
     const double people = l.weighted_views_on_people / static_cast<double>(l.views_on_people);
     const double statics =
         (l.weighted_views - l.weighted_views_on_people) / static_cast<double>(l.views - l.views_on_people);
-    std::printf("ray tolerance %.1f deg: %zu views on people weighing %.3f each; static views %.4f\n", tolerance_deg,
-                l.views_on_people, people, statics);
+    std::printf("ray tolerance %.1f deg, %d keyframes: %zu views on people weighing %.3f each; static views %.4f\n",
+                tolerance_deg, keyframes, l.views_on_people, people, statics);
     return std::pair{people, statics};
   };
-  const auto [people_rays, static_rays] = weights(1.0);
-  const auto [people_boxes, static_boxes] = weights(0);
-  EXPECT_LT(people_rays, 0.7 * people_boxes);
-  EXPECT_GT(static_rays, 0.95);
-  EXPECT_LE(static_rays, static_boxes);  // the rays take a little of the static points beside a person
+  const auto [people_boxes, static_boxes] = weights(0, 2);
+  const auto [people_once, static_once] = weights(1.0, 1);
+  const auto [people_twice, static_twice] = weights(1.0, 2);
+  // Measured: people's views 0.117 without the rays, 0.044 with one keyframe's, 0.117 with two (these walkers'
+  // tracks are short); static views 0.9753, 0.9692 and 0.9739.
+  EXPECT_LT(people_once, 0.7 * people_boxes);
+  EXPECT_LE(people_twice, people_boxes);
+  EXPECT_GT(static_once, 0.95);
+  EXPECT_LE(static_once, static_twice);  // one keyframe's rays take a little of the static points beside a person
 }
 
 }  // namespace strata

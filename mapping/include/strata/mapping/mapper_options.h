@@ -189,11 +189,12 @@ struct LandmarkLayerOptions {
   // feature of that keyframe whose ray passes within person_ray_tolerance_deg of one, horizontally, at a height
   // within the person's box, is on the person (who hides what is behind them), however far off its landmark was
   // triangulated, as a walking person's is. About half the lidar's horizontal step, so that a ray between two of
-  // its columns on the person meets one, and one beside the person meets none further than that. 0: no ray test,
-  // the default for now: on bench/dynamic it takes the people's views' weight down (crowd: 223-370 to 112-284
-  // weighted views) but also 1-3% of the static views' weight, and the maps are no better for it on the whole
-  // (docs/objects.md).
-  double person_ray_tolerance_deg = 0;
+  // its columns on the person meets one, and one beside the person meets none further than that. 0: no ray test.
+  double person_ray_tolerance_deg = 1.0;
+  // A track is on a person by its rays once they met one in this many keyframes: a walker's feature is on the walker
+  // in each view, a static point beside a person's silhouette seldom twice (crowd seed 1, ground-truth poses: of the
+  // static points a ray test met, 99 of 400 were met twice; of the people's, 461 of 566).
+  int person_ray_keyframes = 2;
 };
 
 // Loop closure (any layers): with a vocabulary and camera features in the keyframes, each verified loop becomes a
