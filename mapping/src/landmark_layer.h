@@ -37,9 +37,9 @@ struct PersonSighting {
   bool holds(const Vector3& point) const { return ((point - centre).cwiseAbs() - half_extent).maxCoeff() <= 0; }
   // Whether the ray from `origin` along `direction` meets the person: it passes within `tolerance` [rad],
   // horizontally, of one of the lidar's returns on them, at a height within the detected box (not grown: above a
-  // person's head is the wall behind) at that return's range. A
-  // person stands upright and hides what is behind them, so a feature on such a ray is on the person, whatever the
-  // depth its landmark was triangulated at (a walking person's is anywhere along the ray).
+  // person's head is the wall behind) at that return's range. A person stands upright and hides what is behind
+  // them, so a feature on such a ray is on the person, whatever the depth its landmark was triangulated at (a
+  // walking person's is anywhere along the ray).
   bool meets(const Vector3& origin, const Vector3& direction, double tolerance) const;
 };
 
@@ -61,7 +61,8 @@ class LandmarkLayer {
   // Keyframe k's tracked features (the closer has seen keyframe k; null without loop closure) into landmarks and
   // their views. `people` are keyframe k's sightings: a landmark inside one, or inside one of a keyframe within
   // LandmarkLayerOptions::person_window of its views, is on that person with the sighting's probability, once
-  // a sighting of another keyframe in that window is within person_confirm_distance of it.
+  // a sighting of another keyframe in that window is within person_confirm_distance of it; so is a track whose rays
+  // met confirmed sightings' lidar returns (addLidarReturns) in person_ray_keyframes keyframes.
   void addKeyframe(std::size_t k, const LoopCloser* closer, std::vector<PersonSighting> people = {});
   // Landmarks last seen by the keyframe just before `first` (which left the local window) are held from now on.
   void setActive(std::size_t first);
@@ -100,8 +101,9 @@ class LandmarkLayer {
   std::vector<std::pair<std::size_t, std::size_t>> confirm(std::size_t k);
   void checkAround(const PersonSighting& sighting, std::size_t now, const LoopCloser& closer);
   double weightOf(const LoopCloser& closer, int track) const;
-  // The features of keyframe k whose rays meet the confirmed sighting (of keyframe k): their tracks are on that
-  // person, and so are their landmarks, now and when triangulated later.
+  // The features of keyframe k whose rays meet the confirmed sighting (of keyframe k): a track whose rays met a
+  // person in LandmarkLayerOptions::person_ray_keyframes keyframes is on that person, and so is its landmark, now
+  // or when triangulated later.
   void raysThrough(std::size_t k, const PersonSighting& sighting, const LoopCloser& closer);
 
   LandmarkLayerOptions options_;
