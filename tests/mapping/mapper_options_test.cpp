@@ -63,6 +63,13 @@ TEST(MapperOptions, AnOptionOutOfRangeIsNamedWithItsValue) {
   EXPECT_EQ(problemWith(o), "MapperOptions: landmarks.summary_span must be in [0, 8] (got 9)");
   o.landmarks.summary_span = 0;  // every landmark in the global problem
   EXPECT_EQ(problemWith(o), "");
+  o = MapperOptions{};
+  o.landmarks.person_ray_tolerance_deg = -1;
+  EXPECT_EQ(problemWith(o), "MapperOptions: landmarks.person_ray_tolerance_deg must be in [0, 45] (got -1)");
+  o.landmarks.person_ray_tolerance_deg = 0;  // no ray test
+  EXPECT_EQ(problemWith(o), "");
+  o.landmarks.person_ray_keyframes = 0;
+  EXPECT_EQ(problemWith(o), "MapperOptions: landmarks.person_ray_keyframes must be >= 1 (got 0)");
 }
 
 TEST(MapperOptions, TheMapperRefusesOptionsOutOfRange) {
