@@ -1,15 +1,15 @@
 // bench/dynamic: semantic weights where people do harm. Scene families of people who stand still long enough to be
 // mapped and then move (a queue of stop-and-go walkers in a corridor, groups in an open hall, a crowded two-floor
-// office with sitters at their desks), several seeds each (each seed another building of the family and other
-// people), mapped in two modes (the full map; and the camera-led map: odometry with loop closure and landmarks),
-// each with the semantic weights off, on, from the ground truth (the oracle: a perfect segmentation of the people),
-// and a placebo's (as many features of static points taken out at random: how far chance alone moves a map). Per
-// run: ATE, RPE, loops (precision, recall, pose error median and max), the map's landmarks on people, their views and
-// what those weigh, and the mean weight of the static points' views. Per family and mode: the mean ATE ratios on/off,
-// truth/off and placebo/off, the share of the oracle's gain the weights reach, (1 - on/off) / (1 - truth/off), the
-// worst on/off, and the placebo's farthest |placebo/off - 1|; a PNG of the ratios.
+// office with sitters at their desks, and as many people on one floor: busy), several seeds each (each seed another
+// building of the family and other people), mapped in two modes (the full map; and the camera-led map: odometry with
+// loop closure and landmarks), each with the semantic weights off, on, from the ground truth (the oracle: a perfect
+// segmentation of the people), and a placebo's (as many features of static points taken out at random: how far chance
+// alone moves a map). Per run: ATE, RPE, loops (precision, recall, pose error median and max), the map's landmarks on
+// people, their views and what those weigh, and the mean weight of the static points' views. Per family and mode: the
+// mean ATE ratios on/off, truth/off and placebo/off, the share of the oracle's gain the weights reach, (1 - on/off) /
+// (1 - truth/off), the worst on/off, and the placebo's farthest |placebo/off - 1|; a PNG of the ratios.
 //
-//   dynamic [--families queue,hall,crowd] [--seeds N] [--first-seed S] [--modes full,camera] [--png PATH] [--tiny]
+//   dynamic [--families queue,hall,crowd,busy] [--seeds N] [--first-seed S] [--modes full,camera] [--png PATH] [--tiny]
 //           [--weights off,on,truth,placebo]   (some of them; without off, on or truth the runs alone, no summary)
 //           [--write-scenes DIR]   (each family-seed's scene YAML, FAMILY_SEED.yaml, to run it alone with `strata run`)
 //           [--person-ray-tolerance DEG]   (landmarks.person_ray_tolerance_deg: the lidar's ray test, 0 off)
@@ -40,7 +40,7 @@ namespace {
 using namespace strata;
 
 struct Arguments {
-  std::vector<std::string> families{"queue", "hall", "crowd"};
+  std::vector<std::string> families{"queue", "hall", "crowd", "busy"};
   std::vector<std::string> modes{"full", "camera"};
   std::vector<std::string> weights{"off", "on", "truth", "placebo"};  // without off, on or truth: no summary
   int seeds = 5;
@@ -115,8 +115,13 @@ std::string familyYaml(const std::string& family, std::uint64_t seed) {
     y << floor << floor << "trajectory: {revisits: 2}\n"
       << "people: {count: 4, speed: " << rng.uniform(0.4, 0.6) << ", stop_and_go: " << 6 + rng.index(4)
       << ", stand_seconds: 30, groups: 3, group_size: 4, sitters: " << 6 + rng.index(4) << ", sit_seconds: 120}\n";
+  } else if (family == "busy") {
+    // The crowd's people on one corridor floor: as many points of people in the map as the crowd's two floors hold.
+    y << floorYaml("corridor", length, corridor, lower, upper, per_row) << "trajectory: {revisits: 2}\n"
+      << "people: {count: 4, speed: " << rng.uniform(0.4, 0.6) << ", stop_and_go: " << 7 + rng.index(3)
+      << ", stand_seconds: 30, groups: 2, group_size: 4, sitters: " << 5 + rng.index(3) << ", sit_seconds: 120}\n";
   } else {
-    throw InvalidArgument("dynamic: unknown family " + family + " (queue, hall, crowd)");
+    throw InvalidArgument("dynamic: unknown family " + family + " (queue, hall, crowd, busy)");
   }
   return y.str();
 }
