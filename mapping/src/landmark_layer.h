@@ -92,8 +92,8 @@ class LandmarkLayer {
   double personAt(const Vector3& point, std::size_t k) const;
   // A sighting of that probability placed the track on a person; returns whether the track's probability of being
   // on one rose. The likeliest sighting counts, not their product: the ray test (PersonSighting::meets) also takes
-  // the static points just beside a person, and a wall behind a group standing for minutes would be met in every
-  // keyframe (with the product, crowd seed 3's camera-led map went from 0.030 to 0.125 m).
+  // the static points just beside a person, which beside a group standing for minutes are met in many keyframes
+  // (with the product, crowd seed 3's camera-led map went from 0.030 to 0.125 m).
   bool notePerson(int track, double probability);
   double onPerson(int track) const;
   // Sightings of keyframe k and those of the person_window keyframes before it that confirm each other; returns
