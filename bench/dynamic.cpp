@@ -84,6 +84,18 @@ std::string floorYaml(const std::string& style, double length, double corridor, 
   return y.str();
 }
 
+// The `people` line of an office full of people: four slow walkers, stop-and-go walkers, groups of four and sitters,
+// the counts drawn as first + index(span) (the speed first, then the stop-and-go count, then the sitters).
+std::string officePeopleYaml(Rng& rng, std::pair<int, int> stop_and_go, int groups, std::pair<int, int> sitters) {
+  const double speed = rng.uniform(0.4, 0.6);
+  const auto walkers = stop_and_go.first + rng.index(static_cast<std::size_t>(stop_and_go.second));
+  const auto seated = sitters.first + rng.index(static_cast<std::size_t>(sitters.second));
+  std::ostringstream y;
+  y << "people: {count: 4, speed: " << speed << ", stop_and_go: " << walkers
+    << ", stand_seconds: 30, groups: " << groups << ", group_size: 4, sitters: " << seated << ", sit_seconds: 120}\n";
+  return y.str();
+}
+
 // Family `family`'s building and people for `seed`, as scene YAML: the sizes and head counts are drawn from the
 // seed around the family's shape, so that each seed is another building of its kind.
 std::string familyYaml(const std::string& family, std::uint64_t seed) {
@@ -112,14 +124,11 @@ std::string familyYaml(const std::string& family, std::uint64_t seed) {
   } else if (family == "crowd") {
     // Two floors of offices with people at their desks, groups, stop-and-go and slow walkers.
     const std::string floor = floorYaml("corridor", length, corridor, lower, upper, per_row);
-    y << floor << floor << "trajectory: {revisits: 2}\n"
-      << "people: {count: 4, speed: " << rng.uniform(0.4, 0.6) << ", stop_and_go: " << 6 + rng.index(4)
-      << ", stand_seconds: 30, groups: 3, group_size: 4, sitters: " << 6 + rng.index(4) << ", sit_seconds: 120}\n";
+    y << floor << floor << "trajectory: {revisits: 2}\n" << officePeopleYaml(rng, {6, 4}, 3, {6, 4});
   } else if (family == "busy") {
     // The crowd's people on one corridor floor: as many points of people in the map as the crowd's two floors hold.
     y << floorYaml("corridor", length, corridor, lower, upper, per_row) << "trajectory: {revisits: 2}\n"
-      << "people: {count: 4, speed: " << rng.uniform(0.4, 0.6) << ", stop_and_go: " << 7 + rng.index(3)
-      << ", stand_seconds: 30, groups: 2, group_size: 4, sitters: " << 5 + rng.index(3) << ", sit_seconds: 120}\n";
+      << officePeopleYaml(rng, {7, 3}, 2, {5, 3});
   } else {
     throw InvalidArgument("dynamic: unknown family " + family + " (queue, hall, crowd, busy)");
   }
