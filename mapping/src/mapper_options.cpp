@@ -94,6 +94,7 @@ void validatePlanes(const PlaneLayerOptions& o) {
       .positive("association_angle_sigma_deg", o.association_angle_sigma_deg)
       .positive("association_distance_sigma", o.association_distance_sigma)
       .positive("association_chi2", o.association_chi2)
+      .nonNegative("association_gap", o.association_gap)
       .nonNegative("extent_margin", o.extent_margin)
       .nonNegative("loss_scale", o.loss_scale)
       .within("wall_max_up_component", o.wall_max_up_component, 0, 1)

@@ -284,12 +284,39 @@ int PlaneLayer::associate(const PlaneObservation& obs, const SE3& T_lw, int floo
     r.head<2>() = B.transpose() * predicted.normal();
     r.z() = predicted.distance() - obs.plane.distance();
     const double mahalanobis2 = r.dot(S_inverse * r);  // PosePlaneFactor's residual before whitening
-    if (mahalanobis2 < best_cost) {
+    if (mahalanobis2 < best_cost && !(std::abs(r.z()) > options_.merge_distance && walkedBetween(m, lo, hi))) {
       best_cost = mahalanobis2;
       best = static_cast<int>(m);
     }
   }
   return best;
+}
+
+bool PlaneLayer::walkedBetween(std::size_t m, const Vector3& lo, const Vector3& hi) const {
+  const Plane3 plane = graph_.plane3(planes_[m].key);
+  const Vector3& n = plane.normal();
+  if (std::abs(n.z()) > options_.wall_max_up_component) return false;  // floors and ceilings: the offset alone
+  const Vector2 u = Vector2(-n.y(), n.x()).normalized();
+  const auto [a_lo, a_hi] = span(planes_[m], u);
+  const auto [b_lo, b_hi] = detail::spanAlong(lo, hi, u);
+  const double gap_lo = std::min(a_hi, b_hi), gap_hi = std::max(a_lo, b_lo);
+  if (gap_hi - gap_lo <= options_.association_gap || seen_.empty()) return false;
+  // Where the path between two keyframes crosses the plane's line, inside the gap and within the plane's heights.
+  Vector3 previous = graph_.pose3(X(0)).translation();
+  for (std::size_t k = 1; k < seen_.size(); ++k) {
+    const Vector3 current = graph_.pose3(X(k)).translation();
+    const double s0 = plane.signedDistance(previous), s1 = plane.signedDistance(current);
+    if ((s0 <= 0) != (s1 <= 0)) {
+      const Vector3 crossing = previous + (current - previous) * (s0 / (s0 - s1));
+      const double along = u.dot(crossing.head<2>());
+      if (along > gap_lo && along < gap_hi && crossing.z() > planes_[m].extent_min.z() &&
+          crossing.z() < planes_[m].extent_max.z()) {
+        return true;
+      }
+    }
+    previous = current;
+  }
+  return false;
 }
 
 void PlaneLayer::setActive(std::size_t first, std::size_t last) {

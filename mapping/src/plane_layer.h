@@ -69,6 +69,9 @@ class PlaneLayer {
  private:
   // The map plane of `floor` an observation (world extent lo..hi) belongs to, or -1.
   int associate(const PlaneObservation& obs, const SE3& T_lw, int floor, const Vector3& lo, const Vector3& hi) const;
+  // Whether the patch lo..hi of a wall lies more than association_gap along it from map plane m's extent, with the
+  // robot's path (the keyframes so far, at their estimates) crossing m's line in between: no wall runs on there.
+  bool walkedBetween(std::size_t m, const Vector3& lo, const Vector3& hi) const;
   // The patch's extent in the world frame (a wall's along it at the sensor's height); up is the world's up in the
   // sensor frame.
   void worldExtent(const PlaneObservation& obs, const SE3& T_wl, const Vector3& up, Vector3* lo, Vector3* hi) const;

@@ -29,6 +29,9 @@ TEST(MapperOptions, AnOptionOutOfRangeIsNamedWithItsValue) {
   o.planes.loss_scale = -1;
   EXPECT_EQ(problemWith(o), "MapperOptions: planes.loss_scale must be >= 0 (got -1)");
   o = MapperOptions{};
+  o.planes.association_gap = -0.5;
+  EXPECT_EQ(problemWith(o), "MapperOptions: planes.association_gap must be >= 0 (got -0.5)");
+  o = MapperOptions{};
   o.local_window = 0;
   EXPECT_EQ(problemWith(o), "MapperOptions: local_window must be >= 1 (got 0)");
   o = MapperOptions{};

@@ -173,6 +173,37 @@ TEST(Mapper, AssociationGateTellsOffsetWallsApart) {
   EXPECT_EQ(planesFacing(loose, -Vector3::UnitX()), 1u);
 }
 
+// Past a stretch of a wall's line that the robot walked through (a corridor between two rooms' walls, wider than
+// planes.association_gap), a patch is that wall only on its surface (within merge_distance): walls 0.15 m out of line
+// there are two planes even with a prediction loose enough to take them in, while the same wall 2 cm off is one, and
+// without the walk through (the wall may run on behind what hid it) the gate alone decides.
+TEST(Mapper, AWallPastWhereTheRobotWalkedIsThePlaneOnlyOnItsSurface) {
+  MapperOptions options;
+  options.layers = MapperLayers::Planes;
+  options.planes.association_distance_sigma = 0.15;
+  // The first wall at x = 5 from y = -3 to 0; the robot walks to (6, 1.2) through its line or sideways to (0, 1.2),
+  // comes back to (0, 1.2) and sees the second wall at x = `second` from y = `from` to `from` + 3.
+  const auto facing = [&](const MapperOptions& o, double second, double from, bool through) {
+    Mapper mapper(o);
+    KeyframeInput in;
+    in.scan = wallScan(5.0, -3.0, 0.0);
+    mapper.addKeyframe(in);
+    in.scan = {};
+    in.odometry = SE3(SO3(), through ? Vector3(6, 1.2, 0) : Vector3(0, 1.2, 0));
+    mapper.addKeyframe(in);
+    in.scan = wallScan(second, from - 1.2, from + 1.8);
+    in.odometry = SE3(SO3(), through ? Vector3(-6, 0, 0) : Vector3::Zero());
+    mapper.addKeyframe(in);
+    return planesFacing(mapper, -Vector3::UnitX());
+  };
+  EXPECT_EQ(facing(options, 5.15, 2.5, true), 2u) << "out of line past the walk through";
+  EXPECT_EQ(facing(options, 5.02, 2.5, true), 1u) << "in line past the walk through";
+  EXPECT_EQ(facing(options, 5.15, 2.5, false), 1u) << "out of line, no walk through: the gate decides";
+  EXPECT_EQ(facing(options, 5.15, 0.2, true), 1u) << "beside it (0.2 m): the gate decides";
+  options.planes.association_gap = 10;
+  EXPECT_EQ(facing(options, 5.15, 2.5, true), 1u) << "the walk through a gap narrower than association_gap";
+}
+
 // After mapping, no two planes of one floor are the same surface (duplicates are merged).
 TEST(Mapper, LeavesNoDuplicatedPlanes) {
   const MapperRun r = runSmall(MapperLayers::Full);

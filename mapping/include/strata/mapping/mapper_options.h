@@ -38,13 +38,19 @@ struct PlaneLayerOptions {
   // angle_gate_deg), height ranges that meet (to within extent_margin), and the squared Mahalanobis distance of
   // PosePlaneFactor's residual below association_chi2 (3 dof, 99%), with the measurement's covariance plus what
   // the prediction may be off by (association_angle_sigma_deg on the normal, association_distance_sigma on the
-  // offset). The nearest wins.
+  // offset). The nearest wins. A wall's patch more than association_gap along the wall from the plane's extent,
+  // where the robot's path crossed the plane's line in between (no wall runs on there: a corridor between two rooms'
+  // walls), is that plane only if its offset is within merge_distance, as two map planes must be to be one: such
+  // walls are often a few tens of centimetres out of line, inside the gate once the pose has drifted, and one wrong
+  // association pulls all the keyframes behind it onto the other wall. Where the path did not cross (the wall may
+  // run on behind what hid it), the gate alone decides, so that a drifted pose is pulled back onto the wall.
   double angle_gate_deg = 8;
   double association_angle_sigma_deg = 1.0;
   double association_distance_sigma = 0.05;  // [m]
   double association_chi2 = 11.34;
-  double extent_margin = 0.1;  // [m]
-  double loss_scale = 2.0;     // Huber scale of plane factors, in sigmas (0: plain least squares)
+  double association_gap = 1.0;  // [m]
+  double extent_margin = 0.1;    // [m]
+  double loss_scale = 2.0;       // Huber scale of plane factors, in sigmas (0: plain least squares)
   // An observed patch is a wall candidate when its normal's component along the world's up is below
   // wall_max_up_component (on the stairs only those are used); its horizontal extent is taken from its points
   // within wall_band_height of the sensor's height, the longest run of them with no gap over the extraction's
