@@ -44,7 +44,10 @@ std::pair<double, double> span(const MapPlane& p, const Vector2& u) {
   return detail::spanAlong(p.extent_min, p.extent_max, u);
 }
 
-Vector2 alongWall(const MapPlane& p) { return Vector2(-p.plane.normal().y(), p.plane.normal().x()).normalized(); }
+// The horizontal direction along a vertical plane of normal n.
+Vector2 alongNormal(const Vector3& n) { return Vector2(-n.y(), n.x()).normalized(); }
+
+Vector2 alongWall(const MapPlane& p) { return alongNormal(p.plane.normal()); }
 
 // Width of a vertical plane's patch along the wall (an overestimate for patches slanted to the world axes).
 double horizontalWidth(const MapPlane& p) {
@@ -296,7 +299,7 @@ bool PlaneLayer::walkedBetween(std::size_t m, const Vector3& lo, const Vector3& 
   const Plane3 plane = graph_.plane3(planes_[m].key);
   const Vector3& n = plane.normal();
   if (std::abs(n.z()) > options_.wall_max_up_component) return false;  // floors and ceilings: the offset alone
-  const Vector2 u = Vector2(-n.y(), n.x()).normalized();
+  const Vector2 u = alongNormal(n);  // of the graph's estimate (planes_[m].plane is not kept)
   const auto [a_lo, a_hi] = span(planes_[m], u);
   const auto [b_lo, b_hi] = detail::spanAlong(lo, hi, u);
   const double gap_lo = std::min(a_hi, b_hi), gap_hi = std::max(a_lo, b_lo);
