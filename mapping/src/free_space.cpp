@@ -17,6 +17,14 @@ namespace {
 constexpr int kMaxGridCells = 4000 * 4000;  // a floor larger than 400 x 400 m at 0.1 m is refused, not allocated
 constexpr int kMinObstacleHits = 2;         // scan endpoints in a cell before it is an obstacle
 constexpr double kMaxStairStep = 2.0;       // [m] farther between two keyframes on the stairs is a gap, not a walk
+// A cell's occupancy as log-odds, updated once per keyframe in the keyframes' order and clamped (OctoMap's sensor
+// model, Hornung et al. 2013: a hit 0.7, a pass 0.4, clamped to [0.12, 0.97], its default bounds rounded). The clamp is
+// what lets a cell change its mind: however long a person stood in it, about nine keyframes whose rays pass through
+// it after the person left make it free again.
+const float kHitLogOdds = static_cast<float>(std::log(0.7 / 0.3));
+const float kPassLogOdds = static_cast<float>(std::log(0.4 / 0.6));
+const float kMinLogOdds = static_cast<float>(std::log(0.12 / 0.88));
+const float kMaxLogOdds = static_cast<float>(std::log(0.97 / 0.03));
 
 // Labels joined into groups, each relabelled to its root (b's group joins a's).
 class LabelUnion {
@@ -104,28 +112,45 @@ int wallCells(const Grid& g, const FreeSpaceOptions& o) {
   return std::max(1, static_cast<int>(std::lround(2 * o.wall_half_width / g.cell)) + 1);
 }
 
-// Cells seen free by min_free_hits scans and not an obstacle, as a 0/255 mask (the walls not yet drawn).
+// Cells seen free by min_free_hits scans and not an obstacle, as a 0/255 mask (the walls not yet drawn). An obstacle
+// is a cell with kMinObstacleHits scan endpoints whose occupancy is still above one half after the last keyframe: a
+// person who stood and walked on leaves no obstacle where the later rays passed.
 cv::Mat seenFree(const Grid& g, const std::vector<std::vector<Vector2>>& polygons,
                  const std::vector<std::vector<Vector2>>& obstacles, const FreeSpaceOptions& o) {
   cv::Mat free_count(g.rows, g.cols, CV_16U, cv::Scalar(0)), hit_count(g.rows, g.cols, CV_16U, cv::Scalar(0));
+  cv::Mat occupancy(g.rows, g.cols, CV_32F, cv::Scalar(0));
   const cv::Rect whole(0, 0, g.cols, g.rows);
   for (std::size_t k = 0; k < polygons.size(); ++k) {
-    std::vector<cv::Point> pts;
+    std::vector<cv::Point> pts, hits;
     for (const Vector2& p : polygons[k]) pts.push_back(g.at(p));
-    // Only the polygon's bounding box is drawn and counted: a keyframe costs its own area, not the floor's.
-    const cv::Rect box = cv::boundingRect(pts) & whole;
-    if (box.empty()) continue;
-    cv::Mat one(box.size(), CV_8U, cv::Scalar(0));
-    cv::fillPoly(one, std::vector<std::vector<cv::Point>>{pts}, cv::Scalar(1), cv::LINE_8, 0, -box.tl());
-    cv::Mat counted = free_count(box);
-    cv::add(counted, one, counted, cv::noArray(), CV_16U);
     for (const Vector2& h : obstacles[k]) {
       const cv::Point c = g.at(h);
-      if (c.x >= 0 && c.y >= 0 && c.x < g.cols && c.y < g.rows) ++hit_count.at<std::uint16_t>(c);
+      if (whole.contains(c)) hits.push_back(c);
     }
+    // Only the scan's bounding box is drawn and counted: a keyframe costs its own area, not the floor's.
+    cv::Rect box = cv::boundingRect(pts) & whole;
+    if (!hits.empty()) box |= cv::boundingRect(hits);
+    if (box.empty()) continue;
+    cv::Mat passed(box.size(), CV_8U, cv::Scalar(0)), hit(box.size(), CV_8U, cv::Scalar(0));
+    cv::fillPoly(passed, std::vector<std::vector<cv::Point>>{pts}, cv::Scalar(1), cv::LINE_8, 0, -box.tl());
+    cv::Mat counted = free_count(box);
+    cv::add(counted, passed, counted, cv::noArray(), CV_16U);
+    for (const cv::Point& c : hits) {
+      ++hit_count.at<std::uint16_t>(c);
+      hit.at<std::uint8_t>(c - box.tl()) = 1;
+    }
+    // Passed: the polygon's inside, without its edge (which runs along the walls the rays grazed, and would free
+    // their cells) and without the cells this scan hit.
+    cv::erode(passed, passed, cv::Mat(), cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+    passed.setTo(0, hit);
+    cv::Mat cells = occupancy(box);
+    cv::add(cells, cv::Scalar(kPassLogOdds), cells, passed);
+    cv::add(cells, cv::Scalar(kHitLogOdds), cells, hit);
+    cv::max(cells, kMinLogOdds, cells);
+    cv::min(cells, kMaxLogOdds, cells);
   }
   cv::Mat mask = free_count >= o.min_free_hits;
-  mask.setTo(0, hit_count >= kMinObstacleHits);
+  mask.setTo(0, (hit_count >= kMinObstacleHits) & (occupancy > 0));
   return mask;
 }
 

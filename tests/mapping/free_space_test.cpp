@@ -1,6 +1,7 @@
 // Rooms from free space on hand-made floors: scans ray cast in 2-D against wall segments (and an island), then
 // segmented: an L-shaped room is one region of its shape, two rooms joined by a door are two (whether or not the
-// wall between them is in the map), an open hall with an island in it is one.
+// wall between them is in the map), an open hall with an island in it is one, a room people stood across and left
+// is one.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -186,6 +187,36 @@ TEST(FreeSpace, AnOpeningAFlightOfStairsPassesOverJoinsTheRegionTheRobotStoodIn)
   // A keyframe standing in the strip makes it floor: a room of its own, whatever the flight.
   scanFrom({{7.5, 0.65}}, obstacles, &poses, &scans);
   EXPECT_EQ(segmentFreeSpace(poses, scans, walls, {}, flight).size(), 2u);
+}
+
+TEST(FreeSpace, WherePeopleStoodAndLeftIsFreeAgainWhereTheyStayIsNot) {
+  // A 12 x 4 room; a row of people stands across it at x = 6 (a gap of 0.5 m at one end, narrower than a door) while
+  // six scans are taken, then walks away and ten more are taken. Their endpoints fell in the row's cells, the later
+  // rays passed through them: the room is one region. The other way round (the people arrive after the room was seen
+  // empty, and stay while twelve scans are taken): the row cuts the room in two.
+  const Segments room = ring({{0, 0}, {12, 0}, {12, 4}, {0, 4}});
+  Segments with_people = room;
+  with_people.push_back({{6, 0}, {6, 3.5}});
+  std::vector<SE3> stood_poses, left_poses;
+  std::vector<FreeSpaceScan> stood_scans, left_scans;
+  scanFrom({{2, 1}, {2, 3}, {4, 2}, {8, 2}, {10, 1}, {10, 3}}, with_people, &stood_poses, &stood_scans);
+  scanFrom({{1, 2}, {3, 2}, {4, 3}, {5, 1}, {5, 3}, {7, 1}, {7, 3}, {8, 1}, {9, 2}, {11, 2}}, room, &left_poses,
+           &left_scans);
+  const auto joined = [](std::vector<SE3> a, std::vector<FreeSpaceScan> sa, const std::vector<SE3>& b,
+                         const std::vector<FreeSpaceScan>& sb) {
+    a.insert(a.end(), b.begin(), b.end());
+    sa.insert(sa.end(), sb.begin(), sb.end());
+    return std::make_pair(a, sa);
+  };
+  const auto [left_p, left_s] = joined(stood_poses, stood_scans, left_poses, left_scans);
+  const auto left = segmentFreeSpace(left_p, left_s, room);
+  ASSERT_EQ(left.size(), 1u);
+  EXPECT_GT(iou(left[0].outline, {{0, 0}, {12, 0}, {12, 4}, {0, 4}}), 0.9);
+  const auto [arrived_p, arrived_s] = joined(left_poses, left_scans, stood_poses, stood_scans);
+  const auto [stay_p, stay_s] = joined(arrived_p, arrived_s, stood_poses, stood_scans);
+  EXPECT_EQ(segmentFreeSpace(stay_p, stay_s, room).size(), 2u);
+  // While they stand, the row cuts the room too.
+  EXPECT_EQ(segmentFreeSpace(stood_poses, stood_scans, room).size(), 2u);
 }
 
 }  // namespace strata
