@@ -11,9 +11,9 @@
 // planes numbered anew), the same rooms, walls, doors and objects; poses up to 2.0 mm away (median 0.54 mm). Saved
 // again when the free space's obstacles began to follow their occupancy (people who stood and left no longer leave
 // obstacles): the corridor is now the room of its two walls (r8) instead of a free-space outline (r2; its region
-// 18.9 m2 instead of 18.8; which of the room layer's rules the difference tipped was not looked into), its end wall
-// under the room beside it; the other nodes the same, the variables up to 1.7e-6 away (median 1.1e-7); `strata run small --loops
-// off` scores the same (rooms F1 1.000, footprint IoU median 0.942, ATE 0.011 m).
+// 18.9 m2 instead of 18.8; which of the room layer's rules the difference tipped was not looked into), wall p3 now
+// under r4; the other nodes the same, the variables up to 1.7e-6 away (median 1.1e-7); `strata run
+// small --loops off` scores the same (rooms F1 1.000, footprint IoU median 0.942, ATE 0.011 m).
 #include <gtest/gtest.h>
 
 #include <cmath>
