@@ -197,25 +197,21 @@ TEST(FreeSpace, WherePeopleStoodAndLeftIsFreeAgainWhereTheyStayIsNot) {
   const Segments room = ring({{0, 0}, {12, 0}, {12, 4}, {0, 4}});
   Segments with_people = room;
   with_people.push_back({{6, 0}, {6, 3.5}});
-  std::vector<SE3> stood_poses, left_poses;
-  std::vector<FreeSpaceScan> stood_scans, left_scans;
-  scanFrom({{2, 1}, {2, 3}, {4, 2}, {8, 2}, {10, 1}, {10, 3}}, with_people, &stood_poses, &stood_scans);
-  scanFrom({{1, 2}, {3, 2}, {4, 3}, {5, 1}, {5, 3}, {7, 1}, {7, 3}, {8, 1}, {9, 2}, {11, 2}}, room, &left_poses,
-           &left_scans);
-  const auto joined = [](std::vector<SE3> a, std::vector<FreeSpaceScan> sa, const std::vector<SE3>& b,
-                         const std::vector<FreeSpaceScan>& sb) {
-    a.insert(a.end(), b.begin(), b.end());
-    sa.insert(sa.end(), sb.begin(), sb.end());
-    return std::make_pair(a, sa);
-  };
-  const auto [left_p, left_s] = joined(stood_poses, stood_scans, left_poses, left_scans);
-  const auto left = segmentFreeSpace(left_p, left_s, room);
+  const std::vector<Vector2> stood_at{{2, 1}, {2, 3}, {4, 2}, {8, 2}, {10, 1}, {10, 3}};
+  const std::vector<Vector2> left_at{{1, 2}, {3, 2}, {4, 3}, {5, 1}, {5, 3}, {7, 1}, {7, 3}, {8, 1}, {9, 2}, {11, 2}};
+  // scanFrom appends: each sequence is its scans in the order taken.
+  std::vector<SE3> left_poses, stay_poses, stood_poses;
+  std::vector<FreeSpaceScan> left_scans, stay_scans, stood_scans;
+  scanFrom(stood_at, with_people, &left_poses, &left_scans);
+  scanFrom(left_at, room, &left_poses, &left_scans);
+  const auto left = segmentFreeSpace(left_poses, left_scans, room);
   ASSERT_EQ(left.size(), 1u);
   EXPECT_GT(iou(left[0].outline, {{0, 0}, {12, 0}, {12, 4}, {0, 4}}), 0.9);
-  const auto [arrived_p, arrived_s] = joined(left_poses, left_scans, stood_poses, stood_scans);
-  const auto [stay_p, stay_s] = joined(arrived_p, arrived_s, stood_poses, stood_scans);
-  EXPECT_EQ(segmentFreeSpace(stay_p, stay_s, room).size(), 2u);
+  scanFrom(left_at, room, &stay_poses, &stay_scans);
+  for (int twice = 0; twice < 2; ++twice) scanFrom(stood_at, with_people, &stay_poses, &stay_scans);
+  EXPECT_EQ(segmentFreeSpace(stay_poses, stay_scans, room).size(), 2u);
   // While they stand, the row cuts the room too.
+  scanFrom(stood_at, with_people, &stood_poses, &stood_scans);
   EXPECT_EQ(segmentFreeSpace(stood_poses, stood_scans, room).size(), 2u);
 }
 
