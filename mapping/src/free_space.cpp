@@ -112,45 +112,110 @@ int wallCells(const Grid& g, const FreeSpaceOptions& o) {
   return std::max(1, static_cast<int>(std::lround(2 * o.wall_half_width / g.cell)) + 1);
 }
 
+// Whether the cell at `p` (in the box's frame) and its eight neighbours are all inside the fill: the fill eroded by
+// one cell, the box's outside counting as outside the fill.
+bool insideWithoutEdge(const cv::Mat& fill, cv::Point p) {
+  if (p.x < 1 || p.y < 1 || p.x + 1 >= fill.cols || p.y + 1 >= fill.rows) return false;
+  for (int dy = -1; dy <= 1; ++dy) {
+    const std::uint8_t* row = fill.ptr<std::uint8_t>(p.y + dy);
+    if (!row[p.x - 1] || !row[p.x] || !row[p.x + 1]) return false;
+  }
+  return true;
+}
+
+// The occupancy of the cells with kMinObstacleHits scan endpoints or more, the only ones whose occupancy decides
+// anything (a few per cent of the grid), so that a revision costs the scans' fills and not a pass over each scan's
+// box per keyframe.
+class ObstacleOccupancy {
+ public:
+  explicit ObstacleOccupancy(const cv::Mat& hit_count) : by_row_(static_cast<std::size_t>(hit_count.rows)) {
+    for (int row = 0; row < hit_count.rows; ++row) {
+      const std::uint16_t* counts = hit_count.ptr<std::uint16_t>(row);
+      for (int col = 0; col < hit_count.cols; ++col) {
+        if (counts[col] < kMinObstacleHits) continue;
+        by_row_[static_cast<std::size_t>(row)].emplace_back(col, static_cast<int>(cells_.size()));
+        cells_.emplace_back(col, row);
+      }
+    }
+    log_odds_.assign(cells_.size(), 0.0f);
+    hit_by_.assign(cells_.size(), -1);
+  }
+
+  // Keyframe k's scan: `hits` its endpoints' cells, `fill` its free polygon drawn over `box`. Passed are the fill's
+  // cells without its edge (which runs along the walls the rays grazed, and would free their cells) and without the
+  // cells this scan hit.
+  void update(int k, const std::vector<cv::Point>& hits, const cv::Mat& fill, const cv::Rect& box) {
+    for (const cv::Point& c : hits) {
+      const int i = indexOf(c);
+      if (i >= 0) hit_by_[static_cast<std::size_t>(i)] = k;
+    }
+    for (int y = box.y; y < box.y + box.height; ++y) {
+      const auto& row = by_row_[static_cast<std::size_t>(y)];
+      for (auto it = std::lower_bound(row.begin(), row.end(), std::make_pair(box.x, -1));
+           it != row.end() && it->first < box.x + box.width; ++it) {
+        const auto i = static_cast<std::size_t>(it->second);
+        float& v = log_odds_[i];
+        if (hit_by_[i] == k) v += kHitLogOdds;
+        else if (insideWithoutEdge(fill, cv::Point(it->first, y) - box.tl())) v += kPassLogOdds;
+        else continue;
+        v = std::min(std::max(v, kMinLogOdds), kMaxLogOdds);
+      }
+    }
+  }
+
+  // The cells still more likely occupied than not cleared from `mask`.
+  void clearOccupied(cv::Mat& mask) const {
+    for (std::size_t i = 0; i < cells_.size(); ++i) {
+      if (log_odds_[i] > 0) mask.at<std::uint8_t>(cells_[i]) = 0;
+    }
+  }
+
+ private:
+  int indexOf(cv::Point c) const {
+    const auto& row = by_row_[static_cast<std::size_t>(c.y)];
+    const auto it = std::lower_bound(row.begin(), row.end(), std::make_pair(c.x, -1));
+    return it != row.end() && it->first == c.x ? it->second : -1;
+  }
+
+  std::vector<std::vector<std::pair<int, int>>> by_row_;  // per grid row: (column, index), columns ascending
+  std::vector<cv::Point> cells_;                          // by index
+  std::vector<float> log_odds_;                           // by index
+  std::vector<int> hit_by_;                               // by index: the last keyframe whose scan ended in it
+};
+
 // Cells seen free by min_free_hits scans and not an obstacle, as a 0/255 mask (the walls not yet drawn). An obstacle
 // is a cell with kMinObstacleHits scan endpoints whose occupancy is still above one half after the last keyframe: a
 // person who stood and walked on leaves no obstacle where the later rays passed.
 cv::Mat seenFree(const Grid& g, const std::vector<std::vector<Vector2>>& polygons,
                  const std::vector<std::vector<Vector2>>& obstacles, const FreeSpaceOptions& o) {
-  cv::Mat free_count(g.rows, g.cols, CV_16U, cv::Scalar(0)), hit_count(g.rows, g.cols, CV_16U, cv::Scalar(0));
-  cv::Mat occupancy(g.rows, g.cols, CV_32F, cv::Scalar(0));
   const cv::Rect whole(0, 0, g.cols, g.rows);
+  std::vector<std::vector<cv::Point>> hits(polygons.size());
+  cv::Mat hit_count(g.rows, g.cols, CV_16U, cv::Scalar(0));
   for (std::size_t k = 0; k < polygons.size(); ++k) {
-    std::vector<cv::Point> pts, hits;
-    for (const Vector2& p : polygons[k]) pts.push_back(g.at(p));
     for (const Vector2& h : obstacles[k]) {
       const cv::Point c = g.at(h);
-      if (whole.contains(c)) hits.push_back(c);
+      if (!whole.contains(c)) continue;
+      hits[k].push_back(c);
+      ++hit_count.at<std::uint16_t>(c);
     }
+  }
+  ObstacleOccupancy occupancy(hit_count);
+  cv::Mat free_count(g.rows, g.cols, CV_16U, cv::Scalar(0));
+  for (std::size_t k = 0; k < polygons.size(); ++k) {
+    std::vector<cv::Point> pts;
+    for (const Vector2& p : polygons[k]) pts.push_back(g.at(p));
     // Only the scan's bounding box is drawn and counted: a keyframe costs its own area, not the floor's.
     cv::Rect box = cv::boundingRect(pts) & whole;
-    if (!hits.empty()) box |= cv::boundingRect(hits);
+    if (!hits[k].empty()) box |= cv::boundingRect(hits[k]);
     if (box.empty()) continue;
-    cv::Mat passed(box.size(), CV_8U, cv::Scalar(0)), hit(box.size(), CV_8U, cv::Scalar(0));
-    cv::fillPoly(passed, std::vector<std::vector<cv::Point>>{pts}, cv::Scalar(1), cv::LINE_8, 0, -box.tl());
+    cv::Mat fill(box.size(), CV_8U, cv::Scalar(0));
+    cv::fillPoly(fill, std::vector<std::vector<cv::Point>>{pts}, cv::Scalar(1), cv::LINE_8, 0, -box.tl());
     cv::Mat counted = free_count(box);
-    cv::add(counted, passed, counted, cv::noArray(), CV_16U);
-    for (const cv::Point& c : hits) {
-      ++hit_count.at<std::uint16_t>(c);
-      hit.at<std::uint8_t>(c - box.tl()) = 1;
-    }
-    // Passed: the polygon's inside, without its edge (which runs along the walls the rays grazed, and would free
-    // their cells) and without the cells this scan hit.
-    cv::erode(passed, passed, cv::Mat(), cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
-    passed.setTo(0, hit);
-    cv::Mat cells = occupancy(box);
-    cv::add(cells, cv::Scalar(kPassLogOdds), cells, passed);
-    cv::add(cells, cv::Scalar(kHitLogOdds), cells, hit);
-    cv::max(cells, kMinLogOdds, cells);
-    cv::min(cells, kMaxLogOdds, cells);
+    cv::add(counted, fill, counted, cv::noArray(), CV_16U);
+    occupancy.update(static_cast<int>(k), hits[k], fill, box);
   }
   cv::Mat mask = free_count >= o.min_free_hits;
-  mask.setTo(0, (hit_count >= kMinObstacleHits) & (occupancy > 0));
+  occupancy.clearOccupied(mask);
   return mask;
 }
 
