@@ -163,7 +163,7 @@ class ObstacleOccupancy {
     }
   }
 
-  // The cells still more likely occupied than not cleared from `mask`.
+  // Clears from `mask` the cells still more likely occupied than free.
   void clearOccupied(cv::Mat& mask) const {
     for (std::size_t i = 0; i < cells_.size(); ++i) {
       if (log_odds_[i] > 0) mask.at<std::uint8_t>(cells_[i]) = 0;
