@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 
 #include "strata/core/errors.h"
 #include "strata/sim/room_shape.h"
@@ -23,8 +25,10 @@ constexpr double kTurnPosition[2] = {0.3, 0.6};  // where a turning corridor tur
 std::vector<double> partition(double length, int n, double lo, double hi, Rng& rng, const std::string& where) {
   if (n == 0) return {};
   if (n * lo > length + kEps || n * hi < length - kEps) {
-    throw InvalidArgument(where + ": " + std::to_string(n) + " rooms " + std::to_string(lo) + "-" + std::to_string(hi) +
-                          " m wide cannot fill " + std::to_string(length) + " m");
+    std::ostringstream why;
+    why << std::setprecision(6) << where << ": " << n << " rooms " << lo << "-" << hi << " m wide cannot fill "
+        << length << " m";
+    throw InvalidArgument(why.str());
   }
   for (int attempt = 0; attempt < 1000; ++attempt) {
     std::vector<double> w(n);

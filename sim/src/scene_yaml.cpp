@@ -209,6 +209,19 @@ class Reader {
     read(node, path, "inner_doors", &l.inner_door_probability, "probability");
     read(node, path, "closets", &l.closet_probability, "probability");
     if (l.room_width[0] > l.room_width[1]) fail(node["room_width"], join(path, "room_width"), "min exceeds max");
+    // The corridor style lays each row's rooms along the whole length as given (the others fit the count to it), so
+    // a row of more rooms at least room_width[0] wide than the length holds can only fail later, without a line.
+    if (l.style == LayoutStyle::Corridor || l.style == LayoutStyle::Mixed) {
+      for (int side = 0; side < 2; ++side) {
+        if (l.rooms[side] * l.room_width[0] > l.length + 1e-6) {
+          std::ostringstream why;
+          why << std::setprecision(6) << l.rooms[side] << " rooms at least " << l.room_width[0]
+              << " m wide do not fit in the length, " << l.length << " m (the " << toString(l.style)
+              << " style lays them all along it)";
+          fail(node["rooms"] ? node["rooms"] : node, join(path, "rooms"), why.str());
+        }
+      }
+    }
     return l;
   }
 

@@ -274,4 +274,28 @@ floors:
   }
 }
 
+TEST(FloorPlans, ACorridorRowOfMoreRoomsThanItsLengthHoldsIsRefusedAtItsLine) {
+  const std::string floor = "    generate: {style: STYLE, length: 30, rooms: [2, 1000000], room_width: [3.5, 9]}\n";
+  const auto scene = [&](const std::string& style) {
+    std::string f = floor;
+    f.replace(f.find("STYLE"), 5, style);
+    return "name: many\nfloors:\n  - height: 3\n" + f;
+  };
+  for (const char* style : {"corridor", "mixed"}) {
+    try {
+      parseScene(scene(style), "many.yaml");
+      FAIL() << style << ": 10^6 rooms 3.5 m wide were taken for a 30 m row";
+    } catch (const ParseError& e) {
+      EXPECT_EQ(e.line(), 4u);
+      EXPECT_EQ(e.message(),
+                "floors[0].generate.rooms: 1000000 rooms at least 3.5 m wide do not fit in the length, 30 m (the " +
+                    std::string(style) + " style lays them all along it)");
+    }
+  }
+  // The other styles fit the count to the length: the same row is a building.
+  Rng rng(1);
+  const World w = buildWorld(parseScene(scene("suites"), "many.yaml"), rng);
+  EXPECT_GT(w.rooms.size(), 4u);
+}
+
 }  // namespace strata::sim
