@@ -7,10 +7,15 @@
 // alone moves a map). Per run: ATE, RPE, loops (precision, recall, pose error median and max), the map's landmarks on
 // people, their views and what those weigh, and the mean weight of the static points' views. Per family and mode: the
 // mean ATE ratios on/off, truth/off and placebo/off, the share of the oracle's gain the weights reach, (1 - on/off) /
-// (1 - truth/off), the worst on/off, and the placebo's farthest |placebo/off - 1|; a PNG of the ratios.
+// (1 - truth/off), the worst on/off, and the placebo's farthest |placebo/off - 1|; how often each ratio is above the
+// per-run bound of weights that never hurt (1.03): of the runs with the weights on, with the oracle's, and of the
+// placebo's draws
+// (--placebo-draws N: N placebos per run, each another random set of static points, so that chance's rate is
+// measured on the same maps, not guessed); a PNG of the ratios.
 //
 //   dynamic [--families queue,hall,crowd,busy] [--seeds N] [--first-seed S] [--modes full,camera] [--png PATH] [--tiny]
 //           [--weights off,on,truth,placebo]   (some of them; without off, on or truth the runs alone, no summary)
+//           [--placebo-draws N]   (placebo runs per family, seed and mode; 1 by default)
 //           [--write-scenes DIR]   (each family-seed's scene YAML, FAMILY_SEED.yaml, to run it alone with `strata run`)
 //           [--person-ray-tolerance DEG]   (landmarks.person_ray_tolerance_deg: the lidar's ray test, 0 off)
 //
@@ -44,6 +49,7 @@ struct Arguments {
   std::vector<std::string> modes{"full", "camera"};
   std::vector<std::string> weights{"off", "on", "truth", "placebo"};  // without off, on or truth: no summary
   int seeds = 5;
+  int placebo_draws = 1;
   std::uint64_t first_seed = 1;
   std::string png = "dynamic.png";
   std::string scenes_dir;  // when set, each family-seed's scene YAML is written there
@@ -59,6 +65,7 @@ Arguments parse(int argc, char** argv) {
     else if (in.is("--modes")) a.modes = bench::splitList(in.value());
     else if (in.is("--weights")) a.weights = bench::splitList(in.value());
     else if (in.is("--seeds")) a.seeds = in.integer();
+    else if (in.is("--placebo-draws")) a.placebo_draws = in.integer();
     else if (in.is("--first-seed")) a.first_seed = std::stoull(in.value());
     else if (in.is("--png")) a.png = in.value();
     else if (in.is("--tiny")) a.tiny = true;
@@ -68,6 +75,7 @@ Arguments parse(int argc, char** argv) {
   }
   if (a.tiny) a.families = {"tiny"}, a.seeds = 1;
   if (a.seeds < 1) throw InvalidArgument("dynamic: --seeds must be at least 1");
+  if (a.placebo_draws < 1 || a.placebo_draws > 100) throw InvalidArgument("dynamic: --placebo-draws must be 1 to 100");
   for (const std::string& m : a.modes) {
     if (m != "full" && m != "camera") throw InvalidArgument("dynamic: unknown mode " + m + " (full or camera)");
   }
@@ -141,22 +149,13 @@ const char* weightsName(Weights w) {
   return kNames[static_cast<int>(w)];
 }
 
-double& ateOf(eval::WeightingAtes& a, Weights w) {
-  switch (w) {
-    case Weights::Off: return a.off;
-    case Weights::On: return a.on;
-    case Weights::Truth: return a.truth;
-    case Weights::Placebo: break;
-  }
-  return a.placebo;
-}
-
 struct Run {
   eval::TruthScores truth;
   double seconds = 0;
 };
 
-Run mapOnce(const sim::Dataset& d, const std::string& mode, Weights weights,
+// `draw`: the placebo's (ignored for the others).
+Run mapOnce(const sim::Dataset& d, const std::string& mode, Weights weights, int draw,
             const std::shared_ptr<const Vocabulary>& vocabulary, double person_ray_tolerance_deg) {
   MapperOptions options;
   options.landmarks.person_ray_tolerance_deg = person_ray_tolerance_deg;
@@ -166,21 +165,38 @@ Run mapOnce(const sim::Dataset& d, const std::string& mode, Weights weights,
   const eval::DynamicEvidence evidence = weights == Weights::Truth     ? eval::DynamicEvidence::GroundTruth
                                          : weights == Weights::Placebo ? eval::DynamicEvidence::Placebo
                                                                        : eval::DynamicEvidence::Detector;
-  const eval::MapperRun run = eval::runMapper(d, options, {}, evidence);
+  const eval::MapperRun run = eval::runMapper(d, options, {}, {evidence, static_cast<std::uint64_t>(draw)});
   return {*eval::scoreMapperRun(run, d).truth, run.total_seconds};
 }
 
-void printRun(const std::string& family, std::uint64_t seed, const std::string& mode, Weights w, const Run& r) {
+void printRun(const std::string& family, std::uint64_t seed, const std::string& mode, const std::string& weights,
+              const Run& r) {
   const eval::LoopScores loops = r.truth.loops.value_or(eval::LoopScores{});
   const eval::LandmarkScores lm = r.truth.landmarks.value_or(eval::LandmarkScores{});
   const double static_views = static_cast<double>(lm.views - lm.views_on_people);
   const double static_weight = static_views > 0 ? (lm.weighted_views - lm.weighted_views_on_people) / static_views : 1;
   std::printf("%-6s %4llu %-6s %-5s %8.5f %8.5f %6.3f %6.3f %5zu %7zu %6zu %7zu %9.1f %7.4f %6.1f %6.1f %6.1f\n",
-              family.c_str(), static_cast<unsigned long long>(seed), mode.c_str(), weightsName(w), r.truth.ate_rmse,
+              family.c_str(), static_cast<unsigned long long>(seed), mode.c_str(), weights.c_str(), r.truth.ate_rmse,
               r.truth.rpe_trans, loops.precision, loops.recall, loops.found, lm.landmarks, lm.on_people,
               lm.views_on_people, lm.weighted_views_on_people, static_weight, 1000 * loops.translation_error_median,
               1000 * loops.translation_error_max, r.seconds);
   std::fflush(stdout);
+}
+
+// Weights that never hurt keep on / off at most this on every run (docs/objects.md).
+constexpr double kPerRunBound = 1.03;
+
+// Over every family and mode: how many runs are above the per-run bound with the weights on, with the oracle's, and
+// how many of the placebo's draws (chance's rate on the same maps).
+void printAboveBound(const std::vector<eval::WeightingAtes>& runs) {
+  const eval::WeightingGain g = eval::weightingGain(runs, kPerRunBound);
+  std::size_t draws = 0;
+  for (const eval::WeightingAtes& a : runs) draws += a.placebos.size();
+  const auto n = static_cast<double>(runs.size());
+  std::printf("runs above %.2fx the weights off: on %.0f of %zu, truth %.0f of %zu", kPerRunBound, g.on_above * n,
+              runs.size(), g.truth_above * n, runs.size());
+  if (draws > 0) std::printf(", placebo %.0f of %zu draws", g.placebo_above * static_cast<double>(draws), draws);
+  std::printf("\n");
 }
 
 }  // namespace
@@ -209,36 +225,48 @@ int main(int argc, char** argv) {
           eval::WeightingAtes a;
           for (Weights w : {Weights::Off, Weights::On, Weights::Truth, Weights::Placebo}) {
             if (std::find(args.weights.begin(), args.weights.end(), weightsName(w)) == args.weights.end()) continue;
-            const Run r = mapOnce(d, mode, w, vocabulary, args.person_ray_tolerance_deg);
-            printRun(family, seed, mode, w, r);
-            ateOf(a, w) = r.truth.ate_rmse;
-            if (r.truth.loops && r.truth.loops->found > 0)
-              worst_precision = std::min(worst_precision, r.truth.loops->precision);
+            const int draws = w == Weights::Placebo ? args.placebo_draws : 1;
+            for (int draw = 0; draw < draws; ++draw) {
+              const Run r = mapOnce(d, mode, w, draw, vocabulary, args.person_ray_tolerance_deg);
+              const std::string name = w == Weights::Placebo ? "pl" + std::to_string(draw) : weightsName(w);
+              printRun(family, seed, mode, name, r);
+              const double ate = r.truth.ate_rmse;
+              if (w == Weights::Off) a.off = ate;
+              else if (w == Weights::On) a.on = ate;
+              else if (w == Weights::Truth) a.truth = ate;
+              else a.placebos.push_back(ate);
+              if (r.truth.loops && r.truth.loops->found > 0)
+                worst_precision = std::min(worst_precision, r.truth.loops->precision);
+            }
           }
           if (a.off > 0 && a.on > 0 && a.truth > 0) ates[{family, mode}].push_back(a);
         }
       }
     }
-    std::printf("\n%-6s %-6s %5s %9s %9s %9s %7s %9s %9s %8s\n", "family", "mode", "seeds", "ATE off", "on/off",
-                "truth/off", "share", "worst on", "plac/off", "plac|d|");
+    std::printf("\n%-6s %-6s %5s %9s %9s %9s %7s %9s %9s %8s %7s %7s %7s\n", "family", "mode", "seeds", "ATE off",
+                "on/off", "truth/off", "share", "worst on", "plac/off", "plac|d|", "on>b", "tru>b", "plac>b");
     std::vector<bench::StripGroup> groups;
+    std::vector<eval::WeightingAtes> all;
     for (const auto& [key, runs] : ates) {
-      const eval::WeightingGain g = eval::weightingGain(runs);
+      const eval::WeightingGain g = eval::weightingGain(runs, kPerRunBound);
       double off = 0;
       for (const eval::WeightingAtes& a : runs) off += a.off / static_cast<double>(runs.size());
-      std::printf("%-6s %-6s %5zu %9.5f %9.3f %9.3f %7.2f %9.3f %9.3f %8.3f%s\n", key.first.c_str(), key.second.c_str(),
-                  g.runs, off, g.on_ratio, g.truth_ratio, g.share, g.worst_on_ratio, g.placebo_ratio, g.placebo_spread,
+      std::printf("%-6s %-6s %5zu %9.5f %9.3f %9.3f %7.2f %9.3f %9.3f %8.3f %7.2f %7.2f %7.2f%s\n", key.first.c_str(),
+                  key.second.c_str(), g.runs, off, g.on_ratio, g.truth_ratio, g.share, g.worst_on_ratio,
+                  g.placebo_ratio, g.placebo_spread, g.on_above, g.truth_above, g.placebo_above,
                   g.truth_ratio <= 0.85 ? "  (oracle gains >= 15%)" : "");
       const std::string name = key.first + " " + key.second;
       bench::StripGroup on{name + " on", {}}, truth{name + " truth", {}}, placebo{name + " placebo", {}};
       for (const eval::WeightingAtes& a : runs) {
         on.values.push_back(a.on / a.off);
         truth.values.push_back(a.truth / a.off);
-        if (a.placebo > 0) placebo.values.push_back(a.placebo / a.off);
+        for (const double p : a.placebos) placebo.values.push_back(p / a.off);
       }
       for (bench::StripGroup* group : {&on, &truth, &placebo})
         if (!group->values.empty()) groups.push_back(std::move(*group));
+      all.insert(all.end(), runs.begin(), runs.end());
     }
+    if (!all.empty()) printAboveBound(all);
     std::printf("loop precision, worst run: %.3f\n", worst_precision);
     if (!args.png.empty()) {
       bench::writeStripPlot(

@@ -56,6 +56,7 @@ strata_add_test(mapping_tests unit
           mapping/scene_graph_mapping_test.cpp mapping/feature_tracks_test.cpp mapping/loop_refinement_test.cpp mapping/loop_layer_test.cpp
           mapping/free_space_test.cpp mapping/room_use_test.cpp mapping/room_layer_test.cpp mapping/serial_worker_test.cpp
           mapping/person_sightings_test.cpp mapping/weighting_gain_test.cpp mapping/input_screen_test.cpp
+          mapping/dynamic_evidence_test.cpp
   LIBS strata::mapping strata::eval strata::io)
 # The loop closer's bundle adjustment and worker are internal to mapping/ (their headers are in mapping/src).
 target_include_directories(mapping_tests PRIVATE ${PROJECT_SOURCE_DIR}/mapping/src)

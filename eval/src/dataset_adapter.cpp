@@ -40,11 +40,11 @@ ImageFeatures imageFeatures(const std::vector<const sim::FeatureObservation*>& f
 
 // Per ground-truth landmark, whether it lies on a person (GroundTruth), or whether it is one of the static ones
 // drawn (Placebo).
-std::map<std::int64_t, bool> evidenceByLandmark(const sim::Dataset& d, DynamicEvidence evidence) {
+std::map<std::int64_t, bool> evidenceByLandmark(const sim::Dataset& d, EvidenceSource evidence) {
   if (!d.truth) throw InvalidArgument("dynamic probabilities from the ground truth: the dataset has none");
   std::map<std::int64_t, bool> on_person;
   for (const sim::GroundTruth::Landmark& l : d.truth->landmarks) on_person[l.id] = l.person >= 0;
-  if (evidence != DynamicEvidence::Placebo) return on_person;
+  if (evidence.kind != DynamicEvidence::Placebo) return on_person;
   double people = 0, all = 0;
   for (const sim::FeatureObservation& f : d.features) {
     const auto it = on_person.find(f.landmark);
@@ -52,9 +52,11 @@ std::map<std::int64_t, bool> evidenceByLandmark(const sim::Dataset& d, DynamicEv
     ++all;
   }
   const double share = all > people ? people / (all - people) : 0;  // of the static features
+  // Draw 0 hashes the landmark's id alone (the placebo before it had draws); each other draw salts the id.
+  const std::uint64_t salt = evidence.placebo_draw == 0 ? 0 : splitMix64(evidence.placebo_draw);
   std::map<std::int64_t, bool> drawn;
   for (const auto& [id, person] : on_person) {
-    const double u = static_cast<double>(splitMix64(static_cast<std::uint64_t>(id)) >> 11) * 0x1.0p-53;
+    const double u = static_cast<double>(splitMix64(static_cast<std::uint64_t>(id) ^ salt) >> 11) * 0x1.0p-53;
     drawn[id] = !person && u < share;
   }
   return drawn;
@@ -74,7 +76,7 @@ double dynamicProbability(const sim::FeatureObservation& f, const ObjectLayerOpt
 
 }  // namespace
 
-DatasetAdapter::DatasetAdapter(const sim::Dataset& dataset, const MapperOptions& options, DynamicEvidence evidence,
+DatasetAdapter::DatasetAdapter(const sim::Dataset& dataset, const MapperOptions& options, EvidenceSource evidence,
                                std::vector<FaultInjection> faults)
     : dataset_(dataset), options_(options), detections_(detectionsByKeyframe(dataset)), faults_(std::move(faults)) {
   if (dataset.odometry.empty()) throw InvalidArgument("the dataset has no keyframes");
@@ -84,7 +86,7 @@ DatasetAdapter::DatasetAdapter(const sim::Dataset& dataset, const MapperOptions&
   }
   options_.objects.class_names = dataset.info.class_names;
   // The oracle's and the placebo's evidence are theirs alone: not the detector's people too.
-  if (evidence != DynamicEvidence::Detector) {
+  if (evidence.kind != DynamicEvidence::Detector) {
     on_person_ = evidenceByLandmark(dataset, evidence);
     options_.landmarks.person_sightings = false;
   }
@@ -191,9 +193,9 @@ std::vector<ImageFeatures> cameraFrames(const sim::Dataset& d) {
 }
 
 std::vector<std::vector<double>> dynamicProbabilities(const sim::Dataset& d, const ObjectLayerOptions& objects,
-                                                      DynamicEvidence evidence) {
+                                                      EvidenceSource evidence) {
   std::optional<std::map<std::int64_t, bool>> on_person;
-  if (evidence != DynamicEvidence::Detector) on_person = evidenceByLandmark(d, evidence);
+  if (evidence.kind != DynamicEvidence::Detector) on_person = evidenceByLandmark(d, evidence);
   std::vector<std::vector<double>> out;
   for (const auto& features : featuresByKeyframe(d)) {
     out.emplace_back();

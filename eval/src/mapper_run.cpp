@@ -14,7 +14,7 @@ double since(std::chrono::steady_clock::time_point start) {
 }  // namespace
 
 MapperRun runMapper(const sim::Dataset& d, const MapperOptions& options,
-                    const std::function<void(std::size_t, std::size_t)>& progress, DynamicEvidence evidence,
+                    const std::function<void(std::size_t, std::size_t)>& progress, EvidenceSource evidence,
                     const std::vector<FaultInjection>& faults) {
   const auto start = std::chrono::steady_clock::now();
   const DatasetAdapter adapter(d, options, evidence, faults);

@@ -23,6 +23,15 @@ namespace strata::eval {
 // 0 for any other: how much a map moves when as much is taken out of it at random, the noise floor of the others.
 enum class DynamicEvidence { Detector, GroundTruth, Placebo };
 
+// The evidence, and for the placebo which of its draws: each draw takes another random set of static points out
+// (draw 0 the benchmark's first), so that several draws show how far chance moves one map, not one sample of it.
+struct EvidenceSource {
+  EvidenceSource(DynamicEvidence evidence = DynamicEvidence::Detector, std::uint64_t draw = 0)  // NOLINT: implicit
+      : kind(evidence), placebo_draw(draw) {}
+  DynamicEvidence kind;
+  std::uint64_t placebo_draw;
+};
+
 class DatasetAdapter {
  public:
   // The keyframes carry the camera features when options.loops.vocabulary is set (their dynamic probabilities from
@@ -31,7 +40,7 @@ class DatasetAdapter {
   // detection of a keyframe the dataset does not have.
   // `faults` are injected into the keyframes as they are asked for (sensor_faults.h; none by default).
   DatasetAdapter(const sim::Dataset& dataset, const MapperOptions& options,
-                 DynamicEvidence evidence = DynamicEvidence::Detector, std::vector<FaultInjection> faults = {});
+                 EvidenceSource evidence = DynamicEvidence::Detector, std::vector<FaultInjection> faults = {});
 
   // The options with the dataset's sensor models in (pixel noise, the detector's class names): what the mapper runs
   // with.
@@ -73,6 +82,6 @@ std::vector<ImageFeatures> cameraFrames(const sim::Dataset& dataset);
 // (objects.class_names must be the dataset's). Throws InvalidArgument for GroundTruth or Placebo on a dataset without
 // ground truth.
 std::vector<std::vector<double>> dynamicProbabilities(const sim::Dataset& dataset, const ObjectLayerOptions& objects,
-                                                      DynamicEvidence evidence = DynamicEvidence::Detector);
+                                                      EvidenceSource evidence = DynamicEvidence::Detector);
 
 }  // namespace strata::eval

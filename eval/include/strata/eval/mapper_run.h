@@ -36,7 +36,7 @@ struct MapperRun {
 // Every keyframe to the mapper, then its global optimization. progress(done, total) after each keyframe.
 MapperRun runMapper(const sim::Dataset& dataset, const MapperOptions& options,
                     const std::function<void(std::size_t, std::size_t)>& progress = {},
-                    DynamicEvidence evidence = DynamicEvidence::Detector,
+                    EvidenceSource evidence = DynamicEvidence::Detector,
                     const std::vector<FaultInjection>& faults = {});
 
 }  // namespace strata::eval
