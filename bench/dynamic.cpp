@@ -9,9 +9,8 @@
 // mean ATE ratios on/off, truth/off and placebo/off, the share of the oracle's gain the weights reach, (1 - on/off) /
 // (1 - truth/off), the worst on/off, and the placebo's farthest |placebo/off - 1|; how often each ratio is above the
 // per-run bound of weights that never hurt (1.03): of the runs with the weights on, with the oracle's, and of the
-// placebo's draws
-// (--placebo-draws N: N placebos per run, each another random set of static points, so that chance's rate is
-// measured on the same maps, not guessed); a PNG of the ratios.
+// placebo's draws (--placebo-draws N: N placebos per run, each another random set of static points, so that chance's
+// rate is measured on the same maps, not guessed); a PNG of the ratios.
 //
 //   dynamic [--families queue,hall,crowd,busy] [--seeds N] [--first-seed S] [--modes full,camera] [--png PATH] [--tiny]
 //           [--weights off,on,truth,placebo]   (some of them; without off, on or truth the runs alone, no summary)
