@@ -287,7 +287,9 @@ int PlaneLayer::associate(const PlaneObservation& obs, const SE3& T_lw, int floo
     r.head<2>() = B.transpose() * predicted.normal();
     r.z() = predicted.distance() - obs.plane.distance();
     const double mahalanobis2 = r.dot(S_inverse * r);  // PosePlaneFactor's residual before whitening
-    if (mahalanobis2 < best_cost && !(std::abs(r.z()) > options_.merge_distance && walkedBetween(m, lo, hi))) {
+    // Past a stretch of the plane's line the robot walked through, the patch is another wall (across a corridor),
+    // however near its offset: walls on either side of a corridor may be in line to a few centimetres.
+    if (mahalanobis2 < best_cost && !walkedBetween(m, lo, hi)) {
       best_cost = mahalanobis2;
       best = static_cast<int>(m);
     }
@@ -384,6 +386,8 @@ void PlaneLayer::mergeDuplicates(const std::function<void(Key gone)>& before_mer
           planes_[b].extent_max.z() < planes_[a].extent_min.z() - margin) {
         continue;
       }
+      // Two walls in line across a walked gap (a corridor's two sides) are two, as association keeps them.
+      if (walkedBetween(a, planes_[b].extent_min, planes_[b].extent_max)) continue;
       before_merge(planes_[b].key);
       merge(static_cast<int>(b), static_cast<int>(a));
     }

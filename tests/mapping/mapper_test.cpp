@@ -146,6 +146,20 @@ std::size_t planesFacing(const Mapper& mapper, const Vector3& normal) {
   return n;
 }
 
+// The robot sees a wall at x = 5 from y = -3 to 0, walks to (6, 1.2) through its line (`through`) or sideways to
+// (0, 1.2), comes back to (0, 1.2) and sees a second wall at x = `second` from y = `from` to `from` + 3.
+void walkPastAWall(Mapper& mapper, double second, double from, bool through) {
+  KeyframeInput in;
+  in.scan = wallScan(5.0, -3.0, 0.0);
+  mapper.addKeyframe(in);
+  in.scan = {};
+  in.odometry = SE3(SO3(), through ? Vector3(6, 1.2, 0) : Vector3(0, 1.2, 0));
+  mapper.addKeyframe(in);
+  in.scan = wallScan(second, from - 1.2, from + 1.8);
+  in.odometry = SE3(SO3(), through ? Vector3(-6, 0, 0) : Vector3::Zero());
+  mapper.addKeyframe(in);
+}
+
 }  // namespace
 
 // Two parallel walls 0.2 m apart (a partition offset at a corridor) are two planes, by the Mahalanobis gate; the
@@ -174,34 +188,46 @@ TEST(Mapper, AssociationGateTellsOffsetWallsApart) {
 }
 
 // Past a stretch of a wall's line that the robot walked through (a corridor between two rooms' walls, wider than
-// planes.association_gap), a patch is that wall only on its surface (within merge_distance): walls 0.15 m out of line
-// there are two planes even with a prediction loose enough to take them in, while the same wall 2 cm off is one, and
-// without the walk through (the wall may run on behind what hid it) the gate alone decides.
-TEST(Mapper, AWallPastWhereTheRobotWalkedIsThePlaneOnlyOnItsSurface) {
+// planes.association_gap), a patch is another wall, however near its offset: walls on either side of a corridor may be
+// a few centimetres out of line, which a drifted pose cannot tell from in line (bench/dynamic busy seed 7: a room's
+// wall took a patch of the wall across, 27 cm out of line and 6 cm by the drifted pose). Without the walk through (the
+// wall may run on behind what hid it) the gate alone decides, so that the patch pulls a drifted pose back.
+TEST(Mapper, AWallPastWhereTheRobotWalkedIsAnotherPlane) {
   MapperOptions options;
   options.layers = MapperLayers::Planes;
   options.planes.association_distance_sigma = 0.15;
-  // The first wall at x = 5 from y = -3 to 0; the robot walks to (6, 1.2) through its line or sideways to (0, 1.2),
-  // comes back to (0, 1.2) and sees the second wall at x = `second` from y = `from` to `from` + 3.
   const auto facing = [&](const MapperOptions& o, double second, double from, bool through) {
     Mapper mapper(o);
-    KeyframeInput in;
-    in.scan = wallScan(5.0, -3.0, 0.0);
-    mapper.addKeyframe(in);
-    in.scan = {};
-    in.odometry = SE3(SO3(), through ? Vector3(6, 1.2, 0) : Vector3(0, 1.2, 0));
-    mapper.addKeyframe(in);
-    in.scan = wallScan(second, from - 1.2, from + 1.8);
-    in.odometry = SE3(SO3(), through ? Vector3(-6, 0, 0) : Vector3::Zero());
-    mapper.addKeyframe(in);
+    walkPastAWall(mapper, second, from, through);
     return planesFacing(mapper, -Vector3::UnitX());
   };
   EXPECT_EQ(facing(options, 5.15, 2.5, true), 2u) << "out of line past the walk through";
-  EXPECT_EQ(facing(options, 5.02, 2.5, true), 1u) << "in line past the walk through";
+  EXPECT_EQ(facing(options, 5.06, 2.5, true), 2u) << "6 cm off past the walk through";
+  EXPECT_EQ(facing(options, 5.0, 2.5, true), 2u) << "in line past the walk through";
   EXPECT_EQ(facing(options, 5.15, 2.5, false), 1u) << "out of line, no walk through: the gate decides";
   EXPECT_EQ(facing(options, 5.15, 0.2, true), 1u) << "beside it (0.2 m): the gate decides";
   options.planes.association_gap = 10;
   EXPECT_EQ(facing(options, 5.15, 2.5, true), 1u) << "the walk through a gap narrower than association_gap";
+}
+
+// Two planes of one floor facing the same way within merge_distance are one (the duplicates' merge), but not two
+// walls on either side of a stretch of their line the robot walked through: association keeps them apart, and so
+// must the merge, or the two become one plane at the next revision.
+TEST(Mapper, TwoWallsInLineAcrossAWalkedGapAreNotMerged) {
+  MapperOptions options;
+  options.layers = MapperLayers::Full;
+  options.revision_interval = 4;  // the merge runs at keyframe 3
+  const auto facing = [&](bool through) {
+    Mapper mapper(options);
+    walkPastAWall(mapper, 5.06, 2.5, through);  // 6 cm out of line
+    KeyframeInput again;                        // standing still, seeing the second wall again
+    again.scan = wallScan(5.06, 1.3, 4.3);
+    mapper.addKeyframe(again);
+    return planesFacing(mapper, -Vector3::UnitX());
+  };
+  EXPECT_EQ(facing(true), 2u) << "across the walked gap";
+  // Without the walk through, the gate and the merge both take the second patch as the first wall.
+  EXPECT_EQ(facing(false), 1u);
 }
 
 // After mapping, no two planes of one floor are the same surface (duplicates are merged).

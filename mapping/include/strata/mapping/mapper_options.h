@@ -40,10 +40,10 @@ struct PlaneLayerOptions {
   // the prediction may be off by (association_angle_sigma_deg on the normal, association_distance_sigma on the
   // offset). The nearest wins. A wall's patch more than association_gap along the wall from the plane's extent,
   // where the robot's path crossed the plane's line in between (no wall runs on there: a corridor between two rooms'
-  // walls), is that plane only if its offset is within merge_distance, as two map planes must be to be one: such
-  // walls are often a few tens of centimetres out of line, inside the gate once the pose has drifted, and one wrong
-  // association pulls all the keyframes behind it onto the other wall. Where the path did not cross (the wall may
-  // run on behind what hid it), the gate alone decides, so that a drifted pose is pulled back onto the wall.
+  // walls), is another wall, however near its offset: such walls are often a few centimetres to a few tens out of
+  // line, which a drifted pose cannot tell from in line, and one wrong association pulls all the keyframes behind it
+  // onto the other wall (the duplicates' merge below keeps them apart too). Where the path did not cross (the wall
+  // may run on behind what hid it), the gate alone decides, so that a drifted pose is pulled back onto the wall.
   double angle_gate_deg = 8;
   double association_angle_sigma_deg = 1.0;
   double association_distance_sigma = 0.05;  // [m]
@@ -85,7 +85,8 @@ struct PlaneLayerOptions {
   double tie_distance_sigma = 0.05;  // [m]
   double tie_loss_scale = 2.0;
   // Duplicates (Full layers): two planes of one floor facing the same way within merge_angle_deg, merge_distance
-  // apart, whose height ranges meet, are one plane (checked with the rooms and before the global optimization).
+  // apart, whose height ranges meet, are one plane (checked with the rooms and before the global optimization),
+  // unless the robot's path crossed their line between them more than association_gap from both (as above).
   double merge_angle_deg = 3;
   double merge_distance = 0.08;  // [m]
 };
