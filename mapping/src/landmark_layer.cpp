@@ -51,22 +51,92 @@ bool onPlane(const PlaneObservation& plane, const Vector3& point, double band) {
          ((plane.extent_min - point).array() <= margin.array()).all();
 }
 
+// A scan point (lidar frame; `world` the same in the world) on the person of sighting s: in the box, above its
+// lowest two growths (the floor under them) and on none of the scan's planes (a wall behind them).
+bool onPerson(const PersonSighting& s, const Vector3& local, const Vector3& world,
+              const std::vector<PlaneObservation>& planes, double plane_band) {
+  const double lowest = s.centre.z() - s.half_extent.z() + 2 * s.growth;  // the floor is a growth below the person
+  if (!local.allFinite() || !s.holds(world) || world.z() < lowest) return false;
+  return std::none_of(planes.begin(), planes.end(),
+                      [&](const PlaneObservation& plane) { return onPlane(plane, local, plane_band); });
+}
+
 }  // namespace
 
 void addLidarReturns(std::vector<PersonSighting>* people, const std::vector<Eigen::Vector3f>& scan,
                      const SE3& T_body_lidar, const std::vector<PlaneObservation>& planes, double plane_band) {
   for (PersonSighting& s : *people) {
     const SE3 T_world_lidar = s.T_world_body * T_body_lidar;
-    const double lowest = s.centre.z() - s.half_extent.z() + 2 * s.growth;  // the floor is a growth below the person
     for (const Eigen::Vector3f& p : scan) {
       const Vector3 local = p.cast<double>();
       const Vector3 world = T_world_lidar * local;
-      if (!local.allFinite() || !s.holds(world) || world.z() < lowest) continue;
-      if (std::any_of(planes.begin(), planes.end(),
-                      [&](const PlaneObservation& plane) { return onPlane(plane, local, plane_band); }))
-        continue;
-      s.returns.push_back(world);
+      if (onPerson(s, local, world, planes, plane_band)) s.returns.push_back(world);
     }
+  }
+}
+
+PersonPresence personPresence(const PersonSighting& person, const std::vector<Eigen::Vector3f>& scan,
+                              const SE3& T_world_lidar, const std::vector<PlaneObservation>& planes, double plane_band,
+                              std::vector<Vector3>* returns) {
+  constexpr int kMinRaysThrough = 2;  // one ray may graze the person's edge
+  const Vector3 origin = T_world_lidar.translation();
+  const Vector2 centre = (person.centre - origin).head<2>();
+  // From inside the box (the robot passing the person closely, as the map has them) nothing can be told.
+  if ((centre.cwiseAbs() - person.half_extent.head<2>()).maxCoeff() <= 0) return PersonPresence::Unseen;
+  const double core = std::min(person.half_extent.x(), person.half_extent.y()) - person.growth;
+  const double top = person.centre.z() + person.half_extent.z() - person.growth;
+  bool present = false;
+  int aimed = 0, through = 0;
+  for (const Eigen::Vector3f& p : scan) {
+    const Vector3 local = p.cast<double>();
+    const Vector3 world = T_world_lidar * local;
+    if (onPerson(person, local, world, planes, plane_band)) {
+      if (returns) returns->push_back(world);
+      present = present || world.z() >= person.centre.z();
+      continue;
+    }
+    if (!local.allFinite()) continue;
+    // A ray aimed at the person's upper half: its closest approach to the box's centre, horizontally, within the
+    // person's half-width, at a height in that half. It looked through their place if it ended beyond it.
+    const Vector3 ray = world - origin;
+    const double length2 = ray.head<2>().squaredNorm();
+    if (!(length2 > 0)) continue;
+    const double t = centre.dot(ray.head<2>()) / length2;
+    if (t <= 0) continue;
+    const double height = origin.z() + t * ray.z();
+    if ((t * ray.head<2>() - centre).norm() > core || height < person.centre.z() || height > top) continue;
+    ++aimed;
+    through += t < 1;
+  }
+  if (present) return PersonPresence::Present;
+  // Most of the rays aimed there looked through: with the place half hidden (a wall's end, the map's error in
+  // where the box lies), the rays that pass beside what hides it tell nothing of the person.
+  return through >= kMinRaysThrough && 2 * through >= aimed ? PersonPresence::Left : PersonPresence::Unseen;
+}
+
+void carryStandingPeople(const std::vector<PersonSighting>& previous, std::vector<PersonSighting>* people,
+                         const std::vector<Eigen::Vector3f>& scan, const SE3& T_world_body, const SE3& T_body_lidar,
+                         const std::vector<PlaneObservation>& planes, double plane_band, int max_unseen) {
+  const std::size_t fresh = people->size();
+  for (const PersonSighting& before : previous) {
+    if (!before.confirmed) continue;  // perhaps a detector's false person
+    const bool seen_anew = std::any_of(people->begin(), people->begin() + static_cast<std::ptrdiff_t>(fresh),
+                                       [&](const PersonSighting& now) { return before.holds(now.centre); });
+    if (seen_anew) continue;
+    PersonSighting carried = before;
+    carried.returns.clear();
+    carried.T_world_body = T_world_body;
+    carried.confirmed = false;
+    carried.carried = true;
+    switch (personPresence(before, scan, T_world_body * T_body_lidar, planes, plane_band, &carried.returns)) {
+      case PersonPresence::Present: carried.unseen = 0; break;
+      case PersonPresence::Left: continue;
+      case PersonPresence::Unseen:
+        if (++carried.unseen > max_unseen) continue;
+        carried.returns.clear();  // what the box holds now is not shown to be the person
+        break;
+    }
+    people->push_back(std::move(carried));
   }
 }
 
@@ -154,6 +224,11 @@ double LandmarkLayer::weightOf(const LoopCloser& closer, int track) const {
 // one of the next keyframes (standing, or a step further). A sighting counts once another keyframe's is near it.
 std::vector<std::pair<std::size_t, std::size_t>> LandmarkLayer::confirm(std::size_t k) {
   std::vector<std::pair<std::size_t, std::size_t>> fresh;
+  for (std::size_t a = 0; a < people_[k].size(); ++a) {
+    if (!people_[k][a].carried || people_[k][a].confirmed) continue;
+    people_[k][a].confirmed = true;  // it continues a confirmed sighting
+    fresh.emplace_back(k, a);
+  }
   const auto window = static_cast<std::size_t>(options_.person_window);
   for (std::size_t j = k > window ? k - window : 0; j < k; ++j) {
     for (std::size_t a = 0; a < people_[k].size(); ++a) {
@@ -167,6 +242,11 @@ std::vector<std::pair<std::size_t, std::size_t>> LandmarkLayer::confirm(std::siz
     }
   }
   return fresh;
+}
+
+const std::vector<PersonSighting>& LandmarkLayer::lastSightings() const {
+  static const std::vector<PersonSighting> kNone;
+  return people_.empty() ? kNone : people_.back();
 }
 
 double LandmarkLayer::personAt(const Vector3& point, std::size_t k) const {

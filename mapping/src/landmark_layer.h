@@ -30,6 +30,10 @@ struct PersonSighting {
   double probability = 0;
   double growth = 0;       // [m] how much the box was grown on each side for the detection's uncertainty
   bool confirmed = false;  // the layer's: another keyframe's sighting is near it
+  // Carried from the keyframe before (carryStandingPeople): no detection of this keyframe, but the person was
+  // confirmed there and is still (or, for `unseen` keyframes, may still be) where they stood.
+  bool carried = false;
+  int unseen = 0;  // keyframes since the lidar last showed the person there
   // What the keyframe's lidar saw of the person: its returns inside the box, off the scan's planes (world frame, at
   // the keyframe's estimate then, as the box), and that estimate, from which the keyframe's camera looked.
   std::vector<Vector3> returns;
@@ -54,6 +58,26 @@ std::vector<PersonSighting> personSightings(const std::vector<ObjectMeasurement>
 void addLidarReturns(std::vector<PersonSighting>* people, const std::vector<Eigen::Vector3f>& scan,
                      const SE3& T_body_lidar, const std::vector<PlaneObservation>& planes, double plane_band);
 
+// Whether a person sighted at an earlier keyframe still stands where they were, by this keyframe's scan (lidar
+// frame, at T_world_lidar): Present when a return off the scan's planes lies in the upper half of their box (their
+// torso and head; the furniture a grown box reaches is lower), Left when none does and the lidar looked through
+// that upper half, past the person's place (two rays at least, within their half-width of the box's centre, and
+// at least half of those aimed there), Unseen otherwise (out of range, hidden behind something nearer, or the lidar
+// inside the box). `returns` (optional) receives the returns in the box, as addLidarReturns finds them.
+enum class PersonPresence { Present, Left, Unseen };
+PersonPresence personPresence(const PersonSighting& person, const std::vector<Eigen::Vector3f>& scan,
+                              const SE3& T_world_lidar, const std::vector<PlaneObservation>& planes, double plane_band,
+                              std::vector<Vector3>* returns = nullptr);
+
+// A detector misses a person now and then, and one past its range or half out of the image always, while the
+// camera still sees their points: so each of the last keyframe's confirmed sightings (`previous`) is carried into
+// this keyframe's (`people`, at T_world_body) while the scan shows the person still there, and for up to
+// max_unseen keyframes while it shows nothing there either way; not once the lidar has seen the place empty, nor
+// where one of this keyframe's own sightings has its centre (the person is seen anew).
+void carryStandingPeople(const std::vector<PersonSighting>& previous, std::vector<PersonSighting>* people,
+                         const std::vector<Eigen::Vector3f>& scan, const SE3& T_world_body, const SE3& T_body_lidar,
+                         const std::vector<PlaneObservation>& planes, double plane_band, int max_unseen);
+
 class LandmarkLayer {
  public:
   LandmarkLayer(const LandmarkLayerOptions& options, FactorGraph& graph);
@@ -68,6 +92,8 @@ class LandmarkLayer {
   void setActive(std::size_t first);
   void releaseAll();
   bool empty() const { return landmarks_.empty(); }
+  // The last keyframe's sightings (none before the first keyframe).
+  const std::vector<PersonSighting>& lastSightings() const;
   // The landmarks with views, at their current estimates; closer is the one addKeyframe was given.
   std::vector<MapLandmark> landmarks(const LoopCloser& closer) const;
 

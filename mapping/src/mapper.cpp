@@ -104,9 +104,13 @@ KeyframeReport Mapper::addKeyframe(const KeyframeInput& given) {
   std::vector<PersonSighting> people;
   if (evidence && options_.landmarks.person_sightings) {
     people = personSightings(input.objects, pose(k), options_.objects);
+    const double band = options_.planes.extraction.distance_threshold;
     if (options_.landmarks.person_ray_tolerance_deg > 0)
-      addLidarReturns(&people, input.scan, input.T_body_lidar, observed,
-                      options_.planes.extraction.distance_threshold);
+      addLidarReturns(&people, input.scan, input.T_body_lidar, observed, band);
+    if (options_.landmarks.carry_standing_people) {
+      carryStandingPeople(landmarks_->lastSightings(), &people, input.scan, pose(k), input.T_body_lidar, observed, band,
+                          options_.landmarks.person_window);
+    }
   }
   landmarks_->addKeyframe(k, loops_->closer(), std::move(people));
   if (loop) loops_->add(*loop);

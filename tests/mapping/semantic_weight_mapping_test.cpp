@@ -116,8 +116,9 @@ TEST(SemanticWeights, APersonWhoStandsThenWalksIsWeightedDownOnceSeen) {
   };
   const auto [people_seen, static_seen] = weights(true);
   const auto [people_unseen, static_unseen] = weights(false);
-  // Measured: 0.144 with the sightings, 0.396 without (the image boxes alone); static views 0.977 and 0.990. The
-  // rest are people the detector never finds (beyond its range, or their middle hidden).
+  // Measured: 0.037 with the sightings (carried while the lidar shows the person standing), 0.396 without (the image
+  // boxes alone); static views 0.971 and 0.990. The rest are people the detector never finds (beyond its range, or
+  // their middle hidden).
   EXPECT_LT(people_seen, 0.2);
   EXPECT_LT(people_seen, 0.5 * people_unseen);
   EXPECT_GT(static_seen, 0.95);  // the boxes hold few static points
@@ -154,8 +155,8 @@ TEST(SemanticWeights, AWalkersViewsAreFoundByTheirRaysThroughTheLidarsPerson) {
   const auto [people_boxes, static_boxes] = weights(0, 2);
   const auto [people_once, static_once] = weights(1.0, 1);
   const auto [people_twice, static_twice] = weights(1.0, 2);
-  // Measured: people's views 0.117 without the rays, 0.044 with one keyframe's, 0.117 with two (these walkers'
-  // tracks are short); static views 0.9753, 0.9692 and 0.9739.
+  // Measured: people's views 0.117 without the rays, 0.044 with one keyframe's and with two (the sightings carried
+  // between detections give two keyframes' rays); static views 0.9744, 0.9684 and 0.9725.
   EXPECT_LT(people_once, 0.7 * people_boxes);
   EXPECT_LE(people_twice, people_boxes);
   EXPECT_GT(static_once, 0.95);

@@ -190,6 +190,11 @@ struct LandmarkLayerOptions {
   // sighting counts once one of another keyframe within person_window is within person_confirm_distance of it (a
   // person standing, or a step further): the detector's false people are single detections at random places.
   bool person_sightings = true;
+  // A confirmed sighting is carried into the next keyframe, where the detector may miss the person (past its range,
+  // half out of the image), while that keyframe's lidar shows returns in the upper half of its box, and for up to
+  // person_window keyframes while the lidar shows neither them nor the place empty (carryStandingPeople): a person
+  // standing for minutes stays a person between their detections, and their points with them.
+  bool carry_standing_people = true;
   int person_window = 8;
   double person_confirm_distance = 1.5;  // [m]
   // A confirmed sighting's lidar returns (off the scan's planes) show where the person stood at that keyframe: a
