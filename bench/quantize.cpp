@@ -347,7 +347,7 @@ std::vector<std::array<int, 4>> sgnnsGrid(Seeding seeding) {
   for (int entries : {0, 32}) {
     // With matched seeds only, the unmatched features search as GNNS does: the pools GNNS's fastest settings near
     // 99% use, so that SGNNS's frontier holds GNNS's plus the matches' savings (on sparse keyframes few match).
-    for (int pool : seeding == Seeding::Matched ? std::vector<int>{12, 16, 20, 24, 28, 32} : std::vector<int>{16, 32}) {
+    for (int pool : seeding == Seeding::Matched ? grid({12, 16, 20, 24, 28, 32}) : std::vector<int>{16, 32}) {
       if (seeding == Seeding::Pixel) {
         for (int weak_pool : grid({2, 4, 8, 16, 32})) settings.push_back({entries, pool, 0, weak_pool});
         continue;
@@ -576,7 +576,7 @@ void partsCF(const Arguments& args, const Vocabulary& vocabulary, const std::vec
               "features match the keyframe before\n",
               keyframes.size(), 100 * matchedFraction(keyframes));
   // Each setting timed over about as many features as on the video (the best of more runs of a shorter sequence),
-  // so that the two sequences' timing noise is alike.
+  // so that the two sequences' timing noise is alike; once with --quick (the smoke run times nothing it reports).
   const auto features = [](const std::vector<const ImageFeatures*>& frames) {
     std::size_t n = 0;
     for (const ImageFeatures* f : frames) n += static_cast<std::size_t>(f->descriptors.rows());
@@ -584,7 +584,7 @@ void partsCF(const Arguments& args, const Vocabulary& vocabulary, const std::vec
   };
   const std::size_t per_run = std::max<std::size_t>(1, features(keyframes));
   const auto scale = static_cast<int>((features(video) + per_run - 1) / per_run);
-  sequenceComparison(args, vocabulary, keyframes, args.repeat * std::max(1, scale));
+  sequenceComparison(args, vocabulary, keyframes, quick_grids ? args.repeat : args.repeat * std::max(1, scale));
 }
 
 // SIFT of each image (1,500 at most); the descriptors of every fifth image held out of the training set.
