@@ -8,9 +8,11 @@ target_link_libraries(strata_test_support INTERFACE GTest::gtest GTest::gtest_ma
 
 # strata_add_test(NAME LABEL SOURCES ... LIBS ...): one GoogleTest executable, its tests registered with ctest.
 # The executables of each label are also built by the target LABEL_tests (CI's sanitizer run builds unit_tests).
-# FIXTURE: a ctest fixture its tests need (FIXTURES_REQUIRED).
+# FIXTURE: a ctest fixture its tests need (FIXTURES_REQUIRED). ONE_PROCESS: the executable is one ctest test, its
+# GoogleTest cases run in one process, for cases that share one costly input (a static simulation), which ctest's
+# one process per case would build once per case.
 function(strata_add_test name label)
-  cmake_parse_arguments(ARG "" "FIXTURE" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "ONE_PROCESS" "FIXTURE" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   if(NOT TARGET ${label}_tests)
     add_custom_target(${label}_tests)
@@ -18,7 +20,10 @@ function(strata_add_test name label)
   add_dependencies(${label}_tests ${name})
   target_link_libraries(${name} PRIVATE strata_test_support ${ARG_LIBS})
   strata_warnings(${name})
-  if(ARG_FIXTURE)
+  if(ARG_ONE_PROCESS)
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES LABELS ${label})
+  elseif(ARG_FIXTURE)
     gtest_discover_tests(${name} PROPERTIES LABELS ${label} FIXTURES_REQUIRED ${ARG_FIXTURE} DISCOVERY_TIMEOUT 60)
   else()
     gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
@@ -42,8 +47,10 @@ strata_add_test(io_tests unit
   LIBS strata::io)
 strata_add_test(sim_tests unit
   SOURCES sim/scene_test.cpp sim/simulation_test.cpp sim/dataset_io_test.cpp sim/metrics_test.cpp sim/room_shape_test.cpp
-    sim/floor_plans_test.cpp sim/people_test.cpp
+    sim/floor_plans_test.cpp
   LIBS strata::sim)
+# The people's cases share one simulated office with people (under the sanitizers, about 40 s to simulate).
+strata_add_test(people_tests unit ONE_PROCESS SOURCES sim/people_test.cpp LIBS strata::sim)
 strata_add_test(semantics_tests unit
   SOURCES semantics/plane_extractor_test.cpp semantics/object_association_test.cpp
   LIBS strata::semantics)
@@ -53,7 +60,7 @@ strata_add_test(place_tests unit
   LIBS strata::place)
 strata_add_test(mapping_tests unit
   SOURCES mapping/mapper_test.cpp mapping/mapper_options_test.cpp mapping/room_detector_test.cpp
-          mapping/scene_graph_mapping_test.cpp mapping/feature_tracks_test.cpp mapping/loop_refinement_test.cpp mapping/loop_layer_test.cpp
+          mapping/feature_tracks_test.cpp mapping/loop_refinement_test.cpp mapping/loop_layer_test.cpp
           mapping/free_space_test.cpp mapping/room_use_test.cpp mapping/room_layer_test.cpp mapping/serial_worker_test.cpp
           mapping/person_sightings_test.cpp mapping/weighting_gain_test.cpp mapping/input_screen_test.cpp
           mapping/dynamic_evidence_test.cpp
@@ -62,8 +69,9 @@ strata_add_test(mapping_tests unit
 target_include_directories(mapping_tests PRIVATE ${PROJECT_SOURCE_DIR}/mapping/src)
 # Whole runs of the mapper scored against the simulator's ground truth (strata::eval): label whole_run, so that
 # the sanitizer runs in CI can leave them out (docs/testing.md).
-strata_add_test(loop_closure_tests whole_run
+strata_add_test(whole_run_tests whole_run
   SOURCES mapping/loop_closure_test.cpp mapping/loop_validation_test.cpp mapping/object_mapping_test.cpp
+          mapping/scene_graph_mapping_test.cpp
           mapping/semantic_weight_mapping_test.cpp mapping/same_map_test.cpp mapping/sensor_faults_test.cpp
   LIBS strata::eval strata::io)
 strata_add_test(data_tests data
