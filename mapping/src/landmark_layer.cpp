@@ -207,7 +207,14 @@ bool LandmarkLayer::notePerson(int track, double probability) {
   double& on_person = on_person_[track];
   if (probability <= on_person) return false;
   on_person = probability;
+  raised_.emplace_back(track, probability);
   return true;
+}
+
+std::vector<std::pair<int, double>> LandmarkLayer::takeTracksOnPeople() {
+  std::vector<std::pair<int, double>> taken;
+  taken.swap(raised_);
+  return taken;
 }
 
 double LandmarkLayer::onPerson(int track) const {

@@ -94,6 +94,9 @@ class LandmarkLayer {
   bool empty() const { return landmarks_.empty(); }
   // The last keyframe's sightings (none before the first keyframe).
   const std::vector<PersonSighting>& lastSightings() const;
+  // The tracks whose probability of being on a person rose since the last call, each with its probability now
+  // (for the loop closer's verification: LoopCloser::notePeople).
+  std::vector<std::pair<int, double>> takeTracksOnPeople();
   // The landmarks with views, at their current estimates; closer is the one addKeyframe was given.
   std::vector<MapLandmark> landmarks(const LoopCloser& closer) const;
 
@@ -160,6 +163,7 @@ class LandmarkLayer {
   // Per track, the likeliest sighting that placed it on a person (its landmark inside the box, or one of its rays
   // meeting the person), also for tracks not yet triangulated.
   std::map<int, double> on_person_;
+  std::vector<std::pair<int, double>> raised_;  // on_person_'s rises since takeTracksOnPeople()
   // Per track, the keyframes whose rays met a person and the likeliest of those sightings.
   struct RayEvidence {
     std::set<std::size_t> keyframes;

@@ -44,6 +44,7 @@ std::optional<MapLoop> LoopCloser::addKeyframe(const ImageFeatures& features, st
   job.previous_match = std::move(lookup.previous_match);
   job.second_match = std::move(second);
   job.dynamic_probability = dynamic_probability;
+  job.tracks_on_people.swap(people_);
   job.planes = std::move(planes);
   job.candidates = std::move(lookup.candidates);
   job.first_moving = std::clamp(first_moving, 0, lookup.frame);
@@ -54,6 +55,10 @@ std::optional<MapLoop> LoopCloser::addKeyframe(const ImageFeatures& features, st
   if (awaited_ <= static_cast<std::size_t>(options_.delay)) return std::nullopt;
   --awaited_;
   return worker_->take();
+}
+
+void LoopCloser::notePeople(std::vector<std::pair<int, double>> tracks) {
+  people_.insert(people_.end(), tracks.begin(), tracks.end());
 }
 
 std::vector<MapLoop> LoopCloser::finish() {

@@ -71,6 +71,10 @@ std::optional<MapLoop> LoopLayer::detect(const KeyframeInput& input, const std::
       first_moving, dynamic_probability);
 }
 
+void LoopLayer::notePeople(std::vector<std::pair<int, double>> tracks) {
+  if (closer_ && !tracks.empty()) closer_->notePeople(std::move(tracks));
+}
+
 void LoopLayer::check(std::size_t k, const KeyframeInput& input) const {
   if (!options_.vocabulary) return;
   if (!input.camera && closer_)
@@ -148,8 +152,9 @@ double LoopLayer::gateChi2(const MapLoop& loop) const {
   const auto pose = [this](int k) { return graph_.pose3(X(static_cast<std::size_t>(k))); };
   const Vector6 e = loop.T_match_query.between(pose(loop.match).between(pose(loop.query))).log();
   const Matrix6 covariance =
-      loop.information.inverse() + composeOdometry(skeleton_.edges, static_cast<std::size_t>(loop.match),
-                                                   static_cast<std::size_t>(loop.query)).covariance;
+      loop.information.inverse() +
+      composeOdometry(skeleton_.edges, static_cast<std::size_t>(loop.match), static_cast<std::size_t>(loop.query))
+          .covariance;
   return e.dot(covariance.ldlt().solve(e));
 }
 
@@ -165,8 +170,8 @@ MapLoop LoopLayer::wrongLoop(const MapLoop& verified) {
   const auto older = static_cast<std::uint64_t>(verified.query - kWrongLoopMinGap);
   wrong.match = static_cast<int>(wrong_loop_rng_.index(older));
   // Within the distance the loop's two keyframes have between them, as a wrong place match at any distance.
-  const SE3 T = graph_.pose3(X(static_cast<std::size_t>(wrong.match))).between(
-      graph_.pose3(X(static_cast<std::size_t>(verified.query))));
+  const SE3 T = graph_.pose3(X(static_cast<std::size_t>(wrong.match)))
+                    .between(graph_.pose3(X(static_cast<std::size_t>(verified.query))));
   wrong.T_match_query = randomPose<SE3>(wrong_loop_rng_, std::max(1.0, T.translation().norm()));
   wrong.injected = true;
   return wrong;

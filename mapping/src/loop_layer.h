@@ -33,6 +33,8 @@ class LoopLayer {
   // With a delay, a validation started `delay` keyframes ago takes effect first.
   std::optional<MapLoop> detect(const KeyframeInput& input, const std::vector<PlaneObservation>& observed,
                                 int first_moving, const std::vector<double>& dynamic_probability);
+  // Tracks found on people (LandmarkLayer::takeTracksOnPeople), for the next keyframe's verification on.
+  void notePeople(std::vector<std::pair<int, double>> tracks);
   // Keyframe k's odometry from k - 1, for the validation's pose graph (call for k = 1, 2, ... in order).
   void addOdometry(const SE3& odometry, const Matrix6& information);
   // The loop, and with the test switch the wrong loops due: each into the map if it passes the gate (gateChi2),
@@ -80,12 +82,12 @@ class LoopLayer {
   std::unique_ptr<LoopCloser> closer_;  // made at the first keyframe with camera features
   std::vector<MapLoop> loops_;
   std::vector<std::optional<FactorId>> factors_;  // per loop, its factor while it is in the map
-  PoseGraph3D skeleton_;                            // the odometry chain (no poses: they come from the map)
+  PoseGraph3D skeleton_;                          // the odometry chain (no poses: they come from the map)
   Rng wrong_loop_rng_;
   std::size_t wrong_loops_ = 0;
   std::size_t unvalidated_ = 0;  // loops added since the last validation
   using Validator = detail::SerialWorker<PoseGraph3D, std::vector<bool>>;
-  std::unique_ptr<Validator> validator_;  // with a delay
+  std::unique_ptr<Validator> validator_;       // with a delay
   std::optional<std::size_t> validation_due_;  // the keyframe at which the running validation takes effect
   bool final_validation_ = false;              // finishAll() started one on the thread
 };

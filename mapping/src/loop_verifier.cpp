@@ -45,6 +45,10 @@ std::optional<MapLoop> LoopVerifier::add(const VerificationJob& job) {
   const int query = static_cast<int>(frames_.size());
   frames_.push_back(job.frame);
   tracks_.addKeyframe(job.previous_match, job.second_match, job.dynamic_probability);
+  for (const auto& [track, probability] : job.tracks_on_people) {
+    double& on_person = on_person_[track];
+    on_person = std::max(on_person, probability);
+  }
   planes_.push_back(job.planes);
   poses_.resize(frames_.size());
   const int first_moving = std::clamp(job.first_moving, 0, query);
@@ -74,8 +78,8 @@ void LoopVerifier::setPoses(std::vector<SE3> poses) {
 
 std::optional<MapLoop> LoopVerifier::verify(int match, int query, int first_moving) {
   const int w = 2 * options_.window;
-  if (auto loop = locate(match, query, std::max(0, match - w), std::min(query - 1, match + w), options_.window,
-                         first_moving)) {
+  if (auto loop =
+          locate(match, query, std::max(0, match - w), std::min(query - 1, match + w), options_.window, first_moving)) {
     return loop;
   }
   // The other way round: the candidate placed against the landmarks the query sees, triangulated with the
@@ -93,13 +97,13 @@ std::optional<MapLoop> LoopVerifier::verify(int match, int query, int first_movi
 }
 
 void LoopVerifier::triangulateNeighbourhood(const std::set<int>& tracks, int match, int first, int first_moving,
-                                          LoopProblem* problem, std::vector<Vector3>* points,
-                                          Descriptors* descriptors) {
+                                            LoopProblem* problem, std::vector<Vector3>* points,
+                                            Descriptors* descriptors) {
   const int last = first + static_cast<int>(problem->neighbourhood.size()) - 1;
   const SE3 T_match_world = (problem->neighbourhood[problem->anchor] * T_body_camera_).inverse();
   std::vector<FeatureTracks::Observation> described;
   for (int t : tracks) {
-    const double dynamic = tracks_.dynamicProbability(t);
+    const double dynamic = dynamicProbability(t);
     if (dynamic > options_.max_dynamic_probability) continue;
     std::vector<FeatureTracks::Observation> views;
     std::vector<SE3> poses;
@@ -125,14 +129,19 @@ void LoopVerifier::triangulateNeighbourhood(const std::set<int>& tracks, int mat
   }
   descriptors->resize(static_cast<Eigen::Index>(described.size()), frame(match).descriptors.cols());
   for (std::size_t r = 0; r < described.size(); ++r) {
-    descriptors->row(static_cast<Eigen::Index>(r)) =
-        frame(described[r].keyframe).descriptors.row(described[r].feature);
+    descriptors->row(static_cast<Eigen::Index>(r)) = frame(described[r].keyframe).descriptors.row(described[r].feature);
   }
 }
 
+double LoopVerifier::dynamicProbability(int track) const {
+  const auto found = on_person_.find(track);
+  const double on_person = found == on_person_.end() ? 0 : found->second;
+  return 1 - (1 - tracks_.dynamicProbability(track)) * (1 - on_person);
+}
+
 std::optional<TriangulatedPoint> LoopVerifier::triangulateTrack(int track, int first, int last, int first_moving,
-                                                              const std::vector<SE3>& poses,
-                                                              const std::vector<Vector2>& pixels) {
+                                                                const std::vector<SE3>& poses,
+                                                                const std::vector<Vector2>& pixels) {
   const bool settled = last < first_moving;
   const auto key = std::make_tuple(track, first, last);
   if (settled) {

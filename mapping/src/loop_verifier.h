@@ -22,6 +22,7 @@ struct VerificationJob {
   std::shared_ptr<const ImageFeatures> frame;
   std::vector<int> previous_match, second_match;  // FeatureTracks::addKeyframe's
   std::vector<double> dynamic_probability;
+  std::vector<std::pair<int, double>> tracks_on_people;  // LoopCloser::notePeople's before this keyframe
   std::vector<PlaneMeasurement> planes;
   std::vector<BowMatch> candidates;  // best first
   // Keyframes before first_moving keep the poses the verifier has for them; `poses` are those of first_moving ..
@@ -54,11 +55,14 @@ class LoopVerifier {
   std::optional<TriangulatedPoint> triangulateTrack(int track, int first, int last, int first_moving,
                                                     const std::vector<SE3>& poses, const std::vector<Vector2>& pixels);
   const ImageFeatures& frame(int keyframe) const { return *frames_[static_cast<std::size_t>(keyframe)]; }
+  // The track's views' evidence of moving, and the caller's of its being on a person (LoopCloser::notePeople).
+  double dynamicProbability(int track) const;
 
   PinholeCamera camera_;
   SE3 T_body_camera_;
   LoopClosureOptions options_;
   FeatureTracks tracks_;
+  std::map<int, double> on_person_;  // per track, the likeliest notePeople gave
   std::vector<std::shared_ptr<const ImageFeatures>> frames_;
   std::vector<std::vector<PlaneMeasurement>> planes_;  // per keyframe
   std::vector<SE3> poses_;                             // per keyframe, body

@@ -4,8 +4,8 @@
 
 #include "foreign_vocabulary.h"
 #include "strata/eval/dataset_adapter.h"
-#include "strata/mapping/loop_closer.h"
 #include "strata/eval/mapper_scores.h"
+#include "strata/mapping/loop_closer.h"
 
 namespace strata {
 
@@ -39,8 +39,11 @@ TEST(LoopClosure, ClosesTheSmallBuildingsRevisitsWithAccuratePoses) {
 namespace {
 
 // The closer over the dataset's keyframes, the poses those of the odometry alone (fixed: what the closer is given
-// cannot depend on when its loops come back). Per keyframe the loop returned, then those finish() returns.
-std::vector<std::optional<MapLoop>> closeLoops(const testing::DatasetWithVocabulary& input, int delay) {
+// cannot depend on when its loops come back). Per keyframe the loop returned, then those finish() returns. With
+// on_person > 0, each keyframe's tracks whose ids are multiples of `every` are then noted on a person that likely
+// (LoopCloser::notePeople).
+std::vector<std::optional<MapLoop>> closeLoops(const testing::DatasetWithVocabulary& input, int delay,
+                                               double on_person = 0, int every = 1) {
   MapperOptions options;
   options.layers = MapperLayers::Odometry;
   options.loops.vocabulary = input.vocabulary;
@@ -54,11 +57,26 @@ std::vector<std::optional<MapLoop>> closeLoops(const testing::DatasetWithVocabul
     const KeyframeInput in = adapter.keyframe(k);
     if (k > 0) poses.push_back(poses.back() * in.odometry);
     if (!closer) closer.emplace(*input.vocabulary, in.camera->camera, in.camera->T_body_camera, o);
-    out.push_back(closer->addKeyframe(in.camera->features, {}, [&](int i) { return poses.at(i); },
-                                      std::max(0, static_cast<int>(k) - 15)));
+    out.push_back(closer->addKeyframe(
+        in.camera->features, {}, [&](int i) { return poses.at(i); }, std::max(0, static_cast<int>(k) - 15)));
+    if (on_person > 0) {
+      std::vector<std::pair<int, double>> people;
+      for (int track : closer->tracks().tracksIn(static_cast<int>(k))) {
+        if (track % every == 0) people.emplace_back(track, on_person);
+      }
+      closer->notePeople(std::move(people));
+    }
   }
   for (const MapLoop& loop : closer->finish()) out.emplace_back(loop);
   return out;
+}
+
+std::vector<MapLoop> loopsOf(const std::vector<std::optional<MapLoop>>& returned) {
+  std::vector<MapLoop> loops;
+  for (const auto& l : returned) {
+    if (l) loops.push_back(*l);
+  }
+  return loops;
 }
 
 }  // namespace
@@ -90,6 +108,32 @@ TEST(LoopClosure, AWorkerThreadReturnsTheInlineLoopsDelayKeyframesLater) {
     EXPECT_EQ(a[i].T_match_query.translation(), b[i].T_match_query.translation()) << i;
     EXPECT_EQ(a[i].information, b[i].information) << i;
   }
+}
+
+// Tracks the caller places on people (the mapper's person sightings) are weighed in the verification as their
+// views' own evidence is: more likely moving than LoopClosureOptions::max_dynamic_probability, they give no
+// landmark, so that a loop cannot rest on a person who stood in the same place on both visits (bench/dynamic busy
+// seed 8, camera-led: a loop on two standing people, 10 of its 13 inliers). Less likely, they are down-weighted,
+// and the loops are the same whatever the worker's timing.
+TEST(LoopClosure, TracksNotedOnPeopleAreWeighedByTheVerification) {
+  const testing::DatasetWithVocabulary input = testing::datasetWithForeignVocabulary("small", 1000);
+  const std::vector<MapLoop> plain = loopsOf(closeLoops(input, 0));
+  ASSERT_GT(plain.size(), 10u);
+  EXPECT_TRUE(loopsOf(closeLoops(input, 0, 0.9)).empty()) << "every landmark on a person: nothing to close a loop";
+  const std::vector<MapLoop> inline_loops = loopsOf(closeLoops(input, 0, 0.4, 2));  // half the tracks
+  const std::vector<MapLoop> delayed = loopsOf(closeLoops(input, 5, 0.4, 2));
+  ASSERT_GT(inline_loops.size(), 10u);
+  ASSERT_EQ(inline_loops.size(), delayed.size());
+  bool weighed = false;  // the down-weighting moved some loop's pose
+  for (std::size_t i = 0; i < inline_loops.size(); ++i) {
+    EXPECT_EQ(inline_loops[i].query, delayed[i].query);
+    EXPECT_EQ(inline_loops[i].T_match_query.translation(), delayed[i].T_match_query.translation()) << i;
+    for (const MapLoop& p : plain) {
+      if (p.query == inline_loops[i].query && p.match == inline_loops[i].match)
+        weighed |= p.T_match_query.translation() != inline_loops[i].T_match_query.translation();
+    }
+  }
+  EXPECT_TRUE(weighed);
 }
 
 }  // namespace strata

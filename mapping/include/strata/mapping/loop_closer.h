@@ -17,6 +17,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "strata/core/pinhole_camera.h"
@@ -96,8 +97,8 @@ struct MapLoop {
   int shared_planes = 0;  // planes of both keyframes' scans in the solution
   double rms_reprojection = 0;
   bool from_query_side = false;  // verified by the query's landmarks (the candidate's could not place it)
-  bool rejected = false;  // switched off by the loop validation (LoopLayerOptions::validate): not in the map
-  bool injected = false;  // a wrong loop added by the test switch LoopLayerOptions::wrong_loop_share
+  bool rejected = false;         // switched off by the loop validation (LoopLayerOptions::validate): not in the map
+  bool injected = false;         // a wrong loop added by the test switch LoopLayerOptions::wrong_loop_share
 };
 
 class LoopCloser {
@@ -119,6 +120,12 @@ class LoopCloser {
   std::optional<MapLoop> addKeyframe(const ImageFeatures& features, std::vector<PlaneMeasurement> planes,
                                      const std::function<SE3(int)>& body_pose, int first_moving = 0,
                                      const std::vector<double>& dynamic_probability = {});
+  // Tracks (FeatureTracks' ids) the caller has placed on people since its last call, each with how likely (the
+  // mapper's person sightings: a landmark in a person's box, a ray through the person): from the next keyframe's
+  // verification on, a track counts as moving with 1 - (1 - p)(1 - its views' dynamic probability), as the
+  // mapper's landmarks weigh it. The verification runs on what it was told before each keyframe, whatever a
+  // worker thread's timing.
+  void notePeople(std::vector<std::pair<int, double>> tracks);
   // With a delay: waits for the keyframes whose loops have not come back yet and returns them, in keyframe order.
   std::vector<MapLoop> finish();
   // Every pose may have moved (a global optimization): landmarks are triangulated anew from body_pose. Call
@@ -142,8 +149,9 @@ class LoopCloser {
   LoopDetector detector_;
   FeatureTracks tracks_;  // the caller's (landmarks); the verifier keeps its own
   std::unique_ptr<detail::LoopVerifier> verifier_;
-  std::unique_ptr<Worker> worker_;  // with a delay
-  std::size_t awaited_ = 0;         // keyframes handed to the worker whose loops have not been taken
+  std::unique_ptr<Worker> worker_;              // with a delay
+  std::size_t awaited_ = 0;                     // keyframes handed to the worker whose loops have not been taken
+  std::vector<std::pair<int, double>> people_;  // notePeople's since the last keyframe, for its job
 };
 
 }  // namespace strata

@@ -195,6 +195,11 @@ struct LandmarkLayerOptions {
   // person_window keyframes while the lidar shows neither them nor the place empty (carryStandingPeople): a person
   // standing for minutes stays a person between their detections, and their points with them.
   bool carry_standing_people = true;
+  // The tracks the sightings place on people also go to the loop closer's verification (LoopCloser::notePeople),
+  // so that no loop rests on a person standing where they stood at the other visit. Off by default: on
+  // bench/dynamic's camera-led maps it took the one such loop out (busy seed 8) but cost a few true loops per run,
+  // and the maps' errors were larger on average, the crowd's most (docs/objects.md).
+  bool sightings_in_loop_closure = false;
   int person_window = 8;
   double person_confirm_distance = 1.5;  // [m]
   // A confirmed sighting's lidar returns (off the scan's planes) show where the person stood at that keyframe: a
