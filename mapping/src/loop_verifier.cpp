@@ -47,7 +47,7 @@ std::optional<MapLoop> LoopVerifier::add(const VerificationJob& job) {
   tracks_.addKeyframe(job.previous_match, job.second_match, job.dynamic_probability);
   for (const auto& [track, probability] : job.tracks_on_people) {
     double& on_person = on_person_[track];
-    on_person = std::max(on_person, probability);
+    on_person = std::max(on_person, std::clamp(probability, 0.0, 1.0));
   }
   planes_.push_back(job.planes);
   poses_.resize(frames_.size());

@@ -121,10 +121,10 @@ class LoopCloser {
                                      const std::function<SE3(int)>& body_pose, int first_moving = 0,
                                      const std::vector<double>& dynamic_probability = {});
   // Tracks (FeatureTracks' ids) the caller has placed on people since its last call, each with how likely (the
-  // mapper's person sightings: a landmark in a person's box, a ray through the person): from the next keyframe's
-  // verification on, a track counts as moving with 1 - (1 - p)(1 - its views' dynamic probability), as the
-  // mapper's landmarks weigh it. The verification runs on what it was told before each keyframe, whatever a
-  // worker thread's timing.
+  // mapper's person sightings: a landmark in a person's box, a ray through the person; clamped to [0, 1]): from the
+  // next keyframe's verification on, a track counts as moving with 1 - (1 - p)(1 - its views' dynamic probability), as
+  // the mapper's landmarks weigh it. The verification runs on what it was told before each keyframe, whatever a worker
+  // thread's timing.
   void notePeople(std::vector<std::pair<int, double>> tracks);
   // With a delay: waits for the keyframes whose loops have not come back yet and returns them, in keyframe order.
   std::vector<MapLoop> finish();
