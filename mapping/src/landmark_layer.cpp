@@ -207,7 +207,7 @@ bool LandmarkLayer::notePerson(int track, double probability) {
   double& on_person = on_person_[track];
   if (probability <= on_person) return false;
   on_person = probability;
-  raised_.emplace_back(track, probability);
+  if (options_.sightings_in_loop_closure) raised_.emplace_back(track, probability);
   return true;
 }
 

@@ -95,7 +95,7 @@ class LandmarkLayer {
   // The last keyframe's sightings (none before the first keyframe).
   const std::vector<PersonSighting>& lastSightings() const;
   // The tracks whose probability of being on a person rose since the last call, each with its probability now
-  // (for the loop closer's verification: LoopCloser::notePeople).
+  // (for the loop closer's verification: LoopCloser::notePeople; recorded only with sightings_in_loop_closure).
   std::vector<std::pair<int, double>> takeTracksOnPeople();
   // The landmarks with views, at their current estimates; closer is the one addKeyframe was given.
   std::vector<MapLandmark> landmarks(const LoopCloser& closer) const;

@@ -113,8 +113,7 @@ KeyframeReport Mapper::addKeyframe(const KeyframeInput& given) {
     }
   }
   landmarks_->addKeyframe(k, loops_->closer(), std::move(people));
-  std::vector<std::pair<int, double>> on_people = landmarks_->takeTracksOnPeople();
-  if (options_.landmarks.sightings_in_loop_closure) loops_->notePeople(std::move(on_people));
+  if (options_.landmarks.sightings_in_loop_closure) loops_->notePeople(landmarks_->takeTracksOnPeople());
   if (loop) loops_->add(*loop);
   report.loop_closed = loop.has_value();
   report.loop_milliseconds = millisecondsSince(loop_start);
